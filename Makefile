@@ -1,0 +1,38 @@
+# predtransfer. `make figures` and `make test` do all the set-up on a fresh machine.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+FIGURES := fig2 fig3 fig4 fig5 fig6
+export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
+
+.PHONY: figures plots test bench clean-results setup
+
+setup: $(STAMP)
+
+# The venv is (re)built when the pins or the package metadata change.
+$(STAMP): requirements.lock pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -r requirements.lock
+	$(PY) -m pip install -q --no-deps -e .
+	touch $(STAMP)
+
+# Every figure of the grid study: runs what is not stored yet, then draws everything.
+figures: $(STAMP)
+	@for f in $(FIGURES); do $(PY) -m predtransfer figure=$$f || exit $$?; done
+	$(MAKE) --no-print-directory plots
+
+# Redraw every figure and the summary table from stored results, without running anything.
+plots: $(STAMP)
+	$(PY) -m predtransfer figure=fig2
+	$(PY) -m predtransfer.plots results
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+bench: $(STAMP)
+	$(PY) -m predtransfer.bench
+
+clean-results:
+	rm -rf results/runs results/summary.parquet

@@ -1,0 +1,26 @@
+# predtransfer's primary config. One figure of the paper = env + learner + methods + variant
+# + seeds. Run:  python -m predtransfer figure=fig3   (see README for sweeps)
+defaults:
+  - env: grid            # the environment family and its maps
+  - learner: tabular     # environment-centric learners' hyperparameters
+  - method: default      # every transfer method's hyperparameters
+  - figure: fig3         # which paper figure: picks test map, methods, learners, plot
+  - variant: paper       # paper (default) or authors_code readings (paper-gaps.md)
+  - _self_
+
+run:
+  seeds: 20              # seeds per condition (the paper showed single runs)
+  root_seed: 2018        # every run's seed is spawned from this with numpy's SeedSequence
+  train_steps: 400000    # Section III-A: 400,000 steps in the training map
+  steps: 400000          # steps in the test map (Fig. 6 text: "over 400000 steps")
+  jobs: 2                # joblib workers (-1: all cores)
+  results_dir: results   # runs/, summary.parquet, figures/ go here
+  curve_points: 1000     # stored points per curve (plus exact minimum and zero crossing)
+  bootstrap: 2000        # bootstrap resamples for the 95% bands and intervals
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}

@@ -1,0 +1,11 @@
+# @package _global_
+# Fig. 3: cumulative reward in grid world test environment 1.
+# python -m predtransfer figure=fig3
+figure:
+  name: fig3
+  kind: curves
+  title: "Grid world, test environment 1"
+  methods: [no_transfer, shared_features, abstract_policy, prediction]
+  learners: [q_learning, model_based]
+env:
+  test_map: test1

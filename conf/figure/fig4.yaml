@@ -1,0 +1,11 @@
+# @package _global_
+# Fig. 4: cumulative reward in grid world test environment 2.
+# python -m predtransfer figure=fig4
+figure:
+  name: fig4
+  kind: curves
+  title: "Grid world, test environment 2"
+  methods: [no_transfer, shared_features, abstract_policy, prediction]
+  learners: [q_learning, model_based]
+env:
+  test_map: test2

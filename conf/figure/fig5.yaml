@@ -1,0 +1,11 @@
+# @package _global_
+# Fig. 5: cumulative reward in grid world test environment 3.
+# python -m predtransfer figure=fig5
+figure:
+  name: fig5
+  kind: curves
+  title: "Grid world, test environment 3"
+  methods: [no_transfer, shared_features, abstract_policy, prediction]
+  learners: [q_learning, model_based]
+env:
+  test_map: test3

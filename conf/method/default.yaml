@@ -1,0 +1,22 @@
+# Knowledge transfer methods (Section III). A figure picks some of them by name.
+prediction:                 # Algorithm 1, transfer by prediction
+  predicate: novel          # novel (the paper's prose) | literal (eq. 3 as printed) | authors_code
+  t_a: 1                    # eq. 3 threshold on T_a[d,a] (paper)
+  t_e:                      # eq. 3 threshold on T_e[s,a] (paper, per learner)
+    q_learning: 1000
+    model_based: 1
+  predictor: q_gamma0       # q_gamma0: gamma = 0 Q-learners (paper) | sample_mean (authors' code)
+  predictor_alpha: 0.2      # paper
+shared_features:            # Konidaris et al. 2012
+  alpha: 0.1                # agent-centric Q-learner (paper; authors' code 0.9)
+  gamma: 0.9                # paper
+  visits: 1                 # Q_env[s,:] = Q_agent[d,:] on the first visits of s: "novel states" (paper); code: first t_e
+  q_init: ${learner.q_init} # agent-centric Q start: paper silent, same optimism as L_e
+abstract_policy:            # Freire & Costa 2015
+  taus: [100, 1000, 10000, 100000]  # paper; figures show the best (highest mean final reward)
+  q_init: ${learner.q_init} # paper silent; authors' code starts this Q table at 0
+noisy_prediction:           # Section III-A3: a perfect predictor with simulated errors (Fig. 6)
+  error_rates: [0.0, 0.01, 0.05, 0.1, 0.2, 0.3]
+  radius: 1                 # random s' from the (2*1+1)^2 = 3x3 box around the agent (paper)
+  reward_low: -1.0          # random r ~ U(-1, 0) (paper)
+  reward_high: 0.0

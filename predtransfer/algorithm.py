@@ -1,0 +1,226 @@
+"""Algorithm 1 of the paper: knowledge transfer in RL by predicting actions' consequences.
+
+    observe current states d, s
+    ForEach action a in A:
+        If Psi(s, d, a):
+            predict <s'^, r^> = L_a(s, d, a)
+            update L_e with predicted transition <s, a, s'^, r^>
+    select and execute action a'
+    observe new state and reward s', r
+    update L_e with transition <s, a', s', r>
+    train L_a using inputs <s, d, a'> and outputs <s', r>
+
+It is written once, as two kernels: ``choose`` (everything before the action is executed) and
+``learn`` (everything after). ``run_task`` drives them over a TabularEnv; a domain whose
+environment steps outside numba (the robot simulator) drives the same two kernels from Python.
+The comparison methods plug into the same slots (see methods.py), so all four methods share
+one loop and one learner.
+
+Parts:
+- L_e, the environment-centric learner: Q-learning (eq. 2) or model-based RL with prioritized
+  sweeping (eq. 4), over ``EnvKnowledge``, cleared at each task change;
+- L_a, the agent-centric learner: the predictor of learners/predictor.py over
+  ``AgentKnowledge``, kept across tasks;
+- Psi, the knowledge transfer predicate (methods.py).
+"""
+import functools
+from collections import namedtuple
+
+import numpy as np
+
+from .learners import model_based as mb
+from .learners import predictor as pred
+from .learners.q_learning import epsilon_greedy, q_update
+from .methods import (ABSTRACT_POLICY, PREDICTION, SHARED_FEATURES, abstract_policy_action,
+                      abstract_policy_learn, knowledge_transfer_predicate,
+                      shared_features_initialise, shared_features_train)
+from .jit import inline_kernel, kernel
+
+Q_LEARNING, MODEL_BASED = 0, 1
+LEARNERS = {"q_learning": Q_LEARNING, "model_based": MODEL_BASED}
+
+# Counters of Algorithm 1's work, summed over a task (the invariants of Section II).
+ENV_UPDATES, PREDICATE_EVALS, PREDICTIONS, BACKUPS, STEPS, AGENT_TRAINING = range(6)
+N_COUNTERS = 6
+
+EnvKnowledge = namedtuple("EnvKnowledge", [
+    "Q",          # float64[nS, nA] environment-centric action values
+    "T_e",        # int64[nS, nA] real experience of <s, a>
+    "visits",     # int64[nS] real visits of s
+    # model-based learner only (zero-size for Q-learning): see learners/model_based.py
+    "succ", "count", "reward_sum", "n_succ", "total", "preds", "n_preds",
+    "heap", "pos", "prio", "size",
+])
+
+AgentKnowledge = namedtuple("AgentKnowledge", [
+    "T_a",            # int64[nD, nA] experience of <d, a>
+    "delta",          # float64[nD, nA, k] predicted change of each state variable
+    "r_hat",          # float64[nD, nA] predicted reward
+    "Q_agent",        # float64[nD, nA] shared features: agent-centric action values
+    "abstract_mask",  # int64[nD] abstract policy: bit a set if a was greedy for d before
+    "scratch",        # int64[k] work space of the predictor
+])
+
+Params = namedtuple("Params", [
+    "learner", "alpha", "gamma", "epsilon", "random_ties",
+    "max_backups", "theta", "ps_weight",
+    "method", "predicate", "t_a", "t_e",
+    "predictor_alpha", "sample_mean",
+    "oracle", "error_rate", "error_radius", "error_r_low", "error_r_high",
+    "sf_alpha", "sf_gamma", "sf_visits", "tau",
+])
+
+
+# ------------------------------------------------------------------------------ the parts
+@inline_kernel
+def update_learner(env, ek, p, learner, s, a, s2, r, real, counters):
+    """Update L_e with one transition, real or predicted (one 'update' of Section II).
+
+    Model-based: the transition enters the model as if it had happened (Section II); a
+    predicted one then backs up Q[s, a] alone, a real one starts a prioritized sweep.
+    """
+    counters[ENV_UPDATES] += 1
+    if learner == Q_LEARNING:
+        q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)
+        return
+    mb.model_add(ek.succ, ek.count, ek.reward_sum, ek.n_succ, ek.total, ek.preds, ek.n_preds,
+                 s, a, s2, r)
+    if real:
+        counters[BACKUPS] += mb.prioritized_sweep(
+            ek.Q, env.terminal, ek.succ, ek.count, ek.reward_sum, ek.n_succ, ek.total, ek.preds,
+            ek.n_preds, ek.heap, ek.pos, ek.prio, ek.size, s, p.gamma, p.max_backups, p.theta,
+            p.ps_weight)
+    else:
+        mb.backup(ek.Q, env.terminal, ek.succ, ek.count, ek.reward_sum, ek.n_succ, ek.total,
+                  s, a, p.gamma)
+
+
+@inline_kernel
+def agent_centric_predict(env, ak, p, s, d, a):
+    """L_a(s, d, a) -> <s'^, r^>: the learned predictor, or the oracle with errors (Fig. 6)."""
+    if p.oracle:
+        return pred.oracle_predict(env.next_state, env.reward, env.coords, env.dims, env.wrap,
+                                   s, a, p.error_rate, p.error_radius, p.error_r_low,
+                                   p.error_r_high, ak.scratch)
+    return pred.predict(env.coords, env.dims, env.wrap, ak.delta, ak.r_hat, s, d, a, ak.scratch)
+
+
+# ----------------------------------------------------------------------------- Algorithm 1
+@inline_kernel
+def choose(env, ek, ak, p, learner, method, s, t, counters):
+    """Observe d and s, transfer knowledge, and select the action a' to execute."""
+    d = env.agent_state[s]
+    n_actions = ek.Q.shape[1]
+    if method == PREDICTION:
+        for a in range(n_actions):
+            counters[PREDICATE_EVALS] += 1
+            if knowledge_transfer_predicate(p.predicate, ak.T_a[d, a], ek.T_e[s, a],
+                                            ek.visits[s], t, p.t_a, p.t_e):
+                s_hat, r_hat = agent_centric_predict(env, ak, p, s, d, a)
+                counters[PREDICTIONS] += 1
+                update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)
+    elif method == SHARED_FEATURES:
+        if ek.visits[s] < p.sf_visits:
+            shared_features_initialise(ek.Q, ak.Q_agent, s, d)
+    elif method == ABSTRACT_POLICY:
+        a = abstract_policy_action(ak.abstract_mask, d, t, p.tau)
+        if a >= 0:
+            return a
+    return epsilon_greedy(ek.Q, s, p.epsilon, p.random_ties)
+
+
+@inline_kernel
+def learn(env, ek, ak, p, learner, method, s, a, s2, r, counters):
+    """Update L_e with the real transition and train the agent-centric system on it."""
+    update_learner(env, ek, p, learner, s, a, s2, r, True, counters)
+    ek.T_e[s, a] += 1
+    ek.visits[s] += 1
+    counters[STEPS] += 1
+    d = env.agent_state[s]
+    if method == PREDICTION:
+        counters[AGENT_TRAINING] += 1
+        pred.train(env.coords, env.dims, env.wrap, ak.delta, ak.r_hat, ak.T_a, s, d, a, s2, r,
+                   p.predictor_alpha, p.sample_mean)
+    elif method == SHARED_FEATURES:
+        counters[AGENT_TRAINING] += 1
+        shared_features_train(ak.Q_agent, env.terminal, env.agent_state, d, a, s2, r,
+                              p.sf_alpha, p.sf_gamma)
+
+
+@functools.lru_cache(maxsize=None)
+def task_kernel(learner, method):
+    """Algorithm 1's loop over one task (a TabularEnv), compiled for one (learner, method).
+
+    ``learner`` and ``method`` are closure constants, so each pair gets machine code with the
+    other parts' branches folded away: code left in a branch that is never taken slowed the
+    loop several times over (numba keeps reference counting for the arrays it touches).
+    numba caches each closure on disk by its constants.
+    """
+
+    @kernel
+    def run_task_kernel(env, ek, ak, p, n_steps, seed, rewards, counters):
+        np.random.seed(seed)
+        s = env.start
+        for t in range(n_steps):
+            a = choose(env, ek, ak, p, learner, method, s, t, counters)
+            s2 = env.next_state[s, a]
+            r = env.reward[s, a]
+            learn(env, ek, ak, p, learner, method, s, a, s2, r, counters)
+            rewards[t] = r
+            s = env.start if env.terminal[s2] else s2
+        if method == ABSTRACT_POLICY:
+            abstract_policy_learn(ak.abstract_mask, ek.Q, ek.visits, env.terminal,
+                                  env.agent_state)
+
+    return run_task_kernel
+
+
+# ------------------------------------------------------------------------------ Python face
+def new_env_knowledge(n_states, n_actions, q_init, learner, max_successors=16,
+                      max_predecessors=64):
+    """Fresh environment-centric knowledge (cleared at each task change)."""
+    model = learner == MODEL_BASED
+    ms, k, m = (n_states, max_successors, max_predecessors) if model else (0, 0, 0)
+    return EnvKnowledge(
+        Q=np.full((n_states, n_actions), float(q_init)),
+        T_e=np.zeros((n_states, n_actions), np.int64),
+        visits=np.zeros(n_states, np.int64),
+        succ=np.zeros((ms, n_actions, k), np.int64),
+        count=np.zeros((ms, n_actions, k)),
+        reward_sum=np.zeros((ms, n_actions, k)),
+        n_succ=np.zeros((ms, n_actions), np.int64),
+        total=np.zeros((ms, n_actions)),
+        preds=np.zeros((ms, m), np.int64),
+        n_preds=np.zeros(ms, np.int64),
+        heap=np.zeros(ms, np.int64),
+        pos=np.full(ms, -1, np.int64),
+        prio=np.zeros(ms),
+        size=np.zeros(1, np.int64),
+    )
+
+
+def new_agent_knowledge(n_agent_states, n_actions, n_state_vars, sf_q_init):
+    """Fresh agent-centric knowledge (kept across task changes)."""
+    return AgentKnowledge(
+        T_a=np.zeros((n_agent_states, n_actions), np.int64),
+        delta=np.zeros((n_agent_states, n_actions, n_state_vars)),
+        r_hat=np.zeros((n_agent_states, n_actions)),
+        Q_agent=np.full((n_agent_states, n_actions), float(sf_q_init)),
+        abstract_mask=np.zeros(n_agent_states, np.int64),
+        scratch=np.zeros(n_state_vars, np.int64),
+    )
+
+
+def run_task(env, ek, ak, p, n_steps, seed):
+    """Run one task; returns (rewards per step, counters). Validates what the kernel trusts."""
+    if n_steps < 0:
+        raise ValueError(f"n_steps must be >= 0, got {n_steps}")
+    if not 0 <= seed < 2 ** 32:
+        raise ValueError(f"seed must be in [0, 2**32), got {seed}")
+    if ek.Q.shape != env.next_state.shape:
+        raise ValueError("environment-centric knowledge does not match the environment")
+    rewards = np.zeros(n_steps)
+    counters = np.zeros(N_COUNTERS, np.int64)
+    kernel = task_kernel(int(p.learner), int(p.method))
+    kernel(env, ek, ak, p, np.int64(n_steps), np.int64(seed), rewards, counters)
+    return rewards, counters

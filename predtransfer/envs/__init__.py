@@ -1,0 +1,1 @@
+"""Environment families. Each compiles a task into a TabularEnv or steps it itself."""

@@ -1,0 +1,30 @@
+"""The array form every tabular environment is compiled to before a run.
+
+A deterministic tabular task is fully described by its transition and reward tables; the grid
+world compiles to this form, so Algorithm 1's loop is a table look-up per step.
+"""
+from collections import namedtuple
+
+import numpy as np
+
+TabularEnv = namedtuple(
+    "TabularEnv",
+    [
+        "next_state",    # int64[nS, nA]: s' after action a in s (deterministic tasks)
+        "reward",        # float64[nS, nA]: r of that transition
+        "agent_state",   # int64[nS]: the agent-centric state d the sensors report in s
+        "terminal",      # bool[nS]: s' ends a trial; its value is 0 and the agent restarts
+        "start",         # int64: the start state
+        "coords",        # int64[nS, k]: environment-centric state variables of s (x, y, ...)
+        "dims",          # int64[k]: size of each state variable (index = mixed radix, last fastest)
+        "wrap",          # bool[k]: variable wraps around (headings) instead of clipping
+    ],
+)
+
+
+def state_index(coords: np.ndarray, dims: np.ndarray) -> int:
+    """Mixed-radix index of one coordinate vector (the last variable varies fastest)."""
+    idx = 0
+    for c, n in zip(coords, dims):
+        idx = idx * int(n) + int(c)
+    return idx

@@ -1,0 +1,226 @@
+"""From a composed config to runs: validate, expand a figure into conditions, run one.
+
+A condition is (figure, method, learner, variant) with all parameters resolved; a run is a
+condition and a seed index. Conditions are plain dicts, so they pickle into joblib workers.
+"""
+import hashlib
+import json
+import time
+
+import numpy as np
+
+from . import algorithm as alg
+from .envs import grid
+from .errors import InputError
+from .learners.model_based import WEIGHT_COUNT, WEIGHT_PROBABILITY
+from .methods import METHODS, PREDICATES
+from .metrics import curve_metrics
+
+# Methods a figure may name: the four of the paper, plus Fig. 6's perfect-but-noisy predictor.
+FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "prediction",
+                  "noisy_prediction")
+PREDICTORS = ("q_gamma0", "sample_mean")
+PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
+
+
+# ------------------------------------------------------------------------------ validation
+def _need(cond, key, problem):
+    if not cond:
+        raise InputError(key, problem)
+
+
+def _number(cfg_node, key, path, lo=None, hi=None, integer=False, lo_open=False):
+    value = cfg_node[key]
+    where = f"{path}.{key}"
+    _need(isinstance(value, (int, float)) and not isinstance(value, bool), where,
+          f"must be a number, got {value!r}")
+    if integer:
+        _need(float(value).is_integer(), where, f"must be a whole number, got {value!r}")
+    if lo is not None:
+        _need(value > lo if lo_open else value >= lo, where,
+              f"must be {'>' if lo_open else '>='} {lo}, got {value!r}")
+    if hi is not None:
+        _need(value <= hi, where, f"must be <= {hi}, got {value!r}")
+    return value
+
+
+def validate(cfg) -> None:
+    """Check every value a run will use; raise InputError naming the key. Maps are parsed too."""
+    run, lr, mb, me = cfg.run, cfg.learner, cfg.learner.model_based, cfg.method
+    for key in ("seeds", "curve_points", "bootstrap"):
+        _number(run, key, "run", lo=1, integer=True)
+    for key in ("train_steps", "steps"):
+        _number(run, key, "run", lo=0, integer=True)
+    _number(run, "root_seed", "run", lo=0, integer=True)
+    jobs = _number(run, "jobs", "run", integer=True)
+    _need(jobs != 0 and jobs >= -1, "run.jobs", f"must be >= 1 or -1 (all cores), got {jobs}")
+    _number(lr, "alpha", "learner", lo=0, hi=1, lo_open=True)
+    _number(lr, "gamma", "learner", lo=0, hi=1)
+    _number(lr, "epsilon", "learner", lo=0, hi=1)
+    _number(lr, "q_init", "learner")
+    _number(mb, "epsilon", "learner.model_based", lo=0, hi=1)
+    _number(mb, "max_backups", "learner.model_based", lo=1, integer=True)
+    _number(mb, "theta", "learner.model_based", lo=0)
+    _number(mb, "max_successors", "learner.model_based", lo=1, integer=True)
+    _number(mb, "max_predecessors", "learner.model_based", lo=1, integer=True)
+    _need(mb.priority_weight in PRIORITY_WEIGHTS, "learner.model_based.priority_weight",
+          f"unknown {mb.priority_weight!r} (known: {', '.join(PRIORITY_WEIGHTS)})")
+    pr = me.prediction
+    _need(pr.predicate in PREDICATES, "method.prediction.predicate",
+          f"unknown predicate {pr.predicate!r} (known: {', '.join(PREDICATES)})")
+    _need(pr.predictor in PREDICTORS, "method.prediction.predictor",
+          f"unknown predictor {pr.predictor!r} (known: {', '.join(PREDICTORS)})")
+    _number(pr, "t_a", "method.prediction", lo=0, integer=True)
+    for name in alg.LEARNERS:
+        _number(pr.t_e, name, "method.prediction.t_e", lo=0, integer=True)
+    _number(pr, "predictor_alpha", "method.prediction", lo=0, hi=1, lo_open=True)
+    sf = me.shared_features
+    _number(sf, "alpha", "method.shared_features", lo=0, hi=1, lo_open=True)
+    _number(sf, "gamma", "method.shared_features", lo=0, hi=1)
+    _number(sf, "visits", "method.shared_features", lo=0, integer=True)
+    taus = list(me.abstract_policy.taus)
+    _need(len(taus) > 0 and all(isinstance(t, (int, float)) and t > 0 for t in taus),
+          "method.abstract_policy.taus", f"must be a non-empty list of numbers > 0, got {taus}")
+    nz = me.noisy_prediction
+    rates = list(nz.error_rates)
+    _need(len(rates) > 0 and all(isinstance(p, (int, float)) and 0 <= p <= 1 for p in rates),
+          "method.noisy_prediction.error_rates", f"must be a non-empty list in [0, 1], got {rates}")
+    _number(nz, "radius", "method.noisy_prediction", lo=0, integer=True)
+    _need(nz.reward_low <= nz.reward_high, "method.noisy_prediction.reward_low",
+          "must be <= reward_high")
+    fig = cfg.figure
+    _need(fig.kind in ("curves", "maps"), "figure.kind", f"unknown kind {fig.kind!r}")
+    for m in fig.methods:
+        _need(m in FIGURE_METHODS, "figure.methods",
+              f"unknown method {m!r} (known: {', '.join(FIGURE_METHODS)})")
+    for learner in fig.learners:
+        _need(learner in alg.LEARNERS, "figure.learners",
+              f"unknown learner {learner!r} (known: {', '.join(alg.LEARNERS)})")
+    _need(cfg.env.family == "grid", "env.family", f"unknown environment family {cfg.env.family!r}")
+    for key in ("open", "wall", "lava", "goal"):
+        _number(cfg.env.rewards, key, "env.rewards")
+    for key in ("train_map", "test_map"):
+        try:
+            grid.load_map(str(cfg.env[key]))
+        except InputError as e:
+            raise InputError(f"env.{key}={e.where}", e.problem) from None
+    for name in fig.get("maps", []):
+        grid.load_map(str(name))
+
+
+# ------------------------------------------------------------------------------ conditions
+def conditions(cfg) -> list:
+    """Every condition of the figure: learner x method x that method's variants."""
+    out = []
+    for learner in cfg.figure.learners:
+        for method in cfg.figure.methods:
+            for variant, params in _method_variants(cfg, method, learner):
+                out.append(_condition(cfg, method, learner, variant, params))
+    return out
+
+
+def _method_variants(cfg, method, learner):
+    """(variant label, Params overrides) for each variant of a method."""
+    me = cfg.method
+    if method == "abstract_policy":
+        return [(f"tau={int(tau) if float(tau).is_integer() else tau}",
+                 {"tau": float(tau), "q_init": float(me.abstract_policy.q_init)})
+                for tau in me.abstract_policy.taus]
+    if method == "noisy_prediction":
+        return [(f"p={100 * p:g}%", {"oracle": True, "error_rate": float(p)})
+                for p in me.noisy_prediction.error_rates]
+    if method == "prediction":
+        return [(me.prediction.predicate, {})]
+    return [("", {})]
+
+
+def _condition(cfg, method, learner, variant, overrides) -> dict:
+    lr, mb, me = cfg.learner, cfg.learner.model_based, cfg.method
+    model = learner == "model_based"
+    params = dict(
+        learner=alg.LEARNERS[learner],
+        alpha=float(lr.alpha), gamma=float(lr.gamma),
+        epsilon=float(mb.epsilon if model else lr.epsilon),
+        random_ties=bool(lr.random_ties),
+        max_backups=int(mb.max_backups), theta=float(mb.theta),
+        ps_weight=PRIORITY_WEIGHTS[mb.priority_weight],
+        method=METHODS["prediction" if method == "noisy_prediction" else method],
+        predicate=PREDICATES[me.prediction.predicate],
+        t_a=int(me.prediction.t_a), t_e=int(me.prediction.t_e[learner]),
+        predictor_alpha=float(me.prediction.predictor_alpha),
+        sample_mean=me.prediction.predictor == "sample_mean",
+        oracle=False, error_rate=0.0,
+        error_radius=int(me.noisy_prediction.radius),
+        error_r_low=float(me.noisy_prediction.reward_low),
+        error_r_high=float(me.noisy_prediction.reward_high),
+        sf_alpha=float(me.shared_features.alpha), sf_gamma=float(me.shared_features.gamma),
+        sf_visits=int(me.shared_features.visits), tau=1.0,
+    )
+    q_init = float(overrides.pop("q_init", lr.q_init))
+    params.update(overrides)
+    cond = {
+        "figure": cfg.figure.name,
+        "env_family": cfg.env.family,
+        "train_map": str(cfg.env.train_map),
+        "test_map": str(cfg.env.test_map),
+        "rewards": {k: float(v) for k, v in cfg.env.rewards.items()},
+        "method": method, "learner": learner, "variant": variant,
+        "config_variant": cfg.variant.name,
+        "params": params, "q_init": q_init, "sf_q_init": float(me.shared_features.q_init),
+        "max_successors": int(mb.max_successors), "max_predecessors": int(mb.max_predecessors),
+        "train_steps": int(cfg.run.train_steps), "steps": int(cfg.run.steps),
+        "root_seed": int(cfg.run.root_seed), "n_seeds": int(cfg.run.seeds),
+        "curve_points": int(cfg.run.curve_points),
+    }
+    # The hash covers everything that shapes a run's numbers, including the maps' contents,
+    # so a changed value or an edited map never reuses stale results.
+    hashed = {k: v for k, v in cond.items() if k not in ("n_seeds",)}
+    hashed["map_text"] = [grid.resolve_map_path(cond[k]).read_text()
+                          for k in ("train_map", "test_map")]
+    cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]
+    return cond
+
+
+def run_id(cond: dict, seed: int) -> str:
+    return f"{cond['config_hash']}-s{seed:03d}"
+
+
+def phase_seeds(root_seed: int, seed: int) -> tuple:
+    """Kernel seeds of the training and test tasks of run ``seed``, spawned from the root.
+
+    Seed index i gets the same streams in every condition (common random numbers), so methods
+    can be compared seed by seed.
+    """
+    child = np.random.SeedSequence(root_seed, spawn_key=(seed,))
+    train, test = child.spawn(2)
+    return int(train.generate_state(1)[0]), int(test.generate_state(1)[0])
+
+
+# ----------------------------------------------------------------------------------- a run
+def run_one(cond: dict, seed: int):
+    """Train in the training map, then learn the test map; returns (test rewards, summary)."""
+    t0 = time.perf_counter()
+    train_env = grid.compile_grid(grid.load_map(cond["train_map"]), cond["rewards"])
+    test_env = grid.compile_grid(grid.load_map(cond["test_map"]), cond["rewards"])
+    p = alg.Params(**cond["params"])
+    n_actions = train_env.next_state.shape[1]
+    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, n_actions, len(train_env.dims),
+                                 cond["sf_q_init"])
+    train_seed, test_seed = phase_seeds(cond["root_seed"], seed)
+    counters = None
+    for env, steps, phase_seed in ((train_env, cond["train_steps"], train_seed),
+                                   (test_env, cond["steps"], test_seed)):
+        # environment-centric knowledge is cleared at each task change; agent-centric is kept
+        ek = alg.new_env_knowledge(env.next_state.shape[0], n_actions, cond["q_init"],
+                                   p.learner, cond["max_successors"], cond["max_predecessors"])
+        rewards, counters = alg.run_task(env, ek, ak, p, steps, phase_seed)
+    summary = {
+        "env": cond["test_map"], "seed": seed,
+        "updates_per_step": counters[alg.ENV_UPDATES] / max(counters[alg.STEPS], 1),
+        "predictions_per_step": counters[alg.PREDICTIONS] / max(counters[alg.STEPS], 1),
+        "backups_per_step": counters[alg.BACKUPS] / max(counters[alg.STEPS], 1),
+    }
+    if len(rewards):
+        summary.update(curve_metrics(rewards))
+    summary["wall_seconds"] = time.perf_counter() - t0
+    return rewards, summary

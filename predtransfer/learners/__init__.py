@@ -1,0 +1,1 @@
+"""Environment-centric learners (Q-learning, model-based) and agent-centric predictors."""

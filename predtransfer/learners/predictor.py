@@ -1,0 +1,66 @@
+"""Agent-centric learning systems L_a: predict the consequence <s', r> of action a from d.
+
+``predict``/``train``: the paper's predictor (Section III-A1): one gamma = 0 Q-learner per
+predicted quantity (each change of an environment-centric state variable, and r), indexed by
+(d, a): ``est += rate * (target - est)``. With rate = alpha it is the paper's reading; with
+rate = 1 / T_a[d, a] it is the per-(d, a) sample mean of the authors' code. Predicted changes
+are rounded to whole cells; the predicted state is clipped to the map (or wrapped, for
+variables such as a heading).
+
+``oracle_predict``: the perfect predictor of Section III-A3 with simulated errors: right with
+probability 1 - p; otherwise r ~ U(r_low, r_high) and s' uniform in the box of +-radius cells
+around the agent in every state variable (the paper: U(-1, 0) and a 3 x 3 box).
+"""
+import numpy as np
+from ..jit import inline_kernel, kernel
+
+
+@inline_kernel
+def _index(coords, dims, wrap, s, delta_rounded):
+    """Mixed-radix index of coords[s] + delta, clipped (or wrapped) into the state space."""
+    idx = 0
+    for j in range(dims.shape[0]):
+        c = coords[s, j] + delta_rounded[j]
+        n = dims[j]
+        if wrap[j]:
+            c = c % n
+        elif c < 0:
+            c = 0
+        elif c >= n:
+            c = n - 1
+        idx = idx * n + c
+    return idx
+
+
+@kernel
+def predict(coords, dims, wrap, delta, r_hat, s, d, a, scratch):
+    """The learned prediction <s'^, r^> for action a from s with agent-centric state d."""
+    for j in range(dims.shape[0]):
+        scratch[j] = int(np.rint(delta[d, a, j]))
+    return _index(coords, dims, wrap, s, scratch), r_hat[d, a]
+
+
+@kernel
+def train(coords, dims, wrap, delta, r_hat, T_a, s, d, a, s2, r, alpha, sample_mean):
+    """One training observation <d, a> -> <s' - s, r>; counts T_a[d, a]."""
+    T_a[d, a] += 1
+    rate = 1.0 / T_a[d, a] if sample_mean else alpha
+    for j in range(dims.shape[0]):
+        change = coords[s2, j] - coords[s, j]
+        if wrap[j]:  # the shorter way round, e.g. heading bin 7 -> 0 is +1
+            n = dims[j]
+            change = (change + n // 2) % n - n // 2
+        delta[d, a, j] += rate * (change - delta[d, a, j])
+    r_hat[d, a] += rate * (r - r_hat[d, a])
+
+
+@kernel
+def oracle_predict(next_state, reward, coords, dims, wrap, s, a, error_rate, radius,
+                   r_low, r_high, scratch):
+    """The true <s', r> with probability 1 - error_rate, a random one otherwise."""
+    if error_rate > 0.0 and np.random.random() < error_rate:
+        for j in range(dims.shape[0]):
+            scratch[j] = int(np.random.random() * (2 * radius + 1)) - radius
+        r = r_low + (r_high - r_low) * np.random.random()
+        return _index(coords, dims, wrap, s, scratch), r
+    return next_state[s, a], reward[s, a]

@@ -1,0 +1,60 @@
+"""Tabular Q-learning (paper eq. 2) and the action selection both learners share.
+
+Kernels take arrays and scalars only. Random numbers come from numba's generator, seeded once
+per task by the caller; every draw is ``np.random.random()`` so a plain-Python agent using
+``numpy.random.RandomState(seed).random_sample()`` sees the very same stream (see reference.py).
+"""
+import numpy as np
+from ..jit import inline_kernel, kernel
+
+
+@inline_kernel
+def state_value(Q, terminal, s):
+    """max_a Q[s, a], and 0 for a terminal state (the goal is absorbing)."""
+    if terminal[s]:
+        return 0.0
+    best = Q[s, 0]
+    for a in range(1, Q.shape[1]):
+        if Q[s, a] > best:
+            best = Q[s, a]
+    return best
+
+
+@inline_kernel
+def q_update(Q, terminal, s, a, s2, r, alpha, gamma):
+    """Eq. 2: Q[s,a] += alpha * (r + gamma * max_a' Q[s',a'] - Q[s,a])."""
+    Q[s, a] += alpha * (r + gamma * state_value(Q, terminal, s2) - Q[s, a])
+
+
+@inline_kernel
+def greedy_action(Q, s, random_ties):
+    """argmax_a Q[s, a]; ties broken uniformly at random, or to the first, by ``random_ties``."""
+    n_actions = Q.shape[1]
+    best = Q[s, 0]
+    n_ties = 1
+    for a in range(1, n_actions):
+        q = Q[s, a]
+        if q > best:
+            best = q
+            n_ties = 1
+        elif q == best:
+            n_ties += 1
+    if n_ties == 1 or not random_ties:
+        for a in range(n_actions):
+            if Q[s, a] == best:
+                return a
+    k = int(np.random.random() * n_ties)
+    for a in range(n_actions):
+        if Q[s, a] == best:
+            if k == 0:
+                return a
+            k -= 1
+    return n_actions - 1  # unreachable
+
+
+@inline_kernel
+def epsilon_greedy(Q, s, epsilon, random_ties):
+    """With probability epsilon a uniformly random action, else the greedy one."""
+    if epsilon > 0.0 and np.random.random() < epsilon:
+        return int(np.random.random() * Q.shape[1])
+    return greedy_action(Q, s, random_ties)

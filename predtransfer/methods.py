@@ -1,0 +1,106 @@
+"""Knowledge transfer methods: the parts each one plugs into Algorithm 1's loop.
+
+Every method fills up to three slots of the loop in algorithm.py:
+- transfer before acting (prediction: Algorithm 1's ForEach over actions; shared features:
+  Q-value initialisation of novel states);
+- action selection (abstract policy; the others use the learner's own policy);
+- agent-centric training after acting.
+
+- NO_TRANSFER: the environment-centric learner alone.
+- SHARED_FEATURES (Konidaris et al. 2012, as in Section III and paper-gaps.md): an
+  agent-centric Q-learner on real rewards over (d, a); on each of the first ``sf_visits`` visits
+  to s, Q_env[s, a] = Q_agent[d, a] for every a.
+- ABSTRACT_POLICY (Freire & Costa 2015): for each d, the union of greedy actions (ties
+  included) over the visited states with that d in earlier tasks; with probability
+  (tau - t) / tau, falling linearly from 1 to 0 over the first tau steps of a task, act
+  uniformly from that set, else by the learner's policy; no set for d -> the learner's policy.
+- PREDICTION: Algorithm 1 with the knowledge transfer predicate Psi (eq. 3).
+"""
+import numpy as np
+from .jit import inline_kernel, kernel
+
+NO_TRANSFER, SHARED_FEATURES, ABSTRACT_POLICY, PREDICTION = 0, 1, 2, 3
+METHODS = {"no_transfer": NO_TRANSFER, "shared_features": SHARED_FEATURES,
+           "abstract_policy": ABSTRACT_POLICY, "prediction": PREDICTION}
+
+# Readings of the knowledge transfer predicate (paper-gaps.md).
+NOVEL, LITERAL, AUTHORS_CODE = 0, 1, 2
+PREDICATES = {"novel": NOVEL, "literal": LITERAL, "authors_code": AUTHORS_CODE}
+AUTHORS_CODE_QUIET_STEPS = 10  # the authors' code never transfers in a task's first 10 steps
+
+
+@inline_kernel
+def knowledge_transfer_predicate(kind, T_a_da, T_e_sa, visits_s, t, t_a, t_e):
+    """Psi(s, d, a) from the experience counts.
+
+    NOVEL (default, the paper's prose): <d,a> seen more than t_a times and <s,a> novel, tried
+        fewer than t_e times.
+    LITERAL (eq. 3 as printed): T_a[d,a] > t_a and T_e[s,a] > t_e.
+    AUTHORS_CODE: after the first 10 steps, <d,a> seen at least once and s visited at most
+        t_e times.
+    """
+    if kind == NOVEL:
+        return T_a_da > t_a and T_e_sa < t_e
+    if kind == LITERAL:
+        return T_a_da > t_a and T_e_sa > t_e
+    return t >= AUTHORS_CODE_QUIET_STEPS and T_a_da >= 1 and visits_s <= t_e
+
+
+@kernel
+def shared_features_initialise(Q, Q_agent, s, d):
+    """Transfer by shared features: the agent-centric values become the initial Q[s, :]."""
+    for a in range(Q.shape[1]):
+        Q[s, a] = Q_agent[d, a]
+
+
+@kernel
+def shared_features_train(Q_agent, terminal, agent_state, d, a, s2, r, alpha, gamma):
+    """Agent-centric Q-learning on real rewards over (d, a)."""
+    if terminal[s2]:
+        target = r
+    else:
+        d2 = agent_state[s2]
+        best = Q_agent[d2, 0]
+        for b in range(1, Q_agent.shape[1]):
+            best = max(best, Q_agent[d2, b])
+        target = r + gamma * best
+    Q_agent[d, a] += alpha * (target - Q_agent[d, a])
+
+
+@kernel
+def abstract_policy_action(abstract_mask, d, t, tau):
+    """An action of the abstract policy for d, or -1 to leave the choice to the learner."""
+    if t >= tau:
+        return -1
+    if np.random.random() >= (tau - t) / tau:
+        return -1
+    mask = abstract_mask[d]
+    if mask == 0:
+        return -1
+    n = 0
+    m = mask
+    while m:
+        n += m & 1
+        m >>= 1
+    k = int(np.random.random() * n)
+    a = 0
+    while True:
+        if (mask >> a) & 1:
+            if k == 0:
+                return a
+            k -= 1
+        a += 1
+
+
+@kernel
+def abstract_policy_learn(abstract_mask, Q, visits, terminal, agent_state):
+    """At a task's end: add each visited state's greedy actions (ties included) to its d's set."""
+    for s in range(Q.shape[0]):
+        if visits[s] == 0 or terminal[s]:
+            continue
+        best = Q[s, 0]
+        for a in range(1, Q.shape[1]):
+            best = max(best, Q[s, a])
+        for a in range(Q.shape[1]):
+            if Q[s, a] == best:
+                abstract_mask[agent_state[s]] |= 1 << a

@@ -1,0 +1,203 @@
+"""Figures and tables from stored results only (``python -m predtransfer.plots`` redraws all).
+
+Every figure is written as PNG and PDF to <results_dir>/figures/. Curves are the mean
+cumulative reward over seeds with a 95% percentile-bootstrap band (seeded); the right-hand
+panels zoom on the early phase where the cost of learning is read.
+"""
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+
+from . import store  # noqa: E402
+from .envs import grid  # noqa: E402
+from .metrics import bootstrap_mean_ci  # noqa: E402
+
+METHOD_STYLE = {
+    "no_transfer": ("no transfer", "black"),
+    "shared_features": ("transfer by shared features", "tab:orange"),
+    "abstract_policy": ("transfer by abstract policy", "tab:green"),
+    "prediction": ("transfer by prediction", "tab:blue"),
+}
+LEARNER_NAMES = {"q_learning": "Q-learning", "model_based": "model-based (prioritized sweeping)"}
+# The paper's Fig. 2 colours: blue walls, red lava, green goal; open space white.
+MAP_COLOURS = ListedColormap(["white", "#1f4fbf", "#d62728", "#2ca02c"])
+BOOTSTRAP_SEED = 12345
+
+
+def figures_dir(results_dir) -> Path:
+    d = Path(results_dir) / "figures"
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+def _save(fig, results_dir, name) -> None:
+    out = figures_dir(results_dir)
+    for ext in ("png", "pdf"):
+        fig.savefig(out / f"{name}.{ext}", dpi=130 if ext == "png" else None,
+                    bbox_inches="tight")
+    plt.close(fig)
+    print(f"[{name}] figure -> {out / name}.png, .pdf")
+
+
+# ------------------------------------------------------------------------------- Fig. 2
+def draw_maps(cfg) -> None:
+    names = list(cfg.figure.maps)
+    fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.6 * len(names)))
+    for ax, name in zip(np.atleast_1d(axes), names):
+        m = grid.load_map(str(name))
+        ax.imshow(m.cells, cmap=MAP_COLOURS, vmin=0, vmax=3, interpolation="nearest")
+        ax.text(m.start[0], m.start[1], "S", ha="center", va="center", fontsize=8,
+                fontweight="bold")
+        ax.set_title({"train": "training environment"}.get(m.name, m.name.replace(
+            "test", "test environment #")), fontsize=10)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.suptitle(cfg.figure.title)
+    _save(fig, cfg.run.results_dir, cfg.figure.name)
+
+
+# ----------------------------------------------------------------------- curve figures
+def best_variants(summary: pd.DataFrame) -> pd.DataFrame:
+    """Keep one variant of abstract policy per learner: the highest mean final reward (the
+    paper reports the best tau); other methods keep all their variants."""
+    keep = []
+    for (learner, method), g in summary.groupby(["learner", "method"], sort=False):
+        if method == "abstract_policy":
+            best = g.groupby("variant")["final_cumulative_reward"].mean().idxmax()
+            g = g[g["variant"] == best]
+        keep.append(g)
+    return pd.concat(keep, ignore_index=True)
+
+
+def condition_label(method: str, variant: str) -> str:
+    if method == "noisy_prediction":
+        return f"prediction, {variant.replace('p=', '')} errors"
+    name = METHOD_STYLE[method][0]
+    return f"{name} ({variant.replace('tau=', 'τ=')})" if method == "abstract_policy" else name
+
+
+def _conditions_to_draw(summary):
+    shown = best_variants(summary)
+    out = []
+    for (learner, method, variant), _ in shown.groupby(["learner", "method", "variant"],
+                                                      sort=False):
+        out.append((learner, method, variant))
+    return out
+
+
+def _colour(method, variant, noisy_variants):
+    if method == "noisy_prediction":
+        i = noisy_variants.index(variant)
+        return plt.cm.viridis(i / max(len(noisy_variants) - 1, 1) * 0.85)
+    return METHOD_STYLE[method][1]
+
+
+def draw_figure(results_dir, figure: str) -> None:
+    directory = store.runs_dir(results_dir, figure)
+    summary = store.load_summary(directory)
+    if summary.empty:
+        print(f"[{figure}] no stored runs to draw", file=sys.stderr)
+        return
+    curves = store.load_curves(directory)
+    config = store.manifest_config(directory)
+    T = int(config["run"]["steps"])
+    n = int(config["run"]["curve_points"])
+    full_grid = np.unique(np.linspace(0, T, n + 1).round().astype(int))
+    early_grid = np.unique(np.linspace(0, max(T // 10, 1), n + 1).round().astype(int))
+    draw = _conditions_to_draw(summary)
+    learners = list(dict.fromkeys(c[0] for c in draw))
+    noisy = sorted({v for _, m, v in draw if m == "noisy_prediction"},
+                   key=lambda v: float(v[2:-1]))
+    fig, axes = plt.subplots(len(learners), 2, figsize=(12, 3.8 * len(learners)),
+                             squeeze=False)
+    for row, learner in enumerate(learners):
+        ax_full, ax_early = axes[row]
+        early_end = 0
+        for lrn, method, variant in draw:
+            if lrn != learner:
+                continue
+            c = curves[(curves.learner == learner) & (curves.method == method)
+                       & (curves.variant == variant)]
+            colour = _colour(method, variant, noisy)
+            label = condition_label(method, variant)
+            for ax, steps in ((ax_full, full_grid), (ax_early, early_grid)):
+                sel = c[c.step.isin(steps)].pivot_table(index="seed", columns="step",
+                                                        values="cumulative_reward")
+                mean, lo, hi = bootstrap_mean_ci(sel.to_numpy(), config["run"]["bootstrap"],
+                                                 BOOTSTRAP_SEED)
+                x = sel.columns.to_numpy()
+                ax.plot(x, mean, color=colour, lw=1.4, label=label)
+                ax.fill_between(x, lo, hi, color=colour, alpha=0.2, lw=0)
+            s = summary[(summary.learner == learner) & (summary.method == method)
+                        & (summary.variant == variant)]
+            early_end = max(early_end, 3 * float(s.step_of_minimum.median()))
+        early_end = float(np.clip(early_end, T / 100, T / 10))
+        ax_early.set_xlim(0, early_end)
+        c_early = curves[(curves.learner == learner) & (curves.step <= early_end)]
+        if len(c_early):
+            lo_y = c_early.groupby(["method", "variant", "step"]).cumulative_reward.mean().min()
+            hi_y = c_early.groupby(["method", "variant", "step"]).cumulative_reward.mean().max()
+            pad = 0.08 * (hi_y - lo_y + 1e-9)
+            ax_early.set_ylim(lo_y - pad, hi_y + pad)
+        ax_full.set_title(f"{LEARNER_NAMES.get(learner, learner)}")
+        ax_early.set_title("early phase: the minimum is the cost of learning")
+        for ax in (ax_full, ax_early):
+            ax.axhline(0, color="grey", lw=0.6, ls=":")
+            ax.set_xlabel("steps in the test environment")
+            ax.set_ylabel("cumulative reward")
+            ax.grid(alpha=0.3)
+        ax_full.legend(fontsize=8, loc="upper left")
+    seeds = summary.groupby(["learner", "method", "variant"]).size().min()
+    fig.suptitle(f"{config['figure']['title']} — mean and 95% bootstrap band over {seeds} "
+                 f"seeds ({config['variant']['name']} variant)")
+    fig.tight_layout()
+    _save(fig, results_dir, figure)
+
+
+# ------------------------------------------------------------------------------- tables
+def _interval(values, n_boot):
+    values = np.asarray(values, dtype=float)
+    values = values[~np.isnan(values)]
+    if len(values) == 0:
+        return "never"
+    mean, lo, hi = bootstrap_mean_ci(values, n_boot, BOOTSTRAP_SEED)
+    return f"{mean:,.0f} [{lo:,.0f}, {hi:,.0f}]"
+
+
+def summary_table(results_dir, n_boot: int = 2000) -> str:
+    """Markdown: cost of learning and convergence step, mean [95% CI], per condition."""
+    lines = ["| figure | test map | learner | method | cost of learning | convergence step | "
+             "zero crossing (runs that recoup) |", "|---|---|---|---|---|---|---|"]
+    for figure in store.figures_stored(results_dir):
+        summary = store.load_summary(store.runs_dir(results_dir, figure))
+        if summary.empty:
+            continue
+        shown = best_variants(summary)
+        for (learner, method, variant), g in shown.groupby(["learner", "method", "variant"],
+                                                           sort=False):
+            zc = g.zero_crossing_step.astype(float)
+            lines.append(
+                f"| {figure} | {g.env.iloc[0]} | {learner} | {condition_label(method, variant)} "
+                f"| {_interval(g.cost_of_learning, n_boot)} "
+                f"| {_interval(g.convergence_step, n_boot)} "
+                f"| {_interval(zc, n_boot)} ({int(zc.notna().sum())}/{len(g)}) |")
+    return "\n".join(lines) + "\n"
+
+
+def draw_all(results_dir="results") -> None:
+    for figure in store.figures_stored(results_dir):
+        draw_figure(results_dir, figure)
+    table = summary_table(results_dir)
+    (Path(results_dir) / "summary.md").write_text(table)
+    print(f"table -> {Path(results_dir) / 'summary.md'}")
+
+
+if __name__ == "__main__":
+    draw_all(sys.argv[1] if len(sys.argv) > 1 else "results")
