@@ -1,0 +1,41 @@
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+
+from pathlib import Path
+
+from predtransfer import algorithm as alg
+from predtransfer.envs import grid
+
+CONF = str(Path(__file__).resolve().parent.parent / "conf")
+REWARDS = {"open": -0.01, "wall": -0.1, "lava": -1.0, "goal": 10.0}
+
+
+def make_cfg(overrides=()):
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+        return compose(config_name="config", overrides=list(overrides))
+
+
+def tiny(results_dir, *extra):
+    """Overrides that shrink any figure to seconds."""
+    return ["run.seeds=2", "run.steps=400", "run.train_steps=400", "run.curve_points=20",
+            "run.bootstrap=50", "run.jobs=1", f"run.results_dir={results_dir}", *extra]
+
+
+def params(learner="q_learning", method="no_transfer", **kw):
+    """Params of one condition, taken from the default config (so tests use real values)."""
+    cfg = make_cfg([f"figure.methods=[{method}]", f"figure.learners=[{learner}]"])
+    from predtransfer.experiment import conditions
+    p = dict(conditions(cfg)[0]["params"])
+    p.update(kw)
+    return alg.Params(**p)
+
+
+@pytest.fixture(scope="session")
+def test1():
+    return grid.compile_grid(grid.load_map("test1"), REWARDS)
+
+
+@pytest.fixture(scope="session")
+def train_env():
+    return grid.compile_grid(grid.load_map("train"), REWARDS)

@@ -1,0 +1,131 @@
+"""Every figure config composes and runs in a tiny size; determinism; metrics; bad input."""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from predtransfer import experiment, metrics, store
+from predtransfer.__main__ import main
+from predtransfer.errors import InputError
+from predtransfer.envs import grid
+
+from conftest import CONF, make_cfg, tiny
+
+FIGURES = sorted(p.stem for p in Path(CONF, "figure").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("figure", FIGURES)
+def test_every_figure_config_runs_tiny(tmp_path, figure):
+    cfg = make_cfg([f"figure={figure}", *tiny(tmp_path)])
+    main(cfg)
+    assert (tmp_path / "figures" / f"{figure}.png").exists()
+    assert (tmp_path / "figures" / f"{figure}.pdf").exists()
+    if cfg.figure.kind == "curves":
+        summary = pd.read_parquet(tmp_path / "summary.parquet")
+        assert len(summary) == len(experiment.conditions(cfg)) * cfg.run.seeds
+        assert set(store.SUMMARY_COLUMNS) <= set(summary.columns)
+        curve = store.load_curves(store.runs_dir(tmp_path, figure))
+        assert curve.groupby("run_id" if "run_id" in curve else ["method", "learner",
+                             "variant", "seed"]).step.max().eq(cfg.run.steps).all()
+
+
+def _stored(results_dir, figure):
+    d = store.runs_dir(results_dir, figure)
+    s = store.load_summary(d).drop(columns=["wall_seconds"]).sort_values("run_id")
+    c = store.load_curves(d).sort_values(["method", "learner", "variant", "seed", "step"])
+    return s.reset_index(drop=True), c.reset_index(drop=True)
+
+
+def test_results_are_identical_with_one_or_two_jobs(tmp_path):
+    out = []
+    for jobs in (1, 2):
+        cfg = make_cfg(["figure=fig3", *tiny(tmp_path / f"j{jobs}"), f"run.jobs={jobs}",
+                        "run.steps=3000"])
+        main(cfg)
+        out.append(_stored(tmp_path / f"j{jobs}", "fig3"))
+    pd.testing.assert_frame_equal(out[0][0], out[1][0])
+    pd.testing.assert_frame_equal(out[0][1], out[1][1])
+
+
+def test_rerun_skips_stored_runs_and_a_changed_value_reruns(tmp_path, capsys):
+    cfg = make_cfg(["figure=fig3", *tiny(tmp_path)])
+    main(cfg)
+    main(cfg)
+    assert "already stored, 0 run" in capsys.readouterr().out
+    main(make_cfg(["figure=fig3", *tiny(tmp_path), "learner.alpha=0.1"]))
+    assert "(0 already stored" in capsys.readouterr().out
+
+
+def test_metrics_of_a_hand_made_curve():
+    # 10 steps of -1, then +0.5 for 90 steps: min -10 at step 10, recouped at step 30
+    rewards = np.concatenate([-np.ones(10), 0.5 * np.ones(90)])
+    m = metrics.curve_metrics(rewards)
+    assert m["cost_of_learning"] == -10 and m["step_of_minimum"] == 10
+    assert m["zero_crossing_step"] == 30
+    assert m["asymptotic_slope"] == pytest.approx(0.5)
+    assert m["convergence_step"] == 10
+    assert m["final_cumulative_reward"] == pytest.approx(35)
+    never = metrics.curve_metrics(-np.ones(50))
+    assert never["zero_crossing_step"] is None
+
+
+def test_thinned_curve_keeps_exact_minimum_and_zero_crossing():
+    rng = np.random.default_rng(1)
+    rewards = np.concatenate([-rng.random(777), rng.random(5000)])
+    steps, C = metrics.thin_curve(rewards, 50)
+    m = metrics.curve_metrics(rewards)
+    assert C.min() == m["cost_of_learning"]
+    assert m["step_of_minimum"] in steps and m["zero_crossing_step"] in steps
+
+
+# ------------------------------------------------------------------------------ bad input
+BAD_MAPS = {
+    "ragged": ("#####\n#S.G#\n###\n", "ragged rows"),
+    "unknown": ("#####\n#S?G#\n#####\n", "unknown character '?'"),
+    "nostart": ("#####\n#..G#\n#####\n", "no start"),
+    "nogoal": ("#####\n#S..#\n#####\n", "no goal"),
+    "unreachable": ("#####\n#S#G#\n#####\n", "unreachable"),
+}
+
+
+@pytest.mark.parametrize("name", BAD_MAPS)
+def test_malformed_maps_are_named_with_their_problem(tmp_path, name):
+    text, problem = BAD_MAPS[name]
+    path = tmp_path / f"{name}.txt"
+    path.write_text(text)
+    with pytest.raises(InputError, match=problem) as err:
+        grid.load_map(str(path))
+    assert str(path) in str(err.value)
+
+
+@pytest.mark.parametrize("override, key", [
+    ("figure.methods=[teleport]", "figure.methods"),
+    ("run.steps=-5", "run.steps"),
+    ("learner.epsilon=1.5", "learner.epsilon"),
+    ("learner.alpha=fast", "learner.alpha"),
+    ("method.prediction.predicate=sometimes", "method.prediction.predicate"),
+])
+def test_bad_config_values_are_named(override, key):
+    with pytest.raises(InputError, match=key.replace(".", r"\.")):
+        experiment.validate(make_cfg(["figure=fig3", override]))
+
+
+def test_cli_bad_input_is_one_line_and_touches_nothing(tmp_path):
+    bad = tmp_path / "bad.txt"
+    bad.write_text("#####\n#S.G#\n###\n")
+    results = tmp_path / "results"
+    main(make_cfg(["figure=fig3", *tiny(results)]))
+    before = {p: p.read_bytes() for p in results.rglob("*") if p.is_file()}
+    proc = subprocess.run(
+        [sys.executable, "-m", "predtransfer", "figure=fig3", f"env.test_map={bad}",
+         f"run.results_dir={results}", f"hydra.run.dir={tmp_path / 'hydra'}"],
+        capture_output=True, text=True)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr
+    assert "env.test_map" in lines[0] and "ragged rows" in lines[0]
+    after = {p: p.read_bytes() for p in results.rglob("*") if p.is_file()}
+    assert after == before
