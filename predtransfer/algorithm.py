@@ -24,9 +24,10 @@ Parts:
 - Psi, the knowledge transfer predicate (methods.py).
 """
 import functools
-from collections import namedtuple
+from collections import namedtuple  # Params: scalars only, no reference counts
 
 import numpy as np
+from numba.experimental import structref
 
 from .learners import model_based as mb
 from .learners import predictor as pred
@@ -34,7 +35,7 @@ from .learners.q_learning import epsilon_greedy, q_update
 from .methods import (ABSTRACT_POLICY, PREDICTION, SHARED_FEATURES, abstract_policy_action,
                       abstract_policy_learn, knowledge_transfer_predicate,
                       shared_features_initialise, shared_features_train)
-from .jit import inline_kernel, kernel
+from .jit import State, StateType, define_state, inline_kernel, kernel
 
 Q_LEARNING, MODEL_BASED = 0, 1
 LEARNERS = {"q_learning": Q_LEARNING, "model_based": MODEL_BASED}
@@ -43,23 +44,45 @@ LEARNERS = {"q_learning": Q_LEARNING, "model_based": MODEL_BASED}
 ENV_UPDATES, PREDICATE_EVALS, PREDICTIONS, BACKUPS, STEPS, AGENT_TRAINING = range(6)
 N_COUNTERS = 6
 
-EnvKnowledge = namedtuple("EnvKnowledge", [
-    "Q",          # float64[nS, nA] environment-centric action values
-    "T_e",        # int64[nS, nA] real experience of <s, a>
-    "visits",     # int64[nS] real visits of s
-    # model-based learner only (zero-size for Q-learning): see learners/model_based.py
-    "succ", "count", "reward_sum", "n_succ", "total", "preds", "n_preds",
-    "heap", "pos", "prio", "size",
-])
 
-AgentKnowledge = namedtuple("AgentKnowledge", [
-    "T_a",            # int64[nD, nA] experience of <d, a>
-    "delta",          # float64[nD, nA, k] predicted change of each state variable
-    "r_hat",          # float64[nD, nA] predicted reward
-    "Q_agent",        # float64[nD, nA] shared features: agent-centric action values
-    "abstract_mask",  # int64[nD] abstract policy: bit a set if a was greedy for d before
-    "scratch",        # int64[k] work space of the predictor
-])
+@structref.register
+class EnvKnowledgeType(StateType):
+    pass
+
+
+@structref.register
+class AgentKnowledgeType(StateType):
+    pass
+
+
+class EnvKnowledge(State):
+    """Environment-centric knowledge, cleared at each task change."""
+
+    FIELDS = (
+        "Q",          # float64[nS, nA] environment-centric action values
+        "T_e",        # int64[nS, nA] real experience of <s, a>
+        "visits",     # int64[nS] real visits of s
+        # model-based learner only (zero-size for Q-learning): see learners/model_based.py
+        "succ", "count", "reward_sum", "n_succ", "total", "preds", "n_preds",
+        "heap", "pos", "prio", "size",
+    )
+
+
+class AgentKnowledge(State):
+    """Agent-centric knowledge, kept across task changes."""
+
+    FIELDS = (
+        "T_a",            # int64[nD, nA] experience of <d, a>
+        "delta",          # float64[nD, nA, k] predicted change of each state variable
+        "r_hat",          # float64[nD, nA] predicted reward
+        "Q_agent",        # float64[nD, nA] shared features: agent-centric action values
+        "abstract_mask",  # int64[nD] abstract policy: bit a set if a was greedy for d before
+        "scratch",        # int64[k] work space of the predictor
+    )
+
+
+define_state(EnvKnowledge, EnvKnowledgeType)
+define_state(AgentKnowledge, AgentKnowledgeType)
 
 Params = namedtuple("Params", [
     "learner", "alpha", "gamma", "epsilon", "random_ties",
@@ -83,31 +106,27 @@ def update_learner(env, ek, p, learner, s, a, s2, r, real, counters):
     if learner == Q_LEARNING:
         q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)
         return
-    mb.model_add(ek.succ, ek.count, ek.reward_sum, ek.n_succ, ek.total, ek.preds, ek.n_preds,
-                 s, a, s2, r)
+    mb.model_add(ek, s, a, s2, r)
     if real:
-        counters[BACKUPS] += mb.prioritized_sweep(
-            ek.Q, env.terminal, ek.succ, ek.count, ek.reward_sum, ek.n_succ, ek.total, ek.preds,
-            ek.n_preds, ek.heap, ek.pos, ek.prio, ek.size, s, p.gamma, p.max_backups, p.theta,
-            p.ps_weight)
+        counters[BACKUPS] += mb.prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta,
+                                                  p.ps_weight)
     else:
-        mb.backup(ek.Q, env.terminal, ek.succ, ek.count, ek.reward_sum, ek.n_succ, ek.total,
-                  s, a, p.gamma)
+        mb.backup(env, ek, s, a, p.gamma)
 
 
 @inline_kernel
-def agent_centric_predict(env, ak, p, s, d, a):
+def agent_centric_predict(env, ak, p, oracle, s, d, a):
     """L_a(s, d, a) -> <s'^, r^>: the learned predictor, or the oracle with errors (Fig. 6)."""
-    if p.oracle:
+    if oracle:
         return pred.oracle_predict(env.next_state, env.reward, env.coords, env.dims, env.wrap,
                                    s, a, p.error_rate, p.error_radius, p.error_r_low,
                                    p.error_r_high, ak.scratch)
-    return pred.predict(env.coords, env.dims, env.wrap, ak.delta, ak.r_hat, s, d, a, ak.scratch)
+    return pred.predict(env, ak, s, d, a)
 
 
 # ----------------------------------------------------------------------------- Algorithm 1
 @inline_kernel
-def choose(env, ek, ak, p, learner, method, s, t, counters):
+def choose(env, ek, ak, p, learner, method, oracle, s, t, counters):
     """Observe d and s, transfer knowledge, and select the action a' to execute."""
     d = env.agent_state[s]
     n_actions = ek.Q.shape[1]
@@ -116,7 +135,7 @@ def choose(env, ek, ak, p, learner, method, s, t, counters):
             counters[PREDICATE_EVALS] += 1
             if knowledge_transfer_predicate(p.predicate, ak.T_a[d, a], ek.T_e[s, a],
                                             ek.visits[s], t, p.t_a, p.t_e):
-                s_hat, r_hat = agent_centric_predict(env, ak, p, s, d, a)
+                s_hat, r_hat = agent_centric_predict(env, ak, p, oracle, s, d, a)
                 counters[PREDICTIONS] += 1
                 update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)
     elif method == SHARED_FEATURES:
@@ -148,10 +167,10 @@ def learn(env, ek, ak, p, learner, method, s, a, s2, r, counters):
 
 
 @functools.lru_cache(maxsize=None)
-def task_kernel(learner, method):
-    """Algorithm 1's loop over one task (a TabularEnv), compiled for one (learner, method).
+def task_kernel(learner, method, oracle):
+    """Algorithm 1's loop over one task (a TabularEnv), compiled for one combination of parts.
 
-    ``learner`` and ``method`` are closure constants, so each pair gets machine code with the
+    ``learner``, ``method`` and ``oracle`` (the Fig. 6 predictor) are closure constants, so each pair gets machine code with the
     other parts' branches folded away: code left in a branch that is never taken slowed the
     loop several times over (numba keeps reference counting for the arrays it touches).
     numba caches each closure on disk by its constants.
@@ -162,7 +181,7 @@ def task_kernel(learner, method):
         np.random.seed(seed)
         s = env.start
         for t in range(n_steps):
-            a = choose(env, ek, ak, p, learner, method, s, t, counters)
+            a = choose(env, ek, ak, p, learner, method, oracle, s, t, counters)
             s2 = env.next_state[s, a]
             r = env.reward[s, a]
             learn(env, ek, ak, p, learner, method, s, a, s2, r, counters)
@@ -221,6 +240,6 @@ def run_task(env, ek, ak, p, n_steps, seed):
         raise ValueError("environment-centric knowledge does not match the environment")
     rewards = np.zeros(n_steps)
     counters = np.zeros(N_COUNTERS, np.int64)
-    kernel = task_kernel(int(p.learner), int(p.method))
+    kernel = task_kernel(int(p.learner), int(p.method), bool(p.oracle))
     kernel(env, ek, ak, p, np.int64(n_steps), np.int64(seed), rewards, counters)
     return rewards, counters

@@ -1,14 +1,59 @@
-"""The one way kernels are compiled.
+"""The one way kernels are compiled, and the one way they hold state.
 
 cache=True: compiled once per machine, not once per run or per worker (NUMBA_CACHE_DIR is set
 in predtransfer/__init__.py). error_model="numpy": no Python ZeroDivisionError checks in the
 loops (they cost the model-based learner about half its speed); every division in the kernels
 has a denominator known to be positive.
+
+State (an environment's tables, a learner's knowledge) lives in numba StructRefs, not
+namedtuples: passing a namedtuple of n arrays into a kernel costs n atomic reference-count
+updates per call, which made the per-step loop six times slower; a StructRef costs one.
 """
 import functools
 
+import numpy as np
 from numba import njit
+from numba.core import types
+from numba.experimental import structref
 
 kernel = functools.partial(njit, cache=True, error_model="numpy")
 # Small kernels called in the inner loop are inlined into it at numba's IR level.
 inline_kernel = functools.partial(njit, cache=True, error_model="numpy", inline="always")
+
+
+class StateType(types.StructRef):
+    """Base of the StructRef types: fields typed by value, never as literals."""
+
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(typ)) for name, typ in fields)
+
+
+class State(structref.StructRefProxy):
+    """Python face of a StructRef: built from keyword arguments, fields read as attributes.
+
+    The proxy keeps the numpy arrays it was built from; the StructRef holds the same buffers,
+    so what a kernel writes is seen here without a copy (and without a jitted getter).
+    """
+
+    FIELDS: tuple = ()
+
+    def __new__(cls, **fields):
+        if set(fields) != set(cls.FIELDS):
+            raise TypeError(f"{cls.__name__} takes exactly the fields {cls.FIELDS}")
+        self = structref.StructRefProxy.__new__(cls, *(fields[f] for f in cls.FIELDS))
+        self._python_fields = fields
+        return self
+
+    def __getattr__(self, name):
+        fields = self.__dict__.get("_python_fields", {})
+        if name in fields:
+            return fields[name]
+        raise AttributeError(f"{type(self).__name__} has no field {name!r}")
+
+
+def define_state(proxy, typ):
+    structref.define_proxy(proxy, typ, list(proxy.FIELDS))
+    return proxy
+
+
+__all__ = ["kernel", "inline_kernel", "StateType", "State", "define_state", "np"]

@@ -60,6 +60,7 @@ def draw_maps(cfg) -> None:
         ax.set_xticks([])
         ax.set_yticks([])
     fig.suptitle(cfg.figure.title)
+    fig.tight_layout()
     _save(fig, cfg.run.results_dir, cfg.figure.name)
 
 
@@ -133,7 +134,9 @@ def draw_figure(results_dir, figure: str) -> None:
                 mean, lo, hi = bootstrap_mean_ci(sel.to_numpy(), config["run"]["bootstrap"],
                                                  BOOTSTRAP_SEED)
                 x = sel.columns.to_numpy()
-                ax.plot(x, mean, color=colour, lw=1.4, label=label)
+                dashed = method == "no_transfer"  # drawn on top, so a method equal to it shows
+                ax.plot(x, mean, color=colour, lw=1.4, label=label, ls="--" if dashed else "-",
+                        zorder=3 if dashed else 2)
                 ax.fill_between(x, lo, hi, color=colour, alpha=0.2, lw=0)
             s = summary[(summary.learner == learner) & (summary.method == method)
                         & (summary.variant == variant)]

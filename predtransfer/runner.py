@@ -31,7 +31,7 @@ def _run_and_store(cond: dict, seed: int, directory, commit: str) -> str:
 def _warm_up(conds: list) -> None:
     seen = set()
     for cond in conds:
-        key = (cond["learner"], cond["params"]["method"])
+        key = (cond["learner"], cond["params"]["method"], cond["params"]["oracle"])
         if key not in seen:
             seen.add(key)
             experiment.run_one({**cond, "train_steps": 5, "steps": 5}, 0)

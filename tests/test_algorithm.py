@@ -27,7 +27,7 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
     s, n_actions, transferred = int(test1.start), 4, 0
     for t in range(3000):
         before = counters.copy()
-        a = alg.choose(test1, ek, ak, p, p.learner, p.method, s, t, counters)
+        a = alg.choose(test1, ek, ak, p, p.learner, p.method, p.oracle, s, t, counters)
         s2, r = test1.next_state[s, a], test1.reward[s, a]
         alg.learn(test1, ek, ak, p, p.learner, p.method, s, a, s2, r, counters)
         step = counters - before
@@ -46,7 +46,7 @@ def test_perfect_predictor_predicts_the_real_transitions(test1):
     ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, 4, 2, 10.0)
     for s in range(test1.next_state.shape[0]):
         for a in range(4):
-            s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, s, test1.agent_state[s], a)
+            s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, p.oracle, s, test1.agent_state[s], a)
             assert (s_hat, r_hat) == (test1.next_state[s, a], test1.reward[s, a])
 
 
@@ -61,7 +61,7 @@ def test_learned_predictor_is_right_where_it_has_experience(train_env, test1):
         for a in range(4):
             if ak.T_a[d, a] < 100:
                 continue
-            s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, s, d, a)
+            s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, p.oracle, s, d, a)
             assert s_hat == test1.next_state[s, a]
             assert abs(r_hat - test1.reward[s, a]) < 1e-6
             checked += 1
@@ -76,7 +76,7 @@ def test_noisy_predictor_errs_at_its_rate(test1):
     wrong = 0
     n = 20000
     for _ in range(n):
-        s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, s, test1.agent_state[s], 3)
+        s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, p.oracle, s, test1.agent_state[s], 3)
         if (s_hat, r_hat) != (test1.next_state[s, 3], test1.reward[s, 3]):
             wrong += 1
             assert -1.0 <= r_hat <= 0.0

@@ -62,13 +62,12 @@ def test_model_based_learner_converges_to_value_iteration():
 def test_priority_queue_pops_in_priority_order():
     rng = np.random.default_rng(0)
     n = 200
-    heap, pos = np.zeros(n, np.int64), np.full(n, -1, np.int64)
-    prio, size = np.zeros(n), np.zeros(1, np.int64)
+    ek = alg.new_env_knowledge(n, 4, 0.0, alg.MODEL_BASED)
     best = {}
     for _ in range(1000):
         s, pr = int(rng.integers(n)), float(rng.random())
-        mb.queue_raise(heap, pos, prio, size, s, pr)
+        mb.queue_raise(ek, s, pr)
         best[s] = max(best.get(s, 0.0), pr)
-    popped = [mb.queue_pop(heap, pos, prio, size) for _ in range(size[0])]
+    popped = [mb.queue_pop(ek) for _ in range(ek.size[0])]
     assert sorted(popped) == sorted(best)
     assert [best[s] for s in popped] == sorted(best.values(), reverse=True)

@@ -146,5 +146,6 @@ def compile_grid(grid: GridMap, rewards) -> TabularEnv:
                 reward[s, k] = reward_of[element]
             agent_state[s] = d
     sx, sy = grid.start
-    return TabularEnv(next_state, reward, agent_state, terminal, np.int64(sy * w + sx), coords,
-                      np.array([h, w], dtype=np.int64), np.zeros(2, dtype=np.bool_))
+    return TabularEnv(next_state=next_state, reward=reward, agent_state=agent_state,
+                      terminal=terminal, start=np.int64(sy * w + sx), coords=coords,
+                      dims=np.array([h, w], dtype=np.int64), wrap=np.zeros(2, dtype=np.bool_))

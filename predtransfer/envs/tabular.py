@@ -3,13 +3,21 @@
 A deterministic tabular task is fully described by its transition and reward tables; the grid
 world compiles to this form, so Algorithm 1's loop is a table look-up per step.
 """
-from collections import namedtuple
-
 import numpy as np
+from numba.experimental import structref
 
-TabularEnv = namedtuple(
-    "TabularEnv",
-    [
+from ..jit import State, StateType, define_state
+
+
+@structref.register
+class TabularEnvType(StateType):
+    pass
+
+
+class TabularEnv(State):
+    """Transition and reward tables of a deterministic tabular task (fields below)."""
+
+    FIELDS = (
         "next_state",    # int64[nS, nA]: s' after action a in s (deterministic tasks)
         "reward",        # float64[nS, nA]: r of that transition
         "agent_state",   # int64[nS]: the agent-centric state d the sensors report in s
@@ -18,8 +26,10 @@ TabularEnv = namedtuple(
         "coords",        # int64[nS, k]: environment-centric state variables of s (x, y, ...)
         "dims",          # int64[k]: size of each state variable (index = mixed radix, last fastest)
         "wrap",          # bool[k]: variable wraps around (headings) instead of clipping
-    ],
-)
+    )
+
+
+define_state(TabularEnv, TabularEnvType)
 
 
 def state_index(coords: np.ndarray, dims: np.ndarray) -> int:

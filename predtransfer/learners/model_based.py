@@ -10,6 +10,10 @@ each iteration pops the state u of highest priority, backs up all of its actions
 P(u|p,b) (Moore & Atkeson) or the count T[p,b,u] (the authors' code). It stops after
 ``max_backups`` backups or when the top priority falls to ``theta``; the rest of the queue is
 kept for the next sweep. Pairs (s, a) never tried keep their initial value (optimism).
+
+The kernels take the environment (``env``: its ``terminal`` flags) and the learner's
+EnvKnowledge (``ek``) StructRefs and read their arrays where they use them: unpacking arrays
+into arguments costs an atomic reference count per array per call, which halved the speed.
 """
 import numpy as np
 
@@ -21,131 +25,130 @@ WEIGHT_PROBABILITY, WEIGHT_COUNT = 0, 1
 
 # ----------------------------------------------------------------------------- priority queue
 # A binary max-heap of states with a position index, so a state's priority can be raised in
-# O(log n). heap[i] is a state, pos[s] its place in heap (-1: not queued), prio[s] its priority,
-# size[0] the number queued.
+# O(log n). ek.heap[i] is a state, ek.pos[s] its place in the heap (-1: not queued),
+# ek.prio[s] its priority, ek.size[0] the number queued.
 
 @inline_kernel
-def _swap(heap, pos, i, j):
-    a, b = heap[i], heap[j]
-    heap[i], heap[j] = b, a
-    pos[b], pos[a] = i, j
+def _swap(ek, i, j):
+    a, b = ek.heap[i], ek.heap[j]
+    ek.heap[i], ek.heap[j] = b, a
+    ek.pos[b], ek.pos[a] = i, j
 
 
-@kernel
-def _sift_up(heap, pos, prio, i):
+@inline_kernel
+def _sift_up(ek, i):
     while i > 0:
         parent = (i - 1) >> 1
-        if prio[heap[parent]] >= prio[heap[i]]:
+        if ek.prio[ek.heap[parent]] >= ek.prio[ek.heap[i]]:
             break
-        _swap(heap, pos, i, parent)
+        _swap(ek, i, parent)
         i = parent
 
 
-@kernel
-def _sift_down(heap, pos, prio, i, n):
+@inline_kernel
+def _sift_down(ek, i, n):
     while True:
         left = 2 * i + 1
         if left >= n:
             return
         child = left
-        if left + 1 < n and prio[heap[left + 1]] > prio[heap[left]]:
+        if left + 1 < n and ek.prio[ek.heap[left + 1]] > ek.prio[ek.heap[left]]:
             child = left + 1
-        if prio[heap[i]] >= prio[heap[child]]:
+        if ek.prio[ek.heap[i]] >= ek.prio[ek.heap[child]]:
             return
-        _swap(heap, pos, i, child)
+        _swap(ek, i, child)
         i = child
 
 
-@kernel
-def queue_raise(heap, pos, prio, size, s, priority):
+@inline_kernel
+def queue_raise(ek, s, priority):
     """Queue s with priority max(its current priority, ``priority``)."""
-    if pos[s] < 0:
-        n = size[0]
-        heap[n] = s
-        pos[s] = n
-        prio[s] = priority
-        size[0] = n + 1
-        _sift_up(heap, pos, prio, n)
-    elif priority > prio[s]:
-        prio[s] = priority
-        _sift_up(heap, pos, prio, pos[s])
+    if ek.pos[s] < 0:
+        n = ek.size[0]
+        ek.heap[n] = s
+        ek.pos[s] = n
+        ek.prio[s] = priority
+        ek.size[0] = n + 1
+        _sift_up(ek, n)
+    elif priority > ek.prio[s]:
+        ek.prio[s] = priority
+        _sift_up(ek, ek.pos[s])
 
 
-@kernel
-def queue_pop(heap, pos, prio, size):
+@inline_kernel
+def queue_pop(ek):
     """Remove and return the state of highest priority (the queue must not be empty)."""
-    top = heap[0]
-    n = size[0] - 1
-    size[0] = n
-    pos[top] = -1
+    top = ek.heap[0]
+    n = ek.size[0] - 1
+    ek.size[0] = n
+    ek.pos[top] = -1
     if n > 0:
-        last = heap[n]
-        heap[0] = last
-        pos[last] = 0
-        _sift_down(heap, pos, prio, 0, n)
+        last = ek.heap[n]
+        ek.heap[0] = last
+        ek.pos[last] = 0
+        _sift_down(ek, 0, n)
     return top
 
 
 # ----------------------------------------------------------------------------------- model
-@kernel
-def model_add(succ, count, reward_sum, n_succ, total, preds, n_preds, s, a, s2, r):
+@inline_kernel
+def model_add(ek, s, a, s2, r):
     """Record one transition <s, a, s', r> in the counts T and reward sums R."""
-    n_actions = succ.shape[1]
+    n_actions = ek.succ.shape[1]
     k = 0
-    while k < n_succ[s, a] and succ[s, a, k] != s2:
+    while k < ek.n_succ[s, a] and ek.succ[s, a, k] != s2:
         k += 1
-    if k == n_succ[s, a]:
-        if k == succ.shape[2]:
+    if k == ek.n_succ[s, a]:
+        if k == ek.succ.shape[2]:
             raise ValueError("model-based learner: more successors of one (s, a) than its capacity")
-        succ[s, a, k] = s2
-        n_succ[s, a] = k + 1
-        m = n_preds[s2]
-        if m == preds.shape[1]:
+        ek.succ[s, a, k] = s2
+        ek.n_succ[s, a] = k + 1
+        m = ek.n_preds[s2]
+        if m == ek.preds.shape[1]:
             raise ValueError("model-based learner: more predecessors of one state than its capacity")
-        preds[s2, m] = s * n_actions + a
-        n_preds[s2] = m + 1
-    count[s, a, k] += 1.0
-    reward_sum[s, a, k] += r
-    total[s, a] += 1.0
+        ek.preds[s2, m] = s * n_actions + a
+        ek.n_preds[s2] = m + 1
+    ek.count[s, a, k] += 1.0
+    ek.reward_sum[s, a, k] += r
+    ek.total[s, a] += 1.0
 
 
 @inline_kernel
-def backup(Q, terminal, succ, count, reward_sum, n_succ, total, s, a, gamma):
-    """Eq. 4 for one pair that has been tried (total[s, a] > 0)."""
+def backup(env, ek, s, a, gamma):
+    """Eq. 4 for one pair that has been tried (ek.total[s, a] > 0)."""
     q = 0.0
-    for k in range(n_succ[s, a]):
-        s2 = succ[s, a, k]
-        c = count[s, a, k]
-        q += c * (reward_sum[s, a, k] / c + gamma * state_value(Q, terminal, s2))
-    Q[s, a] = q / total[s, a]
+    for k in range(ek.n_succ[s, a]):
+        c = ek.count[s, a, k]
+        q += c * (ek.reward_sum[s, a, k] / c
+                  + gamma * state_value(ek.Q, env.terminal, ek.succ[s, a, k]))
+    ek.Q[s, a] = q / ek.total[s, a]
 
 
 @kernel
-def prioritized_sweep(Q, terminal, succ, count, reward_sum, n_succ, total, preds, n_preds,
-                      heap, pos, prio, size, s, gamma, max_backups, theta, weight):
+def prioritized_sweep(env, ek, s, gamma, max_backups, theta, weight):
     """Sweep from s (see module docstring); returns the number of state backups done."""
-    n_actions = Q.shape[1]
-    queue_raise(heap, pos, prio, size, s, np.inf)
+    n_actions = ek.Q.shape[1]
+    queue_raise(ek, s, np.inf)
     n_backups = 0
-    while n_backups < max_backups and size[0] > 0 and prio[heap[0]] > theta:
-        u = queue_pop(heap, pos, prio, size)
-        v_old = state_value(Q, terminal, u)
+    while n_backups < max_backups and ek.size[0] > 0 and ek.prio[ek.heap[0]] > theta:
+        u = queue_pop(ek)
+        v_old = state_value(ek.Q, env.terminal, u)
         for b in range(n_actions):
-            if total[u, b] > 0.0:
-                backup(Q, terminal, succ, count, reward_sum, n_succ, total, u, b, gamma)
+            if ek.total[u, b] > 0.0:
+                backup(env, ek, u, b, gamma)
         n_backups += 1
-        dv = abs(state_value(Q, terminal, u) - v_old)
+        dv = abs(state_value(ek.Q, env.terminal, u) - v_old)
         if dv <= theta:
             continue
-        for i in range(n_preds[u]):
-            p = preds[u, i] // n_actions
-            b = preds[u, i] % n_actions
+        for i in range(ek.n_preds[u]):
+            p = ek.preds[u, i] // n_actions
+            b = ek.preds[u, i] % n_actions
             k = 0
-            while succ[p, b, k] != u:
+            while ek.succ[p, b, k] != u:
                 k += 1
-            w = count[p, b, k]
+            w = ek.count[p, b, k]
             if weight == WEIGHT_PROBABILITY:
-                w /= total[p, b]
+                w /= ek.total[p, b]
             if dv * w > theta:
-                queue_raise(heap, pos, prio, size, p, dv * w)
+                queue_raise(ek, p, dv * w)
     return n_backups

@@ -32,15 +32,19 @@ def _index(coords, dims, wrap, s, delta_rounded):
     return idx
 
 
-@kernel
-def predict(coords, dims, wrap, delta, r_hat, s, d, a, scratch):
-    """The learned prediction <s'^, r^> for action a from s with agent-centric state d."""
-    for j in range(dims.shape[0]):
-        scratch[j] = int(np.rint(delta[d, a, j]))
-    return _index(coords, dims, wrap, s, scratch), r_hat[d, a]
+@inline_kernel
+def predict(env, ak, s, d, a):
+    """The learned prediction <s'^, r^> for action a from s with agent-centric state d.
+
+    Takes the TabularEnv and AgentKnowledge StructRefs themselves: unpacking their arrays
+    into arguments costs a reference count per array per call, here four times a step."""
+    scratch = ak.scratch
+    for j in range(scratch.shape[0]):
+        scratch[j] = int(np.rint(ak.delta[d, a, j]))
+    return _index(env.coords, env.dims, env.wrap, s, scratch), ak.r_hat[d, a]
 
 
-@kernel
+@inline_kernel
 def train(coords, dims, wrap, delta, r_hat, T_a, s, d, a, s2, r, alpha, sample_mean):
     """One training observation <d, a> -> <s' - s, r>; counts T_a[d, a]."""
     T_a[d, a] += 1
@@ -54,7 +58,7 @@ def train(coords, dims, wrap, delta, r_hat, T_a, s, d, a, s2, r, alpha, sample_m
     r_hat[d, a] += rate * (r - r_hat[d, a])
 
 
-@kernel
+@inline_kernel
 def oracle_predict(next_state, reward, coords, dims, wrap, s, a, error_rate, radius,
                    r_low, r_high, scratch):
     """The true <s', r> with probability 1 - error_rate, a random one otherwise."""

@@ -1,0 +1,133 @@
+"""``make bench``: the speed and memory figures of the grid study, written to results/bench.json.
+
+Each figure is the best of a few repetitions after a warm-up (compilation is not timed). The
+plain-Python reference is the same Q-learning agent the tests check the kernels against.
+"""
+import json
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import algorithm as alg
+from .envs import grid
+from .experiment import conditions
+from .reference import ReferenceQAgent
+
+REWARDS = {"open": -0.01, "wall": -0.1, "lava": -1.0, "goal": 10.0}
+TARGETS = {
+    "q_learning_no_transfer_steps_per_s": 20e6,
+    "q_learning_prediction_steps_per_s": 5e6,
+    "model_based_backups_per_s": 3e6,
+    "speedup_over_reference": 30,
+    "peak_rss_mb_one_run": 300,
+}
+
+
+def _params(cfg_overrides):
+    from hydra import compose, initialize_config_dir
+    conf = str(Path(__file__).resolve().parent.parent / "conf")
+    with initialize_config_dir(config_dir=conf, version_base="1.3"):
+        cfg = compose(config_name="config", overrides=cfg_overrides)
+    return cfg, conditions(cfg)
+
+
+def _timed_task(env, p, steps, ak=None, repeats=3):
+    best, counters = np.inf, None
+    for _ in range(repeats):
+        ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
+        ak_run = ak if ak is not None else alg.new_agent_knowledge(grid.N_AGENT_STATES, 4, 2, 10.0)
+        t = time.perf_counter()
+        _, counters = alg.run_task(env, ek, ak_run, p, steps, 1)
+        best = min(best, time.perf_counter() - t)
+    return best, counters
+
+
+def _trained(train_env, p, steps=400000):
+    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, 4, 2, 10.0)
+    ek = alg.new_env_knowledge(train_env.next_state.shape[0], 4, 10.0, p.learner)
+    alg.run_task(train_env, ek, ak, p, steps, 1)
+    return ak
+
+
+def _cond(learner, method):
+    _, conds = _params([f"figure.learners=[{learner}]", f"figure.methods=[{method}]"])
+    return conds[0]
+
+
+def one_run_memory(learner="model_based", method="prediction") -> dict:
+    """Peak resident memory of a fresh process doing one full run (training and test)."""
+    code = ("import resource, time; from predtransfer.bench import _cond; "
+            "from predtransfer import experiment; "
+            f"c = _cond({learner!r}, {method!r}); "
+            "base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss; "
+            "from numba.core.registry import CPUDispatcher; t = time.perf_counter(); "
+            "experiment.run_one(c, 0); dt = time.perf_counter() - t; "
+            "from predtransfer.algorithm import task_kernel; "
+            "k = task_kernel(c['params']['learner'], c['params']['method'], c['params']['oracle']); "
+            "print(base, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, dt, "
+            "sum(k.stats.cache_hits.values()), sum(k.stats.cache_misses.values()))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    base, peak, dt, hits, misses = out.stdout.split()
+    return {"peak_rss_mb_one_run": int(peak) / 1024, "rss_mb_before_run": int(base) / 1024,
+            "one_run_wall_s": float(dt), "kernel_cache_hits": int(hits),
+            "kernel_cache_misses": int(misses)}
+
+
+def main() -> None:
+    train_env = grid.compile_grid(grid.load_map("train"), REWARDS)
+    test1 = grid.compile_grid(grid.load_map("test1"), REWARDS)
+    out = {}
+    steps = 4_000_000
+
+    p = alg.Params(**_cond("q_learning", "no_transfer")["params"])
+    _timed_task(test1, p, 1000, repeats=1)
+    dt, _ = _timed_task(test1, p, steps)
+    out["q_learning_no_transfer_steps_per_s"] = steps / dt
+
+    ref_steps = 100_000
+    agent = ReferenceQAgent(test1, grid.N_AGENT_STATES)
+    t = time.perf_counter()
+    agent.run(ref_steps, 1)
+    out["reference_python_steps_per_s"] = ref_steps / (time.perf_counter() - t)
+    out["speedup_over_reference"] = (out["q_learning_no_transfer_steps_per_s"]
+                                     / out["reference_python_steps_per_s"])
+
+    p = alg.Params(**_cond("q_learning", "prediction")["params"])
+    ak = _trained(train_env, p)
+    _timed_task(test1, p, 1000, ak=ak, repeats=1)
+    dt, _ = _timed_task(test1, p, 1_000_000, ak=ak)
+    out["q_learning_prediction_steps_per_s"] = 1_000_000 / dt
+
+    p = alg.Params(**_cond("model_based", "no_transfer")["params"])
+    _timed_task(test1, p, 1000, repeats=1)
+    dt, counters = _timed_task(test1, p, 400_000)
+    out["model_based_steps_per_s"] = 400_000 / dt
+    out["model_based_backups_per_s"] = counters[alg.BACKUPS] / dt
+    out["model_based_backups_per_step"] = counters[alg.BACKUPS] / 400_000
+
+    out.update(one_run_memory())
+    out["numba_compiles_once"] = out["kernel_cache_misses"] == 0 and out["kernel_cache_hits"] > 0
+
+    width = max(map(len, out))
+    print(f"{'measure':<{width}}  {'value':>14}  target")
+    for k, v in out.items():
+        target = TARGETS.get(k)
+        met = ""
+        if target is not None:
+            ok = v <= target if k.startswith("peak") else v >= target
+            met = f"{'>=' if not k.startswith('peak') else '<='} {target:,.0f}  " + \
+                  ("met" if ok else "NOT MET")
+        print(f"{k:<{width}}  {v:>14,.2f}  {met}" if not isinstance(v, bool)
+              else f"{k:<{width}}  {str(v):>14}")
+    path = Path("results") / "bench.json"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(json.dumps({"targets": TARGETS, "measured": out}, indent=1))
+    print(f"-> {path}")
+
+
+if __name__ == "__main__":
+    main()
