@@ -118,9 +118,8 @@ def update_learner(env, ek, p, learner, s, a, s2, r, real, counters):
 def agent_centric_predict(env, ak, p, oracle, s, d, a):
     """L_a(s, d, a) -> <s'^, r^>: the learned predictor, or the oracle with errors (Fig. 6)."""
     if oracle:
-        return pred.oracle_predict(env.next_state, env.reward, env.coords, env.dims, env.wrap,
-                                   s, a, p.error_rate, p.error_radius, p.error_r_low,
-                                   p.error_r_high, ak.scratch)
+        return pred.oracle_predict(env, ak, s, a, p.error_rate, p.error_radius, p.error_r_low,
+                                   p.error_r_high)
     return pred.predict(env, ak, s, d, a)
 
 
@@ -158,8 +157,7 @@ def learn(env, ek, ak, p, learner, method, s, a, s2, r, counters):
     d = env.agent_state[s]
     if method == PREDICTION:
         counters[AGENT_TRAINING] += 1
-        pred.train(env.coords, env.dims, env.wrap, ak.delta, ak.r_hat, ak.T_a, s, d, a, s2, r,
-                   p.predictor_alpha, p.sample_mean)
+        pred.train(env, ak, s, d, a, s2, r, p.predictor_alpha, p.sample_mean)
     elif method == SHARED_FEATURES:
         counters[AGENT_TRAINING] += 1
         shared_features_train(ak.Q_agent, env.terminal, env.agent_state, d, a, s2, r,

@@ -1,5 +1,8 @@
 """Agent-centric learning systems L_a: predict the consequence <s', r> of action a from d.
 
+Kernels take the TabularEnv (``env``) and AgentKnowledge (``ak``) StructRefs and read their
+arrays where they use them (see jit.py for why).
+
 ``predict``/``train``: the paper's predictor (Section III-A1): one gamma = 0 Q-learner per
 predicted quantity (each change of an environment-centric state variable, and r), indexed by
 (d, a): ``est += rate * (target - est)``. With rate = alpha it is the paper's reading; with
@@ -34,10 +37,7 @@ def _index(coords, dims, wrap, s, delta_rounded):
 
 @inline_kernel
 def predict(env, ak, s, d, a):
-    """The learned prediction <s'^, r^> for action a from s with agent-centric state d.
-
-    Takes the TabularEnv and AgentKnowledge StructRefs themselves: unpacking their arrays
-    into arguments costs a reference count per array per call, here four times a step."""
+    """The learned prediction <s'^, r^> for action a from s with agent-centric state d."""
     scratch = ak.scratch
     for j in range(scratch.shape[0]):
         scratch[j] = int(np.rint(ak.delta[d, a, j]))
@@ -45,26 +45,26 @@ def predict(env, ak, s, d, a):
 
 
 @inline_kernel
-def train(coords, dims, wrap, delta, r_hat, T_a, s, d, a, s2, r, alpha, sample_mean):
+def train(env, ak, s, d, a, s2, r, alpha, sample_mean):
     """One training observation <d, a> -> <s' - s, r>; counts T_a[d, a]."""
-    T_a[d, a] += 1
-    rate = 1.0 / T_a[d, a] if sample_mean else alpha
-    for j in range(dims.shape[0]):
-        change = coords[s2, j] - coords[s, j]
-        if wrap[j]:  # the shorter way round, e.g. heading bin 7 -> 0 is +1
-            n = dims[j]
+    ak.T_a[d, a] += 1
+    rate = 1.0 / ak.T_a[d, a] if sample_mean else alpha
+    for j in range(env.dims.shape[0]):
+        change = env.coords[s2, j] - env.coords[s, j]
+        if env.wrap[j]:  # the shorter way round, e.g. heading bin 7 -> 0 is +1
+            n = env.dims[j]
             change = (change + n // 2) % n - n // 2
-        delta[d, a, j] += rate * (change - delta[d, a, j])
-    r_hat[d, a] += rate * (r - r_hat[d, a])
+        ak.delta[d, a, j] += rate * (change - ak.delta[d, a, j])
+    ak.r_hat[d, a] += rate * (r - ak.r_hat[d, a])
 
 
 @inline_kernel
-def oracle_predict(next_state, reward, coords, dims, wrap, s, a, error_rate, radius,
-                   r_low, r_high, scratch):
+def oracle_predict(env, ak, s, a, error_rate, radius, r_low, r_high):
     """The true <s', r> with probability 1 - error_rate, a random one otherwise."""
     if error_rate > 0.0 and np.random.random() < error_rate:
-        for j in range(dims.shape[0]):
+        scratch = ak.scratch
+        for j in range(scratch.shape[0]):
             scratch[j] = int(np.random.random() * (2 * radius + 1)) - radius
         r = r_low + (r_high - r_low) * np.random.random()
-        return _index(coords, dims, wrap, s, scratch), r
-    return next_state[s, a], reward[s, a]
+        return _index(env.coords, env.dims, env.wrap, s, scratch), r
+    return env.next_state[s, a], env.reward[s, a]
