@@ -21,6 +21,9 @@ FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "predicti
                   "noisy_prediction")
 PREDICTORS = ("q_gamma0", "sample_mean")
 PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
+# Part of every run's hash: bump it when what a stored run holds changes meaning (a metric's
+# definition, the curve format), so older stored runs are recomputed, not reused.
+RESULTS_VERSION = 2
 
 
 # ------------------------------------------------------------------------------ validation
@@ -175,6 +178,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
     # The hash covers everything that shapes a run's numbers, including the maps' contents,
     # so a changed value or an edited map never reuses stale results.
     hashed = {k: v for k, v in cond.items() if k not in ("n_seeds",)}
+    hashed["results_version"] = RESULTS_VERSION
     hashed["map_text"] = [grid.resolve_map_path(cond[k]).read_text()
                           for k in ("train_map", "test_map")]
     cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]

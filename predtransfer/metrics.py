@@ -6,20 +6,21 @@ For a run with per-step rewards r_1..r_T and cumulative reward C_t = r_1 + ... +
   during learning"; step_of_minimum: the first t where it is reached.
 - zero_crossing_step: the first t after the minimum with C_t >= 0, "the time required to
   recoup the cost of learning"; 0 if the curve never goes below 0; None if it never recoups.
-- asymptotic_slope: the mean reward per step over the last 10% of the run, (C_T - C_0.9T) /
-  (0.1 T): "the quality of the learned solution".
-- convergence_step: "the point where the curve converges to its asymptotic slope". The run is
-  cut into 100 windows; a window has converged when its mean reward is at least
-  asymptotic_slope - (0.25 |asymptotic_slope| + 0.001). convergence_step is the start of the
-  first window from which every later window has converged. The tolerance is one-sided
-  (learning windows are worse than the final ones) and wide enough that epsilon-greedy noise in
-  a converged window does not count as learning.
+- asymptotic_slope: the least-squares slope of C_t over the last 10% of the run, the mean
+  reward per step of the learned solution: "the quality of the learned solution".
+- convergence_step: "the point where the curve converges to its asymptotic slope". Let L_t be
+  the least-squares line through the last 10% of the curve, extended back to t = 0, and
+  g_t = C_t - L_t the curve's distance from it. convergence_step is the first step from which
+  |g_t| stays within delta = max(5% of max_t |g_t|, 3 standard deviations of g over the last
+  10%): the curve has joined its asymptote up to 5% of the largest departure from it, or up to
+  the noise the converged curve shows anyway. Evaluated at every step, so fast learners
+  (converging in a few thousand steps) are told apart.
 """
 import numpy as np
 
 FINAL_FRACTION = 0.1
-N_WINDOWS = 100
-SLOPE_REL_TOL, SLOPE_ABS_TOL = 0.25, 0.001
+CONVERGENCE_REL_TOL = 0.05
+CONVERGENCE_NOISE_SDS = 3.0
 
 
 def cumulative(rewards: np.ndarray) -> np.ndarray:
@@ -40,27 +41,34 @@ def curve_metrics(rewards: np.ndarray) -> dict:
     else:
         after = np.nonzero(C[step_min:] >= 0)[0]
         zero = int(step_min + after[0]) if len(after) else None
-    t0 = min(int(round((1 - FINAL_FRACTION) * T)), T - 1)
-    slope = float((C[T] - C[t0]) / (T - t0))
+    slope, intercept = asymptote(C)
     return {
         "cost_of_learning": cost,
         "step_of_minimum": step_min,
         "zero_crossing_step": zero,
-        "convergence_step": convergence_step(rewards, slope),
+        "convergence_step": convergence_step(C, slope, intercept),
         "asymptotic_slope": slope,
         "final_cumulative_reward": float(C[T]),
     }
 
 
-def convergence_step(rewards: np.ndarray, slope: float) -> int:
-    T = len(rewards)
-    n = min(N_WINDOWS, T)
-    edges = np.linspace(0, T, n + 1).astype(int)
-    sums = np.add.reduceat(rewards, edges[:-1])
-    means = sums / np.diff(edges)
-    ok = means >= slope - (SLOPE_REL_TOL * abs(slope) + SLOPE_ABS_TOL)
-    bad = np.nonzero(~ok)[0]
-    return 0 if len(bad) == 0 else int(edges[bad[-1] + 1])
+def asymptote(C: np.ndarray) -> tuple:
+    """Slope and intercept of the least-squares line through the last 10% of C_0..C_T."""
+    T = len(C) - 1
+    t0 = min(int(round((1 - FINAL_FRACTION) * T)), T - 1)
+    t = np.arange(t0, T + 1, dtype=float)
+    slope, intercept = np.polyfit(t - t0, C[t0:], 1)
+    return float(slope), float(intercept - slope * t0)
+
+
+def convergence_step(C: np.ndarray, slope: float, intercept: float) -> int:
+    T = len(C) - 1
+    t0 = min(int(round((1 - FINAL_FRACTION) * T)), T - 1)
+    g = C - (intercept + slope * np.arange(T + 1))
+    delta = max(CONVERGENCE_REL_TOL * float(np.abs(g).max()),
+                CONVERGENCE_NOISE_SDS * float(np.std(g[t0:])))
+    outside = np.nonzero(np.abs(g) > delta)[0]
+    return 0 if len(outside) == 0 else int(outside[-1] + 1)
 
 
 def thin_curve(rewards: np.ndarray, n_points: int) -> tuple:
