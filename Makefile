@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
-FIGURES := fig2 fig3 fig4 fig5 fig6
+FIGURES := fig2,fig3,fig4,fig5,fig6
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 
 .PHONY: figures plots test bench clean-results setup
@@ -18,10 +18,16 @@ $(STAMP): requirements.lock pyproject.toml
 	$(PY) -m pip install -q --no-deps -e .
 	touch $(STAMP)
 
-# Every figure of the grid study: runs what is not stored yet, then draws everything.
+# Every figure of the grid study: runs what is not stored yet, draws everything, and measures
+# the kernels (results/bench.json).
 figures: $(STAMP)
-	@for f in $(FIGURES); do $(PY) -m predtransfer figure=$$f || exit $$?; done
-	$(MAKE) --no-print-directory plots
+# One Hydra multirun: one process, so kernels load and joblib workers start once. Each figure
+# is drawn as it finishes; the summary table is written at the end.
+	@start=$$(date +%s); \
+	$(PY) -m predtransfer -m figure=$(FIGURES) && \
+	$(PY) -m predtransfer.plots results --table-only && \
+	$(MAKE) --no-print-directory bench && \
+	echo "make figures: $$(( $$(date +%s) - start )) s"
 
 # Redraw every figure and the summary table from stored results, without running anything.
 plots: $(STAMP)

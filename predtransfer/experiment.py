@@ -23,7 +23,7 @@ PREDICTORS = ("q_gamma0", "sample_mean")
 PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
 # Part of every run's hash: bump it when what a stored run holds changes meaning (a metric's
 # definition, the curve format), so older stored runs are recomputed, not reused.
-RESULTS_VERSION = 2
+RESULTS_VERSION = 3
 
 
 # ------------------------------------------------------------------------------ validation
@@ -211,13 +211,17 @@ def run_one(cond: dict, seed: int):
     ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, n_actions, len(train_env.dims),
                                  cond["sf_q_init"])
     train_seed, test_seed = phase_seeds(cond["root_seed"], seed)
+    # Fig. 6 "replaces the agent-centric system" by the noisy perfect predictor in the test
+    # map; the agent is trained as the prediction method is (which gives the predicate its
+    # T_a counts), so its training is the very one of the Figs. 3-5 prediction runs.
+    p_train = p._replace(oracle=False, error_rate=0.0) if p.oracle else p
     counters = None
-    for env, steps, phase_seed in ((train_env, cond["train_steps"], train_seed),
-                                   (test_env, cond["steps"], test_seed)):
+    for env, steps, phase_seed, phase_p in ((train_env, cond["train_steps"], train_seed, p_train),
+                                            (test_env, cond["steps"], test_seed, p)):
         # environment-centric knowledge is cleared at each task change; agent-centric is kept
         ek = alg.new_env_knowledge(env.next_state.shape[0], n_actions, cond["q_init"],
                                    p.learner, cond["max_successors"], cond["max_predecessors"])
-        rewards, counters = alg.run_task(env, ek, ak, p, steps, phase_seed)
+        rewards, counters = alg.run_task(env, ek, ak, phase_p, steps, phase_seed)
     summary = {
         "env": cond["test_map"], "seed": seed,
         "updates_per_step": counters[alg.ENV_UPDATES] / max(counters[alg.STEPS], 1),

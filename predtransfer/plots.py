@@ -194,13 +194,16 @@ def summary_table(results_dir, n_boot: int = 2000) -> str:
     return "\n".join(lines) + "\n"
 
 
-def draw_all(results_dir="results") -> None:
-    for figure in store.figures_stored(results_dir):
-        draw_figure(results_dir, figure)
+def draw_all(results_dir="results", table_only=False) -> None:
+    """Every stored figure (unless ``table_only``) and results/summary.md."""
+    if not table_only:
+        for figure in store.figures_stored(results_dir):
+            draw_figure(results_dir, figure)
     table = summary_table(results_dir)
     (Path(results_dir) / "summary.md").write_text(table)
     print(f"table -> {Path(results_dir) / 'summary.md'}")
 
 
 if __name__ == "__main__":
-    draw_all(sys.argv[1] if len(sys.argv) > 1 else "results")
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    draw_all(args[0] if args else "results", table_only="--table-only" in sys.argv)

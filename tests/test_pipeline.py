@@ -129,3 +129,17 @@ def test_cli_bad_input_is_one_line_and_touches_nothing(tmp_path):
     assert "env.test_map" in lines[0] and "ragged rows" in lines[0]
     after = {p: p.read_bytes() for p in results.rglob("*") if p.is_file()}
     assert after == before
+
+
+@pytest.mark.parametrize("args, expected", [
+    (["figure=fig9"], "Could not find 'figure/fig9' (available: fig2"),
+    (["run.stepz=5"], "Could not override 'run.stepz'"),
+    (["-m", "learner.alpha=0.1,7"], "learner.alpha: must be <= 1, got 7 (in sweep point"),
+])
+def test_cli_reports_hydra_and_sweep_errors_in_one_line(tmp_path, args, expected):
+    proc = subprocess.run([sys.executable, "-m", "predtransfer", *args,
+                           f"run.results_dir={tmp_path}"], capture_output=True, text=True)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and expected in lines[0], proc.stderr
+    assert not any(tmp_path.iterdir())  # nothing ran, nothing was written
