@@ -168,10 +168,10 @@ def learn(env, ek, ak, p, learner, method, s, a, s2, r, counters):
 def task_kernel(learner, method, oracle):
     """Algorithm 1's loop over one task (a TabularEnv), compiled for one combination of parts.
 
-    ``learner``, ``method`` and ``oracle`` (the Fig. 6 predictor) are closure constants, so each pair gets machine code with the
-    other parts' branches folded away: code left in a branch that is never taken slowed the
-    loop several times over (numba keeps reference counting for the arrays it touches).
-    numba caches each closure on disk by its constants.
+    ``learner``, ``method`` and ``oracle`` (the Fig. 6 predictor) are closure constants, so
+    each combination gets machine code with the other parts' branches folded away: code left
+    in a branch that is never taken slowed the loop several times over. numba caches each
+    closure on disk by its constants.
     """
 
     @kernel

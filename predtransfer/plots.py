@@ -85,12 +85,9 @@ def condition_label(method: str, variant: str) -> str:
 
 
 def _conditions_to_draw(summary):
+    """(learner, method, variant) of every curve to draw, in stored order."""
     shown = best_variants(summary)
-    out = []
-    for (learner, method, variant), _ in shown.groupby(["learner", "method", "variant"],
-                                                      sort=False):
-        out.append((learner, method, variant))
-    return out
+    return list(shown.groupby(["learner", "method", "variant"], sort=False).groups)
 
 
 def _colour(method, variant, noisy_variants):

@@ -19,7 +19,6 @@ ELEMENTS = {".": OPEN, "S": OPEN, "#": WALL, "~": LAVA, "G": GOAL}
 N_ELEMENTS = 4
 # Actions: up, down, left, right as (dx, dy); y grows downwards, as rows are read.
 ACTIONS = np.array([(0, -1), (0, 1), (-1, 0), (1, 0)], dtype=np.int64)
-ACTION_NAMES = ("up", "down", "left", "right")
 N_AGENT_STATES = N_ELEMENTS ** len(ACTIONS)
 
 MAPS_DIR = Path(__file__).resolve().parent.parent / "maps"

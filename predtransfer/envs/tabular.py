@@ -3,7 +3,6 @@
 A deterministic tabular task is fully described by its transition and reward tables; the grid
 world compiles to this form, so Algorithm 1's loop is a table look-up per step.
 """
-import numpy as np
 from numba.experimental import structref
 
 from ..jit import State, StateType, define_state
@@ -31,10 +30,3 @@ class TabularEnv(State):
 
 define_state(TabularEnv, TabularEnvType)
 
-
-def state_index(coords: np.ndarray, dims: np.ndarray) -> int:
-    """Mixed-radix index of one coordinate vector (the last variable varies fastest)."""
-    idx = 0
-    for c, n in zip(coords, dims):
-        idx = idx * int(n) + int(c)
-    return idx
