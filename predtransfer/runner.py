@@ -2,7 +2,7 @@
 
 Determinism: every run's random streams come from its seed index alone (experiment.phase_seeds)
 and each kernel seeds numba's generator at the start of each task, so results are bit-identical
-with any number of jobs. Compilation: one small warm-up run per (learner, method) in the parent
+with any number of jobs. Compilation: one small warm-up run per compiled kernel in the parent
 fills numba's on-disk cache before the workers start, so no worker compiles.
 """
 import sys
