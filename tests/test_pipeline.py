@@ -28,8 +28,8 @@ def test_every_figure_config_runs_tiny(tmp_path, figure):
         assert len(summary) == len(experiment.conditions(cfg)) * cfg.run.seeds
         assert set(store.SUMMARY_COLUMNS) <= set(summary.columns)
         curve = store.load_curves(store.runs_dir(tmp_path, figure))
-        assert curve.groupby("run_id" if "run_id" in curve else ["method", "learner",
-                             "variant", "seed"]).step.max().eq(cfg.run.steps).all()
+        runs = curve.groupby(["method", "learner", "variant", "seed"])
+        assert len(runs) == len(summary) and runs.step.max().eq(cfg.run.steps).all()
 
 
 def _stored(results_dir, figure):
