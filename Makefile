@@ -41,4 +41,4 @@ bench: $(STAMP)
 	$(PY) -m predtransfer.bench
 
 clean-results:
-	rm -rf results/runs results/summary.parquet
+	rm -rf results/runs results/cache results/summary.parquet

@@ -5,7 +5,9 @@ condition and a seed index. Conditions are plain dicts, so they pickle into jobl
 """
 import hashlib
 import json
+import os
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -201,27 +203,60 @@ def phase_seeds(root_seed: int, seed: int) -> tuple:
 
 
 # ----------------------------------------------------------------------------------- a run
-def run_one(cond: dict, seed: int):
-    """Train in the training map, then learn the test map; returns (test rewards, summary)."""
-    t0 = time.perf_counter()
+def _new_env_knowledge(cond, env, learner):
+    return alg.new_env_knowledge(env.next_state.shape[0], env.next_state.shape[1],
+                                 cond["q_init"], learner, cond["max_successors"],
+                                 cond["max_predecessors"])
+
+
+def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
+    """The agent-centric knowledge after the training task (the test map plays no part).
+
+    Figs. 3-6 train the same agents (same parameters, training map and seed) before different
+    test maps, so with ``cache_dir`` the result is stored once under a hash of everything that
+    shapes it and loaded after: the paper's protocol of one trained agent meeting each test map.
+    Loading gives the very arrays training would (tested).
+    """
     train_env = grid.compile_grid(grid.load_map(cond["train_map"]), cond["rewards"])
-    test_env = grid.compile_grid(grid.load_map(cond["test_map"]), cond["rewards"])
+    keyed = {k: cond[k] for k in ("rewards", "q_init", "sf_q_init", "max_successors",
+                                  "max_predecessors", "train_steps")}
+    keyed.update(params=p_train._asdict(), train_seed=train_seed, version=RESULTS_VERSION,
+                 map_text=grid.resolve_map_path(cond["train_map"]).read_text())
+    key = hashlib.sha1(json.dumps(keyed, sort_keys=True).encode()).hexdigest()[:16]
+    path = Path(cache_dir) / f"{key}.npz" if cache_dir is not None else None
+    if path is not None and path.exists():
+        with np.load(path) as stored:
+            return alg.AgentKnowledge(**{f: stored[f] for f in alg.AgentKnowledge.FIELDS})
+    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, train_env.next_state.shape[1],
+                                 len(train_env.dims), cond["sf_q_init"])
+    alg.run_task(train_env, _new_env_knowledge(cond, train_env, p_train.learner), ak, p_train,
+                 cond["train_steps"], train_seed)
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        with open(tmp, "wb") as f:
+            np.savez(f, **{name: getattr(ak, name) for name in alg.AgentKnowledge.FIELDS})
+        os.replace(tmp, path)
+    return ak
+
+
+def run_one(cond: dict, seed: int, cache_dir=None):
+    """Train in the training map, then learn the test map; returns (test rewards, summary).
+
+    Environment-centric knowledge is cleared at the task change; agent-centric knowledge is
+    kept. ``cache_dir``: where trained agents are stored for reuse (see trained_agent).
+    """
+    t0 = time.perf_counter()
     p = alg.Params(**cond["params"])
-    n_actions = train_env.next_state.shape[1]
-    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, n_actions, len(train_env.dims),
-                                 cond["sf_q_init"])
     train_seed, test_seed = phase_seeds(cond["root_seed"], seed)
     # Fig. 6 "replaces the agent-centric system" by the noisy perfect predictor in the test
     # map; the agent is trained as the prediction method is (which gives the predicate its
     # T_a counts), so its training is the very one of the Figs. 3-5 prediction runs.
     p_train = p._replace(oracle=False, error_rate=0.0) if p.oracle else p
-    counters = None
-    for env, steps, phase_seed, phase_p in ((train_env, cond["train_steps"], train_seed, p_train),
-                                            (test_env, cond["steps"], test_seed, p)):
-        # environment-centric knowledge is cleared at each task change; agent-centric is kept
-        ek = alg.new_env_knowledge(env.next_state.shape[0], n_actions, cond["q_init"],
-                                   p.learner, cond["max_successors"], cond["max_predecessors"])
-        rewards, counters = alg.run_task(env, ek, ak, phase_p, steps, phase_seed)
+    ak = trained_agent(cond, p_train, train_seed, cache_dir)
+    test_env = grid.compile_grid(grid.load_map(cond["test_map"]), cond["rewards"])
+    rewards, counters = alg.run_task(test_env, _new_env_knowledge(cond, test_env, p.learner), ak,
+                                     p, cond["steps"], test_seed)
     summary = {
         "env": cond["test_map"], "seed": seed,
         "updates_per_step": counters[alg.ENV_UPDATES] / max(counters[alg.STEPS], 1),

@@ -15,11 +15,11 @@ from . import experiment, store
 from .metrics import thin_curve
 
 
-def _run_and_store(cond: dict, seed: int, directory, commit: str) -> str:
+def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> str:
     rid = experiment.run_id(cond, seed)
     if store.is_stored(directory, rid):
         return rid
-    rewards, summary = experiment.run_one(cond, seed)
+    rewards, summary = experiment.run_one(cond, seed, cache_dir)
     steps, cumulative = thin_curve(rewards, cond["curve_points"])
     summary.update({k: cond[k] for k in ("figure", "method", "learner", "variant",
                                          "config_variant", "config_hash")})
@@ -49,6 +49,7 @@ def run_figure(cfg) -> list:
     """Run every (condition, seed) of the figure not yet stored; returns the run ids."""
     conds = experiment.conditions(cfg)
     directory = store.runs_dir(cfg.run.results_dir, cfg.figure.name)
+    cache_dir = store.training_cache_dir(cfg.run.results_dir)
     tasks = [(c, s) for c in conds for s in range(cfg.run.seeds)]
     ids = [experiment.run_id(c, s) for c, s in tasks]
     todo = [(c, s) for (c, s), rid in zip(tasks, ids) if not store.is_stored(directory, rid)]
@@ -61,7 +62,7 @@ def run_figure(cfg) -> list:
         done = len(tasks) - len(todo)
         _progress(label, done, len(tasks), t0)
         results = Parallel(n_jobs=cfg.run.jobs, return_as="generator_unordered")(
-            delayed(_run_and_store)(c, s, directory, commit) for c, s in todo)
+            delayed(_run_and_store)(c, s, directory, cache_dir, commit) for c, s in todo)
         for _ in results:
             done += 1
             _progress(label, done, len(tasks), t0)

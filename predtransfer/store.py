@@ -4,6 +4,7 @@ results/runs/<figure>/<run_id>.curve.parquet    step, cumulative_reward (+ condi
 results/runs/<figure>/<run_id>.summary.parquet  one row: condition, metrics, provenance
 results/runs/<figure>/manifest.json             the run ids of the figure's latest config
 results/summary.parquet                          every manifest's summary rows
+results/cache/training/<key>.npz                 trained agents, reused across figures
 
 A run's files are written to a temporary name and renamed, so a killed run leaves no half file
 and a rerun skips runs already stored (a run id is the config hash and the seed).
@@ -37,6 +38,11 @@ def git_commit() -> str:
 
 def runs_dir(results_dir, figure) -> Path:
     return Path(results_dir) / "runs" / figure
+
+
+def training_cache_dir(results_dir) -> Path:
+    """Trained agent-centric knowledge, shared by the figures (experiment.trained_agent)."""
+    return Path(results_dir) / "cache" / "training"
 
 
 def _atomic_write_parquet(df: pd.DataFrame, path: Path) -> None:

@@ -143,3 +143,16 @@ def test_cli_reports_hydra_and_sweep_errors_in_one_line(tmp_path, args, expected
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and expected in lines[0], proc.stderr
     assert not any(tmp_path.iterdir())  # nothing ran, nothing was written
+
+
+def test_a_cached_trained_agent_gives_the_same_run(tmp_path):
+    cfg = make_cfg(["figure=fig3", "figure.learners=[model_based]", "figure.methods=[prediction]",
+                    "run.train_steps=5000", "run.steps=3000"])
+    cond = experiment.conditions(cfg)[0]
+    fresh, _ = experiment.run_one(cond, 1)
+    stored, _ = experiment.run_one(cond, 1, cache_dir=tmp_path)   # trains and stores
+    loaded, _ = experiment.run_one(cond, 1, cache_dir=tmp_path)   # loads
+    assert len(list(tmp_path.glob("*.npz"))) == 1
+    assert np.array_equal(fresh, stored) and np.array_equal(fresh, loaded)
+    other_map, _ = experiment.run_one({**cond, "test_map": "test2"}, 1, cache_dir=tmp_path)
+    assert len(list(tmp_path.glob("*.npz"))) == 1  # the test map is no part of training
