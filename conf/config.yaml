@@ -17,6 +17,7 @@ run:
   results_dir: results   # runs/, summary.parquet, figures/ go here
   curve_points: 1000     # stored points per curve (plus exact minimum and zero crossing)
   bootstrap: 2000        # bootstrap resamples for the 95% bands and intervals
+  recompute: false       # true: rerun this figure's runs even if stored (e.g. after a code change)
 
 hydra:
   run:

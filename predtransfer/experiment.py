@@ -57,6 +57,8 @@ def validate(cfg) -> None:
     for key in ("train_steps", "steps"):
         _number(run, key, "run", lo=0, integer=True)
     _number(run, "root_seed", "run", lo=0, integer=True)
+    _need(isinstance(run.recompute, bool), "run.recompute",
+          f"must be true or false, got {run.recompute!r}")
     jobs = _number(run, "jobs", "run", integer=True)
     _need(jobs != 0 and jobs >= -1, "run.jobs", f"must be >= 1 or -1 (all cores), got {jobs}")
     _number(lr, "alpha", "learner", lo=0, hi=1, lo_open=True)

@@ -37,12 +37,19 @@ def _warm_up(conds: list) -> None:
             experiment.run_one({**cond, "train_steps": 5, "steps": 5}, 0)
 
 
-def _progress(label: str, done: int, total: int, t0: float) -> None:
+def _progress(label: str, done: int, total: int, done_before: int, t0: float) -> None:
+    """One line, redrawn: runs done of total, elapsed, and an ETA from this session's rate."""
     elapsed = time.perf_counter() - t0
-    eta = elapsed / done * (total - done) if done else float("nan")
-    sys.stderr.write(f"\r[{label}] {done}/{total} runs  {elapsed:6.1f} s elapsed  "
-                     f"ETA {eta:6.1f} s ")
+    new = done - done_before
+    eta = f"{elapsed / new * (total - done):6.1f} s" if new else "     ?"
+    sys.stderr.write(f"\r[{label}] {done}/{total} runs  {elapsed:6.1f} s elapsed  ETA {eta} ")
     sys.stderr.flush()
+
+
+def _older_commits(directory, run_ids, commit: str) -> set:
+    """The other code versions (git commits) that made some of these stored runs."""
+    commits = {store.read_summary(directory, rid)["git_commit"] for rid in run_ids}
+    return commits - {commit}
 
 
 def run_figure(cfg) -> list:
@@ -52,20 +59,28 @@ def run_figure(cfg) -> list:
     cache_dir = store.training_cache_dir(cfg.run.results_dir)
     tasks = [(c, s) for c in conds for s in range(cfg.run.seeds)]
     ids = [experiment.run_id(c, s) for c, s in tasks]
+    store.remove_partial_files(directory)  # left by a run killed while writing
+    if cfg.run.recompute:
+        store.remove_runs(directory, ids)
+    stored = [rid for rid in ids if store.is_stored(directory, rid)]
     todo = [(c, s) for (c, s), rid in zip(tasks, ids) if not store.is_stored(directory, rid)]
     commit = store.git_commit()
     label = cfg.figure.name
+    older = _older_commits(directory, stored, commit)
+    if older:
+        print(f"[{label}] note: some stored runs were made by other code versions "
+              f"({', '.join(sorted(c[:12] for c in older))}); run.recompute=true reruns them")
     t0 = time.perf_counter()
     if todo:
         _warm_up([c for c, _ in todo])
         t0 = time.perf_counter()  # the ETA counts runs, not the one-off compilation
-        done = len(tasks) - len(todo)
-        _progress(label, done, len(tasks), t0)
+        done = done_before = len(stored)
+        _progress(label, done, len(tasks), done_before, t0)
         results = Parallel(n_jobs=cfg.run.jobs, return_as="generator_unordered")(
             delayed(_run_and_store)(c, s, directory, cache_dir, commit) for c, s in todo)
         for _ in results:
             done += 1
-            _progress(label, done, len(tasks), t0)
+            _progress(label, done, len(tasks), done_before, t0)
         sys.stderr.write("\n")
     store.write_manifest(directory, ids, OmegaConf.to_container(cfg, resolve=True))
     print(f"[{label}] {len(tasks)} runs ({len(tasks) - len(todo)} already stored, "

@@ -65,6 +65,25 @@ def is_stored(directory: Path, rid: str) -> bool:
     return all(p.exists() for p in run_files(directory, rid))
 
 
+def read_summary(directory: Path, rid: str) -> dict:
+    return pd.read_parquet(run_files(directory, rid)[1]).iloc[0].to_dict()
+
+
+def remove_partial_files(directory: Path) -> None:
+    """Delete temporary files a killed writer left behind (never a finished run's files).
+
+    Only one sweep may write into a results directory at a time."""
+    for tmp in Path(directory).glob(".*.tmp"):
+        tmp.unlink(missing_ok=True)
+
+
+def remove_runs(directory: Path, run_ids) -> None:
+    """Forget stored runs so they are recomputed (``run.recompute=true``)."""
+    for rid in run_ids:
+        for path in reversed(run_files(directory, rid)):  # summary first: it marks a whole run
+            path.unlink(missing_ok=True)
+
+
 def write_run(directory: Path, rid: str, steps, cumulative, summary: dict) -> None:
     directory.mkdir(parents=True, exist_ok=True)
     curve_path, summary_path = run_files(directory, rid)
