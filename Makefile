@@ -26,7 +26,7 @@ figures: $(STAMP)
 	@start=$$(date +%s); \
 	$(PY) -m predtransfer -m figure=$(FIGURES) && \
 	$(PY) -m predtransfer.plots results --table-only && \
-	$(MAKE) --no-print-directory bench && \
+	$(PY) -m predtransfer.bench --skip-scaling && \
 	echo "make figures: $$(( $$(date +%s) - start )) s"
 
 # Redraw every figure and the summary table from stored results, without running anything.

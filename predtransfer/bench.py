@@ -1,9 +1,12 @@
-"""``make bench``: the speed and memory figures of the grid study, written to results/bench.json.
+"""``make bench``: the speed and memory figures of the grid study, written to results/bench.json
+and results/BENCH.md. ``--skip-scaling`` leaves out the joblib scaling (one figure sweep run
+with 1 and then 2 jobs, about 35 s), as ``make figures`` does.
 
 Each figure is the best of a few repetitions after a warm-up (compilation is not timed). The
 plain-Python reference is the same Q-learning agent the tests check the kernels against.
 """
 import json
+import os
 import resource
 import subprocess
 import sys
@@ -24,6 +27,7 @@ TARGETS = {
     "model_based_backups_per_s": 3e6,
     "speedup_over_reference": 30,
     "peak_rss_mb_one_run": 300,
+    "joblib_speedup_2_jobs": 1.8,
 }
 
 
@@ -77,6 +81,50 @@ def one_run_memory(learner="model_based", method="prediction") -> dict:
             "kernel_cache_misses": int(misses)}
 
 
+def joblib_scaling(seeds: int = 8) -> dict:
+    """Wall time of one figure sweep (Fig. 3, ``seeds`` seeds, full length) with 1 and 2 jobs.
+
+    The joblib workers are started and warmed before timing, as they are in a long sweep."""
+    import tempfile
+
+    from joblib import Parallel, delayed
+
+    from . import runner
+    out = {}
+    Parallel(n_jobs=2)(delayed(experiment_warm)() for _ in range(2))
+    for jobs in (1, 2):
+        cfg, _ = _params(["figure=fig3", f"run.seeds={seeds}", f"run.jobs={jobs}"])
+        with tempfile.TemporaryDirectory() as tmp:
+            cfg.run.results_dir = tmp
+            t = time.perf_counter()
+            runner.run_figure(cfg)
+            out[f"fig3_{seeds}_seeds_wall_s_{jobs}_job{'s' if jobs > 1 else ''}"] = \
+                time.perf_counter() - t
+    out["joblib_speedup_2_jobs"] = (out[f"fig3_{seeds}_seeds_wall_s_1_job"]
+                                    / out[f"fig3_{seeds}_seeds_wall_s_2_jobs"])
+    return out
+
+
+def experiment_warm() -> None:
+    """Import and load the kernels in a joblib worker."""
+    c = _cond("model_based", "prediction")
+    from .experiment import run_one
+    run_one({**c, "train_steps": 5, "steps": 5}, 0)
+
+
+def write_markdown(out: dict, path: Path) -> None:
+    lines = ["# make bench", "", "Measured by `make bench` on this machine "
+             f"({os.cpu_count()} cores); targets from the issues.", "",
+             "| measure | value | target |", "|---|---|---|"]
+    for k, v in out.items():
+        target = TARGETS.get(k)
+        shown = str(v) if isinstance(v, bool) else f"{v:,.2f}"
+        t = "" if target is None else (f"<= {target:,.6g}" if k.startswith("peak")
+                                       else f">= {target:,.6g}")
+        lines.append(f"| {k} | {shown} | {t} |")
+    path.write_text("\n".join(lines) + "\n")
+
+
 def main() -> None:
     train_env = grid.compile_grid(grid.load_map("train"), REWARDS)
     test1 = grid.compile_grid(grid.load_map("test1"), REWARDS)
@@ -111,6 +159,8 @@ def main() -> None:
 
     out.update(one_run_memory())
     out["numba_compiles_once"] = out["kernel_cache_misses"] == 0 and out["kernel_cache_hits"] > 0
+    if "--skip-scaling" not in sys.argv:  # make figures skips it: it reruns a whole sweep twice
+        out.update(joblib_scaling())
 
     width = max(map(len, out))
     print(f"{'measure':<{width}}  {'value':>14}  target")
@@ -119,14 +169,15 @@ def main() -> None:
         met = ""
         if target is not None:
             ok = v <= target if k.startswith("peak") else v >= target
-            met = f"{'>=' if not k.startswith('peak') else '<='} {target:,.0f}  " + \
+            met = f"{'>=' if not k.startswith('peak') else '<='} {target:,.6g}  " + \
                   ("met" if ok else "NOT MET")
         print(f"{k:<{width}}  {v:>14,.2f}  {met}" if not isinstance(v, bool)
               else f"{k:<{width}}  {str(v):>14}")
     path = Path("results") / "bench.json"
     path.parent.mkdir(exist_ok=True)
     path.write_text(json.dumps({"targets": TARGETS, "measured": out}, indent=1))
-    print(f"-> {path}")
+    write_markdown(out, path.with_name("BENCH.md"))
+    print(f"-> {path}, {path.with_name('BENCH.md')}")
 
 
 if __name__ == "__main__":

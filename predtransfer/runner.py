@@ -12,6 +12,7 @@ from joblib import Parallel, delayed
 from omegaconf import OmegaConf
 
 from . import experiment, store
+from .methods import PREDICTION
 from .metrics import thin_curve
 
 
@@ -26,6 +27,15 @@ def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> 
     summary.update(git_commit=commit, run_id=rid)
     store.write_run(directory, rid, steps, cumulative, summary)
     return rid
+
+
+def _expected_cost(task) -> tuple:
+    """A rough order of run times: model-based before Q-learning, noisy predictions (whose
+    corrupted models keep the sweeps busy) and prediction before the rest."""
+    cond, _ = task
+    p = cond["params"]
+    return (cond["learner"] == "model_based", p["error_rate"], p["method"] == PREDICTION,
+            cond["train_steps"] + cond["steps"])
 
 
 def _warm_up(conds: list) -> None:
@@ -76,6 +86,8 @@ def run_figure(cfg) -> list:
         t0 = time.perf_counter()  # the ETA counts runs, not the one-off compilation
         done = done_before = len(stored)
         _progress(label, done, len(tasks), done_before, t0)
+        # Longest runs first, so the two workers finish together (the order changes no result).
+        todo.sort(key=_expected_cost, reverse=True)
         results = Parallel(n_jobs=cfg.run.jobs, return_as="generator_unordered")(
             delayed(_run_and_store)(c, s, directory, cache_dir, commit) for c, s in todo)
         for _ in results:
