@@ -72,8 +72,8 @@ def run_figure(cfg) -> list:
     store.remove_partial_files(directory)  # left by a run killed while writing
     if cfg.run.recompute:
         store.remove_runs(directory, ids)
-    stored = [rid for rid in ids if store.is_stored(directory, rid)]
-    todo = [(c, s) for (c, s), rid in zip(tasks, ids) if not store.is_stored(directory, rid)]
+    stored = {rid for rid in ids if store.is_stored(directory, rid)}
+    todo = [(c, s) for (c, s), rid in zip(tasks, ids) if rid not in stored]
     commit = store.git_commit()
     label = cfg.figure.name
     older = _older_commits(directory, stored, commit)
