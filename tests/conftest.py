@@ -31,6 +31,16 @@ def params(learner="q_learning", method="no_transfer", **kw):
     return alg.Params(**p)
 
 
+def stored_results(results_dir, figure="fig3"):
+    """A figure's stored summary rows (less wall time) and curves, in a fixed order, so two
+    result folders can be compared bit for bit."""
+    from predtransfer import store
+    d = store.runs_dir(results_dir, figure)
+    s = store.load_summary(d).drop(columns=["wall_seconds"]).sort_values("run_id")
+    c = store.load_curves(d).sort_values(["method", "learner", "variant", "seed", "step"])
+    return s.reset_index(drop=True), c.reset_index(drop=True)
+
+
 @pytest.fixture(scope="session")
 def test1():
     return grid.compile_grid(grid.load_map("test1"), REWARDS)

@@ -5,7 +5,8 @@ import sys
 
 import pandas as pd
 
-from predtransfer import store
+
+from conftest import stored_results
 
 SWEEP = ["figure=fig3", "learner.alpha=0.1,0.2", "run.seeds=2", "run.steps=3000",
          "run.train_steps=3000", "run.jobs=1", "run.curve_points=20", "run.bootstrap=50"]
@@ -18,21 +19,16 @@ def _multirun(tmp_path, name, *launcher):
                    check=True, capture_output=True, text=True)
 
 
-def _stored(results):
-    d = store.runs_dir(results, "fig3")
-    s = store.load_summary(d).drop(columns=["wall_seconds"]).sort_values("run_id")
-    c = store.load_curves(d).sort_values(["method", "learner", "variant", "seed", "step"])
-    return s.reset_index(drop=True), c.reset_index(drop=True)
 
 
 def test_submitit_local_multirun_matches_the_local_runner(tmp_path):
     _multirun(tmp_path, "local")
     _multirun(tmp_path, "submitit", "hydra/launcher=submitit_local")
     for alpha in ("0.1", "0.2"):
-        local = _stored(tmp_path / "local" / f"alpha_{alpha}")
-        submitit = _stored(tmp_path / "submitit" / f"alpha_{alpha}")
+        local = stored_results(tmp_path / "local" / f"alpha_{alpha}")
+        submitit = stored_results(tmp_path / "submitit" / f"alpha_{alpha}")
         assert len(local[0]) == 28
         pd.testing.assert_frame_equal(local[0], submitit[0])
         pd.testing.assert_frame_equal(local[1], submitit[1])
-    assert not _stored(tmp_path / "local" / "alpha_0.1")[0].cost_of_learning.equals(
-        _stored(tmp_path / "local" / "alpha_0.2")[0].cost_of_learning)  # the sweep did sweep
+    assert not stored_results(tmp_path / "local" / "alpha_0.1")[0].cost_of_learning.equals(
+        stored_results(tmp_path / "local" / "alpha_0.2")[0].cost_of_learning)  # the sweep did sweep

@@ -12,7 +12,7 @@ from predtransfer.__main__ import main
 from predtransfer.errors import InputError
 from predtransfer.envs import grid
 
-from conftest import CONF, make_cfg, tiny
+from conftest import CONF, make_cfg, stored_results, tiny
 
 FIGURES = sorted(p.stem for p in Path(CONF, "figure").glob("*.yaml"))
 
@@ -32,11 +32,6 @@ def test_every_figure_config_runs_tiny(tmp_path, figure):
         assert len(runs) == len(summary) and runs.step.max().eq(cfg.run.steps).all()
 
 
-def _stored(results_dir, figure):
-    d = store.runs_dir(results_dir, figure)
-    s = store.load_summary(d).drop(columns=["wall_seconds"]).sort_values("run_id")
-    c = store.load_curves(d).sort_values(["method", "learner", "variant", "seed", "step"])
-    return s.reset_index(drop=True), c.reset_index(drop=True)
 
 
 def test_results_are_identical_with_one_or_two_jobs(tmp_path):
@@ -45,7 +40,7 @@ def test_results_are_identical_with_one_or_two_jobs(tmp_path):
         cfg = make_cfg(["figure=fig3", *tiny(tmp_path / f"j{jobs}"), f"run.jobs={jobs}",
                         "run.steps=3000"])
         main(cfg)
-        out.append(_stored(tmp_path / f"j{jobs}", "fig3"))
+        out.append(stored_results(tmp_path / f"j{jobs}", "fig3"))
     pd.testing.assert_frame_equal(out[0][0], out[1][0])
     pd.testing.assert_frame_equal(out[0][1], out[1][1])
 

@@ -9,6 +9,8 @@ import pandas as pd
 
 from predtransfer import store
 
+from conftest import make_cfg, stored_results, tiny
+
 ARGS = ["figure=fig3", "run.seeds=6", "run.steps=300000", "run.train_steps=50000", "run.jobs=2",
         "run.curve_points=50", "run.bootstrap=50"]
 
@@ -18,11 +20,6 @@ def _cmd(results, tmp_path):
             f"hydra.run.dir={tmp_path / 'hydra'}"]
 
 
-def _stored(results):
-    d = store.runs_dir(results, "fig3")
-    s = store.load_summary(d).drop(columns=["wall_seconds"]).sort_values("run_id")
-    c = store.load_curves(d).sort_values(["method", "learner", "variant", "seed", "step"])
-    return s.reset_index(drop=True), c.reset_index(drop=True)
 
 
 def test_killed_sweep_resumes_to_exactly_the_uninterrupted_results(tmp_path):
@@ -45,15 +42,14 @@ def test_killed_sweep_resumes_to_exactly_the_uninterrupted_results(tmp_path):
     rerun = subprocess.run(_cmd(killed, tmp_path), check=True, capture_output=True, text=True)
     assert f"({at_kill} already stored, {total - at_kill} run)" in rerun.stdout
     assert not list(runs.glob(".*.tmp"))
-    ref_summary, ref_curves = _stored(reference)
-    got_summary, got_curves = _stored(killed)
+    ref_summary, ref_curves = stored_results(reference)
+    got_summary, got_curves = stored_results(killed)
     pd.testing.assert_frame_equal(ref_summary, got_summary)
     pd.testing.assert_frame_equal(ref_curves, got_curves)
 
 
 def test_runs_from_another_code_version_are_flagged_and_recompute_reruns(tmp_path, capsys):
     from predtransfer.__main__ import main
-    from conftest import make_cfg, tiny
     cfg = make_cfg(["figure=fig3", *tiny(tmp_path)])
     main(cfg)
     d = store.runs_dir(tmp_path, "fig3")
