@@ -151,3 +151,15 @@ def test_a_cached_trained_agent_gives_the_same_run(tmp_path):
     assert np.array_equal(fresh, stored) and np.array_equal(fresh, loaded)
     other_map, _ = experiment.run_one({**cond, "test_map": "test2"}, 1, cache_dir=tmp_path)
     assert len(list(tmp_path.glob("*.npz"))) == 1  # the test map is no part of training
+
+
+def test_authors_code_variant_runs_and_differs(tmp_path):
+    for variant in ("paper", "authors_code"):
+        main(make_cfg(["figure=fig3", *tiny(tmp_path / variant), f"variant={variant}",
+                       "run.steps=3000", "run.train_steps=3000"]))
+    paper, authors = (stored_results(tmp_path / v)[0].sort_values(
+        ["method", "learner", "seed", "variant"]).reset_index(drop=True)
+        for v in ("paper", "authors_code"))
+    assert set(authors.config_variant) == {"authors_code"}
+    assert set(authors[authors.method == "prediction"].variant) == {"authors_code"}
+    assert not np.allclose(paper.final_cumulative_reward, authors.final_cumulative_reward)
