@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 FIGURES := fig2,fig3,fig4,fig5,fig6
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 
-.PHONY: figures plots test bench clean-results setup
+.PHONY: figures plots claims test bench clean-results setup
 
 setup: $(STAMP)
 
@@ -26,6 +26,7 @@ figures: $(STAMP)
 	@start=$$(date +%s); \
 	$(PY) -m predtransfer -m figure=$(FIGURES) && \
 	$(PY) -m predtransfer.plots results --table-only && \
+	$(PY) -m predtransfer.claims results && \
 	$(PY) -m predtransfer.bench --skip-scaling && \
 	echo "make figures: $$(( $$(date +%s) - start )) s"
 
@@ -33,6 +34,10 @@ figures: $(STAMP)
 plots: $(STAMP)
 	$(PY) -m predtransfer figure=fig2
 	$(PY) -m predtransfer.plots results
+
+# The paper's claims checked against stored results only: results/CLAIMS.md, claims.json.
+claims: $(STAMP)
+	$(PY) -m predtransfer.claims results
 
 test: $(STAMP)
 	$(PY) -m pytest

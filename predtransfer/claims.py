@@ -1,0 +1,173 @@
+"""``make claims``: each claim of the paper checked against the stored results only.
+
+Writes results/CLAIMS.md and results/claims.json. Every comparison is paired by seed (seed i has
+the same random streams in every condition), and uses the seeded percentile bootstrap of the
+mean paired difference over seeds, 95% interval. The verdict rule, stated once:
+
+- a claim "A is better than B" is *reproduced* when the whole interval of (A - B), signed so
+  that positive means better, lies above 0; *not reproduced* when it lies below 0; otherwise
+  *inconclusive*;
+- a claim of "no significant benefit of A over B" is *reproduced* unless the interval lies
+  above 0 in the cost of learning or in the final cumulative reward (then *not reproduced*);
+- a claim made of several comparisons is reproduced when all of them are, not reproduced when
+  any is not, and inconclusive otherwise.
+
+Grid claims (Figs. 3-5, per test map and learner): G1 prediction has a lower cost of learning
+than no transfer; G2 prediction converges sooner than no transfer, shared features and abstract
+policy (best tau); G3 shared features gives no significant benefit over no transfer. Prediction
+errors (Fig. 6, test map 1, per learner): E1 the final cumulative reward falls as the error rate
+rises, and the drop from 0% to 1% is the largest; E2 above 10% errors convergence is slower than
+with no transfer; E3 at every error rate the cost of learning is lower than with no transfer.
+The robot (R1-R4) and network (N1-N3) claims wait for those domains.
+"""
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .metrics import bootstrap_mean_ci
+from .plots import best_variants
+
+N_BOOT = 10_000
+SEED = 2018
+REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
+
+
+def paired(summary, a: dict, b: dict, metric: str, sign: int = 1) -> dict:
+    """Mean of ``metric`` under conditions a and b, and the bootstrap interval of the mean paired
+    difference sign * (a - b) over seeds (positive: a is better)."""
+    def pick(cond):
+        rows = summary
+        for k, v in cond.items():
+            rows = rows[rows[k] == v]
+        return rows.set_index("seed")[metric].astype(float)
+    x, y = pick(a), pick(b)
+    seeds = x.index.intersection(y.index)
+    if len(seeds) == 0:
+        raise ValueError(f"no common seeds for {a} and {b}")
+    d = sign * (x[seeds].to_numpy() - y[seeds].to_numpy())
+    mean, lo, hi = bootstrap_mean_ci(d, N_BOOT, SEED)
+    verdict = REPRODUCED if lo > 0 else NOT_REPRODUCED if hi < 0 else INCONCLUSIVE
+    return {"metric": metric, "a": _label(a), "b": _label(b), "n_seeds": int(len(seeds)),
+            "mean_a": float(x[seeds].mean()), "mean_b": float(y[seeds].mean()),
+            "difference": float(mean), "ci_low": float(lo), "ci_high": float(hi),
+            "verdict": verdict}
+
+
+def _label(cond: dict) -> str:
+    return " ".join(str(v) for k, v in cond.items() if k in ("method", "variant") and v)
+
+
+def combine(verdicts) -> str:
+    verdicts = list(verdicts)
+    if all(v == REPRODUCED for v in verdicts):
+        return REPRODUCED
+    if any(v == NOT_REPRODUCED for v in verdicts):
+        return NOT_REPRODUCED
+    return INCONCLUSIVE
+
+
+def _best(summary, method):
+    rows = summary[summary.method == method]
+    return {"method": method, "variant": rows.variant.iloc[0]}
+
+
+def grid_claims(summary: pd.DataFrame) -> list:
+    out = []
+    for figure in ("fig3", "fig4", "fig5"):
+        fig = summary[summary.figure == figure]
+        if fig.empty:
+            continue
+        fig = best_variants(fig)
+        for learner in fig.learner.unique():
+            s = fig[fig.learner == learner]
+            where = {"figure": figure, "env": s.env.iloc[0], "learner": learner}
+            none, pred = _best(s, "no_transfer"), _best(s, "prediction")
+            sf, ap = _best(s, "shared_features"), _best(s, "abstract_policy")
+            g1 = [paired(s, pred, none, "cost_of_learning")]
+            out.append({"claim": "G1", **where, "comparisons": g1, "verdict": combine(
+                c["verdict"] for c in g1)})
+            g2 = [paired(s, other, pred, "convergence_step") for other in (none, sf, ap)]
+            out.append({"claim": "G2", **where, "comparisons": g2, "verdict": combine(
+                c["verdict"] for c in g2)})
+            g3 = [paired(s, sf, none, m) for m in ("cost_of_learning", "final_cumulative_reward")]
+            benefit = any(c["verdict"] == REPRODUCED for c in g3)
+            out.append({"claim": "G3", **where, "comparisons": g3,
+                        "verdict": NOT_REPRODUCED if benefit else REPRODUCED})
+    return out
+
+
+def error_claims(summary: pd.DataFrame) -> list:
+    fig = summary[summary.figure == "fig6"]
+    out = []
+    for learner in fig.learner.unique():
+        s = fig[fig.learner == learner]
+        where = {"figure": "fig6", "env": s.env.iloc[0], "learner": learner}
+        none = {"method": "no_transfer"}
+        rates = sorted(s[s.method == "noisy_prediction"].variant.unique(),
+                       key=lambda v: float(v[2:-1]))
+        noisy = [{"method": "noisy_prediction", "variant": v} for v in rates]
+        # E1: each step up in the error rate lowers the final reward; the 0 -> 1% drop is largest
+        falls = [paired(s, lo, hi, "final_cumulative_reward") for lo, hi in zip(noisy, noisy[1:])]
+        drops = [c["difference"] for c in falls]
+        largest = bool(drops) and int(np.argmax(drops)) == 0
+        e1 = combine([c["verdict"] for c in falls] + [REPRODUCED if largest else NOT_REPRODUCED])
+        out.append({"claim": "E1", **where, "comparisons": falls,
+                    "first_drop_is_largest": largest, "verdict": e1})
+        above = [n for n in noisy if float(n["variant"][2:-1]) > 10]
+        e2 = [paired(s, n, none, "convergence_step") for n in above]
+        out.append({"claim": "E2", **where, "comparisons": e2,
+                    "verdict": combine(c["verdict"] for c in e2)})
+        e3 = [paired(s, n, none, "cost_of_learning") for n in noisy]
+        out.append({"claim": "E3", **where, "comparisons": e3,
+                    "verdict": combine(c["verdict"] for c in e3)})
+    return out
+
+
+CLAIM_TEXT = {
+    "G1": "transfer by prediction has a lower cost of learning than no transfer",
+    "G2": "transfer by prediction converges sooner than no transfer, shared features and "
+          "abstract policy",
+    "G3": "transfer by shared features gives no significant benefit over no transfer",
+    "E1": "final cumulative reward falls as the error rate rises; the 0% -> 1% drop is largest",
+    "E2": "above 10% errors, convergence is slower than with no transfer",
+    "E3": "at every error rate up to 30%, the cost of learning is lower than with no transfer",
+}
+
+
+def _fmt(c):
+    return (f"{c['a']} vs {c['b']}, {c['metric']}: {c['mean_a']:,.0f} vs {c['mean_b']:,.0f}, "
+            f"difference {c['difference']:,.0f} [{c['ci_low']:,.0f}, {c['ci_high']:,.0f}]")
+
+
+def write(results_dir="results") -> list:
+    summary = pd.read_parquet(Path(results_dir) / "summary.parquet")
+    claims = grid_claims(summary) + error_claims(summary)
+    Path(results_dir, "claims.json").write_text(json.dumps(claims, indent=1))
+    lines = ["# The paper's claims, checked", "",
+             "Written by `make claims` from results/summary.parquet only (20 seeds per condition "
+             "unless the stored runs say otherwise). Rule (predtransfer/claims.py): paired by "
+             f"seed, {N_BOOT:,}-resample percentile bootstrap of the mean difference, 95% "
+             "interval; a better-than claim is reproduced when the interval is above 0, not "
+             "reproduced when below, inconclusive when it contains 0.", "",
+             "| claim | figure | map | learner | verdict |", "|---|---|---|---|---|"]
+    for c in claims:
+        lines.append(f"| {c['claim']}: {CLAIM_TEXT[c['claim']]} | {c['figure']} | {c['env']} "
+                     f"| {c['learner']} | **{c['verdict']}** |")
+    lines += ["", "## The numbers", ""]
+    for c in claims:
+        lines.append(f"- {c['claim']} {c['figure']} {c['learner']}: **{c['verdict']}**")
+        lines += [f"  - {_fmt(x)}: {x['verdict']}" for x in c["comparisons"]]
+        if "first_drop_is_largest" in c:
+            lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
+    lines += ["", "Robot (R1-R4) and network (N1-N3) claims: not yet, their domains are not "
+              "built.", ""]
+    Path(results_dir, "CLAIMS.md").write_text("\n".join(lines))
+    print(f"claims -> {Path(results_dir) / 'CLAIMS.md'}, claims.json")
+    return claims
+
+
+if __name__ == "__main__":
+    write(sys.argv[1] if len(sys.argv) > 1 else "results")
