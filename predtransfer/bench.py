@@ -20,7 +20,6 @@ from .envs import grid
 from .experiment import conditions
 from .reference import ReferenceQAgent
 
-REWARDS = {"open": -0.01, "wall": -0.1, "lava": -1.0, "goal": 10.0}
 TARGETS = {
     "q_learning_no_transfer_steps_per_s": 20e6,
     "q_learning_prediction_steps_per_s": 5e6,
@@ -68,7 +67,7 @@ def one_run_memory(learner="model_based", method="prediction") -> dict:
             "from predtransfer import experiment; "
             f"c = _cond({learner!r}, {method!r}); "
             "base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss; "
-            "from numba.core.registry import CPUDispatcher; t = time.perf_counter(); "
+            "t = time.perf_counter(); "
             "experiment.run_one(c, 0); dt = time.perf_counter() - t; "
             "from predtransfer.algorithm import task_kernel; "
             "k = task_kernel(c['params']['learner'], c['params']['method'], c['params']['oracle']); "
@@ -126,8 +125,10 @@ def write_markdown(out: dict, path: Path) -> None:
 
 
 def main() -> None:
-    train_env = grid.compile_grid(grid.load_map("train"), REWARDS)
-    test1 = grid.compile_grid(grid.load_map("test1"), REWARDS)
+    cfg, _ = _params([])
+    rewards = dict(cfg.env.rewards)  # the grid study's rewards, as conf/env/grid.yaml sets them
+    train_env = grid.compile_grid(grid.load_map("train"), rewards)
+    test1 = grid.compile_grid(grid.load_map("test1"), rewards)
     out = {}
     steps = 4_000_000
 

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .experiment import error_rate_of
 from .metrics import bootstrap_mean_ci
 from .plots import best_variants
 
@@ -107,7 +108,7 @@ def error_claims(summary: pd.DataFrame) -> list:
         where = {"figure": "fig6", "env": s.env.iloc[0], "learner": learner}
         none = {"method": "no_transfer"}
         rates = sorted(s[s.method == "noisy_prediction"].variant.unique(),
-                       key=lambda v: float(v[2:-1]))
+                       key=error_rate_of)
         noisy = [{"method": "noisy_prediction", "variant": v} for v in rates]
         # E1: each step up in the error rate lowers the final reward; the 0 -> 1% drop is largest
         falls = [paired(s, lo, hi, "final_cumulative_reward") for lo, hi in zip(noisy, noisy[1:])]
@@ -116,7 +117,7 @@ def error_claims(summary: pd.DataFrame) -> list:
         e1 = combine([c["verdict"] for c in falls] + [REPRODUCED if largest else NOT_REPRODUCED])
         out.append({"claim": "E1", **where, "comparisons": falls,
                     "first_drop_is_largest": largest, "verdict": e1})
-        above = [n for n in noisy if float(n["variant"][2:-1]) > 10]
+        above = [n for n in noisy if error_rate_of(n["variant"]) > 10]
         e2 = [paired(s, n, none, "convergence_step") for n in above]
         out.append({"claim": "E2", **where, "comparisons": e2,
                     "verdict": combine(c["verdict"] for c in e2)})

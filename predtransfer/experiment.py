@@ -4,14 +4,15 @@ A condition is (figure, method, learner, variant) with all parameters resolved; 
 condition and a seed index. Conditions are plain dicts, so they pickle into joblib workers.
 """
 import hashlib
+import io
 import json
-import os
 import time
 from pathlib import Path
 
 import numpy as np
 
 from . import algorithm as alg
+from . import store
 from .envs import grid
 from .errors import InputError
 from .learners.model_based import WEIGHT_COUNT, WEIGHT_PROBABILITY
@@ -126,6 +127,16 @@ def conditions(cfg) -> list:
     return out
 
 
+def error_rate_label(p: float) -> str:
+    """The variant label of a Fig. 6 error rate: 0.05 -> 'p=5%'."""
+    return f"p={100 * p:g}%"
+
+
+def error_rate_of(label: str) -> float:
+    """The error rate, in percent, of a label made by error_rate_label: 'p=5%' -> 5.0."""
+    return float(label[len("p="):-len("%")])
+
+
 def _method_variants(cfg, method, learner):
     """(variant label, Params overrides) for each variant of a method."""
     me = cfg.method
@@ -134,7 +145,7 @@ def _method_variants(cfg, method, learner):
                  {"tau": float(tau), "q_init": float(me.abstract_policy.q_init)})
                 for tau in me.abstract_policy.taus]
     if method == "noisy_prediction":
-        return [(f"p={100 * p:g}%", {"oracle": True, "error_rate": float(p)})
+        return [(error_rate_label(p), {"oracle": True, "error_rate": float(p)})
                 for p in me.noisy_prediction.error_rates]
     if method == "prediction":
         return [(me.prediction.predicate, {})]
@@ -219,7 +230,6 @@ def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
     shapes it and loaded after: the paper's protocol of one trained agent meeting each test map.
     Loading gives the very arrays training would (tested).
     """
-    train_env = grid.compile_grid(grid.load_map(cond["train_map"]), cond["rewards"])
     keyed = {k: cond[k] for k in ("rewards", "q_init", "sf_q_init", "max_successors",
                                   "max_predecessors", "train_steps")}
     keyed.update(params=p_train._asdict(), train_seed=train_seed, version=RESULTS_VERSION,
@@ -229,17 +239,22 @@ def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
     if path is not None and path.exists():
         with np.load(path) as stored:
             return alg.AgentKnowledge(**{f: stored[f] for f in alg.AgentKnowledge.FIELDS})
+    train_env = grid.compile_grid(grid.load_map(cond["train_map"]), cond["rewards"])
     ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, train_env.next_state.shape[1],
                                  len(train_env.dims), cond["sf_q_init"])
     alg.run_task(train_env, _new_env_knowledge(cond, train_env, p_train.learner), ak, p_train,
                  cond["train_steps"], train_seed)
     if path is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        with open(tmp, "wb") as f:
-            np.savez(f, **{name: getattr(ak, name) for name in alg.AgentKnowledge.FIELDS})
-        os.replace(tmp, path)
+        arrays = {name: getattr(ak, name) for name in alg.AgentKnowledge.FIELDS}
+        store.atomic_write(path, lambda tmp: tmp.write_bytes(_npz_bytes(arrays)))
     return ak
+
+
+def _npz_bytes(arrays: dict) -> bytes:
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    return buffer.getvalue()
 
 
 def run_one(cond: dict, seed: int, cache_dir=None):

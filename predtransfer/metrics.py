@@ -71,13 +71,14 @@ def convergence_step(C: np.ndarray, slope: float, intercept: float) -> int:
     return 0 if len(outside) == 0 else int(outside[-1] + 1)
 
 
-def thin_curve(rewards: np.ndarray, n_points: int) -> tuple:
+def thin_curve(rewards: np.ndarray, n_points: int, metrics: dict = None) -> tuple:
     """Steps and C_t at n_points evenly spaced steps over the run, n_points more over its first
     tenth (the early phase where the cost of learning is read), and the exact minimum and zero
-    crossing. Returns (steps, cumulative) sorted by step, without repeats."""
+    crossing (from ``metrics``, the run's curve_metrics, computed here if not given). Returns
+    (steps, cumulative) sorted by step, without repeats."""
     C = cumulative(rewards)
     T = len(rewards)
-    m = curve_metrics(rewards)
+    m = metrics if metrics is not None else curve_metrics(rewards)
     keep = [np.linspace(0, T, n_points + 1).round().astype(int),
             np.linspace(0, max(T // 10, 1), n_points + 1).round().astype(int),
             [m["step_of_minimum"]]]

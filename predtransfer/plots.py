@@ -16,6 +16,7 @@ import pandas as pd  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
 from . import store  # noqa: E402
+from .experiment import error_rate_of  # noqa: E402
 from .envs import grid  # noqa: E402
 from .metrics import bootstrap_mean_ci  # noqa: E402
 
@@ -112,7 +113,7 @@ def draw_figure(results_dir, figure: str) -> None:
     draw = _conditions_to_draw(summary)
     learners = list(dict.fromkeys(c[0] for c in draw))
     noisy = sorted({v for _, m, v in draw if m == "noisy_prediction"},
-                   key=lambda v: float(v[2:-1]))
+                   key=error_rate_of)
     fig, axes = plt.subplots(len(learners), 2, figsize=(12, 3.8 * len(learners)),
                              squeeze=False)
     for row, learner in enumerate(learners):
@@ -142,8 +143,8 @@ def draw_figure(results_dir, figure: str) -> None:
         ax_early.set_xlim(0, early_end)
         c_early = curves[(curves.learner == learner) & (curves.step <= early_end)]
         if len(c_early):
-            lo_y = c_early.groupby(["method", "variant", "step"]).cumulative_reward.mean().min()
-            hi_y = c_early.groupby(["method", "variant", "step"]).cumulative_reward.mean().max()
+            means = c_early.groupby(["method", "variant", "step"]).cumulative_reward.mean()
+            lo_y, hi_y = means.min(), means.max()
             pad = 0.08 * (hi_y - lo_y + 1e-9)
             ax_early.set_ylim(lo_y - pad, hi_y + pad)
         ax_full.set_title(f"{LEARNER_NAMES.get(learner, learner)}")

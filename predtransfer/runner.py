@@ -21,7 +21,7 @@ def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> 
     if store.is_stored(directory, rid):
         return rid
     rewards, summary = experiment.run_one(cond, seed, cache_dir)
-    steps, cumulative = thin_curve(rewards, cond["curve_points"])
+    steps, cumulative = thin_curve(rewards, cond["curve_points"], summary)
     summary.update({k: cond[k] for k in ("figure", "method", "learner", "variant",
                                          "config_variant", "config_hash")})
     summary.update(git_commit=commit, run_id=rid)

@@ -45,16 +45,20 @@ def training_cache_dir(results_dir) -> Path:
     return Path(results_dir) / "cache" / "training"
 
 
-def _atomic_write_parquet(df: pd.DataFrame, path: Path) -> None:
+def atomic_write(path: Path, write) -> None:
+    """``write(tmp_path)`` to a hidden temporary name beside ``path``, then rename it into place,
+    so a killed writer leaves no half file (remove_partial_files cleans the temporary)."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    df.to_parquet(tmp, index=False)
+    write(tmp)
     os.replace(tmp, path)
+
+
+def _atomic_write_parquet(df: pd.DataFrame, path: Path) -> None:
+    atomic_write(path, lambda tmp: df.to_parquet(tmp, index=False))
 
 
 def _atomic_write_text(text: str, path: Path) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    atomic_write(path, lambda tmp: tmp.write_text(text))
 
 
 def run_files(directory: Path, rid: str):
