@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
-FIGURES := fig2,fig3,fig4,fig5,fig6
+FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 
 .PHONY: figures plots claims test bench clean-results setup
@@ -18,7 +18,7 @@ $(STAMP): requirements.lock pyproject.toml
 	$(PY) -m pip install -q --no-deps -e .
 	touch $(STAMP)
 
-# Every figure of the grid study: runs what is not stored yet, draws everything, and measures
+# Every figure (grid world, robot): runs what is not stored yet, draws everything, and measures
 # the kernels (results/bench.json).
 figures: $(STAMP)
 # One Hydra multirun: one process, so kernels load and joblib workers start once. Each figure
@@ -32,7 +32,7 @@ figures: $(STAMP)
 
 # Redraw every figure and the summary table from stored results, without running anything.
 plots: $(STAMP)
-	$(PY) -m predtransfer figure=fig2
+	$(PY) -m predtransfer -m figure=fig2,fig7
 	$(PY) -m predtransfer.plots results
 
 # The paper's claims checked against stored results only: results/CLAIMS.md, claims.json.

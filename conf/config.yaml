@@ -1,12 +1,12 @@
 # predtransfer's primary config. One figure of the paper = env + learner + methods + variant
 # + seeds. Run:  python -m predtransfer figure=fig3   (see README for sweeps)
 defaults:
+  - _self_               # first, so a figure may override run.* (the robot's run lengths)
   - env: grid            # the environment family and its maps
   - learner: tabular     # environment-centric learners' hyperparameters
   - method: default      # every transfer method's hyperparameters
   - figure: fig3         # which paper figure: picks test map, methods, learners, plot
   - variant: paper       # paper (default) or authors_code readings (paper-gaps.md)
-  - _self_
 
 run:
   seeds: 20              # seeds per condition (the paper showed single runs)

@@ -25,6 +25,9 @@ def main(cfg: DictConfig) -> None:
     if cfg.figure.kind == "maps":
         plots.draw_maps(cfg)
         return
+    if cfg.figure.kind == "enclosures":
+        plots.draw_enclosures(cfg)
+        return
     runner.run_figure(cfg)
     store.write_summary(cfg.run.results_dir)
     plots.draw_figure(cfg.run.results_dir, cfg.figure.name)

@@ -11,8 +11,9 @@
     train L_a using inputs <s, d, a'> and outputs <s', r>
 
 It is written once, as two kernels: ``choose`` (everything before the action is executed) and
-``learn`` (everything after). ``run_task`` drives them over a TabularEnv; a domain whose
-environment steps outside numba (the robot simulator) drives the same two kernels from Python.
+``learn`` (everything after). ``run_task`` drives them over a TabularEnv, where d is a function
+of s; a domain whose environment steps outside numba (the robot simulator) drives the same two
+kernels from Python through ``step_kernels``, observing d from its sensors.
 The comparison methods plug into the same slots (see methods.py), so all four methods share
 one loop and one learner.
 
@@ -125,9 +126,8 @@ def agent_centric_predict(env, ak, p, oracle, s, d, a):
 
 # ----------------------------------------------------------------------------- Algorithm 1
 @inline_kernel
-def choose(env, ek, ak, p, learner, method, oracle, s, t, counters):
-    """Observe d and s, transfer knowledge, and select the action a' to execute."""
-    d = env.agent_state[s]
+def choose(env, ek, ak, p, learner, method, oracle, s, d, t, counters):
+    """In the observed states s and d, transfer knowledge and select the action a' to execute."""
     n_actions = ek.Q.shape[1]
     if method == PREDICTION:
         for a in range(n_actions):
@@ -148,20 +148,37 @@ def choose(env, ek, ak, p, learner, method, oracle, s, t, counters):
 
 
 @inline_kernel
-def learn(env, ek, ak, p, learner, method, s, a, s2, r, counters):
-    """Update L_e with the real transition and train the agent-centric system on it."""
+def learn(env, ek, ak, p, learner, method, s, d, a, s2, s2_seen, d2, r, counters):
+    """Update L_e with the real transition <s, a, s2, r> and train the agent-centric system.
+
+    ``s2_seen`` is the state the agent observed after acting, what L_a learns to predict: s2
+    itself, except where touching a goal ends the trial in an absorbing state (the robot),
+    where it is the pose the robot touched it from. ``d2``: the agent-centric state after.
+    """
     update_learner(env, ek, p, learner, s, a, s2, r, True, counters)
     ek.T_e[s, a] += 1
     ek.visits[s] += 1
     counters[STEPS] += 1
-    d = env.agent_state[s]
     if method == PREDICTION:
         counters[AGENT_TRAINING] += 1
-        pred.train(env, ak, s, d, a, s2, r, p.predictor_alpha, p.sample_mean)
+        pred.train(env, ak, s, d, a, s2_seen, r, p.predictor_alpha, p.sample_mean)
     elif method == SHARED_FEATURES:
         counters[AGENT_TRAINING] += 1
-        shared_features_train(ak.Q_agent, env.terminal, env.agent_state, d, a, s2, r,
-                              p.sf_alpha, p.sf_gamma)
+        shared_features_train(ak.Q_agent, env.terminal, d, a, s2, d2, r, p.sf_alpha,
+                              p.sf_gamma)
+
+
+@kernel
+def seed_kernels(seed):
+    """Seed numba's generator (the one the kernels draw from) at a task's start."""
+    np.random.seed(seed)
+
+
+@kernel
+def end_task(env, ek, ak, method):
+    """Task change: the abstract policy adds this task's greedy actions to its sets."""
+    if method == ABSTRACT_POLICY:
+        abstract_policy_learn(ak.abstract_mask, ek.Q, ek.visits, env.terminal, env.agent_state)
 
 
 @functools.lru_cache(maxsize=None)
@@ -179,17 +196,46 @@ def task_kernel(learner, method, oracle):
         np.random.seed(seed)
         s = env.start
         for t in range(n_steps):
-            a = choose(env, ek, ak, p, learner, method, oracle, s, t, counters)
+            d = env.agent_state[s]
+            a = choose(env, ek, ak, p, learner, method, oracle, s, d, t, counters)
             s2 = env.next_state[s, a]
             r = env.reward[s, a]
-            learn(env, ek, ak, p, learner, method, s, a, s2, r, counters)
+            learn(env, ek, ak, p, learner, method, s, d, a, s2, s2, env.agent_state[s2], r,
+                  counters)
             rewards[t] = r
             s = env.start if env.terminal[s2] else s2
-        if method == ABSTRACT_POLICY:
-            abstract_policy_learn(ak.abstract_mask, ek.Q, ek.visits, env.terminal,
-                                  env.agent_state)
+        end_task(env, ek, ak, method)
 
     return run_task_kernel
+
+
+@functools.lru_cache(maxsize=None)
+def step_kernels(learner, method):
+    """Algorithm 1 one step at a time, for an environment that steps outside numba.
+
+    Returns (act, observe, predicted):
+    - ``act(env, ek, ak, p, s, d, t, counters) -> a'``: choose (records d as the agent-centric
+      state last seen in s, which the abstract policy reads at the task's end);
+    - ``observe(env, ek, ak, p, s, d, a, s2, s2_seen, d2, r, counters)``: learn;
+    - ``predicted(env, ak, s, d, a) -> (s'^, r^)``: the learned prediction, for measuring its
+      accuracy (it draws no random numbers and changes nothing).
+    Constants are folded as in ``task_kernel``.
+    """
+
+    @kernel
+    def act(env, ek, ak, p, s, d, t, counters):
+        env.agent_state[s] = d
+        return choose(env, ek, ak, p, learner, method, False, s, d, t, counters)
+
+    @kernel
+    def observe(env, ek, ak, p, s, d, a, s2, s2_seen, d2, r, counters):
+        learn(env, ek, ak, p, learner, method, s, d, a, s2, s2_seen, d2, r, counters)
+
+    @kernel
+    def predicted(env, ak, s, d, a):
+        return pred.predict(env, ak, s, d, a)
+
+    return act, observe, predicted
 
 
 # ------------------------------------------------------------------------------ Python face

@@ -1,4 +1,4 @@
-"""``make bench``: the speed and memory figures of the grid study, written to results/bench.json
+"""``make bench``: the speed and memory figures of the grid study and the robot, written to results/bench.json
 and results/BENCH.md. ``--skip-scaling`` leaves out the joblib scaling (one figure sweep run
 with 1 and then 2 jobs, about 35 s), as ``make figures`` does.
 
@@ -27,6 +27,7 @@ TARGETS = {
     "speedup_over_reference": 30,
     "peak_rss_mb_one_run": 300,
     "joblib_speedup_2_jobs": 1.8,
+    "robot_real_time_factor": 1000,
 }
 
 
@@ -111,6 +112,31 @@ def experiment_warm() -> None:
     run_one({**c, "train_steps": 5, "steps": 5}, 0)
 
 
+def robot(actions: int = 4000) -> dict:
+    """The robot simulator's real-time factor (simulated seconds per wall second; random
+    actions, with the four range sensors, the camera and the discretisation after each), and
+    the wall time of one full robot run (Fig. 8's prediction condition: training and test)."""
+    import random
+
+    from .domains import robot as dom
+    from .experiment import run_one
+    cfg, conds = _params(["figure=fig8"])
+    task = dom.RobotTask(cfg.env, "train")
+    rng = random.Random(0)
+    t = time.perf_counter()
+    for _ in range(actions):
+        if task.step(rng.randrange(4))[3]:
+            task.sim.reset()
+    dt = time.perf_counter() - t
+    cond = next(c for c in conds if c["method"] == "prediction")
+    run_one({**cond, "train_steps": 5, "steps": 5}, 0)  # compile
+    t = time.perf_counter()
+    _, summary = run_one(cond, 0)
+    return {"robot_real_time_factor": actions * task.spec.action_seconds / dt,
+            "robot_one_run_wall_s": time.perf_counter() - t,
+            "robot_one_run_actions": summary["training_actions"] + cfg.run.steps}
+
+
 def write_markdown(out: dict, path: Path) -> None:
     lines = ["# make bench", "", "Measured by `make bench` on this machine "
              f"({os.cpu_count()} cores); targets from the issues.", "",
@@ -158,6 +184,7 @@ def main() -> None:
     out["model_based_backups_per_s"] = counters[alg.BACKUPS] / dt
     out["model_based_backups_per_step"] = counters[alg.BACKUPS] / 400_000
 
+    out.update(robot())
     out.update(one_run_memory())
     out["numba_compiles_once"] = out["kernel_cache_misses"] == 0 and out["kernel_cache_hits"] > 0
     if "--skip-scaling" not in sys.argv:  # make figures skips it: it reruns a whole sweep twice

@@ -18,7 +18,11 @@ policy (best tau); G3 shared features gives no significant benefit over no trans
 errors (Fig. 6, test map 1, per learner): E1 the final cumulative reward falls as the error rate
 rises, and the drop from 0% to 1% is the largest; E2 above 10% errors convergence is slower than
 with no transfer; E3 at every error rate the cost of learning is lower than with no transfer.
-The robot (R1-R4) and network (N1-N3) claims wait for those domains.
+Robot (Fig. 8, model-based): R1 the prediction accuracy during the test is the paper's 74%
+(reproduced when the 95% interval of the mean over seeds contains 0.74); R2 prediction converges
+sooner than no transfer; R3 abstract policy (best tau) converges sooner than prediction but to a
+worse solution (lower asymptotic slope); R4 shared features does worse than no transfer, in cost
+of learning and in final cumulative reward. The network claims (N1-N3) wait for that domain.
 """
 import json
 import sys
@@ -127,6 +131,43 @@ def error_claims(summary: pd.DataFrame) -> list:
     return out
 
 
+PAPER_ACCURACY = 0.74  # Section III-B2: "only 74% accurate"
+
+
+def robot_claims(summary: pd.DataFrame) -> list:
+    """R1-R4 (Fig. 8, model-based learner). R1 is reproduced when the 95% bootstrap interval of
+    the mean prediction accuracy over seeds contains the paper's 74%."""
+    fig = summary[summary.figure == "fig8"]
+    if fig.empty:
+        return []
+    out = []
+    fig = best_variants(fig)
+    for learner in fig.learner.unique():
+        s = fig[fig.learner == learner]
+        where = {"figure": "fig8", "env": s.env.iloc[0], "learner": learner}
+        none, pred = _best(s, "no_transfer"), _best(s, "prediction")
+        sf, ap = _best(s, "shared_features"), _best(s, "abstract_policy")
+        acc = s[s.method == "prediction"].prediction_accuracy.astype(float).dropna().to_numpy()
+        mean, lo, hi = bootstrap_mean_ci(acc, N_BOOT, SEED)
+        r1 = {"metric": "prediction_accuracy", "a": "prediction", "b": "the paper's 74%",
+              "n_seeds": int(len(acc)), "mean_a": float(mean), "mean_b": PAPER_ACCURACY,
+              "difference": float(mean - PAPER_ACCURACY), "ci_low": float(lo),
+              "ci_high": float(hi),
+              "verdict": REPRODUCED if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED}
+        out.append({"claim": "R1", **where, "comparisons": [r1], "verdict": r1["verdict"]})
+        r2 = [paired(s, none, pred, "convergence_step")]
+        out.append({"claim": "R2", **where, "comparisons": r2,
+                    "verdict": combine(c["verdict"] for c in r2)})
+        r3 = [paired(s, pred, ap, "convergence_step"),
+              paired(s, pred, ap, "asymptotic_slope")]
+        out.append({"claim": "R3", **where, "comparisons": r3,
+                    "verdict": combine(c["verdict"] for c in r3)})
+        r4 = [paired(s, none, sf, m) for m in ("cost_of_learning", "final_cumulative_reward")]
+        out.append({"claim": "R4", **where, "comparisons": r4,
+                    "verdict": combine(c["verdict"] for c in r4)})
+    return out
+
+
 CLAIM_TEXT = {
     "G1": "transfer by prediction has a lower cost of learning than no transfer",
     "G2": "transfer by prediction converges sooner than no transfer, shared features and "
@@ -135,17 +176,26 @@ CLAIM_TEXT = {
     "E1": "final cumulative reward falls as the error rate rises; the 0% -> 1% drop is largest",
     "E2": "above 10% errors, convergence is slower than with no transfer",
     "E3": "at every error rate up to 30%, the cost of learning is lower than with no transfer",
+    "R1": "prediction accuracy during the test is 74%",
+    "R2": "transfer by prediction converges sooner than no transfer",
+    "R3": "abstract policy converges sooner than prediction, to a worse solution (lower "
+          "asymptotic slope)",
+    "R4": "shared features does worse than no transfer (cost of learning and final reward)",
 }
 
 
 def _fmt(c):
-    return (f"{c['a']} vs {c['b']}, {c['metric']}: {c['mean_a']:,.0f} vs {c['mean_b']:,.0f}, "
-            f"difference {c['difference']:,.0f} [{c['ci_low']:,.0f}, {c['ci_high']:,.0f}]")
+    if c["metric"] == "prediction_accuracy":  # an interval of the mean itself
+        return (f"{c['a']}, mean {c['metric']}: {c['mean_a']:.1%} [{c['ci_low']:.1%}, "
+                f"{c['ci_high']:.1%}] vs {c['b']}")
+    f = ",.3f" if c["metric"] == "asymptotic_slope" else ",.0f"
+    return (f"{c['a']} vs {c['b']}, {c['metric']}: {c['mean_a']:{f}} vs {c['mean_b']:{f}}, "
+            f"difference {c['difference']:{f}} [{c['ci_low']:{f}}, {c['ci_high']:{f}}]")
 
 
 def write(results_dir="results") -> list:
     summary = pd.read_parquet(Path(results_dir) / "summary.parquet")
-    claims = grid_claims(summary) + error_claims(summary)
+    claims = grid_claims(summary) + error_claims(summary) + robot_claims(summary)
     Path(results_dir, "claims.json").write_text(json.dumps(claims, indent=1))
     lines = ["# The paper's claims, checked", "",
              "Written by `make claims` from results/summary.parquet only (20 seeds per condition "
@@ -163,8 +213,7 @@ def write(results_dir="results") -> list:
         lines += [f"  - {_fmt(x)}: {x['verdict']}" for x in c["comparisons"]]
         if "first_drop_is_largest" in c:
             lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
-    lines += ["", "Robot (R1-R4) and network (N1-N3) claims: not yet, their domains are not "
-              "built.", ""]
+    lines += ["", "Network (N1-N3) claims: not yet, that domain is not built.", ""]
     Path(results_dir, "CLAIMS.md").write_text("\n".join(lines))
     print(f"claims -> {Path(results_dir) / 'CLAIMS.md'}, claims.json")
     return claims

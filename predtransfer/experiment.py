@@ -11,9 +11,11 @@ from pathlib import Path
 
 import numpy as np
 
+from omegaconf import DictConfig, OmegaConf
+
 from . import algorithm as alg
-from . import store
-from .envs import grid
+from . import domains, store
+from .checks import need as _need, number as _number
 from .errors import InputError
 from .learners.model_based import WEIGHT_COUNT, WEIGHT_PROBABILITY
 from .methods import METHODS, PREDICATES
@@ -30,28 +32,9 @@ RESULTS_VERSION = 3
 
 
 # ------------------------------------------------------------------------------ validation
-def _need(cond, key, problem):
-    if not cond:
-        raise InputError(key, problem)
-
-
-def _number(cfg_node, key, path, lo=None, hi=None, integer=False, lo_open=False):
-    value = cfg_node[key]
-    where = f"{path}.{key}"
-    _need(isinstance(value, (int, float)) and not isinstance(value, bool), where,
-          f"must be a number, got {value!r}")
-    if integer:
-        _need(float(value).is_integer(), where, f"must be a whole number, got {value!r}")
-    if lo is not None:
-        _need(value > lo if lo_open else value >= lo, where,
-              f"must be {'>' if lo_open else '>='} {lo}, got {value!r}")
-    if hi is not None:
-        _need(value <= hi, where, f"must be <= {hi}, got {value!r}")
-    return value
-
-
 def validate(cfg) -> None:
-    """Check every value a run will use; raise InputError naming the key. Maps are parsed too."""
+    """Check every value a run will use; raise InputError naming the key. The environment's
+    files (maps, enclosures) are loaded and checked too, by its domain."""
     run, lr, mb, me = cfg.run, cfg.learner, cfg.learner.model_based, cfg.method
     for key in ("seeds", "curve_points", "bootstrap"):
         _number(run, key, "run", lo=1, integer=True)
@@ -97,23 +80,17 @@ def validate(cfg) -> None:
     _need(nz.reward_low <= nz.reward_high, "method.noisy_prediction.reward_low",
           "must be <= reward_high")
     fig = cfg.figure
-    _need(fig.kind in ("curves", "maps"), "figure.kind", f"unknown kind {fig.kind!r}")
+    _need(fig.kind in ("curves", "maps", "enclosures"), "figure.kind", f"unknown kind {fig.kind!r}")
     for m in fig.methods:
         _need(m in FIGURE_METHODS, "figure.methods",
               f"unknown method {m!r} (known: {', '.join(FIGURE_METHODS)})")
     for learner in fig.learners:
         _need(learner in alg.LEARNERS, "figure.learners",
               f"unknown learner {learner!r} (known: {', '.join(alg.LEARNERS)})")
-    _need(cfg.env.family == "grid", "env.family", f"unknown environment family {cfg.env.family!r}")
-    for key in ("open", "wall", "lava", "goal"):
-        _number(cfg.env.rewards, key, "env.rewards")
-    for key in ("train_map", "test_map"):
-        try:
-            grid.load_map(str(cfg.env[key]))
-        except InputError as e:
-            raise InputError(f"env.{key}={e.where}", e.problem) from None
-    for name in fig.get("maps", []):
-        grid.load_map(str(name))
+    domain = domains.family(cfg.env.family)
+    _need(domain is not None, "env.family", f"unknown environment family {cfg.env.family!r} "
+          f"(known: {', '.join(domains.FAMILIES)})")
+    domain.validate(cfg)
 
 
 # ------------------------------------------------------------------------------ conditions
@@ -181,7 +158,9 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         "env_family": cfg.env.family,
         "train_map": str(cfg.env.train_map),
         "test_map": str(cfg.env.test_map),
-        "rewards": {k: float(v) for k, v in cfg.env.rewards.items()},
+        # the rest of the env config (rewards, the robot's spec...), as plain data
+        "env": {k: v for k, v in _plain(cfg.env).items()
+                if k not in ("family", "train_map", "test_map")},
         "method": method, "learner": learner, "variant": variant,
         "config_variant": cfg.variant.name,
         "params": params, "q_init": q_init, "sf_q_init": float(me.shared_features.q_init),
@@ -194,10 +173,13 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
     # so a changed value or an edited map never reuses stale results.
     hashed = {k: v for k, v in cond.items() if k not in ("n_seeds",)}
     hashed["results_version"] = RESULTS_VERSION
-    hashed["map_text"] = [grid.resolve_map_path(cond[k]).read_text()
-                          for k in ("train_map", "test_map")]
+    hashed["env_texts"] = domains.family(cond["env_family"]).env_texts(cond)
     cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]
     return cond
+
+
+def _plain(node):
+    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
 
 
 def run_id(cond: dict, seed: int) -> str:
@@ -216,39 +198,35 @@ def phase_seeds(root_seed: int, seed: int) -> tuple:
 
 
 # ----------------------------------------------------------------------------------- a run
-def _new_env_knowledge(cond, env, learner):
-    return alg.new_env_knowledge(env.next_state.shape[0], env.next_state.shape[1],
-                                 cond["q_init"], learner, cond["max_successors"],
-                                 cond["max_predecessors"])
-
-
 def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
-    """The agent-centric knowledge after the training task (the test map plays no part).
+    """(agent-centric knowledge after the training task, facts about the training).
 
-    Figs. 3-6 train the same agents (same parameters, training map and seed) before different
-    test maps, so with ``cache_dir`` the result is stored once under a hash of everything that
-    shapes it and loaded after: the paper's protocol of one trained agent meeting each test map.
-    Loading gives the very arrays training would (tested).
+    The test environment plays no part. Figs. 3-6 train the same agents (same parameters,
+    training map and seed) before different test maps, so with ``cache_dir`` the result is
+    stored once under a hash of everything that shapes it and loaded after: the paper's
+    protocol of one trained agent meeting each test map. Loading gives the very arrays training
+    would (tested).
     """
-    keyed = {k: cond[k] for k in ("rewards", "q_init", "sf_q_init", "max_successors",
+    domain = domains.family(cond["env_family"])
+    keyed = {k: cond[k] for k in ("env_family", "env", "q_init", "sf_q_init", "max_successors",
                                   "max_predecessors", "train_steps")}
     keyed.update(params=p_train._asdict(), train_seed=train_seed, version=RESULTS_VERSION,
-                 map_text=grid.resolve_map_path(cond["train_map"]).read_text())
+                 train_text=domain.env_texts(cond)[0])
     key = hashlib.sha1(json.dumps(keyed, sort_keys=True).encode()).hexdigest()[:16]
     path = Path(cache_dir) / f"{key}.npz" if cache_dir is not None else None
     if path is not None and path.exists():
         with np.load(path) as stored:
-            return alg.AgentKnowledge(**{f: stored[f] for f in alg.AgentKnowledge.FIELDS})
-    train_env = grid.compile_grid(grid.load_map(cond["train_map"]), cond["rewards"])
-    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, train_env.next_state.shape[1],
-                                 len(train_env.dims), cond["sf_q_init"])
-    alg.run_task(train_env, _new_env_knowledge(cond, train_env, p_train.learner), ak, p_train,
-                 cond["train_steps"], train_seed)
+            ak = alg.AgentKnowledge(**{f: stored[f] for f in alg.AgentKnowledge.FIELDS})
+            info = {k[len("info_"):]: stored[k].item() for k in stored.files
+                    if k.startswith("info_")}
+        return ak, info
+    ak, info = domain.train(cond, p_train, train_seed)
     if path is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
         arrays = {name: getattr(ak, name) for name in alg.AgentKnowledge.FIELDS}
+        arrays.update({f"info_{k}": np.asarray(v) for k, v in info.items()})
         store.atomic_write(path, lambda tmp: tmp.write_bytes(_npz_bytes(arrays)))
-    return ak
+    return ak, info
 
 
 def _npz_bytes(arrays: dict) -> bytes:
@@ -258,7 +236,8 @@ def _npz_bytes(arrays: dict) -> bytes:
 
 
 def run_one(cond: dict, seed: int, cache_dir=None):
-    """Train in the training map, then learn the test map; returns (test rewards, summary).
+    """Train in the training environment, then learn the test one; returns (test rewards,
+    summary).
 
     Environment-centric knowledge is cleared at the task change; agent-centric knowledge is
     kept. ``cache_dir``: where trained agents are stored for reuse (see trained_agent).
@@ -270,15 +249,14 @@ def run_one(cond: dict, seed: int, cache_dir=None):
     # map; the agent is trained as the prediction method is (which gives the predicate its
     # T_a counts), so its training is the very one of the Figs. 3-5 prediction runs.
     p_train = p._replace(oracle=False, error_rate=0.0) if p.oracle else p
-    ak = trained_agent(cond, p_train, train_seed, cache_dir)
-    test_env = grid.compile_grid(grid.load_map(cond["test_map"]), cond["rewards"])
-    rewards, counters = alg.run_task(test_env, _new_env_knowledge(cond, test_env, p.learner), ak,
-                                     p, cond["steps"], test_seed)
+    ak, info = trained_agent(cond, p_train, train_seed, cache_dir)
+    rewards, counters, extra = domains.family(cond["env_family"]).test(cond, ak, p, test_seed)
     summary = {
         "env": cond["test_map"], "seed": seed,
         "updates_per_step": counters[alg.ENV_UPDATES] / max(counters[alg.STEPS], 1),
         "predictions_per_step": counters[alg.PREDICTIONS] / max(counters[alg.STEPS], 1),
         "backups_per_step": counters[alg.BACKUPS] / max(counters[alg.STEPS], 1),
+        **info, **extra,
     }
     if len(rewards):
         summary.update(curve_metrics(rewards))

@@ -54,12 +54,11 @@ def shared_features_initialise(Q, Q_agent, s, d):
 
 
 @kernel
-def shared_features_train(Q_agent, terminal, agent_state, d, a, s2, r, alpha, gamma):
-    """Agent-centric Q-learning on real rewards over (d, a)."""
+def shared_features_train(Q_agent, terminal, d, a, s2, d2, r, alpha, gamma):
+    """Agent-centric Q-learning on real rewards over (d, a); d2 is observed in s2."""
     if terminal[s2]:
         target = r
     else:
-        d2 = agent_state[s2]
         best = Q_agent[d2, 0]
         for b in range(1, Q_agent.shape[1]):
             best = max(best, Q_agent[d2, b])

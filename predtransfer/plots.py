@@ -65,6 +65,50 @@ def draw_maps(cfg) -> None:
     _save(fig, cfg.run.results_dir, cfg.figure.name)
 
 
+# ------------------------------------------------------------------------------- Fig. 7
+def draw_enclosures(cfg) -> None:
+    """The robot's enclosures to scale: walls, beacon, start pose, the x-y discretisation and
+    the last successful trial of a trained agent (training and test tasks of seed 0)."""
+    from .domains import robot
+    from .experiment import conditions
+    cond = conditions(cfg)[0]
+    trials = robot.sample_trajectories(cond)
+    fig, axes = plt.subplots(1, len(trials), figsize=(5.2 * len(trials), 5.2))
+    for ax, (name, (enc, disc, path)) in zip(np.atleast_1d(axes), trials.items()):
+        x0, y0, x1, y1 = enc.bounds
+        for x in np.linspace(x0, x1, disc.nx + 1):
+            ax.axvline(x, color="0.88", lw=0.5, zorder=0)
+        for y in np.linspace(y0, y1, disc.ny + 1):
+            ax.axhline(y, color="0.88", lw=0.5, zorder=0)
+        for xa, ya, xb, yb in enc.walls:
+            ax.plot([xa, xb], [ya, yb], color="#1f4fbf", lw=3, solid_capstyle="round")
+        bx = enc.beacon[[0, 2]]
+        by = enc.beacon[[1, 3]]
+        ax.plot(bx, by, color="#2ca02c", lw=7, solid_capstyle="butt", label="beacon")
+        sx, sy, heading = enc.start
+        radius = float(cfg.env.robot.radius)
+        ax.add_patch(plt.Circle((sx, sy), radius, fill=False, color="black", lw=1))
+        ax.arrow(sx, sy, 1.4 * radius * np.cos(heading), 1.4 * radius * np.sin(heading),
+                 head_width=0.06, color="black", length_includes_head=True)
+        xy = np.array(path)
+        ax.plot(xy[:, 0], xy[:, 1], color="tab:red", lw=1.2, alpha=0.85,
+                label=f"last successful trial ({len(xy) - 1} actions)")
+        ax.set_xlim(x0 - 0.1, x1 + 0.1)
+        ax.set_ylim(y0 - 0.1, y1 + 0.1)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_title({"train": "training enclosure", "test": "test enclosure"}.get(name, name))
+        # in the corner the L cuts away, clear of the walls
+        ax.legend(fontsize=7, loc="center", bbox_to_anchor=(0.75 * x1 + 0.25 * x0,
+                                                             0.75 * y1 + 0.25 * y0),
+                  bbox_transform=ax.transData)
+    fig.suptitle(f"{cfg.figure.title} — {disc.nx} x {disc.ny} cells, trained agent: "
+                 f"{condition_label(cond['method'], cond['variant'])}, seed 0")
+    fig.tight_layout()
+    _save(fig, cfg.run.results_dir, cfg.figure.name)
+
+
 # ----------------------------------------------------------------------- curve figures
 def best_variants(summary: pd.DataFrame) -> pd.DataFrame:
     """Keep one variant of abstract policy per learner: the highest mean final reward (the
@@ -107,6 +151,9 @@ def draw_figure(results_dir, figure: str) -> None:
     curves = store.load_curves(directory)
     config = store.manifest_config(directory)
     T = int(config["run"]["steps"])
+    # the robot's curves are read in simulated seconds: x = step * seconds per action
+    x_per_step = float(config["figure"].get("x_per_step", 1.0))
+    x_label = config["figure"].get("x_label", "steps in the test environment")
     n = int(config["run"]["curve_points"])
     full_grid = np.unique(np.linspace(0, T, n + 1).round().astype(int))
     early_grid = np.unique(np.linspace(0, max(T // 10, 1), n + 1).round().astype(int))
@@ -131,7 +178,7 @@ def draw_figure(results_dir, figure: str) -> None:
                                                         values="cumulative_reward")
                 mean, lo, hi = bootstrap_mean_ci(sel.to_numpy(), config["run"]["bootstrap"],
                                                  BOOTSTRAP_SEED)
-                x = sel.columns.to_numpy()
+                x = sel.columns.to_numpy() * x_per_step
                 dashed = method == "no_transfer"  # drawn on top, so a method equal to it shows
                 ax.plot(x, mean, color=colour, lw=1.4, label=label, ls="--" if dashed else "-",
                         zorder=3 if dashed else 2)
@@ -140,7 +187,7 @@ def draw_figure(results_dir, figure: str) -> None:
                         & (summary.variant == variant)]
             early_end = max(early_end, 3 * float(s.step_of_minimum.median()))
         early_end = float(np.clip(early_end, T / 100, T / 10))
-        ax_early.set_xlim(0, early_end)
+        ax_early.set_xlim(0, early_end * x_per_step)
         c_early = curves[(curves.learner == learner) & (curves.step <= early_end)]
         if len(c_early):
             means = c_early.groupby(["method", "variant", "step"]).cumulative_reward.mean()
@@ -151,7 +198,7 @@ def draw_figure(results_dir, figure: str) -> None:
         ax_early.set_title("early phase: the minimum is the cost of learning")
         for ax in (ax_full, ax_early):
             ax.axhline(0, color="grey", lw=0.6, ls=":")
-            ax.set_xlabel("steps in the test environment")
+            ax.set_xlabel(x_label)
             ax.set_ylabel("cumulative reward")
             ax.grid(alpha=0.3)
         ax_full.legend(fontsize=8, loc="upper left")

@@ -20,7 +20,11 @@ CONDITION_COLUMNS = ["figure", "env", "method", "learner", "variant", "config_va
 SUMMARY_COLUMNS = CONDITION_COLUMNS + [
     "seed", "cost_of_learning", "step_of_minimum", "zero_crossing_step", "convergence_step",
     "asymptotic_slope", "final_cumulative_reward", "updates_per_step", "predictions_per_step",
-    "backups_per_step", "wall_seconds", "config_hash", "git_commit", "run_id"]
+    "backups_per_step",
+    # robot (Section III-B): length of training, beacon touches in training and test, and the
+    # accuracy of the predictions made in the test
+    "training_actions", "training_solves", "test_solves", "prediction_accuracy",
+    "wall_seconds", "config_hash", "git_commit", "run_id"]
 
 
 def git_commit() -> str:

@@ -27,9 +27,11 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
     s, n_actions, transferred = int(test1.start), 4, 0
     for t in range(3000):
         before = counters.copy()
-        a = alg.choose(test1, ek, ak, p, p.learner, p.method, p.oracle, s, t, counters)
+        d = test1.agent_state[s]
+        a = alg.choose(test1, ek, ak, p, p.learner, p.method, p.oracle, s, d, t, counters)
         s2, r = test1.next_state[s, a], test1.reward[s, a]
-        alg.learn(test1, ek, ak, p, p.learner, p.method, s, a, s2, r, counters)
+        alg.learn(test1, ek, ak, p, p.learner, p.method, s, d, a, s2, s2, test1.agent_state[s2],
+                  r, counters)
         step = counters - before
         assert 1 <= step[alg.ENV_UPDATES] <= 1 + n_actions
         assert step[alg.PREDICATE_EVALS] == n_actions

@@ -40,3 +40,20 @@ def test_verdicts_follow_the_stated_rule():
     assert out["G1"]["comparisons"][0]["difference"] == pytest.approx(-200)
     assert out["G2"]["verdict"] == claims.INCONCLUSIVE  # equal convergence: interval spans 0
     assert out["G3"]["verdict"] == claims.NOT_REPRODUCED
+
+
+def test_robot_verdicts_follow_the_stated_rule():
+    zero = {"no_transfer": 0, "shared_features": 0, "abstract_policy": 0, "prediction": 0}
+    s = _summary({**zero, "shared_features": -100}, {**zero, "no_transfer": 500,
+                                                     "abstract_policy": -500}, zero)
+    s["figure"], s["env"] = "fig8", "test"
+    s["asymptotic_slope"] = np.where(s.method == "abstract_policy", 0.0, 0.2)
+    s["prediction_accuracy"] = np.where(s.method == "prediction", 0.74 + 0.01 * (s.seed % 3 - 1),
+                                        np.nan)
+    out = {c["claim"]: c for c in claims.robot_claims(s)}
+    assert out["R1"]["verdict"] == claims.REPRODUCED            # 73-75% around 74%
+    assert out["R2"]["verdict"] == claims.REPRODUCED            # 500 steps sooner
+    assert out["R3"]["verdict"] == claims.REPRODUCED            # sooner still, lower slope
+    assert out["R4"]["verdict"] == claims.INCONCLUSIVE          # worse cost, equal final reward
+    s["prediction_accuracy"] -= 0.2
+    assert claims.robot_claims(s)[0]["verdict"] == claims.NOT_REPRODUCED

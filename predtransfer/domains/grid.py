@@ -1,0 +1,44 @@
+"""Grid world navigation (Section III-A) in the experiment protocol: tables, one kernel call
+per task."""
+from .. import algorithm as alg
+from ..envs import grid
+from ..errors import InputError
+from ..checks import number
+from . import new_env_knowledge
+
+
+def validate(cfg) -> None:
+    for key in ("open", "wall", "lava", "goal"):
+        number(cfg.env.rewards, key, "env.rewards")
+    for key in ("train_map", "test_map"):
+        try:
+            grid.load_map(str(cfg.env[key]))
+        except InputError as e:
+            raise InputError(f"env.{key}={e.where}", e.problem) from None
+    for name in cfg.figure.get("maps", []):
+        grid.load_map(str(name))
+
+
+def env_texts(cond) -> list:
+    return [grid.resolve_map_path(cond[k]).read_text() for k in ("train_map", "test_map")]
+
+
+def _compile(cond, name):
+    return grid.compile_grid(grid.load_map(name), cond["env"]["rewards"])
+
+
+def train(cond, p, seed):
+    """The training task; returns (agent-centric knowledge, facts about the training)."""
+    env = _compile(cond, cond["train_map"])
+    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, env.next_state.shape[1], len(env.dims),
+                                 cond["sf_q_init"])
+    ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
+    alg.run_task(env, ek, ak, p, cond["train_steps"], seed)
+    return ak, {}
+
+
+def test(cond, ak, p, seed):
+    env = _compile(cond, cond["test_map"])
+    ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
+    rewards, counters = alg.run_task(env, ek, ak, p, cond["steps"], seed)
+    return rewards, counters, {}
