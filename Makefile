@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
-FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8
+FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8,fig9
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 
 .PHONY: figures plots claims test bench clean-results setup
@@ -18,7 +18,7 @@ $(STAMP): requirements.lock pyproject.toml
 	$(PY) -m pip install -q --no-deps -e .
 	touch $(STAMP)
 
-# Every figure (grid world, robot): runs what is not stored yet, draws everything, and measures
+# Every figure (grid world, robot, network): runs what is not stored yet, draws everything, and measures
 # the kernels (results/bench.json).
 figures: $(STAMP)
 # One Hydra multirun: one process, so kernels load and joblib workers start once. Each figure

@@ -20,8 +20,9 @@ one loop and one learner.
 Parts:
 - L_e, the environment-centric learner: Q-learning (eq. 2) or model-based RL with prioritized
   sweeping (eq. 4), over ``EnvKnowledge``, cleared at each task change;
-- L_a, the agent-centric learner: the predictor of learners/predictor.py over
-  ``AgentKnowledge``, kept across tasks;
+- L_a, the agent-centric learner: the tabular predictor of learners/predictor.py, or the
+  feed-forward network of learners/mlp.py (the network domain), over ``AgentKnowledge``, kept
+  across tasks;
 - Psi, the knowledge transfer predicate (methods.py).
 """
 import functools
@@ -30,6 +31,7 @@ from collections import namedtuple  # Params: scalars only, no reference counts
 import numpy as np
 from numba.experimental import structref
 
+from .learners import mlp
 from .learners import model_based as mb
 from .learners import predictor as pred
 from .learners.q_learning import epsilon_greedy, q_update
@@ -40,6 +42,9 @@ from .jit import State, StateType, define_state, inline_kernel, kernel
 
 Q_LEARNING, MODEL_BASED = 0, 1
 LEARNERS = {"q_learning": Q_LEARNING, "model_based": MODEL_BASED}
+# The agent-centric predictor, a compile-time constant of the kernels: the tabular predictor,
+# Fig. 6's noisy perfect predictor, or the feed-forward network (Section III-C).
+PREDICT_TABLE, PREDICT_ORACLE, PREDICT_MLP = 0, 1, 2
 
 # Counters of Algorithm 1's work, summed over a task (the invariants of Section II).
 ENV_UPDATES, PREDICATE_EVALS, PREDICTIONS, BACKUPS, STEPS, AGENT_TRAINING = range(6)
@@ -73,12 +78,15 @@ class AgentKnowledge(State):
     """Agent-centric knowledge, kept across task changes."""
 
     FIELDS = (
-        "T_a",            # int64[nD, nA] experience of <d, a>
-        "delta",          # float64[nD, nA, k] predicted change of each state variable
-        "r_hat",          # float64[nD, nA] predicted reward
-        "Q_agent",        # float64[nD, nA] shared features: agent-centric action values
-        "abstract_mask",  # int64[nD] abstract policy: bit a set if a was greedy for d before
-        "scratch",        # int64[k] work space of the predictor
+        # indexed by the agent-centric pair of (d, a), env.pair[d, a] (nP pairs):
+        "T_a",              # int64[nP] experience of the pair
+        "delta",            # float64[nP, k] predicted change of each state variable
+        "r_hat",            # float64[nP] predicted reward
+        "Q_agent",          # float64[nP] shared features: agent-centric action values
+        "abstract_greedy",  # int64[nP] abstract policy: 1 if the pair's action was greedy before
+        "scratch",          # int64[k] work space of the predictor
+        # the feed-forward predictor (learners/mlp.py; zero-size unless it is used)
+        "mlp_w1", "mlp_b1", "mlp_w2", "mlp_b2", "mlp_x", "mlp_y", "mlp_count",
     )
 
 
@@ -90,6 +98,7 @@ Params = namedtuple("Params", [
     "max_backups", "theta", "ps_weight",
     "method", "predicate", "t_a", "t_e",
     "predictor_alpha", "sample_mean",
+    "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
     "oracle", "error_rate", "error_radius", "error_r_low", "error_r_high",
     "sf_alpha", "sf_gamma", "sf_visits", "tau",
 ])
@@ -116,39 +125,52 @@ def update_learner(env, ek, p, learner, s, a, s2, r, real, counters):
 
 
 @inline_kernel
-def agent_centric_predict(env, ak, p, oracle, s, d, a):
-    """L_a(s, d, a) -> <s'^, r^>: the learned predictor, or the oracle with errors (Fig. 6)."""
-    if oracle:
+def agent_centric_predict(env, ak, p, predictor, s, d, a):
+    """L_a(s, d, a) -> <s'^, r^>: the learned tabular predictor, the oracle with errors
+    (Fig. 6), or the network's reward predictor (whose next state is known a priori)."""
+    if predictor == PREDICT_ORACLE:
         return pred.oracle_predict(env, ak, s, a, p.error_rate, p.error_radius, p.error_r_low,
                                    p.error_r_high)
+    if predictor == PREDICT_MLP:
+        return env.next_state[s, a], mlp.predict(ak, env.features[d, a])
     return pred.predict(env, ak, s, d, a)
+
+
+@inline_kernel
+def agent_centric_experience(env, ak, predictor, d, a):
+    """T_a of the predicate: the pair's experience, or for the network predictor the number of
+    transitions it has been trained on."""
+    if predictor == PREDICT_MLP:
+        return ak.mlp_count[1]
+    return ak.T_a[env.pair[d, a]]
 
 
 # ----------------------------------------------------------------------------- Algorithm 1
 @inline_kernel
-def choose(env, ek, ak, p, learner, method, oracle, s, d, t, counters):
+def choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters):
     """In the observed states s and d, transfer knowledge and select the action a' to execute."""
     n_actions = ek.Q.shape[1]
     if method == PREDICTION:
         for a in range(n_actions):
             counters[PREDICATE_EVALS] += 1
-            if knowledge_transfer_predicate(p.predicate, ak.T_a[d, a], ek.T_e[s, a],
-                                            ek.visits[s], t, p.t_a, p.t_e):
-                s_hat, r_hat = agent_centric_predict(env, ak, p, oracle, s, d, a)
+            if knowledge_transfer_predicate(p.predicate,
+                                            agent_centric_experience(env, ak, predictor, d, a),
+                                            ek.T_e[s, a], ek.visits[s], t, p.t_a, p.t_e):
+                s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
                 counters[PREDICTIONS] += 1
                 update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)
     elif method == SHARED_FEATURES:
         if ek.visits[s] < p.sf_visits:
-            shared_features_initialise(ek.Q, ak.Q_agent, s, d)
+            shared_features_initialise(ek.Q, ak.Q_agent, env.pair, s, d)
     elif method == ABSTRACT_POLICY:
-        a = abstract_policy_action(ak.abstract_mask, d, t, p.tau)
+        a = abstract_policy_action(ak.abstract_greedy, env.pair, d, t, p.tau)
         if a >= 0:
             return a
     return epsilon_greedy(ek.Q, s, p.epsilon, p.random_ties)
 
 
 @inline_kernel
-def learn(env, ek, ak, p, learner, method, s, d, a, s2, s2_seen, d2, r, counters):
+def learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2_seen, d2, r, counters):
     """Update L_e with the real transition <s, a, s2, r> and train the agent-centric system.
 
     ``s2_seen`` is the state the agent observed after acting, what L_a learns to predict: s2
@@ -161,10 +183,13 @@ def learn(env, ek, ak, p, learner, method, s, d, a, s2, s2_seen, d2, r, counters
     counters[STEPS] += 1
     if method == PREDICTION:
         counters[AGENT_TRAINING] += 1
-        pred.train(env, ak, s, d, a, s2_seen, r, p.predictor_alpha, p.sample_mean)
+        if predictor == PREDICT_MLP:
+            mlp.observe(ak, env.features[d, a], r, p.mlp_retrain_every, p.mlp_epochs, p.mlp_rate)
+        else:
+            pred.train(env, ak, s, d, a, s2_seen, r, p.predictor_alpha, p.sample_mean)
     elif method == SHARED_FEATURES:
         counters[AGENT_TRAINING] += 1
-        shared_features_train(ak.Q_agent, env.terminal, d, a, s2, d2, r, p.sf_alpha,
+        shared_features_train(ak.Q_agent, env.pair, env.terminal, d, a, s2, d2, r, p.sf_alpha,
                               p.sf_gamma)
 
 
@@ -178,14 +203,15 @@ def seed_kernels(seed):
 def end_task(env, ek, ak, method):
     """Task change: the abstract policy adds this task's greedy actions to its sets."""
     if method == ABSTRACT_POLICY:
-        abstract_policy_learn(ak.abstract_mask, ek.Q, ek.visits, env.terminal, env.agent_state)
+        abstract_policy_learn(ak.abstract_greedy, env.pair, ek.Q, ek.visits, env.terminal,
+                              env.agent_state)
 
 
 @functools.lru_cache(maxsize=None)
-def task_kernel(learner, method, oracle):
+def task_kernel(learner, method, predictor):
     """Algorithm 1's loop over one task (a TabularEnv), compiled for one combination of parts.
 
-    ``learner``, ``method`` and ``oracle`` (the Fig. 6 predictor) are closure constants, so
+    ``learner``, ``method`` and ``predictor`` are closure constants, so
     each combination gets machine code with the other parts' branches folded away: code left
     in a branch that is never taken slowed the loop several times over. numba caches each
     closure on disk by its constants.
@@ -197,11 +223,11 @@ def task_kernel(learner, method, oracle):
         s = env.start
         for t in range(n_steps):
             d = env.agent_state[s]
-            a = choose(env, ek, ak, p, learner, method, oracle, s, d, t, counters)
+            a = choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters)
             s2 = env.next_state[s, a]
             r = env.reward[s, a]
-            learn(env, ek, ak, p, learner, method, s, d, a, s2, s2, env.agent_state[s2], r,
-                  counters)
+            learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2,
+                  env.agent_state[s2], r, counters)
             rewards[t] = r
             s = env.start if env.terminal[s2] else s2
         end_task(env, ek, ak, method)
@@ -225,11 +251,12 @@ def step_kernels(learner, method):
     @kernel
     def act(env, ek, ak, p, s, d, t, counters):
         env.agent_state[s] = d
-        return choose(env, ek, ak, p, learner, method, False, s, d, t, counters)
+        return choose(env, ek, ak, p, learner, method, PREDICT_TABLE, s, d, t, counters)
 
     @kernel
     def observe(env, ek, ak, p, s, d, a, s2, s2_seen, d2, r, counters):
-        learn(env, ek, ak, p, learner, method, s, d, a, s2, s2_seen, d2, r, counters)
+        learn(env, ek, ak, p, learner, method, PREDICT_TABLE, s, d, a, s2, s2_seen, d2, r,
+              counters)
 
     @kernel
     def predicted(env, ak, s, d, a):
@@ -262,16 +289,30 @@ def new_env_knowledge(n_states, n_actions, q_init, learner, max_successors=16,
     )
 
 
-def new_agent_knowledge(n_agent_states, n_actions, n_state_vars, sf_q_init):
-    """Fresh agent-centric knowledge (kept across task changes)."""
+def new_agent_knowledge(n_pairs, n_state_vars, sf_q_init, mlp_weights=None, history=0):
+    """Fresh agent-centric knowledge (kept across task changes) over ``n_pairs`` agent-centric
+    pairs; ``mlp_weights`` (learners/mlp.initial_weights) and ``history`` for the network
+    predictor."""
+    if mlp_weights is None:
+        mlp_weights = mlp.initial_weights(0, 0, 0)
+    n_features = mlp_weights["mlp_w1"].shape[0]
     return AgentKnowledge(
-        T_a=np.zeros((n_agent_states, n_actions), np.int64),
-        delta=np.zeros((n_agent_states, n_actions, n_state_vars)),
-        r_hat=np.zeros((n_agent_states, n_actions)),
-        Q_agent=np.full((n_agent_states, n_actions), float(sf_q_init)),
-        abstract_mask=np.zeros(n_agent_states, np.int64),
+        T_a=np.zeros(n_pairs, np.int64),
+        delta=np.zeros((n_pairs, n_state_vars)),
+        r_hat=np.zeros(n_pairs),
+        Q_agent=np.full(n_pairs, float(sf_q_init)),
+        abstract_greedy=np.zeros(n_pairs, np.int64),
         scratch=np.zeros(n_state_vars, np.int64),
+        **mlp_weights,
+        mlp_x=np.zeros((history, n_features)),
+        mlp_y=np.zeros(history),
+        mlp_count=np.zeros(2, np.int64),
     )
+
+
+def kernel_predictor(p) -> int:
+    """The predictor constant the kernels are compiled for, from a run's Params."""
+    return PREDICT_ORACLE if p.oracle else int(p.predictor_kind)
 
 
 def run_task(env, ek, ak, p, n_steps, seed):
@@ -284,6 +325,6 @@ def run_task(env, ek, ak, p, n_steps, seed):
         raise ValueError("environment-centric knowledge does not match the environment")
     rewards = np.zeros(n_steps)
     counters = np.zeros(N_COUNTERS, np.int64)
-    kernel = task_kernel(int(p.learner), int(p.method), bool(p.oracle))
+    kernel = task_kernel(int(p.learner), int(p.method), kernel_predictor(p))
     kernel(env, ek, ak, p, np.int64(n_steps), np.int64(seed), rewards, counters)
     return rewards, counters

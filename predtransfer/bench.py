@@ -1,4 +1,4 @@
-"""``make bench``: the speed and memory figures of the grid study and the robot, written to results/bench.json
+"""``make bench``: the speed and memory figures of the grid study, the robot and the network, written to results/bench.json
 and results/BENCH.md. ``--skip-scaling`` leaves out the joblib scaling (one figure sweep run
 with 1 and then 2 jobs, about 35 s), as ``make figures`` does.
 
@@ -43,7 +43,7 @@ def _timed_task(env, p, steps, ak=None, repeats=3):
     best, counters = np.inf, None
     for _ in range(repeats):
         ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
-        ak_run = ak if ak is not None else alg.new_agent_knowledge(grid.N_AGENT_STATES, 4, 2, 10.0)
+        ak_run = ak if ak is not None else alg.new_agent_knowledge(grid.N_AGENT_STATES * 4, 2, 10.0)
         t = time.perf_counter()
         _, counters = alg.run_task(env, ek, ak_run, p, steps, 1)
         best = min(best, time.perf_counter() - t)
@@ -51,7 +51,7 @@ def _timed_task(env, p, steps, ak=None, repeats=3):
 
 
 def _trained(train_env, p, steps=400000):
-    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, 4, 2, 10.0)
+    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES * 4, 2, 10.0)
     ek = alg.new_env_knowledge(train_env.next_state.shape[0], 4, 10.0, p.learner)
     alg.run_task(train_env, ek, ak, p, steps, 1)
     return ak
@@ -70,8 +70,8 @@ def one_run_memory(learner="model_based", method="prediction") -> dict:
             "base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss; "
             "t = time.perf_counter(); "
             "experiment.run_one(c, 0); dt = time.perf_counter() - t; "
-            "from predtransfer.algorithm import task_kernel; "
-            "k = task_kernel(c['params']['learner'], c['params']['method'], c['params']['oracle']); "
+            "from predtransfer import algorithm as alg; from predtransfer.algorithm import task_kernel; "
+            "k = task_kernel(c['params']['learner'], c['params']['method'], alg.kernel_predictor(alg.Params(**c['params']))); "
             "print(base, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, dt, "
             "sum(k.stats.cache_hits.values()), sum(k.stats.cache_misses.values()))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
@@ -137,6 +137,27 @@ def robot(actions: int = 4000) -> dict:
             "robot_one_run_actions": summary["training_actions"] + cfg.run.steps}
 
 
+def network() -> dict:
+    """Transmissions per second of each Fig. 9 method over a full run (500,000 transmissions;
+    compilation excluded), the prediction method with its feed-forward predictor (5 network
+    evaluations per step and a retraining every 1000 steps), the others without one."""
+    from .domains import network as dom
+    _, conds = _params(["figure=fig9"])
+    out = {}
+    for cond in conds:
+        if cond["method"] == "abstract_policy" and cond["variant"] != "tau=10000":
+            continue
+        p = alg.Params(**cond["params"])
+        ak, _ = dom.train({**cond, "steps": 5}, p, 0)
+        dom.test({**cond, "steps": 5}, ak, p, 1)  # compile
+        ak, _ = dom.train(cond, p, 0)
+        t = time.perf_counter()
+        dom.test(cond, ak, p, 1)
+        out[f"network_{cond['method']}_transmissions_per_s"] = \
+            cond["steps"] / (time.perf_counter() - t)
+    return out
+
+
 def write_markdown(out: dict, path: Path) -> None:
     lines = ["# make bench", "", "Measured by `make bench` on this machine "
              f"({os.cpu_count()} cores); targets from the issues.", "",
@@ -185,6 +206,7 @@ def main() -> None:
     out["model_based_backups_per_step"] = counters[alg.BACKUPS] / 400_000
 
     out.update(robot())
+    out.update(network())
     out.update(one_run_memory())
     out["numba_compiles_once"] = out["kernel_cache_misses"] == 0 and out["kernel_cache_hits"] > 0
     if "--skip-scaling" not in sys.argv:  # make figures skips it: it reruns a whole sweep twice

@@ -22,7 +22,9 @@ Robot (Fig. 8, model-based): R1 the prediction accuracy during the test is the p
 (reproduced when the 95% interval of the mean over seeds contains 0.74); R2 prediction converges
 sooner than no transfer; R3 abstract policy (best tau) converges sooner than prediction but to a
 worse solution (lower asymptotic slope); R4 shared features does worse than no transfer, in cost
-of learning and in final cumulative reward. The network claims (N1-N3) wait for that domain.
+of learning and in final cumulative reward. Network (Fig. 9, Q-learning): N1 shared features
+improves on no transfer and N2 abstract policy improves on shared features (final cumulative
+reward); N3 prediction converges sooner than each of the other three.
 """
 import json
 import sys
@@ -79,55 +81,55 @@ def _best(summary, method):
     return {"method": method, "variant": rows.variant.iloc[0]}
 
 
+def _by_learner(summary, figure):
+    """(rows, where, the shown variant of each method) for each learner of a figure's runs."""
+    fig = summary[summary.figure == figure]
+    if fig.empty:
+        return
+    fig = best_variants(fig)
+    for learner in fig.learner.unique():
+        s = fig[fig.learner == learner]
+        yield s, {"figure": figure, "env": s.env.iloc[0], "learner": learner}, {
+            m: _best(s, m) for m in s.method.unique()}
+
+
+def _claim(name, where, comparisons, verdict=None, **extra) -> dict:
+    """A claim's record; its verdict combines its comparisons' unless given."""
+    return {"claim": name, **where, "comparisons": comparisons, **extra,
+            "verdict": verdict or combine(c["verdict"] for c in comparisons)}
+
+
 def grid_claims(summary: pd.DataFrame) -> list:
     out = []
     for figure in ("fig3", "fig4", "fig5"):
-        fig = summary[summary.figure == figure]
-        if fig.empty:
-            continue
-        fig = best_variants(fig)
-        for learner in fig.learner.unique():
-            s = fig[fig.learner == learner]
-            where = {"figure": figure, "env": s.env.iloc[0], "learner": learner}
-            none, pred = _best(s, "no_transfer"), _best(s, "prediction")
-            sf, ap = _best(s, "shared_features"), _best(s, "abstract_policy")
-            g1 = [paired(s, pred, none, "cost_of_learning")]
-            out.append({"claim": "G1", **where, "comparisons": g1, "verdict": combine(
-                c["verdict"] for c in g1)})
-            g2 = [paired(s, other, pred, "convergence_step") for other in (none, sf, ap)]
-            out.append({"claim": "G2", **where, "comparisons": g2, "verdict": combine(
-                c["verdict"] for c in g2)})
-            g3 = [paired(s, sf, none, m) for m in ("cost_of_learning", "final_cumulative_reward")]
+        for s, where, m in _by_learner(summary, figure):
+            none, pred = m["no_transfer"], m["prediction"]
+            sf, ap = m["shared_features"], m["abstract_policy"]
+            out.append(_claim("G1", where, [paired(s, pred, none, "cost_of_learning")]))
+            out.append(_claim("G2", where, [paired(s, other, pred, "convergence_step")
+                                            for other in (none, sf, ap)]))
+            g3 = [paired(s, sf, none, k) for k in ("cost_of_learning", "final_cumulative_reward")]
             benefit = any(c["verdict"] == REPRODUCED for c in g3)
-            out.append({"claim": "G3", **where, "comparisons": g3,
-                        "verdict": NOT_REPRODUCED if benefit else REPRODUCED})
+            out.append(_claim("G3", where, g3,
+                              verdict=NOT_REPRODUCED if benefit else REPRODUCED))
     return out
 
 
 def error_claims(summary: pd.DataFrame) -> list:
-    fig = summary[summary.figure == "fig6"]
     out = []
-    for learner in fig.learner.unique():
-        s = fig[fig.learner == learner]
-        where = {"figure": "fig6", "env": s.env.iloc[0], "learner": learner}
-        none = {"method": "no_transfer"}
-        rates = sorted(s[s.method == "noisy_prediction"].variant.unique(),
-                       key=error_rate_of)
+    for s, where, m in _by_learner(summary, "fig6"):
+        none = m["no_transfer"]
+        rates = sorted(s[s.method == "noisy_prediction"].variant.unique(), key=error_rate_of)
         noisy = [{"method": "noisy_prediction", "variant": v} for v in rates]
         # E1: each step up in the error rate lowers the final reward; the 0 -> 1% drop is largest
         falls = [paired(s, lo, hi, "final_cumulative_reward") for lo, hi in zip(noisy, noisy[1:])]
         drops = [c["difference"] for c in falls]
         largest = bool(drops) and int(np.argmax(drops)) == 0
         e1 = combine([c["verdict"] for c in falls] + [REPRODUCED if largest else NOT_REPRODUCED])
-        out.append({"claim": "E1", **where, "comparisons": falls,
-                    "first_drop_is_largest": largest, "verdict": e1})
+        out.append(_claim("E1", where, falls, verdict=e1, first_drop_is_largest=largest))
         above = [n for n in noisy if error_rate_of(n["variant"]) > 10]
-        e2 = [paired(s, n, none, "convergence_step") for n in above]
-        out.append({"claim": "E2", **where, "comparisons": e2,
-                    "verdict": combine(c["verdict"] for c in e2)})
-        e3 = [paired(s, n, none, "cost_of_learning") for n in noisy]
-        out.append({"claim": "E3", **where, "comparisons": e3,
-                    "verdict": combine(c["verdict"] for c in e3)})
+        out.append(_claim("E2", where, [paired(s, n, none, "convergence_step") for n in above]))
+        out.append(_claim("E3", where, [paired(s, n, none, "cost_of_learning") for n in noisy]))
     return out
 
 
@@ -137,16 +139,10 @@ PAPER_ACCURACY = 0.74  # Section III-B2: "only 74% accurate"
 def robot_claims(summary: pd.DataFrame) -> list:
     """R1-R4 (Fig. 8, model-based learner). R1 is reproduced when the 95% bootstrap interval of
     the mean prediction accuracy over seeds contains the paper's 74%."""
-    fig = summary[summary.figure == "fig8"]
-    if fig.empty:
-        return []
     out = []
-    fig = best_variants(fig)
-    for learner in fig.learner.unique():
-        s = fig[fig.learner == learner]
-        where = {"figure": "fig8", "env": s.env.iloc[0], "learner": learner}
-        none, pred = _best(s, "no_transfer"), _best(s, "prediction")
-        sf, ap = _best(s, "shared_features"), _best(s, "abstract_policy")
+    for s, where, m in _by_learner(summary, "fig8"):
+        none, pred = m["no_transfer"], m["prediction"]
+        sf, ap = m["shared_features"], m["abstract_policy"]
         acc = s[s.method == "prediction"].prediction_accuracy.astype(float).dropna().to_numpy()
         mean, lo, hi = bootstrap_mean_ci(acc, N_BOOT, SEED)
         r1 = {"metric": "prediction_accuracy", "a": "prediction", "b": "the paper's 74%",
@@ -154,17 +150,25 @@ def robot_claims(summary: pd.DataFrame) -> list:
               "difference": float(mean - PAPER_ACCURACY), "ci_low": float(lo),
               "ci_high": float(hi),
               "verdict": REPRODUCED if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED}
-        out.append({"claim": "R1", **where, "comparisons": [r1], "verdict": r1["verdict"]})
-        r2 = [paired(s, none, pred, "convergence_step")]
-        out.append({"claim": "R2", **where, "comparisons": r2,
-                    "verdict": combine(c["verdict"] for c in r2)})
-        r3 = [paired(s, pred, ap, "convergence_step"),
-              paired(s, pred, ap, "asymptotic_slope")]
-        out.append({"claim": "R3", **where, "comparisons": r3,
-                    "verdict": combine(c["verdict"] for c in r3)})
-        r4 = [paired(s, none, sf, m) for m in ("cost_of_learning", "final_cumulative_reward")]
-        out.append({"claim": "R4", **where, "comparisons": r4,
-                    "verdict": combine(c["verdict"] for c in r4)})
+        out.append(_claim("R1", where, [r1]))
+        out.append(_claim("R2", where, [paired(s, none, pred, "convergence_step")]))
+        out.append(_claim("R3", where, [paired(s, pred, ap, "convergence_step"),
+                                        paired(s, pred, ap, "asymptotic_slope")]))
+        out.append(_claim("R4", where, [paired(s, none, sf, k) for k in
+                                        ("cost_of_learning", "final_cumulative_reward")]))
+    return out
+
+
+def network_claims(summary: pd.DataFrame) -> list:
+    """N1-N3 (Fig. 9, Q-learning): "improves" is read as a higher final cumulative reward."""
+    out = []
+    for s, where, m in _by_learner(summary, "fig9"):
+        none, pred = m["no_transfer"], m["prediction"]
+        sf, ap = m["shared_features"], m["abstract_policy"]
+        out.append(_claim("N1", where, [paired(s, sf, none, "final_cumulative_reward")]))
+        out.append(_claim("N2", where, [paired(s, ap, sf, "final_cumulative_reward")]))
+        out.append(_claim("N3", where, [paired(s, other, pred, "convergence_step")
+                                        for other in (none, sf, ap)]))
     return out
 
 
@@ -181,6 +185,9 @@ CLAIM_TEXT = {
     "R3": "abstract policy converges sooner than prediction, to a worse solution (lower "
           "asymptotic slope)",
     "R4": "shared features does worse than no transfer (cost of learning and final reward)",
+    "N1": "shared features improves on no transfer (final cumulative reward)",
+    "N2": "abstract policy improves further, on shared features (final cumulative reward)",
+    "N3": "transfer by prediction converges fastest",
 }
 
 
@@ -195,7 +202,8 @@ def _fmt(c):
 
 def write(results_dir="results") -> list:
     summary = pd.read_parquet(Path(results_dir) / "summary.parquet")
-    claims = grid_claims(summary) + error_claims(summary) + robot_claims(summary)
+    claims = (grid_claims(summary) + error_claims(summary) + robot_claims(summary)
+              + network_claims(summary))
     Path(results_dir, "claims.json").write_text(json.dumps(claims, indent=1))
     lines = ["# The paper's claims, checked", "",
              "Written by `make claims` from results/summary.parquet only (20 seeds per condition "
@@ -213,7 +221,7 @@ def write(results_dir="results") -> list:
         lines += [f"  - {_fmt(x)}: {x['verdict']}" for x in c["comparisons"]]
         if "first_drop_is_largest" in c:
             lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
-    lines += ["", "Network (N1-N3) claims: not yet, that domain is not built.", ""]
+    lines.append("")
     Path(results_dir, "CLAIMS.md").write_text("\n".join(lines))
     print(f"claims -> {Path(results_dir) / 'CLAIMS.md'}, claims.json")
     return claims

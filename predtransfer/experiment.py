@@ -24,7 +24,7 @@ from .metrics import curve_metrics
 # Methods a figure may name: the four of the paper, plus Fig. 6's perfect-but-noisy predictor.
 FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "prediction",
                   "noisy_prediction")
-PREDICTORS = ("q_gamma0", "sample_mean")
+PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
 PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
 # Part of every run's hash: bump it when what a stored run holds changes meaning (a metric's
 # definition, the curve format), so older stored runs are recomputed, not reused.
@@ -65,6 +65,9 @@ def validate(cfg) -> None:
     for name in alg.LEARNERS:
         _number(pr.t_e, name, "method.prediction.t_e", lo=0, integer=True)
     _number(pr, "predictor_alpha", "method.prediction", lo=0, hi=1, lo_open=True)
+    for key in ("hidden", "history", "retrain_every", "epochs"):
+        _number(pr.mlp, key, "method.prediction.mlp", lo=1, integer=True)
+    _number(pr.mlp, "rate", "method.prediction.mlp", lo=0, lo_open=True)
     sf = me.shared_features
     _number(sf, "alpha", "method.shared_features", lo=0, hi=1, lo_open=True)
     _number(sf, "gamma", "method.shared_features", lo=0, hi=1)
@@ -144,6 +147,9 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         t_a=int(me.prediction.t_a), t_e=int(me.prediction.t_e[learner]),
         predictor_alpha=float(me.prediction.predictor_alpha),
         sample_mean=me.prediction.predictor == "sample_mean",
+        predictor_kind=alg.PREDICT_MLP if me.prediction.predictor == "mlp" else alg.PREDICT_TABLE,
+        mlp_retrain_every=int(me.prediction.mlp.retrain_every),
+        mlp_epochs=int(me.prediction.mlp.epochs), mlp_rate=float(me.prediction.mlp.rate),
         oracle=False, error_rate=0.0,
         error_radius=int(me.noisy_prediction.radius),
         error_r_low=float(me.noisy_prediction.reward_low),
@@ -156,8 +162,9 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
     cond = {
         "figure": cfg.figure.name,
         "env_family": cfg.env.family,
-        "train_map": str(cfg.env.train_map),
-        "test_map": str(cfg.env.test_map),
+        # the training and test environments' files (the network has none: its name)
+        "train_map": str(cfg.env.get("train_map", "")),
+        "test_map": str(cfg.env.get("test_map", cfg.env.family)),
         # the rest of the env config (rewards, the robot's spec...), as plain data
         "env": {k: v for k, v in _plain(cfg.env).items()
                 if k not in ("family", "train_map", "test_map")},
@@ -165,6 +172,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         "config_variant": cfg.variant.name,
         "params": params, "q_init": q_init, "sf_q_init": float(me.shared_features.q_init),
         "max_successors": int(mb.max_successors), "max_predecessors": int(mb.max_predecessors),
+        "mlp": {k: int(me.prediction.mlp[k]) for k in ("hidden", "history")},
         "train_steps": int(cfg.run.train_steps), "steps": int(cfg.run.steps),
         "root_seed": int(cfg.run.root_seed), "n_seeds": int(cfg.run.seeds),
         "curve_points": int(cfg.run.curve_points),
@@ -209,9 +217,9 @@ def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
     """
     domain = domains.family(cond["env_family"])
     keyed = {k: cond[k] for k in ("env_family", "env", "q_init", "sf_q_init", "max_successors",
-                                  "max_predecessors", "train_steps")}
+                                  "max_predecessors", "mlp", "train_steps")}
     keyed.update(params=p_train._asdict(), train_seed=train_seed, version=RESULTS_VERSION,
-                 train_text=domain.env_texts(cond)[0])
+                 train_text=domain.env_texts(cond)[:1])
     key = hashlib.sha1(json.dumps(keyed, sort_keys=True).encode()).hexdigest()[:16]
     path = Path(cache_dir) / f"{key}.npz" if cache_dir is not None else None
     if path is not None and path.exists():

@@ -15,6 +15,10 @@ Every method fills up to three slots of the loop in algorithm.py:
   (tau - t) / tau, falling linearly from 1 to 0 over the first tau steps of a task, act
   uniformly from that set, else by the learner's policy; no set for d -> the learner's policy.
 - PREDICTION: Algorithm 1 with the knowledge transfer predicate Psi (eq. 3).
+
+Agent-centric knowledge is indexed by the agent-centric pair of (d, a), ``env.pair[d, a]``:
+(d, a) itself in the grid and the robot; in the network, where d holds five links, the pair is
+the link a's own (binned quality, is-destination), so "per action" (Section III-C1).
 """
 import numpy as np
 from .jit import inline_kernel, kernel
@@ -47,53 +51,52 @@ def knowledge_transfer_predicate(kind, T_a_da, T_e_sa, visits_s, t, t_a, t_e):
 
 
 @kernel
-def shared_features_initialise(Q, Q_agent, s, d):
+def shared_features_initialise(Q, Q_agent, pair, s, d):
     """Transfer by shared features: the agent-centric values become the initial Q[s, :]."""
     for a in range(Q.shape[1]):
-        Q[s, a] = Q_agent[d, a]
+        Q[s, a] = Q_agent[pair[d, a]]
 
 
 @kernel
-def shared_features_train(Q_agent, terminal, d, a, s2, d2, r, alpha, gamma):
-    """Agent-centric Q-learning on real rewards over (d, a); d2 is observed in s2."""
+def shared_features_train(Q_agent, pair, terminal, d, a, s2, d2, r, alpha, gamma):
+    """Agent-centric Q-learning on real rewards over the pairs (d, a); d2 is observed in s2."""
     if terminal[s2]:
         target = r
     else:
-        best = Q_agent[d2, 0]
-        for b in range(1, Q_agent.shape[1]):
-            best = max(best, Q_agent[d2, b])
+        best = Q_agent[pair[d2, 0]]
+        for b in range(1, pair.shape[1]):
+            best = max(best, Q_agent[pair[d2, b]])
         target = r + gamma * best
-    Q_agent[d, a] += alpha * (target - Q_agent[d, a])
+    i = pair[d, a]
+    Q_agent[i] += alpha * (target - Q_agent[i])
 
 
 @kernel
-def abstract_policy_action(abstract_mask, d, t, tau):
-    """An action of the abstract policy for d, or -1 to leave the choice to the learner."""
+def abstract_policy_action(greedy, pair, d, t, tau):
+    """An action of the abstract policy for d, or -1 to leave the choice to the learner: one
+    of the actions whose agent-centric pair (d, a) was greedy before, uniformly."""
     if t >= tau:
         return -1
     if np.random.random() >= (tau - t) / tau:
         return -1
-    mask = abstract_mask[d]
-    if mask == 0:
-        return -1
     n = 0
-    m = mask
-    while m:
-        n += m & 1
-        m >>= 1
+    for a in range(pair.shape[1]):
+        n += greedy[pair[d, a]]
+    if n == 0:
+        return -1
     k = int(np.random.random() * n)
-    a = 0
-    while True:
-        if (mask >> a) & 1:
+    for a in range(pair.shape[1]):
+        if greedy[pair[d, a]]:
             if k == 0:
                 return a
             k -= 1
-        a += 1
+    return -1
 
 
 @kernel
-def abstract_policy_learn(abstract_mask, Q, visits, terminal, agent_state):
-    """At a task's end: add each visited state's greedy actions (ties included) to its d's set."""
+def abstract_policy_learn(greedy, pair, Q, visits, terminal, agent_state):
+    """At a task's end: mark the agent-centric pair of each visited state's greedy actions
+    (ties included) as greedy."""
     for s in range(Q.shape[0]):
         if visits[s] == 0 or terminal[s]:
             continue
@@ -102,4 +105,4 @@ def abstract_policy_learn(abstract_mask, Q, visits, terminal, agent_state):
             best = max(best, Q[s, a])
         for a in range(Q.shape[1]):
             if Q[s, a] == best:
-                abstract_mask[agent_state[s]] |= 1 << a
+                greedy[pair[agent_state[s], a]] = 1

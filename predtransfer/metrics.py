@@ -71,10 +71,11 @@ def convergence_step(C: np.ndarray, slope: float, intercept: float) -> int:
     return 0 if len(outside) == 0 else int(outside[-1] + 1)
 
 
-def thin_curve(rewards: np.ndarray, n_points: int, metrics: dict = None) -> tuple:
+def thin_curve(rewards: np.ndarray, n_points: int, metrics: dict = None, extra_steps=()) -> tuple:
     """Steps and C_t at n_points evenly spaced steps over the run, n_points more over its first
     tenth (the early phase where the cost of learning is read), and the exact minimum and zero
-    crossing (from ``metrics``, the run's curve_metrics, computed here if not given). Returns
+    crossing (from ``metrics``, the run's curve_metrics, computed here if not given), and any
+    ``extra_steps`` (arrays of steps where something else was measured). Returns
     (steps, cumulative) sorted by step, without repeats."""
     C = cumulative(rewards)
     T = len(rewards)
@@ -84,6 +85,7 @@ def thin_curve(rewards: np.ndarray, n_points: int, metrics: dict = None) -> tupl
             [m["step_of_minimum"]]]
     if m["zero_crossing_step"] is not None:
         keep.append([m["zero_crossing_step"]])
+    keep.extend(np.asarray(e, dtype=int) for e in extra_steps)
     steps = np.unique(np.clip(np.concatenate(keep), 0, T))
     return steps, C[steps]
 

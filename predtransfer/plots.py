@@ -161,6 +161,8 @@ def draw_figure(results_dir, figure: str) -> None:
     learners = list(dict.fromkeys(c[0] for c in draw))
     noisy = sorted({v for _, m, v in draw if m == "noisy_prediction"},
                    key=error_rate_of)
+    # the network's right-hand panel: each method's gap to the optimal policy over time
+    gap = "greedy_reward_per_step" in curves and curves.greedy_reward_per_step.notna().any()
     fig, axes = plt.subplots(len(learners), 2, figsize=(12, 3.8 * len(learners)),
                              squeeze=False)
     for row, learner in enumerate(learners):
@@ -173,9 +175,18 @@ def draw_figure(results_dir, figure: str) -> None:
                        & (curves.variant == variant)]
             colour = _colour(method, variant, noisy)
             label = condition_label(method, variant)
-            for ax, steps in ((ax_full, full_grid), (ax_early, early_grid)):
+            s = summary[(summary.learner == learner) & (summary.method == method)
+                        & (summary.variant == variant)]
+            panels = [(ax_full, full_grid, "cumulative_reward")]
+            if gap:
+                c = c.assign(gap=c.seed.map(s.set_index("seed").optimal_reward_per_step)
+                             - c.greedy_reward_per_step)
+                panels.append((ax_early, c.step[c.gap.notna()].unique(), "gap"))
+            else:
+                panels.append((ax_early, early_grid, "cumulative_reward"))
+            for ax, steps, column in panels:
                 sel = c[c.step.isin(steps)].pivot_table(index="seed", columns="step",
-                                                        values="cumulative_reward")
+                                                        values=column)
                 mean, lo, hi = bootstrap_mean_ci(sel.to_numpy(), config["run"]["bootstrap"],
                                                  BOOTSTRAP_SEED)
                 x = sel.columns.to_numpy() * x_per_step
@@ -183,24 +194,26 @@ def draw_figure(results_dir, figure: str) -> None:
                 ax.plot(x, mean, color=colour, lw=1.4, label=label, ls="--" if dashed else "-",
                         zorder=3 if dashed else 2)
                 ax.fill_between(x, lo, hi, color=colour, alpha=0.2, lw=0)
-            s = summary[(summary.learner == learner) & (summary.method == method)
-                        & (summary.variant == variant)]
             early_end = max(early_end, 3 * float(s.step_of_minimum.median()))
         early_end = float(np.clip(early_end, T / 100, T / 10))
-        ax_early.set_xlim(0, early_end * x_per_step)
+        if not gap:
+            ax_early.set_xlim(0, early_end * x_per_step)
         c_early = curves[(curves.learner == learner) & (curves.step <= early_end)]
-        if len(c_early):
+        if len(c_early) and not gap:
             means = c_early.groupby(["method", "variant", "step"]).cumulative_reward.mean()
             lo_y, hi_y = means.min(), means.max()
             pad = 0.08 * (hi_y - lo_y + 1e-9)
             ax_early.set_ylim(lo_y - pad, hi_y + pad)
         ax_full.set_title(f"{LEARNER_NAMES.get(learner, learner)}")
-        ax_early.set_title("early phase: the minimum is the cost of learning")
+        ax_early.set_title("gap to the optimal policy (value iteration)" if gap else
+                           "early phase: the minimum is the cost of learning")
         for ax in (ax_full, ax_early):
             ax.axhline(0, color="grey", lw=0.6, ls=":")
             ax.set_xlabel(x_label)
             ax.set_ylabel("cumulative reward")
             ax.grid(alpha=0.3)
+        if gap:
+            ax_early.set_ylabel("optimal - greedy policy's\nexpected reward per transmission")
         ax_full.legend(fontsize=8, loc="upper left")
     seeds = summary.groupby(["learner", "method", "variant"]).size().min()
     fig.suptitle(f"{config['figure']['title']} — mean and 95% bootstrap band over {seeds} "
@@ -239,13 +252,37 @@ def summary_table(results_dir, n_boot: int = 2000) -> str:
     return "\n".join(lines) + "\n"
 
 
+def gap_table(results_dir, n_boot: int = 2000) -> str:
+    """Markdown: the network's final greedy policies against the optimal one (Fig. 9)."""
+    lines = []
+    for figure in store.figures_stored(results_dir):
+        summary = store.load_summary(store.runs_dir(results_dir, figure))
+        if summary.empty or summary.gap_to_optimal.isna().all():
+            continue
+        optimal = summary.optimal_reward_per_step.astype(float)
+        lines += [f"Expected reward per transmission of each method's final greedy policy "
+                  f"({figure}; the optimal policy, by value iteration: {optimal.mean():.3f}); "
+                  "mean [95% CI] over seeds.", "",
+                  "| learner | method | greedy policy | gap to optimal |", "|---|---|---|---|"]
+        for (learner, method, variant), g in best_variants(summary).groupby(
+                ["learner", "method", "variant"], sort=False):
+            values = [bootstrap_mean_ci(g[c].astype(float).to_numpy(), n_boot, BOOTSTRAP_SEED)
+                      for c in ("greedy_reward_per_step", "gap_to_optimal")]
+            cells = [f"{m:.3f} [{lo:.3f}, {hi:.3f}]" for m, lo, hi in values]
+            lines.append(f"| {learner} | {condition_label(method, variant)} | {cells[0]} | "
+                         f"{cells[1]} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
 def draw_all(results_dir="results", table_only=False) -> None:
     """Every stored figure (unless ``table_only``) and results/summary.md."""
     if not table_only:
         for figure in store.figures_stored(results_dir):
             draw_figure(results_dir, figure)
     table = summary_table(results_dir)
-    (Path(results_dir) / "summary.md").write_text(table)
+    gaps = gap_table(results_dir)
+    (Path(results_dir) / "summary.md").write_text(table + ("\n" + gaps if gaps else ""))
     print(f"table -> {Path(results_dir) / 'summary.md'}")
 
 

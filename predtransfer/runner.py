@@ -11,6 +11,7 @@ import time
 from joblib import Parallel, delayed
 from omegaconf import OmegaConf
 
+from . import algorithm as alg
 from . import experiment, store
 from .methods import PREDICTION
 from .metrics import thin_curve
@@ -21,11 +22,13 @@ def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> 
     if store.is_stored(directory, rid):
         return rid
     rewards, summary = experiment.run_one(cond, seed, cache_dir)
-    steps, cumulative = thin_curve(rewards, cond["curve_points"], summary)
+    series = summary.pop("_series", {})
+    extra_steps = [at for at, _ in series.values()]
+    steps, cumulative = thin_curve(rewards, cond["curve_points"], summary, extra_steps)
     summary.update({k: cond[k] for k in ("figure", "method", "learner", "variant",
                                          "config_variant", "config_hash")})
     summary.update(git_commit=commit, run_id=rid)
-    store.write_run(directory, rid, steps, cumulative, summary)
+    store.write_run(directory, rid, steps, cumulative, summary, series)
     return rid
 
 
@@ -41,7 +44,8 @@ def _expected_cost(task) -> tuple:
 def _warm_up(conds: list) -> None:
     seen = set()
     for cond in conds:
-        key = (cond["learner"], cond["params"]["method"], cond["params"]["oracle"])
+        key = (cond["env_family"], cond["learner"], cond["params"]["method"],
+               alg.kernel_predictor(alg.Params(**cond["params"])))
         if key not in seen:
             seen.add(key)
             experiment.run_one({**cond, "train_steps": 5, "steps": 5}, 0)

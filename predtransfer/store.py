@@ -24,6 +24,9 @@ SUMMARY_COLUMNS = CONDITION_COLUMNS + [
     # robot (Section III-B): length of training, beacon touches in training and test, and the
     # accuracy of the predictions made in the test
     "training_actions", "training_solves", "test_solves", "prediction_accuracy",
+    # network (Section III-C): expected reward per transmission of the final greedy policy and
+    # of the optimal one (value iteration), and the gap between them
+    "greedy_reward_per_step", "optimal_reward_per_step", "gap_to_optimal",
     "wall_seconds", "config_hash", "git_commit", "run_id"]
 
 
@@ -92,11 +95,16 @@ def remove_runs(directory: Path, run_ids) -> None:
             path.unlink(missing_ok=True)
 
 
-def write_run(directory: Path, rid: str, steps, cumulative, summary: dict) -> None:
+def write_run(directory: Path, rid: str, steps, cumulative, summary: dict,
+              series: dict = None) -> None:
+    """``series``: {name: (steps, values)} measured at some of ``steps`` (e.g. the network's
+    greedy-policy value), stored as a column of the curve, empty at the other steps."""
     directory.mkdir(parents=True, exist_ok=True)
     curve_path, summary_path = run_files(directory, rid)
     cond = {k: summary[k] for k in CONDITION_COLUMNS + ["seed"]}
     curve = pd.DataFrame({**cond, "step": steps, "cumulative_reward": cumulative})
+    for name, (at, values) in (series or {}).items():
+        curve[name] = pd.Series(values, index=at).reindex(curve["step"]).to_numpy()
     _atomic_write_parquet(curve, curve_path)
     row = pd.DataFrame([{k: summary.get(k) for k in SUMMARY_COLUMNS}])
     row["zero_crossing_step"] = row["zero_crossing_step"].astype("Int64")

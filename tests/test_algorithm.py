@@ -9,7 +9,7 @@ from conftest import params
 
 
 def _trained_agent(train_env, p, steps=20000):
-    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, 4, 2, 10.0)
+    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES * 4, 2, 10.0)
     ek = alg.new_env_knowledge(train_env.next_state.shape[0], 4, 10.0, p.learner)
     alg.run_task(train_env, ek, ak, p, steps, 1)
     return ak
@@ -28,9 +28,10 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
     for t in range(3000):
         before = counters.copy()
         d = test1.agent_state[s]
-        a = alg.choose(test1, ek, ak, p, p.learner, p.method, p.oracle, s, d, t, counters)
+        a = alg.choose(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), s, d, t,
+                       counters)
         s2, r = test1.next_state[s, a], test1.reward[s, a]
-        alg.learn(test1, ek, ak, p, p.learner, p.method, s, d, a, s2, s2, test1.agent_state[s2],
+        alg.learn(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), s, d, a, s2, s2, test1.agent_state[s2],
                   r, counters)
         step = counters - before
         assert 1 <= step[alg.ENV_UPDATES] <= 1 + n_actions
@@ -45,10 +46,10 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
 
 def test_perfect_predictor_predicts_the_real_transitions(test1):
     p = params("q_learning", "noisy_prediction", oracle=True, error_rate=0.0)
-    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, 4, 2, 10.0)
+    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES * 4, 2, 10.0)
     for s in range(test1.next_state.shape[0]):
         for a in range(4):
-            s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, p.oracle, s, test1.agent_state[s], a)
+            s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, alg.kernel_predictor(p), s, test1.agent_state[s], a)
             assert (s_hat, r_hat) == (test1.next_state[s, a], test1.reward[s, a])
 
 
@@ -61,9 +62,9 @@ def test_learned_predictor_is_right_where_it_has_experience(train_env, test1):
     for s in range(test1.next_state.shape[0]):
         d = test1.agent_state[s]
         for a in range(4):
-            if ak.T_a[d, a] < 100:
+            if ak.T_a[test1.pair[d, a]] < 100:
                 continue
-            s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, p.oracle, s, d, a)
+            s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, alg.kernel_predictor(p), s, d, a)
             assert s_hat == test1.next_state[s, a]
             assert abs(r_hat - test1.reward[s, a]) < 1e-6
             checked += 1
@@ -72,13 +73,13 @@ def test_learned_predictor_is_right_where_it_has_experience(train_env, test1):
 
 def test_noisy_predictor_errs_at_its_rate(test1):
     p = params("q_learning", "noisy_prediction", oracle=True, error_rate=0.3)
-    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, 4, 2, 10.0)
+    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES * 4, 2, 10.0)
     np.random.seed(5)
     s = int(test1.start) + 1 + test1.dims[1]  # an interior open cell
     wrong = 0
     n = 20000
     for _ in range(n):
-        s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, p.oracle, s, test1.agent_state[s], 3)
+        s_hat, r_hat = alg.agent_centric_predict(test1, ak, p, alg.kernel_predictor(p), s, test1.agent_state[s], 3)
         if (s_hat, r_hat) != (test1.next_state[s, 3], test1.reward[s, 3]):
             wrong += 1
             assert -1.0 <= r_hat <= 0.0

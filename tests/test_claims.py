@@ -57,3 +57,15 @@ def test_robot_verdicts_follow_the_stated_rule():
     assert out["R4"]["verdict"] == claims.INCONCLUSIVE          # worse cost, equal final reward
     s["prediction_accuracy"] -= 0.2
     assert claims.robot_claims(s)[0]["verdict"] == claims.NOT_REPRODUCED
+
+
+def test_network_verdicts_follow_the_stated_rule():
+    s = _summary({"no_transfer": 0, "shared_features": 0, "abstract_policy": 0, "prediction": 0},
+                 {"no_transfer": 500, "shared_features": 400, "abstract_policy": 300,
+                  "prediction": 100},
+                 {"no_transfer": 0, "shared_features": 100, "abstract_policy": 50,
+                  "prediction": 300})
+    s["figure"], s["env"] = "fig9", "mesh64"
+    out = {c["claim"]: c["verdict"] for c in claims.network_claims(s)}
+    assert out == {"N1": claims.REPRODUCED, "N2": claims.NOT_REPRODUCED,
+                   "N3": claims.REPRODUCED}

@@ -12,7 +12,7 @@ from conftest import REWARDS, params
 
 def _kernel_run(env, p, steps, seed, q_init=10.0):
     ek = alg.new_env_knowledge(env.next_state.shape[0], 4, q_init, p.learner)
-    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, 4, 2, q_init)
+    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES * 4, 2, q_init)
     rewards, counters = alg.run_task(env, ek, ak, p, steps, seed)
     return rewards, ek, ak
 

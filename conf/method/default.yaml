@@ -7,6 +7,12 @@ prediction:                 # Algorithm 1, transfer by prediction
     model_based: 1
   predictor: q_gamma0       # q_gamma0: gamma = 0 Q-learners (paper) | sample_mean (authors' code)
   predictor_alpha: 0.2      # paper
+  mlp:                      # predictor: mlp, the network domain's L_a (Section III-C)
+    hidden: 10              # one hidden layer of 10 units (paper)
+    history: 10000          # trained on the 10,000 most recent transitions (paper)
+    retrain_every: 1000     # retrained every 1000 steps (paper)
+    epochs: 2               # passes over the history per retraining: paper silent; each retraining continues from the current weights (as MATLAB's train does), so a few passes suffice
+    rate: 0.01              # SGD step size: paper silent (MATLAB used Levenberg-Marquardt); small enough for rewards of size 10
 shared_features:            # Konidaris et al. 2012
   alpha: 0.1                # agent-centric Q-learner (paper; authors' code 0.9)
   gamma: 0.9                # paper

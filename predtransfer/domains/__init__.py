@@ -19,8 +19,8 @@ def new_env_knowledge(cond, n_states, n_actions, learner):
 
 def family(name: str):
     """The domain module of an environment family, or None."""
-    from . import grid, robot
-    return {"grid": grid, "robot": robot}.get(name)
+    from . import grid, network, robot
+    return {"grid": grid, "robot": robot, "network": network}.get(name)
 
 
-FAMILIES = ("grid", "robot")
+FAMILIES = ("grid", "robot", "network")

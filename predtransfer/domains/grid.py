@@ -30,8 +30,7 @@ def _compile(cond, name):
 def train(cond, p, seed):
     """The training task; returns (agent-centric knowledge, facts about the training)."""
     env = _compile(cond, cond["train_map"])
-    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES, env.next_state.shape[1], len(env.dims),
-                                 cond["sf_q_init"])
+    ak = alg.new_agent_knowledge(env.pair.size, len(env.dims), cond["sf_q_init"])
     ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
     alg.run_task(env, ek, ak, p, cond["train_steps"], seed)
     return ak, {}

@@ -106,7 +106,8 @@ class RobotTask:
         for t in range(n_steps):
             a = act(env, ek, ak, p, s, d, t, counters)
             fired = measure and knowledge_transfer_predicate(
-                p.predicate, ak.T_a[d, a], ek.T_e[s, a], ek.visits[s], t, p.t_a, p.t_e)
+                p.predicate, ak.T_a[env.pair[d, a]], ek.T_e[s, a], ek.visits[s], t, p.t_a,
+                p.t_e)
             if fired:
                 s_hat, r_hat = prediction_for(env, ak, s, d, a)
             s_seen, d2, r, touched = self.step(a)
@@ -138,8 +139,7 @@ class RobotTask:
 
 def train(cond, p, seed, trace=None):
     task = RobotTask(cond["env"], cond["train_map"])
-    ak = alg.new_agent_knowledge(task.disc.n_agent_states, len(rb.ACTION_NAMES), 3,
-                                 cond["sf_q_init"])
+    ak = alg.new_agent_knowledge(task.env.pair.size, 3, cond["sf_q_init"])
     rewards, _, solves, _ = task.run(task.new_env_knowledge(cond, p.learner), ak, p,
                                      cond["train_steps"], seed,
                                      int(cond["env"]["training_solves"]), trace)

@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from .tabular import TabularEnv
+from . import resolve_file
+from .tabular import NO_FEATURES, TabularEnv, pairs_of
 
 OPEN, WALL, LAVA, GOAL = 0, 1, 2, 3
 ELEMENTS = {".": OPEN, "S": OPEN, "#": WALL, "~": LAVA, "G": GOAL}
@@ -41,14 +42,7 @@ class GridMap:
 
 def resolve_map_path(name_or_path: str) -> Path:
     """A shipped map by name (``train``, ``test1``...) or a path to the user's own file."""
-    shipped = MAPS_DIR / f"{name_or_path}.txt"
-    if shipped.is_file():
-        return shipped
-    path = Path(name_or_path).expanduser()
-    if not path.is_file():
-        known = ", ".join(sorted(p.stem for p in MAPS_DIR.glob("*.txt")))
-        raise InputError(str(name_or_path), f"no such map file (shipped maps: {known})")
-    return path
+    return resolve_file(name_or_path, MAPS_DIR, ".txt", "map")
 
 
 def parse_map(text: str, where: str) -> GridMap:
@@ -147,4 +141,5 @@ def compile_grid(grid: GridMap, rewards) -> TabularEnv:
     sx, sy = grid.start
     return TabularEnv(next_state=next_state, reward=reward, agent_state=agent_state,
                       terminal=terminal, start=np.int64(sy * w + sx), coords=coords,
-                      dims=np.array([h, w], dtype=np.int64), wrap=np.zeros(2, dtype=np.bool_))
+                      dims=np.array([h, w], dtype=np.int64), wrap=np.zeros(2, dtype=np.bool_),
+                      pair=pairs_of(N_AGENT_STATES, n_actions), features=NO_FEATURES)

@@ -24,7 +24,8 @@ import pymunk
 import yaml
 
 from ..errors import InputError
-from .tabular import TabularEnv
+from . import resolve_file
+from .tabular import NO_FEATURES, TabularEnv, pairs_of
 
 ENCLOSURES_DIR = Path(__file__).resolve().parent.parent / "enclosures"
 FORWARD, BACKWARD, LEFT, RIGHT = range(4)
@@ -55,14 +56,7 @@ class Enclosure:
 
 def resolve_enclosure_path(name_or_path: str) -> Path:
     """A shipped enclosure by name (``train``, ``test``) or a path to the user's own file."""
-    shipped = ENCLOSURES_DIR / f"{name_or_path}.yaml"
-    if shipped.is_file():
-        return shipped
-    path = Path(name_or_path).expanduser()
-    if not path.is_file():
-        known = ", ".join(sorted(p.stem for p in ENCLOSURES_DIR.glob("*.yaml")))
-        raise InputError(str(name_or_path), f"no such enclosure file (shipped: {known})")
-    return path
+    return resolve_file(name_or_path, ENCLOSURES_DIR, ".yaml", "enclosure")
 
 
 def _point_segment_distance(px, py, seg) -> float:
@@ -352,4 +346,5 @@ class Discretisation:
                           agent_state=np.zeros(n, np.int64), terminal=terminal,
                           start=np.int64(0), coords=coords,
                           dims=np.array([self.nx, self.ny, self.n_headings], np.int64),
-                          wrap=np.array([False, False, True]))
+                          wrap=np.array([False, False, True]),
+                          pair=pairs_of(self.n_agent_states, 4), features=NO_FEATURES)

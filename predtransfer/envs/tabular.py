@@ -3,6 +3,8 @@
 A deterministic tabular task is fully described by its transition and reward tables; the grid
 world compiles to this form, so Algorithm 1's loop is a table look-up per step.
 """
+import numpy as np
+
 from numba.experimental import structref
 
 from ..jit import State, StateType, define_state
@@ -25,8 +27,22 @@ class TabularEnv(State):
         "coords",        # int64[nS, k]: environment-centric state variables of s (x, y, ...)
         "dims",          # int64[k]: size of each state variable (index = mixed radix, last fastest)
         "wrap",          # bool[k]: variable wraps around (headings) instead of clipping
+        "pair",          # int64[nD, nA]: the agent-centric pair index of (d, a), which indexes
+                         # agent-centric knowledge: d * nA + a, or a coarser code of the pair
+                         # where d is large (a network link's binned quality)
+        "features",      # float64[nD, nA, f]: the pair's features for a function-approximating
+                         # predictor (network: log beta, is-destination); zero-size elsewhere
     )
 
 
 define_state(TabularEnv, TabularEnvType)
 
+
+
+def pairs_of(n_agent_states: int, n_actions: int) -> np.ndarray:
+    """The pair table where every (d, a) is its own agent-centric pair: d * nA + a."""
+    return np.arange(n_agent_states * n_actions, dtype=np.int64).reshape(n_agent_states,
+                                                                         n_actions)
+
+
+NO_FEATURES = np.zeros((0, 0, 0))

@@ -5,7 +5,7 @@ arrays where they use them (see jit.py for why).
 
 ``predict``/``train``: the paper's predictor (Section III-A1): one gamma = 0 Q-learner per
 predicted quantity (each change of an environment-centric state variable, and r), indexed by
-(d, a): ``est += rate * (target - est)``. With rate = alpha it is the paper's reading; with
+the agent-centric pair (d, a) (``env.pair``): ``est += rate * (target - est)``. With rate = alpha it is the paper's reading; with
 rate = 1 / T_a[d, a] it is the per-(d, a) sample mean of the authors' code. Predicted changes
 are rounded to whole cells; the predicted state is clipped to the map (or wrapped, for
 variables such as a heading).
@@ -38,24 +38,26 @@ def _index(coords, dims, wrap, s, delta_rounded):
 @inline_kernel
 def predict(env, ak, s, d, a):
     """The learned prediction <s'^, r^> for action a from s with agent-centric state d."""
+    i = env.pair[d, a]
     scratch = ak.scratch
     for j in range(scratch.shape[0]):
-        scratch[j] = int(np.rint(ak.delta[d, a, j]))
-    return _index(env.coords, env.dims, env.wrap, s, scratch), ak.r_hat[d, a]
+        scratch[j] = int(np.rint(ak.delta[i, j]))
+    return _index(env.coords, env.dims, env.wrap, s, scratch), ak.r_hat[i]
 
 
 @inline_kernel
 def train(env, ak, s, d, a, s2, r, alpha, sample_mean):
-    """One training observation <d, a> -> <s' - s, r>; counts T_a[d, a]."""
-    ak.T_a[d, a] += 1
-    rate = 1.0 / ak.T_a[d, a] if sample_mean else alpha
+    """One training observation <d, a> -> <s' - s, r>; counts T_a of the pair."""
+    i = env.pair[d, a]
+    ak.T_a[i] += 1
+    rate = 1.0 / ak.T_a[i] if sample_mean else alpha
     for j in range(env.dims.shape[0]):
         change = env.coords[s2, j] - env.coords[s, j]
         if env.wrap[j]:  # the shorter way round, e.g. heading bin 7 -> 0 is +1
             n = env.dims[j]
             change = (change + n // 2) % n - n // 2
-        ak.delta[d, a, j] += rate * (change - ak.delta[d, a, j])
-    ak.r_hat[d, a] += rate * (r - ak.r_hat[d, a])
+        ak.delta[i, j] += rate * (change - ak.delta[i, j])
+    ak.r_hat[i] += rate * (r - ak.r_hat[i])
 
 
 @inline_kernel
