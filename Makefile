@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8,fig9
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 
-.PHONY: figures plots claims test bench clean-results setup
+.PHONY: figures plots claims test bench reference ray clean-results setup
 
 setup: $(STAMP)
 
@@ -44,6 +44,17 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) -m predtransfer.bench
+
+# results/reference/: every curve figure at the reduced size CI reruns (predtransfer/regression.py).
+# Regenerate after a change that is meant to move the results, and say why in the commit.
+reference: $(STAMP)
+	$(PY) -m predtransfer.regression write results/reference
+
+# The Ray launcher (hydra/launcher=ray), 240 MB, over the default install; then a small Ray
+# multirun is checked against the local runner, bit for bit.
+ray: $(STAMP)
+	$(PY) -m pip install -q -r requirements-ray.lock
+	$(PY) -m pytest tests/test_launchers.py -k ray
 
 clean-results:
 	rm -rf results/runs results/cache results/summary.parquet

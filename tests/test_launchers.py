@@ -1,9 +1,10 @@
-"""A small multirun through Hydra's submitit_local launcher, for real, gives the local runner's
-results bit for bit."""
+"""A small multirun through Hydra's submitit_local launcher (and, where `make ray` installed
+it, the Ray launcher), for real, gives the local runner's results bit for bit."""
 import subprocess
 import sys
 
 import pandas as pd
+import pytest
 
 
 from conftest import stored_results
@@ -32,3 +33,17 @@ def test_submitit_local_multirun_matches_the_local_runner(tmp_path):
         pd.testing.assert_frame_equal(local[1], submitit[1])
     assert not stored_results(tmp_path / "local" / "alpha_0.1")[0].cost_of_learning.equals(
         stored_results(tmp_path / "local" / "alpha_0.2")[0].cost_of_learning)  # the sweep did sweep
+
+
+def test_ray_multirun_matches_the_local_runner(tmp_path):
+    """Runs only where `make ray` installed the Ray launcher (`make ray` runs it); the default
+    install leaves Ray out (240 MB)."""
+    pytest.importorskip("hydra_plugins.hydra_ray_launcher")
+    _multirun(tmp_path, "local")
+    _multirun(tmp_path, "ray", "hydra/launcher=ray")
+    for alpha in ("0.1", "0.2"):
+        local = stored_results(tmp_path / "local" / f"alpha_{alpha}")
+        ray = stored_results(tmp_path / "ray" / f"alpha_{alpha}")
+        assert len(local[0]) == 28
+        pd.testing.assert_frame_equal(local[0], ray[0])
+        pd.testing.assert_frame_equal(local[1], ray[1])
