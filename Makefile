@@ -3,7 +3,9 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
-FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8,fig9
+FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8,fig9,predicate
+# The grid figures again under the authors' code's readings, for the claims' second verdicts.
+VARIANT_FIGURES := fig3,fig4,fig5,fig6
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 
 .PHONY: figures plots claims test bench reference ray clean-results setup
@@ -21,10 +23,12 @@ $(STAMP): requirements.lock pyproject.toml
 # Every figure (grid world, robot, network): runs what is not stored yet, draws everything, and measures
 # the kernels (results/bench.json).
 figures: $(STAMP)
-# One Hydra multirun: one process, so kernels load and joblib workers start once. Each figure
-# is drawn as it finishes; the summary table is written at the end.
+# One Hydra multirun per variant: one process, so kernels load and joblib workers start once.
+# Each figure is drawn as it finishes; the summary table and the claims are written at the end.
 	@start=$$(date +%s); \
 	$(PY) -m predtransfer -m figure=$(FIGURES) && \
+	$(PY) -m predtransfer -m figure=$(VARIANT_FIGURES) variant=authors_code \
+	    run.results_dir=results/variants/authors_code && \
 	$(PY) -m predtransfer.plots results --table-only && \
 	$(PY) -m predtransfer.claims results && \
 	$(PY) -m predtransfer.bench --skip-scaling && \
@@ -34,6 +38,7 @@ figures: $(STAMP)
 plots: $(STAMP)
 	$(PY) -m predtransfer -m figure=fig2,fig7
 	$(PY) -m predtransfer.plots results
+	$(PY) -m predtransfer.plots results/variants/authors_code
 
 # The paper's claims checked against stored results only: results/CLAIMS.md, claims.json.
 claims: $(STAMP)

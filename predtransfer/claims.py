@@ -200,31 +200,57 @@ def _fmt(c):
             f"difference {c['difference']:{f}} [{c['ci_low']:{f}}, {c['ci_high']:{f}}]")
 
 
+VARIANTS_DIR = Path("variants")  # <results>/variants/<name>/: the grid figures under a variant
+OTHER_VARIANT = "authors_code"
+
+
+def all_claims(summary: pd.DataFrame) -> list:
+    return (grid_claims(summary) + error_claims(summary) + robot_claims(summary)
+            + network_claims(summary))
+
+
+def _numbers(claims) -> list:
+    lines = []
+    for c in claims:
+        lines.append(f"- {c['claim']} {c['figure']} {c['learner']}: **{c['verdict']}**")
+        lines += [f"  - {_fmt(x)}: {x['verdict']}" for x in c["comparisons"]]
+        if "first_drop_is_largest" in c:
+            lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
+    return lines
+
+
 def write(results_dir="results") -> list:
-    summary = pd.read_parquet(Path(results_dir) / "summary.parquet")
-    claims = (grid_claims(summary) + error_claims(summary) + robot_claims(summary)
-              + network_claims(summary))
-    Path(results_dir, "claims.json").write_text(json.dumps(claims, indent=1))
+    """CLAIMS.md and claims.json from <results>/summary.parquet (the paper variant) and, where
+    `make figures` stored them, the grid figures under the authors' code's variant."""
+    claims = [{**c, "config_variant": "paper"}
+              for c in all_claims(pd.read_parquet(Path(results_dir) / "summary.parquet"))]
+    other_path = Path(results_dir) / VARIANTS_DIR / OTHER_VARIANT / "summary.parquet"
+    other = ([{**c, "config_variant": OTHER_VARIANT}
+              for c in all_claims(pd.read_parquet(other_path))] if other_path.exists() else [])
+    Path(results_dir, "claims.json").write_text(json.dumps(claims + other, indent=1))
+    verdict_of = {(c["claim"], c["figure"], c["learner"]): c["verdict"] for c in other}
     lines = ["# The paper's claims, checked", "",
              "Written by `make claims` from results/summary.parquet only (20 seeds per condition "
              "unless the stored runs say otherwise). Rule (predtransfer/claims.py): paired by "
              f"seed, {N_BOOT:,}-resample percentile bootstrap of the mean difference, 95% "
              "interval; a better-than claim is reproduced when the interval is above 0, not "
              "reproduced when below, inconclusive when it contains 0.", "",
-             "| claim | figure | map | learner | verdict |", "|---|---|---|---|---|"]
+             "Verdicts under the paper's text (variant `paper`, the default) and, for the grid "
+             f"claims, under the authors' code's readings (variant `{OTHER_VARIANT}`, "
+             f"results/{VARIANTS_DIR}/{OTHER_VARIANT}/).", "",
+             f"| claim | figure | map | learner | verdict (paper) | verdict ({OTHER_VARIANT}) |",
+             "|---|---|---|---|---|---|"]
     for c in claims:
+        theirs = verdict_of.get((c["claim"], c["figure"], c["learner"]), "")
         lines.append(f"| {c['claim']}: {CLAIM_TEXT[c['claim']]} | {c['figure']} | {c['env']} "
-                     f"| {c['learner']} | **{c['verdict']}** |")
-    lines += ["", "## The numbers", ""]
-    for c in claims:
-        lines.append(f"- {c['claim']} {c['figure']} {c['learner']}: **{c['verdict']}**")
-        lines += [f"  - {_fmt(x)}: {x['verdict']}" for x in c["comparisons"]]
-        if "first_drop_is_largest" in c:
-            lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
+                     f"| {c['learner']} | **{c['verdict']}** | {theirs} |")
+    lines += ["", "## The numbers (paper variant)", "", *_numbers(claims)]
+    if other:
+        lines += ["", f"## The numbers ({OTHER_VARIANT} variant)", "", *_numbers(other)]
     lines.append("")
     Path(results_dir, "CLAIMS.md").write_text("\n".join(lines))
     print(f"claims -> {Path(results_dir) / 'CLAIMS.md'}, claims.json")
-    return claims
+    return claims + other
 
 
 if __name__ == "__main__":

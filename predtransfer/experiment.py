@@ -87,6 +87,9 @@ def validate(cfg) -> None:
     for m in fig.methods:
         _need(m in FIGURE_METHODS, "figure.methods",
               f"unknown method {m!r} (known: {', '.join(FIGURE_METHODS)})")
+    for name in fig.get("predicates", []):
+        _need(name in PREDICATES, "figure.predicates",
+              f"unknown predicate {name!r} (known: {', '.join(PREDICATES)})")
     for learner in fig.learners:
         _need(learner in alg.LEARNERS, "figure.learners",
               f"unknown learner {learner!r} (known: {', '.join(alg.LEARNERS)})")
@@ -127,8 +130,9 @@ def _method_variants(cfg, method, learner):
     if method == "noisy_prediction":
         return [(error_rate_label(p), {"oracle": True, "error_rate": float(p)})
                 for p in me.noisy_prediction.error_rates]
-    if method == "prediction":
-        return [(me.prediction.predicate, {})]
+    if method == "prediction":  # a figure may compare readings of the predicate
+        return [(name, {"predicate": PREDICATES[name]})
+                for name in cfg.figure.get("predicates", [me.prediction.predicate])]
     return [("", {})]
 
 

@@ -41,8 +41,9 @@ def figures_dir(results_dir) -> Path:
 def _save(fig, results_dir, name) -> None:
     out = figures_dir(results_dir)
     for ext in ("png", "pdf"):
+        # no creation date in the PDFs, so an unchanged figure is an unchanged file
         fig.savefig(out / f"{name}.{ext}", dpi=130 if ext == "png" else None,
-                    bbox_inches="tight")
+                    bbox_inches="tight", metadata={"CreationDate": None} if ext == "pdf" else None)
     plt.close(fig)
     print(f"[{name}] figure -> {out / name}.png, .pdf")
 
@@ -126,6 +127,8 @@ def condition_label(method: str, variant: str) -> str:
     if method == "noisy_prediction":
         return f"prediction, {variant.replace('p=', '')} errors"
     name = METHOD_STYLE[method][0]
+    if method == "prediction" and variant not in ("", "novel"):  # another predicate's reading
+        return f"{name} ({variant} predicate)"
     return f"{name} ({variant.replace('tau=', 'τ=')})" if method == "abstract_policy" else name
 
 
@@ -135,7 +138,12 @@ def _conditions_to_draw(summary):
     return list(shown.groupby(["learner", "method", "variant"], sort=False).groups)
 
 
+PREDICATE_COLOURS = {"literal": "tab:purple", "authors_code": "tab:brown"}
+
+
 def _colour(method, variant, noisy_variants):
+    if method == "prediction" and variant in PREDICATE_COLOURS:
+        return PREDICATE_COLOURS[variant]
     if method == "noisy_prediction":
         i = noisy_variants.index(variant)
         return plt.cm.viridis(i / max(len(noisy_variants) - 1, 1) * 0.85)
