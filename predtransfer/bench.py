@@ -209,8 +209,15 @@ def main() -> None:
     out.update(network())
     out.update(one_run_memory())
     out["numba_compiles_once"] = out["kernel_cache_misses"] == 0 and out["kernel_cache_hits"] > 0
+    path = Path("results") / "bench.json"
     if "--skip-scaling" not in sys.argv:  # make figures skips it: it reruns a whole sweep twice
         out.update(joblib_scaling())
+    elif path.exists():  # keep the last full `make bench`'s scaling, and say so
+        earlier = json.loads(path.read_text())["measured"]
+        kept = {k: v for k, v in earlier.items() if "job" in k}
+        if kept:
+            out.update(kept)
+            out["joblib_scaling_from_an_earlier_make_bench"] = True
 
     width = max(map(len, out))
     print(f"{'measure':<{width}}  {'value':>14}  target")
@@ -223,7 +230,6 @@ def main() -> None:
                   ("met" if ok else "NOT MET")
         print(f"{k:<{width}}  {v:>14,.2f}  {met}" if not isinstance(v, bool)
               else f"{k:<{width}}  {str(v):>14}")
-    path = Path("results") / "bench.json"
     path.parent.mkdir(exist_ok=True)
     path.write_text(json.dumps({"targets": TARGETS, "measured": out}, indent=1))
     write_markdown(out, path.with_name("BENCH.md"))

@@ -20,30 +20,26 @@ def _multirun(tmp_path, name, *launcher):
                    check=True, capture_output=True, text=True)
 
 
+def _matches_local(tmp_path, name, launcher):
+    """The sweep through ``launcher`` stores the very results of the local runner's."""
+    _multirun(tmp_path, "local")
+    _multirun(tmp_path, name, launcher)
+    for alpha in ("0.1", "0.2"):
+        local = stored_results(tmp_path / "local" / f"alpha_{alpha}")
+        other = stored_results(tmp_path / name / f"alpha_{alpha}")
+        assert len(local[0]) == 28
+        pd.testing.assert_frame_equal(local[0], other[0])
+        pd.testing.assert_frame_equal(local[1], other[1])
+    assert not stored_results(tmp_path / "local" / "alpha_0.1")[0].cost_of_learning.equals(
+        stored_results(tmp_path / "local" / "alpha_0.2")[0].cost_of_learning)  # the sweep did sweep
 
 
 def test_submitit_local_multirun_matches_the_local_runner(tmp_path):
-    _multirun(tmp_path, "local")
-    _multirun(tmp_path, "submitit", "hydra/launcher=submitit_local")
-    for alpha in ("0.1", "0.2"):
-        local = stored_results(tmp_path / "local" / f"alpha_{alpha}")
-        submitit = stored_results(tmp_path / "submitit" / f"alpha_{alpha}")
-        assert len(local[0]) == 28
-        pd.testing.assert_frame_equal(local[0], submitit[0])
-        pd.testing.assert_frame_equal(local[1], submitit[1])
-    assert not stored_results(tmp_path / "local" / "alpha_0.1")[0].cost_of_learning.equals(
-        stored_results(tmp_path / "local" / "alpha_0.2")[0].cost_of_learning)  # the sweep did sweep
+    _matches_local(tmp_path, "submitit", "hydra/launcher=submitit_local")
 
 
 def test_ray_multirun_matches_the_local_runner(tmp_path):
     """Runs only where `make ray` installed the Ray launcher (`make ray` runs it); the default
     install leaves Ray out (240 MB)."""
     pytest.importorskip("hydra_plugins.hydra_ray_launcher")
-    _multirun(tmp_path, "local")
-    _multirun(tmp_path, "ray", "hydra/launcher=ray")
-    for alpha in ("0.1", "0.2"):
-        local = stored_results(tmp_path / "local" / f"alpha_{alpha}")
-        ray = stored_results(tmp_path / "ray" / f"alpha_{alpha}")
-        assert len(local[0]) == 28
-        pd.testing.assert_frame_equal(local[0], ray[0])
-        pd.testing.assert_frame_equal(local[1], ray[1])
+    _matches_local(tmp_path, "ray", "hydra/launcher=ray")
