@@ -123,13 +123,19 @@ def best_variants(summary: pd.DataFrame) -> pd.DataFrame:
     return pd.concat(keep, ignore_index=True)
 
 
-def condition_label(method: str, variant: str) -> str:
+def condition_label(method: str, variant: str, predicates_compared: bool = False) -> str:
+    """A condition's legend and table label; ``predicates_compared``: the figure shows several
+    readings of the predicate, so every prediction curve names its own."""
     if method == "noisy_prediction":
         return f"prediction, {variant.replace('p=', '')} errors"
     name = METHOD_STYLE[method][0]
-    if method == "prediction" and variant not in ("", "novel"):  # another predicate's reading
+    if method == "prediction" and (predicates_compared or variant not in ("", "novel")):
         return f"{name} ({variant} predicate)"
     return f"{name} ({variant.replace('tau=', 'τ=')})" if method == "abstract_policy" else name
+
+
+def _predicates_compared(summary) -> bool:
+    return summary[summary.method == "prediction"].variant.nunique() > 1
 
 
 def _conditions_to_draw(summary):
@@ -182,7 +188,7 @@ def draw_figure(results_dir, figure: str) -> None:
             c = curves[(curves.learner == learner) & (curves.method == method)
                        & (curves.variant == variant)]
             colour = _colour(method, variant, noisy)
-            label = condition_label(method, variant)
+            label = condition_label(method, variant, _predicates_compared(summary))
             s = summary[(summary.learner == learner) & (summary.method == method)
                         & (summary.variant == variant)]
             panels = [(ax_full, full_grid, "cumulative_reward")]
@@ -253,7 +259,8 @@ def summary_table(results_dir, n_boot: int = 2000) -> str:
                                                            sort=False):
             zc = g.zero_crossing_step.astype(float)
             lines.append(
-                f"| {figure} | {g.env.iloc[0]} | {learner} | {condition_label(method, variant)} "
+                f"| {figure} | {g.env.iloc[0]} | {learner} "
+                f"| {condition_label(method, variant, _predicates_compared(summary))} "
                 f"| {_interval(g.cost_of_learning, n_boot)} "
                 f"| {_interval(g.convergence_step, n_boot)} "
                 f"| {_interval(zc, n_boot)} ({int(zc.notna().sum())}/{len(g)}) |")
