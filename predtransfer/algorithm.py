@@ -239,11 +239,12 @@ def task_kernel(learner, method, predictor):
 def step_kernels(learner, method):
     """Algorithm 1 one step at a time, for an environment that steps outside numba.
 
-    Returns (act, observe, predicted):
+    Returns (act, observe, prediction_for):
     - ``act(env, ek, ak, p, s, d, t, counters) -> a'``: choose (records d as the agent-centric
       state last seen in s, which the abstract policy reads at the task's end);
     - ``observe(env, ek, ak, p, s, d, a, s2, s2_seen, d2, r, counters)``: learn;
-    - ``predicted(env, ak, s, d, a) -> (s'^, r^)``: the learned prediction, for measuring its
+    - ``prediction_for(env, ek, ak, p, s, d, a, t) -> (fired, s'^, r^)``: whether the predicate
+      held for a, as ``choose`` evaluated it, and the prediction it then used, for measuring
       accuracy (it draws no random numbers and changes nothing).
     Constants are folded as in ``task_kernel``.
     """
@@ -259,10 +260,14 @@ def step_kernels(learner, method):
               counters)
 
     @kernel
-    def predicted(env, ak, s, d, a):
-        return pred.predict(env, ak, s, d, a)
+    def prediction_for(env, ek, ak, p, s, d, a, t):
+        fired = knowledge_transfer_predicate(
+            p.predicate, agent_centric_experience(env, ak, PREDICT_TABLE, d, a), ek.T_e[s, a],
+            ek.visits[s], t, p.t_a, p.t_e)
+        s_hat, r_hat = pred.predict(env, ak, s, d, a)
+        return fired, s_hat, r_hat
 
-    return act, observe, predicted
+    return act, observe, prediction_for
 
 
 # ------------------------------------------------------------------------------ Python face

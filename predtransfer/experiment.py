@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import OmegaConf
 
 from . import algorithm as alg
 from . import domains, store
@@ -170,7 +170,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         "train_map": str(cfg.env.get("train_map", "")),
         "test_map": str(cfg.env.get("test_map", cfg.env.family)),
         # the rest of the env config (rewards, the robot's spec...), as plain data
-        "env": {k: v for k, v in _plain(cfg.env).items()
+        "env": {k: v for k, v in OmegaConf.to_container(cfg.env, resolve=True).items()
                 if k not in ("family", "train_map", "test_map")},
         "method": method, "learner": learner, "variant": variant,
         "config_variant": cfg.variant.name,
@@ -188,10 +188,6 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
     hashed["env_texts"] = domains.family(cond["env_family"]).env_texts(cond)
     cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]
     return cond
-
-
-def _plain(node):
-    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
 
 
 def run_id(cond: dict, seed: int) -> str:

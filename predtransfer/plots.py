@@ -177,6 +177,7 @@ def draw_figure(results_dir, figure: str) -> None:
                    key=error_rate_of)
     # the network's right-hand panel: each method's gap to the optimal policy over time
     gap = "greedy_reward_per_step" in curves and curves.greedy_reward_per_step.notna().any()
+    compared = _predicates_compared(summary)
     fig, axes = plt.subplots(len(learners), 2, figsize=(12, 3.8 * len(learners)),
                              squeeze=False)
     for row, learner in enumerate(learners):
@@ -188,7 +189,7 @@ def draw_figure(results_dir, figure: str) -> None:
             c = curves[(curves.learner == learner) & (curves.method == method)
                        & (curves.variant == variant)]
             colour = _colour(method, variant, noisy)
-            label = condition_label(method, variant, _predicates_compared(summary))
+            label = condition_label(method, variant, compared)
             s = summary[(summary.learner == learner) & (summary.method == method)
                         & (summary.variant == variant)]
             panels = [(ax_full, full_grid, "cumulative_reward")]
@@ -255,12 +256,13 @@ def summary_table(results_dir, n_boot: int = 2000) -> str:
         if summary.empty:
             continue
         shown = best_variants(summary)
+        compared = _predicates_compared(summary)
         for (learner, method, variant), g in shown.groupby(["learner", "method", "variant"],
                                                            sort=False):
             zc = g.zero_crossing_step.astype(float)
             lines.append(
                 f"| {figure} | {g.env.iloc[0]} | {learner} "
-                f"| {condition_label(method, variant, _predicates_compared(summary))} "
+                f"| {condition_label(method, variant, compared)} "
                 f"| {_interval(g.cost_of_learning, n_boot)} "
                 f"| {_interval(g.convergence_step, n_boot)} "
                 f"| {_interval(zc, n_boot)} ({int(zc.notna().sum())}/{len(g)}) |")

@@ -58,19 +58,26 @@ def env_texts(cond) -> list:
 @functools.lru_cache(maxsize=8)
 def _task(net_items: tuple):
     """The network and its tables, built once per process for a configuration."""
-    net_cfg = _Config(dict(net_items))
-    net = nw.make_network(net_cfg)
-    env = nw.compile_network(net, float(net_cfg.arrival_reward), float(net_cfg.beta_low),
-                             float(net_cfg.beta_high), int(net_cfg.beta_bins))
+    nc = dict(net_items)
+    net = nw.make_network(nc)
+    env = nw.compile_network(net, float(nc["arrival_reward"]), float(nc["beta_low"]),
+                             float(nc["beta_high"]), int(nc["beta_bins"]))
     return net, env
 
 
-class _Config(dict):
-    __getattr__ = dict.__getitem__
+def _items(cond) -> tuple:
+    return tuple(sorted(cond["env"]["network"].items()))
 
 
 def task_of(cond):
-    return _task(tuple(sorted(cond["env"]["network"].items())))
+    return _task(_items(cond))
+
+
+@functools.lru_cache(maxsize=8)
+def _optimum(net_items: tuple, gamma: float) -> float:
+    """The value-iteration policy's expected reward per transmission, once per network."""
+    _, env = _task(net_items)
+    return optimal_reward_per_step(env, gamma, int(dict(net_items)["max_hops"]))
 
 
 def train(cond, p, seed):
@@ -99,7 +106,7 @@ def test(cond, ak, p, seed):
     run(env, net.beta, float(nc["arrival_reward"]), ek, ak, p, np.int64(steps), np.int64(seed),
         np.int64(nc["max_hops"]), np.int64(nc["abstract_rebuild_every"]), checkpoints, greedy,
         rewards, counters)
-    optimal = optimal_reward_per_step(env, p.gamma, int(nc["max_hops"]))
+    optimal = _optimum(_items(cond), float(p.gamma))
     extra = {"optimal_reward_per_step": optimal,
              "greedy_reward_per_step": float(greedy[-1]),
              "gap_to_optimal": optimal - float(greedy[-1]),

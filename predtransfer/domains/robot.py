@@ -18,7 +18,7 @@ from .. import algorithm as alg
 from ..checks import need, number
 from ..envs import robot as rb
 from ..errors import InputError
-from ..methods import PREDICTION, knowledge_transfer_predicate
+from ..methods import PREDICTION
 from . import new_env_knowledge
 
 
@@ -105,11 +105,9 @@ class RobotTask:
         measure = p.method == PREDICTION
         for t in range(n_steps):
             a = act(env, ek, ak, p, s, d, t, counters)
-            fired = measure and knowledge_transfer_predicate(
-                p.predicate, ak.T_a[env.pair[d, a]], ek.T_e[s, a], ek.visits[s], t, p.t_a,
-                p.t_e)
-            if fired:
-                s_hat, r_hat = prediction_for(env, ak, s, d, a)
+            fired = False
+            if measure:
+                fired, s_hat, r_hat = prediction_for(env, ek, ak, p, s, d, a, t)
             s_seen, d2, r, touched = self.step(a)
             if trace is not None:
                 trace.append(sim.pose[:2])

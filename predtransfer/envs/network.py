@@ -67,14 +67,16 @@ class Network:
 
 
 def make_network(cfg_net) -> Network:
-    """The network a config describes (validated: graphical, connected, beta > 0)."""
-    low, high = float(cfg_net.beta_low), float(cfg_net.beta_high)
+    """The network a config (or plain mapping) describes (validated: graphical, connected,
+    beta > 0)."""
+    low, high = float(cfg_net["beta_low"]), float(cfg_net["beta_high"])
     if not 0 < low <= high:
         raise InputError("env.network.beta_low", f"link qualities must be 0 < beta_low <= "
                                                  f"beta_high, got {low:g}, {high:g}")
-    graph = build_graph(int(cfg_net.nodes), int(cfg_net.degree), bool(cfg_net.randomise),
-                        int(cfg_net.seed))
-    return Network(graph, link_betas(graph, low, high, int(cfg_net.seed)), int(cfg_net.degree))
+    graph = build_graph(int(cfg_net["nodes"]), int(cfg_net["degree"]), bool(cfg_net["randomise"]),
+                        int(cfg_net["seed"]))
+    return Network(graph, link_betas(graph, low, high, int(cfg_net["seed"])),
+                   int(cfg_net["degree"]))
 
 
 def compile_network(net: Network, arrival_reward: float, beta_low: float, beta_high: float,
