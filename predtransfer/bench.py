@@ -18,7 +18,7 @@ import numpy as np
 from . import algorithm as alg
 from .envs import grid
 from .experiment import conditions
-from .reference import ReferenceQAgent
+from .reference import ReferenceAgent
 
 TARGETS = {
     "q_learning_no_transfer_steps_per_s": 20e6,
@@ -185,9 +185,9 @@ def main() -> None:
     out["q_learning_no_transfer_steps_per_s"] = steps / dt
 
     ref_steps = 100_000
-    agent = ReferenceQAgent(test1, grid.N_AGENT_STATES)
+    agent = ReferenceAgent(p, test1.pair.size, len(test1.dims))
     t = time.perf_counter()
-    agent.run(ref_steps, 1)
+    agent.run_task(test1, ref_steps, 1)
     out["reference_python_steps_per_s"] = ref_steps / (time.perf_counter() - t)
     out["speedup_over_reference"] = (out["q_learning_no_transfer_steps_per_s"]
                                      / out["reference_python_steps_per_s"])

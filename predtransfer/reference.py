@@ -1,79 +1,247 @@
-"""A plain-Python Q-learning agent with transfer by prediction: slow and readable.
+"""Algorithm 1 in plain Python: slow and readable, the correctness reference of the kernels.
 
-The correctness reference of the kernels (tests) and the speed baseline of ``make bench``. It
-draws its random numbers from ``numpy.random.RandomState(seed).random_sample()`` in the same
-order as the kernels draw from numba's generator (the same Mersenne Twister stream), so for the
-same seed it must follow the very same trajectory.
+One agent with both environment-centric learners (Q-learning, eq. 2; model-based RL with
+prioritized sweeping, eq. 4), the four transfer methods (none, shared features, abstract
+policy, prediction), every reading of the knowledge transfer predicate (novel, literal,
+authors_code), both tabular predictors (gamma = 0 Q-learners, per-pair sample means) and
+Fig. 6's perfect predictor with random errors. It takes the kernels' parameters (a Params) and
+counts the same work (algorithm.N_COUNTERS), written from the paper's and the config's words,
+not from the kernels: plain lists and dicts, one method per part.
+
+It draws its random numbers from ``numpy.random.RandomState(seed).random_sample()`` in the
+order the method's description gives (the predictions' errors, then the abstract policy's
+choice, then epsilon, then ties), which is the same Mersenne Twister stream numba's generator
+gives the kernels, so for the same seed it must follow the very same trajectory, bit for bit.
+The one thing it borrows is the priority queue (learners/model_based.py: a binary max-heap,
+verified on its own against sorting), so both break ties between equal priorities alike.
+
+``make bench`` times it as the plain-Python speed baseline.
 """
+import math
+
 import numpy as np
 
+from .algorithm import (AGENT_TRAINING, BACKUPS, ENV_UPDATES, MODEL_BASED, N_COUNTERS,
+                        PREDICATE_EVALS, PREDICTIONS, STEPS, new_env_knowledge)
+from .learners.model_based import WEIGHT_PROBABILITY, queue_pop, queue_raise
+from .methods import (ABSTRACT_POLICY, AUTHORS_CODE, AUTHORS_CODE_QUIET_STEPS, LITERAL, NOVEL,
+                      PREDICTION, SHARED_FEATURES)
 
-class ReferenceQAgent:
-    """Q-learning (eq. 2) with, optionally, Algorithm 1 and the 'novel' predicate."""
 
-    def __init__(self, env, n_agent_states, alpha=0.2, gamma=0.9, epsilon=0.05, q_init=10.0,
-                 prediction=False, t_a=1, t_e=1000, predictor_alpha=0.2):
-        self.env = env
-        self.alpha, self.gamma, self.epsilon = alpha, gamma, epsilon
-        self.prediction, self.t_a, self.t_e, self.predictor_alpha = (prediction, t_a, t_e,
-                                                                     predictor_alpha)
-        n_states, n_actions = env.next_state.shape
-        self.Q = [[q_init] * n_actions for _ in range(n_states)]
-        self.T_e = [[0] * n_actions for _ in range(n_states)]
-        k = len(env.dims)
-        self.T_a = [[0] * n_actions for _ in range(n_agent_states)]
-        self.delta = [[[0.0] * k for _ in range(n_actions)] for _ in range(n_agent_states)]
-        self.r_hat = [[0.0] * n_actions for _ in range(n_agent_states)]
+class ReferenceAgent:
+    """Agent-centric knowledge (kept across tasks) and Algorithm 1 over one task at a time."""
 
-    def value(self, s):
-        return 0.0 if self.env.terminal[s] else max(self.Q[s])
+    def __init__(self, p, n_pairs, n_state_vars, q_init=10.0, sf_q_init=10.0):
+        self.p, self.q_init = p, q_init
+        self.T_a = [0] * n_pairs                    # experience of each agent-centric pair
+        self.delta = [[0.0] * n_state_vars for _ in range(n_pairs)]  # predicted changes
+        self.r_hat = [0.0] * n_pairs                # predicted reward
+        self.Q_agent = [sf_q_init] * n_pairs        # shared features' agent-centric values
+        self.abstract_greedy = [0] * n_pairs        # abstract policy: greedy in earlier tasks
 
-    def update(self, s, a, s2, r):
-        self.Q[s][a] += self.alpha * (r + self.gamma * self.value(s2) - self.Q[s][a])
+    # ------------------------------------------------------------------ one task
+    def run_task(self, env, n_steps, seed):
+        """Learn one task from fresh environment-centric knowledge; returns the rewards."""
+        self._start_task(env, seed)
+        rewards = []
+        s = self.start
+        for t in range(n_steps):
+            d = self.agent_state[s]
+            a = self.choose(s, d, t)
+            s2, r = self.next_state[s][a], self.reward[s][a]
+            self.learn(s, d, a, s2, r)
+            rewards.append(r)
+            s = self.start if self.terminal[s2] else s2
+        if self.p.method == ABSTRACT_POLICY:
+            self._remember_greedy_actions()
+        return rewards
 
-    def greedy(self, s, rng):
-        best = max(self.Q[s])
-        ties = [a for a, q in enumerate(self.Q[s]) if q == best]
-        if len(ties) == 1:
-            return ties[0]
-        return ties[int(rng.random_sample() * len(ties))]
+    def _start_task(self, env, seed):
+        self.rng = np.random.RandomState(seed)
+        self.counters = [0] * N_COUNTERS  # the work of this task
+        self.next_state, self.reward = env.next_state.tolist(), env.reward.tolist()
+        self.agent_state, self.terminal = env.agent_state.tolist(), env.terminal.tolist()
+        self.coords, self.dims = env.coords.tolist(), env.dims.tolist()
+        self.wrap, self.pair = env.wrap.tolist(), env.pair.tolist()
+        self.start = int(env.start)
+        n_states, self.n_actions = env.next_state.shape
+        # environment-centric knowledge, cleared at each task change
+        self.Q = [[self.q_init] * self.n_actions for _ in range(n_states)]
+        self.T_e = [[0] * self.n_actions for _ in range(n_states)]
+        self.visits = [0] * n_states
+        # the model: successors of (s, a) in the order first seen, each [count, reward sum]
+        self.model = [[{} for _ in range(self.n_actions)] for _ in range(n_states)]
+        self.predecessors = [[] for _ in range(n_states)]   # (s, a) that led to s'
+        self.queue = new_env_knowledge(n_states, self.n_actions, 0.0, MODEL_BASED, 1, 1)
+
+    def rand(self):
+        return self.rng.random_sample()
+
+    # ------------------------------------------------- Algorithm 1: before acting
+    def choose(self, s, d, t):
+        p = self.p
+        if p.method == PREDICTION:
+            for a in range(self.n_actions):
+                self.counters[PREDICATE_EVALS] += 1
+                if self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], self.visits[s], t):
+                    s_hat, r_hat = self.predict(s, d, a)
+                    self.counters[PREDICTIONS] += 1
+                    self.update(s, a, s_hat, r_hat, real=False)
+        elif p.method == SHARED_FEATURES:
+            if self.visits[s] < p.sf_visits:  # a novel state starts from the agent's values
+                for a in range(self.n_actions):
+                    self.Q[s][a] = self.Q_agent[self.pair[d][a]]
+        elif p.method == ABSTRACT_POLICY:
+            a = self.abstract_action(d, t)
+            if a is not None:
+                return a
+        if p.epsilon > 0 and self.rand() < p.epsilon:
+            return int(self.rand() * self.n_actions)
+        return self.greedy(s)
+
+    def predicate(self, T_a, T_e, visits, t):
+        p = self.p
+        if p.predicate == NOVEL:          # the pair is known and <s, a> is novel
+            return T_a > p.t_a and T_e < p.t_e
+        if p.predicate == LITERAL:        # eq. 3 as printed
+            return T_a > p.t_a and T_e > p.t_e
+        assert p.predicate == AUTHORS_CODE
+        return t >= AUTHORS_CODE_QUIET_STEPS and T_a >= 1 and visits <= p.t_e
 
     def predict(self, s, d, a):
-        env = self.env
-        idx = 0
-        for j, n in enumerate(env.dims):
-            c = min(max(int(env.coords[s][j]) + int(np.rint(self.delta[d][a][j])), 0), int(n) - 1)
-            idx = idx * int(n) + c
-        return idx, self.r_hat[d][a]
+        """<s'^, r^>: the learned change of each state variable (rounded) and reward, or the
+        true transition with random errors (Fig. 6)."""
+        p = self.p
+        if p.oracle:
+            if p.error_rate > 0 and self.rand() < p.error_rate:
+                change = [int(self.rand() * (2 * p.error_radius + 1)) - p.error_radius
+                          for _ in self.dims]
+                r = p.error_r_low + (p.error_r_high - p.error_r_low) * self.rand()
+                return self.state_moved(s, change), r
+            return self.next_state[s][a], self.reward[s][a]
+        i = self.pair[d][a]
+        return self.state_moved(s, [round(x) for x in self.delta[i]]), self.r_hat[i]
 
-    def train(self, s, d, a, s2, r):
-        self.T_a[d][a] += 1
-        for j in range(len(self.env.dims)):
-            change = int(self.env.coords[s2][j]) - int(self.env.coords[s][j])
-            self.delta[d][a][j] += self.predictor_alpha * (change - self.delta[d][a][j])
-        self.r_hat[d][a] += self.predictor_alpha * (r - self.r_hat[d][a])
+    def state_moved(self, s, change):
+        """The state whose variables are s's plus ``change``, clipped to the space (or wrapped
+        round, for a heading)."""
+        index = 0
+        for c, dc, n, wrap in zip(self.coords[s], change, self.dims, self.wrap):
+            c = (c + dc) % n if wrap else min(max(c + dc, 0), n - 1)
+            index = index * n + c
+        return index
 
-    def run(self, n_steps, seed):
-        """Algorithm 1's loop; returns the list of rewards."""
-        env, rng = self.env, np.random.RandomState(seed)
-        n_actions = len(self.Q[0])
-        s, rewards = int(env.start), []
-        for _ in range(n_steps):
-            d = int(env.agent_state[s])
-            if self.prediction:
-                for a in range(n_actions):
-                    if self.T_a[d][a] > self.t_a and self.T_e[s][a] < self.t_e:
-                        s_hat, r_hat = self.predict(s, d, a)
-                        self.update(s, a, s_hat, r_hat)
-            if self.epsilon > 0 and rng.random_sample() < self.epsilon:
-                a = int(rng.random_sample() * n_actions)
-            else:
-                a = self.greedy(s, rng)
-            s2, r = int(env.next_state[s][a]), float(env.reward[s][a])
-            self.update(s, a, s2, r)
-            self.T_e[s][a] += 1
-            if self.prediction:
-                self.train(s, d, a, s2, r)
-            rewards.append(r)
-            s = int(env.start) if env.terminal[s2] else s2
-        return rewards
+    def abstract_action(self, d, t):
+        """With probability (tau - t) / tau, an action whose pair was greedy before, uniformly
+        (None: the learner chooses)."""
+        tau = self.p.tau
+        if t >= tau or self.rand() >= (tau - t) / tau:
+            return None
+        known = [a for a in range(self.n_actions) if self.abstract_greedy[self.pair[d][a]]]
+        if not known:
+            return None
+        return known[int(self.rand() * len(known))]
+
+    def greedy(self, s):
+        best = max(self.Q[s])
+        ties = [a for a, q in enumerate(self.Q[s]) if q == best]
+        if len(ties) == 1 or not self.p.random_ties:
+            return ties[0]
+        return ties[int(self.rand() * len(ties))]
+
+    # -------------------------------------------------- Algorithm 1: after acting
+    def learn(self, s, d, a, s2, r):
+        p = self.p
+        self.update(s, a, s2, r, real=True)
+        self.T_e[s][a] += 1
+        self.visits[s] += 1
+        self.counters[STEPS] += 1
+        if p.method == PREDICTION:
+            self.counters[AGENT_TRAINING] += 1
+            self.train_predictor(s, d, a, s2, r)
+        elif p.method == SHARED_FEATURES:
+            self.counters[AGENT_TRAINING] += 1
+            self.train_shared_features(d, a, s2, r)
+
+    def train_predictor(self, s, d, a, s2, r):
+        i = self.pair[d][a]
+        self.T_a[i] += 1
+        rate = 1.0 / self.T_a[i] if self.p.sample_mean else self.p.predictor_alpha
+        for j, n in enumerate(self.dims):
+            change = self.coords[s2][j] - self.coords[s][j]
+            if self.wrap[j]:  # the shorter way round
+                change = (change + n // 2) % n - n // 2
+            self.delta[i][j] += rate * (change - self.delta[i][j])
+        self.r_hat[i] += rate * (r - self.r_hat[i])
+
+    def train_shared_features(self, d, a, s2, r):
+        p = self.p
+        if self.terminal[s2]:
+            target = r
+        else:
+            d2 = self.agent_state[s2]
+            target = r + p.sf_gamma * max(self.Q_agent[self.pair[d2][b]]
+                                          for b in range(self.n_actions))
+        i = self.pair[d][a]
+        self.Q_agent[i] += p.sf_alpha * (target - self.Q_agent[i])
+
+    def _remember_greedy_actions(self):
+        for s, q in enumerate(self.Q):
+            if self.visits[s] and not self.terminal[s]:
+                for a in range(self.n_actions):
+                    if q[a] == max(q):
+                        self.abstract_greedy[self.pair[self.agent_state[s]][a]] = 1
+
+    # ------------------------------------------------ the environment-centric learner
+    def value(self, s):
+        return 0.0 if self.terminal[s] else max(self.Q[s])
+
+    def update(self, s, a, s2, r, real):
+        """One update of L_e with a real or predicted transition."""
+        p = self.p
+        self.counters[ENV_UPDATES] += 1
+        if p.learner != MODEL_BASED:
+            self.Q[s][a] += p.alpha * (r + p.gamma * self.value(s2) - self.Q[s][a])
+            return
+        outcomes = self.model[s][a]
+        if s2 not in outcomes:
+            outcomes[s2] = [0.0, 0.0]
+            self.predecessors[s2].append((s, a))
+        outcomes[s2][0] += 1.0
+        outcomes[s2][1] += r
+        if real:
+            self.counters[BACKUPS] += self.sweep(s)
+        else:
+            self.backup(s, a)
+
+    def backup(self, s, a):
+        """Eq. 4: Q[s,a] = sum_s' P(s'|s,a) (R(s,a,s') + gamma V(s'))."""
+        outcomes = self.model[s][a]
+        total = sum(c for c, _ in outcomes.values())
+        q = 0.0
+        for s2, (count, reward_sum) in outcomes.items():
+            q += count * (reward_sum / count + self.p.gamma * self.value(s2))
+        self.Q[s][a] = q / total
+
+    def sweep(self, s):
+        """Prioritized sweeping from s (Moore & Atkeson 1993); returns the state backups."""
+        p, queue = self.p, self.queue
+        queue_raise(queue, s, math.inf)
+        n = 0
+        while n < p.max_backups and queue.size[0] > 0:
+            u = queue_pop(queue)
+            before = self.value(u)
+            for b in range(self.n_actions):
+                if self.model[u][b]:
+                    self.backup(u, b)
+            n += 1
+            change = abs(self.value(u) - before)
+            if change <= p.theta:
+                continue
+            for (pred, b) in self.predecessors[u]:
+                weight = self.model[pred][b][u][0]
+                if p.ps_weight == WEIGHT_PROBABILITY:
+                    weight /= sum(c for c, _ in self.model[pred][b].values())
+                if change * weight > p.theta:
+                    queue_raise(queue, pred, change * weight)
+        return n

@@ -1,0 +1,102 @@
+"""The kernels against the plain-Python reference agent (predtransfer/reference.py), bit for bit.
+
+Every learner, method, predicate reading and predictor: a training task, then a test task on
+another map with agent-centric knowledge kept, both long enough that Q-learning's T_e crosses
+its threshold of 1000 (so the novel predicate stops firing and the literal one starts). Rewards,
+Q, the agent-centric knowledge and the work counters must all be equal.
+"""
+import numpy as np
+import pytest
+
+from predtransfer import algorithm as alg
+from predtransfer.envs import grid
+from predtransfer.methods import AUTHORS_CODE, LITERAL, NOVEL
+from predtransfer.reference import ReferenceAgent
+
+from conftest import REWARDS, params
+
+TRAIN = """\
+########
+#S..~..#
+#.##~#.#
+#....~G#
+########
+"""
+TEST = """\
+#######
+#S.~..#
+#.#~#.#
+#.....#
+#.~#.G#
+#######
+"""
+TRAIN_STEPS, TEST_STEPS = 6000, 20000
+
+CASES = {
+    "no_transfer": ("no_transfer", {}),
+    "no_transfer_first_ties": ("no_transfer", {"random_ties": False}),
+    "shared_features": ("shared_features", {}),
+    "shared_features_visits_3": ("shared_features", {"sf_visits": 3}),
+    "abstract_policy": ("abstract_policy", {"tau": 3000.0}),
+    "prediction_novel": ("prediction", {"predicate": NOVEL}),
+    "prediction_literal": ("prediction", {"predicate": LITERAL}),
+    "prediction_authors_code": ("prediction", {"predicate": AUTHORS_CODE}),
+    "prediction_sample_mean": ("prediction", {"sample_mean": True}),
+    "prediction_t_a_50": ("prediction", {"t_a": 50}),
+    "noisy_prediction": ("prediction", {"oracle": True, "error_rate": 0.1}),
+}
+AGENT_FIELDS = ("T_a", "delta", "r_hat", "Q_agent", "abstract_greedy")
+
+
+@pytest.fixture(scope="module")
+def maps():
+    return tuple(grid.compile_grid(grid.parse_map(text, name), REWARDS)
+                 for text, name in ((TRAIN, "train"), (TEST, "test")))
+
+
+def _both(maps, learner, case, **extra):
+    method, kw = CASES[case]
+    p = params(learner, method, **{**kw, **extra})
+    p_train = p._replace(oracle=False, error_rate=0.0)   # Fig. 6 trains as prediction does
+    train_env, test_env = maps
+    n_pairs = train_env.pair.size
+    ak = alg.new_agent_knowledge(n_pairs, 2, 10.0)
+    ref = ReferenceAgent(p_train, n_pairs, 2)
+    out = {}
+    for name, env, q, steps, seed in (("train", train_env, p_train, TRAIN_STEPS, 11),
+                                      ("test", test_env, p, TEST_STEPS, 12)):
+        ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, q.learner)
+        rewards, counters = alg.run_task(env, ek, ak, q, steps, seed)
+        ref.p = q
+        ref_rewards = ref.run_task(env, steps, seed)
+        out[name] = (rewards, ek, counters, np.array(ref_rewards), ref)
+    return p, ak, ref, out
+
+
+@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
+@pytest.mark.parametrize("case", CASES)
+def test_kernel_equals_the_reference_agent(maps, learner, case):
+    p, ak, ref, out = _both(maps, learner, case)
+    for name, (rewards, ek, counters, ref_rewards, _) in out.items():
+        assert np.array_equal(rewards, ref_rewards), f"{name}: trajectories differ"
+    rewards, ek, counters, _, _ = out["test"]
+    assert np.array_equal(ek.Q, np.array(ref.Q))
+    assert counters.tolist() == ref.counters
+    for field in AGENT_FIELDS:
+        assert np.array_equal(getattr(ak, field), np.array(getattr(ref, field))), field
+    if learner == "q_learning":
+        assert ek.T_e.max() > 1000  # the threshold t_e = 1000 was crossed
+    if p.method == alg.PREDICTION or case.startswith("shared"):
+        assert counters[alg.AGENT_TRAINING] == TEST_STEPS
+    if case.startswith("prediction") or case == "noisy_prediction":
+        assert counters[alg.PREDICTIONS] > 0  # the predicate fired: not vacuous
+
+
+def test_the_cases_exercise_what_they_name(maps):
+    """The readings differ where they should: literal predictions only once T_e > t_e,
+    abstract policy and shared features leave agent-centric traces."""
+    _, _, ref, out = _both(maps, "q_learning", "prediction_literal")
+    _, _, ref_novel, out_novel = _both(maps, "q_learning", "prediction_novel")
+    assert out["test"][2][alg.PREDICTIONS] != out_novel["test"][2][alg.PREDICTIONS]
+    _, ak, _, _ = _both(maps, "q_learning", "abstract_policy")
+    assert ak.abstract_greedy.sum() > 0
