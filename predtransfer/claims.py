@@ -42,9 +42,9 @@ SEED = 2018
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
 
 
-def paired(summary, a: dict, b: dict, metric: str, sign: int = 1) -> dict:
+def paired(summary, a: dict, b: dict, metric: str) -> dict:
     """Mean of ``metric`` under conditions a and b, and the bootstrap interval of the mean paired
-    difference sign * (a - b) over seeds (positive: a is better)."""
+    difference a - b over seeds (the callers order a and b so that positive: a is better)."""
     def pick(cond):
         rows = summary
         for k, v in cond.items():
@@ -54,7 +54,7 @@ def paired(summary, a: dict, b: dict, metric: str, sign: int = 1) -> dict:
     seeds = x.index.intersection(y.index)
     if len(seeds) == 0:
         raise ValueError(f"no common seeds for {a} and {b}")
-    d = sign * (x[seeds].to_numpy() - y[seeds].to_numpy())
+    d = x[seeds].to_numpy() - y[seeds].to_numpy()
     mean, lo, hi = bootstrap_mean_ci(d, N_BOOT, SEED)
     verdict = REPRODUCED if lo > 0 else NOT_REPRODUCED if hi < 0 else INCONCLUSIVE
     return {"metric": metric, "a": _label(a), "b": _label(b), "n_seeds": int(len(seeds)),

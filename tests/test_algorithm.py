@@ -4,6 +4,7 @@ import pytest
 
 from predtransfer import algorithm as alg
 from predtransfer.envs import grid
+from predtransfer.methods import AUTHORS_CODE, LITERAL, NOVEL, knowledge_transfer_predicate
 
 from conftest import params
 
@@ -28,6 +29,9 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
     for t in range(3000):
         before = counters.copy()
         d = test1.agent_state[s]
+        # the predicate's verdicts, from the counts before the step, vectorised over actions
+        fires = (ak.T_a[test1.pair[d]] > p.t_a) & (ek.T_e[s] < p.t_e)
+        T_e_before, T_a_before = ek.T_e[s].copy(), ak.T_a[test1.pair[d]].copy()
         a = alg.choose(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), s, d, t,
                        counters)
         s2, r = test1.next_state[s, a], test1.reward[s, a]
@@ -36,8 +40,11 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
         step = counters - before
         assert 1 <= step[alg.ENV_UPDATES] <= 1 + n_actions
         assert step[alg.PREDICATE_EVALS] == n_actions
-        assert step[alg.PREDICTIONS] == step[alg.ENV_UPDATES] - 1
+        assert step[alg.PREDICTIONS] == fires.sum() == step[alg.ENV_UPDATES] - 1
         assert step[alg.AGENT_TRAINING] == 1
+        taken = np.arange(n_actions) == a   # the real experience of <s, a'> and of <d, a'>
+        assert (ek.T_e[s] - T_e_before == taken).all()
+        assert (ak.T_a[test1.pair[d]] - T_a_before == taken).all()
         assert step[alg.BACKUPS] <= (p.max_backups if learner == "model_based" else 0)
         transferred += step[alg.PREDICTIONS]
         s = int(test1.start) if test1.terminal[s2] else int(s2)
@@ -88,10 +95,57 @@ def test_noisy_predictor_errs_at_its_rate(test1):
     assert abs(wrong / n - 0.3) < 0.015
 
 
-def test_literal_predicate_transfers_nothing_early(train_env, test1):
-    """Eq. 3 read literally needs T_e[s,a] > 1000 before transferring (paper-gaps.md)."""
-    p = params("q_learning", "prediction", predicate=1)
-    ak = _trained_agent(train_env, p)
-    ek = alg.new_env_knowledge(test1.next_state.shape[0], 4, 10.0, p.learner)
-    _, counters = alg.run_task(test1, ek, ak, p, 2000, 3)
-    assert counters[alg.PREDICTIONS] == 0
+# The knowledge transfer predicate at its exact boundaries, for t_a = 5, t_e = 10. Expected
+# values written out by hand from each reading's rule (methods.py):
+#   novel: T_a > t_a and T_e < t_e;  literal (eq. 3 as printed): T_a > t_a and T_e > t_e;
+#   authors_code: t >= 10 and T_a >= 1 and visits <= t_e.
+T_A, T_E = 5, 10
+#                 T_e (or visits) = 9      10     11
+NOVEL_TABLE = {4: (False, False, False),
+               5: (False, False, False),
+               6: (True, False, False)}
+LITERAL_TABLE = {4: (False, False, False),
+                 5: (False, False, False),
+                 6: (False, False, True)}
+AUTHORS_TABLE = {0: (False, False, False),     # T_a = 0: never experienced
+                 1: (True, True, False),
+                 2: (True, True, False)}
+
+
+@pytest.mark.parametrize("kind, table", [(NOVEL, NOVEL_TABLE), (LITERAL, LITERAL_TABLE)])
+def test_predicate_boundaries(kind, table):
+    for T_a, row in table.items():
+        for T_e, expected in zip((T_E - 1, T_E, T_E + 1), row):
+            # visits and t play no part in these readings: extreme values change nothing
+            for visits, t in ((0, 0), (10 ** 6, 10 ** 6)):
+                got = knowledge_transfer_predicate(kind, T_a, T_e, visits, t, T_A, T_E)
+                assert got is expected, (T_a, T_e, visits, t)
+
+
+def test_authors_code_predicate_boundaries():
+    for T_a, row in AUTHORS_TABLE.items():
+        for visits, expected in zip((T_E - 1, T_E, T_E + 1), row):
+            for T_e in (0, 10 ** 6):  # T_e plays no part in this reading
+                assert knowledge_transfer_predicate(AUTHORS_CODE, T_a, T_e, visits, 10, T_A,
+                                                    T_E) is expected
+                # quiet for the first 10 steps of a task (t = 0..9)
+                assert knowledge_transfer_predicate(AUTHORS_CODE, T_a, T_e, visits, 9, T_A,
+                                                    T_E) is False
+
+
+def test_predictions_are_clipped_to_the_space_and_wrap_round_headings():
+    """The robot's state space (15 x 15 cells, 8 headings; index (x * 15 + y) * 8 + heading).
+    From the corner cell (0, 14) facing bin 7, a predicted change of (-2, +3, +2) clips x to 0
+    and y to 14 and wraps the heading to 1: state (0 * 15 + 14) * 8 + 1 = 113. A change of
+    (+3, -3, -9) from (13, 1, 0) gives (14, 0, 7): (14 * 15 + 0) * 8 + 7 = 1687."""
+    from predtransfer.envs import robot
+    from predtransfer.learners import predictor
+    env = robot.Discretisation((0.0, 0.0, 4.0, 4.0)).tabular_env()
+    ak = alg.new_agent_knowledge(env.pair.size, 3, 0.0)
+    d, a = 5, 2
+    for start, change, expected in (((0, 14, 7), (-2, 3, 2), 113),
+                                    ((13, 1, 0), (3, -3, -9), 1687)):
+        s = (start[0] * 15 + start[1]) * 8 + start[2]
+        ak.delta[env.pair[d, a]] = change
+        ak.r_hat[env.pair[d, a]] = -0.5
+        assert predictor.predict(env, ak, s, d, a) == (expected, -0.5)

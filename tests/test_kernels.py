@@ -1,30 +1,16 @@
-"""Kernels against the plain-Python reference and against known values."""
+"""Kernels against known values: value iteration, hand-derived sweeps, a sorted queue.
+
+(The kernels against the plain-Python reference agent: test_reference.py.)
+"""
 import numpy as np
 import pytest
 
 from predtransfer import algorithm as alg
 from predtransfer.envs import grid
 from predtransfer.learners import model_based as mb
-from predtransfer.reference import ReferenceQAgent
+from predtransfer.envs.tabular import NO_FEATURES, TabularEnv, pairs_of
 
 from conftest import REWARDS, params
-
-
-def _kernel_run(env, p, steps, seed, q_init=10.0):
-    ek = alg.new_env_knowledge(env.next_state.shape[0], 4, q_init, p.learner)
-    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES * 4, 2, q_init)
-    rewards, counters = alg.run_task(env, ek, ak, p, steps, seed)
-    return rewards, ek, ak
-
-
-@pytest.mark.parametrize("method", ["no_transfer", "prediction"])
-def test_q_learning_kernel_follows_the_reference_trajectory(test1, method):
-    p = params("q_learning", method)
-    rewards, ek, _ = _kernel_run(test1, p, 30000, seed=7)
-    ref = ReferenceQAgent(test1, grid.N_AGENT_STATES, prediction=method == "prediction")
-    ref_rewards = ref.run(30000, seed=7)
-    assert np.array_equal(rewards, np.array(ref_rewards))
-    assert np.array_equal(ek.Q, np.array(ref.Q))
 
 
 def _value_iteration(env, gamma, sweeps=2000):
@@ -47,16 +33,137 @@ SMALL_MAP = """\
 
 
 def test_model_based_learner_converges_to_value_iteration():
+    """A real run with the production sweep (theta 1e-5, 200 backups): epsilon > 0 so every
+    action of every reachable state is tried, so the model is the true (deterministic) MDP, and
+    Q must be value iteration's up to what theta leaves unpropagated: each skipped change is
+    below theta, and the last sweep from each state clears its own, so errors stay well within
+    10 theta / (1 - gamma)."""
     env = grid.compile_grid(grid.parse_map(SMALL_MAP, "small"), REWARDS)
-    # epsilon > 0 so every action of every reachable state is tried; then the model is the
-    # true (deterministic) MDP and the sweeps must have solved eq. 4 for it
-    p = params("model_based", "no_transfer", theta=1e-12, epsilon=0.3)
-    _, ek, _ = _kernel_run(env, p, 20000, seed=3)
+    p = params("model_based", "no_transfer", epsilon=0.3)
+    assert (p.theta, p.max_backups) == (1e-5, 200)  # the production values (conf/learner)
+    ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
+    ak = alg.new_agent_knowledge(grid.N_AGENT_STATES * 4, 2, 10.0)
+    alg.run_task(env, ek, ak, p, 20000, 3)
     Q_star = _value_iteration(env, p.gamma)
     reachable = (ek.visits > 0) & ~env.terminal
     assert reachable.sum() == (grid.parse_map(SMALL_MAP, "s").cells != grid.WALL).sum() - 1
     assert (ek.total[reachable] > 0).all()
-    assert np.allclose(ek.Q[reachable], Q_star[reachable], atol=1e-8)
+    assert np.abs(ek.Q[reachable] - Q_star[reachable]).max() < 10 * p.theta / (1 - p.gamma)
+
+
+# ----------------------------------------------- prioritized sweeping on hand-built models
+def _bare_env(n_states, terminal):
+    """The only table prioritized sweeping reads is ``terminal``."""
+    flags = np.zeros(n_states, bool)
+    flags[terminal] = True
+    return TabularEnv(next_state=np.zeros((n_states, 4), np.int64), reward=np.zeros((n_states, 4)),
+                      agent_state=np.zeros(n_states, np.int64), terminal=flags, start=np.int64(0),
+                      coords=np.zeros((n_states, 1), np.int64), dims=np.array([n_states]),
+                      wrap=np.zeros(1, bool), pair=pairs_of(1, 4), features=NO_FEATURES)
+
+
+def _model_value_iteration(ek, env, gamma, sweeps=500):
+    """Eq. 4 iterated to its fixed point on the learner's own model; untried pairs keep their
+    initial value (0 here)."""
+    Q = np.zeros_like(ek.Q)
+    for _ in range(sweeps):
+        V = np.where(env.terminal, 0.0, Q.max(axis=1))
+        for s in range(Q.shape[0]):
+            for a in range(Q.shape[1]):
+                n = ek.n_succ[s, a]
+                if n:
+                    succ, c = ek.succ[s, a, :n], ek.count[s, a, :n]
+                    Q[s, a] = (ek.reward_sum[s, a, :n] + gamma * c * V[succ]).sum() / c.sum()
+    return Q
+
+
+GAMMA, THETA, BUDGET = 0.9, 1e-5, 200   # the production values (conf/learner/tabular.yaml)
+
+
+def test_one_sweep_reaches_every_predecessor_of_a_tree():
+    """A binary in-tree of 15 states (each internal state has two predecessors, its children)
+    whose root leads to the goal. Every move is in the model before the goal's reward is
+    first seen; then one sweep from the root must give every state gamma^depth, as value
+    iteration on the model does, in exactly 15 backups (each state changes once). Backing up
+    one predecessor per state would reach 4 of them."""
+    n, goal = 15, 15
+    env = _bare_env(n + 1, goal)
+    ek = alg.new_env_knowledge(n + 1, 4, 0.0, alg.MODEL_BASED)
+    for child in range(1, n):
+        mb.model_add(ek, child, 0, (child - 1) // 2, 0.0)
+    mb.model_add(ek, 0, 0, goal, 1.0)
+    backups = mb.prioritized_sweep(env, ek, 0, GAMMA, BUDGET, THETA, mb.WEIGHT_PROBABILITY)
+    assert backups == n
+    depth = np.floor(np.log2(np.arange(n) + 1))
+    assert np.allclose(ek.Q[:n, 0], GAMMA ** depth, rtol=1e-12)
+    assert np.allclose(ek.Q, _model_value_iteration(ek, env, GAMMA), rtol=1e-12)
+
+
+def _chain(n, reward, max_backups=BUDGET):
+    """States 0 -> 1 -> ... -> n-1 -> goal (n); the goal's reward is seen last, and one sweep
+    starts from n-1. Returns (backups, Q of action 0, the learner's knowledge)."""
+    env = _bare_env(n + 1, n)
+    ek = alg.new_env_knowledge(n + 1, 4, 0.0, alg.MODEL_BASED)
+    for s in range(n - 1):
+        mb.model_add(ek, s, 0, s + 1, 0.0)
+    mb.model_add(ek, n - 1, 0, n, reward)
+    backups = mb.prioritized_sweep(env, ek, n - 1, GAMMA, max_backups, THETA,
+                                   mb.WEIGHT_PROBABILITY)
+    return backups, ek.Q[:n, 0].copy(), ek, env
+
+
+def test_the_sweep_stops_where_the_change_falls_to_theta():
+    """Reward 1e-3 at the end of a chain of 60: the state j steps back changes by
+    1e-3 * 0.9^j, and is queued (and backed up) only while its successor's change exceeds
+    theta = 1e-5: 0.9^(j-1) > 0.01 holds up to j = 44 (0.9^43 = 0.0108, 0.9^44 = 0.0097).
+    So 1 + 44 = 45 backups, and the 15 states further back keep their initial 0."""
+    backups, q, _, _ = _chain(60, 1e-3)
+    assert backups == 45
+    j = np.arange(59, -1, -1)  # steps back from the last state
+    assert np.allclose(q[j <= 44], 1e-3 * GAMMA ** j[j <= 44], rtol=1e-12)
+    assert (q[j > 44] == 0).all()
+
+
+def test_the_sweep_stops_at_its_budget_and_keeps_the_rest_queued():
+    """Reward 1e5 at the end of a chain of 300: the state j steps back is reached while
+    1e5 * 0.9^(j-1) > 1e-5, i.e. up to j = 219 (0.9^218 = 1.06e-10, 0.9^219 = 0.95e-10), 220
+    states in all. One sweep stops at its budget of 200 backups with the 201st state still
+    queued; the next sweep (from the last state, which no longer changes) goes on from it:
+    1 + 20 backups, and the 80 states further back keep their initial 0."""
+    backups, q, ek, env = _chain(300, 1e5)
+    assert backups == BUDGET
+    assert (q[300 - BUDGET:] > 0).all() and (q[:300 - BUDGET] == 0).all()
+    assert ek.size[0] == 1 and ek.heap[0] == 300 - BUDGET - 1
+    more = mb.prioritized_sweep(env, ek, 299, GAMMA, BUDGET, THETA, mb.WEIGHT_PROBABILITY)
+    assert more == 1 + 20
+    assert (ek.Q[80:300, 0] > 0).all() and (ek.Q[:80, 0] == 0).all()
+
+
+@pytest.mark.parametrize("dv, weight, to_u, elsewhere, expected", [
+    (1e-4, mb.WEIGHT_PROBABILITY, 1, 3, 2),   # 1e-4 * 1/4 = 2.5e-5 > theta: p backed up
+    (3e-5, mb.WEIGHT_PROBABILITY, 1, 3, 1),   # 3e-5 * 1/4 = 7.5e-6 < theta: p not queued
+    (3e-5, mb.WEIGHT_COUNT, 1, 3, 2),         # 3e-5 * 1 > theta
+    (5e-6, mb.WEIGHT_COUNT, 3, 1, 1),         # 5e-6 * 3 = 1.5e-5 > theta, but dv < theta
+])
+def test_predecessor_priority_weights_by_probability_or_count(dv, weight, to_u, elsewhere,
+                                                              expected):
+    """u has one predecessor p, which reached u ``to_u`` times and another state
+    ``elsewhere`` times. u's value rises from 0 by dv; p is queued when dv > theta and
+    dv * w > theta, w = P(u | p, a) or the count T[p, a, u]: a change within theta is never
+    passed on, whatever the weight. Backups: u alone (1), or u and then p (2)."""
+    u, p, other, goal = 0, 1, 2, 3
+    env = _bare_env(4, goal)
+    ek = alg.new_env_knowledge(4, 4, 0.0, alg.MODEL_BASED)
+    for _ in range(to_u):
+        mb.model_add(ek, p, 0, u, 0.0)
+    for _ in range(elsewhere):
+        mb.model_add(ek, p, 0, other, 0.0)
+    # u's value becomes dv: its one action reaches a state of value dv / gamma
+    mb.model_add(ek, u, 0, other, 0.0)
+    ek.Q[other, :] = dv / GAMMA
+    assert mb.prioritized_sweep(env, ek, u, GAMMA, BUDGET, THETA, weight) == expected
+    assert ek.size[0] == 0  # nothing left queued (p was backed up, or never queued)
+    assert ek.Q[u, 0] == pytest.approx(dv, rel=1e-12)
 
 
 def test_priority_queue_pops_in_priority_order():

@@ -45,6 +45,20 @@ def test_results_are_identical_with_one_or_two_jobs(tmp_path):
     pd.testing.assert_frame_equal(out[0][1], out[1][1])
 
 
+def test_distinct_seeds_get_distinct_streams():
+    """Seed indices 0..999 of a root: 2000 task seeds (training, test), no two alike, and the
+    first draws of the kernels' generator under them all differ (numba's generator is the
+    Mersenne Twister that numpy's RandomState is, seeded alike: the reference agent relies on
+    it). The same index under another root gets other seeds."""
+    seeds = [experiment.phase_seeds(2018, i) for i in range(1000)]
+    flat = [s for pair in seeds for s in pair]
+    assert len(set(flat)) == len(flat)
+    first = [np.random.RandomState(s).random_sample() for s in flat]
+    assert len(set(first)) == len(first)
+    assert experiment.phase_seeds(2019, 0) != seeds[0]
+    assert experiment.phase_seeds(2018, 3) == seeds[3]
+
+
 def test_rerun_skips_stored_runs_and_a_changed_value_reruns(tmp_path, capsys):
     cfg = make_cfg(["figure=fig3", *tiny(tmp_path)])
     main(cfg)
@@ -151,6 +165,20 @@ def test_a_cached_trained_agent_gives_the_same_run(tmp_path):
     assert np.array_equal(fresh, stored) and np.array_equal(fresh, loaded)
     other_map, _ = experiment.run_one({**cond, "test_map": "test2"}, 1, cache_dir=tmp_path)
     assert len(list(tmp_path.glob("*.npz"))) == 1  # the test map is no part of training
+
+
+def test_fig6_agents_are_trained_as_the_prediction_method_is(tmp_path):
+    """Fig. 6 replaces the agent-centric system by a noisy oracle in the test only: its agent
+    is the very one Figs. 3-5's prediction method trains (one training, cached once)."""
+    cfg = make_cfg(["figure=fig6", "figure.learners=[model_based]", "run.train_steps=3000",
+                    "run.steps=500"])
+    noisy = next(c for c in experiment.conditions(cfg) if c["variant"] == "p=30%")
+    cfg3 = make_cfg(["figure=fig3", "figure.learners=[model_based]",
+                     "figure.methods=[prediction]", "run.train_steps=3000", "run.steps=500"])
+    (prediction,) = experiment.conditions(cfg3)
+    experiment.run_one(prediction, 2, cache_dir=tmp_path)
+    experiment.run_one(noisy, 2, cache_dir=tmp_path)
+    assert len(list(tmp_path.glob("*.npz"))) == 1
 
 
 def test_authors_code_variant_runs_and_differs(tmp_path):

@@ -180,3 +180,61 @@ def test_cli_bad_enclosure_is_one_line_before_any_run(tmp_path):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "open boundary" in lines[0] and "Traceback" not in proc.stderr
     assert not (tmp_path / "r").exists()
+
+
+# ------------------------------------------------------------------- prediction accuracy
+def _turning_episode(cfg, left_delta, left_reward, right_delta, right_reward, steps=6):
+    """A scripted test episode: Q-learning (epsilon 0) whose Q makes it turn right from the
+    start's heading bin 4 (west) to bin 3, then left back to 4, and so on, in place. Every
+    agent-centric pair is trusted (T_a = 10 > t_a = 5) and predicts, for a left turn, a heading
+    change of ``left_delta`` bins and reward ``left_reward`` (likewise for a right turn). With
+    t_e = 1 the predicate fires on the first right turn (from bin 4) and the first left turn
+    (from bin 3) only: two predictions, each checked against what the robot then observes."""
+    cond = next(c for c in experiment.conditions(cfg) if c["method"] == "prediction")
+    p = alg.Params(**cond["params"])._replace(learner=alg.Q_LEARNING, epsilon=0.0)
+    task = dom.RobotTask(cond["env"], cond["train_map"])
+    ek = task.new_env_knowledge(cond, alg.Q_LEARNING)
+    x, y, heading = task.enclosure.start
+    west = task.disc.state(x, y, heading)
+    north_west = task.disc.state(x, y, heading - math.pi / 4)
+    assert task.disc.cell(x, y, heading)[2] == 4 and task.disc.cell(x, y, heading - math.pi / 4)[2] == 3
+    ek.Q[:] = 0.0
+    ek.Q[west, rb.RIGHT] = ek.Q[north_west, rb.LEFT] = 100.0
+    ak = alg.new_agent_knowledge(task.env.pair.size, 3, 0.0)
+    ak.T_a[:] = 10
+    per_action = ak.delta.reshape(-1, 4, 3)
+    per_action[:, rb.LEFT] = (0, 0, left_delta)
+    per_action[:, rb.RIGHT] = (0, 0, right_delta)
+    ak.r_hat.reshape(-1, 4)[:, rb.LEFT] = left_reward
+    ak.r_hat.reshape(-1, 4)[:, rb.RIGHT] = right_reward
+    _, _, _, accuracy = task.run(ek, ak, p, steps, seed=0)
+    assert ek.T_e[west, rb.RIGHT] == steps // 2 and ek.T_e[north_west, rb.LEFT] == steps // 2
+    return accuracy
+
+
+STEP = -0.05  # conf/env/robot.yaml: the reward of a turn in place
+TOLERANCE = 0.025
+
+
+@pytest.mark.parametrize("left, right, expected", [
+    ((+1, STEP), (-1, STEP), 1.0),                      # both right
+    ((+1, STEP), (+1, STEP), 0.5),                      # the right turn's heading is wrong
+    ((+1, STEP + 2 * TOLERANCE), (-1, STEP), 0.5),      # the left turn's reward is off
+    ((+1, STEP + 0.9 * TOLERANCE), (-1, STEP), 1.0),    # ... but within the tolerance
+    ((0, STEP), (0, STEP - 0.1), 0.0),                  # both wrong
+])
+def test_prediction_accuracy_counts_right_and_wrong_predictions(cfg, left, right, expected):
+    assert _turning_episode(cfg, *left, *right) == expected
+
+
+def test_the_predictor_learns_the_motion_to_the_beacon_not_the_absorbing_state(cfg):
+    """Touching the beacon ends the trial in an absorbing state whose coordinates are no pose;
+    the agent-centric system must learn the motion the robot made (at most one cell and one
+    heading bin per action), so no learned change exceeds 1 after training that touched it."""
+    cond = next(c for c in experiment.conditions(cfg) if c["method"] == "prediction")
+    cond = {**cond, "train_steps": 20000}
+    cond["env"] = {**cond["env"], "training_solves": 2}
+    ak, info = dom.train(cond, alg.Params(**cond["params"]), 5)
+    assert info["training_solves"] == 2
+    assert np.abs(ak.delta).max() <= 1.0 + 1e-12
+    assert ak.T_a.sum() == info["training_actions"]

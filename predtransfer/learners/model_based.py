@@ -7,9 +7,10 @@ computed by eq. 4:  Q[s,a] = sum_s' P(s'|s,a) (R[s,a,s'] + gamma max_a' Q[s',a']
 Prioritized sweeping after a real transition from s: s enters the queue with infinite priority;
 each iteration pops the state u of highest priority, backs up all of its actions by eq. 4 (one
 "backup"), and raises each predecessor (p, b) of u to priority |dV(u)| * w, where w is
-P(u|p,b) (Moore & Atkeson) or the count T[p,b,u] (the authors' code). It stops after
-``max_backups`` backups or when the top priority falls to ``theta``; the rest of the queue is
-kept for the next sweep. Pairs (s, a) never tried keep their initial value (optimism).
+P(u|p,b) (Moore & Atkeson) or the count T[p,b,u] (the authors' code), when both |dV(u)| and
+that priority exceed ``theta`` (so only priorities above theta are ever queued). It stops after
+``max_backups`` backups or when the queue is empty; the rest of the queue is kept for the next
+sweep. Pairs (s, a) never tried keep their initial value (optimism).
 
 The kernels take the environment (``env``: its ``terminal`` flags) and the learner's
 EnvKnowledge (``ek``) StructRefs and read their arrays where they use them: unpacking arrays
@@ -130,7 +131,7 @@ def prioritized_sweep(env, ek, s, gamma, max_backups, theta, weight):
     n_actions = ek.Q.shape[1]
     queue_raise(ek, s, np.inf)
     n_backups = 0
-    while n_backups < max_backups and ek.size[0] > 0 and ek.prio[ek.heap[0]] > theta:
+    while n_backups < max_backups and ek.size[0] > 0:
         u = queue_pop(ek)
         v_old = state_value(ek.Q, env.terminal, u)
         for b in range(n_actions):

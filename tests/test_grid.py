@@ -1,0 +1,39 @@
+"""The grid world's tables against values worked out by hand (Section III-A)."""
+import numpy as np
+
+from predtransfer.envs import grid
+
+from conftest import REWARDS
+
+# y grows downwards; actions up, down, left, right; s = y * width + x
+TINY = """\
+####
+#SG#
+#~.#
+####
+"""
+UP, DOWN, LEFT, RIGHT = range(4)
+
+
+def test_tables_of_a_tiny_map():
+    env = grid.compile_grid(grid.parse_map(TINY, "tiny"), REWARDS)
+    start, goal, lava, below_goal = 1 * 4 + 1, 1 * 4 + 2, 2 * 4 + 1, 2 * 4 + 2
+    assert env.start == start
+    assert env.next_state[start].tolist() == [start, lava, start, goal]  # walls: no move
+    assert env.reward[start].tolist() == [-0.1, -1.0, -0.1, 10.0]
+    assert env.next_state[lava].tolist() == [start, lava, lava, below_goal]
+    assert env.reward[lava].tolist() == [-0.01, -0.1, -0.1, -0.01]
+    assert env.terminal.nonzero()[0].tolist() == [goal]
+    assert env.coords[below_goal].tolist() == [2, 2]
+    # d = sum over (up, down, left, right) of element * 4^k; wall 1, lava 2, goal 3, open 0
+    assert env.agent_state[start] == 1 * 1 + 2 * 4 + 1 * 16 + 3 * 64
+    assert env.agent_state[below_goal] == 3 * 1 + 1 * 4 + 2 * 16 + 1 * 64
+    assert env.pair[env.agent_state[start], RIGHT] == env.agent_state[start] * 4 + RIGHT
+
+
+def test_outside_the_map_senses_and_acts_as_wall():
+    env = grid.compile_grid(grid.parse_map("S.G\n", "open"), REWARDS)
+    assert env.next_state[0].tolist() == [0, 0, 0, 1]
+    assert env.reward[0].tolist() == [-0.1, -0.1, -0.1, -0.01]
+    assert env.agent_state[0] == 1 * 1 + 1 * 4 + 1 * 16 + 0 * 64
+    assert np.array_equal(env.dims, [1, 3])
