@@ -8,7 +8,7 @@ FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8,fig9,predicate
 VARIANT_FIGURES := fig3,fig4,fig5,fig6
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 
-.PHONY: figures plots claims test bench reference ray clean-results setup
+.PHONY: figures plots claims test bench reference mutants ray clean-results setup
 
 setup: $(STAMP)
 
@@ -49,6 +49,12 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) -m predtransfer.bench
+
+# Plausible bugs (tests/mutants.yaml) planted one at a time in a copy with a fresh numba cache;
+# each must fail the unit tests it names. Prints every mutant's fate and `kill rate: K/N (P%)`,
+# and fails below 95%.
+mutants: $(STAMP)
+	$(PY) tests/mutation.py
 
 # results/reference/: every curve figure at the reduced size CI reruns (predtransfer/regression.py).
 # Regenerate after a change that is meant to move the results, and say why in the commit.

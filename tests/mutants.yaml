@@ -1,0 +1,320 @@
+# `make mutants` (tests/mutation.py): plausible bugs, planted one at a time in a copy of the
+# project with a fresh numba cache; the unit tests named for each must fail ("killed").
+# Each mutant: id, file, find (text that occurs exactly once in the file), replace, tests
+# (pytest arguments: files, node ids, -k expressions), and, for a mutant that cannot change
+# behaviour, equivalent: the reason (it is then listed, not run, and not counted).
+# The first ones are the bugs that once survived the whole suite (issue 14).
+
+# ----------------------------------------------------------- the knowledge transfer predicate
+- id: literal-predicate-ge
+  file: predtransfer/methods.py
+  find: "return T_a_da > t_a and T_e_sa > t_e"
+  replace: "return T_a_da > t_a and T_e_sa >= t_e"
+  tests: [tests/test_algorithm.py, -k, boundaries]
+- id: authors-code-predicate-lt
+  file: predtransfer/methods.py
+  find: "T_a_da >= 1 and visits_s <= t_e"
+  replace: "T_a_da >= 1 and visits_s < t_e"
+  tests: [tests/test_algorithm.py, -k, boundaries]
+- id: novel-predicate-le
+  file: predtransfer/methods.py
+  find: "return T_a_da > t_a and T_e_sa < t_e"
+  replace: "return T_a_da > t_a and T_e_sa <= t_e"
+  tests: [tests/test_algorithm.py, -k, boundaries]
+- id: novel-predicate-t_a-ge
+  file: predtransfer/methods.py
+  find: "return T_a_da > t_a and T_e_sa < t_e"
+  replace: "return T_a_da >= t_a and T_e_sa < t_e"
+  tests: [tests/test_algorithm.py, -k, boundaries]
+- id: authors-code-quiet-steps-gt
+  file: predtransfer/methods.py
+  find: "return t >= AUTHORS_CODE_QUIET_STEPS and"
+  replace: "return t > AUTHORS_CODE_QUIET_STEPS and"
+  tests: [tests/test_algorithm.py, -k, boundaries]
+
+# ----------------------------------------------------------------------- statistics, claims
+- id: bootstrap-90-percent
+  file: predtransfer/metrics.py
+  find: "np.percentile(boots, [2.5, 97.5], axis=0)"
+  replace: "np.percentile(boots, [5, 95], axis=0)"
+  tests: [tests/test_statistics.py]
+- id: e1-comparison-reversed
+  file: predtransfer/claims.py
+  find: 'paired(s, lo, hi, "final_cumulative_reward")'
+  replace: 'paired(s, hi, lo, "final_cumulative_reward")'
+  tests: [tests/test_claims.py]
+- id: e1-argmin
+  file: predtransfer/claims.py
+  find: "int(np.argmax(drops)) == 0"
+  replace: "int(np.argmin(drops)) == 0"
+  tests: [tests/test_claims.py]
+- id: e2-comparison-reversed
+  file: predtransfer/claims.py
+  find: 'paired(s, n, none, "convergence_step")'
+  replace: 'paired(s, none, n, "convergence_step")'
+  tests: [tests/test_claims.py]
+- id: e3-comparison-reversed
+  file: predtransfer/claims.py
+  find: 'paired(s, n, none, "cost_of_learning")'
+  replace: 'paired(s, none, n, "cost_of_learning")'
+  tests: [tests/test_claims.py]
+- id: e2-from-10-percent
+  file: predtransfer/claims.py
+  find: 'error_rate_of(n["variant"]) > 10'
+  replace: 'error_rate_of(n["variant"]) >= 10'
+  tests: [tests/test_claims.py]
+- id: verdict-rule-inverted
+  file: predtransfer/claims.py
+  find: "verdict = REPRODUCED if lo > 0 else NOT_REPRODUCED if hi < 0 else INCONCLUSIVE"
+  replace: "verdict = NOT_REPRODUCED if lo > 0 else REPRODUCED if hi < 0 else INCONCLUSIVE"
+  tests: [tests/test_claims.py]
+- id: combine-all-instead-of-any
+  file: predtransfer/claims.py
+  find: "if any(v == NOT_REPRODUCED for v in verdicts):"
+  replace: "if all(v == NOT_REPRODUCED for v in verdicts):"
+  tests: [tests/test_claims.py]
+- id: g3-benefit-all
+  file: predtransfer/claims.py
+  find: 'benefit = any(c["verdict"] == REPRODUCED for c in g3)'
+  replace: 'benefit = all(c["verdict"] == REPRODUCED for c in g3)'
+  tests: [tests/test_claims.py]
+- id: r1-one-sided
+  file: predtransfer/claims.py
+  find: "REPRODUCED if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED"
+  replace: "REPRODUCED if lo <= PAPER_ACCURACY else NOT_REPRODUCED"
+  tests: [tests/test_claims.py]
+- id: pairs-misaligned
+  file: predtransfer/claims.py
+  find: "d = x[seeds].to_numpy() - y[seeds].to_numpy()"
+  replace: "d = x[seeds].to_numpy() - y[seeds[::-1]].to_numpy()"
+  tests: [tests/test_claims.py]
+- id: best-tau-lowest
+  file: predtransfer/plots.py
+  find: 'best = g.groupby("variant")["final_cumulative_reward"].mean().idxmax()'
+  replace: 'best = g.groupby("variant")["final_cumulative_reward"].mean().idxmin()'
+  tests: [tests/test_claims.py]
+- id: zero-crossing-strict
+  file: predtransfer/metrics.py
+  find: "after = np.nonzero(C[step_min:] >= 0)[0]"
+  replace: "after = np.nonzero(C[step_min:] > 0)[0]"
+  tests: [tests/test_pipeline.py, -k, metrics]
+- id: convergence-first-outside
+  file: predtransfer/metrics.py
+  find: "return 0 if len(outside) == 0 else int(outside[-1] + 1)"
+  replace: "return 0 if len(outside) == 0 else int(outside[0] + 1)"
+  tests: [tests/test_pipeline.py, -k, metrics]
+- id: regression-tolerance-infinite
+  file: predtransfer/regression.py
+  find: "return abs(new - mean) <= TOLERANCE_SE * sd / np.sqrt(n) + FLOOR_REL * (1 + abs(mean))"
+  replace: "return True"
+  tests: [tests/test_regression.py, -k, compare_rule]
+- id: regression-se-times-sqrt-n
+  file: predtransfer/regression.py
+  find: "return abs(new - mean) <= TOLERANCE_SE * sd / np.sqrt(n) + FLOOR_REL * (1 + abs(mean))"
+  replace: "return abs(new - mean) <= TOLERANCE_SE * sd * np.sqrt(n) + FLOOR_REL * (1 + abs(mean))"
+  tests: [tests/test_regression.py, -k, compare_rule]
+
+# ---------------------------------------------------------------------------------- seeds
+- id: every-seed-one-stream
+  file: predtransfer/experiment.py
+  find: "np.random.SeedSequence(root_seed, spawn_key=(seed,))"
+  replace: "np.random.SeedSequence(root_seed, spawn_key=(0,))"
+  tests: [tests/test_pipeline.py, -k, distinct_seeds]
+
+# -------------------------------------------------------------- prioritized sweeping, model
+- id: sweep-one-predecessor
+  file: predtransfer/learners/model_based.py
+  find: "for i in range(ek.n_preds[u]):"
+  replace: "for i in range(min(ek.n_preds[u], 1)):"
+  tests: [tests/test_kernels.py]
+- id: sweep-passes-on-changes-within-theta
+  file: predtransfer/learners/model_based.py
+  find: "        if dv <= theta:\n            continue"
+  replace: "        if dv <= 0.0:\n            continue"
+  tests: [tests/test_kernels.py]
+- id: sweep-queues-below-theta
+  file: predtransfer/learners/model_based.py
+  find: "if dv * w > theta:"
+  replace: "if dv * w > 0.0:"
+  tests: [tests/test_kernels.py]
+- id: sweep-budget-off-by-one
+  file: predtransfer/learners/model_based.py
+  find: "while n_backups < max_backups and"
+  replace: "while n_backups <= max_backups and"
+  tests: [tests/test_kernels.py]
+- id: sweep-weight-inverted
+  file: predtransfer/learners/model_based.py
+  find: "if weight == WEIGHT_PROBABILITY:"
+  replace: "if weight != WEIGHT_PROBABILITY:"
+  tests: [tests/test_kernels.py]
+- id: model-keeps-last-reward
+  file: predtransfer/learners/model_based.py
+  find: "ek.reward_sum[s, a, k] += r"
+  replace: "ek.reward_sum[s, a, k] = r"
+  tests: [tests/test_reference.py, -k, "model_based and (no_transfer- or novel)"]
+- id: backup-divides-by-successors
+  file: predtransfer/learners/model_based.py
+  find: "ek.Q[s, a] = q / ek.total[s, a]"
+  replace: "ek.Q[s, a] = q / ek.n_succ[s, a]"
+  tests: [tests/test_reference.py, -k, "model_based and no_transfer-"]
+- id: heap-sift-up-inverted
+  file: predtransfer/learners/model_based.py
+  find: "if ek.prio[ek.heap[parent]] >= ek.prio[ek.heap[i]]:"
+  replace: "if ek.prio[ek.heap[parent]] <= ek.prio[ek.heap[i]]:"
+  tests: [tests/test_kernels.py, -k, queue]
+- id: queue-lowers-priority
+  file: predtransfer/learners/model_based.py
+  find: "elif priority > ek.prio[s]:"
+  replace: "elif priority < ek.prio[s]:"
+  tests: [tests/test_kernels.py, -k, queue]
+- id: heap-sift-down-prefers-right-on-ties
+  file: predtransfer/learners/model_based.py
+  find: "if left + 1 < n and ek.prio[ek.heap[left + 1]] > ek.prio[ek.heap[left]]:"
+  replace: "if left + 1 < n and ek.prio[ek.heap[left + 1]] >= ek.prio[ek.heap[left]]:"
+  tests: [tests/test_kernels.py]
+  equivalent: >-
+    changes only which of two equal priorities is popped first; the queue's one promise is the
+    highest priority first (the reference agent uses the same queue, so it cannot tell)
+- id: predicted-transition-sweeps
+  file: predtransfer/algorithm.py
+  find: "    if real:\n        counters[BACKUPS]"
+  replace: "    if True:\n        counters[BACKUPS]"
+  tests: [tests/test_reference.py, -k, "model_based and novel"]
+
+# --------------------------------------------------------------------- Algorithm 1, learners
+- id: q-update-bootstraps-from-s
+  file: predtransfer/learners/q_learning.py
+  find: "r + gamma * state_value(Q, terminal, s2) - Q[s, a]"
+  replace: "r + gamma * state_value(Q, terminal, s) - Q[s, a]"
+  tests: [tests/test_reference.py, -k, "q_learning and no_transfer-"]
+- id: goal-not-absorbing
+  file: predtransfer/learners/q_learning.py
+  find: "    if terminal[s]:\n        return 0.0"
+  replace: "    if terminal[s] and False:\n        return 0.0"
+  tests: [tests/test_kernels.py, -k, value_iteration]
+- id: ties-never-last
+  file: predtransfer/learners/q_learning.py
+  find: "k = int(np.random.random() * n_ties)"
+  replace: "k = int(np.random.random() * (n_ties - 1))"
+  tests: [tests/test_reference.py, -k, "q_learning and no_transfer-"]
+- id: exploration-never-last-action
+  file: predtransfer/learners/q_learning.py
+  find: "return int(np.random.random() * Q.shape[1])"
+  replace: "return int(np.random.random() * (Q.shape[1] - 1))"
+  tests: [tests/test_reference.py, -k, "q_learning and no_transfer-"]
+- id: wrong-gamma
+  file: predtransfer/algorithm.py
+  find: "q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)"
+  replace: "q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, 0.95 * p.gamma)"
+  tests: [tests/test_reference.py, -k, "q_learning and no_transfer-"]
+- id: experience-counted-at-successor
+  file: predtransfer/algorithm.py
+  find: "    ek.T_e[s, a] += 1"
+  replace: "    ek.T_e[s2, a] += 1"
+  tests: [tests/test_algorithm.py, -k, per_step]
+- id: shared-features-one-visit-too-many
+  file: predtransfer/algorithm.py
+  find: "if ek.visits[s] < p.sf_visits:"
+  replace: "if ek.visits[s] <= p.sf_visits:"
+  tests: [tests/test_reference.py, -k, "shared_features-q"]
+- id: shared-features-goal-not-terminal
+  file: predtransfer/methods.py
+  find: "    if terminal[s2]:\n        target = r"
+  replace: "    if False:\n        target = r"
+  tests: [tests/test_reference.py, -k, "shared_features-q"]
+- id: abstract-policy-probability-inverted
+  file: predtransfer/methods.py
+  find: "if np.random.random() >= (tau - t) / tau:"
+  replace: "if np.random.random() >= t / tau:"
+  tests: [tests/test_reference.py, -k, "abstract_policy-q"]
+- id: abstract-policy-learns-unvisited
+  file: predtransfer/methods.py
+  find: "if visits[s] == 0 or terminal[s]:"
+  replace: "if terminal[s]:"
+  tests: [tests/test_reference.py, -k, "abstract_policy-q"]
+
+# ------------------------------------------------------------------------------ predictors
+- id: predictor-rates-swapped
+  file: predtransfer/learners/predictor.py
+  find: "rate = 1.0 / ak.T_a[i] if sample_mean else alpha"
+  replace: "rate = alpha if sample_mean else 1.0 / ak.T_a[i]"
+  tests: [tests/test_reference.py, -k, "q_learning and (novel or sample_mean)"]
+- id: prediction-clipped-one-beyond
+  file: predtransfer/learners/predictor.py
+  find: "        elif c >= n:\n            c = n - 1"
+  replace: "        elif c > n:\n            c = n"
+  tests: [tests/test_algorithm.py, -k, clipped]
+- id: prediction-truncated-not-rounded
+  file: predtransfer/learners/predictor.py
+  find: "scratch[j] = int(np.rint(ak.delta[i, j]))"
+  replace: "scratch[j] = int(ak.delta[i, j])"
+  tests: [tests/test_reference.py, -k, "q_learning and novel"]
+- id: heading-change-not-shortest
+  file: predtransfer/learners/predictor.py
+  find: "change = (change + n // 2) % n - n // 2"
+  replace: "change = change % n"
+  tests: [tests/test_robot.py, -k, absorbing]
+- id: noise-box-one-short
+  file: predtransfer/learners/predictor.py
+  find: "int(np.random.random() * (2 * radius + 1)) - radius"
+  replace: "int(np.random.random() * (2 * radius)) - radius"
+  tests: [tests/test_reference.py, -k, "noisy_prediction-q"]
+- id: noise-rate-inverted
+  file: predtransfer/learners/predictor.py
+  find: "if error_rate > 0.0 and np.random.random() < error_rate:"
+  replace: "if error_rate > 0.0 and np.random.random() > error_rate:"
+  tests: [tests/test_algorithm.py, -k, noisy]
+
+# ----------------------------------------------------------------------- robot and network
+- id: robot-trains-on-absorbing-state
+  file: predtransfer/domains/robot.py
+  find: "observe(env, ek, ak, p, s, d, a, s2, s_seen, d2, r, counters)"
+  replace: "observe(env, ek, ak, p, s, d, a, s2, s2, d2, r, counters)"
+  tests: [tests/test_robot.py, -k, absorbing]
+- id: robot-accuracy-ignores-reward
+  file: predtransfer/domains/robot.py
+  find: "right += s_hat == s_seen and abs(r_hat - r) <= self.tolerance"
+  replace: "right += s_hat == s_seen"
+  tests: [tests/test_robot.py, -k, accuracy]
+- id: ranges-from-the-centre
+  file: predtransfer/envs/robot.py
+  find: "max(hit.alpha * reach - r, 0.0)"
+  replace: "max(hit.alpha * reach, 0.0)"
+  tests: [tests/test_robot.py, -k, hand_computed]
+- id: mlp-never-retrains
+  file: predtransfer/learners/mlp.py
+  find: "if ak.mlp_count[0] % retrain_every == 0:"
+  replace: "if False:"
+  tests: [tests/test_network.py, -k, "predictor_learns"]
+- id: hop-cost-complement
+  file: predtransfer/envs/network.py
+  find: "return 1.0 - np.random.random() ** (1.0 / beta)"
+  replace: "return np.random.random() ** (1.0 / beta)"
+  tests: [tests/test_network.py, -k, hop_costs]
+
+# ------------------------------------------------------------ the grid world, the protocol
+- id: predicted-update-of-the-predicted-state
+  file: predtransfer/algorithm.py
+  find: "update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)"
+  replace: "update_learner(env, ek, p, learner, s_hat, a, s_hat, r_hat, False, counters)"
+  tests: [tests/test_reference.py, -k, "q_learning and novel"]
+- id: walls-walked-through
+  file: predtransfer/envs/grid.py
+  find: "                    next_state[s, k] = s\n"
+  replace: "                    next_state[s, k] = (y + dy) * w + (x + dx)\n"
+  tests: [tests/test_grid.py]
+- id: outside-the-map-is-open
+  file: predtransfer/envs/grid.py
+  find: "    return WALL  # outside"
+  replace: "    return OPEN  # outside"
+  tests: [tests/test_grid.py]
+- id: fig6-trains-with-the-oracle
+  file: predtransfer/experiment.py
+  find: "p_train = p._replace(oracle=False, error_rate=0.0) if p.oracle else p"
+  replace: "p_train = p"
+  tests: [tests/test_pipeline.py, -k, fig6_agents]
+- id: thinned-curve-loses-its-minimum
+  file: predtransfer/metrics.py
+  find: '            [m["step_of_minimum"]]]'
+  replace: "            []]"
+  tests: [tests/test_pipeline.py, -k, thinned]
