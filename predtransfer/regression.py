@@ -1,8 +1,8 @@
 """Reference curves and the regression check CI runs against them.
 
 ``python -m predtransfer.regression write [results/reference]`` (``make reference``) reruns
-every curve figure at the reduced size below (the size CI can afford) and writes
-results/reference/<figure>.json: per condition, the mean and seed-to-seed standard deviation of
+every case (each curve figure, and the grid figures under the authors' code's variant) at the
+reduced size below (the size CI can afford) and writes results/reference/<case>.json: per condition, the mean and seed-to-seed standard deviation of
 each summary metric, and the mean cumulative-reward curve with its 95% bootstrap band and its
 standard deviation at REFERENCE_POINTS steps, with the command and git commit that made it.
 
@@ -32,8 +32,15 @@ REDUCED = {
     "robot": ["run.steps=1800"],        # 15 simulated minutes
     "network": ["run.steps=100000"],
 }
-CURVE_FIGURES = ("fig3", "fig4", "fig5", "fig6", "fig8", "fig9")
+CURVE_FIGURES = ("fig3", "fig4", "fig5", "fig6", "fig8", "fig9", "predicate")
 FAMILY = {"fig8": "robot", "fig9": "network"}
+# The checked cases: every curve figure, and the grid figures again under the authors' code's
+# variant (as `make figures` runs them for the claims' second verdicts). Name -> (figure,
+# overrides); each case's reference is results/reference/<name>.json.
+AUTHORS_CODE = "authors_code"
+CASES = {**{f: (f, ()) for f in CURVE_FIGURES},
+         **{f"{f}_{AUTHORS_CODE}": (f, (f"variant={AUTHORS_CODE}",))
+            for f in ("fig3", "fig4", "fig5", "fig6")}}
 METRICS = ("cost_of_learning", "step_of_minimum", "convergence_step", "asymptotic_slope",
            "final_cumulative_reward", "prediction_accuracy", "gap_to_optimal")
 REFERENCE_POINTS = 200
@@ -42,25 +49,27 @@ FLOOR_REL = 1e-9
 BOOTSTRAP_SEED = 7
 
 
-def overrides(figure: str, extra=()) -> list:
+def overrides(case: str, extra=()) -> list:
+    figure, base = CASES[case]
     return [f"figure={figure}", *REDUCED["common"], *REDUCED[FAMILY.get(figure, "grid")],
-            *extra]
+            *base, *extra]
 
 
-def run(figure: str, results_dir, extra=()) -> dict:
-    """Run a figure at the reduced size into results_dir; returns its reference record."""
+def run(case: str, results_dir, extra=()) -> dict:
+    """Run a case at the reduced size into results_dir; returns its reference record."""
     from hydra import compose, initialize_config_dir
 
     from . import experiment, runner
     from .__main__ import CONF_DIR
-    args = overrides(figure, [*extra, f"run.results_dir={results_dir}"])
+    figure = CASES[case][0]
+    args = overrides(case, [*extra, f"run.results_dir={results_dir}"])
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
         cfg = compose(config_name="config", overrides=args)
     experiment.validate(cfg)
     runner.run_figure(cfg)
     record = summarise(store.runs_dir(results_dir, figure), int(cfg.run.steps))
-    record.update(figure=figure, overrides=overrides(figure, extra),
-                  command=f"python -m predtransfer {' '.join(overrides(figure, extra))}",
+    record.update(case=case, overrides=overrides(case, extra),
+                  command=f"python -m predtransfer {' '.join(overrides(case, extra))}",
                   git_commit=store.git_commit())
     return record
 
@@ -97,7 +106,7 @@ def _within(new, mean, sd, n) -> bool:
 def compare(reference: dict, new: dict) -> list:
     """One message per value outside the tolerance (none: the rerun matches the reference)."""
     failures = []
-    fig = reference["figure"]
+    fig = reference["case"]
     ref_conds = {(c["learner"], c["method"], c["variant"]): c for c in reference["conditions"]}
     new_conds = {(c["learner"], c["method"], c["variant"]): c for c in new["conditions"]}
     for key in sorted(set(ref_conds) ^ set(new_conds)):
@@ -128,26 +137,26 @@ def compare(reference: dict, new: dict) -> list:
     return failures
 
 
-def reference_path(reference_dir, figure) -> Path:
-    return Path(reference_dir) / f"{figure}.json"
+def reference_path(reference_dir, case) -> Path:
+    return Path(reference_dir) / f"{case}.json"
 
 
 def write(reference_dir="results/reference") -> None:
     Path(reference_dir).mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
-        for figure in CURVE_FIGURES:
-            record = run(figure, tmp)
-            store.atomic_write(reference_path(reference_dir, figure),
+        for case in CASES:
+            record = run(case, tmp)
+            store.atomic_write(reference_path(reference_dir, case),
                                lambda p: p.write_text(json.dumps(record, indent=0)))
-            print(f"[{figure}] reference -> {reference_path(reference_dir, figure)}")
+            print(f"[{case}] reference -> {reference_path(reference_dir, case)}")
 
 
-def check(reference_dir="results/reference", figures=CURVE_FIGURES) -> list:
+def check(reference_dir="results/reference", cases=tuple(CASES)) -> list:
     failures = []
     with tempfile.TemporaryDirectory() as tmp:
-        for figure in figures:
-            reference = json.loads(reference_path(reference_dir, figure).read_text())
-            failures += compare(reference, run(figure, tmp))
+        for case in cases:
+            reference = json.loads(reference_path(reference_dir, case).read_text())
+            failures += compare(reference, run(case, tmp))
     return failures
 
 
