@@ -7,6 +7,9 @@ FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8,fig9,predicate
 # The grid figures again under the authors' code's readings, for the claims' second verdicts.
 VARIANT_FIGURES := fig3,fig4,fig5,fig6
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
+# The targets whose job is to write the committed showcase, results/ (figures, tables, claims,
+# reference curves); every other command refuses to write there (predtransfer/store.py).
+figures plots claims bench reference: export PREDTRANSFER_WRITE_SHOWCASE := 1
 
 .PHONY: figures plots claims test bench reference mutants ray clean-results setup
 
@@ -26,7 +29,7 @@ figures: $(STAMP)
 # One Hydra multirun per variant: one process, so kernels load and joblib workers start once.
 # Each figure is drawn as it finishes; the summary table and the claims are written at the end.
 	@start=$$(date +%s); \
-	$(PY) -m predtransfer -m figure=$(FIGURES) && \
+	$(PY) -m predtransfer -m figure=$(FIGURES) run.results_dir=results && \
 	$(PY) -m predtransfer -m figure=$(VARIANT_FIGURES) variant=authors_code \
 	    run.results_dir=results/variants/authors_code && \
 	$(PY) -m predtransfer.plots results --table-only && \
@@ -36,9 +39,9 @@ figures: $(STAMP)
 
 # Redraw every figure and the summary table from stored results, without running anything.
 plots: $(STAMP)
-	$(PY) -m predtransfer -m figure=fig2,fig7
 	$(PY) -m predtransfer.plots results
 	$(PY) -m predtransfer.plots results/variants/authors_code
+	$(PY) -m predtransfer -m figure=fig2,fig7 run.results_dir=results
 
 # The paper's claims checked against stored results only: results/CLAIMS.md, claims.json.
 claims: $(STAMP)

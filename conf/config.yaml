@@ -6,7 +6,7 @@ defaults:
   - learner: tabular     # environment-centric learners' hyperparameters
   - method: default      # every transfer method's hyperparameters
   - figure: fig3         # which paper figure: picks test map, methods, learners, plot
-  - variant: paper       # paper (default) or authors_code readings (paper-gaps.md)
+  - variant: paper       # paper (default) or the authors' code's readings (authors_code)
 
 run:
   seeds: 20              # seeds per condition (the paper showed single runs)
@@ -14,7 +14,7 @@ run:
   train_steps: 400000    # Section III-A: 400,000 steps in the training map
   steps: 400000          # steps in the test map (Fig. 6 text: "over 400000 steps")
   jobs: 2                # joblib workers (-1: all cores)
-  results_dir: results   # runs/, summary.parquet, figures/ go here
+  results_dir: work      # runs/, summary.parquet, figures/ go here; results/ (the committed showcase) is make figures' alone
   curve_points: 1000     # stored points per curve (plus exact minimum and zero crossing)
   bootstrap: 2000        # bootstrap resamples for the 95% bands and intervals
   recompute: false       # true: rerun this figure's runs even if stored (e.g. after a code change)

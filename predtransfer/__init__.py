@@ -11,6 +11,10 @@ import time as _time
 from pathlib import Path as _Path
 
 _PACKAGE = _Path(__file__).resolve().parent
+# The Hydra configs: shipped inside the package when it is installed (pyproject.toml maps the
+# checkout's top-level conf/ to predtransfer/conf), beside it in a checkout.
+CONF_DIR = str(_PACKAGE / "conf" if (_PACKAGE / "conf" / "config.yaml").is_file()
+               else _PACKAGE.parent / "conf")
 # Compiled kernels older than this, of sources that no longer exist, are removed.
 _STALE_CACHE_SECONDS = 7 * 24 * 3600
 

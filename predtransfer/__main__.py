@@ -5,15 +5,18 @@ draws the figure. Bad input stops before any run with one line naming the key or
 point of a multirun sweep is composed and validated before the first one starts.
 """
 import itertools
+import os
 import sys
 from pathlib import Path
+
+import numpy as np
 
 import hydra
 from omegaconf import DictConfig
 
 from .errors import InputError
 
-CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
+from . import CONF_DIR
 MAX_PRECHECKED = 10_000  # sweep points composed up front; a larger sweep checks this many
 
 
@@ -22,15 +25,15 @@ def main(cfg: DictConfig) -> None:
     from . import experiment, plots, runner, store
 
     experiment.validate(cfg)
-    if cfg.figure.kind == "maps":
-        plots.draw_maps(cfg)
-        return
-    if cfg.figure.kind == "enclosures":
-        plots.draw_enclosures(cfg)
-        return
-    runner.run_figure(cfg)
-    store.write_summary(cfg.run.results_dir)
-    plots.draw_figure(cfg.run.results_dir, cfg.figure.name)
+    with store.locked(cfg.run.results_dir, cfg.figure.name):  # one writer at a time
+        if cfg.figure.kind == "maps":
+            plots.draw_maps(cfg)
+        elif cfg.figure.kind == "enclosures":
+            plots.draw_enclosures(cfg)
+        else:
+            runner.run_figure(cfg)
+            store.write_summary(cfg.run.results_dir)
+            plots.draw_figure(cfg.run.results_dir, cfg.figure.name)
 
 
 def _hydra_message(error: Exception) -> str:
@@ -45,8 +48,72 @@ def _hydra_message(error: Exception) -> str:
     return head
 
 
-def precheck(argv: list) -> None:
-    """Compose and validate every sweep point of the command line; raise InputError."""
+# Hydra's own flags: those that only show something (no run: nothing to check), and those
+# whose value is the next argument (not an override).
+SHOW_FLAGS = {"--help", "-h", "--hydra-help", "--version", "--cfg", "-c", "--info", "-i",
+              "--shell-completion", "-sc", "--experimental-rerun", "--resolve"}
+VALUE_FLAGS = {"--package", "-p", "--config-path", "-cp", "--config-name", "-cn",
+               "--config-dir", "-cd", "--cfg", "-c", "--experimental-rerun"}
+
+
+def split_argv(argv: list) -> tuple:
+    """(overrides, {flag: value}) of a command line, Hydra's flags and their values apart."""
+    overrides, flags, i = [], {}, 0
+    while i < len(argv):
+        arg = argv[i]
+        name, eq, value = arg.partition("=")
+        if arg.startswith("-") and name in VALUE_FLAGS:
+            if not eq and i + 1 < len(argv):
+                i += 1
+                value = argv[i]
+            flags[name] = value
+        elif arg.startswith("-"):
+            flags[name] = value if eq else True
+        elif not arg.startswith(("hydra.", "hydra/")):
+            overrides.append(arg)
+        i += 1
+    return overrides, flags
+
+
+def _all_keys(node, prefix="") -> list:
+    from omegaconf import DictConfig
+    keys = []
+    for k in node.keys():
+        full = f"{prefix}{k}"
+        keys.append(full)
+        child = node._get_node(k)
+        if isinstance(child, DictConfig):
+            keys += _all_keys(child, f"{full}.")
+    return keys
+
+
+def _near_keys(key: str, config_dir, config_name: str) -> str:
+    """' (did you mean a, b?)' from the keys of the default config, or ''."""
+    import difflib
+
+    from hydra import compose, initialize_config_dir
+    with initialize_config_dir(config_dir=str(Path(config_dir).resolve()), version_base="1.3"):
+        keys = _all_keys(compose(config_name=config_name))
+    close = difflib.get_close_matches(key, keys, n=3, cutoff=0.6)
+    return f" (did you mean {', '.join(close)}?)" if close else ""
+
+
+def _shared_folder(first, second, cfg) -> str:
+    """The problem of two sweep points that would write one figure into one folder (the
+    figure's manifest would keep only the last one's runs)."""
+    differ = [b for a, b in zip(first, second) if a != b]
+    keys = [d.split("=")[0] for d in differ]
+    return (f"sweep points {' '.join(first)} and {' '.join(second)} would both write "
+            f"{cfg.figure.name} into {cfg.run.results_dir}; give each its own folder, e.g. "
+            f"'run.results_dir={cfg.run.results_dir}/" + "_".join(
+                f"{k.split('.')[-1]}${{{k}}}" for k in keys) + "'")
+
+
+def precheck(argv: list) -> int:
+    """Compose and validate every sweep point of the command line; raise InputError. Returns
+    the number of sweep points (1 without a sweep)."""
+    import re
+
     from hydra import compose, initialize_config_dir
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.errors import HydraException
@@ -54,25 +121,64 @@ def precheck(argv: list) -> None:
 
     from .experiment import validate
 
-    args = [a for a in argv if not a.startswith("-") and not a.startswith(("hydra.", "hydra/"))]
+    args, flags = split_argv(argv)
+    if SHOW_FLAGS & set(flags):
+        return 0  # Hydra shows the config, its help or its info: nothing runs
+    config_name = str(flags.get("--config-name", flags.get("-cn", "config")))
+    config_dir = flags.get("--config-dir", flags.get("-cd", flags.get(
+        "--config-path", flags.get("-cp", CONF_DIR))))
+    choices = []
     try:
         parsed = OverridesParser.create().parse_overrides(args)
         choices = [[f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()]
                    if o.is_sweep_override() else [o.input_line] for o in parsed]
-        with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        with initialize_config_dir(config_dir=str(Path(config_dir).resolve()),
+                                   version_base="1.3"):
+            writers = {}  # (results folder, figure) -> the sweep point writing it
             for point in itertools.islice(itertools.product(*choices), MAX_PRECHECKED):
-                validate(compose(config_name="config", overrides=list(point)))
+                cfg = compose(config_name=config_name, overrides=list(point))
+                validate(cfg)
+                where = (str(Path(cfg.run.results_dir).resolve()), cfg.figure.name)
+                if where in writers and ("-m" in flags or "--multirun" in flags):
+                    raise InputError("run.results_dir", _shared_folder(writers[where], point,
+                                                                       cfg))
+                writers[where] = point
     except (HydraException, OmegaConfBaseException) as e:
-        raise InputError("command line", _hydra_message(e)) from None
+        message = _hydra_message(e)
+        missing = re.search(r"Could not override '([^']+)'", message)
+        if missing and "not in struct" in str(e.__cause__ or e):
+            message = (f"Could not override '{missing.group(1)}': no such key"
+                       f"{_near_keys(missing.group(1), config_dir, config_name)}; "
+                       f"+{missing.group(1)}=... would add it")
+        raise InputError("command line", message) from None
     except InputError as e:
         if len(choices) and any(len(c) > 1 for c in choices):
             raise InputError(e.where, f"{e.problem} (in sweep point {' '.join(point)})") from None
         raise
+    return int(np.prod([len(c) for c in choices])) if choices else 1
 
 
-@hydra.main(version_base="1.3", config_path="../conf", config_name="config")
+SWEEP_POINTS_ENV = "PREDTRANSFER_SWEEP_POINTS"
+
+
+def _announce_sweep_point() -> None:
+    """'[sweep point k of N] overrides' at the start of each point of a multirun."""
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.types import RunMode
+    try:
+        hc = HydraConfig.get()
+    except ValueError:
+        return
+    if hc.mode == RunMode.MULTIRUN:
+        total = os.environ.get(SWEEP_POINTS_ENV, "?")
+        print(f"[sweep point {hc.job.num + 1} of {total}] {' '.join(hc.overrides.task)}",
+              flush=True)
+
+
+@hydra.main(version_base="1.3", config_path=CONF_DIR, config_name="config")
 def cli(cfg: DictConfig) -> None:
     try:
+        _announce_sweep_point()
         main(cfg)
     except InputError as e:
         print(f"predtransfer: error: {e}", file=sys.stderr)
@@ -81,7 +187,7 @@ def cli(cfg: DictConfig) -> None:
 
 if __name__ == "__main__":
     try:
-        precheck(sys.argv[1:])
+        os.environ[SWEEP_POINTS_ENV] = str(precheck(sys.argv[1:]))
     except InputError as e:
         print(f"predtransfer: error: {e}", file=sys.stderr)
         sys.exit(2)

@@ -33,8 +33,8 @@ TARGETS = {
 
 def _params(cfg_overrides):
     from hydra import compose, initialize_config_dir
-    conf = str(Path(__file__).resolve().parent.parent / "conf")
-    with initialize_config_dir(config_dir=conf, version_base="1.3"):
+    from . import CONF_DIR
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
         cfg = compose(config_name="config", overrides=cfg_overrides)
     return cfg, conditions(cfg)
 

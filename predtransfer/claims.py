@@ -1,8 +1,8 @@
 """``make claims``: each claim of the paper checked against the stored results only.
 
 Writes results/CLAIMS.md and results/claims.json. Every comparison is paired by seed (seed i has
-the same random streams in every condition), and uses the seeded percentile bootstrap of the
-mean paired difference over seeds, 95% interval. The verdict rule, stated once:
+the same random streams in every condition), and uses the seeded percentile bootstrap
+(scipy.stats.bootstrap) of the mean paired difference over seeds, 95% interval. The verdict rule, stated once:
 
 - a claim "A is better than B" is *reproduced* when the whole interval of (A - B), signed so
   that positive means better, lies above 0; *not reproduced* when it lies below 0; otherwise
@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 
 from .experiment import error_rate_of
-from .metrics import bootstrap_mean_ci
+from .metrics import BOOTSTRAP_METHOD, bootstrap_mean_ci
 from .plots import best_variants
 
 N_BOOT = 10_000
@@ -44,7 +44,8 @@ REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inco
 
 def paired(summary, a: dict, b: dict, metric: str) -> dict:
     """Mean of ``metric`` under conditions a and b, and the bootstrap interval of the mean paired
-    difference a - b over seeds (the callers order a and b so that positive: a is better)."""
+    difference a - b over seeds (the callers order a and b so that positive is the claim's
+    direction: a lower cost or later convergence of b, say)."""
     def pick(cond):
         rows = summary
         for k, v in cond.items():
@@ -209,32 +210,55 @@ def all_claims(summary: pd.DataFrame) -> list:
             + network_claims(summary))
 
 
+def _outcome(c) -> str:
+    """What one comparison's interval shows (its claim's verdict is on the claim's line: for a
+    no-benefit claim such as G3, an interval above 0 is evidence against it)."""
+    if c["metric"] == "prediction_accuracy":
+        return "contains 74%" if c["verdict"] == REPRODUCED else "excludes 74%"
+    if c["ci_low"] > 0:
+        return "interval above 0"
+    if c["ci_high"] < 0:
+        return "interval below 0"
+    return "interval contains 0"
+
+
 def _numbers(claims) -> list:
     lines = []
     for c in claims:
         lines.append(f"- {c['claim']} {c['figure']} {c['learner']}: **{c['verdict']}**")
-        lines += [f"  - {_fmt(x)}: {x['verdict']}" for x in c["comparisons"]]
+        lines += [f"  - {_fmt(x)}: {_outcome(x)}" for x in c["comparisons"]]
         if "first_drop_is_largest" in c:
             lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
     return lines
 
 
-def write(results_dir="results") -> list:
+def _read_summary(path: Path) -> pd.DataFrame:
+    try:
+        return pd.read_parquet(path)
+    except Exception:  # pyarrow's errors for a truncated or altered file
+        from .errors import InputError
+        raise InputError(str(path), "damaged: a figure's run (or make plots) rebuilds it from "
+                         "the stored runs") from None
+
+
+def write(results_dir) -> list:
     """CLAIMS.md and claims.json from <results>/summary.parquet (the paper variant) and, where
     `make figures` stored them, the grid figures under the authors' code's variant."""
     claims = [{**c, "config_variant": "paper"}
-              for c in all_claims(pd.read_parquet(Path(results_dir) / "summary.parquet"))]
+              for c in all_claims(_read_summary(Path(results_dir) / "summary.parquet"))]
     other_path = Path(results_dir) / VARIANTS_DIR / OTHER_VARIANT / "summary.parquet"
     other = ([{**c, "config_variant": OTHER_VARIANT}
-              for c in all_claims(pd.read_parquet(other_path))] if other_path.exists() else [])
+              for c in all_claims(_read_summary(other_path))] if other_path.exists() else [])
     Path(results_dir, "claims.json").write_text(json.dumps(claims + other, indent=1))
     verdict_of = {(c["claim"], c["figure"], c["learner"]): c["verdict"] for c in other}
     lines = ["# The paper's claims, checked", "",
              "Written by `make claims` from results/summary.parquet only (20 seeds per condition "
              "unless the stored runs say otherwise). Rule (predtransfer/claims.py): paired by "
-             f"seed, {N_BOOT:,}-resample percentile bootstrap of the mean difference, 95% "
-             "interval; a better-than claim is reproduced when the interval is above 0, not "
-             "reproduced when below, inconclusive when it contains 0.", "",
+             f"seed, {N_BOOT:,}-resample {BOOTSTRAP_METHOD} bootstrap (scipy.stats.bootstrap) "
+             "of the mean difference (first - second condition, ordered so that above 0 is the "
+             "claim's direction), 95% interval; a better-than claim is reproduced when the interval is above "
+             "0, not reproduced when below, inconclusive when it contains 0; a no-benefit claim "
+             "(G3) is not reproduced when an interval shows a benefit.", "",
              "Verdicts under the paper's text (variant `paper`, the default) and, for the grid "
              f"claims, under the authors' code's readings (variant `{OTHER_VARIANT}`, "
              f"results/{VARIANTS_DIR}/{OTHER_VARIANT}/).", "",
@@ -253,5 +277,29 @@ def write(results_dir="results") -> list:
     return claims + other
 
 
+def main(argv=None) -> int:
+    import argparse
+
+    from .errors import InputError
+    from .store import check_results_dir, locked
+    ap = argparse.ArgumentParser(prog="python -m predtransfer.claims",
+                                 description="Check the paper's claims against a results "
+                                             "folder's stored runs: CLAIMS.md, claims.json.")
+    ap.add_argument("results_dir", nargs="?", default="work",
+                    help="the results folder (default: work; make claims checks results/)")
+    args = ap.parse_args(argv)
+    try:
+        check_results_dir(args.results_dir, "results folder")
+        if not (Path(args.results_dir) / "summary.parquet").is_file():
+            raise InputError(args.results_dir, "no stored runs (summary.parquet) to check the "
+                             "claims against: run the figures first (make figures)")
+        with locked(args.results_dir, "claims"):
+            write(args.results_dir)
+    except InputError as e:
+        print(f"predtransfer.claims: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
 if __name__ == "__main__":
-    write(sys.argv[1] if len(sys.argv) > 1 else "results")
+    sys.exit(main())

@@ -6,6 +6,7 @@ condition and a seed index. Conditions are plain dicts, so they pickle into jobl
 import hashlib
 import io
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -38,8 +39,12 @@ def validate(cfg) -> None:
     run, lr, mb, me = cfg.run, cfg.learner, cfg.learner.model_based, cfg.method
     for key in ("seeds", "curve_points", "bootstrap"):
         _number(run, key, "run", lo=1, integer=True)
-    for key in ("train_steps", "steps"):
-        _number(run, key, "run", lo=0, integer=True)
+    _number(run, "train_steps", "run", lo=0, integer=True)
+    if cfg.figure.kind == "curves":  # a curve needs a step to have a cost of learning
+        _number(run, "steps", "run", lo=1, integer=True)
+    _need(isinstance(run.results_dir, str) and run.results_dir.strip() != "", "run.results_dir",
+          f"must be a folder name, got {run.results_dir!r}")
+    store.check_results_dir(run.results_dir)
     _number(run, "root_seed", "run", lo=0, integer=True)
     _need(isinstance(run.recompute, bool), "run.recompute",
           f"must be true or false, got {run.recompute!r}")
@@ -223,11 +228,9 @@ def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
     key = hashlib.sha1(json.dumps(keyed, sort_keys=True).encode()).hexdigest()[:16]
     path = Path(cache_dir) / f"{key}.npz" if cache_dir is not None else None
     if path is not None and path.exists():
-        with np.load(path) as stored:
-            ak = alg.AgentKnowledge(**{f: stored[f] for f in alg.AgentKnowledge.FIELDS})
-            info = {k[len("info_"):]: stored[k].item() for k in stored.files
-                    if k.startswith("info_")}
-        return ak, info
+        loaded = _load_trained(path)
+        if loaded is not None:
+            return loaded
     ak, info = domain.train(cond, p_train, train_seed)
     if path is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -235,6 +238,23 @@ def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
         arrays.update({f"info_{k}": np.asarray(v) for k, v in info.items()})
         store.atomic_write(path, lambda tmp: tmp.write_bytes(_npz_bytes(arrays)))
     return ak, info
+
+
+def _load_trained(path: Path):
+    """(agent-centric knowledge, info) from a cache file, or None if it is damaged (reported in
+    one line and removed, so the agent is trained again). The zip's CRCs are checked as each
+    array is read: a truncated or altered file cannot half-load."""
+    try:
+        with np.load(path) as stored:
+            ak = alg.AgentKnowledge(**{f: np.array(stored[f]) for f in alg.AgentKnowledge.FIELDS})
+            info = {k[len("info_"):]: stored[k].item() for k in stored.files
+                    if k.startswith("info_")}
+        return ak, info
+    except Exception as e:  # any failure to read it back: zipfile, numpy, a missing field
+        print(f"damaged training cache {path} ({type(e).__name__}: {str(e)[:80]}): "
+              "training again", file=sys.stderr)
+        path.unlink(missing_ok=True)
+        return None
 
 
 def _npz_bytes(arrays: dict) -> bytes:

@@ -7,7 +7,7 @@ Every method fills up to three slots of the loop in algorithm.py:
 - agent-centric training after acting.
 
 - NO_TRANSFER: the environment-centric learner alone.
-- SHARED_FEATURES (Konidaris et al. 2012, as in Section III and paper-gaps.md): an
+- SHARED_FEATURES (Konidaris et al. 2012, as Section III describes it): an
   agent-centric Q-learner on real rewards over (d, a); on each of the first ``sf_visits`` visits
   to s, Q_env[s, a] = Q_agent[d, a] for every a.
 - ABSTRACT_POLICY (Freire & Costa 2015): for each d, the union of greedy actions (ties
@@ -27,7 +27,8 @@ NO_TRANSFER, SHARED_FEATURES, ABSTRACT_POLICY, PREDICTION = 0, 1, 2, 3
 METHODS = {"no_transfer": NO_TRANSFER, "shared_features": SHARED_FEATURES,
            "abstract_policy": ABSTRACT_POLICY, "prediction": PREDICTION}
 
-# Readings of the knowledge transfer predicate (paper-gaps.md).
+# Readings of the knowledge transfer predicate: eq. 3 as printed says T_e[s,a] > t_e, the prose
+# says <s,a> must be novel (fewer than t_e tries), and the authors' code tests visits of s.
 NOVEL, LITERAL, AUTHORS_CODE = 0, 1, 2
 PREDICATES = {"novel": NOVEL, "literal": LITERAL, "authors_code": AUTHORS_CODE}
 AUTHORS_CODE_QUIET_STEPS = 10  # the authors' code never transfers in a task's first 10 steps

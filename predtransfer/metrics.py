@@ -90,12 +90,20 @@ def thin_curve(rewards: np.ndarray, n_points: int, metrics: dict = None, extra_s
     return steps, C[steps]
 
 
+BOOTSTRAP_METHOD = "percentile"  # robust where every seed gives the same value (BCa is not)
+CONFIDENCE = 0.95
+
+
 def bootstrap_mean_ci(values: np.ndarray, n_boot: int, seed: int = 0, axis: int = 0):
-    """Mean over ``axis`` and its 95% percentile bootstrap interval (seeded, so reproducible)."""
+    """Mean over ``axis`` and its 95% percentile bootstrap interval: scipy.stats.bootstrap,
+    seeded, so reproducible. Fewer than two values: the interval is the value itself."""
+    from scipy import stats
     values = np.asarray(values, dtype=float)
-    n = values.shape[axis]
-    rng = np.random.default_rng(seed)
-    idx = rng.integers(0, n, size=(n_boot, n))
-    boots = np.take(values, idx, axis=axis).mean(axis=axis + 1)
-    lo, hi = np.percentile(boots, [2.5, 97.5], axis=0)
-    return values.mean(axis=axis), lo, hi
+    mean = values.mean(axis=axis)
+    if values.shape[axis] < 2:
+        return mean, mean, mean
+    result = stats.bootstrap((values,), np.mean, n_resamples=n_boot, axis=axis,
+                             vectorized=True, confidence_level=CONFIDENCE,
+                             method=BOOTSTRAP_METHOD, rng=np.random.default_rng(seed))
+    lo, hi = result.confidence_interval
+    return mean, lo, hi

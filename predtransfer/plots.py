@@ -100,10 +100,9 @@ def draw_enclosures(cfg) -> None:
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
         ax.set_title({"train": "training enclosure", "test": "test enclosure"}.get(name, name))
-        # in the corner the L cuts away, clear of the walls
-        ax.legend(fontsize=7, loc="center", bbox_to_anchor=(0.75 * x1 + 0.25 * x0,
-                                                             0.75 * y1 + 0.25 * y0),
-                  bbox_transform=ax.transData)
+        # below the axes: an enclosure of the user's may have no empty corner
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2,
+                  frameon=False)
     fig.suptitle(f"{cfg.figure.title} — {disc.nx} x {disc.ny} cells, trained agent: "
                  f"{condition_label(cond['method'], cond['variant'])}, seed 0")
     fig.tight_layout()
@@ -156,6 +155,31 @@ def _colour(method, variant, noisy_variants):
     return METHOD_STYLE[method][1]
 
 
+FEW_SEEDS = 10            # fewer seeds than this: the figure says its bands are rough
+SAME_CURVE_TOLERANCE = 0.005  # two mean curves closer than this share of their range coincide
+
+
+def figure_title(config) -> str:
+    """The figure's subject (its config's title) and the environment actually used."""
+    env = config["env"]
+    family = env.get("family")
+    if family == "network":
+        net = env["network"]
+        where = f"{net['nodes']} nodes, degree {net['degree']}, network seed {net['seed']}"
+    else:
+        what = "enclosure" if family == "robot" else "map"
+        where = (f"test {what} {Path(str(env['test_map'])).name} (trained in "
+                 f"{Path(str(env['train_map'])).name})")
+    return f"{config['figure']['title']}, {where}"
+
+
+def _zoom_end(mean_curves, T) -> float:
+    """The early-phase panel's last step: a quarter past the latest minimum of the plotted mean
+    curves, so every curve's cost of learning is in it (at least 1% of the run)."""
+    latest = max((float(m.idxmin()) for m in mean_curves), default=0.0)
+    return float(min(T, max(1.25 * latest, T / 100)))
+
+
 def draw_figure(results_dir, figure: str) -> None:
     directory = store.runs_dir(results_dir, figure)
     summary = store.load_summary(directory)
@@ -171,6 +195,7 @@ def draw_figure(results_dir, figure: str) -> None:
     n = int(config["run"]["curve_points"])
     full_grid = np.unique(np.linspace(0, T, n + 1).round().astype(int))
     early_grid = np.unique(np.linspace(0, max(T // 10, 1), n + 1).round().astype(int))
+    both_grids = np.union1d(full_grid, early_grid)  # steps every stored run has
     draw = _conditions_to_draw(summary)
     learners = list(dict.fromkeys(c[0] for c in draw))
     noisy = sorted({v for _, m, v in draw if m == "noisy_prediction"},
@@ -182,14 +207,29 @@ def draw_figure(results_dir, figure: str) -> None:
                              squeeze=False)
     for row, learner in enumerate(learners):
         ax_full, ax_early = axes[row]
-        early_end = 0
-        for lrn, method, variant in draw:
-            if lrn != learner:
-                continue
-            c = curves[(curves.learner == learner) & (curves.method == method)
-                       & (curves.variant == variant)]
-            colour = _colour(method, variant, noisy)
+        shown = [(m, v) for lrn, m, v in draw if lrn == learner]
+        runs = {(m, v): curves[(curves.learner == learner) & (curves.method == m)
+                               & (curves.variant == v)] for m, v in shown}
+        means = {k: c[c.step.isin(both_grids)].pivot_table(
+            index="seed", columns="step", values="cumulative_reward").mean() for k, c in
+            runs.items()}
+        zoom_end = _zoom_end(means.values(), T)
+        zoom_grid = both_grids[both_grids <= zoom_end]
+        labels = {}
+        for k, (method, variant) in enumerate(shown):
             label = condition_label(method, variant, compared)
+            mine = means[(method, variant)]
+            for other in shown[:k]:  # a curve equal to one drawn before it is hidden under it
+                theirs = means[other]
+                span = float(theirs.max() - theirs.min()) + 1e-9
+                if float((mine - theirs).abs().max()) <= SAME_CURVE_TOLERANCE * span:
+                    label += (f": nearly the same curve as {labels[other]} (within "
+                              f"{100 * SAME_CURVE_TOLERANCE:g}% of its range), drawn under it")
+                    break
+            labels[(method, variant)] = label
+        for method, variant in shown:
+            c = runs[(method, variant)]
+            colour = _colour(method, variant, noisy)
             s = summary[(summary.learner == learner) & (summary.method == method)
                         & (summary.variant == variant)]
             panels = [(ax_full, full_grid, "cumulative_reward")]
@@ -198,7 +238,7 @@ def draw_figure(results_dir, figure: str) -> None:
                              - c.greedy_reward_per_step)
                 panels.append((ax_early, c.step[c.gap.notna()].unique(), "gap"))
             else:
-                panels.append((ax_early, early_grid, "cumulative_reward"))
+                panels.append((ax_early, zoom_grid, "cumulative_reward"))
             for ax, steps, column in panels:
                 sel = c[c.step.isin(steps)].pivot_table(index="seed", columns="step",
                                                         values=column)
@@ -206,22 +246,21 @@ def draw_figure(results_dir, figure: str) -> None:
                                                  BOOTSTRAP_SEED)
                 x = sel.columns.to_numpy() * x_per_step
                 dashed = method == "no_transfer"  # drawn on top, so a method equal to it shows
-                ax.plot(x, mean, color=colour, lw=1.4, label=label, ls="--" if dashed else "-",
-                        zorder=3 if dashed else 2)
+                ax.plot(x, mean, color=colour, lw=1.4, label=labels[(method, variant)],
+                        ls="--" if dashed else "-", zorder=3 if dashed else 2)
                 ax.fill_between(x, lo, hi, color=colour, alpha=0.2, lw=0)
-            early_end = max(early_end, 3 * float(s.step_of_minimum.median()))
-        early_end = float(np.clip(early_end, T / 100, T / 10))
         if not gap:
-            ax_early.set_xlim(0, early_end * x_per_step)
-        c_early = curves[(curves.learner == learner) & (curves.step <= early_end)]
-        if len(c_early) and not gap:
-            means = c_early.groupby(["method", "variant", "step"]).cumulative_reward.mean()
-            lo_y, hi_y = means.min(), means.max()
+            ax_early.set_xlim(0, zoom_end * x_per_step)
+            in_zoom = [m[m.index <= zoom_end] for m in means.values()]
+            lo_y = min(float(m.min()) for m in in_zoom)
+            hi_y = max(float(m.max()) for m in in_zoom)
             pad = 0.08 * (hi_y - lo_y + 1e-9)
             ax_early.set_ylim(lo_y - pad, hi_y + pad)
         ax_full.set_title(f"{LEARNER_NAMES.get(learner, learner)}")
         ax_early.set_title("gap to the optimal policy (value iteration)" if gap else
-                           "early phase: the minimum is the cost of learning")
+                           "zoom to just past every curve's minimum (the cost of learning)"
+                           if zoom_end < T else "every curve's minimum (the cost of "
+                                                "learning) is at the run's end")
         for ax in (ax_full, ax_early):
             ax.axhline(0, color="grey", lw=0.6, ls=":")
             ax.set_xlabel(x_label)
@@ -229,11 +268,15 @@ def draw_figure(results_dir, figure: str) -> None:
             ax.grid(alpha=0.3)
         if gap:
             ax_early.set_ylabel("optimal - greedy policy's\nexpected reward per transmission")
-        ax_full.legend(fontsize=8, loc="upper left")
-    seeds = summary.groupby(["learner", "method", "variant"]).size().min()
-    fig.suptitle(f"{config['figure']['title']} — mean and 95% bootstrap band over {seeds} "
+        ax_full.legend(fontsize=8, loc="best")
+    seeds = int(summary.groupby(["learner", "method", "variant"]).size().min())
+    fig.suptitle(f"{figure_title(config)} — mean and 95% bootstrap band over {seeds} "
                  f"seeds ({config['variant']['name']} variant)")
     fig.tight_layout()
+    if seeds < FEW_SEEDS:
+        fig.text(0.5, -0.01, f"Only {seeds} seed{'s' * (seeds != 1)} per condition: the bands "
+                 "and the means are rough (the paper's figures here use 20).", ha="center",
+                 va="top", color="tab:red", fontsize=10)
     _save(fig, results_dir, figure)
 
 
@@ -292,7 +335,7 @@ def gap_table(results_dir, n_boot: int = 2000) -> str:
     return "\n".join(lines)
 
 
-def draw_all(results_dir="results", table_only=False) -> None:
+def draw_all(results_dir, table_only=False) -> None:
     """Every stored figure (unless ``table_only``) and results/summary.md."""
     if not table_only:
         for figure in store.figures_stored(results_dir):
@@ -303,6 +346,31 @@ def draw_all(results_dir="results", table_only=False) -> None:
     print(f"table -> {Path(results_dir) / 'summary.md'}")
 
 
+def main(argv=None) -> int:
+    import argparse
+
+    from .errors import InputError
+    ap = argparse.ArgumentParser(prog="python -m predtransfer.plots",
+                                 description="Redraw every stored figure of a results folder "
+                                             "and its summary.md, without running anything.")
+    ap.add_argument("results_dir", nargs="?", default="work",
+                    help="the results folder (default: work; results/ is the showcase, which "
+                         "make plots redraws)")
+    ap.add_argument("--table-only", action="store_true", help="write summary.md only")
+    args = ap.parse_args(argv)
+    try:
+        store.check_results_dir(args.results_dir, "results folder")
+        if not store.figures_stored(args.results_dir):
+            raise InputError(args.results_dir, "no stored runs to draw (run a figure first, "
+                             "e.g. python -m predtransfer figure=fig3 "
+                             f"run.results_dir={args.results_dir})")
+        with store.locked(args.results_dir, "plots"):
+            draw_all(args.results_dir, table_only=args.table_only)
+    except InputError as e:
+        print(f"predtransfer.plots: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    draw_all(args[0] if args else "results", table_only="--table-only" in sys.argv)
+    sys.exit(main())

@@ -60,7 +60,7 @@ def run(case: str, results_dir, extra=()) -> dict:
     from hydra import compose, initialize_config_dir
 
     from . import experiment, runner
-    from .__main__ import CONF_DIR
+    from . import CONF_DIR
     figure = CASES[case][0]
     args = overrides(case, [*extra, f"run.results_dir={results_dir}"])
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):

@@ -5,8 +5,12 @@ and each kernel seeds numba's generator at the start of each task, so results ar
 with any number of jobs. Compilation: one small warm-up run per compiled kernel in the parent
 fills numba's on-disk cache before the workers start, so no worker compiles.
 """
+import contextlib
+import hashlib
+import os
 import sys
 import time
+from pathlib import Path
 
 from joblib import Parallel, delayed
 from omegaconf import OmegaConf
@@ -32,32 +36,102 @@ def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> 
     return rid
 
 
-def _expected_cost(task) -> tuple:
-    """A rough order of run times: model-based before Q-learning, noisy predictions (whose
-    corrupted models keep the sweeps busy) and prediction before the rest."""
-    cond, _ = task
+# Rough speeds (steps per second on one core of this project's 2-core machine, from make bench)
+# by (family, learner, kind of method): they order the runs, longest first, and weigh the
+# progress so that the ETA is not thrown off by the slow runs going first. They change no
+# result.
+SPEEDS = {("grid", "q_learning", "plain"): 25e6, ("grid", "q_learning", "prediction"): 10e6,
+          ("grid", "model_based", "plain"): 5e6, ("grid", "model_based", "prediction"): 3e6,
+          ("grid", "model_based", "noisy"): 0.2e6, ("network", "q_learning", "plain"): 5e6,
+          ("network", "q_learning", "prediction"): 0.25e6}
+ROBOT_SPEED = 3500.0
+DEFAULT_SPEED = 5e6
+
+
+def expected_seconds(cond: dict) -> float:
+    """A run's rough cost in seconds (see SPEEDS)."""
     p = cond["params"]
-    return (cond["learner"] == "model_based", p["error_rate"], p["method"] == PREDICTION,
-            cond["train_steps"] + cond["steps"])
+    kind = ("noisy" if p["error_rate"] > 0 and cond["learner"] == "model_based" else
+            "prediction" if p["method"] == PREDICTION else "plain")
+    family = cond["env_family"]
+    speed = ROBOT_SPEED if family == "robot" else SPEEDS.get(
+        (family, cond["learner"], kind), SPEEDS.get((family, cond["learner"], "plain"),
+                                                    DEFAULT_SPEED))
+    return (cond["train_steps"] + cond["steps"]) / speed + 0.005
 
 
-def _warm_up(conds: list) -> None:
-    seen = set()
+def _warm_up(conds: list, label: str) -> None:
+    """One tiny run per compiled kernel, so no worker compiles; says so when it will compile
+    (the first run of this version of the code: a marker in numba's cache remembers)."""
+    seen = {}
     for cond in conds:
         key = (cond["env_family"], cond["learner"], cond["params"]["method"],
                alg.kernel_predictor(alg.Params(**cond["params"])))
-        if key not in seen:
-            seen.add(key)
-            experiment.run_one({**cond, "train_steps": 5, "steps": 5}, 0)
+        seen.setdefault(key, cond)
+    marker = Path(os.environ.get("NUMBA_CACHE_DIR", ".")) / (
+        "warm-" + hashlib.sha1(repr(sorted(seen)).encode()).hexdigest()[:12])
+    t0 = time.perf_counter()
+    if not marker.exists():
+        print(f"[{label}] compiling {len(seen)} kernel{'s' * (len(seen) != 1)} (once per "
+              "version of the code; "
+              "up to a minute or two) ...", file=sys.stderr, flush=True)
+    for cond in seen.values():
+        experiment.run_one({**cond, "train_steps": 5, "steps": 5}, 0)
+    if not marker.exists():
+        print(f"[{label}] kernels ready in {time.perf_counter() - t0:.0f} s", file=sys.stderr,
+              flush=True)
+        with contextlib.suppress(OSError):
+            marker.touch()
 
 
-def _progress(label: str, done: int, total: int, done_before: int, t0: float) -> None:
-    """One line, redrawn: runs done of total, elapsed, and an ETA from this session's rate."""
-    elapsed = time.perf_counter() - t0
-    new = done - done_before
-    eta = f"{elapsed / new * (total - done):6.1f} s" if new else "     ?"
-    sys.stderr.write(f"\r[{label}] {done}/{total} runs  {elapsed:6.1f} s elapsed  ETA {eta} ")
-    sys.stderr.flush()
+class Progress:
+    """Runs done of total, elapsed time and an ETA weighed by each run's expected cost: a
+    tqdm bar on a terminal, a plain line every PLAIN_EVERY_S seconds (and at the end) when
+    stderr is a file or a pipe."""
+
+    PLAIN_EVERY_S = 15.0
+
+    def __init__(self, label, total, done, costs):
+        self.label, self.total, self.done = label, total, done
+        self.costs, self.cost_done, self.t0 = costs, 0.0, time.perf_counter()
+        self.last_plain = self.t0
+        self.bar = None
+        if sys.stderr.isatty():
+            from tqdm import tqdm
+            self.bar = tqdm(total=total, initial=done, desc=f"[{label}]", unit="run",
+                            file=sys.stderr, bar_format="{desc} {bar} {n_fmt}/{total_fmt} runs"
+                                                        " [{elapsed}{postfix}]")
+        else:
+            self._plain()
+
+    def eta(self) -> str:
+        elapsed = time.perf_counter() - self.t0
+        left = sum(self.costs) - self.cost_done
+        if self.done >= self.total:
+            return "0 s"
+        if self.cost_done <= 0 or elapsed < 1.0:
+            return "estimating"
+        return f"{elapsed / self.cost_done * left:,.0f} s"
+
+    def _plain(self):
+        elapsed = time.perf_counter() - self.t0
+        print(f"[{self.label}] {self.done}/{self.total} runs, {elapsed:,.0f} s elapsed, "
+              f"ETA {self.eta()}", file=sys.stderr, flush=True)
+        self.last_plain = time.perf_counter()
+
+    def update(self, cost):
+        self.done += 1
+        self.cost_done += cost
+        if self.bar is not None:
+            self.bar.set_postfix_str(f"ETA {self.eta()}", refresh=False)
+            self.bar.update(1)
+        elif (time.perf_counter() - self.last_plain >= self.PLAIN_EVERY_S
+              or self.done == self.total):
+            self._plain()
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
 
 
 def _older_commits(directory, run_ids, commit: str) -> set:
@@ -76,7 +150,15 @@ def run_figure(cfg) -> list:
     store.remove_partial_files(directory)  # left by a run killed while writing
     if cfg.run.recompute:
         store.remove_runs(directory, ids)
-    stored = {rid for rid in ids if store.is_stored(directory, rid)}
+    stored = set()
+    for rid in ids:
+        problem = store.run_problem(directory, rid)
+        if problem is None:
+            stored.add(rid)
+        elif problem != "not stored":
+            print(f"[{cfg.figure.name}] damaged stored run, recomputing it: {problem}",
+                  file=sys.stderr)
+            store.remove_runs(directory, [rid])
     todo = [(c, s) for (c, s), rid in zip(tasks, ids) if rid not in stored]
     commit = store.git_commit()
     label = cfg.figure.name
@@ -86,18 +168,17 @@ def run_figure(cfg) -> list:
               f"({', '.join(sorted(c[:12] for c in older))}); run.recompute=true reruns them")
     t0 = time.perf_counter()
     if todo:
-        _warm_up([c for c, _ in todo])
+        _warm_up([c for c, _ in todo], label)
         t0 = time.perf_counter()  # the ETA counts runs, not the one-off compilation
-        done = done_before = len(stored)
-        _progress(label, done, len(tasks), done_before, t0)
         # Longest runs first, so the two workers finish together (the order changes no result).
-        todo.sort(key=_expected_cost, reverse=True)
+        todo.sort(key=lambda task: expected_seconds(task[0]), reverse=True)
+        cost = {experiment.run_id(c, s): expected_seconds(c) for c, s in todo}
+        progress = Progress(label, len(tasks), len(stored), list(cost.values()))
         results = Parallel(n_jobs=cfg.run.jobs, return_as="generator_unordered")(
             delayed(_run_and_store)(c, s, directory, cache_dir, commit) for c, s in todo)
-        for _ in results:
-            done += 1
-            _progress(label, done, len(tasks), done_before, t0)
-        sys.stderr.write("\n")
+        for rid in results:
+            progress.update(cost[rid])
+        progress.close()
     store.write_manifest(directory, ids, OmegaConf.to_container(cfg, resolve=True))
     print(f"[{label}] {len(tasks)} runs ({len(tasks) - len(todo)} already stored, "
           f"{len(todo)} run) in {time.perf_counter() - t0:.1f} s -> {directory}")

@@ -2,16 +2,24 @@
 
 results/runs/<figure>/<run_id>.curve.parquet    step, cumulative_reward (+ condition columns)
 results/runs/<figure>/<run_id>.summary.parquet  one row: condition, metrics, provenance
+results/runs/<figure>/<run_id>.sha256           size and SHA-256 of both, written last
 results/runs/<figure>/manifest.json             the run ids of the figure's latest config
 results/summary.parquet                          every manifest's summary rows
 results/cache/training/<key>.npz                 trained agents, reused across figures
+results/.lock                                    held by the one process writing here
 
-A run's files are written to a temporary name and renamed, so a killed run leaves no half file
-and a rerun skips runs already stored (a run id is the config hash and the seed).
+A run's files are written to a temporary name and renamed, so a killed run leaves no half file;
+its checksum file, written last, marks it whole, and a rerun skips runs stored whole (a run id
+is the config hash and the seed). A run whose files do not match their checksums (truncated,
+overwritten, edited) is reported in one line and recomputed.
 """
+import contextlib
+import fcntl
+import hashlib
 import json
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -30,17 +38,50 @@ SUMMARY_COLUMNS = CONDITION_COLUMNS + [
     "wall_seconds", "config_hash", "git_commit", "run_id"]
 
 
-def git_commit() -> str:
-    """The checkout's commit, with -dirty if it has uncommitted changes; 'unknown' outside git."""
-    root = Path(__file__).resolve().parent.parent
+CHECKOUT = Path(__file__).resolve().parent.parent
+# The committed showcase: figures, tables and reference curves of the full runs. Only the
+# commands whose job it is (make figures, make plots, make claims, make reference) write it;
+# they say so by setting this variable.
+SHOWCASE = CHECKOUT / "results"
+SHOWCASE_ENV = "PREDTRANSFER_WRITE_SHOWCASE"
+
+
+def git_commit(root=CHECKOUT) -> str:
+    """The checkout's commit, with -dirty if it has uncommitted changes to anything but
+    results/ (which the pipeline itself writes); 'unknown' outside git."""
     try:
         head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True,
                               text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--",
+                                ".", ":(exclude)results"],
                                cwd=root, capture_output=True, text=True).stdout.strip()
         return head + ("-dirty" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+
+
+def is_showcase(results_dir) -> bool:
+    """Whether results_dir is (or lies inside) the committed showcase of a git checkout."""
+    if not (CHECKOUT / ".git").exists():
+        return False  # an installed package: no showcase to protect
+    target = Path(results_dir).expanduser().resolve()
+    return target == SHOWCASE or SHOWCASE in target.parents
+
+
+def check_results_dir(results_dir, key="run.results_dir") -> None:
+    """Raise InputError (one line, before any work) unless results_dir can be written: not the
+    committed showcase (unless this command's job is to write it), not a file, writable."""
+    from .errors import InputError
+    if is_showcase(results_dir) and os.environ.get(SHOWCASE_ENV) != "1":
+        raise InputError(f"{key}={results_dir}", "holds the committed showcase of the full "
+                         "runs, which only make figures (and make plots, claims, reference) "
+                         "write; use another folder (the default is work/)")
+    path = Path(results_dir).expanduser()
+    existing = next((p for p in (path, *path.parents) if p.exists()), None)
+    if existing is not None and not existing.is_dir():
+        raise InputError(f"{key}={results_dir}", f"{existing} is a file, not a folder")
+    if existing is not None and not os.access(existing, os.W_OK | os.X_OK):
+        raise InputError(f"{key}={results_dir}", f"{existing} is not writable")
 
 
 def runs_dir(results_dir, figure) -> Path:
@@ -72,27 +113,95 @@ def run_files(directory: Path, rid: str):
     return directory / f"{rid}.curve.parquet", directory / f"{rid}.summary.parquet"
 
 
+def checksum_file(directory: Path, rid: str) -> Path:
+    return directory / f"{rid}.sha256"
+
+
+def _digest(path: Path) -> list:
+    data = path.read_bytes()
+    return [len(data), hashlib.sha256(data).hexdigest()]
+
+
+def run_problem(directory: Path, rid: str):
+    """None if the run is stored whole; 'not stored' if it never finished; else what is wrong
+    with it, naming the file."""
+    marker = checksum_file(directory, rid)
+    if not marker.exists():
+        return "not stored"
+    try:
+        expected = json.loads(marker.read_text())
+    except (ValueError, OSError):
+        return f"{marker}: its checksums cannot be read"
+    for path in run_files(directory, rid):
+        if not path.exists():
+            return f"{path}: missing"
+        size, digest = _digest(path)
+        want = expected.get(path.name, [None, None])
+        if size != want[0]:
+            return f"{path}: {size} bytes, {want[0]} were stored (truncated or overwritten?)"
+        if digest != want[1]:
+            return f"{path}: its contents do not match their checksum"
+    return None
+
+
 def is_stored(directory: Path, rid: str) -> bool:
-    return all(p.exists() for p in run_files(directory, rid))
+    return run_problem(directory, rid) is None
 
 
 def read_summary(directory: Path, rid: str) -> dict:
     return pd.read_parquet(run_files(directory, rid)[1]).iloc[0].to_dict()
 
 
-def remove_partial_files(directory: Path) -> None:
-    """Delete temporary files a killed writer left behind (never a finished run's files).
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
-    Only one sweep may write into a results directory at a time."""
+
+def remove_partial_files(directory: Path) -> None:
+    """Delete the temporary files (named .<file>.<pid>.tmp) of writers that are no longer
+    alive: a killed run's leftovers, never a live process's file in flight."""
     for tmp in Path(directory).glob(".*.tmp"):
-        tmp.unlink(missing_ok=True)
+        pid = tmp.name.rsplit(".", 2)[-2]
+        if not pid.isdigit() or not _alive(int(pid)):
+            tmp.unlink(missing_ok=True)
 
 
 def remove_runs(directory: Path, run_ids) -> None:
-    """Forget stored runs so they are recomputed (``run.recompute=true``)."""
+    """Forget stored runs so they are recomputed (``run.recompute=true``, a damaged run)."""
     for rid in run_ids:
-        for path in reversed(run_files(directory, rid)):  # summary first: it marks a whole run
+        checksum_file(directory, rid).unlink(missing_ok=True)  # first: it marks a whole run
+        for path in run_files(directory, rid):
             path.unlink(missing_ok=True)
+
+
+@contextlib.contextmanager
+def locked(results_dir, label="predtransfer"):
+    """Hold results_dir's lock (an fcntl lock on <results_dir>/.lock) for the block: one
+    writer at a time. A second start says in one line who holds it, and waits."""
+    root = Path(results_dir)
+    root.mkdir(parents=True, exist_ok=True)
+    with open(root / ".lock", "a+") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "another process"
+            print(f"[{label}] waiting: {results_dir} is being written by {holder}",
+                  file=sys.stderr, flush=True)
+            fcntl.flock(handle, fcntl.LOCK_EX)
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"pid {os.getpid()} ({' '.join(sys.argv)[:200]})\n")
+        handle.flush()
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def write_run(directory: Path, rid: str, steps, cumulative, summary: dict,
@@ -108,7 +217,9 @@ def write_run(directory: Path, rid: str, steps, cumulative, summary: dict,
     _atomic_write_parquet(curve, curve_path)
     row = pd.DataFrame([{k: summary.get(k) for k in SUMMARY_COLUMNS}])
     row["zero_crossing_step"] = row["zero_crossing_step"].astype("Int64")
-    _atomic_write_parquet(row, summary_path)  # written last: its presence marks a whole run
+    _atomic_write_parquet(row, summary_path)
+    sums = {p.name: _digest(p) for p in (curve_path, summary_path)}
+    _atomic_write_text(json.dumps(sums), checksum_file(directory, rid))  # last: a whole run
 
 
 def write_manifest(directory: Path, run_ids: list, config: dict) -> None:
@@ -119,11 +230,30 @@ def write_manifest(directory: Path, run_ids: list, config: dict) -> None:
 
 def manifest_run_ids(directory: Path) -> list:
     path = directory / "manifest.json"
-    return json.loads(path.read_text())["run_ids"] if path.exists() else []
+    if not path.exists():
+        return []
+    try:
+        return list(json.loads(path.read_text())["run_ids"])
+    except (ValueError, KeyError, TypeError, OSError):
+        from .errors import InputError
+        raise InputError(str(path), "damaged (not a manifest): rerun the figure to rewrite "
+                         "it") from None
+
+
+def _verified_ids(directory: Path) -> list:
+    """The manifest's run ids, each checked whole; a damaged one raises InputError."""
+    from .errors import InputError
+    ids = manifest_run_ids(directory)
+    for rid in ids:
+        problem = run_problem(directory, rid)
+        if problem is not None:
+            raise InputError(str(directory), f"stored run {rid} is damaged ({problem}): "
+                             "rerun the figure to recompute it")
+    return ids
 
 
 def load_summary(directory: Path) -> pd.DataFrame:
-    ids = manifest_run_ids(directory)
+    ids = _verified_ids(directory)
     if not ids:
         return pd.DataFrame(columns=SUMMARY_COLUMNS)
     return pd.concat([pd.read_parquet(run_files(directory, r)[1]) for r in ids],
@@ -131,7 +261,7 @@ def load_summary(directory: Path) -> pd.DataFrame:
 
 
 def load_curves(directory: Path) -> pd.DataFrame:
-    ids = manifest_run_ids(directory)
+    ids = _verified_ids(directory)
     return pd.concat([pd.read_parquet(run_files(directory, r)[0]) for r in ids],
                      ignore_index=True)
 

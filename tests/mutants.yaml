@@ -3,7 +3,7 @@
 # Each mutant: id, file, find (text that occurs exactly once in the file), replace, tests
 # (pytest arguments: files, node ids, -k expressions), and, for a mutant that cannot change
 # behaviour, equivalent: the reason (it is then listed, not run, and not counted).
-# The first ones are the bugs that once survived the whole suite (issue 14).
+# The first ones are bugs that once survived the whole test suite.
 
 # ----------------------------------------------------------- the knowledge transfer predicate
 - id: literal-predicate-ge
@@ -35,8 +35,8 @@
 # ----------------------------------------------------------------------- statistics, claims
 - id: bootstrap-90-percent
   file: predtransfer/metrics.py
-  find: "np.percentile(boots, [2.5, 97.5], axis=0)"
-  replace: "np.percentile(boots, [5, 95], axis=0)"
+  find: "CONFIDENCE = 0.95"
+  replace: "CONFIDENCE = 0.90"
   tests: [tests/test_statistics.py]
 - id: e1-comparison-reversed
   file: predtransfer/claims.py

@@ -1,4 +1,5 @@
 """Killing a real sweep at a random moment and running it again gives the uninterrupted results."""
+import json
 import os
 import signal
 import subprocess
@@ -57,6 +58,9 @@ def test_runs_from_another_code_version_are_flagged_and_recompute_reruns(tmp_pat
     row = pd.read_parquet(first)
     row["git_commit"] = "0123456789abcdef-old"
     row.to_parquet(first, index=False)
+    rid = first.name[:-len(".summary.parquet")]   # as that version would have stored it whole
+    store.checksum_file(d, rid).write_text(json.dumps(
+        {p.name: store._digest(p) for p in store.run_files(d, rid)}))
     capsys.readouterr()
     main(cfg)
     out = capsys.readouterr().out

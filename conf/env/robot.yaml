@@ -1,6 +1,6 @@
 # Simulated robot navigation, paper Section III-B: a pymunk model of the iRobot Create in a
 # 4 m x 4 m L-shaped enclosure (predtransfer/enclosures: shipped names or paths to your own).
-# Values the paper gives are marked (paper); createsim's robot values (paper-gaps.md) (createsim);
+# Values the paper gives are marked (paper); the robot values of createsim, the MATLAB simulator the paper used, (createsim);
 # the rest are our choices, each with its reason.
 family: robot
 train_map: train

@@ -4,7 +4,7 @@
 figure:
   name: fig3
   kind: curves
-  title: "Grid world, test environment 1"
+  title: "Grid world"
   methods: [no_transfer, shared_features, abstract_policy, prediction]
   learners: [q_learning, model_based]
 env:

@@ -4,7 +4,7 @@
 figure:
   name: fig4
   kind: curves
-  title: "Grid world, test environment 2"
+  title: "Grid world"
   methods: [no_transfer, shared_features, abstract_policy, prediction]
   learners: [q_learning, model_based]
 env:

@@ -4,7 +4,7 @@
 figure:
   name: fig6
   kind: curves
-  title: "Prediction errors, grid world test environment 1"
+  title: "Prediction errors, grid world"
   methods: [no_transfer, noisy_prediction]
   learners: [q_learning, model_based]   # the paper does not say which learner; we show both
 env:

@@ -6,7 +6,7 @@ defaults:
 figure:
   name: fig8
   kind: curves
-  title: "Simulated robot, test enclosure"
+  title: "Simulated robot"
   methods: [no_transfer, shared_features, abstract_policy, prediction]
   learners: [model_based]    # Section III-B1: model-based RL with prioritized sweeping
   x_label: "simulated seconds in the test enclosure"

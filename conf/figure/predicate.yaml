@@ -1,12 +1,12 @@
 # @package _global_
 # Beyond the paper's figures: the three readings of the knowledge transfer predicate (eq. 3) in
-# grid world test environment 1 (paper-gaps.md): novel (the prose: T_a > t_a and T_e < t_e, our
+# grid world test environment 1: novel (the prose: T_a > t_a and T_e < t_e, our
 # default), literal (eq. 3 as printed: T_e > t_e) and the authors' code's.
 # python -m predtransfer figure=predicate
 figure:
   name: predicate
   kind: curves
-  title: "Readings of the knowledge transfer predicate, grid world test environment 1"
+  title: "Readings of the knowledge transfer predicate, grid world"
   methods: [no_transfer, prediction]
   learners: [q_learning, model_based]
   predicates: [novel, literal, authors_code]

@@ -1,5 +1,5 @@
 # @package _global_
-# Where the authors' published code differs from the paper's text (paper-gaps.md).
+# Where the authors' published code differs from the paper's text.
 # python -m predtransfer figure=fig3 variant=authors_code
 variant:
   name: authors_code

@@ -1,4 +1,4 @@
 # @package _global_
-# The paper's text, read as its prose intends (paper-gaps.md). The default.
+# The paper's text, read as its prose intends. The default.
 variant:
   name: paper

@@ -14,3 +14,14 @@ def resolve_file(name_or_path: str, shipped_dir: Path, suffix: str, what: str) -
         known = ", ".join(sorted(p.stem for p in shipped_dir.glob(f"*{suffix}")))
         raise InputError(str(name_or_path), f"no such {what} file (shipped: {known})")
     return path
+
+
+def read_text(path: Path, where: str) -> str:
+    """A map's or enclosure's text, or InputError naming ``where`` (binary, unreadable)."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError as e:
+        raise InputError(where, f"not a text file (byte {e.object[e.start]:#04x} at offset "
+                                f"{e.start} is not UTF-8)") from None
+    except OSError as e:
+        raise InputError(where, f"cannot be read ({e.strerror or e})") from None

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from . import resolve_file
+from . import read_text, resolve_file
 from .tabular import NO_FEATURES, TabularEnv, pairs_of
 
 OPEN, WALL, LAVA, GOAL = 0, 1, 2, 3
@@ -78,7 +78,7 @@ def parse_map(text: str, where: str) -> GridMap:
 
 def load_map(name_or_path: str) -> GridMap:
     path = resolve_map_path(name_or_path)
-    grid = parse_map(path.read_text(), str(name_or_path))
+    grid = parse_map(read_text(path, str(name_or_path)), str(name_or_path))
     grid.name = path.stem
     return grid
 
@@ -102,7 +102,7 @@ def _reachable(grid: GridMap) -> bool:
 def element_at(grid: GridMap, x: int, y: int) -> int:
     if 0 <= x < grid.width and 0 <= y < grid.height:
         return int(grid.cells[y, x])
-    return WALL  # outside the map senses as wall (paper-gaps.md)
+    return WALL  # outside the map senses as wall (the paper is silent; a map's edge acts as one)
 
 
 def compile_grid(grid: GridMap, rewards) -> TabularEnv:
@@ -112,7 +112,7 @@ def compile_grid(grid: GridMap, rewards) -> TabularEnv:
     State index s = y * width + x. Moving into the goal leads to the goal cell, which is
     terminal: the learners see an absorbing goal (value 0) and the run loop puts the agent back
     at the start. We record the step into the goal rather than the jump to the start so the
-    agent-centric predictions (dx, dy) stay true in every map (paper-gaps.md leaves this open).
+    agent-centric predictions (dx, dy) stay true in every map (the paper leaves this open).
     """
     h, w = grid.height, grid.width
     n_states, n_actions = h * w, len(ACTIONS)

@@ -1,8 +1,9 @@
 """Simulated robot navigation (paper Section III-B) on a pymunk model of the iRobot Create.
 
 The paper used the MATLAB createsim simulator; this is a 2-D rigid-body model of the same
-robot (paper-gaps.md): a disc with a differential drive in an enclosure of static wall
-segments, four range sensors and a forward camera that looks for a coloured beacon.
+robot (its size, wheelbase, speeds and sensors as createsim sets them): a disc with a
+differential drive in an enclosure of static wall segments, four range sensors and a forward
+camera that looks for a coloured beacon.
 
 Physics: pymunk, in metres and seconds. The robot is a dynamic disc driven, as in pymunk's
 top-down "tank" example, by a kinematic control body joined to it by a pivot joint (linear
@@ -24,7 +25,7 @@ import pymunk
 import yaml
 
 from ..errors import InputError
-from . import resolve_file
+from . import read_text, resolve_file
 from .tabular import NO_FEATURES, TabularEnv, pairs_of
 
 ENCLOSURES_DIR = Path(__file__).resolve().parent.parent / "enclosures"
@@ -92,8 +93,11 @@ def parse_enclosure(data, where: str, radius: float) -> Enclosure:
         walls = np.array(data["walls"], dtype=float)
         beacon = np.array(data["beacon"], dtype=float)
         start = tuple(float(v) for v in data["start"])
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(where, "walls, beacon and start must be lists of numbers") from None
+    if not (np.isfinite(walls).all() and np.isfinite(beacon).all()
+            and np.isfinite(start).all()):
+        raise InputError(where, "walls, beacon and start must be finite numbers")
     if walls.ndim != 2 or walls.shape[1] != 4 or len(walls) < 3:
         raise InputError(where, "walls must be a list of at least 3 segments [x1, y1, x2, y2]")
     if beacon.shape != (4,):
@@ -126,10 +130,13 @@ def parse_enclosure(data, where: str, radius: float) -> Enclosure:
 
 def load_enclosure(name_or_path: str, radius: float) -> Enclosure:
     path = resolve_enclosure_path(name_or_path)
+    text = read_text(path, str(path))
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.safe_load(text)
     except yaml.YAMLError as e:
         raise InputError(str(path), f"not valid YAML ({str(e).splitlines()[0]})") from None
+    except RecursionError:
+        raise InputError(str(path), "not valid YAML (nested too deeply)") from None
     enclosure = parse_enclosure(data, str(path), radius)
     return Enclosure(Path(name_or_path).stem if path.parent == ENCLOSURES_DIR else str(path),
                      enclosure.walls, enclosure.beacon, enclosure.start)
