@@ -14,6 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
+from matplotlib.ticker import FuncFormatter  # noqa: E402
 
 from . import store  # noqa: E402
 from .experiment import error_rate_of  # noqa: E402
@@ -156,7 +157,7 @@ def _colour(method, variant, noisy_variants):
 
 
 FEW_SEEDS = 10            # fewer seeds than this: the figure says its bands are rough
-SAME_CURVE_TOLERANCE = 0.005  # two mean curves closer than this share of their range coincide
+SAME_CURVE_TOLERANCE = 0.005  # closer than this share of a panel's height: one line hides the other
 
 
 def figure_title(config) -> str:
@@ -173,11 +174,44 @@ def figure_title(config) -> str:
     return f"{config['figure']['title']}, {where}"
 
 
-def _zoom_end(mean_curves, T) -> float:
-    """The early-phase panel's last step: a quarter past the latest minimum of the plotted mean
-    curves, so every curve's cost of learning is in it (at least 1% of the run)."""
-    latest = max((float(m.idxmin()) for m in mean_curves), default=0.0)
-    return float(min(T, max(1.25 * latest, T / 100)))
+def _close(a, b, span) -> bool:
+    return float((a - b).abs().max()) <= SAME_CURVE_TOLERANCE * span
+
+
+def coinciding_labels(shown, means, zoom_end, compared=False) -> dict:
+    """Legend labels; a curve within SAME_CURVE_TOLERANCE of the panel's height of one drawn
+    before it (so hidden under its line) says so: throughout, or at the full panel's scale only
+    (then the zoom tells them apart)."""
+    def span(curves):
+        return max(float(m.max()) for m in curves) - min(float(m.min()) for m in curves) + 1e-9
+    zoomed = {k: m[m.index <= zoom_end] for k, m in means.items()}
+    full_span, zoom_span = span(means.values()), span(zoomed.values())
+    labels = {}
+    for k, key in enumerate(shown):
+        label = condition_label(*key, compared)
+        for other in shown[:k]:
+            if _close(means[key], means[other], full_span):
+                where = ("drawn under it" if _close(zoomed[key], zoomed[other], zoom_span)
+                         else "at this scale; see the zoom")
+                label += f" (≈ {labels[other]}, {where})"
+                break
+        labels[key] = label
+    return labels
+
+
+LATE = 0.9  # a minimum in the run's last tenth: the curve has not turned (yet)
+
+
+def _zoom_end(mean_curves, T) -> tuple:
+    """(last step of the early-phase panel, how many curves it leaves out). The panel ends a
+    quarter past the latest minimum of the plotted mean curves (at least 1% of the run), so
+    every cost of learning is in it; curves whose minimum is in the run's last tenth (they have
+    not turned) would make it the whole run, so they are left to the full panel and counted."""
+    minima = [float(m.idxmin()) for m in mean_curves]
+    turned = [t for t in minima if t <= LATE * T]
+    if not turned:
+        return float(T), 0
+    return float(min(T, max(1.25 * max(turned), T / 100))), len(minima) - len(turned)
 
 
 def draw_figure(results_dir, figure: str) -> None:
@@ -213,20 +247,9 @@ def draw_figure(results_dir, figure: str) -> None:
         means = {k: c[c.step.isin(both_grids)].pivot_table(
             index="seed", columns="step", values="cumulative_reward").mean() for k, c in
             runs.items()}
-        zoom_end = _zoom_end(means.values(), T)
+        zoom_end, late = _zoom_end(means.values(), T)
         zoom_grid = both_grids[both_grids <= zoom_end]
-        labels = {}
-        for k, (method, variant) in enumerate(shown):
-            label = condition_label(method, variant, compared)
-            mine = means[(method, variant)]
-            for other in shown[:k]:  # a curve equal to one drawn before it is hidden under it
-                theirs = means[other]
-                span = float(theirs.max() - theirs.min()) + 1e-9
-                if float((mine - theirs).abs().max()) <= SAME_CURVE_TOLERANCE * span:
-                    label += (f": nearly the same curve as {labels[other]} (within "
-                              f"{100 * SAME_CURVE_TOLERANCE:g}% of its range), drawn under it")
-                    break
-            labels[(method, variant)] = label
+        labels = coinciding_labels(shown, means, zoom_end, compared)
         for method, variant in shown:
             c = runs[(method, variant)]
             colour = _colour(method, variant, noisy)
@@ -257,18 +280,25 @@ def draw_figure(results_dir, figure: str) -> None:
             pad = 0.08 * (hi_y - lo_y + 1e-9)
             ax_early.set_ylim(lo_y - pad, hi_y + pad)
         ax_full.set_title(f"{LEARNER_NAMES.get(learner, learner)}")
-        ax_early.set_title("gap to the optimal policy (value iteration)" if gap else
-                           "zoom to just past every curve's minimum (the cost of learning)"
-                           if zoom_end < T else "every curve's minimum (the cost of "
-                                                "learning) is at the run's end")
+        ax_early.set_title(
+            "gap to the optimal policy (value iteration)" if gap else
+            "the whole run: every minimum (cost of learning) is in its last tenth"
+            if zoom_end >= T and not late else
+            "zoom to just past every curve's minimum (the cost of learning)" if not late else
+            f"zoom past the minima (costs of learning) of the curves that turn;\n{late} "
+            f"curve{'s' * (late != 1)} with {'their minima' if late != 1 else 'its minimum'} "
+            "in the run's last tenth: see the left", fontsize=None if not late else 9)
         for ax in (ax_full, ax_early):
+            if ax.get_xlim()[1] >= 20_000:  # 400,000 steps: 100k, 200k, ... (no overlap)
+                ax.xaxis.set_major_formatter(FuncFormatter(
+                    lambda x, _: f"{x / 1000:g}k" if x else "0"))
             ax.axhline(0, color="grey", lw=0.6, ls=":")
             ax.set_xlabel(x_label)
             ax.set_ylabel("cumulative reward")
             ax.grid(alpha=0.3)
         if gap:
             ax_early.set_ylabel("optimal - greedy policy's\nexpected reward per transmission")
-        ax_full.legend(fontsize=8, loc="best")
+        ax_full.legend(fontsize=7.5, loc="upper left")
     seeds = int(summary.groupby(["learner", "method", "variant"]).size().min())
     fig.suptitle(f"{figure_title(config)} — mean and 95% bootstrap band over {seeds} "
                  f"seeds ({config['variant']['name']} variant)")

@@ -390,3 +390,65 @@ def test_an_installed_package_runs_a_figure_from_any_directory(tmp_path):
     assert str(site) in subprocess.run(
         [sys.executable, "-c", "import predtransfer; print(predtransfer.CONF_DIR)"],
         cwd=elsewhere, env=env, capture_output=True, text=True).stdout
+
+
+# ------------------------------------------------------------------------------ figures
+def test_the_zoom_panel_reaches_past_every_minimum():
+    import pandas as pd
+    from predtransfer.plots import _zoom_end
+    T = 400_000
+    early = pd.Series([0.0, -5.0, -1.0], index=[0, 100, 200])        # minimum at step 100
+    late = pd.Series([0.0, -3.0, -9.0, -2.0], index=[0, 1000, 300_000, 400_000])
+    assert _zoom_end([early, late], T) == (375_000, 0)   # a quarter past the later minimum
+    assert _zoom_end([early], T) == (4_000, 0)           # at least 1% of the run
+    never = pd.Series([0.0, -1.0, -2.0], index=[0, 1000, T])      # minimum at the end
+    assert _zoom_end([never], T) == (T, 0)
+    assert _zoom_end([early, never], T) == (4_000, 1)    # the one that never turns: left out
+
+
+def test_coinciding_curves_are_named_at_the_scale_they_coincide():
+    import pandas as pd
+    from predtransfer.plots import coinciding_labels
+    steps = [0, 100, 1000, 100_000]
+    none = pd.Series([0.0, -50.0, 0.0, 30_000.0], index=steps)
+    same = none + 0.01                                   # hidden throughout
+    close = none + pd.Series([0.0, 40.0, 40.0, 100.0], index=steps)  # hidden at full scale only
+    other = none * 0.5                                   # far from it
+    shown = [("no_transfer", ""), ("abstract_policy", "tau=100"), ("prediction", "novel"),
+             ("shared_features", "")]
+    labels = coinciding_labels(shown, dict(zip(shown, (none, same, close, other))), 1000)
+    assert labels[shown[1]].endswith("(≈ no transfer, drawn under it)")
+    assert labels[shown[2]].endswith("(≈ no transfer, at this scale; see the zoom)")
+    assert labels[shown[3]] == "transfer by shared features"
+
+
+def test_titles_name_the_environment_actually_used():
+    from predtransfer.plots import figure_title
+    grid_cfg = {"figure": {"title": "Grid world"},
+                "env": {"family": "grid", "train_map": "/home/me/maps/mine.txt",
+                        "test_map": "/home/me/maps/other.txt"}}
+    assert figure_title(grid_cfg) == "Grid world, test map other.txt (trained in mine.txt)"
+    net = {"figure": {"title": "Network routing"},
+           "env": {"family": "network", "network": {"nodes": 128, "degree": 6, "seed": 3}}}
+    assert figure_title(net) == "Network routing, 128 nodes, degree 6, network seed 3"
+
+
+def test_a_small_figure_says_so_and_names_coinciding_curves(tmp_path, monkeypatch):
+    """Drawn from a tiny run: the legend says that Q-learning's prediction with the literal
+    predicate (which needs T_e > 1000: it cannot fire in 400 steps, so its curve is no
+    transfer's) coincides with no transfer, and a note says that 2 seeds are few."""
+    import matplotlib.figure
+    texts = []
+    real_text = matplotlib.figure.Figure.text
+    monkeypatch.setattr(matplotlib.figure.Figure, "text",
+                        lambda self, x, y, s, **kw: texts.append(s) or real_text(self, x, y, s,
+                                                                                  **kw))
+    labels = []
+    real_legend = matplotlib.axes.Axes.legend
+    monkeypatch.setattr(matplotlib.axes.Axes, "legend", lambda self, *a, **kw: labels.extend(
+        self.get_legend_handles_labels()[1]) or real_legend(self, *a, **kw))
+    main(make_cfg(["figure=fig3", "figure.learners=[q_learning]",
+                   "figure.methods=[no_transfer,prediction]", "+figure.predicates=[literal]",
+                   *tiny(tmp_path)]))
+    assert any("Only 2 seeds" in t for t in texts)
+    assert any("(≈ no transfer, drawn under it)" in lb for lb in labels), labels
