@@ -14,9 +14,8 @@ import numpy as np
 import hydra
 from omegaconf import DictConfig
 
-from .errors import InputError
-
 from . import CONF_DIR
+from .errors import InputError
 MAX_PRECHECKED = 10_000  # sweep points composed up front; a larger sweep checks this many
 
 
@@ -34,18 +33,6 @@ def main(cfg: DictConfig) -> None:
             runner.run_figure(cfg)
             store.write_summary(cfg.run.results_dir)
             plots.draw_figure(cfg.run.results_dir, cfg.figure.name)
-
-
-def _hydra_message(error: Exception) -> str:
-    """Hydra's multi-line message as one line (with the available options, if it lists any)."""
-    lines = [ln.strip() for ln in str(error).splitlines() if ln.strip()]
-    head = lines[0] if lines else type(error).__name__
-    if "Available options" in str(error):
-        i = next(k for k, ln in enumerate(lines) if ln.startswith("Available options"))
-        options = list(itertools.takewhile(lambda ln: not ln.startswith("Config search path"),
-                                           lines[i + 1:]))
-        head += f" (available: {', '.join(options)})"
-    return head
 
 
 # Hydra's own flags: those that only show something (no run: nothing to check), and those
@@ -75,29 +62,6 @@ def split_argv(argv: list) -> tuple:
     return overrides, flags
 
 
-def _all_keys(node, prefix="") -> list:
-    from omegaconf import DictConfig
-    keys = []
-    for k in node.keys():
-        full = f"{prefix}{k}"
-        keys.append(full)
-        child = node._get_node(k)
-        if isinstance(child, DictConfig):
-            keys += _all_keys(child, f"{full}.")
-    return keys
-
-
-def _near_keys(key: str, config_dir, config_name: str) -> str:
-    """' (did you mean a, b?)' from the keys of the default config, or ''."""
-    import difflib
-
-    from hydra import compose, initialize_config_dir
-    with initialize_config_dir(config_dir=str(Path(config_dir).resolve()), version_base="1.3"):
-        keys = _all_keys(compose(config_name=config_name))
-    close = difflib.get_close_matches(key, keys, n=3, cutoff=0.6)
-    return f" (did you mean {', '.join(close)}?)" if close else ""
-
-
 def _shared_folder(first, second, cfg) -> str:
     """The problem of two sweep points that would write one figure into one folder (the
     figure's manifest would keep only the last one's runs)."""
@@ -112,13 +76,11 @@ def _shared_folder(first, second, cfg) -> str:
 def precheck(argv: list) -> int:
     """Compose and validate every sweep point of the command line; raise InputError. Returns
     the number of sweep points (1 without a sweep)."""
-    import re
-
-    from hydra import compose, initialize_config_dir
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.errors import HydraException
     from omegaconf.errors import OmegaConfBaseException
 
+    from .config import composer, describe
     from .experiment import validate
 
     args, flags = split_argv(argv)
@@ -127,34 +89,28 @@ def precheck(argv: list) -> int:
     config_name = str(flags.get("--config-name", flags.get("-cn", "config")))
     config_dir = flags.get("--config-dir", flags.get("-cd", flags.get(
         "--config-path", flags.get("-cp", CONF_DIR))))
-    choices = []
     try:
         parsed = OverridesParser.create().parse_overrides(args)
-        choices = [[f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()]
-                   if o.is_sweep_override() else [o.input_line] for o in parsed]
-        with initialize_config_dir(config_dir=str(Path(config_dir).resolve()),
-                                   version_base="1.3"):
-            writers = {}  # (results folder, figure) -> the sweep point writing it
-            for point in itertools.islice(itertools.product(*choices), MAX_PRECHECKED):
-                cfg = compose(config_name=config_name, overrides=list(point))
-                validate(cfg)
-                where = (str(Path(cfg.run.results_dir).resolve()), cfg.figure.name)
-                if where in writers and ("-m" in flags or "--multirun" in flags):
-                    raise InputError("run.results_dir", _shared_folder(writers[where], point,
-                                                                       cfg))
-                writers[where] = point
     except (HydraException, OmegaConfBaseException) as e:
-        message = _hydra_message(e)
-        missing = re.search(r"Could not override '([^']+)'", message)
-        if missing and "not in struct" in str(e.__cause__ or e):
-            message = (f"Could not override '{missing.group(1)}': no such key"
-                       f"{_near_keys(missing.group(1), config_dir, config_name)}; "
-                       f"+{missing.group(1)}=... would add it")
-        raise InputError("command line", message) from None
-    except InputError as e:
-        if len(choices) and any(len(c) > 1 for c in choices):
-            raise InputError(e.where, f"{e.problem} (in sweep point {' '.join(point)})") from None
-        raise
+        raise describe(e, list) from None
+    choices = [[f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()]
+               if o.is_sweep_override() else [o.input_line] for o in parsed]
+    sweep = any(len(c) > 1 for c in choices)
+    writers = {}  # (results folder, figure) -> the sweep point writing it
+    with composer(config_dir, config_name) as compose:
+        for point in itertools.islice(itertools.product(*choices), MAX_PRECHECKED):
+            try:
+                cfg = compose(point)
+                validate(cfg)
+            except InputError as e:
+                if sweep:
+                    raise InputError(e.where, f"{e.problem} (in sweep point "
+                                              f"{' '.join(point)})") from None
+                raise
+            where = (str(Path(cfg.run.results_dir).resolve()), cfg.figure.name)
+            if where in writers and ("-m" in flags or "--multirun" in flags):
+                raise InputError("run.results_dir", _shared_folder(writers[where], point, cfg))
+            writers[where] = point
     return int(np.prod([len(c) for c in choices])) if choices else 1
 
 

@@ -32,10 +32,8 @@ TARGETS = {
 
 
 def _params(cfg_overrides):
-    from hydra import compose, initialize_config_dir
-    from . import CONF_DIR
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose(config_name="config", overrides=cfg_overrides)
+    from .config import compose
+    cfg = compose(cfg_overrides)
     return cfg, conditions(cfg)
 
 

@@ -92,7 +92,7 @@ def validate(cfg) -> None:
     for m in fig.methods:
         _need(m in FIGURE_METHODS, "figure.methods",
               f"unknown method {m!r} (known: {', '.join(FIGURE_METHODS)})")
-    for name in fig.get("predicates", []):
+    for name in fig.predicates or []:
         _need(name in PREDICATES, "figure.predicates",
               f"unknown predicate {name!r} (known: {', '.join(PREDICATES)})")
     for learner in fig.learners:
@@ -137,7 +137,7 @@ def _method_variants(cfg, method, learner):
                 for p in me.noisy_prediction.error_rates]
     if method == "prediction":  # a figure may compare readings of the predicate
         return [(name, {"predicate": PREDICATES[name]})
-                for name in cfg.figure.get("predicates", [me.prediction.predicate])]
+                for name in cfg.figure.predicates or [me.prediction.predicate]]
     return [("", {})]
 
 

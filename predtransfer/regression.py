@@ -57,14 +57,10 @@ def overrides(case: str, extra=()) -> list:
 
 def run(case: str, results_dir, extra=()) -> dict:
     """Run a case at the reduced size into results_dir; returns its reference record."""
-    from hydra import compose, initialize_config_dir
-
     from . import experiment, runner
-    from . import CONF_DIR
+    from .config import compose
     figure = CASES[case][0]
-    args = overrides(case, [*extra, f"run.results_dir={results_dir}"])
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose(config_name="config", overrides=args)
+    cfg = compose(overrides(case, [*extra, f"run.results_dir={results_dir}"]))
     experiment.validate(cfg)
     runner.run_figure(cfg)
     record = summarise(store.runs_dir(results_dir, figure), int(cfg.run.steps))

@@ -1,6 +1,5 @@
 import numpy as np
 import pytest
-from hydra import compose, initialize_config_dir
 
 from pathlib import Path
 
@@ -12,8 +11,8 @@ REWARDS = {"open": -0.01, "wall": -0.1, "lava": -1.0, "goal": 10.0}
 
 
 def make_cfg(overrides=()):
-    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        return compose(config_name="config", overrides=list(overrides))
+    from predtransfer.config import compose
+    return compose(overrides, config_dir=CONF)
 
 
 def tiny(results_dir, *extra):

@@ -448,7 +448,28 @@ def test_a_small_figure_says_so_and_names_coinciding_curves(tmp_path, monkeypatc
     monkeypatch.setattr(matplotlib.axes.Axes, "legend", lambda self, *a, **kw: labels.extend(
         self.get_legend_handles_labels()[1]) or real_legend(self, *a, **kw))
     main(make_cfg(["figure=fig3", "figure.learners=[q_learning]",
-                   "figure.methods=[no_transfer,prediction]", "+figure.predicates=[literal]",
+                   "figure.methods=[no_transfer,prediction]", "figure.predicates=[literal]",
                    *tiny(tmp_path)]))
     assert any("Only 2 seeds" in t for t in texts)
     assert any("(≈ no transfer, drawn under it)" in lb for lb in labels), labels
+
+
+# --------------------------------------------------------------------- structured configs
+@pytest.mark.parametrize("override, expected", [
+    ("learner.model_based.max_backups=2.5", "learner.model_based.max_backups: Value '2.5'"),
+    ("run.recompute=maybe", "run.recompute: Value 'maybe' is not a valid bool"),
+    ("method.abstract_policy.taus=[1,fast]", "method.abstract_policy.taus"),
+    ("figure.x_per_step=wide", "figure.x_per_step"),
+])
+def test_types_are_checked_by_the_schema_in_one_line(tmp_path, override, expected):
+    _one_line_error(_cli("-m", "predtransfer", override, cwd=tmp_path), expected)
+    assert not (tmp_path / "work").exists()
+
+
+def test_every_config_file_fits_the_schema():
+    """Each figure composes (its file's keys and types checked against predtransfer/config.py)
+    and keeps its values: the schema adds types, not values."""
+    for name in sorted(p.stem for p in Path(CONF, "figure").glob("*.yaml")):
+        cfg = make_cfg([f"figure={name}"])
+        assert cfg.figure.name == name and isinstance(cfg.learner.alpha, float)
+    assert make_cfg([]).method.abstract_policy.taus == [100, 1000, 10000, 100000]

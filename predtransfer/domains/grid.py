@@ -15,7 +15,7 @@ def validate(cfg) -> None:
             grid.load_map(str(cfg.env[key]))
         except InputError as e:
             raise InputError(f"env.{key}={e.where}", e.problem) from None
-    for name in cfg.figure.get("maps", []):
+    for name in cfg.figure.maps:
         grid.load_map(str(name))
 
 

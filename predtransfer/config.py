@@ -1,0 +1,219 @@
+"""The config's schema (Hydra structured configs) and the one way configs are composed.
+
+The YAML files in conf/ hold every value, each with where it comes from; these dataclasses hold
+only the keys and their types (every value is MISSING here, so nothing is said twice). Hydra
+checks each config file and command-line override against them: a mistyped key or a value of
+the wrong type stops at composition. Ranges (alpha in (0, 1], ...) are checked by
+experiment.validate, one line each. ``env`` is untyped here: each environment family's domain
+validates its own keys.
+
+``compose`` composes a config from overrides and turns Hydra's and OmegaConf's errors into one
+InputError line naming the key (with the keys nearest a mistyped one).
+"""
+import contextlib
+import difflib
+import itertools
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, List, Optional
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING, DictConfig
+from omegaconf.errors import ConfigAttributeError, ConfigKeyError
+
+from . import CONF_DIR
+from .errors import InputError
+
+SCHEMA = "predtransfer_schema"
+
+
+@dataclass
+class RunConfig:
+    seeds: int = MISSING
+    root_seed: int = MISSING
+    train_steps: int = MISSING
+    steps: int = MISSING
+    jobs: int = MISSING
+    results_dir: str = MISSING
+    curve_points: int = MISSING
+    bootstrap: int = MISSING
+    recompute: bool = MISSING
+
+
+@dataclass
+class ModelBasedConfig:
+    epsilon: float = MISSING
+    max_backups: int = MISSING
+    theta: float = MISSING
+    priority_weight: str = MISSING
+    max_successors: int = MISSING
+    max_predecessors: int = MISSING
+
+
+@dataclass
+class LearnerConfig:
+    alpha: float = MISSING
+    gamma: float = MISSING
+    epsilon: float = MISSING
+    q_init: float = MISSING
+    random_ties: bool = MISSING
+    model_based: ModelBasedConfig = field(default_factory=ModelBasedConfig)
+
+
+@dataclass
+class ExperienceThresholds:
+    q_learning: int = MISSING
+    model_based: int = MISSING
+
+
+@dataclass
+class MLPConfig:
+    hidden: int = MISSING
+    history: int = MISSING
+    retrain_every: int = MISSING
+    epochs: int = MISSING
+    rate: float = MISSING
+
+
+@dataclass
+class PredictionConfig:
+    predicate: str = MISSING
+    t_a: int = MISSING
+    t_e: ExperienceThresholds = field(default_factory=ExperienceThresholds)
+    predictor: str = MISSING
+    predictor_alpha: float = MISSING
+    mlp: MLPConfig = field(default_factory=MLPConfig)
+
+
+@dataclass
+class SharedFeaturesConfig:
+    alpha: float = MISSING
+    gamma: float = MISSING
+    visits: int = MISSING
+    q_init: float = MISSING
+
+
+@dataclass
+class AbstractPolicyConfig:
+    taus: List[float] = MISSING
+    q_init: float = MISSING
+
+
+@dataclass
+class NoisyPredictionConfig:
+    error_rates: List[float] = MISSING
+    radius: int = MISSING
+    reward_low: float = MISSING
+    reward_high: float = MISSING
+
+
+@dataclass
+class MethodConfig:
+    prediction: PredictionConfig = field(default_factory=PredictionConfig)
+    shared_features: SharedFeaturesConfig = field(default_factory=SharedFeaturesConfig)
+    abstract_policy: AbstractPolicyConfig = field(default_factory=AbstractPolicyConfig)
+    noisy_prediction: NoisyPredictionConfig = field(default_factory=NoisyPredictionConfig)
+
+
+@dataclass
+class FigureConfig:
+    name: str = MISSING
+    kind: str = MISSING
+    title: str = MISSING
+    methods: List[str] = MISSING
+    learners: List[str] = MISSING
+    # optional: the readings of the predicate a figure compares (else method.prediction's),
+    # the maps a maps figure draws, and the curves' x axis
+    predicates: Optional[List[str]] = None
+    maps: List[str] = field(default_factory=list)
+    x_label: str = "steps in the test environment"
+    x_per_step: float = 1.0
+
+
+@dataclass
+class VariantConfig:
+    name: str = MISSING
+
+
+@dataclass
+class Config:
+    run: RunConfig = field(default_factory=RunConfig)
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
+    method: MethodConfig = field(default_factory=MethodConfig)
+    figure: FigureConfig = field(default_factory=FigureConfig)
+    variant: VariantConfig = field(default_factory=VariantConfig)
+    env: Any = MISSING
+
+
+ConfigStore.instance().store(name=SCHEMA, node=Config)
+
+
+# ------------------------------------------------------------------------- composition
+def _all_keys(node, prefix="") -> list:
+    keys = []
+    for k in node.keys():
+        full = f"{prefix}{k}"
+        keys.append(full)
+        child = node._get_node(k)
+        if isinstance(child, DictConfig):
+            keys += _all_keys(child, f"{full}.")
+    return keys
+
+
+def _first_line(error: Exception) -> str:
+    """Hydra's multi-line message as one line (with the available options, if it lists any)."""
+    lines = [ln.strip() for ln in str(error).splitlines() if ln.strip()]
+    head = lines[0] if lines else type(error).__name__
+    if "Available options" in str(error):
+        i = next(k for k, ln in enumerate(lines) if ln.startswith("Available options"))
+        options = list(itertools.takewhile(lambda ln: not ln.startswith("Config search path"),
+                                           lines[i + 1:]))
+        head += f" (available: {', '.join(options)})"
+    return head
+
+
+def describe(error: Exception, default_keys) -> InputError:
+    """One InputError line for a Hydra or OmegaConf composition error; ``default_keys()``
+    lists the keys a mistyped one is compared with."""
+    cause = error.__cause__ or error
+    message = _first_line(error)
+    missing = re.search(r"Could not override '([^']+)'", message)
+    if missing and isinstance(cause, (ConfigKeyError, ConfigAttributeError)):  # no such key
+        key = missing.group(1)
+        close = difflib.get_close_matches(key, default_keys(), n=3, cutoff=0.6)
+        hint = f" (did you mean {', '.join(close)}?)" if close else ""
+        return InputError("command line", f"Could not override '{key}': no such key{hint}; "
+                          f"+{key}=... would add it")
+    full_key = getattr(cause, "full_key", None)
+    if full_key:  # a value of the wrong type, in a file or on the command line
+        return InputError(str(full_key), _first_line(cause))
+    return InputError("command line", message)
+
+
+@contextlib.contextmanager
+def composer(config_dir=CONF_DIR, config_name="config"):
+    """A function composing the config of a list of overrides (many, under one Hydra
+    initialisation); a bad key, value or file raises one InputError line."""
+    from hydra import compose as hydra_compose, initialize_config_dir
+    from hydra.errors import HydraException
+    from omegaconf.errors import OmegaConfBaseException
+
+    def one(overrides):
+        try:
+            return hydra_compose(config_name=config_name, overrides=list(overrides))
+        except (HydraException, OmegaConfBaseException) as e:
+            raise describe(e, lambda: _all_keys(hydra_compose(config_name=config_name))
+                           ) from None
+    try:
+        with initialize_config_dir(config_dir=str(Path(config_dir).resolve()),
+                                   version_base="1.3"):
+            yield one
+    except (HydraException, OmegaConfBaseException) as e:
+        raise InputError("command line", _first_line(e)) from None
+
+
+def compose(overrides, config_dir=CONF_DIR, config_name="config") -> DictConfig:
+    """The config of ``overrides`` (see composer)."""
+    with composer(config_dir, config_name) as one:
+        return one(overrides)
