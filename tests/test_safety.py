@@ -110,7 +110,9 @@ from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E
 from predtransfer.envs import grid, robot  # noqa: E402
 from predtransfer.errors import InputError  # noqa: E402
 
-FUZZ = settings(max_examples=300, deadline=None,
+# derandomize: the same 300 examples on every run, so CI cannot fail by chance (a bug found
+# is then found every time); no example database left in the checkout.
+FUZZ = settings(max_examples=300, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.too_slow])
 
 
