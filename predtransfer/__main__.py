@@ -5,11 +5,10 @@ draws the figure. Bad input stops before any run with one line naming the key or
 point of a multirun sweep is composed and validated before the first one starts.
 """
 import itertools
+import math
 import os
 import sys
 from pathlib import Path
-
-import numpy as np
 
 import hydra
 from omegaconf import DictConfig
@@ -111,7 +110,7 @@ def precheck(argv: list) -> int:
             if where in writers and ("-m" in flags or "--multirun" in flags):
                 raise InputError("run.results_dir", _shared_folder(writers[where], point, cfg))
             writers[where] = point
-    return int(np.prod([len(c) for c in choices])) if choices else 1
+    return math.prod(len(c) for c in choices)
 
 
 SWEEP_POINTS_ENV = "PREDTRANSFER_SWEEP_POINTS"

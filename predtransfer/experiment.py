@@ -42,12 +42,9 @@ def validate(cfg) -> None:
     _number(run, "train_steps", "run", lo=0, integer=True)
     if cfg.figure.kind == "curves":  # a curve needs a step to have a cost of learning
         _number(run, "steps", "run", lo=1, integer=True)
-    _need(isinstance(run.results_dir, str) and run.results_dir.strip() != "", "run.results_dir",
-          f"must be a folder name, got {run.results_dir!r}")
+    _need(run.results_dir.strip() != "", "run.results_dir", "must be a folder name, got ''")
     store.check_results_dir(run.results_dir)
     _number(run, "root_seed", "run", lo=0, integer=True)
-    _need(isinstance(run.recompute, bool), "run.recompute",
-          f"must be true or false, got {run.recompute!r}")
     jobs = _number(run, "jobs", "run", integer=True)
     _need(jobs != 0 and jobs >= -1, "run.jobs", f"must be >= 1 or -1 (all cores), got {jobs}")
     _number(lr, "alpha", "learner", lo=0, hi=1, lo_open=True)

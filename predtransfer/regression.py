@@ -2,8 +2,8 @@
 
 ``python -m predtransfer.regression write [results/reference]`` (``make reference``) reruns
 every case (each curve figure, and the grid figures under the authors' code's variant) at the
-reduced size below (the size CI can afford) and writes results/reference/<case>.json: per condition, the mean and seed-to-seed standard deviation of
-each summary metric, and the mean cumulative-reward curve with its 95% bootstrap band and its
+reduced size below (the size CI can afford) and writes results/reference/<case>.json: per
+condition, the mean and seed-to-seed standard deviation of each summary metric, and the mean cumulative-reward curve with its 95% bootstrap band and its
 standard deviation at REFERENCE_POINTS steps, with the command and git commit that made it.
 
 ``python -m predtransfer.regression check`` (and tests/test_regression.py) reruns them at the

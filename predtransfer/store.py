@@ -24,6 +24,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from .errors import InputError
+
 CONDITION_COLUMNS = ["figure", "env", "method", "learner", "variant", "config_variant"]
 SUMMARY_COLUMNS = CONDITION_COLUMNS + [
     "seed", "cost_of_learning", "step_of_minimum", "zero_crossing_step", "convergence_step",
@@ -71,7 +73,6 @@ def is_showcase(results_dir) -> bool:
 def check_results_dir(results_dir, key="run.results_dir") -> None:
     """Raise InputError (one line, before any work) unless results_dir can be written: not the
     committed showcase (unless this command's job is to write it), not a file, writable."""
-    from .errors import InputError
     if is_showcase(results_dir) and os.environ.get(SHOWCASE_ENV) != "1":
         raise InputError(f"{key}={results_dir}", "holds the committed showcase of the full "
                          "runs, which only make figures (and make plots, claims, reference) "
@@ -235,14 +236,12 @@ def manifest_run_ids(directory: Path) -> list:
     try:
         return list(json.loads(path.read_text())["run_ids"])
     except (ValueError, KeyError, TypeError, OSError):
-        from .errors import InputError
         raise InputError(str(path), "damaged (not a manifest): rerun the figure to rewrite "
                          "it") from None
 
 
 def _verified_ids(directory: Path) -> list:
     """The manifest's run ids, each checked whole; a damaged one raises InputError."""
-    from .errors import InputError
     ids = manifest_run_ids(directory)
     for rid in ids:
         problem = run_problem(directory, rid)
