@@ -9,9 +9,9 @@ VARIANT_FIGURES := fig3,fig4,fig5,fig6
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 # The targets whose job is to write the committed showcase, results/ (figures, tables, claims,
 # reference curves); every other command refuses to write there (predtransfer/store.py).
-figures plots claims bench reference: export PREDTRANSFER_WRITE_SHOWCASE := 1
+figures plots claims bench reference experiments: export PREDTRANSFER_WRITE_SHOWCASE := 1
 
-.PHONY: figures plots claims test bench reference mutants ray clean-results setup
+.PHONY: figures plots claims test bench reference mutants ray clean-results setup experiments
 
 setup: $(STAMP)
 
@@ -36,6 +36,15 @@ figures: $(STAMP)
 	$(PY) -m predtransfer.claims results && \
 	$(PY) -m predtransfer.bench --skip-scaling && \
 	echo "make figures: $$(( $$(date +%s) - start )) s"
+
+# Every study of experiments/ (beyond the paper's figures): its runs into results/experiments/,
+# its report (results/READINGS.md, ...) and results/EXPERIMENTS.md.
+experiments: $(STAMP)
+	@start=$$(date +%s); \
+	for f in experiments/*.yaml; do \
+	    $(PY) -m predtransfer experiment=$$(basename $$f .yaml) run.results_dir=results/experiments || exit 1; \
+	done; \
+	echo "make experiments: $$(( $$(date +%s) - start )) s"
 
 # Redraw every figure and the summary table from stored results, without running anything.
 plots: $(STAMP)

@@ -1,4 +1,5 @@
-"""Command line: ``python -m predtransfer figure=fig3 [key=value ...]`` (Hydra).
+"""Command line: ``python -m predtransfer figure=fig3 [key=value ...]`` (Hydra), or
+``python -m predtransfer experiment=NAME [key=value ...]`` for a study of experiments/ (study.py).
 
 Runs the figure's sweep (skipping runs already stored), rebuilds results/summary.parquet and
 draws the figure. Bad input stops before any run with one line naming the key or file: every
@@ -141,6 +142,9 @@ def cli(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    if any(arg.startswith("experiment=") for arg in sys.argv[1:]):  # a study (study.py)
+        from .study import main as study_main
+        sys.exit(study_main(sys.argv[1:]))
     try:
         os.environ[SWEEP_POINTS_ENV] = str(precheck(sys.argv[1:]))
     except InputError as e:

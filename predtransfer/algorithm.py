@@ -95,11 +95,11 @@ define_state(AgentKnowledge, AgentKnowledgeType)
 
 Params = namedtuple("Params", [
     "learner", "alpha", "gamma", "epsilon", "random_ties",
-    "max_backups", "theta", "ps_weight",
+    "max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep",
     "method", "predicate", "t_a", "t_e",
     "predictor_alpha", "sample_mean",
     "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
-    "oracle", "error_rate", "error_radius", "error_r_low", "error_r_high",
+    "oracle", "error_rate", "error_low", "error_high", "error_r_low", "error_r_high",
     "sf_alpha", "sf_gamma", "sf_visits", "tau",
 ])
 
@@ -109,15 +109,17 @@ Params = namedtuple("Params", [
 def update_learner(env, ek, p, learner, s, a, s2, r, real, counters):
     """Update L_e with one transition, real or predicted (one 'update' of Section II).
 
-    Model-based: the transition enters the model as if it had happened (Section II); a
-    predicted one then backs up Q[s, a] alone, a real one starts a prioritized sweep.
+    Model-based: the transition enters the model (counts, or the latest transition alone)
+    as if it had happened (Section II); a real one then starts a prioritized sweep, and so
+    does a predicted one with ``p.predicted_sweep`` (the same update, as the authors' code
+    does), else it backs up Q[s, a] alone.
     """
     counters[ENV_UPDATES] += 1
     if learner == Q_LEARNING:
         q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)
         return
-    mb.model_add(ek, s, a, s2, r)
-    if real:
+    mb.model_add(ek, s, a, s2, r, p.model_latest)
+    if real or p.predicted_sweep:
         counters[BACKUPS] += mb.prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta,
                                                   p.ps_weight)
     else:
@@ -129,8 +131,8 @@ def agent_centric_predict(env, ak, p, predictor, s, d, a):
     """L_a(s, d, a) -> <s'^, r^>: the learned tabular predictor, the oracle with errors
     (Fig. 6), or the network's reward predictor (whose next state is known a priori)."""
     if predictor == PREDICT_ORACLE:
-        return pred.oracle_predict(env, ak, s, a, p.error_rate, p.error_radius, p.error_r_low,
-                                   p.error_r_high)
+        return pred.oracle_predict(env, ak, s, a, p.error_rate, p.error_low, p.error_high,
+                                   p.error_r_low, p.error_r_high)
     if predictor == PREDICT_MLP:
         return env.next_state[s, a], mlp.predict(ak, env.features[d, a])
     return pred.predict(env, ak, s, d, a)

@@ -28,6 +28,8 @@ TARGETS = {
     "peak_rss_mb_one_run": 300,
     "joblib_speedup_2_jobs": 1.8,
     "robot_real_time_factor": 1000,
+    "kernel_to_bare_loop_no_transfer": 0.6,
+    "kernel_to_bare_loop_prediction": 0.6,
 }
 
 
@@ -156,6 +158,73 @@ def network() -> dict:
     return out
 
 
+LAVA_MAP_20 = "\n".join([  # 20 x 20: walls round, lava pools, start and goal in far corners
+    "####################",
+    "#S.................#",
+    "#..~~~......~~~....#",
+    "#..~~~......~~~....#",
+    "#..................#",
+    "#......~~~~........#",
+    "#......~~~~....~~..#",
+    "#..............~~..#",
+    "#..~~..............#",
+    "#..~~.....~~~~~....#",
+    "#.........~~~~~....#",
+    "#..................#",
+    "#....~~~......~~~..#",
+    "#....~~~......~~~..#",
+    "#..................#",
+    "#..~~~~....~~......#",
+    "#..........~~......#",
+    "#.....~~...........#",
+    "#.....~~..........G#",
+    "####################"]) + "\n"
+
+
+def against_bare_loops(train_env, steps: int = 4_000_000, repeats: int = 3) -> dict:
+    """The general kernel against bare numba loops of the same update (baseline.py: the same
+    random stream and tie-breaking, no counters, options or structs), side by side in one
+    process on a 20 x 20 lava map: Q-learning without transfer and with prediction (its
+    agent-centric knowledge trained on the training map first). Both must give the very same
+    rewards (checked here, and in the tests), so the ratio compares equal work."""
+    from . import baseline
+    env = grid.compile_grid(grid.parse_map(LAVA_MAP_20, "lava20"), dict(_params([])[0].env.rewards))
+    out = {}
+    for method in ("no_transfer", "prediction"):
+        p = alg.Params(**_cond("q_learning", method)["params"])
+        ak0 = _trained(train_env, p) if method == "prediction" else None
+        best = {"kernel": np.inf, "bare": np.inf}
+        for _ in range(repeats + 1):  # the first round compiles
+            ak = alg.AgentKnowledge(**{f: getattr(ak0, f).copy() for f in
+                                       alg.AgentKnowledge.FIELDS}) if ak0 else None
+            ak_bare = alg.AgentKnowledge(**{f: getattr(ak0, f).copy() for f in
+                                            alg.AgentKnowledge.FIELDS}) if ak0 else None
+            ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
+            ak = ak if ak is not None else alg.new_agent_knowledge(env.pair.size, 2, 10.0)
+            t = time.perf_counter()
+            rewards, _ = alg.run_task(env, ek, ak, p, steps, 1)
+            best["kernel"] = min(best["kernel"], time.perf_counter() - t)
+            Q = np.full(env.next_state.shape, 10.0)
+            bare_rewards = np.zeros(steps)
+            t = time.perf_counter()
+            if method == "no_transfer":
+                baseline.q_learning(env.next_state, env.reward, env.terminal, env.start, Q,
+                                    steps, p.alpha, p.gamma, p.epsilon, 1, bare_rewards)
+            else:
+                baseline.q_learning_prediction(
+                    env.next_state, env.reward, env.terminal, env.start, env.agent_state,
+                    env.coords, env.dims, Q, np.zeros(env.next_state.shape, np.int64),
+                    ak_bare.T_a, ak_bare.delta, ak_bare.r_hat, steps, p.alpha, p.gamma,
+                    p.epsilon, p.t_a, p.t_e, p.predictor_alpha, 1, bare_rewards)
+            best["bare"] = min(best["bare"], time.perf_counter() - t)
+            if not np.array_equal(rewards, bare_rewards):
+                raise AssertionError(f"bare loop and kernel differ ({method})")
+        out[f"q_learning_{method}_lava20_steps_per_s"] = steps / best["kernel"]
+        out[f"bare_loop_{method}_lava20_steps_per_s"] = steps / best["bare"]
+        out[f"kernel_to_bare_loop_{method}"] = best["bare"] / best["kernel"]
+    return out
+
+
 def write_markdown(out: dict, path: Path) -> None:
     lines = ["# make bench", "", "Measured by `make bench` on this machine "
              f"({os.cpu_count()} cores); targets from the issues.", "",
@@ -202,6 +271,8 @@ def main() -> None:
     out["model_based_steps_per_s"] = 400_000 / dt
     out["model_based_backups_per_s"] = counters[alg.BACKUPS] / dt
     out["model_based_backups_per_step"] = counters[alg.BACKUPS] / 400_000
+
+    out.update(against_bare_loops(train_env))
 
     out.update(robot())
     out.update(network())

@@ -20,7 +20,8 @@ errors (Fig. 6, test map 1, per learner): E1 the final cumulative reward falls a
 rises, and the drop from 0% to 1% is the largest; E2 above 10% errors convergence is slower than
 with no transfer; E3 at every error rate the cost of learning is lower than with no transfer.
 Robot (Fig. 8, model-based): R1 the prediction accuracy during the test is the paper's 74%
-(reproduced when the 95% interval of the mean over seeds contains 0.74); R2 prediction converges
+(reproduced when the 95% interval of the mean over seeds contains 0.74), under each of four
+definitions (ACCURACY_CLAIMS); R2 prediction converges
 sooner than no transfer; R3 abstract policy (best tau) converges sooner than prediction but to a
 worse solution (lower asymptotic slope); R4 shared features does worse than no transfer, in cost
 of learning and in final cumulative reward. Network (Fig. 9, Q-learning): N1 shared features
@@ -138,21 +139,33 @@ def error_claims(summary: pd.DataFrame) -> list:
 PAPER_ACCURACY = 0.74  # Section III-B2: "only 74% accurate"
 
 
+# R1 under each definition of the robot's prediction accuracy (domains/robot.py), the paper's
+# most plausible first: "the agent-centric system learned to predict state transitions, but its
+# predictions were only 74% accurate" speaks of the predicted state, for the actions taken,
+# wherever the system has a prediction to make: the trusted pairs, the pose cell alone.
+ACCURACY_CLAIMS = {"R1": "accuracy_trusted_pose", "R1-used": "prediction_accuracy",
+                   "R1-trusted": "accuracy_trusted", "R1-near": "accuracy_trusted_near"}
+
+
 def robot_claims(summary: pd.DataFrame) -> list:
-    """R1-R4 (Fig. 8, model-based learner). R1 is reproduced when the 95% bootstrap interval of
-    the mean prediction accuracy over seeds contains the paper's 74%."""
+    """R1-R4 (Fig. 8, model-based learner). R1 (under each definition of ACCURACY_CLAIMS) is
+    reproduced when the 95% bootstrap interval of the mean accuracy over seeds contains the
+    paper's 74%."""
     out = []
     for s, where, m in _by_learner(summary, "fig8"):
         none, pred = m["no_transfer"], m["prediction"]
         sf, ap = m["shared_features"], m["abstract_policy"]
-        acc = s[s.method == "prediction"].prediction_accuracy.astype(float).dropna().to_numpy()
-        mean, lo, hi = bootstrap_mean_ci(acc, N_BOOT, SEED)
-        r1 = {"metric": "prediction_accuracy", "a": "prediction", "b": "the paper's 74%",
-              "n_seeds": int(len(acc)), "mean_a": float(mean), "mean_b": PAPER_ACCURACY,
-              "difference": float(mean - PAPER_ACCURACY), "ci_low": float(lo),
-              "ci_high": float(hi),
-              "verdict": REPRODUCED if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED}
-        out.append(_claim("R1", where, [r1]))
+        for name, column in ACCURACY_CLAIMS.items():
+            if column not in s:
+                continue
+            acc = s[s.method == "prediction"][column].astype(float).dropna().to_numpy()
+            mean, lo, hi = bootstrap_mean_ci(acc, N_BOOT, SEED)
+            r1 = {"metric": "prediction_accuracy", "definition": column, "a": "prediction",
+                  "b": "the paper's 74%", "n_seeds": int(len(acc)), "mean_a": float(mean),
+                  "mean_b": PAPER_ACCURACY, "difference": float(mean - PAPER_ACCURACY),
+                  "ci_low": float(lo), "ci_high": float(hi),
+                  "verdict": REPRODUCED if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED}
+            out.append(_claim(name, where, [r1]))
         out.append(_claim("R2", where, [paired(s, none, pred, "convergence_step")]))
         out.append(_claim("R3", where, [paired(s, pred, ap, "convergence_step"),
                                         paired(s, pred, ap, "asymptotic_slope")]))
@@ -182,7 +195,11 @@ CLAIM_TEXT = {
     "E1": "final cumulative reward falls as the error rate rises; the 0% -> 1% drop is largest",
     "E2": "above 10% errors, convergence is slower than with no transfer",
     "E3": "at every error rate up to 30%, the cost of learning is lower than with no transfer",
-    "R1": "prediction accuracy during the test is 74%",
+    "R1": "prediction accuracy during the test is 74% (trusted pairs, pose cell: the "
+          "paper's most plausible definition)",
+    "R1-used": "the same, counting the predictions used (the predicate held), pose and reward",
+    "R1-trusted": "the same, every trusted pair's prediction, pose and reward",
+    "R1-near": "the same, trusted pairs, the pose within one cell",
     "R2": "transfer by prediction converges sooner than no transfer",
     "R3": "abstract policy converges sooner than prediction, to a worse solution (lower "
           "asymptotic slope)",
@@ -195,7 +212,7 @@ CLAIM_TEXT = {
 
 def _fmt(c):
     if c["metric"] == "prediction_accuracy":  # an interval of the mean itself
-        return (f"{c['a']}, mean {c['metric']}: {c['mean_a']:.1%} [{c['ci_low']:.1%}, "
+        return (f"{c['a']}, mean {c['definition']}: {c['mean_a']:.1%} [{c['ci_low']:.1%}, "
                 f"{c['ci_high']:.1%}] vs {c['b']}")
     f = ",.3f" if c["metric"] == "asymptotic_slope" else ",.0f"
     return (f"{c['a']} vs {c['b']}, {c['metric']}: {c['mean_a']:{f}} vs {c['mean_b']:{f}}, "

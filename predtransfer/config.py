@@ -45,6 +45,7 @@ class RunConfig:
 class ModelBasedConfig:
     epsilon: float = MISSING
     max_backups: int = MISSING
+    model: str = MISSING
     theta: float = MISSING
     priority_weight: str = MISSING
     max_successors: int = MISSING
@@ -83,6 +84,8 @@ class PredictionConfig:
     t_e: ExperienceThresholds = field(default_factory=ExperienceThresholds)
     predictor: str = MISSING
     predictor_alpha: float = MISSING
+    predicted_update: str = MISSING
+    epsilon: Optional[float] = MISSING
     mlp: MLPConfig = field(default_factory=MLPConfig)
 
 
@@ -103,7 +106,7 @@ class AbstractPolicyConfig:
 @dataclass
 class NoisyPredictionConfig:
     error_rates: List[float] = MISSING
-    radius: int = MISSING
+    offsets: List[int] = MISSING
     reward_low: float = MISSING
     reward_high: float = MISSING
 

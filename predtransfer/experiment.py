@@ -27,9 +27,11 @@ FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "predicti
                   "noisy_prediction")
 PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
 PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
+MODELS = ("counts", "latest")
+PREDICTED_UPDATES = ("sweep", "backup")
 # Part of every run's hash: bump it when what a stored run holds changes meaning (a metric's
 # definition, the curve format), so older stored runs are recomputed, not reused.
-RESULTS_VERSION = 3
+RESULTS_VERSION = 4
 
 
 # ------------------------------------------------------------------------------ validation
@@ -56,6 +58,8 @@ def validate(cfg) -> None:
     _number(mb, "theta", "learner.model_based", lo=0)
     _number(mb, "max_successors", "learner.model_based", lo=1, integer=True)
     _number(mb, "max_predecessors", "learner.model_based", lo=1, integer=True)
+    _need(mb.model in MODELS, "learner.model_based.model",
+          f"unknown model {mb.model!r} (known: {', '.join(MODELS)})")
     _need(mb.priority_weight in PRIORITY_WEIGHTS, "learner.model_based.priority_weight",
           f"unknown {mb.priority_weight!r} (known: {', '.join(PRIORITY_WEIGHTS)})")
     pr = me.prediction
@@ -63,6 +67,10 @@ def validate(cfg) -> None:
           f"unknown predicate {pr.predicate!r} (known: {', '.join(PREDICATES)})")
     _need(pr.predictor in PREDICTORS, "method.prediction.predictor",
           f"unknown predictor {pr.predictor!r} (known: {', '.join(PREDICTORS)})")
+    _need(pr.predicted_update in PREDICTED_UPDATES, "method.prediction.predicted_update",
+          f"unknown {pr.predicted_update!r} (known: {', '.join(PREDICTED_UPDATES)})")
+    if pr.epsilon is not None:
+        _number(pr, "epsilon", "method.prediction", lo=0, hi=1)
     _number(pr, "t_a", "method.prediction", lo=0, integer=True)
     for name in alg.LEARNERS:
         _number(pr.t_e, name, "method.prediction.t_e", lo=0, integer=True)
@@ -81,7 +89,9 @@ def validate(cfg) -> None:
     rates = list(nz.error_rates)
     _need(len(rates) > 0 and all(isinstance(p, (int, float)) and 0 <= p <= 1 for p in rates),
           "method.noisy_prediction.error_rates", f"must be a non-empty list in [0, 1], got {rates}")
-    _number(nz, "radius", "method.noisy_prediction", lo=0, integer=True)
+    box = list(nz.offsets)
+    _need(len(box) == 2 and box[0] <= box[1], "method.noisy_prediction.offsets",
+          f"must be [lowest, highest] whole-cell offsets, lowest <= highest, got {box}")
     _need(nz.reward_low <= nz.reward_high, "method.noisy_prediction.reward_low",
           "must be <= reward_high")
     fig = cfg.figure
@@ -138,16 +148,49 @@ def _method_variants(cfg, method, learner):
     return [("", {})]
 
 
+# The Params that only some runs read: the rest are set to NEUTRAL (of the same type), so a
+# run's id hashes only what shapes it, and a study that changes, say, the predicate reruns the
+# prediction runs alone (no transfer's runs keep their id).
+PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
+                   "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
+                   "predicted_sweep")
+ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
+MODEL_BASED_ONLY = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep")
+SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
+NEUTRAL = {bool: False, int: 0, float: 0.0}
+
+
+def shaping_params(params: dict) -> dict:
+    """``params`` with every value its run never reads set to NEUTRAL."""
+    unread = set()
+    if params["method"] != METHODS["prediction"]:
+        unread.update(PREDICTION_ONLY)
+    if not params["oracle"]:
+        unread.update(ORACLE_ONLY)
+    if params["learner"] != alg.MODEL_BASED:
+        unread.update(MODEL_BASED_ONLY)
+    if params["method"] != METHODS["shared_features"]:
+        unread.update(SHARED_FEATURES_ONLY)
+    if params["method"] != METHODS["abstract_policy"]:
+        unread.add("tau")
+    return {k: NEUTRAL[type(v)] if k in unread else v for k, v in params.items()}
+
+
 def _condition(cfg, method, learner, variant, overrides) -> dict:
     lr, mb, me = cfg.learner, cfg.learner.model_based, cfg.method
     model = learner == "model_based"
+    epsilon = mb.epsilon if model else lr.epsilon
+    if method in ("prediction", "noisy_prediction") and me.prediction.epsilon is not None:
+        epsilon = me.prediction.epsilon  # the prediction agent's own (authors' code: greedy)
     params = dict(
         learner=alg.LEARNERS[learner],
         alpha=float(lr.alpha), gamma=float(lr.gamma),
-        epsilon=float(mb.epsilon if model else lr.epsilon),
+        epsilon=float(epsilon),
         random_ties=bool(lr.random_ties),
         max_backups=int(mb.max_backups), theta=float(mb.theta),
         ps_weight=PRIORITY_WEIGHTS[mb.priority_weight],
+        model_latest=mb.model == "latest",
+        predicted_sweep=me.prediction.predicted_update == "sweep",
         method=METHODS["prediction" if method == "noisy_prediction" else method],
         predicate=PREDICATES[me.prediction.predicate],
         t_a=int(me.prediction.t_a), t_e=int(me.prediction.t_e[learner]),
@@ -157,7 +200,8 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         mlp_retrain_every=int(me.prediction.mlp.retrain_every),
         mlp_epochs=int(me.prediction.mlp.epochs), mlp_rate=float(me.prediction.mlp.rate),
         oracle=False, error_rate=0.0,
-        error_radius=int(me.noisy_prediction.radius),
+        error_low=int(me.noisy_prediction.offsets[0]),
+        error_high=int(me.noisy_prediction.offsets[1]),
         error_r_low=float(me.noisy_prediction.reward_low),
         error_r_high=float(me.noisy_prediction.reward_high),
         sf_alpha=float(me.shared_features.alpha), sf_gamma=float(me.shared_features.gamma),
@@ -165,6 +209,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
     )
     q_init = float(overrides.pop("q_init", lr.q_init))
     params.update(overrides)
+    params = shaping_params(params)
     cond = {
         "figure": cfg.figure.name,
         "env_family": cfg.env.family,
@@ -273,7 +318,8 @@ def run_one(cond: dict, seed: int, cache_dir=None):
     # Fig. 6 "replaces the agent-centric system" by the noisy perfect predictor in the test
     # map; the agent is trained as the prediction method is (which gives the predicate its
     # T_a counts), so its training is the very one of the Figs. 3-5 prediction runs.
-    p_train = p._replace(oracle=False, error_rate=0.0) if p.oracle else p
+    p_train = (alg.Params(**shaping_params(p._replace(oracle=False)._asdict())) if p.oracle
+               else p)
     ak, info = trained_agent(cond, p_train, train_seed, cache_dir)
     rewards, counters, extra = domains.family(cond["env_family"]).test(cond, ak, p, test_seed)
     summary = {

@@ -29,6 +29,8 @@ METHODS = {"no_transfer": NO_TRANSFER, "shared_features": SHARED_FEATURES,
 
 # Readings of the knowledge transfer predicate: eq. 3 as printed says T_e[s,a] > t_e, the prose
 # says <s,a> must be novel (fewer than t_e tries), and the authors' code tests visits of s.
+# The pair "seen at least once" of AUTHORS_CODE: their test is T.Values.Sum() > 1 on a count
+# table whose unseen entries default to 1 (LinearEgoAlloValue.cs:224, ModelBasedValue.cs:13,45).
 NOVEL, LITERAL, AUTHORS_CODE = 0, 1, 2
 PREDICATES = {"novel": NOVEL, "literal": LITERAL, "authors_code": AUTHORS_CODE}
 AUTHORS_CODE_QUIET_STEPS = 10  # the authors' code never transfers in a task's first 10 steps
@@ -41,14 +43,15 @@ def knowledge_transfer_predicate(kind, T_a_da, T_e_sa, visits_s, t, t_a, t_e):
     NOVEL (default, the paper's prose): <d,a> seen more than t_a times and <s,a> novel, tried
         fewer than t_e times.
     LITERAL (eq. 3 as printed): T_a[d,a] > t_a and T_e[s,a] > t_e.
-    AUTHORS_CODE: after the first 10 steps, <d,a> seen at least once and s visited at most
-        t_e times.
+    AUTHORS_CODE: after the first 10 steps, <d,a> seen at least once and s visited fewer than
+        t_e times before this visit (LinearEgoAlloValue.cs, lines 200-207: the visit is counted
+        on arrival, before the test ``visits <= t_e``, so theirs fires on the first t_e visits).
     """
     if kind == NOVEL:
         return T_a_da > t_a and T_e_sa < t_e
     if kind == LITERAL:
         return T_a_da > t_a and T_e_sa > t_e
-    return t >= AUTHORS_CODE_QUIET_STEPS and T_a_da >= 1 and visits_s <= t_e
+    return t >= AUTHORS_CODE_QUIET_STEPS and T_a_da >= 1 and visits_s < t_e
 
 
 @kernel

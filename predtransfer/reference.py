@@ -106,7 +106,8 @@ class ReferenceAgent:
         if p.predicate == LITERAL:        # eq. 3 as printed
             return T_a > p.t_a and T_e > p.t_e
         assert p.predicate == AUTHORS_CODE
-        return t >= AUTHORS_CODE_QUIET_STEPS and T_a >= 1 and visits <= p.t_e
+        # their count of visits includes this arrival: visits + 1 <= t_e
+        return t >= AUTHORS_CODE_QUIET_STEPS and T_a >= 1 and visits + 1 <= p.t_e
 
     def predict(self, s, d, a):
         """<s'^, r^>: the learned change of each state variable (rounded) and reward, or the
@@ -114,8 +115,8 @@ class ReferenceAgent:
         p = self.p
         if p.oracle:
             if p.error_rate > 0 and self.rand() < p.error_rate:
-                change = [int(self.rand() * (2 * p.error_radius + 1)) - p.error_radius
-                          for _ in self.dims]
+                offsets = list(range(p.error_low, p.error_high + 1))
+                change = [offsets[int(self.rand() * len(offsets))] for _ in self.dims]
                 r = p.error_r_low + (p.error_r_high - p.error_r_low) * self.rand()
                 return self.state_moved(s, change), r
             return self.next_state[s][a], self.reward[s][a]
@@ -207,9 +208,12 @@ class ReferenceAgent:
         if s2 not in outcomes:
             outcomes[s2] = [0.0, 0.0]
             self.predecessors[s2].append((s, a))
+        if p.model_latest:  # the tracking model: this transition alone, the others weigh 0
+            for outcome in outcomes.values():
+                outcome[0] = outcome[1] = 0.0
         outcomes[s2][0] += 1.0
         outcomes[s2][1] += r
-        if real:
+        if real or p.predicted_sweep:
             self.counters[BACKUPS] += self.sweep(s)
         else:
             self.backup(s, a)
@@ -220,7 +224,8 @@ class ReferenceAgent:
         total = sum(c for c, _ in outcomes.values())
         q = 0.0
         for s2, (count, reward_sum) in outcomes.items():
-            q += count * (reward_sum / count + self.p.gamma * self.value(s2))
+            if count:
+                q += count * (reward_sum / count + self.p.gamma * self.value(s2))
         self.Q[s][a] = q / total
 
     def sweep(self, s):

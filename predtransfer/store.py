@@ -32,8 +32,9 @@ SUMMARY_COLUMNS = CONDITION_COLUMNS + [
     "asymptotic_slope", "final_cumulative_reward", "updates_per_step", "predictions_per_step",
     "backups_per_step",
     # robot (Section III-B): length of training, beacon touches in training and test, and the
-    # accuracy of the predictions made in the test
+    # accuracy of the predictions in the test under four definitions (domains/robot.py)
     "training_actions", "training_solves", "test_solves", "prediction_accuracy",
+    "accuracy_trusted", "accuracy_trusted_pose", "accuracy_trusted_near",
     # network (Section III-C): expected reward per transmission of the final greedy policy and
     # of the optimal one (value iteration), and the gap between them
     "greedy_reward_per_step", "optimal_reward_per_step", "gap_to_optimal",

@@ -11,10 +11,10 @@
   find: "return T_a_da > t_a and T_e_sa > t_e"
   replace: "return T_a_da > t_a and T_e_sa >= t_e"
   tests: [tests/test_algorithm.py, -k, boundaries]
-- id: authors-code-predicate-lt
+- id: authors-code-predicate-le
   file: predtransfer/methods.py
-  find: "T_a_da >= 1 and visits_s <= t_e"
-  replace: "T_a_da >= 1 and visits_s < t_e"
+  find: "T_a_da >= 1 and visits_s < t_e"
+  replace: "T_a_da >= 1 and visits_s <= t_e"
   tests: [tests/test_algorithm.py, -k, boundaries]
 - id: novel-predicate-le
   file: predtransfer/methods.py
@@ -175,11 +175,31 @@
   equivalent: >-
     changes only which of two equal priorities is popped first; the queue's one promise is the
     highest priority first (the reference agent uses the same queue, so it cannot tell)
-- id: predicted-transition-sweeps
+- id: predicted-transition-never-sweeps
   file: predtransfer/algorithm.py
-  find: "    if real:\n        counters[BACKUPS]"
-  replace: "    if True:\n        counters[BACKUPS]"
-  tests: [tests/test_reference.py, -k, "model_based and novel"]
+  find: "    if real or p.predicted_sweep:"
+  replace: "    if real:"
+  tests: [tests/test_kernels.py, -k, predicted_sweep]
+- id: predicted-transition-always-sweeps
+  file: predtransfer/algorithm.py
+  find: "    if real or p.predicted_sweep:"
+  replace: "    if True:"
+  tests: [tests/test_reference.py, -k, "model_based and backup_only"]
+- id: latest-model-keeps-old-counts
+  file: predtransfer/learners/model_based.py
+  find: "            ek.count[s, a, j] = 0.0"
+  replace: "            ek.count[s, a, j] = ek.count[s, a, j]"
+  tests: [tests/test_kernels.py, -k, latest]
+- id: latest-model-keeps-old-rewards
+  file: predtransfer/learners/model_based.py
+  find: "            ek.reward_sum[s, a, j] = 0.0"
+  replace: "            ek.reward_sum[s, a, j] = ek.reward_sum[s, a, j]"
+  tests: [tests/test_reference.py, -k, "model_based and latest"]
+- id: goal-restart-stays-at-goal
+  file: predtransfer/envs/grid.py
+  find: "next_state[next_state == grid.goal[1] * w + grid.goal[0]] = sy * w + sx"
+  replace: "next_state[next_state == grid.goal[1] * w + grid.goal[0]] = grid.goal[1] * w + grid.goal[0]"
+  tests: [tests/test_grid.py]
 
 # --------------------------------------------------------------------- Algorithm 1, learners
 - id: q-update-bootstraps-from-s
@@ -256,8 +276,8 @@
   tests: [tests/test_robot.py, -k, absorbing]
 - id: noise-box-one-short
   file: predtransfer/learners/predictor.py
-  find: "int(np.random.random() * (2 * radius + 1)) - radius"
-  replace: "int(np.random.random() * (2 * radius)) - radius"
+  find: "low + int(np.random.random() * (high - low + 1))"
+  replace: "low + int(np.random.random() * (high - low))"
   tests: [tests/test_reference.py, -k, "noisy_prediction-q"]
 - id: noise-rate-inverted
   file: predtransfer/learners/predictor.py

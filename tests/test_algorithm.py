@@ -45,7 +45,10 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
         taken = np.arange(n_actions) == a   # the real experience of <s, a'> and of <d, a'>
         assert (ek.T_e[s] - T_e_before == taken).all()
         assert (ak.T_a[test1.pair[d]] - T_a_before == taken).all()
-        assert step[alg.BACKUPS] <= (p.max_backups if learner == "model_based" else 0)
+        # each real transition, and each predicted one with the sweep, starts a sweep of at
+        # most max_backups backups; Q-learning does none
+        sweeps = 1 + (step[alg.PREDICTIONS] if p.predicted_sweep else 0)
+        assert step[alg.BACKUPS] <= (p.max_backups * sweeps if learner == "model_based" else 0)
         transferred += step[alg.PREDICTIONS]
         s = int(test1.start) if test1.terminal[s2] else int(s2)
     assert transferred > 0  # the predicate did fire: the test is not vacuous
@@ -98,7 +101,9 @@ def test_noisy_predictor_errs_at_its_rate(test1):
 # The knowledge transfer predicate at its exact boundaries, for t_a = 5, t_e = 10. Expected
 # values written out by hand from each reading's rule (methods.py):
 #   novel: T_a > t_a and T_e < t_e;  literal (eq. 3 as printed): T_a > t_a and T_e > t_e;
-#   authors_code: t >= 10 and T_a >= 1 and visits <= t_e.
+#   authors_code (LinearEgoAlloValue.cs:200-207): t >= 10, T_a >= 1, and their count of visits
+#   to s, which includes the present arrival (visits before it + 1), <= t_e; so with 9 earlier
+#   visits theirs is 10 <= 10 (fires), with 10 it is 11 (does not).
 T_A, T_E = 5, 10
 #                 T_e (or visits) = 9      10     11
 NOVEL_TABLE = {4: (False, False, False),
@@ -108,8 +113,8 @@ LITERAL_TABLE = {4: (False, False, False),
                  5: (False, False, False),
                  6: (False, False, True)}
 AUTHORS_TABLE = {0: (False, False, False),     # T_a = 0: never experienced
-                 1: (True, True, False),
-                 2: (True, True, False)}
+                 1: (True, False, False),
+                 2: (True, False, False)}
 
 
 @pytest.mark.parametrize("kind, table", [(NOVEL, NOVEL_TABLE), (LITERAL, LITERAL_TABLE)])

@@ -21,10 +21,10 @@ from predtransfer import algorithm
 from predtransfer.envs import grid
 from predtransfer.learners import model_based as mb
 env = grid.compile_grid(grid.parse_map("####\\n#SG#\\n####\\n", "tiny"),
-                        dict(open=-0.01, wall=-0.1, lava=-1.0, goal=10.0))
+                        dict(open=-0.01, wall=-0.1, lava=-1.0, goal=10.0), "absorbing")
 ek = algorithm.new_env_knowledge(12, 4, 0.0, algorithm.MODEL_BASED)
 s, goal = 5, 6
-mb.model_add(ek, s, 3, goal, 10.0)
+mb.model_add(ek, s, 3, goal, 10.0, False)
 mb.prioritized_sweep(env, ek, s, 0.5, 200, 1e-5, 0)
 print(ek.Q[s, 3], sum(mb.prioritized_sweep.stats.cache_hits.values()))
 """

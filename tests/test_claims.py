@@ -16,7 +16,8 @@ from predtransfer import claims
 
 N_SEEDS = 12
 METRICS = ("cost_of_learning", "convergence_step", "final_cumulative_reward",
-           "asymptotic_slope", "prediction_accuracy")
+           "asymptotic_slope", "prediction_accuracy", "accuracy_trusted",
+           "accuracy_trusted_pose", "accuracy_trusted_near")
 R, NR, INC = claims.REPRODUCED, claims.NOT_REPRODUCED, claims.INCONCLUSIVE
 
 
@@ -138,9 +139,16 @@ def robot(conv, slope, cost, final, accuracy):
     s = synthetic("fig8", "test", "model_based", means)
     # accuracy: the paper's 74% plus a per-seed spread of +-1% (symmetric), on prediction only
     spread = np.tile([-0.01, 0.0, 0.01], N_SEEDS // 3)
-    s["prediction_accuracy"] = np.where(s.method == "prediction",
-                                        accuracy + spread[s.seed.to_numpy()], np.nan)
+    # each definition of the accuracy its own level, so a claim reading the wrong one shows
+    for column, shift in SHIFTS.items():
+        s[column] = np.where(s.method == "prediction",
+                             accuracy + shift + spread[s.seed.to_numpy()], np.nan)
     return s
+
+
+# the definitions' levels around ``accuracy`` (that of R1's definition, the pose cell alone)
+SHIFTS = {"accuracy_trusted_pose": 0.0, "prediction_accuracy": -0.04, "accuracy_trusted": 0.04,
+          "accuracy_trusted_near": 0.20}
 
 
 @pytest.mark.parametrize("conv, slope, cost, final, accuracy, expected", [
@@ -148,13 +156,15 @@ def robot(conv, slope, cost, final, accuracy):
     # lower slope; shared features worse than none in both
     ({"no_transfer": 10, "abstract_policy": -10}, {"abstract_policy": -10},
      {"shared_features": -10}, {"shared_features": -10}, 0.74,
-     {"R1": R, "R2": R, "R3": R, "R4": R}),
+     {"R1": R, "R1-used": NR, "R1-trusted": NR, "R1-near": NR, "R2": R, "R3": R, "R4": R}),
     # 70%: outside any interval of a +-1% spread; prediction later than none; abstract policy
     # later than prediction; shared features better than none in cost
     ({"no_transfer": -10, "abstract_policy": 10}, {"abstract_policy": -10},
-     {"shared_features": 10}, {}, 0.70, {"R1": NR, "R2": NR, "R3": NR, "R4": NR}),
+     {"shared_features": 10}, {}, 0.70,
+     {"R1": NR, "R1-used": NR, "R1-trusted": R, "R1-near": NR, "R2": NR, "R3": NR, "R4": NR}),
     # equal convergence everywhere; equal slope; shared features worse in cost, equal final
-    ({}, {}, {"shared_features": -10}, {}, 0.75, {"R1": NR, "R2": INC, "R3": INC, "R4": INC}),
+    ({}, {}, {"shared_features": -10}, {}, 0.78,
+     {"R1": NR, "R1-used": R, "R1-trusted": NR, "R1-near": NR, "R2": INC, "R3": INC, "R4": INC}),
 ])
 def test_robot_claims(conv, slope, cost, final, accuracy, expected):
     assert verdicts(claims.robot_claims(robot(conv, slope, cost, final, accuracy))) == expected

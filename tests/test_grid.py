@@ -15,8 +15,8 @@ TINY = """\
 UP, DOWN, LEFT, RIGHT = range(4)
 
 
-def test_tables_of_a_tiny_map():
-    env = grid.compile_grid(grid.parse_map(TINY, "tiny"), REWARDS)
+def test_tables_of_a_tiny_map_with_an_absorbing_goal():
+    env = grid.compile_grid(grid.parse_map(TINY, "tiny"), REWARDS, "absorbing")
     start, goal, lava, below_goal = 1 * 4 + 1, 1 * 4 + 2, 2 * 4 + 1, 2 * 4 + 2
     assert env.start == start
     assert env.next_state[start].tolist() == [start, lava, start, goal]  # walls: no move
@@ -37,3 +37,19 @@ def test_outside_the_map_senses_and_acts_as_wall():
     assert env.reward[0].tolist() == [-0.1, -0.1, -0.1, -0.01]
     assert env.agent_state[0] == 1 * 1 + 1 * 4 + 1 * 16 + 0 * 64
     assert np.array_equal(env.dims, [1, 3])
+
+
+def test_the_goal_move_leads_back_to_the_start():
+    """The paper's "teleported the agent back to the start state": every move into the goal
+    has the start as its s' (reward 10), nothing is terminal, all else as with an absorbing goal."""
+    tiny = grid.parse_map(TINY, "tiny")
+    env = grid.compile_grid(tiny, REWARDS, "restart")
+    absorbing = grid.compile_grid(tiny, REWARDS, "absorbing")
+    start, goal, below_goal = 1 * 4 + 1, 1 * 4 + 2, 2 * 4 + 2
+    assert env.next_state[start, RIGHT] == start and env.reward[start, RIGHT] == 10.0
+    assert env.next_state[below_goal, UP] == start and env.reward[below_goal, UP] == 10.0
+    assert not env.terminal.any()
+    into_goal = absorbing.next_state == goal
+    assert into_goal.sum() > 2  # the two moves above and the goal cell's own moves
+    assert (env.next_state[~into_goal] == absorbing.next_state[~into_goal]).all()
+    assert (env.reward == absorbing.reward).all()

@@ -32,18 +32,21 @@ SMALL_MAP = """\
 """
 
 
-def test_model_based_learner_converges_to_value_iteration():
-    """A real run with the production sweep (theta 1e-5, 200 backups): epsilon > 0 so every
-    action of every reachable state is tried, so the model is the true (deterministic) MDP, and
+@pytest.mark.parametrize("goal", grid.GOAL_TRANSITIONS)
+@pytest.mark.parametrize("latest", [False, True])
+def test_model_based_learner_converges_to_value_iteration(goal, latest):
+    """A real run with the production sweep (theta 1e-5, 200 backups): acting at random
+    (epsilon 1) so every action of every reachable state is tried, so the model is the true (deterministic) MDP, and
     Q must be value iteration's up to what theta leaves unpropagated: each skipped change is
     below theta, and the last sweep from each state clears its own, so errors stay well within
-    10 theta / (1 - gamma)."""
-    env = grid.compile_grid(grid.parse_map(SMALL_MAP, "small"), REWARDS)
-    p = params("model_based", "no_transfer", epsilon=0.3)
+    10 theta / (1 - gamma). The tracking model (latest) holds the last observed transition of
+    each pair, here the true one: the same fixed point."""
+    env = grid.compile_grid(grid.parse_map(SMALL_MAP, "small"), REWARDS, goal)
+    p = params("model_based", "no_transfer", epsilon=1.0, model_latest=latest)
     assert (p.theta, p.max_backups) == (1e-5, 200)  # the production values (conf/learner)
     ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
     ak = alg.new_agent_knowledge(grid.N_AGENT_STATES * 4, 2, 10.0)
-    alg.run_task(env, ek, ak, p, 20000, 3)
+    alg.run_task(env, ek, ak, p, 60000, 3)
     Q_star = _value_iteration(env, p.gamma)
     reachable = (ek.visits > 0) & ~env.terminal
     assert reachable.sum() == (grid.parse_map(SMALL_MAP, "s").cells != grid.WALL).sum() - 1
@@ -90,8 +93,8 @@ def test_one_sweep_reaches_every_predecessor_of_a_tree():
     env = _bare_env(n + 1, goal)
     ek = alg.new_env_knowledge(n + 1, 4, 0.0, alg.MODEL_BASED)
     for child in range(1, n):
-        mb.model_add(ek, child, 0, (child - 1) // 2, 0.0)
-    mb.model_add(ek, 0, 0, goal, 1.0)
+        mb.model_add(ek, child, 0, (child - 1) // 2, 0.0, False)
+    mb.model_add(ek, 0, 0, goal, 1.0, False)
     backups = mb.prioritized_sweep(env, ek, 0, GAMMA, BUDGET, THETA, mb.WEIGHT_PROBABILITY)
     assert backups == n
     depth = np.floor(np.log2(np.arange(n) + 1))
@@ -105,8 +108,8 @@ def _chain(n, reward, max_backups=BUDGET):
     env = _bare_env(n + 1, n)
     ek = alg.new_env_knowledge(n + 1, 4, 0.0, alg.MODEL_BASED)
     for s in range(n - 1):
-        mb.model_add(ek, s, 0, s + 1, 0.0)
-    mb.model_add(ek, n - 1, 0, n, reward)
+        mb.model_add(ek, s, 0, s + 1, 0.0, False)
+    mb.model_add(ek, n - 1, 0, n, reward, False)
     backups = mb.prioritized_sweep(env, ek, n - 1, GAMMA, max_backups, THETA,
                                    mb.WEIGHT_PROBABILITY)
     return backups, ek.Q[:n, 0].copy(), ek, env
@@ -155,11 +158,11 @@ def test_predecessor_priority_weights_by_probability_or_count(dv, weight, to_u, 
     env = _bare_env(4, goal)
     ek = alg.new_env_knowledge(4, 4, 0.0, alg.MODEL_BASED)
     for _ in range(to_u):
-        mb.model_add(ek, p, 0, u, 0.0)
+        mb.model_add(ek, p, 0, u, 0.0, False)
     for _ in range(elsewhere):
-        mb.model_add(ek, p, 0, other, 0.0)
+        mb.model_add(ek, p, 0, other, 0.0, False)
     # u's value becomes dv: its one action reaches a state of value dv / gamma
-    mb.model_add(ek, u, 0, other, 0.0)
+    mb.model_add(ek, u, 0, other, 0.0, False)
     ek.Q[other, :] = dv / GAMMA
     assert mb.prioritized_sweep(env, ek, u, GAMMA, BUDGET, THETA, weight) == expected
     assert ek.size[0] == 0  # nothing left queued (p was backed up, or never queued)
@@ -178,3 +181,78 @@ def test_priority_queue_pops_in_priority_order():
     popped = [mb.queue_pop(ek) for _ in range(ek.size[0])]
     assert sorted(popped) == sorted(best)
     assert [best[s] for s in popped] == sorted(best.values(), reverse=True)
+
+
+# --------------------------------------------- the tracking model and the predicted sweep
+def test_the_latest_model_is_value_iteration_on_the_last_transitions():
+    """The authors' tracking model: (0, a0) is seen going to 1 (reward 0), then to 2 (reward 3),
+    then to 1 again (reward 1); (1, a0) -> goal with 2, (2, a0) -> goal with 8. The last
+    transitions define the MDP: Q[1, 0] = 2, Q[2, 0] = 8, Q[0, 0] = 1 + 0.9 * 2 = 2.8 (counts
+    would give (0 + 3 + 1) / 3 + 0.9 * (2 * 2 + 8) / 3 = 4.933...). Untried pairs start at 0."""
+    goal = 3
+    env = _bare_env(4, goal)
+    for latest, q00 in ((True, 1 + GAMMA * 2), (False, 4 / 3 + GAMMA * (2 * 2 + 8) / 3)):
+        ek = alg.new_env_knowledge(4, 4, 0.0, alg.MODEL_BASED)
+        for s, s2, r in ((1, goal, 2.0), (2, goal, 8.0), (0, 1, 0.0), (0, 2, 3.0), (0, 1, 1.0)):
+            mb.model_add(ek, s, 0, s2, r, latest)
+            mb.prioritized_sweep(env, ek, s, GAMMA, BUDGET, 0.0, mb.WEIGHT_COUNT)
+        assert ek.Q[1, 0] == 2.0 and ek.Q[2, 0] == 8.0
+        assert abs(ek.Q[0, 0] - q00) < 1e-12, latest
+        if latest:
+            assert ek.count[0, 0, :ek.n_succ[0, 0]].tolist() == [1.0, 0.0]  # 2 is let go
+            assert np.allclose(ek.Q, _model_value_iteration(ek, env, GAMMA))
+
+
+def test_a_predicted_sweep_is_the_sweep_a_real_transition_starts():
+    """Model-based L_e with predicted_update=sweep: a predicted transition must change the
+    model, Q, the queue and the backup count exactly as the same transition would if real;
+    with backup, only Q[s, a] changes. On the chain 0 -> ... -> 59 -> goal of
+    test_the_sweep_stops_where_the_change_falls_to_theta, its last move (reward 1e-3) given to
+    update_learner: 45 backups."""
+    n = 60
+    p = params("model_based", "prediction")
+    assert p.predicted_sweep and p.theta == THETA  # the paper variant's reading
+    results = []
+    for real, sweep in ((True, True), (False, True), (False, False)):
+        env = _bare_env(n + 1, n)
+        ek = alg.new_env_knowledge(n + 1, 4, 0.0, alg.MODEL_BASED)
+        for s in range(n - 1):
+            mb.model_add(ek, s, 0, s + 1, 0.0, False)
+        counters = np.zeros(alg.N_COUNTERS, np.int64)
+        alg.update_learner(env, ek, p._replace(predicted_sweep=sweep), alg.MODEL_BASED,
+                           n - 1, 0, n, 1e-3, real, counters)
+        results.append((ek.Q.copy(), ek.count.copy(), ek.size[0], counters[alg.BACKUPS]))
+    (q_real, c_real, size_real, b_real), (q_pred, c_pred, size_pred, b_pred), \
+        (q_one, c_one, _, b_one) = results
+    assert np.array_equal(q_real, q_pred) and np.array_equal(c_real, c_pred)
+    assert size_real == size_pred and b_real == b_pred == 45
+    assert np.argwhere(q_one != 0.0).tolist() == [[n - 1, 0]] and b_one == 0
+    assert np.array_equal(c_one, c_real)
+
+
+def test_the_bare_loops_of_make_bench_do_the_kernels_work(test1, train_env):
+    """make bench compares the general kernel's speed with bare loops (baseline.py); the
+    comparison is fair only if both do the same work: the same rewards, step for step."""
+    from predtransfer import baseline
+    steps = 30000
+    for method in ("no_transfer", "prediction"):
+        p = params("q_learning", method)
+        ak = alg.new_agent_knowledge(train_env.pair.size, 2, 10.0)
+        if method == "prediction":
+            ek = alg.new_env_knowledge(train_env.next_state.shape[0], 4, 10.0, p.learner)
+            alg.run_task(train_env, ek, ak, p, 20000, 1)
+        bare = {f: getattr(ak, f).copy() for f in ("T_a", "delta", "r_hat")}
+        ek = alg.new_env_knowledge(test1.next_state.shape[0], 4, 10.0, p.learner)
+        rewards, _ = alg.run_task(test1, ek, ak, p, steps, 2)
+        Q, out = np.full(test1.next_state.shape, 10.0), np.zeros(steps)
+        if method == "no_transfer":
+            baseline.q_learning(test1.next_state, test1.reward, test1.terminal, test1.start, Q,
+                                steps, p.alpha, p.gamma, p.epsilon, 2, out)
+        else:
+            baseline.q_learning_prediction(
+                test1.next_state, test1.reward, test1.terminal, test1.start, test1.agent_state,
+                test1.coords, test1.dims, Q, np.zeros(test1.next_state.shape, np.int64),
+                bare["T_a"], bare["delta"], bare["r_hat"], steps, p.alpha, p.gamma, p.epsilon,
+                p.t_a, p.t_e, p.predictor_alpha, 2, out)
+        assert np.array_equal(rewards, out), method
+        assert np.array_equal(ek.Q, Q), method

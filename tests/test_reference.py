@@ -44,21 +44,37 @@ CASES = {
     "prediction_sample_mean": ("prediction", {"sample_mean": True}),
     "prediction_t_a_50": ("prediction", {"t_a": 50}),
     "noisy_prediction": ("prediction", {"oracle": True, "error_rate": 0.1}),
+    "noisy_prediction_authors_box": ("prediction", {"oracle": True, "error_rate": 0.1,
+                                                    "error_low": -1, "error_high": 0}),
+    # the model-based options (Q-learning ignores them: its cases are the plain ones again)
+    "prediction_latest_model": ("prediction", {"model_latest": True}),
+    "prediction_backup_only": ("prediction", {"predicted_sweep": False}),
+    "noisy_prediction_latest_backup": ("prediction", {"oracle": True, "error_rate": 0.1,
+                                                      "model_latest": True,
+                                                      "predicted_sweep": False}),
+    "prediction_probability_weight": ("prediction", {"ps_weight": 0}),
+    # the goal as an absorbing cell rather than a jump back to the start
+    "no_transfer_absorbing_goal": ("no_transfer", {"goal": "absorbing"}),
+    "prediction_absorbing_goal": ("prediction", {"goal": "absorbing"}),
+    "shared_features_absorbing_goal": ("shared_features", {"goal": "absorbing"}),
 }
 AGENT_FIELDS = ("T_a", "delta", "r_hat", "Q_agent", "abstract_greedy")
 
 
 @pytest.fixture(scope="module")
 def maps():
-    return tuple(grid.compile_grid(grid.parse_map(text, name), REWARDS)
-                 for text, name in ((TRAIN, "train"), (TEST, "test")))
+    return {goal: tuple(grid.compile_grid(grid.parse_map(text, name), REWARDS, goal)
+                        for text, name in ((TRAIN, "train"), (TEST, "test")))
+            for goal in grid.GOAL_TRANSITIONS}
 
 
 def _both(maps, learner, case, **extra):
     method, kw = CASES[case]
+    kw = dict(kw)
+    goal = kw.pop("goal", "restart")
     p = params(learner, method, **{**kw, **extra})
     p_train = p._replace(oracle=False, error_rate=0.0)   # Fig. 6 trains as prediction does
-    train_env, test_env = maps
+    train_env, test_env = maps[goal]
     n_pairs = train_env.pair.size
     ak = alg.new_agent_knowledge(n_pairs, 2, 10.0)
     ref = ReferenceAgent(p_train, n_pairs, 2)

@@ -224,17 +224,45 @@ TOLERANCE = 0.025
     ((0, STEP), (0, STEP - 0.1), 0.0),                  # both wrong
 ])
 def test_prediction_accuracy_counts_right_and_wrong_predictions(cfg, left, right, expected):
-    assert _turning_episode(cfg, *left, *right) == expected
+    accuracy = _turning_episode(cfg, *left, *right)
+    assert accuracy["prediction_accuracy"] == expected  # the predictions used
+    # every step is trusted (T_a > t_a), so the other definitions count all six
+    assert all(0.0 <= accuracy[k] <= 1.0 for k in ("accuracy_trusted", "accuracy_trusted_pose",
+                                                   "accuracy_trusted_near"))
+    assert accuracy["accuracy_trusted_pose"] >= accuracy["accuracy_trusted"]
+    assert accuracy["accuracy_trusted_near"] >= accuracy["accuracy_trusted_pose"]
 
 
-def test_the_predictor_learns_the_motion_to_the_beacon_not_the_absorbing_state(cfg):
-    """Touching the beacon ends the trial in an absorbing state whose coordinates are no pose;
-    the agent-centric system must learn the motion the robot made (at most one cell and one
-    heading bin per action), so no learned change exceeds 1 after training that touched it."""
+def test_within_one_cell_is_each_variable_within_one_bin_headings_round(cfg):
+    """Index (x * 15 + y) * 8 + heading. (3, 4, 7) and (4, 5, 0): each within one (heading 7
+    to 0 is one bin round); (3, 4, 7) and (5, 4, 7): x two apart; (3, 4, 2) and (3, 4, 6):
+    four headings apart."""
+    task = dom.RobotTask(cfg.env, "train")
+
+    def s(x, y, h):
+        return (x * 15 + y) * 8 + h
+    assert task._near(s(3, 4, 7), s(4, 5, 0)) and task._near(s(3, 4, 7), s(3, 4, 7))
+    assert not task._near(s(3, 4, 7), s(5, 4, 7))
+    assert not task._near(s(3, 4, 2), s(3, 4, 6))
+
+
+@pytest.mark.parametrize("goal", ["absorbing", "restart"])
+def test_the_predictor_learns_the_motion_to_the_beacon_or_the_jump_to_the_start(cfg, goal):
+    """Absorbing: touching the beacon ends the trial in an absorbing state whose coordinates
+    are no pose; the agent-centric system must learn the motion the robot made (at most one
+    cell and one heading bin per action), so no learned change exceeds 1 after training that
+    touched it. Restart (the paper's "relocated to the start state"): the touch's s' is the
+    start pose, so the pairs that touched the beacon learn a jump of several cells (the
+    training beacon is 10 cells west of the start) and no other pair does."""
     cond = next(c for c in experiment.conditions(cfg) if c["method"] == "prediction")
     cond = {**cond, "train_steps": 20000}
-    cond["env"] = {**cond["env"], "training_solves": 2}
+    cond["env"] = {**cond["env"], "training_solves": 2, "goal": goal}
     ak, info = dom.train(cond, alg.Params(**cond["params"]), 5)
     assert info["training_solves"] == 2
-    assert np.abs(ak.delta).max() <= 1.0 + 1e-12
+    touched = ak.r_hat > 0.0  # only a touch pays more than nothing
+    if goal == "absorbing":
+        assert np.abs(ak.delta).max() <= 1.0 + 1e-12
+    else:
+        assert touched.any() and np.abs(ak.delta[touched]).max() > 2.0
+        assert np.abs(ak.delta[~touched]).max() <= 1.0 + 1e-12
     assert ak.T_a.sum() == info["training_actions"]

@@ -91,13 +91,14 @@ def test_provenance_ignores_what_the_pipeline_writes(tmp_path):
 
 def test_comments_name_no_file_outside_the_repository():
     """Docstrings and comments say the fact in place: no pointer to notes outside this
-    repository (a .md that is not one of ours, or the authors' C# sources)."""
-    ours = {"README.md", "CLAIMS.md", "summary.md", "BENCH.md"}
-    for folder in ("predtransfer", "conf", "tests"):
+    repository (a .md that is not one of ours). The authors' C# files may be named: as the
+    source of a value stated beside them (conf/variant/authors_code.yaml gives the commit)."""
+    ours = {"README.md", "CLAIMS.md", "summary.md", "BENCH.md", "READINGS.md", "EXPERIMENTS.md"}
+    for folder in ("predtransfer", "conf", "tests", "experiments"):
         for path in (ROOT / folder).rglob("*"):
             if path.suffix not in (".py", ".yaml") or "__pycache__" in path.parts:
                 continue
-            for name in re.findall(r"[\w.-]+\.(?:md|cs)\b", path.read_text()):
+            for name in re.findall(r"[\w.-]+\.md\b", path.read_text()):
                 assert name in ours, f"{path.relative_to(ROOT)} names {name}"
 
 

@@ -7,3 +7,7 @@ rewards:           # Section III-A: reward of moving into each element
   wall: -0.1       # and no movement
   lava: -1.0
   goal: 10.0       # then the agent is back at the start
+# The goal move's transition: restart (paper: "teleported the agent back to the start state";
+# the authors' code, World.cs EgoAlloGridWorld, the same: s' is the start) | absorbing (s' a
+# terminal goal cell of value 0; the predictor then records the step into the goal)
+goal: restart

@@ -30,5 +30,8 @@ states:
   # (a few moves of room), > 1 m (open). Few bins keep 3^4 * 2 = 162 agent-centric states,
   # so t_a = 5 experiences per (d, a) accumulate in training.
   range_bins: [0.3, 1.0]
+# Touching the beacon: restart (paper: "relocated to the start state": s' is the start pose) |
+# absorbing (s' a terminal state of value 0; the predictor records the pose it touched from)
+goal: restart
 training_solves: 10             # training ends when the beacon has been touched 10 times (paper)
 reward_tolerance: 0.025         # prediction accuracy: r^ within half the step/collision gap of r

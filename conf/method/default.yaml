@@ -7,6 +7,8 @@ prediction:                 # Algorithm 1, transfer by prediction
     model_based: 1
   predictor: q_gamma0       # q_gamma0: gamma = 0 Q-learners (paper) | sample_mean (authors' code)
   predictor_alpha: 0.2      # paper
+  predicted_update: sweep   # model-based: a predicted transition gets the update a real one gets, a prioritized sweep (paper: "as if the predicted transition had actually happened"; authors' code the same) | backup: Q[s,a] alone
+  epsilon: null             # the prediction agent's exploration: null = the learner's (paper: one epsilon); authors' code: 0, greedy
   mlp:                      # predictor: mlp, the network domain's L_a (Section III-C)
     hidden: 10              # one hidden layer of 10 units (paper)
     history: 10000          # trained on the 10,000 most recent transitions (paper)
@@ -20,9 +22,9 @@ shared_features:            # Konidaris et al. 2012
   q_init: ${learner.q_init} # agent-centric Q start: paper silent, same optimism as L_e
 abstract_policy:            # Freire & Costa 2015
   taus: [100, 1000, 10000, 100000]  # paper; figures show the best (highest mean final reward)
-  q_init: ${learner.q_init} # paper silent; authors' code starts this Q table at 0
+  q_init: 0.0               # the learner's Q start under this method: paper silent; authors' code 0 (FreireValue.cs:34)
 noisy_prediction:           # Section III-A3: a perfect predictor with simulated errors (Fig. 6)
   error_rates: [0.0, 0.01, 0.05, 0.1, 0.2, 0.3]
-  radius: 1                 # random s' from the (2*1+1)^2 = 3x3 box around the agent (paper)
+  offsets: [-1, 1]          # random s' from the box of offsets -1..1 per state variable, 3x3 around the agent (paper); authors' code: [-1, 0]
   reward_low: -1.0          # random r ~ U(-1, 0) (paper)
   reward_high: 0.0

@@ -10,6 +10,9 @@ from . import new_env_knowledge
 def validate(cfg) -> None:
     for key in ("open", "wall", "lava", "goal"):
         number(cfg.env.rewards, key, "env.rewards")
+    if cfg.env.goal not in grid.GOAL_TRANSITIONS:
+        raise InputError("env.goal", f"must be one of {', '.join(grid.GOAL_TRANSITIONS)}, "
+                         f"got {cfg.env.goal!r}")
     for key in ("train_map", "test_map"):
         try:
             grid.load_map(str(cfg.env[key]))
@@ -24,7 +27,7 @@ def env_texts(cond) -> list:
 
 
 def _compile(cond, name):
-    return grid.compile_grid(grid.load_map(name), cond["env"]["rewards"])
+    return grid.compile_grid(grid.load_map(name), cond["env"]["rewards"], cond["env"]["goal"])
 
 
 def train(cond, p, seed):

@@ -5,10 +5,20 @@ world (algorithm.step_kernels), called once per action. Training ends when the t
 has been solved ``env.training_solves`` times (the paper: 10), or after run.train_steps actions
 if it has not; the test lasts run.steps actions (3600 s / 0.5 s = 7200: one simulated hour).
 
-Prediction accuracy (the paper: 74% during the test): of the test steps where the knowledge
-transfer predicate held for the action then executed, the fraction whose prediction <s'^, r^>
-was right: s'^ is the observed pose cell and r^ is within ``reward_tolerance`` of the observed
-reward (half the gap between the step and collision rewards, so r^ names the right outcome).
+Prediction accuracy (the paper: "only 74% accurate" during the test, undefined), of the
+prediction <s'^, r^> for the action executed, under four definitions (ACCURACY):
+- ``prediction_accuracy`` (used): over the test steps where the knowledge transfer predicate
+  held for that action, s'^ is the observed pose cell and r^ is within ``reward_tolerance`` of
+  the observed reward (half the gap between the step and collision rewards);
+- ``accuracy_trusted``: the same over every test step where the pair is trusted, T_a > t_a;
+- ``accuracy_trusted_pose``: over the trusted steps, the pose cell alone;
+- ``accuracy_trusted_near``: over the trusted steps, the pose within one cell (x, y and
+  heading each within one bin).
+
+Touching the beacon (``env.goal``): ``restart``, the paper's "relocated to the start state",
+makes the start pose the transition's s' (learners and predictor see the jump); ``absorbing``
+ends the trial in an absorbing state of value 0, and the predictor learns the pose cell the
+robot touched the beacon from.
 """
 import math
 
@@ -46,6 +56,8 @@ def validate(cfg) -> None:
          "env.states.range_bins", f"must be increasing distances > 0, got {bins}")
     number(env, "training_solves", "env", lo=1, integer=True)
     number(env, "reward_tolerance", "env", lo=0)
+    need(env.goal in ("restart", "absorbing"), "env.goal",
+         f"must be restart or absorbing, got {env.goal!r}")
     spec = spec_of(env)
     for key in ("train_map", "test_map"):
         try:
@@ -72,6 +84,7 @@ class RobotTask:
         self.env = self.disc.tabular_env()
         self.rewards = env_cfg["rewards"]
         self.tolerance = float(env_cfg["reward_tolerance"])
+        self.restart = env_cfg["goal"] == "restart"
 
     def observe(self) -> tuple:
         """(s, d) of the robot's current pose."""
@@ -101,27 +114,34 @@ class RobotTask:
         rewards = np.zeros(n_steps)
         sim.reset()
         s, d = self.observe()
-        solves = predicted = right = 0
+        solves = 0
+        tally = np.zeros(6, np.int64)  # used, used right, trusted, right, pose right, near
         measure = p.method == PREDICTION
         for t in range(n_steps):
             a = act(env, ek, ak, p, s, d, t, counters)
-            fired = False
+            fired = trusted = False
             if measure:
                 fired, s_hat, r_hat = prediction_for(env, ek, ak, p, s, d, a, t)
+                trusted = ak.T_a[env.pair[d, a]] > p.t_a
             s_seen, d2, r, touched = self.step(a)
             if trace is not None:
                 trace.append(sim.pose[:2])
-            s2 = self.disc.terminal_state if touched else s_seen
-            if fired:
-                predicted += 1
-                right += s_hat == s_seen and abs(r_hat - r) <= self.tolerance
+            if touched:
+                sim.reset()
+                if trace is not None:
+                    trace.append(None)
+                if self.restart:  # the transition's s' is the start pose (see module doc)
+                    s_seen, d2 = self.observe()
+            s2 = self.disc.terminal_state if touched and not self.restart else s_seen
+            if fired or trusted:
+                pose = s_hat == s_seen
+                right = pose and abs(r_hat - r) <= self.tolerance
+                tally += (fired, fired and right, trusted, trusted and right, trusted and pose,
+                          trusted and self._near(s_hat, s_seen))
             observe(env, ek, ak, p, s, d, a, s2, s_seen, d2, r, counters)
             rewards[t] = r
             if touched:
                 solves += 1
-                sim.reset()
-                if trace is not None:
-                    trace.append(None)
                 if solves == stop_after_solves:
                     rewards = rewards[:t + 1]
                     break
@@ -129,7 +149,22 @@ class RobotTask:
             else:
                 s, d = s2, d2
         alg.end_task(env, ek, ak, int(p.method))
-        return rewards, counters, solves, right / predicted if predicted else math.nan
+        ratio = [tally[i + 1] / tally[i] if tally[i] else math.nan for i in (0, 2)]
+        accuracy = {"prediction_accuracy": ratio[0], "accuracy_trusted": ratio[1]}
+        for k, i in (("accuracy_trusted_pose", 4), ("accuracy_trusted_near", 5)):
+            accuracy[k] = tally[i] / tally[2] if tally[2] else math.nan
+        return rewards, counters, solves, accuracy
+
+    def _near(self, s_a, s_b) -> bool:
+        """Every state variable within one bin (headings the shorter way round)."""
+        env = self.env
+        for j in range(len(env.dims)):
+            diff = abs(int(env.coords[s_a, j]) - int(env.coords[s_b, j]))
+            if env.wrap[j]:
+                diff = min(diff, int(env.dims[j]) - diff)
+            if diff > 1:
+                return False
+        return True
 
     def new_env_knowledge(self, cond, learner):
         return new_env_knowledge(cond, self.disc.n_states, len(rb.ACTION_NAMES), learner)
@@ -148,7 +183,7 @@ def test(cond, ak, p, seed, trace=None):
     task = RobotTask(cond["env"], cond["test_map"])
     rewards, counters, solves, accuracy = task.run(task.new_env_knowledge(cond, p.learner), ak,
                                                    p, cond["steps"], seed, trace=trace)
-    return rewards, counters, {"prediction_accuracy": accuracy, "test_solves": solves}
+    return rewards, counters, {**accuracy, "test_solves": solves}
 
 
 def _last_trial(trace) -> list:

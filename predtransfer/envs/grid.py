@@ -105,15 +105,23 @@ def element_at(grid: GridMap, x: int, y: int) -> int:
     return WALL  # outside the map senses as wall (the paper is silent; a map's edge acts as one)
 
 
-def compile_grid(grid: GridMap, rewards) -> TabularEnv:
+GOAL_TRANSITIONS = ("restart", "absorbing")
+
+
+def compile_grid(grid: GridMap, rewards, goal: str = "restart") -> TabularEnv:
     """Transition and reward tables of the map (paper Section III-A).
 
     ``rewards`` maps element name (open, wall, lava, goal) to the reward of moving into it.
-    State index s = y * width + x. Moving into the goal leads to the goal cell, which is
-    terminal: the learners see an absorbing goal (value 0) and the run loop puts the agent back
-    at the start. We record the step into the goal rather than the jump to the start so the
-    agent-centric predictions (dx, dy) stay true in every map (the paper leaves this open).
+    State index s = y * width + x. Moving into the goal ``goal``:
+    - ``restart`` (the paper: "teleported the agent back to the start state"; the authors' code,
+      World.cs EgoAlloGridWorld: newState = startState): the transition's s' is the start, so
+      the learners back up 10 + gamma V(start) and the predictor records the jump (dx, dy) to
+      the start;
+    - ``absorbing``: s' is the goal cell, terminal (value 0), and the run loop puts the agent
+      back at the start; the predictor records the step into the goal, true in every map.
     """
+    if goal not in GOAL_TRANSITIONS:
+        raise ValueError(f"goal must be one of {GOAL_TRANSITIONS}, got {goal!r}")
     h, w = grid.height, grid.width
     n_states, n_actions = h * w, len(ACTIONS)
     reward_of = {OPEN: rewards["open"], WALL: rewards["wall"], LAVA: rewards["lava"],
@@ -127,7 +135,7 @@ def compile_grid(grid: GridMap, rewards) -> TabularEnv:
         for x in range(w):
             s = y * w + x
             coords[s] = (y, x)
-            terminal[s] = grid.cells[y, x] == GOAL
+            terminal[s] = goal == "absorbing" and grid.cells[y, x] == GOAL
             d = 0
             for k, (dx, dy) in enumerate(ACTIONS):
                 element = element_at(grid, x + dx, y + dy)
@@ -139,6 +147,8 @@ def compile_grid(grid: GridMap, rewards) -> TabularEnv:
                 reward[s, k] = reward_of[element]
             agent_state[s] = d
     sx, sy = grid.start
+    if goal == "restart":
+        next_state[next_state == grid.goal[1] * w + grid.goal[0]] = sy * w + sx
     return TabularEnv(next_state=next_state, reward=reward, agent_state=agent_state,
                       terminal=terminal, start=np.int64(sy * w + sx), coords=coords,
                       dims=np.array([h, w], dtype=np.int64), wrap=np.zeros(2, dtype=np.bool_),

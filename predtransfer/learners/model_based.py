@@ -4,6 +4,11 @@ The model keeps, for each (s, a), up to K observed successors with their counts 
 reward sums (so R[s,a,s'] is a mean), and for each s' the list of (s, a) that led to it. Q is
 computed by eq. 4:  Q[s,a] = sum_s' P(s'|s,a) (R[s,a,s'] + gamma max_a' Q[s',a']).
 
+Two models (``learner.model_based.model``): ``counts`` (eq. 4's T: every transition is counted)
+and ``latest``, the authors' "tracking" model (ModelBasedValue.cs with amnesia, lines 174-185):
+each transition replaces the pair's model by itself, T[s,a,s'] = 1 and every other successor's
+count 0 (kept in the lists with weight 0, as their code keeps them in its table).
+
 Prioritized sweeping after a real transition from s: s enters the queue with infinite priority;
 each iteration pops the state u of highest priority, backs up all of its actions by eq. 4 (one
 "backup"), and raises each predecessor (p, b) of u to priority |dV(u)| * w, where w is
@@ -93,8 +98,9 @@ def queue_pop(ek):
 
 # ----------------------------------------------------------------------------------- model
 @inline_kernel
-def model_add(ek, s, a, s2, r):
-    """Record one transition <s, a, s', r> in the counts T and reward sums R."""
+def model_add(ek, s, a, s2, r, latest):
+    """Record one transition <s, a, s', r> in the counts T and reward sums R; with ``latest``
+    it replaces what the model held for (s, a)."""
     n_actions = ek.succ.shape[1]
     k = 0
     while k < ek.n_succ[s, a] and ek.succ[s, a, k] != s2:
@@ -109,6 +115,11 @@ def model_add(ek, s, a, s2, r):
             raise ValueError("model-based learner: more predecessors of one state than its capacity")
         ek.preds[s2, m] = s * n_actions + a
         ek.n_preds[s2] = m + 1
+    if latest:
+        for j in range(ek.n_succ[s, a]):
+            ek.count[s, a, j] = 0.0
+            ek.reward_sum[s, a, j] = 0.0
+        ek.total[s, a] = 0.0
     ek.count[s, a, k] += 1.0
     ek.reward_sum[s, a, k] += r
     ek.total[s, a] += 1.0
@@ -116,12 +127,14 @@ def model_add(ek, s, a, s2, r):
 
 @inline_kernel
 def backup(env, ek, s, a, gamma):
-    """Eq. 4 for one pair that has been tried (ek.total[s, a] > 0)."""
+    """Eq. 4 for one pair that has been tried (ek.total[s, a] > 0); successors the latest
+    model has let go (count 0) weigh nothing."""
     q = 0.0
     for k in range(ek.n_succ[s, a]):
         c = ek.count[s, a, k]
-        q += c * (ek.reward_sum[s, a, k] / c
-                  + gamma * state_value(ek.Q, env.terminal, ek.succ[s, a, k]))
+        if c > 0.0:
+            q += c * (ek.reward_sum[s, a, k] / c
+                      + gamma * state_value(ek.Q, env.terminal, ek.succ[s, a, k]))
     ek.Q[s, a] = q / ek.total[s, a]
 
 

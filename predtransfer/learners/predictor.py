@@ -11,8 +11,9 @@ are rounded to whole cells; the predicted state is clipped to the map (or wrappe
 variables such as a heading).
 
 ``oracle_predict``: the perfect predictor of Section III-A3 with simulated errors: right with
-probability 1 - p; otherwise r ~ U(r_low, r_high) and s' uniform in the box of +-radius cells
-around the agent in every state variable (the paper: U(-1, 0) and a 3 x 3 box).
+probability 1 - p; otherwise r ~ U(r_low, r_high) and s' uniform in the box of offsets
+low..high (inclusive) around the agent in every state variable (the paper: U(-1, 0) and the
+3 x 3 box -1..1; the authors' code: U(-0.1, 0) and the 2 x 2 box -1..0).
 """
 import numpy as np
 from ..jit import inline_kernel, kernel
@@ -61,12 +62,12 @@ def train(env, ak, s, d, a, s2, r, alpha, sample_mean):
 
 
 @inline_kernel
-def oracle_predict(env, ak, s, a, error_rate, radius, r_low, r_high):
+def oracle_predict(env, ak, s, a, error_rate, low, high, r_low, r_high):
     """The true <s', r> with probability 1 - error_rate, a random one otherwise."""
     if error_rate > 0.0 and np.random.random() < error_rate:
         scratch = ak.scratch
         for j in range(scratch.shape[0]):
-            scratch[j] = int(np.random.random() * (2 * radius + 1)) - radius
+            scratch[j] = low + int(np.random.random() * (high - low + 1))
         r = r_low + (r_high - r_low) * np.random.random()
         return _index(env.coords, env.dims, env.wrap, s, scratch), r
     return env.next_state[s, a], env.reward[s, a]

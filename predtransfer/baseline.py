@@ -1,0 +1,97 @@
+"""Bare numba loops of Algorithm 1's two hottest cases, the yardstick of ``make bench``.
+
+The same update, the same random stream and the same tie-breaking as the general kernel
+(algorithm.task_kernel): Q-learning without transfer, and Q-learning with transfer by
+prediction (the novel predicate, the gamma = 0 predictor, clipped predicted states), over
+plain arrays with no counters, no options and no structs. On the same task and seed they must
+give the very rewards the general kernel gives (tested), so the speed ratio compares equal work.
+"""
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, inline="always")
+def _greedy(Q, s):
+    n_actions = Q.shape[1]
+    best = Q[s, 0]
+    n_ties = 1
+    for a in range(1, n_actions):
+        q = Q[s, a]
+        if q > best:
+            best = q
+            n_ties = 1
+        elif q == best:
+            n_ties += 1
+    k = 0 if n_ties == 1 else int(np.random.random() * n_ties)
+    for a in range(n_actions):
+        if Q[s, a] == best:
+            if k == 0:
+                return a
+            k -= 1
+    return n_actions - 1
+
+
+@njit(cache=True, inline="always")
+def _value(Q, terminal, s):
+    if terminal[s]:
+        return 0.0
+    best = Q[s, 0]
+    for a in range(1, Q.shape[1]):
+        if Q[s, a] > best:
+            best = Q[s, a]
+    return best
+
+
+@njit(cache=True, inline="always")
+def _act(Q, s, epsilon):
+    if epsilon > 0.0 and np.random.random() < epsilon:
+        return int(np.random.random() * Q.shape[1])
+    return _greedy(Q, s)
+
+
+@njit(cache=True)
+def q_learning(next_state, reward, terminal, start, Q, n_steps, alpha, gamma, epsilon, seed,
+               rewards):
+    """Q-learning without transfer (eq. 2), random ties, epsilon-greedy."""
+    np.random.seed(seed)
+    s = start
+    for t in range(n_steps):
+        a = _act(Q, s, epsilon)
+        s2 = next_state[s, a]
+        r = reward[s, a]
+        Q[s, a] += alpha * (r + gamma * _value(Q, terminal, s2) - Q[s, a])
+        rewards[t] = r
+        s = start if terminal[s2] else s2
+
+
+@njit(cache=True)
+def q_learning_prediction(next_state, reward, terminal, start, agent_state, coords, dims, Q,
+                          T_e, T_a, delta, r_hat, n_steps, alpha, gamma, epsilon, t_a, t_e,
+                          predictor_alpha, seed, rewards):
+    """Q-learning with transfer by prediction: for each action, if T_a[d,a] > t_a and
+    T_e[s,a] < t_e, a Q update with the predicted <s'^, r^>; then act, learn, train."""
+    np.random.seed(seed)
+    n_actions = Q.shape[1]
+    height, width = dims[0], dims[1]
+    s = start
+    for t in range(n_steps):
+        d = agent_state[s]
+        for a in range(n_actions):
+            i = d * n_actions + a
+            if T_a[i] > t_a and T_e[s, a] < t_e:
+                y = min(max(coords[s, 0] + int(np.rint(delta[i, 0])), 0), height - 1)
+                x = min(max(coords[s, 1] + int(np.rint(delta[i, 1])), 0), width - 1)
+                s_hat = y * width + x
+                Q[s, a] += alpha * (r_hat[i] + gamma * _value(Q, terminal, s_hat) - Q[s, a])
+        a = _act(Q, s, epsilon)
+        s2 = next_state[s, a]
+        r = reward[s, a]
+        Q[s, a] += alpha * (r + gamma * _value(Q, terminal, s2) - Q[s, a])
+        T_e[s, a] += 1
+        i = d * n_actions + a
+        T_a[i] += 1
+        for j in range(2):
+            delta[i, j] += predictor_alpha * (coords[s2, j] - coords[s, j] - delta[i, j])
+        r_hat[i] += predictor_alpha * (r - r_hat[i])
+        rewards[t] = r
+        s = start if terminal[s2] else s2

@@ -1,0 +1,241 @@
+"""Studies beyond the paper's figures: ``python -m predtransfer experiment=NAME [overrides]``.
+
+A study is one YAML file in experiments/ that opens with its question in a comment:
+- ``question``: the question, one sentence (EXPERIMENTS.md shows it);
+- ``figures``: the paper figures whose runs it needs (fig3, ...), from the paper variant;
+- ``overrides``: Hydra overrides every run of the study shares (e.g. run.seeds=10);
+- ``readings``: name -> overrides, each changing one open choice from the paper variant
+  (``paper: []`` is the variant itself).
+Every reading's runs of a figure share one runs folder, <root>/<study>/runs/<figure>/: a run
+that a reading does not change (no transfer under a predicate reading) has the same id
+(experiment.py hashes only the parameters that shape a run) and is run once. For each reading
+the grid claims (claims.py: G1-G3 on Figs. 3-5, E1-E3 on Fig. 6) are checked; the study writes
+<root>/<study>/verdicts.json, its verdict-matrix figure (PNG and PDF), and a Markdown report
+(READINGS.md beside <root>: results/READINGS.md for ``make experiments``).
+
+Command-line overrides after ``experiment=NAME`` apply to every run; ``run.results_dir=DIR``
+sets the root (default work/experiments; results/experiments is ``make experiments``' alone).
+"""
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from . import claims, store
+from .errors import InputError
+
+EXPERIMENTS_DIR = store.CHECKOUT / "experiments"
+DEFAULT_ROOT = "work/experiments"
+SHORT = {"q_learning": "Q", "model_based": "MB"}
+MARK = {claims.REPRODUCED: "yes", claims.NOT_REPRODUCED: "NO", claims.INCONCLUSIVE: "?"}
+
+
+def known() -> list:
+    return sorted(p.stem for p in EXPERIMENTS_DIR.glob("*.yaml"))
+
+
+def load(name: str):
+    path = EXPERIMENTS_DIR / f"{name}.yaml"
+    if not path.is_file():
+        raise InputError(f"experiment={name}", f"no such study in {EXPERIMENTS_DIR} "
+                         f"(known: {', '.join(known()) or 'none'})")
+    try:
+        spec = OmegaConf.load(path)
+    except Exception as e:  # YAML syntax
+        raise InputError(str(path), f"not a valid study file ({str(e).splitlines()[0]})") from None
+    for key in ("question", "figures", "overrides", "readings"):
+        if key not in spec:
+            raise InputError(str(path), f"missing key {key!r}")
+    return spec
+
+
+def _split_root(overrides):
+    root, rest = DEFAULT_ROOT, []
+    for o in overrides:
+        if o.startswith("run.results_dir="):
+            root = o.split("=", 1)[1]
+        else:
+            rest.append(o)
+    return root, rest
+
+
+def compose_all(name, spec, root, extra) -> dict:
+    """{(reading, figure): config}, every one composed and validated before any run."""
+    from .config import composer
+    from .experiment import validate
+    out_dir = Path(root) / name
+    cfgs = {}
+    with composer() as compose:
+        for reading, changes in spec.readings.items():
+            for figure in spec.figures:
+                overrides = [f"figure={figure}", *spec.overrides, *changes, *extra,
+                             f"run.results_dir={out_dir}"]
+                try:
+                    cfg = compose(overrides)
+                    validate(cfg)
+                except InputError as e:
+                    raise InputError(e.where, f"{e.problem} (study {name}, reading "
+                                              f"{reading})") from None
+                cfgs[reading, figure] = cfg
+    return cfgs
+
+
+def run(name: str, overrides=()) -> dict:
+    """Run a study (what is not stored yet) and write its outputs; returns the verdicts."""
+    from . import runner
+    spec = load(name)
+    root, extra = _split_root(list(overrides))
+    store.check_results_dir(root, "run.results_dir")
+    cfgs = compose_all(name, spec, root, extra)
+    out_dir = Path(root) / name
+    rows = {reading: [] for reading in spec.readings}
+    with store.locked(out_dir, f"experiment={name}"):
+        for k, ((reading, figure), cfg) in enumerate(cfgs.items(), start=1):
+            print(f"[{name} {k}/{len(cfgs)}] reading {reading}, {figure}", flush=True)
+            ids = runner.run_figure(cfg)
+            directory = store.runs_dir(out_dir, figure)
+            rows[reading] += [store.read_summary(directory, rid) for rid in ids]
+        verdicts = {reading: claims.grid_claims(pd.DataFrame(r)) + claims.error_claims(
+            pd.DataFrame(r)) for reading, r in rows.items()}
+        (out_dir / "verdicts.json").write_text(json.dumps(verdicts, indent=1))
+        n_seeds = int(cfgs[next(iter(cfgs))].run.seeds)
+        draw_matrix(verdicts, spec, out_dir / "verdicts", n_seeds)
+        report = Path(root).parent / f"{name.upper()}.md"
+        report.write_text(markdown(name, spec, verdicts, n_seeds, out_dir / "verdicts.png",
+                                   report.parent))
+        write_index(root)
+    print(f"[{name}] -> {report}, {out_dir / 'verdicts.png'}")
+    return verdicts
+
+
+def write_index(root) -> None:
+    """EXPERIMENTS.md beside <root>: every study stored under it, its question, setup, report,
+    figure and how many claim cells keep one verdict under every reading."""
+    root = Path(root)
+    lines = ["# Studies beyond the paper", "",
+             "Written by `make experiments` (`python -m predtransfer experiment=NAME`); each "
+             "study is a file in experiments/ and stores its runs under "
+             f"{root}/<name>/.", ""]
+    for path in sorted(root.glob("*/verdicts.json")):
+        name = path.parent.name
+        verdicts = json.loads(path.read_text())
+        table = _lookup(verdicts)
+        keys = cells(verdicts)
+        robust = sum(len({table[r][k]["verdict"] for r in verdicts}) == 1 for k in keys)
+        spec = load(name) if (EXPERIMENTS_DIR / f"{name}.yaml").is_file() else None
+        lines += [f"## {name}", "", f"**Question.** {spec.question if spec else '(no file)'}",
+                  "", f"**Setup.** figures {', '.join(spec.figures) if spec else '?'}; "
+                  f"{len(verdicts)} readings; overrides {' '.join(spec.overrides) if spec else ''}.",
+                  "", f"**Table.** [{name.upper()}.md]({name.upper()}.md)", "",
+                  f"![{name}]({path.parent.relative_to(root.parent)}/verdicts.png)", "",
+                  f"**Verdict.** {robust} of {len(keys)} claim cells keep one verdict under "
+                  "every reading; the others are listed, with the readings that move them, in "
+                  f"{name.upper()}.md.", ""]
+    (root.parent / "EXPERIMENTS.md").write_text("\n".join(lines))
+
+
+def cells(verdicts: dict) -> list:
+    """The claim cells, in order: (claim, figure, env, learner)."""
+    first = next(iter(verdicts.values()))
+    return [(c["claim"], c["figure"], c["env"], c["learner"]) for c in first]
+
+
+def _lookup(verdicts):
+    return {reading: {(c["claim"], c["figure"], c["env"], c["learner"]): c for c in cs}
+            for reading, cs in verdicts.items()}
+
+
+def deciding(c: dict) -> dict:
+    """The comparison a claim's verdict turns on: its weakest (lowest interval end)."""
+    return min(c["comparisons"], key=lambda x: x["ci_low"])
+
+
+def markdown(name, spec, verdicts, n_seeds, figure_path, base) -> str:
+    table = _lookup(verdicts)
+    readings = list(verdicts)
+    lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
+             f"Written by `python -m predtransfer experiment={name}` (`make experiments`); "
+             f"{n_seeds} seeds per condition; every run from the paper variant with one choice "
+             "changed (the reading's overrides below). Verdict rule as in CLAIMS.md "
+             "(predtransfer/claims.py): paired by seed, 95% bootstrap interval of the mean "
+             "difference. Each cell: the verdict and the interval of the comparison it turns on "
+             "(for a claim of several comparisons, the one with the lowest interval).", "",
+             "| reading | overrides |", "|---|---|"]
+    lines += [f"| {r} | {' '.join(spec.readings[r]) or '(the paper variant)'} |"
+              for r in readings]
+    lines += ["", f"![verdict matrix]({Path(figure_path).relative_to(base)})", ""]
+    for claim in dict.fromkeys(c[0] for c in cells(verdicts)):
+        keys = [k for k in cells(verdicts) if k[0] == claim]
+        lines += [f"## {claim}: {claims.CLAIM_TEXT[claim]}", "",
+                  "| reading | " + " | ".join(f"{k[2]} {SHORT[k[3]]}" for k in keys) + " |",
+                  "|---" * (len(keys) + 1) + "|"]
+        for r in readings:
+            row = []
+            for k in keys:
+                c = table[r][k]
+                x = deciding(c)
+                f = ",.0f"
+                row.append(f"{c['verdict']} [{x['ci_low']:{f}}, {x['ci_high']:{f}}]")
+            lines.append(f"| {r} | " + " | ".join(row) + " |")
+        lines.append("")
+    robust = [k for k in cells(verdicts)
+              if len({table[r][k]["verdict"] for r in readings}) == 1]
+    lines += ["## Robust and fragile", "",
+              f"{len(robust)} of {len(cells(verdicts))} claim cells have one verdict under "
+              "every reading: " + ", ".join(f"{k[0]} {k[2]} {SHORT[k[3]]} "
+                                            f"({table[readings[0]][k]['verdict']})"
+                                            for k in robust) + ".", ""]
+    for k in cells(verdicts):
+        if k in robust:
+            continue
+        base_v = table[readings[0]][k]["verdict"]
+        moved = [f"{r} ({table[r][k]['verdict']})" for r in readings
+                 if table[r][k]["verdict"] != base_v]
+        lines.append(f"- {k[0]} {k[2]} {SHORT[k[3]]}: {base_v} under {readings[0]}; "
+                     f"differs under {', '.join(moved)}")
+    lines.append("")
+    return "\n".join(lines)
+
+
+def draw_matrix(verdicts, spec, path_stem, n_seeds) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+    table = _lookup(verdicts)
+    readings, keys = list(verdicts), cells(verdicts)
+    code = {claims.REPRODUCED: 2, claims.INCONCLUSIVE: 1, claims.NOT_REPRODUCED: 0}
+    m = np.array([[code[table[r][k]["verdict"]] for r in readings] for k in keys])
+    fig, ax = plt.subplots(figsize=(1.0 + 0.75 * len(readings), 0.9 + 0.3 * len(keys)))
+    ax.imshow(m, cmap=ListedColormap(["#d7301f", "#bdbdbd", "#31a354"]), vmin=0, vmax=2,
+              aspect="auto")
+    for i in range(len(keys)):
+        for j in range(len(readings)):
+            ax.text(j, i, {2: "yes", 1: "?", 0: "no"}[m[i, j]], ha="center", va="center",
+                    fontsize=7, color="white" if m[i, j] != 1 else "black")
+    ax.set_xticks(range(len(readings)), readings, rotation=40, ha="right", fontsize=8)
+    ax.set_yticks(range(len(keys)), [f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in keys], fontsize=8)
+    ax.set_title(f"Claims under each reading (green: reproduced, grey: inconclusive, red: not; "
+                 f"{n_seeds} seeds)", fontsize=9)
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        fig.savefig(f"{path_stem}.{ext}", dpi=130)
+    plt.close(fig)
+
+
+def main(argv) -> int:
+    """``experiment=NAME [overrides]`` (argv without the program name)."""
+    names = [a.split("=", 1)[1] for a in argv if a.startswith("experiment=")]
+    rest = [a for a in argv if not a.startswith("experiment=")]
+    try:
+        if len(names) != 1 or "," in names[0]:
+            raise InputError("experiment", "give exactly one study, e.g. experiment=readings "
+                             f"(known: {', '.join(known())})")
+        run(names[0], rest)
+    except InputError as e:
+        print(f"predtransfer: error: {e}", file=sys.stderr)
+        return 2
+    return 0
