@@ -11,6 +11,7 @@ learner:
   model_based:
     model: latest             # LinearEgoAlloValue.cs:41 new ModelBasedValue(..., null, true): amnesia (ModelBasedValue.cs:62, 174-185)
     max_backups: 120          # ModelBasedValue.cs:14 maxUpdates (the paper: 200)
+    theta: 5.0e-324           # ModelBasedValue.cs:224: the sweep stops when the top priority is <= double.Epsilon
 method:
   prediction:
     predicate: authors_code   # LinearEgoAlloValue.cs:200-207, 224 (methods.py)
