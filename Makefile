@@ -23,8 +23,8 @@ $(STAMP): requirements.lock pyproject.toml
 	$(PY) -m pip install -q --no-deps -e .
 	touch $(STAMP)
 
-# Every figure (grid world, robot, network): runs what is not stored yet, draws everything, and measures
-# the kernels (results/bench.json).
+# Every figure (grid world, robot, network): runs what is not stored yet, draws everything,
+# writes the summary tables and the claims (the kernels' speed is `make bench`'s).
 figures: $(STAMP)
 # One Hydra multirun per variant: one process, so kernels load and joblib workers start once.
 # Each figure is drawn as it finishes; the summary table and the claims are written at the end.
@@ -33,8 +33,8 @@ figures: $(STAMP)
 	$(PY) -m predtransfer -m figure=$(VARIANT_FIGURES) variant=authors_code \
 	    run.results_dir=results/variants/authors_code && \
 	$(PY) -m predtransfer.plots results --table-only && \
+	$(PY) -m predtransfer.plots results/variants/authors_code --table-only && \
 	$(PY) -m predtransfer.claims results && \
-	$(PY) -m predtransfer.bench --skip-scaling && \
 	echo "make figures: $$(( $$(date +%s) - start )) s"
 
 # Every study of experiments/ (beyond the paper's figures): its runs into results/experiments/,

@@ -95,3 +95,22 @@ def q_learning_prediction(next_state, reward, terminal, start, agent_state, coor
         r_hat[i] += predictor_alpha * (r - r_hat[i])
         rewards[t] = r
         s = start if terminal[s2] else s2
+
+
+def run(env, p, ak, n_steps: int, seed: int, method: str):
+    """The bare loop of ``method`` ("no_transfer" or "prediction") on a TabularEnv with the
+    kernels' Params ``p``, from Q = 10 and (prediction) a copy of the agent-centric knowledge
+    ``ak``; returns (rewards, Q)."""
+    Q, rewards = np.full(env.next_state.shape, 10.0), np.zeros(n_steps)
+    if method == "no_transfer":
+        q_learning(env.next_state, env.reward, env.terminal, env.start, Q, n_steps, p.alpha,
+                   p.gamma, p.epsilon, seed, rewards)
+    elif method == "prediction":
+        q_learning_prediction(env.next_state, env.reward, env.terminal, env.start,
+                              env.agent_state, env.coords, env.dims, Q,
+                              np.zeros(env.next_state.shape, np.int64), ak.T_a.copy(),
+                              ak.delta.copy(), ak.r_hat.copy(), n_steps, p.alpha, p.gamma,
+                              p.epsilon, p.t_a, p.t_e, p.predictor_alpha, seed, rewards)
+    else:
+        raise ValueError(f"no bare loop for {method!r}")
+    return rewards, Q

@@ -62,17 +62,27 @@ def _cond(learner, method):
     return conds[0]
 
 
+def peak_rss_kb() -> int:
+    """This process's peak resident memory (kB), VmHWM: unlike getrusage's ru_maxrss, which
+    Linux carries over from the parent through fork and exec (a child of a large process
+    would report the parent's size), it starts afresh with the new program."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1])
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # not Linux
+
+
 def one_run_memory(learner="model_based", method="prediction") -> dict:
     """Peak resident memory of a fresh process doing one full run (training and test)."""
-    code = ("import resource, time; from predtransfer.bench import _cond; "
+    code = ("import time; from predtransfer.bench import _cond, peak_rss_kb; "
             "from predtransfer import experiment; "
             f"c = _cond({learner!r}, {method!r}); "
-            "base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss; "
+            "base = peak_rss_kb(); "
             "t = time.perf_counter(); "
             "experiment.run_one(c, 0); dt = time.perf_counter() - t; "
             "from predtransfer import algorithm as alg; from predtransfer.algorithm import task_kernel; "
             "k = task_kernel(c['params']['learner'], c['params']['method'], alg.kernel_predictor(alg.Params(**c['params']))); "
-            "print(base, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, dt, "
+            "print(base, peak_rss_kb(), dt, "
             "sum(k.stats.cache_hits.values()), sum(k.stats.cache_misses.values()))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     base, peak, dt, hits, misses = out.stdout.split()
@@ -192,30 +202,18 @@ def against_bare_loops(train_env, steps: int = 4_000_000, repeats: int = 3) -> d
     out = {}
     for method in ("no_transfer", "prediction"):
         p = alg.Params(**_cond("q_learning", method)["params"])
-        ak0 = _trained(train_env, p) if method == "prediction" else None
+        trained = (_trained(train_env, p) if method == "prediction" else
+                   alg.new_agent_knowledge(env.pair.size, 2, 10.0))
         best = {"kernel": np.inf, "bare": np.inf}
         for _ in range(repeats + 1):  # the first round compiles
-            ak = alg.AgentKnowledge(**{f: getattr(ak0, f).copy() for f in
-                                       alg.AgentKnowledge.FIELDS}) if ak0 else None
-            ak_bare = alg.AgentKnowledge(**{f: getattr(ak0, f).copy() for f in
-                                            alg.AgentKnowledge.FIELDS}) if ak0 else None
+            ak = alg.AgentKnowledge(**{f: getattr(trained, f).copy()
+                                       for f in alg.AgentKnowledge.FIELDS})
             ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
-            ak = ak if ak is not None else alg.new_agent_knowledge(env.pair.size, 2, 10.0)
             t = time.perf_counter()
             rewards, _ = alg.run_task(env, ek, ak, p, steps, 1)
             best["kernel"] = min(best["kernel"], time.perf_counter() - t)
-            Q = np.full(env.next_state.shape, 10.0)
-            bare_rewards = np.zeros(steps)
             t = time.perf_counter()
-            if method == "no_transfer":
-                baseline.q_learning(env.next_state, env.reward, env.terminal, env.start, Q,
-                                    steps, p.alpha, p.gamma, p.epsilon, 1, bare_rewards)
-            else:
-                baseline.q_learning_prediction(
-                    env.next_state, env.reward, env.terminal, env.start, env.agent_state,
-                    env.coords, env.dims, Q, np.zeros(env.next_state.shape, np.int64),
-                    ak_bare.T_a, ak_bare.delta, ak_bare.r_hat, steps, p.alpha, p.gamma,
-                    p.epsilon, p.t_a, p.t_e, p.predictor_alpha, 1, bare_rewards)
+            bare_rewards, _ = baseline.run(env, p, trained, steps, 1, method)
             best["bare"] = min(best["bare"], time.perf_counter() - t)
             if not np.array_equal(rewards, bare_rewards):
                 raise AssertionError(f"bare loop and kernel differ ({method})")

@@ -2,8 +2,8 @@
 
 Writes results/CLAIMS.md and results/claims.json. Every comparison is paired by seed (seed i has
 the same random streams in every condition), and uses the seeded percentile bootstrap
-(scipy.stats.bootstrap) of the mean paired difference over seeds, 95% interval. The verdict
-rule, stated once:
+(scipy.stats.bootstrap's resamples, metrics.py) of the mean paired difference over seeds, 95%
+interval. The verdict rule, stated once:
 
 - a claim "A is better than B" is *reproduced* when the whole interval of (A - B), signed so
   that positive means better, lies above 0; *not reproduced* when it lies below 0; otherwise
@@ -272,7 +272,7 @@ def write(results_dir) -> list:
     lines = ["# The paper's claims, checked", "",
              "Written by `make claims` from results/summary.parquet only (20 seeds per condition "
              "unless the stored runs say otherwise). Rule (predtransfer/claims.py): paired by "
-             f"seed, {N_BOOT:,}-resample {BOOTSTRAP_METHOD} bootstrap (scipy.stats.bootstrap) "
+             f"seed, {N_BOOT:,}-resample {BOOTSTRAP_METHOD} bootstrap (scipy.stats.bootstrap's resamples) "
              "of the mean difference (first - second condition, ordered so that above 0 is the "
              "claim's direction), 95% interval; a better-than claim is reproduced when the "
              "interval is above 0, not reproduced when below, inconclusive when it contains 0; a no-benefit claim "

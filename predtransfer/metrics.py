@@ -95,15 +95,22 @@ CONFIDENCE = 0.95
 
 
 def bootstrap_mean_ci(values: np.ndarray, n_boot: int, seed: int = 0, axis: int = 0):
-    """Mean over ``axis`` and its 95% percentile bootstrap interval: scipy.stats.bootstrap,
-    seeded, so reproducible. Fewer than two values: the interval is the value itself."""
-    from scipy import stats
-    values = np.asarray(values, dtype=float)
-    mean = values.mean(axis=axis)
-    if values.shape[axis] < 2:
+    """Mean over ``axis`` and its 95% percentile bootstrap interval, seeded, so reproducible.
+
+    It is scipy.stats.bootstrap's percentile interval of the mean (the same resamples: one
+    ``rng.integers(0, n, (n_boot, n))`` draw of a default_rng(seed); the same linear quantiles;
+    tests/test_statistics.py checks the two agree to 1e-12), computed as a matrix product of
+    how often each value is drawn with the values: a curve of 20 seeds x 1000 points takes
+    milliseconds instead of half a second, without scipy's 2000 x 20 x 1000 gather. Fewer than
+    two values: the interval is the value itself."""
+    values = np.moveaxis(np.asarray(values, dtype=float), axis, 0)
+    mean = values.mean(axis=0)
+    n = values.shape[0]
+    if n < 2:
         return mean, mean, mean
-    result = stats.bootstrap((values,), np.mean, n_resamples=n_boot, axis=axis,
-                             vectorized=True, confidence_level=CONFIDENCE,
-                             method=BOOTSTRAP_METHOD, rng=np.random.default_rng(seed))
-    lo, hi = result.confidence_interval
+    draws = np.random.default_rng(seed).integers(0, n, (n_boot, n))
+    counts = (draws[:, :, None] == np.arange(n)).sum(axis=1).astype(float)  # n_boot x n
+    means = (counts @ values.reshape(n, -1) / n).reshape((n_boot,) + values.shape[1:])
+    alpha = (1 - CONFIDENCE) / 2
+    lo, hi = np.quantile(means, [alpha, 1 - alpha], axis=0)
     return mean, lo, hi

@@ -149,8 +149,10 @@ def _lookup(verdicts):
 
 
 def deciding(c: dict) -> dict:
-    """The comparison a claim's verdict turns on: its weakest (lowest interval end)."""
-    return min(c["comparisons"], key=lambda x: x["ci_low"])
+    """The comparison a claim's verdict turns on: for a better-than claim its weakest (lowest
+    interval end); for G3, a no-benefit claim that any interval above 0 refutes, its strongest."""
+    pick = max if c["claim"] == "G3" else min
+    return pick(c["comparisons"], key=lambda x: x["ci_low"])
 
 
 def markdown(name, spec, verdicts, n_seeds, figure_path, base) -> str:
@@ -162,7 +164,8 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base) -> str:
              "changed (the reading's overrides below). Verdict rule as in CLAIMS.md "
              "(predtransfer/claims.py): paired by seed, 95% bootstrap interval of the mean "
              "difference. Each cell: the verdict and the interval of the comparison it turns on "
-             "(for a claim of several comparisons, the one with the lowest interval).", "",
+             "(for a claim of several comparisons the one with the lowest interval; for G3, "
+             "which any benefit refutes, the highest).", "",
              "| reading | overrides |", "|---|---|"]
     lines += [f"| {r} | {' '.join(spec.readings[r]) or '(the paper variant)'} |"
               for r in readings]
@@ -183,7 +186,15 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base) -> str:
         lines.append("")
     robust = [k for k in cells(verdicts)
               if len({table[r][k]["verdict"] for r in readings}) == 1]
-    lines += ["## Robust and fragile", "",
+    lines += ["## How many verdicts each reading moves", "",
+              f"Of the {len(cells(verdicts))} claim cells, how many get a verdict other than "
+              f"under {readings[0]}:", "", "| reading | verdicts moved | which |", "|---|---|---|"]
+    for r in readings[1:]:
+        moved = [k for k in cells(verdicts)
+                 if table[r][k]["verdict"] != table[readings[0]][k]["verdict"]]
+        lines.append(f"| {r} | {len(moved)} | " + ", ".join(
+            f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in moved) + " |")
+    lines += ["", "## Robust and fragile", "",
               f"{len(robust)} of {len(cells(verdicts))} claim cells have one verdict under "
               "every reading: " + ", ".join(f"{k[0]} {k[2]} {SHORT[k[3]]} "
                                             f"({table[readings[0]][k]['verdict']})"

@@ -241,18 +241,8 @@ def test_the_bare_loops_of_make_bench_do_the_kernels_work(test1, train_env):
         if method == "prediction":
             ek = alg.new_env_knowledge(train_env.next_state.shape[0], 4, 10.0, p.learner)
             alg.run_task(train_env, ek, ak, p, 20000, 1)
-        bare = {f: getattr(ak, f).copy() for f in ("T_a", "delta", "r_hat")}
+        bare_rewards, bare_Q = baseline.run(test1, p, ak, steps, 2, method)
         ek = alg.new_env_knowledge(test1.next_state.shape[0], 4, 10.0, p.learner)
         rewards, _ = alg.run_task(test1, ek, ak, p, steps, 2)
-        Q, out = np.full(test1.next_state.shape, 10.0), np.zeros(steps)
-        if method == "no_transfer":
-            baseline.q_learning(test1.next_state, test1.reward, test1.terminal, test1.start, Q,
-                                steps, p.alpha, p.gamma, p.epsilon, 2, out)
-        else:
-            baseline.q_learning_prediction(
-                test1.next_state, test1.reward, test1.terminal, test1.start, test1.agent_state,
-                test1.coords, test1.dims, Q, np.zeros(test1.next_state.shape, np.int64),
-                bare["T_a"], bare["delta"], bare["r_hat"], steps, p.alpha, p.gamma, p.epsilon,
-                p.t_a, p.t_e, p.predictor_alpha, 2, out)
-        assert np.array_equal(rewards, out), method
-        assert np.array_equal(ek.Q, Q), method
+        assert np.array_equal(rewards, bare_rewards), method
+        assert np.array_equal(ek.Q, bare_Q), method

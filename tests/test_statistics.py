@@ -1,5 +1,6 @@
 """The bootstrap intervals behind every band and claim, against their known coverage."""
 import numpy as np
+import pytest
 
 from predtransfer.metrics import bootstrap_mean_ci
 
@@ -33,3 +34,18 @@ def test_intervals_over_an_axis_are_per_column_and_seeded():
     for j in range(3):  # each column as if alone (the same resampled rows)
         one = bootstrap_mean_ci(table[:, j], 500, seed=4)
         assert np.allclose(one, (mean[j], lo[j], hi[j]), rtol=1e-12)
+
+
+@pytest.mark.parametrize("shape", [(20,), (20, 300), (5, 3), (2,)])
+def test_the_bootstrap_is_scipys_percentile_bootstrap(shape):
+    """metrics.bootstrap_mean_ci computes scipy.stats.bootstrap's percentile interval of the
+    mean by a matrix product: the very same resamples and quantiles, so equal up to rounding."""
+    from scipy import stats
+    values = np.random.default_rng(3).normal(50.0, 20.0, size=shape)
+    mean, lo, hi = bootstrap_mean_ci(values, 2000, 11)
+    ref = stats.bootstrap((values,), np.mean, n_resamples=2000, axis=0, vectorized=True,
+                          confidence_level=0.95, method="percentile",
+                          rng=np.random.default_rng(11)).confidence_interval
+    assert np.allclose(lo, ref.low, rtol=1e-12, atol=1e-10)
+    assert np.allclose(hi, ref.high, rtol=1e-12, atol=1e-10)
+    assert np.allclose(mean, values.mean(axis=0), rtol=1e-15)

@@ -6,7 +6,7 @@ has been solved ``env.training_solves`` times (the paper: 10), or after run.trai
 if it has not; the test lasts run.steps actions (3600 s / 0.5 s = 7200: one simulated hour).
 
 Prediction accuracy (the paper: "only 74% accurate" during the test, undefined), of the
-prediction <s'^, r^> for the action executed, under four definitions (ACCURACY):
+prediction <s'^, r^> for the action executed, under four definitions:
 - ``prediction_accuracy`` (used): over the test steps where the knowledge transfer predicate
   held for that action, s'^ is the observed pose cell and r^ is within ``reward_tolerance`` of
   the observed reward (half the gap between the step and collision rewards);
@@ -149,10 +149,14 @@ class RobotTask:
             else:
                 s, d = s2, d2
         alg.end_task(env, ek, ak, int(p.method))
-        ratio = [tally[i + 1] / tally[i] if tally[i] else math.nan for i in (0, 2)]
-        accuracy = {"prediction_accuracy": ratio[0], "accuracy_trusted": ratio[1]}
-        for k, i in (("accuracy_trusted_pose", 4), ("accuracy_trusted_near", 5)):
-            accuracy[k] = tally[i] / tally[2] if tally[2] else math.nan
+        used, used_right, trusted, right, pose, near = (int(n) for n in tally)
+
+        def share(k, n):
+            return k / n if n else math.nan
+        accuracy = {"prediction_accuracy": share(used_right, used),
+                    "accuracy_trusted": share(right, trusted),
+                    "accuracy_trusted_pose": share(pose, trusted),
+                    "accuracy_trusted_near": share(near, trusted)}
         return rewards, counters, solves, accuracy
 
     def _near(self, s_a, s_b) -> bool:
