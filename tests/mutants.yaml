@@ -241,7 +241,7 @@
   file: predtransfer/methods.py
   find: "    if terminal[s2]:\n        target = r"
   replace: "    if False:\n        target = r"
-  tests: [tests/test_reference.py, -k, "shared_features-q"]
+  tests: [tests/test_reference.py, -k, "shared_features_absorbing_goal-q"]
 - id: abstract-policy-probability-inverted
   file: predtransfer/methods.py
   find: "if np.random.random() >= (tau - t) / tau:"
@@ -293,8 +293,8 @@
   tests: [tests/test_robot.py, -k, absorbing]
 - id: robot-accuracy-ignores-reward
   file: predtransfer/domains/robot.py
-  find: "right += s_hat == s_seen and abs(r_hat - r) <= self.tolerance"
-  replace: "right += s_hat == s_seen"
+  find: "right = pose and abs(r_hat - r) <= self.tolerance"
+  replace: "right = pose"
   tests: [tests/test_robot.py, -k, accuracy]
 - id: ranges-from-the-centre
   file: predtransfer/envs/robot.py
@@ -330,7 +330,7 @@
   tests: [tests/test_grid.py]
 - id: fig6-trains-with-the-oracle
   file: predtransfer/experiment.py
-  find: "p_train = p._replace(oracle=False, error_rate=0.0) if p.oracle else p"
+  find: "p_train = (alg.Params(**shaping_params(p._replace(oracle=False)._asdict())) if p.oracle\n               else p)"
   replace: "p_train = p"
   tests: [tests/test_pipeline.py, -k, fig6_agents]
 - id: thinned-curve-loses-its-minimum
@@ -338,3 +338,20 @@
   find: '            [m["step_of_minimum"]]]'
   replace: "            []]"
   tests: [tests/test_pipeline.py, -k, thinned]
+
+# ------------------------------------------------------------ the map generator, the bootstrap
+- id: generator-ignores-lava-free
+  file: predtransfer/maps/generate.py
+  find: "if spec.lava_free and not nx.has_path(_graph(cells, True), start, goal):"
+  replace: "if False:"
+  tests: [tests/test_generate.py]
+- id: generator-goal-unchecked
+  file: predtransfer/maps/generate.py
+  find: "if not nx.has_path(_graph(cells, False), start, goal):"
+  replace: "if False:"
+  tests: [tests/test_generate.py]
+- id: bootstrap-quantiles-too-narrow
+  file: predtransfer/metrics.py
+  find: "lo, hi = np.quantile(means, [alpha, 1 - alpha], axis=0)"
+  replace: "lo, hi = np.quantile(means, [2 * alpha, 1 - 2 * alpha], axis=0)"
+  tests: [tests/test_statistics.py]

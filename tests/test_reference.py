@@ -32,6 +32,10 @@ TEST = """\
 """
 TRAIN_STEPS, TEST_STEPS = 6000, 20000
 
+# Fig. 6's random predictions as conf/method/default.yaml sets them (a prediction condition's
+# Params hold neutral values there: it never reads them)
+NOISE = {"oracle": True, "error_low": -1, "error_high": 1, "error_r_low": -1.0,
+         "error_r_high": 0.0}
 CASES = {
     "no_transfer": ("no_transfer", {}),
     "no_transfer_first_ties": ("no_transfer", {"random_ties": False}),
@@ -43,13 +47,13 @@ CASES = {
     "prediction_authors_code": ("prediction", {"predicate": AUTHORS_CODE}),
     "prediction_sample_mean": ("prediction", {"sample_mean": True}),
     "prediction_t_a_50": ("prediction", {"t_a": 50}),
-    "noisy_prediction": ("prediction", {"oracle": True, "error_rate": 0.1}),
-    "noisy_prediction_authors_box": ("prediction", {"oracle": True, "error_rate": 0.1,
-                                                    "error_low": -1, "error_high": 0}),
+    "noisy_prediction": ("prediction", {**NOISE, "error_rate": 0.1}),
+    "noisy_prediction_authors_box": ("prediction", {**NOISE, "error_rate": 0.1,
+                                                    "error_high": 0, "error_r_low": -0.1}),
     # the model-based options (Q-learning ignores them: its cases are the plain ones again)
     "prediction_latest_model": ("prediction", {"model_latest": True}),
     "prediction_backup_only": ("prediction", {"predicted_sweep": False}),
-    "noisy_prediction_latest_backup": ("prediction", {"oracle": True, "error_rate": 0.1,
+    "noisy_prediction_latest_backup": ("prediction", {**NOISE, "error_rate": 0.1,
                                                       "model_latest": True,
                                                       "predicted_sweep": False}),
     "prediction_probability_weight": ("prediction", {"ps_weight": 0}),
