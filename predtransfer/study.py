@@ -103,12 +103,18 @@ def run(name: str, overrides=()) -> dict:
         (out_dir / "verdicts.json").write_text(json.dumps(verdicts, indent=1))
         n_seeds = int(cfgs[next(iter(cfgs))].run.seeds)
         draw_matrix(verdicts, spec, out_dir / "verdicts", n_seeds)
-        report = Path(root).parent / f"{name.upper()}.md"
+        report = report_path(root, name)
         report.write_text(markdown(name, spec, verdicts, n_seeds, out_dir / "verdicts.png",
                                    report.parent))
         write_index(root)
     print(f"[{name}] -> {report}, {out_dir / 'verdicts.png'}")
     return verdicts
+
+
+def report_path(root, name: str) -> Path:
+    """Where a study's Markdown report goes: beside <root>, named after the study in capitals
+    (results/READINGS.md for the readings study under results/experiments)."""
+    return Path(root).parent / f"{name.upper()}.md"
 
 
 def write_index(root) -> None:

@@ -37,7 +37,8 @@ def test_a_study_runs_each_reading_and_shares_the_runs_it_does_not_change(studie
     # the literal reading changes only the 2 x 2 prediction runs
     runs = list((root / "tiny" / "runs" / "fig3").glob("*.sha256"))
     assert len(runs) == 2 * 7 * 2 + 2 * 2
-    report = (studies / "out" / "TINY.md").read_text()
+    assert study.report_path(root, "tiny").parent == studies / "out"  # beside the root
+    report = study.report_path(root, "tiny").read_text()
     assert "Does the predicate reading move G1?" in report and "| literal |" in report
     assert (root / "tiny" / "verdicts.png").is_file() and (root / "tiny" / "verdicts.pdf").is_file()
     assert json.loads((root / "tiny" / "verdicts.json").read_text()).keys() == {"paper", "literal"}
