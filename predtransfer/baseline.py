@@ -9,44 +9,8 @@ give the very rewards the general kernel gives (tested), so the speed ratio comp
 import numpy as np
 from numba import njit
 
-
-@njit(cache=True, inline="always")
-def _greedy(Q, s):
-    n_actions = Q.shape[1]
-    best = Q[s, 0]
-    n_ties = 1
-    for a in range(1, n_actions):
-        q = Q[s, a]
-        if q > best:
-            best = q
-            n_ties = 1
-        elif q == best:
-            n_ties += 1
-    k = 0 if n_ties == 1 else int(np.random.random() * n_ties)
-    for a in range(n_actions):
-        if Q[s, a] == best:
-            if k == 0:
-                return a
-            k -= 1
-    return n_actions - 1
-
-
-@njit(cache=True, inline="always")
-def _value(Q, terminal, s):
-    if terminal[s]:
-        return 0.0
-    best = Q[s, 0]
-    for a in range(1, Q.shape[1]):
-        if Q[s, a] > best:
-            best = Q[s, a]
-    return best
-
-
-@njit(cache=True, inline="always")
-def _act(Q, s, epsilon):
-    if epsilon > 0.0 and np.random.random() < epsilon:
-        return int(np.random.random() * Q.shape[1])
-    return _greedy(Q, s)
+# the kernels' own array-level parts (no structs, no counters): the same draws, the same ties
+from .learners.q_learning import epsilon_greedy, q_update
 
 
 @njit(cache=True)
@@ -56,10 +20,10 @@ def q_learning(next_state, reward, terminal, start, Q, n_steps, alpha, gamma, ep
     np.random.seed(seed)
     s = start
     for t in range(n_steps):
-        a = _act(Q, s, epsilon)
+        a = epsilon_greedy(Q, s, epsilon, True)
         s2 = next_state[s, a]
         r = reward[s, a]
-        Q[s, a] += alpha * (r + gamma * _value(Q, terminal, s2) - Q[s, a])
+        q_update(Q, terminal, s, a, s2, r, alpha, gamma)
         rewards[t] = r
         s = start if terminal[s2] else s2
 
@@ -82,11 +46,11 @@ def q_learning_prediction(next_state, reward, terminal, start, agent_state, coor
                 y = min(max(coords[s, 0] + int(np.rint(delta[i, 0])), 0), height - 1)
                 x = min(max(coords[s, 1] + int(np.rint(delta[i, 1])), 0), width - 1)
                 s_hat = y * width + x
-                Q[s, a] += alpha * (r_hat[i] + gamma * _value(Q, terminal, s_hat) - Q[s, a])
-        a = _act(Q, s, epsilon)
+                q_update(Q, terminal, s, a, s_hat, r_hat[i], alpha, gamma)
+        a = epsilon_greedy(Q, s, epsilon, True)
         s2 = next_state[s, a]
         r = reward[s, a]
-        Q[s, a] += alpha * (r + gamma * _value(Q, terminal, s2) - Q[s, a])
+        q_update(Q, terminal, s, a, s2, r, alpha, gamma)
         T_e[s, a] += 1
         i = d * n_actions + a
         T_a[i] += 1
