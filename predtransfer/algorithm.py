@@ -38,6 +38,7 @@ from .learners.q_learning import epsilon_greedy, q_update
 from .methods import (ABSTRACT_POLICY, PREDICTION, SHARED_FEATURES, abstract_policy_action,
                       abstract_policy_learn, knowledge_transfer_predicate,
                       shared_features_initialise, shared_features_train)
+from .envs.tabular import EVENT_END, EVENT_GOAL, EVENT_TRUNCATED
 from .jit import State, StateType, define_state, inline_kernel, kernel
 
 Q_LEARNING, MODEL_BASED = 0, 1
@@ -46,9 +47,11 @@ LEARNERS = {"q_learning": Q_LEARNING, "model_based": MODEL_BASED}
 # Fig. 6's noisy perfect predictor, or the feed-forward network (Section III-C).
 PREDICT_TABLE, PREDICT_ORACLE, PREDICT_MLP = 0, 1, 2
 
-# Counters of Algorithm 1's work, summed over a task (the invariants of Section II).
+# Counters of Algorithm 1's work, summed over a task (the invariants of Section II), and how
+# many predictions named the real next state (of a TabularEnv: its next_state table).
 ENV_UPDATES, PREDICATE_EVALS, PREDICTIONS, BACKUPS, STEPS, AGENT_TRAINING = range(6)
-N_COUNTERS = 6
+PREDICTIONS_RIGHT = 6
+N_COUNTERS = 7
 
 
 @structref.register
@@ -160,6 +163,8 @@ def choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters):
                                             ek.T_e[s, a], ek.visits[s], t, p.t_a, p.t_e):
                 s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
                 counters[PREDICTIONS] += 1
+                if s_hat == env.next_state[s, a]:
+                    counters[PREDICTIONS_RIGHT] += 1
                 update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)
     elif method == SHARED_FEATURES:
         if ek.visits[s] < p.sf_visits:
@@ -220,18 +225,31 @@ def task_kernel(learner, method, predictor):
     """
 
     @kernel
-    def run_task_kernel(env, ek, ak, p, n_steps, seed, rewards, counters):
+    def run_task_kernel(env, ek, ak, p, n_steps, seed, rewards, counters, events):
         np.random.seed(seed)
         s = env.start
+        k = 0  # steps into the episode (an episodic task ends one at env.time_limit)
         for t in range(n_steps):
             d = env.agent_state[s]
             a = choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters)
             s2 = env.next_state[s, a]
             r = env.reward[s, a]
+            k += 1
+            episodic = env.time_limit > 0
+            if episodic and env.events[s, a] & EVENT_GOAL:
+                r = r - env.success_decay * (k / env.time_limit)  # MiniGrid's own expression
             learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2,
                   env.agent_state[s2], r, counters)
             rewards[t] = r
-            s = env.start if env.terminal[s2] else s2
+            truncated = k == env.time_limit  # never when time_limit is 0
+            if episodic and events.shape[0] > 0:
+                events[t] = env.events[s, a] | (EVENT_END if env.terminal[s2] or truncated
+                                                else 0) | (EVENT_TRUNCATED if truncated else 0)
+            if env.terminal[s2] or truncated:
+                s = env.start
+                k = 0
+            else:
+                s = s2
         end_task(env, ek, ak, method)
 
     return run_task_kernel
@@ -322,8 +340,10 @@ def kernel_predictor(p) -> int:
     return PREDICT_ORACLE if p.oracle else int(p.predictor_kind)
 
 
-def run_task(env, ek, ak, p, n_steps, seed):
-    """Run one task; returns (rewards per step, counters). Validates what the kernel trusts."""
+def run_task(env, ek, ak, p, n_steps, seed, with_events=False):
+    """Run one task; returns (rewards per step, counters), and with ``with_events`` the
+    per-step flags of an episodic task (envs/tabular.py EVENT_*) after them. Validates what
+    the kernel trusts."""
     if n_steps < 0:
         raise ValueError(f"n_steps must be >= 0, got {n_steps}")
     if not 0 <= seed < 2 ** 32:
@@ -332,6 +352,7 @@ def run_task(env, ek, ak, p, n_steps, seed):
         raise ValueError("environment-centric knowledge does not match the environment")
     rewards = np.zeros(n_steps)
     counters = np.zeros(N_COUNTERS, np.int64)
+    events = np.zeros(n_steps if with_events else 0, np.int8)
     kernel = task_kernel(int(p.learner), int(p.method), kernel_predictor(p))
-    kernel(env, ek, ak, p, np.int64(n_steps), np.int64(seed), rewards, counters)
-    return rewards, counters
+    kernel(env, ek, ak, p, np.int64(n_steps), np.int64(seed), rewards, counters, events)
+    return (rewards, counters, events) if with_events else (rewards, counters)

@@ -1,4 +1,4 @@
-"""``make bench``: the speed and memory figures of the grid study, the robot and the network, written to results/bench.json
+"""``make bench``: the speed and memory figures of the grid study, MiniGrid, the robot and the network, written to results/bench.json
 and results/BENCH.md. ``--skip-scaling`` leaves out the joblib scaling (one figure sweep run
 with 1 and then 2 jobs, about 35 s), as ``make figures`` does.
 
@@ -30,6 +30,8 @@ TARGETS = {
     "robot_real_time_factor": 1000,
     "kernel_to_bare_loop_no_transfer": 0.6,
     "kernel_to_bare_loop_prediction": 0.6,
+    "minigrid_q_learning_no_transfer_steps_per_s": 10e6,
+    "minigrid_speedup_over_gymnasium": 1000,
 }
 
 
@@ -223,6 +225,63 @@ def against_bare_loops(train_env, steps: int = 4_000_000, repeats: int = 3) -> d
     return out
 
 
+def minigrid(steps: int = 4_000_000, gym_steps: int = 20_000, repeats: int = 3) -> dict:
+    """P1's test layout (DistShift2) compiled, under Q-learning without transfer and with
+    prediction (trained in DistShift1), against the same Q-learning agent stepping
+    ``gymnasium.make(id)`` itself (its pose read back into the same state index)."""
+    from .envs import minigrid as mg
+    cfg, _ = _params(["env=minigrid"])
+    e = cfg.env
+    tables = {key: mg.compile_layout(mg.load_layout(e[f"{key}_id"], e[f"{key}_seed"]),
+                                     e.rewards_kind, dict(e.rewards), e.reading, e.frame)
+              for key in ("train", "test")}
+    env = tables["test"]
+    out = {}
+    for method in ("no_transfer", "prediction"):
+        p = alg.Params(**_cond("q_learning", method)["params"])
+        ak = alg.new_agent_knowledge(env.pair.size, len(env.dims), 10.0)
+        if method == "prediction":
+            ek = alg.new_env_knowledge(tables["train"].next_state.shape[0], mg.N_ACTIONS, 10.0,
+                                       p.learner)
+            alg.run_task(tables["train"], ek, ak, p, 100_000, 1)
+        best = np.inf
+        for _ in range(repeats + 1):  # the first round compiles
+            ek = alg.new_env_knowledge(env.next_state.shape[0], mg.N_ACTIONS, 10.0, p.learner)
+            run_ak = alg.AgentKnowledge(**{f: getattr(ak, f).copy()
+                                           for f in alg.AgentKnowledge.FIELDS})
+            t = time.perf_counter()
+            alg.run_task(env, ek, run_ak, p, steps, 1, with_events=True)
+            best = min(best, time.perf_counter() - t)
+        out[f"minigrid_q_learning_{method}_steps_per_s"] = steps / best
+    p = alg.Params(**_cond("q_learning", "no_transfer")["params"])
+    g = mg.make_gym(e.test_id, e.rewards_kind, dict(e.rewards))
+    dims = env.dims
+    Q = np.full(env.next_state.shape, 10.0)
+    rng = np.random.default_rng(1)
+
+    def index(ended):
+        u = g.unwrapped
+        return mg.state_index(dims, ended, int(u.agent_pos[1]), int(u.agent_pos[0]),
+                              int(u.agent_dir))
+    g.reset(seed=int(e.test_seed))
+    s = index(0)
+    t = time.perf_counter()
+    for _ in range(gym_steps):
+        a = int(rng.integers(3)) if rng.random() < p.epsilon else int(np.argmax(Q[s]))
+        _, r, terminated, truncated, _ = g.step(a)
+        s2 = index(int(terminated))
+        target = r if terminated else r + p.gamma * Q[s2].max()
+        Q[s, a] += p.alpha * (target - Q[s, a])
+        if terminated or truncated:
+            g.reset(seed=int(e.test_seed))
+            s2 = index(0)
+        s = s2
+    out["minigrid_gymnasium_loop_steps_per_s"] = gym_steps / (time.perf_counter() - t)
+    out["minigrid_speedup_over_gymnasium"] = (out["minigrid_q_learning_no_transfer_steps_per_s"]
+                                              / out["minigrid_gymnasium_loop_steps_per_s"])
+    return out
+
+
 def write_markdown(out: dict, path: Path) -> None:
     lines = ["# make bench", "", "Measured by `make bench` on this machine "
              f"({os.cpu_count()} cores); targets from the issues.", "",
@@ -272,6 +331,7 @@ def main() -> None:
 
     out.update(against_bare_loops(train_env))
 
+    out.update(minigrid())
     out.update(robot())
     out.update(network())
     out.update(one_run_memory())

@@ -21,10 +21,14 @@ from .errors import InputError
 from .learners.model_based import WEIGHT_COUNT, WEIGHT_PROBABILITY
 from .methods import METHODS, PREDICATES
 from .metrics import curve_metrics
+from .seeding import phase_seeds  # noqa: F401 (part of this module's face)
 
-# Methods a figure may name: the four of the paper, plus Fig. 6's perfect-but-noisy predictor.
+# Methods a figure may name: the four of the paper, Fig. 6's perfect-but-noisy predictor, and
+# prediction learned from scratch in the test task (no training task: how much of prediction's
+# gain is transfer rather than the predictor's generalisation within the task).
 FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "prediction",
-                  "noisy_prediction")
+                  "noisy_prediction", "prediction_scratch")
+PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch")
 PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
 PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
 MODELS = ("counts", "latest")
@@ -105,10 +109,7 @@ def validate(cfg) -> None:
     for learner in fig.learners:
         _need(learner in alg.LEARNERS, "figure.learners",
               f"unknown learner {learner!r} (known: {', '.join(alg.LEARNERS)})")
-    domain = domains.family(cfg.env.family)
-    _need(domain is not None, "env.family", f"unknown environment family {cfg.env.family!r} "
-          f"(known: {', '.join(domains.FAMILIES)})")
-    domain.validate(cfg)
+    domains.load(cfg.env).validate(cfg)
 
 
 # ------------------------------------------------------------------------------ conditions
@@ -142,7 +143,7 @@ def _method_variants(cfg, method, learner):
     if method == "noisy_prediction":
         return [(error_rate_label(p), {"oracle": True, "error_rate": float(p)})
                 for p in me.noisy_prediction.error_rates]
-    if method == "prediction":  # a figure may compare readings of the predicate
+    if method in ("prediction", "prediction_scratch"):  # a figure may compare predicates
         return [(name, {"predicate": PREDICATES[name]})
                 for name in cfg.figure.predicates or [me.prediction.predicate]]
     return [("", {})]
@@ -180,7 +181,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
     lr, mb, me = cfg.learner, cfg.learner.model_based, cfg.method
     model = learner == "model_based"
     epsilon = mb.epsilon if model else lr.epsilon
-    if method in ("prediction", "noisy_prediction") and me.prediction.epsilon is not None:
+    if method in PREDICTION_METHODS and me.prediction.epsilon is not None:
         epsilon = me.prediction.epsilon  # the prediction agent's own (authors' code: greedy)
     params = dict(
         learner=alg.LEARNERS[learner],
@@ -191,7 +192,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         ps_weight=PRIORITY_WEIGHTS[mb.priority_weight],
         model_latest=mb.model == "latest",
         predicted_sweep=me.prediction.predicted_update == "sweep",
-        method=METHODS["prediction" if method == "noisy_prediction" else method],
+        method=METHODS["prediction" if method in PREDICTION_METHODS else method],
         predicate=PREDICATES[me.prediction.predicate],
         t_a=int(me.prediction.t_a), t_e=int(me.prediction.t_e[learner]),
         predictor_alpha=float(me.prediction.predictor_alpha),
@@ -210,46 +211,38 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
     q_init = float(overrides.pop("q_init", lr.q_init))
     params.update(overrides)
     params = shaping_params(params)
+    domain = domains.load(cfg.env)
+    train_name, test_name = domain.task_names(cfg.env)
     cond = {
         "figure": cfg.figure.name,
         "env_family": cfg.env.family,
-        # the training and test environments' files (the network has none: its name)
-        "train_map": str(cfg.env.get("train_map", "")),
-        "test_map": str(cfg.env.get("test_map", cfg.env.family)),
+        "env_domain": str(cfg.env.domain),  # the module that runs it (code: not hashed)
+        # the training and test environments' names: their files, or what names them
+        "train_map": train_name, "test_map": test_name,
         # the rest of the env config (rewards, the robot's spec...), as plain data
         "env": {k: v for k, v in OmegaConf.to_container(cfg.env, resolve=True).items()
-                if k not in ("family", "train_map", "test_map")},
+                if k not in ("family", "domain", "train_map", "test_map")},
         "method": method, "learner": learner, "variant": variant,
         "config_variant": cfg.variant.name,
         "params": params, "q_init": q_init, "sf_q_init": float(me.shared_features.q_init),
         "max_successors": int(mb.max_successors), "max_predecessors": int(mb.max_predecessors),
         "mlp": {k: int(me.prediction.mlp[k]) for k in ("hidden", "history")},
-        "train_steps": int(cfg.run.train_steps), "steps": int(cfg.run.steps),
+        "train_steps": 0 if method == "prediction_scratch" else int(cfg.run.train_steps),
+        "steps": int(cfg.run.steps),
         "root_seed": int(cfg.run.root_seed), "n_seeds": int(cfg.run.seeds),
         "curve_points": int(cfg.run.curve_points),
     }
     # The hash covers everything that shapes a run's numbers, including the maps' contents,
     # so a changed value or an edited map never reuses stale results.
-    hashed = {k: v for k, v in cond.items() if k not in ("n_seeds",)}
+    hashed = {k: v for k, v in cond.items() if k not in ("n_seeds", "env_domain")}
     hashed["results_version"] = RESULTS_VERSION
-    hashed["env_texts"] = domains.family(cond["env_family"]).env_texts(cond)
+    hashed["env_texts"] = domain.env_texts(cond)
     cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]
     return cond
 
 
 def run_id(cond: dict, seed: int) -> str:
     return f"{cond['config_hash']}-s{seed:03d}"
-
-
-def phase_seeds(root_seed: int, seed: int) -> tuple:
-    """Kernel seeds of the training and test tasks of run ``seed``, spawned from the root.
-
-    Seed index i gets the same streams in every condition (common random numbers), so methods
-    can be compared seed by seed.
-    """
-    child = np.random.SeedSequence(root_seed, spawn_key=(seed,))
-    train, test = child.spawn(2)
-    return int(train.generate_state(1)[0]), int(test.generate_state(1)[0])
 
 
 # ----------------------------------------------------------------------------------- a run
@@ -262,7 +255,7 @@ def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
     protocol of one trained agent meeting each test map. Loading gives the very arrays training
     would (tested).
     """
-    domain = domains.family(cond["env_family"])
+    domain = domains.of(cond)
     keyed = {k: cond[k] for k in ("env_family", "env", "q_init", "sf_q_init", "max_successors",
                                   "max_predecessors", "mlp", "train_steps")}
     keyed.update(params=p_train._asdict(), train_seed=train_seed, version=RESULTS_VERSION,
@@ -321,7 +314,7 @@ def run_one(cond: dict, seed: int, cache_dir=None):
     p_train = (alg.Params(**shaping_params(p._replace(oracle=False)._asdict())) if p.oracle
                else p)
     ak, info = trained_agent(cond, p_train, train_seed, cache_dir)
-    rewards, counters, extra = domains.family(cond["env_family"]).test(cond, ak, p, test_seed)
+    rewards, counters, extra = domains.of(cond).test(cond, ak, p, test_seed)
     summary = {
         "env": cond["test_map"], "seed": seed,
         "updates_per_step": counters[alg.ENV_UPDATES] / max(counters[alg.STEPS], 1),

@@ -36,8 +36,10 @@ class State(structref.StructRefProxy):
     """
 
     FIELDS: tuple = ()
+    DEFAULTS: dict = {}  # values of the fields a caller may leave out
 
     def __new__(cls, **fields):
+        fields = {**cls.DEFAULTS, **fields}
         if set(fields) != set(cls.FIELDS):
             raise TypeError(f"{cls.__name__} takes exactly the fields {cls.FIELDS}")
         self = structref.StructRefProxy.__new__(cls, *(fields[f] for f in cls.FIELDS))

@@ -26,6 +26,7 @@ METHOD_STYLE = {
     "shared_features": ("transfer by shared features", "tab:orange"),
     "abstract_policy": ("transfer by abstract policy", "tab:green"),
     "prediction": ("transfer by prediction", "tab:blue"),
+    "prediction_scratch": ("prediction learned in the test task only", "tab:cyan"),
 }
 LEARNER_NAMES = {"q_learning": "Q-learning", "model_based": "model-based (prioritized sweeping)"}
 # The paper's Fig. 2 colours: blue walls, red lava, green goal; open space white.
@@ -167,6 +168,9 @@ def figure_title(config) -> str:
     if family == "network":
         net = env["network"]
         where = f"{net['nodes']} nodes, degree {net['degree']}, network seed {net['seed']}"
+    elif family == "minigrid":
+        where = (f"test layout {env['test_id']} seed {env['test_seed']} (trained in "
+                 f"{env['train_id']} seed {env['train_seed']})")
     else:
         what = "enclosure" if family == "robot" else "map"
         where = (f"test {what} {Path(str(env['test_map'])).name} (trained in "

@@ -22,7 +22,9 @@ import math
 import numpy as np
 
 from .algorithm import (AGENT_TRAINING, BACKUPS, ENV_UPDATES, MODEL_BASED, N_COUNTERS,
-                        PREDICATE_EVALS, PREDICTIONS, STEPS, new_env_knowledge)
+                        PREDICATE_EVALS, PREDICTIONS, PREDICTIONS_RIGHT, STEPS,
+                        new_env_knowledge)
+from .envs.tabular import EVENT_GOAL
 from .learners.model_based import WEIGHT_PROBABILITY, queue_pop, queue_raise
 from .methods import (ABSTRACT_POLICY, AUTHORS_CODE, AUTHORS_CODE_QUIET_STEPS, LITERAL, NOVEL,
                       PREDICTION, SHARED_FEATURES)
@@ -41,17 +43,29 @@ class ReferenceAgent:
 
     # ------------------------------------------------------------------ one task
     def run_task(self, env, n_steps, seed):
-        """Learn one task from fresh environment-centric knowledge; returns the rewards."""
+        """Learn one task from fresh environment-centric knowledge; returns the rewards.
+
+        An episodic task (time_limit > 0, MiniGrid) ends an episode at a terminal state or
+        after time_limit steps, and pays a success (EVENT_GOAL) its reward less
+        success_decay x (steps into the episode / time_limit)."""
         self._start_task(env, seed)
         rewards = []
         s = self.start
+        limit, decay = int(env.time_limit), float(env.success_decay)
+        k = 0  # steps into the episode
         for t in range(n_steps):
             d = self.agent_state[s]
             a = self.choose(s, d, t)
             s2, r = self.next_state[s][a], self.reward[s][a]
+            k += 1
+            if limit and int(env.events[s, a]) & EVENT_GOAL:
+                r = r - decay * (k / limit)
             self.learn(s, d, a, s2, r)
             rewards.append(r)
-            s = self.start if self.terminal[s2] else s2
+            if self.terminal[s2] or (limit and k >= limit):
+                s, k = self.start, 0
+            else:
+                s = s2
         if self.p.method == ABSTRACT_POLICY:
             self._remember_greedy_actions()
         return rewards
@@ -63,6 +77,8 @@ class ReferenceAgent:
         self.agent_state, self.terminal = env.agent_state.tolist(), env.terminal.tolist()
         self.coords, self.dims = env.coords.tolist(), env.dims.tolist()
         self.wrap, self.pair = env.wrap.tolist(), env.pair.tolist()
+        # egocentric prediction: (x, y, heading) variables and each heading's forward vector
+        self.ego, self.headings = env.ego.tolist(), env.headings.tolist()
         self.start = int(env.start)
         n_states, self.n_actions = env.next_state.shape
         # environment-centric knowledge, cleared at each task change
@@ -86,6 +102,7 @@ class ReferenceAgent:
                 if self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], self.visits[s], t):
                     s_hat, r_hat = self.predict(s, d, a)
                     self.counters[PREDICTIONS] += 1
+                    self.counters[PREDICTIONS_RIGHT] += s_hat == self.next_state[s][a]
                     self.update(s, a, s_hat, r_hat, real=False)
         elif p.method == SHARED_FEATURES:
             if self.visits[s] < p.sf_visits:  # a novel state starts from the agent's values
@@ -121,7 +138,20 @@ class ReferenceAgent:
                 return self.state_moved(s, change), r
             return self.next_state[s][a], self.reward[s][a]
         i = self.pair[d][a]
-        return self.state_moved(s, [round(x) for x in self.delta[i]]), self.r_hat[i]
+        change = [round(x) for x in self.delta[i]]
+        if self.ego:  # the (forward, sideways) move turned into the map's (dx, dy)
+            xv, yv, hv = self.ego
+            forward, right = self.frame(s)
+            along, side = change[xv], change[yv]
+            change[xv] = along * forward[0] + side * right[0]
+            change[yv] = along * forward[1] + side * right[1]
+        return self.state_moved(s, change), self.r_hat[i]
+
+    def frame(self, s):
+        """The agent's forward and right-hand unit vectors in s (the map's y grows down, so
+        right of (fx, fy) is (-fy, fx))."""
+        fx, fy = self.headings[self.coords[s][self.ego[2]]]
+        return (fx, fy), (-fy, fx)
 
     def state_moved(self, s, change):
         """The state whose variables are s's plus ``change``, clipped to the space (or wrapped
@@ -168,10 +198,19 @@ class ReferenceAgent:
         i = self.pair[d][a]
         self.T_a[i] += 1
         rate = 1.0 / self.T_a[i] if self.p.sample_mean else self.p.predictor_alpha
+        changes = []
         for j, n in enumerate(self.dims):
             change = self.coords[s2][j] - self.coords[s][j]
             if self.wrap[j]:  # the shorter way round
                 change = (change + n // 2) % n - n // 2
+            changes.append(change)
+        if self.ego:  # the map's (dx, dy) as the agent's (forward, sideways) move
+            xv, yv, _ = self.ego
+            forward, right = self.frame(s)
+            move = (changes[xv], changes[yv])
+            changes[xv] = move[0] * forward[0] + move[1] * forward[1]
+            changes[yv] = move[0] * right[0] + move[1] * right[1]
+        for j, change in enumerate(changes):
             self.delta[i][j] += rate * (change - self.delta[i][j])
         self.r_hat[i] += rate * (r - self.r_hat[i])
 

@@ -31,18 +31,27 @@ REDUCED = {
     "grid": ["run.steps=50000"],
     "robot": ["run.steps=1800"],        # 15 simulated minutes
     "network": ["run.steps=100000"],
+    "minigrid": ["run.steps=50000"],
 }
 CURVE_FIGURES = ("fig3", "fig4", "fig5", "fig6", "fig8", "fig9", "predicate")
-FAMILY = {"fig8": "robot", "fig9": "network"}
 # The checked cases: every curve figure, and the grid figures again under the authors' code's
 # variant (as `make figures` runs them for the claims' second verdicts). Name -> (figure,
 # overrides); each case's reference is results/reference/<name>.json.
 AUTHORS_CODE = "authors_code"
+# MiniGrid's P1 (DistShift1 -> DistShift2, experiments/minigrid.yaml) under the study's
+# settings, the five methods of that study.
+MINIGRID_P1 = ("env=minigrid", "env.train_id=MiniGrid-DistShift1-v0", "env.train_seed=0",
+               "env.test_id=MiniGrid-DistShift2-v0", "env.test_seed=0", "run.train_steps=100000",
+               "figure.methods=[no_transfer,shared_features,abstract_policy,prediction,"
+               "prediction_scratch]", "figure.name=minigrid_P1")
 CASES = {**{f: (f, ()) for f in CURVE_FIGURES},
          **{f"{f}_{AUTHORS_CODE}": (f, (f"variant={AUTHORS_CODE}",))
-            for f in ("fig3", "fig4", "fig5", "fig6")}}
+            for f in ("fig3", "fig4", "fig5", "fig6")},
+         "minigrid_P1": ("transfer", MINIGRID_P1)}
+FAMILY = {"fig8": "robot", "fig9": "network", "minigrid_P1": "minigrid"}
 METRICS = ("cost_of_learning", "step_of_minimum", "convergence_step", "asymptotic_slope",
-           "final_cumulative_reward", "prediction_accuracy", "gap_to_optimal")
+           "final_cumulative_reward", "prediction_accuracy", "gap_to_optimal", "lava_deaths",
+           "episodes_to_first_success")
 REFERENCE_POINTS = 200
 TOLERANCE_SE = 3.0
 FLOOR_REL = 1e-9
@@ -51,19 +60,18 @@ BOOTSTRAP_SEED = 7
 
 def overrides(case: str, extra=()) -> list:
     figure, base = CASES[case]
-    return [f"figure={figure}", *REDUCED["common"], *REDUCED[FAMILY.get(figure, "grid")],
-            *base, *extra]
+    family = FAMILY.get(case, FAMILY.get(figure, "grid"))
+    return [f"figure={figure}", *REDUCED["common"], *REDUCED[family], *base, *extra]
 
 
 def run(case: str, results_dir, extra=()) -> dict:
     """Run a case at the reduced size into results_dir; returns its reference record."""
     from . import experiment, runner
     from .config import compose
-    figure = CASES[case][0]
     cfg = compose(overrides(case, [*extra, f"run.results_dir={results_dir}"]))
     experiment.validate(cfg)
     runner.run_figure(cfg)
-    record = summarise(store.runs_dir(results_dir, figure), int(cfg.run.steps))
+    record = summarise(store.runs_dir(results_dir, cfg.figure.name), int(cfg.run.steps))
     record.update(case=case, overrides=overrides(case, extra),
                   command=f"python -m predtransfer {' '.join(overrides(case, extra))}",
                   git_commit=store.git_commit())

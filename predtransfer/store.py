@@ -38,6 +38,10 @@ SUMMARY_COLUMNS = CONDITION_COLUMNS + [
     # network (Section III-C): expected reward per transmission of the final greedy policy and
     # of the optimal one (value iteration), and the gap between them
     "greedy_reward_per_step", "optimal_reward_per_step", "gap_to_optimal",
+    # episodic tasks (MiniGrid, domains/minigrid.py): steps into lava (all, and before the
+    # first success), episodes, successes, the episode of the first success, training successes
+    "lava_deaths", "lava_deaths_before_success", "episodes", "successes",
+    "episodes_to_first_success", "train_successes",
     "wall_seconds", "config_hash", "git_commit", "run_id"]
 
 

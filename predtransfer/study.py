@@ -28,6 +28,7 @@ from . import claims, store
 from .errors import InputError
 
 EXPERIMENTS_DIR = store.CHECKOUT / "experiments"
+KINDS = ("readings", "pairs")  # pairs: predtransfer/pairs.py
 DEFAULT_ROOT = "work/experiments"
 SHORT = {"q_learning": "Q", "model_based": "MB"}
 MARK = {claims.REPRODUCED: "yes", claims.NOT_REPRODUCED: "NO", claims.INCONCLUSIVE: "?"}
@@ -46,9 +47,13 @@ def load(name: str):
         spec = OmegaConf.load(path)
     except Exception as e:  # YAML syntax
         raise InputError(str(path), f"not a valid study file ({str(e).splitlines()[0]})") from None
-    for key in ("question", "figures", "overrides", "readings"):
-        if key not in spec:
-            raise InputError(str(path), f"missing key {key!r}")
+    kind = spec.get("kind", "readings")
+    if kind not in KINDS:
+        raise InputError(str(path), f"unknown kind {kind!r} (known: {', '.join(KINDS)})")
+    if kind == "readings":
+        for key in ("question", "figures", "overrides", "readings"):
+            if key not in spec:
+                raise InputError(str(path), f"missing key {key!r}")
     return spec
 
 
@@ -89,6 +94,9 @@ def run(name: str, overrides=()) -> dict:
     spec = load(name)
     root, extra = _split_root(list(overrides))
     store.check_results_dir(root, "run.results_dir")
+    if spec.get("kind", "readings") == "pairs":
+        from . import pairs
+        return pairs.run(name, spec, root, extra)
     cfgs = compose_all(name, spec, root, extra)
     out_dir = Path(root) / name
     rows = {reading: [] for reading in spec.readings}
@@ -106,6 +114,17 @@ def run(name: str, overrides=()) -> dict:
         report = report_path(root, name)
         report.write_text(markdown(name, spec, verdicts, n_seeds, out_dir / "verdicts.png",
                                    report.parent))
+        keys = cells(verdicts)
+        table = _lookup(verdicts)
+        robust = sum(len({table[r][k]["verdict"] for r in verdicts}) == 1 for k in keys)
+        index = {"question": spec.question,
+                 "setup": f"figures {', '.join(spec.figures)}; {len(verdicts)} readings; "
+                          f"overrides {' '.join(spec.overrides)}",
+                 "figure": "verdicts.png",
+                 "verdict": f"{robust} of {len(keys)} claim cells keep one verdict under "
+                            "every reading; the others are listed, with the readings that "
+                            f"move them, in {name.upper()}.md."}
+        (out_dir / "index.json").write_text(json.dumps(index, indent=1))
         write_index(root)
     print(f"[{name}] -> {report}, {out_dir / 'verdicts.png'}")
     return verdicts
@@ -118,28 +137,21 @@ def report_path(root, name: str) -> Path:
 
 
 def write_index(root) -> None:
-    """EXPERIMENTS.md beside <root>: every study stored under it, its question, setup, report,
-    figure and how many claim cells keep one verdict under every reading."""
+    """EXPERIMENTS.md beside <root>: every study stored under it (its index.json), with its
+    question, setup, report, figure and verdict."""
     root = Path(root)
     lines = ["# Studies beyond the paper", "",
              "Written by `make experiments` (`python -m predtransfer experiment=NAME`); each "
              "study is a file in experiments/ and stores its runs under "
              f"{root}/<name>/.", ""]
-    for path in sorted(root.glob("*/verdicts.json")):
+    for path in sorted(root.glob("*/index.json")):
         name = path.parent.name
-        verdicts = json.loads(path.read_text())
-        table = _lookup(verdicts)
-        keys = cells(verdicts)
-        robust = sum(len({table[r][k]["verdict"] for r in verdicts}) == 1 for k in keys)
-        spec = load(name) if (EXPERIMENTS_DIR / f"{name}.yaml").is_file() else None
-        lines += [f"## {name}", "", f"**Question.** {spec.question if spec else '(no file)'}",
-                  "", f"**Setup.** figures {', '.join(spec.figures) if spec else '?'}; "
-                  f"{len(verdicts)} readings; overrides {' '.join(spec.overrides) if spec else ''}.",
-                  "", f"**Table.** [{name.upper()}.md]({name.upper()}.md)", "",
-                  f"![{name}]({path.parent.relative_to(root.parent)}/verdicts.png)", "",
-                  f"**Verdict.** {robust} of {len(keys)} claim cells keep one verdict under "
-                  "every reading; the others are listed, with the readings that move them, in "
-                  f"{name.upper()}.md.", ""]
+        index = json.loads(path.read_text())
+        lines += [f"## {name}", "", f"**Question.** {index['question']}", "",
+                  f"**Setup.** {index['setup']}.", "",
+                  f"**Table.** [{name.upper()}.md]({name.upper()}.md)", "",
+                  f"![{name}]({path.parent.relative_to(root.parent)}/{index['figure']})", "",
+                  f"**Verdict.** {index['verdict']}", ""]
     (root.parent / "EXPERIMENTS.md").write_text("\n".join(lines))
 
 

@@ -3,6 +3,7 @@
 # Values the paper gives are marked (paper); the robot values of createsim, the MATLAB simulator the paper used, (createsim);
 # the rest are our choices, each with its reason.
 family: robot
+domain: predtransfer.domains.robot   # the module that runs it (predtransfer/domains/__init__.py)
 train_map: train
 test_map: test
 rewards:               # (paper)

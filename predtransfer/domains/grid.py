@@ -4,7 +4,7 @@ from .. import algorithm as alg
 from ..envs import grid
 from ..errors import InputError
 from ..checks import number
-from . import new_env_knowledge
+from . import file_task_names as task_names, new_env_knowledge  # noqa: F401
 
 
 def validate(cfg) -> None:
@@ -44,3 +44,8 @@ def test(cond, ak, p, seed):
     ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
     rewards, counters = alg.run_task(env, ek, ak, p, cond["steps"], seed)
     return rewards, counters, {}
+
+
+def test_env(cond):
+    """The test task's tables (pairs.diagnose)."""
+    return _compile(cond, cond["test_map"])

@@ -51,6 +51,11 @@ def validate(cfg) -> None:
     nw.make_network(net)  # not graphical, disconnected, beta_low > beta_high: one line
 
 
+def task_names(env_cfg) -> tuple:
+    """No files: the training network is generated, the test one named by ``test_map``."""
+    return "", str(env_cfg.get("test_map", "network"))
+
+
 def env_texts(cond) -> list:
     return []  # the network is all in the config, which the run's hash covers
 

@@ -29,7 +29,8 @@ from ..checks import need, number
 from ..envs import robot as rb
 from ..errors import InputError
 from ..methods import PREDICTION
-from . import new_env_knowledge
+from ..seeding import phase_seeds
+from . import file_task_names as task_names, new_env_knowledge  # noqa: F401
 
 
 def spec_of(env_cfg) -> rb.RobotSpec:
@@ -202,7 +203,6 @@ def _last_trial(trace) -> list:
 def sample_trajectories(cond, seed=0) -> dict:
     """Fig. 7: {enclosure name: (Enclosure, Discretisation, last successful trial's (x, y))} for
     the training task and the test task of run ``seed`` of a condition."""
-    from ..experiment import phase_seeds
     p = alg.Params(**cond["params"])
     train_seed, test_seed = phase_seeds(cond["root_seed"], seed)
     train_trace, test_trace = [], []

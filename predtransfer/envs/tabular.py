@@ -32,10 +32,25 @@ class TabularEnv(State):
                          # where d is large (a network link's binned quality)
         "features",      # float64[nD, nA, f]: the pair's features for a function-approximating
                          # predictor (network: log beta, is-destination); zero-size elsewhere
+        # episodic tasks (MiniGrid); the defaults below make a task without episodes:
+        "time_limit",    # int64: an episode is truncated after this many steps (0: never)
+        "success_decay", # float64: a success's reward falls by this x (episode step / time_limit)
+                         # (MiniGrid's own 1 - 0.9 t / max_steps)
+        "events",        # int8[nS, nA]: EVENT_GOAL / EVENT_LAVA flags of each transition
+        # egocentric prediction: the predictor records a move in the agent's own frame
+        "ego",           # int64[3]: the indices of the x, y and heading variables; empty: the
+                         # map frame (the paper's)
+        "headings",      # int64[nH, 2]: the forward unit vector (dx, dy) of each heading
     )
+    DEFAULTS = dict(time_limit=np.int64(0), success_decay=0.0,
+                    events=np.zeros((0, 0), np.int8), ego=np.zeros(0, np.int64),
+                    headings=np.zeros((0, 2), np.int64))
 
 
 define_state(TabularEnv, TabularEnvType)
+
+# Flags of env.events and of the per-step events a run records (algorithm.run_task).
+EVENT_GOAL, EVENT_LAVA, EVENT_END, EVENT_TRUNCATED = 1, 2, 4, 8
 
 
 

@@ -6,8 +6,10 @@ arrays where they use them (see jit.py for why).
 ``predict``/``train``: the paper's predictor (Section III-A1): one gamma = 0 Q-learner per
 predicted quantity (each change of an environment-centric state variable, and r), indexed by
 the agent-centric pair (d, a) (``env.pair``): ``est += rate * (target - est)``. With rate = alpha it is the paper's reading; with
-rate = 1 / T_a[d, a] it is the per-(d, a) sample mean of the authors' code. Predicted changes
-are rounded to whole cells; the predicted state is clipped to the map (or wrapped, for
+rate = 1 / T_a[d, a] it is the per-(d, a) sample mean of the authors' code. Where the environment
+sets ``env.ego`` (MiniGrid) the x and y changes are recorded in the agent's own frame (forward,
+sideways) and rotated back by the heading when predicting. Predicted changes are rounded to
+whole cells; the predicted state is clipped to the map (or wrapped, for
 variables such as a heading).
 
 ``oracle_predict``: the perfect predictor of Section III-A3 with simulated errors: right with
@@ -43,6 +45,13 @@ def predict(env, ak, s, d, a):
     scratch = ak.scratch
     for j in range(scratch.shape[0]):
         scratch[j] = int(np.rint(ak.delta[i, j]))
+    if env.ego.shape[0] > 0:  # (forward, sideways) rotated by the heading into (dx, dy)
+        xv, yv = env.ego[0], env.ego[1]
+        h = env.coords[s, env.ego[2]]
+        fx, fy = env.headings[h, 0], env.headings[h, 1]
+        forward, side = scratch[xv], scratch[yv]
+        scratch[xv] = forward * fx - side * fy
+        scratch[yv] = forward * fy + side * fx
     return _index(env.coords, env.dims, env.wrap, s, scratch), ak.r_hat[i]
 
 
@@ -52,11 +61,20 @@ def train(env, ak, s, d, a, s2, r, alpha, sample_mean):
     i = env.pair[d, a]
     ak.T_a[i] += 1
     rate = 1.0 / ak.T_a[i] if sample_mean else alpha
+    ego = env.ego.shape[0] > 0
     for j in range(env.dims.shape[0]):
         change = env.coords[s2, j] - env.coords[s, j]
         if env.wrap[j]:  # the shorter way round, e.g. heading bin 7 -> 0 is +1
             n = env.dims[j]
             change = (change + n // 2) % n - n // 2
+        if ego and (j == env.ego[0] or j == env.ego[1]):
+            # the move in the agent's frame: forward along the heading's vector f = (fx, fy),
+            # sideways along its right-hand vector (-fy, fx) (y grows downwards)
+            h = env.coords[s, env.ego[2]]
+            fx, fy = env.headings[h, 0], env.headings[h, 1]
+            dx = env.coords[s2, env.ego[0]] - env.coords[s, env.ego[0]]
+            dy = env.coords[s2, env.ego[1]] - env.coords[s, env.ego[1]]
+            change = dx * fx + dy * fy if j == env.ego[0] else dy * fx - dx * fy
         ak.delta[i, j] += rate * (change - ak.delta[i, j])
     ak.r_hat[i] += rate * (r - ak.r_hat[i])
 
