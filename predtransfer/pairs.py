@@ -15,7 +15,7 @@ training and test environments, under each reading, and checks its claims pair b
 Every pair's runs share one folder, <study>/runs/<pair>/, across readings: a run a reading does
 not change has one id and is run once. Outputs: <study>/summary.parquet (every run, with its
 pair and reading), comparisons.json, differences.png/.pdf (each pair's paired difference and
-interval, per learner and reading), and the report NAME.md beside the study's root.
+interval, per learner and reading), and the report (the study's name in capitals, .md) beside the study's root.
 
 From the command line, overrides of a pair's keys (those the study's pairs set, e.g.
 env.train_id ... env.test_seed) make one pair of the user's: it is run alone, into

@@ -355,3 +355,35 @@
   find: "lo, hi = np.quantile(means, [alpha, 1 - alpha], axis=0)"
   replace: "lo, hi = np.quantile(means, [2 * alpha, 1 - 2 * alpha], axis=0)"
   tests: [tests/test_statistics.py]
+
+# ------------------------------------------------------------------------------ MiniGrid
+- id: minigrid-sideways-sign
+  file: predtransfer/learners/predictor.py
+  find: "change = dx * fx + dy * fy if j == env.ego[0] else dy * fx - dx * fy"
+  replace: "change = dx * fx + dy * fy if j == env.ego[0] else dx * fy - dy * fx"
+  tests: [tests/test_minigrid.py, -k, reference_agent_on_minigrid and prediction and ego]
+- id: minigrid-predict-unrotated
+  file: predtransfer/learners/predictor.py
+  find: "scratch[xv] = forward * fx - side * fy"
+  replace: "scratch[xv] = forward"
+  tests: [tests/test_minigrid.py, -k, by_hand]
+- id: minigrid-truncation-late
+  file: predtransfer/algorithm.py
+  find: "truncated = k == env.time_limit  # never when time_limit is 0"
+  replace: "truncated = k == env.time_limit + 1"
+  tests: [tests/test_minigrid.py, -k, kernel_episodes]
+- id: minigrid-decay-before-step
+  file: predtransfer/algorithm.py
+  find: "r = r - env.success_decay * (k / env.time_limit)  # MiniGrid's own expression"
+  replace: "r = r - env.success_decay * ((k - 1) / env.time_limit)"
+  tests: [tests/test_minigrid.py, -k, "kernel_episodes and native"]
+- id: minigrid-native-lava-not-terminal
+  file: predtransfer/envs/minigrid.py
+  find: "ends = ahead == GOAL or (ahead == LAVA and native)"
+  replace: "ends = ahead == GOAL"
+  tests: [tests/test_minigrid.py, -k, "real_environment and native"]
+- id: minigrid-left-cell-mirrored
+  file: predtransfer/envs/minigrid.py
+  find: "left = _cell(cells, x + fy, y - fx)"
+  replace: "left = _cell(cells, x - fy, y + fx)"
+  tests: [tests/test_minigrid.py, -k, "tables_equal and nodeath"]

@@ -50,7 +50,7 @@ def test_a_generated_pairs_study_runs_end_to_end(studies):
     # no transfer's runs are shared by the readings: one id, run once
     runs = list((root / "gen" / "runs" / "seed5").glob("*.sha256"))
     assert len(runs) == 2 * 2 * 1 + 2 * 2 * 2     # learners x seeds x (none; 2 predictors)
-    report = (studies / "out" / "GEN.md").read_text()
+    report = study.report_path(root, "gen").read_text()
     assert "## Pooled" in report and "seed6" in report
     for c in cs:  # every pair that fails is explained in the report
         if c["verdict"] != "reproduced":
