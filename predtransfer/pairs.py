@@ -37,6 +37,8 @@ from .errors import InputError
 from .metrics import bootstrap_mean_ci
 
 SHORT = {"q_learning": "Q", "model_based": "MB"}
+RARE = 5  # a pair training met at most this often: a gamma = 0 learner at rate 0.1 is still
+          # under 0.41 of the way to its target (1 - 0.9 ** 5), which rounds to no move
 FOLLOWED = ["cost_of_learning", "final_cumulative_reward", "convergence_step",
             "lava_deaths", "lava_deaths_before_success", "episodes_to_first_success",
             "prediction_accuracy"]
@@ -100,6 +102,7 @@ def run(name, spec, root, extra) -> dict:
             for reading, changes in readings.items():
                 overrides = [f"figure={spec.figure}", *spec.overrides, *pair_overrides,
                              *changes, *extra, f"figure.name={pair}",
+                             f"figure.title='Pair {pair}, reading {reading}'",
                              f"run.results_dir={out_dir}"]
                 try:
                     cfg = compose(overrides)
@@ -108,11 +111,11 @@ def run(name, spec, root, extra) -> dict:
                     raise InputError(e.where, f"{e.problem} (study {name}, pair {pair}, "
                                               f"reading {reading})") from None
                 cfgs[pair, reading] = cfg
-    rows = []
+    rows, run_ids = [], {}
     with store.locked(out_dir, f"experiment={name}"):
         for k, ((pair, reading), cfg) in enumerate(cfgs.items(), start=1):
             print(f"[{name} {k}/{len(cfgs)}] pair {pair}, reading {reading}", flush=True)
-            ids = runner.run_figure(cfg)
+            run_ids[pair, reading] = ids = runner.run_figure(cfg)
             directory = store.runs_dir(out_dir, pair)
             rows += [{**store.read_summary(directory, rid), "pair": pair, "reading": reading}
                      for rid in ids]
@@ -134,9 +137,12 @@ def run(name, spec, root, extra) -> dict:
                                 for k, v in diagnoses.items()]}
         (out_dir / "comparisons.json").write_text(json.dumps(record, indent=1))
         draw_differences(comparisons, spec, out_dir / "differences")
-        if spec.get("curves") and not user:
+        if spec.get("curves") and not user:  # each pair's curves, under the first reading
             from . import plots
+            first = next(iter(readings))
             for pair in pairs:
+                store.write_manifest(store.runs_dir(out_dir, pair), run_ids[pair, first],
+                                     OmegaConf.to_container(cfgs[pair, first], resolve=True))
                 plots.draw_figure(out_dir, pair)
         if not user:
             from .study import report_path, write_index
@@ -222,7 +228,7 @@ def diagnose(cfg, learner: str, seed: int = 0) -> dict:
     ek = alg.new_env_knowledge(n_states, n_actions, 0.0, p.learner)
     _, _, prediction_for = alg.step_kernels(int(p.learner), int(p.method))
     reach = _reachable(env)
-    fired = wrong_s = wrong_r = 0
+    fired = wrong_s = wrong_r = wrong_rare = 0
     unseen = set()
     wrong_pairs = {}
     for s in reach:
@@ -240,10 +246,12 @@ def diagnose(cfg, learner: str, seed: int = 0) -> dict:
             wrong_r += bad_r
             if bad_s or bad_r:
                 wrong_pairs[(d, a)] = wrong_pairs.get((d, a), 0) + 1
+                wrong_rare += ak.T_a[env.pair[d, a]] <= RARE
     n_d = len({int(env.agent_state[s]) for s in reach})
     worst = sorted(wrong_pairs.items(), key=lambda kv: -kv[1])[:3]
     return {"test_pairs": len(reach) * n_actions, "predicted": fired,
             "wrong_next_state": wrong_s / max(fired, 1), "wrong_reward": wrong_r / max(fired, 1),
+            "wrong_from_rare_pairs": wrong_rare / max(sum(wrong_pairs.values()), 1),
             "agent_states_in_test": n_d, "agent_states_unseen_in_training": len(unseen),
             "worst_pairs": [{"d": int(d), "a": int(a), "cells": int(n), "T_a":
                              int(ak.T_a[env.pair[d, a]])} for (d, a), n in worst]}
@@ -266,17 +274,23 @@ def explain(d: dict, typical: dict) -> str:
     """One sentence on a failing pair's diagnosis, against the passing pairs' medians."""
     if not d:
         return ""
+    wrong = d["wrong_next_state"] + d["wrong_reward"]
+    unseen = (f"{d['agent_states_unseen_in_training']} of the test task's "
+              f"{d['agent_states_in_test']} agent-centric states never met in training")
+    if wrong < 0.01:
+        return ("the predictions the predicate would use are right (under 1% wrong): the "
+                "cause is not a wrong prediction, and this diagnosis does not find it; "
+                f"{unseen} (no prediction there)")
     parts = [f"{100 * d['wrong_next_state']:.0f}% of the predictions the predicate would use "
              f"name the wrong next state (passing pairs: {100 * typical['wrong_next_state']:.0f}%)",
              f"{100 * d['wrong_reward']:.0f}% the wrong reward "
-             f"({100 * typical['wrong_reward']:.0f}%)"]
-    if d["agent_states_unseen_in_training"]:
-        parts.append(f"{d['agent_states_unseen_in_training']} of the test task's "
-                     f"{d['agent_states_in_test']} agent-centric states never met in training")
+             f"({100 * typical['wrong_reward']:.0f}%)",
+             f"{100 * d['wrong_from_rare_pairs']:.0f}% of the wrong ones from agent-centric "
+             f"pairs training met at most {RARE} times", unseen]
     if d["worst_pairs"]:
         w = d["worst_pairs"][0]
         parts.append(f"worst: agent-centric state {w['d']}, action {w['a']} (wrong in "
-                     f"{w['cells']} states; seen {w['T_a']} times in training)")
+                     f"{w['cells']} states; met {w['T_a']} times in training)")
     return "; ".join(parts)
 
 

@@ -162,19 +162,19 @@ SAME_CURVE_TOLERANCE = 0.005  # closer than this share of a panel's height: one 
 
 
 def figure_title(config) -> str:
-    """The figure's subject (its config's title) and the environment actually used."""
+    """The figure's subject (its config's title) and the environment actually used, as its
+    domain names the tasks (domains/: task_names; ``TASK_WORD``, e.g. "map")."""
+    from omegaconf import OmegaConf
+    from . import domains
     env = config["env"]
-    family = env.get("family")
-    if family == "network":
+    if env.get("family") == "network":
         net = env["network"]
         where = f"{net['nodes']} nodes, degree {net['degree']}, network seed {net['seed']}"
-    elif family == "minigrid":
-        where = (f"test layout {env['test_id']} seed {env['test_seed']} (trained in "
-                 f"{env['train_id']} seed {env['train_seed']})")
     else:
-        what = "enclosure" if family == "robot" else "map"
-        where = (f"test {what} {Path(str(env['test_map'])).name} (trained in "
-                 f"{Path(str(env['train_map'])).name})")
+        domain = domains.load(OmegaConf.create(env))
+        train, test = domain.task_names(OmegaConf.create(env))
+        what = getattr(domain, "TASK_WORD", "task")
+        where = f"test {what} {Path(test).name} (trained in {Path(train).name})"
     return f"{config['figure']['title']}, {where}"
 
 

@@ -148,3 +148,41 @@ def test_diagnosis_finds_exactly_the_wrong_predictions(tmp_path, goal):
         assert d["wrong_next_state"] > 0 and d["wrong_reward"] == 0
         for w in d["worst_pairs"]:  # d's neighbour in the direction of a is the goal
             assert w["d"] // grid.N_ELEMENTS ** w["a"] % grid.N_ELEMENTS == grid.GOAL
+
+
+TOY_DOMAIN = '''
+"""A domain of a user's: the grid world's, counting its tasks (no edit to predtransfer)."""
+from predtransfer.domains import grid
+from predtransfer.domains.grid import validate, task_names, env_texts  # noqa: F401
+CALLS = []
+
+
+def train(cond, p, seed):
+    CALLS.append("train")
+    return grid.train(cond, p, seed)
+
+
+def test(cond, ak, p, seed):
+    CALLS.append("test")
+    return grid.test(cond, ak, p, seed)
+'''
+
+
+def test_a_new_domain_is_one_module_and_one_config(tmp_path, monkeypatch):
+    """A module of the user's, named by env.domain, runs a figure; one lacking part of the
+    face is refused in one line before any run."""
+    from predtransfer import experiment
+    from predtransfer.errors import InputError
+    (tmp_path / "toy_domain.py").write_text(TOY_DOMAIN)
+    (tmp_path / "half_domain.py").write_text("def validate(cfg):\n    pass\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    cfg = compose(["env.domain=toy_domain", *TINY, "figure.methods=[no_transfer]",
+                   "figure.learners=[q_learning]", f"run.results_dir={tmp_path / 'r'}"])
+    experiment.validate(cfg)
+    import toy_domain
+    cond = experiment.conditions(cfg)[0]
+    experiment.run_one(cond, 0)
+    assert toy_domain.CALLS == ["train", "test"]
+    bad = compose(["env.domain=half_domain", f"run.results_dir={tmp_path / 'r'}"])
+    with pytest.raises(InputError, match="lacks task_names, env_texts, train, test"):
+        experiment.validate(bad)

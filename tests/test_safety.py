@@ -432,6 +432,14 @@ def test_titles_name_the_environment_actually_used():
                 "env": {"family": "grid", "train_map": "/home/me/maps/mine.txt",
                         "test_map": "/home/me/maps/other.txt"}}
     assert figure_title(grid_cfg) == "Grid world, test map other.txt (trained in mine.txt)"
+    grid_cfg["env"]["domain"] = "predtransfer.domains.grid"  # as configs now name it
+    assert figure_title(grid_cfg) == "Grid world, test map other.txt (trained in mine.txt)"
+    mg = {"figure": {"title": "Pair P1"},
+          "env": {"family": "minigrid", "domain": "predtransfer.domains.minigrid",
+                  "train_id": "MiniGrid-DistShift1-v0", "train_seed": 0,
+                  "test_id": "MiniGrid-DistShift2-v0", "test_seed": 3}}
+    assert figure_title(mg) == ("Pair P1, test layout MiniGrid-DistShift2-v0@3 (trained in "
+                                "MiniGrid-DistShift1-v0@0)")
     net = {"figure": {"title": "Network routing"},
            "env": {"family": "network", "network": {"nodes": 128, "degree": 6, "seed": 3}}}
     assert figure_title(net) == "Network routing, 128 nodes, degree 6, network seed 3"

@@ -45,8 +45,12 @@ def _import(module: str, where: str):
 
 
 def load(env_cfg):
-    """The domain module an env config names (``env.domain``); InputError if it cannot."""
+    """The domain module an env config names (``env.domain``); InputError if it cannot. A
+    config stored before the key existed (a results folder's manifest) names its family,
+    whose module is predtransfer.domains.<family>."""
     module = env_cfg.get("domain") if hasattr(env_cfg, "get") else None
+    if not module and env_cfg.get("family"):
+        module = f"{__name__}.{env_cfg.get('family')}"
     if not module:
         raise InputError("env.domain", "missing: the module of the environment family, e.g. "
                                        "predtransfer.domains.grid")

@@ -7,6 +7,8 @@ from ..checks import number
 from . import file_task_names as task_names, new_env_knowledge  # noqa: F401
 
 
+TASK_WORD = "map"  # how a figure's title names a task
+
 def validate(cfg) -> None:
     for key in ("open", "wall", "lava", "goal"):
         number(cfg.env.rewards, key, "env.rewards")

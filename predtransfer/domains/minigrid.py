@@ -12,6 +12,8 @@ from ..envs.tabular import EVENT_END, EVENT_GOAL, EVENT_LAVA
 from . import new_env_knowledge
 
 
+TASK_WORD = "layout"  # how a figure's title names a task
+
 def validate(cfg) -> None:
     env = cfg.env
     for key in ("train", "test"):

@@ -37,6 +37,8 @@ def spec_of(env_cfg) -> rb.RobotSpec:
     return rb.RobotSpec(**{k: float(v) for k, v in env_cfg["robot"].items()})
 
 
+TASK_WORD = "enclosure"  # how a figure's title names a task
+
 def validate(cfg) -> None:
     env = cfg.env
     for key in ("collision", "step", "beacon"):
