@@ -116,7 +116,7 @@
 
 # ---------------------------------------------------------------------------------- seeds
 - id: every-seed-one-stream
-  file: predtransfer/experiment.py
+  file: predtransfer/seeding.py
   find: "np.random.SeedSequence(root_seed, spawn_key=(seed,))"
   replace: "np.random.SeedSequence(root_seed, spawn_key=(0,))"
   tests: [tests/test_pipeline.py, -k, distinct_seeds]
@@ -361,7 +361,7 @@
   file: predtransfer/learners/predictor.py
   find: "change = dx * fx + dy * fy if j == env.ego[0] else dy * fx - dx * fy"
   replace: "change = dx * fx + dy * fy if j == env.ego[0] else dx * fy - dy * fx"
-  tests: [tests/test_minigrid.py, -k, reference_agent_on_minigrid and prediction and ego]
+  tests: [tests/test_minigrid.py, -k, by_hand]
 - id: minigrid-predict-unrotated
   file: predtransfer/learners/predictor.py
   find: "scratch[xv] = forward * fx - side * fy"

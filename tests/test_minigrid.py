@@ -159,6 +159,14 @@ def test_egocentric_moves_by_hand():
         assert mg.pose_of(env, s_hat)[:3] == expected, frame
         if frame == "ego":
             assert ak.delta[env.pair[d, mg.FORWARD]].tolist() == [0.0, 0.0, 1.0, 0.0]
+            # a sideways move (no MiniGrid action makes one, a domain of yours may): a step to
+            # the right facing east is a step south; facing north, the right is east
+            ak = alg.new_agent_knowledge(env.pair.size, 4, 0.0)
+            right_of_east = mg.state_index(dims, 0, 2, 1, 0)       # (1, 2) still facing east
+            north = mg.state_index(dims, 0, 3, 3, 3)               # (3, 3) facing north
+            s_hat, _ = train_then_predict(env, ak, s, d, mg.RIGHT, right_of_east, -0.01, north)
+            assert ak.delta[env.pair[d, mg.RIGHT]].tolist() == [0.0, 1.0, 0.0, 0.0]
+            assert mg.pose_of(env, s_hat)[:3] == (4, 3, 3)
 
 
 def test_native_lava_ends_the_episode_and_the_predictor_learns_it():

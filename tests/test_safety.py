@@ -485,3 +485,14 @@ def test_every_config_file_fits_the_schema():
         cfg = make_cfg([f"figure={name}"])
         assert cfg.figure.name == name and isinstance(cfg.learner.alpha, float)
     assert make_cfg([]).method.abstract_policy.taus == [100, 1000, 10000, 100000]
+
+
+def test_every_mutant_still_applies():
+    """Each mutant of tests/mutants.yaml names text that occurs exactly once in its file, so a
+    refactoring that moves code cannot quietly leave `make mutants` unable to start."""
+    import mutation
+    try:
+        mutants = mutation.load()
+    except SystemExit as e:  # load reports a stale mutant and exits
+        pytest.fail(str(e))
+    assert len({m["id"] for m in mutants}) == len(mutants)
