@@ -229,13 +229,13 @@ def task_kernel(learner, method, predictor):
         np.random.seed(seed)
         s = env.start
         k = 0  # steps into the episode (an episodic task ends one at env.time_limit)
+        episodic = env.time_limit > 0
         for t in range(n_steps):
             d = env.agent_state[s]
             a = choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters)
             s2 = env.next_state[s, a]
             r = env.reward[s, a]
             k += 1
-            episodic = env.time_limit > 0
             if episodic and env.events[s, a] & EVENT_GOAL:
                 r = r - env.success_decay * (k / env.time_limit)  # MiniGrid's own expression
             learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2,

@@ -35,8 +35,8 @@ from omegaconf import OmegaConf
 from . import claims, store
 from .errors import InputError
 from .metrics import bootstrap_mean_ci
+from .study import SHORT, compose_checked, report_path, write_index
 
-SHORT = {"q_learning": "Q", "model_based": "MB"}
 RARE = 5  # a pair training met at most this often: a gamma = 0 learner at rate 0.1 is still
           # under 0.41 of the way to its target (1 - 0.9 ** 5), which rounds to no move
 FOLLOWED = ["cost_of_learning", "final_cumulative_reward", "convergence_step",
@@ -63,8 +63,9 @@ def _pairs(name, spec, out_dir) -> dict:
     return {k: list(v) for k, v in spec.pairs.items()}
 
 
-def _pair_keys(pairs: dict) -> set:
-    return {o.split("=", 1)[0] for overrides in pairs.values() for o in overrides}
+def _pair_keys(pairs) -> set:
+    """The keys the study's pairs set: overriding one of them makes a pair of the user's."""
+    return {str(o).split("=", 1)[0] for overrides in pairs.values() for o in overrides}
 
 
 def check_spec(name, spec) -> None:
@@ -84,17 +85,16 @@ def check_spec(name, spec) -> None:
 def run(name, spec, root, extra) -> dict:
     from . import runner
     from .config import composer
-    from .experiment import validate
     check_spec(name, spec)
     readings = dict(spec.get("readings") or {"default": []})
     out_dir = Path(root) / name
-    pairs = _pairs(name, spec, out_dir) if "generate" not in spec else None
-    keys = _pair_keys(pairs) if pairs else {"env.train_map", "env.test_map"}
+    keys = ({"env.train_map", "env.test_map"} if "generate" in spec
+            else _pair_keys(spec.pairs))
     user = [o for o in extra if o.split("=", 1)[0] in keys]
     if user:  # the user's own pair: run alone, into run.results_dir itself
         out_dir, pairs = Path(root), {"command_line": user}
         extra = [o for o in extra if o not in user]
-    elif pairs is None:
+    else:
         pairs = _pairs(name, spec, out_dir)
     cfgs = {}
     with composer() as compose:
@@ -104,13 +104,8 @@ def run(name, spec, root, extra) -> dict:
                              *changes, *extra, f"figure.name={pair}",
                              f"figure.title='Pair {pair}, reading {reading}'",
                              f"run.results_dir={out_dir}"]
-                try:
-                    cfg = compose(overrides)
-                    validate(cfg)
-                except InputError as e:
-                    raise InputError(e.where, f"{e.problem} (study {name}, pair {pair}, "
-                                              f"reading {reading})") from None
-                cfgs[pair, reading] = cfg
+                cfgs[pair, reading] = compose_checked(
+                    compose, overrides, f"study {name}, pair {pair}, reading {reading}")
     rows, run_ids = [], {}
     with store.locked(out_dir, f"experiment={name}"):
         for k, ((pair, reading), cfg) in enumerate(cfgs.items(), start=1):
@@ -145,7 +140,6 @@ def run(name, spec, root, extra) -> dict:
                                      OmegaConf.to_container(cfgs[pair, first], resolve=True))
                 plots.draw_figure(out_dir, pair)
         if not user:
-            from .study import report_path, write_index
             report = report_path(root, name)
             report.write_text(markdown(name, spec, summary, record, out_dir, report.parent))
             index = {"question": spec.question, "setup": setup_line(spec, pairs, readings),

@@ -171,8 +171,9 @@ def figure_title(config) -> str:
         net = env["network"]
         where = f"{net['nodes']} nodes, degree {net['degree']}, network seed {net['seed']}"
     else:
-        domain = domains.load(OmegaConf.create(env))
-        train, test = domain.task_names(OmegaConf.create(env))
+        env_cfg = OmegaConf.create(env)
+        domain = domains.load(env_cfg)
+        train, test = domain.task_names(env_cfg)
         what = getattr(domain, "TASK_WORD", "task")
         where = f"test {what} {Path(test).name} (trained in {Path(train).name})"
     return f"{config['figure']['title']}, {where}"

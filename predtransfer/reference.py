@@ -58,7 +58,7 @@ class ReferenceAgent:
             a = self.choose(s, d, t)
             s2, r = self.next_state[s][a], self.reward[s][a]
             k += 1
-            if limit and int(env.events[s, a]) & EVENT_GOAL:
+            if limit and self.events[s][a] & EVENT_GOAL:
                 r = r - decay * (k / limit)
             self.learn(s, d, a, s2, r)
             rewards.append(r)
@@ -77,6 +77,7 @@ class ReferenceAgent:
         self.agent_state, self.terminal = env.agent_state.tolist(), env.terminal.tolist()
         self.coords, self.dims = env.coords.tolist(), env.dims.tolist()
         self.wrap, self.pair = env.wrap.tolist(), env.pair.tolist()
+        self.events = env.events.tolist()  # an episodic task's EVENT_* flags (else empty)
         # egocentric prediction: (x, y, heading) variables and each heading's forward vector
         self.ego, self.headings = env.ego.tolist(), env.headings.tolist()
         self.start = int(env.start)

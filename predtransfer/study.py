@@ -67,10 +67,21 @@ def _split_root(overrides):
     return root, rest
 
 
+def compose_checked(compose, overrides, where: str):
+    """The config of ``overrides``, validated; a problem raises InputError naming ``where``
+    (the study and the part of it: every config of a study is checked before any run)."""
+    from .experiment import validate
+    try:
+        cfg = compose(overrides)
+        validate(cfg)
+    except InputError as e:
+        raise InputError(e.where, f"{e.problem} ({where})") from None
+    return cfg
+
+
 def compose_all(name, spec, root, extra) -> dict:
     """{(reading, figure): config}, every one composed and validated before any run."""
     from .config import composer
-    from .experiment import validate
     out_dir = Path(root) / name
     cfgs = {}
     with composer() as compose:
@@ -78,13 +89,8 @@ def compose_all(name, spec, root, extra) -> dict:
             for figure in spec.figures:
                 overrides = [f"figure={figure}", *spec.overrides, *changes, *extra,
                              f"run.results_dir={out_dir}"]
-                try:
-                    cfg = compose(overrides)
-                    validate(cfg)
-                except InputError as e:
-                    raise InputError(e.where, f"{e.problem} (study {name}, reading "
-                                              f"{reading})") from None
-                cfgs[reading, figure] = cfg
+                cfgs[reading, figure] = compose_checked(compose, overrides,
+                                                        f"study {name}, reading {reading}")
     return cfgs
 
 

@@ -21,6 +21,18 @@ def tiny(results_dir, *extra):
             "run.bootstrap=50", "run.jobs=1", f"run.results_dir={results_dir}", *extra]
 
 
+def study_folder(tmp_path, monkeypatch, studies: dict):
+    """An experiments/ folder of the given study files ({name: YAML text}) in tmp_path, in
+    place of the checkout's; returns tmp_path."""
+    from predtransfer import study
+    folder = tmp_path / "experiments"
+    folder.mkdir()
+    for name, text in studies.items():
+        (folder / f"{name}.yaml").write_text(text)
+    monkeypatch.setattr(study, "EXPERIMENTS_DIR", folder)
+    return tmp_path
+
+
 def params(learner="q_learning", method="no_transfer", **kw):
     """Params of one condition, taken from the default config (so tests use real values)."""
     cfg = make_cfg([f"figure.methods=[{method}]", f"figure.learners=[{learner}]"])

@@ -9,9 +9,11 @@ import numpy as np
 import pytest
 
 from predtransfer import algorithm as alg
+from predtransfer import jit
 from predtransfer.envs import minigrid as mg
 from predtransfer.envs.tabular import EVENT_END, EVENT_GOAL, EVENT_LAVA, EVENT_TRUNCATED
 from predtransfer.errors import InputError
+from predtransfer.learners import predictor as pred
 from predtransfer.reference import ReferenceAgent
 
 from conftest import REWARDS, params
@@ -138,17 +140,14 @@ def test_egocentric_moves_by_hand():
     env_id = "MiniGrid-DistShift1-v0"
     layout = mg.load_layout(env_id, 0)   # the agent starts at (1, 1) facing east
     assert layout.start == (1, 1, 0)
+    @jit.kernel
+    def train_then_predict(env, ak, s, d, a, s2, r, s_query):
+        pred.train(env, ak, s, d, a, s2, r, 1.0, True)
+        return pred.predict(env, ak, s_query, d, a)
+
     for frame, expected in (("ego", (1, 2, 1)), ("map", (2, 1, 1))):
         env = mg.compile_layout(layout, "nodeath", REWARDS, "front", frame)
         ak = alg.new_agent_knowledge(env.pair.size, 4, 0.0)
-        from predtransfer.learners import predictor as pred
-        from predtransfer import jit
-
-        @jit.kernel
-        def train_then_predict(env, ak, s, d, a, s2, r, s_query):
-            pred.train(env, ak, s, d, a, s2, r, 1.0, True)
-            return pred.predict(env, ak, s_query, d, a)
-
         dims = env.dims
         s = mg.state_index(dims, 0, 1, 1, 0)                        # (1, 1) east
         s2 = int(env.next_state[s, mg.FORWARD])

@@ -13,6 +13,8 @@ from predtransfer.config import compose
 from predtransfer.envs import grid
 from predtransfer.maps.generate import MapSpec, generate_pair
 
+from conftest import study_folder
+
 TINY = ["run.seeds=2", "run.steps=3000", "run.train_steps=3000", "run.curve_points=20",
         "run.bootstrap=50", "run.jobs=1"]
 GENERATED = f"""\
@@ -32,11 +34,7 @@ claims:
 
 @pytest.fixture
 def studies(tmp_path, monkeypatch):
-    folder = tmp_path / "experiments"
-    folder.mkdir()
-    (folder / "gen.yaml").write_text(GENERATED)
-    monkeypatch.setattr(study, "EXPERIMENTS_DIR", folder)
-    return tmp_path
+    return study_folder(tmp_path, monkeypatch, {"gen": GENERATED})
 
 
 def test_a_generated_pairs_study_runs_end_to_end(studies):

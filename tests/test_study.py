@@ -6,6 +6,8 @@ import pytest
 from predtransfer import study
 from predtransfer.errors import InputError
 
+from conftest import study_folder
+
 STUDY = """\
 # Question: a test.
 question: Does the predicate reading move G1?
@@ -20,11 +22,7 @@ readings:
 
 @pytest.fixture
 def studies(tmp_path, monkeypatch):
-    folder = tmp_path / "experiments"
-    folder.mkdir()
-    (folder / "tiny.yaml").write_text(STUDY)
-    monkeypatch.setattr(study, "EXPERIMENTS_DIR", folder)
-    return tmp_path
+    return study_folder(tmp_path, monkeypatch, {"tiny": STUDY})
 
 
 def test_a_study_runs_each_reading_and_shares_the_runs_it_does_not_change(studies):

@@ -33,7 +33,12 @@ Rewards (``rewards_kind``):
 import difflib
 import functools
 
+import gymnasium
+import minigrid  # noqa: F401 (registers the MiniGrid ids)
 import numpy as np
+from minigrid.core.world_object import WorldObj
+from minigrid.minigrid_env import MiniGridEnv
+from minigrid.wrappers import NoDeath
 
 from ..errors import InputError
 from .grid import GOAL, LAVA, N_ELEMENTS, OPEN, WALL
@@ -50,25 +55,17 @@ NATIVE_SUCCESS, NATIVE_DECAY = 1.0, 0.9  # MiniGridEnv._reward: 1 - 0.9 * (step_
 CHARS = {OPEN: ".", WALL: "#", LAVA: "~", GOAL: "G"}
 
 
-def _gym():
-    import gymnasium
-    import minigrid  # noqa: F401 (registers the MiniGrid ids)
-    return gymnasium
-
-
 def minigrid_ids() -> list:
-    return sorted(k for k in _gym().envs.registry if k.startswith("MiniGrid-"))
+    return sorted(k for k in gymnasium.envs.registry if k.startswith("MiniGrid-"))
 
 
 def check_id(env_id: str, where: str) -> None:
     """InputError unless ``env_id`` is a registered MiniGrid environment with a fixed layout."""
-    gymnasium = _gym()
     if env_id not in gymnasium.envs.registry:
         close = difflib.get_close_matches(str(env_id), minigrid_ids(), n=3, cutoff=0.5)
         raise InputError(where, f"unknown Gymnasium id {env_id!r}"
                          + (f" (close: {', '.join(close)})" if close else
                             " (MiniGrid ids look like MiniGrid-DistShift1-v0)"))
-    from minigrid.minigrid_env import MiniGridEnv
     env = gymnasium.make(env_id)
     try:
         u = env.unwrapped
@@ -120,7 +117,7 @@ class Layout:
 @functools.lru_cache(maxsize=64)
 def load_layout(env_id: str, seed: int) -> Layout:
     """The layout ``gymnasium.make(env_id).reset(seed=seed)`` builds (check_id first)."""
-    env = _gym().make(env_id)
+    env = gymnasium.make(env_id)
     try:
         env.reset(seed=int(seed))
         u = env.unwrapped
@@ -157,7 +154,6 @@ def agent_state_in_grid(cells, x, y, heading, reading) -> int:
 def agent_state_from_image(image, heading: int, reading: str) -> int:
     """The agent-centric state from the agent's own egocentric view: ``obs["image"]`` is
     [view x, view y, (type, colour, state)] with the agent at the bottom centre facing up."""
-    from minigrid.core.world_object import WorldObj
     n = image.shape[0]
     ax, ay = n // 2, n - 1
 
@@ -237,40 +233,30 @@ def pose_of(env: TabularEnv, s: int) -> tuple:
 def make_gym(env_id: str, rewards_kind: str, rewards):
     """The real environment under a reward setting, as a Gymnasium agent would run it:
     ``gymnasium.make(env_id)``, and for ``nodeath`` the wrapper below."""
-    env = _gym().make(env_id)
+    env = gymnasium.make(env_id)
     return NoDeathRewards(env, rewards) if rewards_kind == "nodeath" else env
 
 
-def _nodeath_wrapper_class():
-    gymnasium = _gym()
-    from minigrid.wrappers import NoDeath
+class NoDeathRewards(gymnasium.Wrapper):
+    """MiniGrid under the ``nodeath`` rewards: MiniGrid's NoDeath wrapper keeps the agent
+    alive in lava at ``rewards.lava``; reaching the goal pays ``rewards.goal``, a forward
+    move into something that blocks ``rewards.wall``, every other step ``rewards.open``."""
 
-    class NoDeathRewards(gymnasium.Wrapper):
-        """MiniGrid under the ``nodeath`` rewards: MiniGrid's NoDeath wrapper keeps the agent
-        alive in lava at ``rewards.lava``; reaching the goal pays ``rewards.goal``, a forward
-        move into something that blocks ``rewards.wall``, every other step ``rewards.open``."""
+    def __init__(self, env, rewards):
+        super().__init__(NoDeath(env, no_death_types=("lava",),
+                                 death_cost=float(rewards["lava"])))
+        self.rewards = dict(rewards)
 
-        def __init__(self, env, rewards):
-            super().__init__(NoDeath(env, no_death_types=("lava",),
-                                     death_cost=float(rewards["lava"])))
-            self.rewards = dict(rewards)
-
-        def step(self, action):
-            u = self.unwrapped
-            front = u.grid.get(*u.front_pos)
-            obs, reward, terminated, truncated, info = self.env.step(action)
-            if action == u.actions.forward and front is not None and front.type == "lava":
-                pass  # NoDeath's death cost, 0 + rewards.lava
-            elif terminated:
-                reward = self.rewards["goal"]
-            elif action == u.actions.forward and not (front is None or front.can_overlap()):
-                reward = self.rewards["wall"]
-            else:
-                reward = self.rewards["open"]
-            return obs, float(reward), terminated, truncated, info
-
-    return NoDeathRewards
-
-
-def NoDeathRewards(env, rewards):  # noqa: N802 (a class, built when gymnasium is imported)
-    return _nodeath_wrapper_class()(env, rewards)
+    def step(self, action):
+        u = self.unwrapped
+        front = u.grid.get(*u.front_pos)
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        if action == u.actions.forward and front is not None and front.type == "lava":
+            pass  # NoDeath's death cost, 0 + rewards.lava
+        elif terminated:
+            reward = self.rewards["goal"]
+        elif action == u.actions.forward and not (front is None or front.can_overlap()):
+            reward = self.rewards["wall"]
+        else:
+            reward = self.rewards["open"]
+        return obs, float(reward), terminated, truncated, info
