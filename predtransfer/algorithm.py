@@ -35,7 +35,8 @@ from .learners import mlp
 from .learners import model_based as mb
 from .learners import predictor as pred
 from .learners.q_learning import epsilon_greedy, q_update
-from .methods import (ABSTRACT_POLICY, PREDICTION, SHARED_FEATURES, abstract_policy_action,
+from . import confidence as cf
+from .methods import (ABSTRACT_POLICY, CONFIDENT, PREDICTION, SHARED_FEATURES, abstract_policy_action,
                       abstract_policy_learn, knowledge_transfer_predicate,
                       shared_features_initialise, shared_features_train)
 from .envs.tabular import EVENT_END, EVENT_GOAL, EVENT_TRUNCATED
@@ -88,6 +89,12 @@ class AgentKnowledge(State):
         "Q_agent",          # float64[nP] shared features: agent-centric action values
         "abstract_greedy",  # int64[nP] abstract policy: 1 if the pair's action was greedy before
         "scratch",          # int64[k] work space of the predictor
+        # the confident predicate's outcome counts (learners/predictor.py: up to OUTCOMES
+        # distinct discrete outcomes per pair: the whole-cell change of each variable)
+        "out_change",       # int64[nP, OUTCOMES, k]
+        "out_count",        # int64[nP, OUTCOMES]
+        "out_rsum",         # float64[nP, OUTCOMES] reward sums
+        "out_n",            # int64[nP] distinct outcomes stored
         # the feed-forward predictor (learners/mlp.py; zero-size unless it is used)
         "mlp_w1", "mlp_b1", "mlp_w2", "mlp_b2", "mlp_x", "mlp_y", "mlp_count",
     )
@@ -104,6 +111,7 @@ Params = namedtuple("Params", [
     "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
     "oracle", "error_rate", "error_low", "error_high", "error_r_low", "error_r_high",
     "sf_alpha", "sf_gamma", "sf_visits", "tau",
+    "conf_delta",
 ])
 
 
@@ -150,6 +158,19 @@ def agent_centric_experience(env, ak, predictor, d, a):
     return ak.T_a[env.pair[d, a]]
 
 
+@inline_kernel
+def confident_outcome(env, ek, ak, p, s, d, a):
+    """The confident predicate (methods.CONFIDENT): the slot of the outcome of (d, a) to
+    predict when its pair knows its mode (confidence.knows, a union bound over all pairs) and
+    <s, a> is novel, else -1."""
+    i = env.pair[d, a]
+    k = pred.mode_outcome(ak, i)
+    if ek.T_e[s, a] < p.t_e and k >= 0 and cf.knows(ak.out_count[i, k], ak.T_a[i],
+                                                      ak.T_a.shape[0], p.conf_delta):
+        return k
+    return -1
+
+
 # ----------------------------------------------------------------------------- Algorithm 1
 @inline_kernel
 def choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters):
@@ -158,6 +179,18 @@ def choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters):
     if method == PREDICTION:
         for a in range(n_actions):
             counters[PREDICATE_EVALS] += 1
+            if p.predicate == CONFIDENT:
+                k = confident_outcome(env, ek, ak, p, s, d, a)
+                if k >= 0:
+                    if predictor == PREDICT_TABLE:  # the known mode itself
+                        s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
+                    else:  # Fig. 6's oracle, its errors drawn at query time
+                        s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
+                    counters[PREDICTIONS] += 1
+                    if s_hat == env.next_state[s, a]:
+                        counters[PREDICTIONS_RIGHT] += 1
+                    update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)
+                continue
             if knowledge_transfer_predicate(p.predicate,
                                             agent_centric_experience(env, ak, predictor, d, a),
                                             ek.T_e[s, a], ek.visits[s], t, p.t_a, p.t_e):
@@ -281,6 +314,12 @@ def step_kernels(learner, method):
 
     @kernel
     def prediction_for(env, ek, ak, p, s, d, a, t):
+        if p.predicate == CONFIDENT:
+            k = confident_outcome(env, ek, ak, p, s, d, a)
+            if k < 0:
+                return False, -1, 0.0
+            s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
+            return True, s_hat, r_hat
         fired = knowledge_transfer_predicate(
             p.predicate, agent_centric_experience(env, ak, PREDICT_TABLE, d, a), ek.T_e[s, a],
             ek.visits[s], t, p.t_a, p.t_e)
@@ -328,6 +367,10 @@ def new_agent_knowledge(n_pairs, n_state_vars, sf_q_init, mlp_weights=None, hist
         Q_agent=np.full(n_pairs, float(sf_q_init)),
         abstract_greedy=np.zeros(n_pairs, np.int64),
         scratch=np.zeros(n_state_vars, np.int64),
+        out_change=np.zeros((n_pairs, pred.OUTCOMES, n_state_vars), np.int64),
+        out_count=np.zeros((n_pairs, pred.OUTCOMES), np.int64),
+        out_rsum=np.zeros((n_pairs, pred.OUTCOMES)),
+        out_n=np.zeros(n_pairs, np.int64),
         **mlp_weights,
         mlp_x=np.zeros((history, n_features)),
         mlp_y=np.zeros(history),

@@ -80,6 +80,7 @@ class MLPConfig:
 @dataclass
 class PredictionConfig:
     predicate: str = MISSING
+    delta: float = MISSING
     t_a: int = MISSING
     t_e: ExperienceThresholds = field(default_factory=ExperienceThresholds)
     predictor: str = MISSING

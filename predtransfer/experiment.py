@@ -76,6 +76,10 @@ def validate(cfg) -> None:
     if pr.epsilon is not None:
         _number(pr, "epsilon", "method.prediction", lo=0, hi=1)
     _number(pr, "t_a", "method.prediction", lo=0, integer=True)
+    _number(pr, "delta", "method.prediction", lo=0, hi=1, lo_open=True)
+    _need(not (pr.predicate == "confident" and pr.predictor == "mlp"),
+          "method.prediction.predicate", "confident counts the outcomes of a tabular "
+          "predictor; the network's feed-forward predictor (predictor=mlp) has none")
     for name in alg.LEARNERS:
         _number(pr.t_e, name, "method.prediction.t_e", lo=0, integer=True)
     _number(pr, "predictor_alpha", "method.prediction", lo=0, hi=1, lo_open=True)
@@ -154,11 +158,19 @@ def _method_variants(cfg, method, learner):
 # prediction runs alone (no transfer's runs keep their id).
 PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
                    "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
-                   "predicted_sweep")
+                   "predicted_sweep", "conf_delta")
 ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
 MODEL_BASED_ONLY = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep")
 SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
 NEUTRAL = {bool: False, int: 0, float: 0.0}
+# Params added after results were stored: left out of a run's hash while neutral, so the runs
+# that never read them keep their ids.
+ADDED_LATER = ("conf_delta",)
+
+
+def hashed_params(params: dict) -> dict:
+    return {k: v for k, v in params.items()
+            if k not in ADDED_LATER or v != NEUTRAL[type(v)]}
 
 
 def shaping_params(params: dict) -> dict:
@@ -174,6 +186,8 @@ def shaping_params(params: dict) -> dict:
         unread.update(SHARED_FEATURES_ONLY)
     if params["method"] != METHODS["abstract_policy"]:
         unread.add("tau")
+    if params["predicate"] != PREDICATES["confident"]:
+        unread.add("conf_delta")
     return {k: NEUTRAL[type(v)] if k in unread else v for k, v in params.items()}
 
 
@@ -207,6 +221,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         error_r_high=float(me.noisy_prediction.reward_high),
         sf_alpha=float(me.shared_features.alpha), sf_gamma=float(me.shared_features.gamma),
         sf_visits=int(me.shared_features.visits), tau=1.0,
+        conf_delta=float(me.prediction.delta),
     )
     q_init = float(overrides.pop("q_init", lr.q_init))
     params.update(overrides)
@@ -235,6 +250,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
     # The hash covers everything that shapes a run's numbers, including the maps' contents,
     # so a changed value or an edited map never reuses stale results.
     hashed = {k: v for k, v in cond.items() if k not in ("n_seeds", "env_domain")}
+    hashed["params"] = hashed_params(cond["params"])
     hashed["results_version"] = RESULTS_VERSION
     hashed["env_texts"] = domain.env_texts(cond)
     cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]
@@ -258,7 +274,7 @@ def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
     domain = domains.of(cond)
     keyed = {k: cond[k] for k in ("env_family", "env", "q_init", "sf_q_init", "max_successors",
                                   "max_predecessors", "mlp", "train_steps")}
-    keyed.update(params=p_train._asdict(), train_seed=train_seed, version=RESULTS_VERSION,
+    keyed.update(params=hashed_params(p_train._asdict()), train_seed=train_seed, version=RESULTS_VERSION,
                  train_text=domain.env_texts(cond)[:1])
     key = hashlib.sha1(json.dumps(keyed, sort_keys=True).encode()).hexdigest()[:16]
     path = Path(cache_dir) / f"{key}.npz" if cache_dir is not None else None
@@ -280,6 +296,14 @@ def _load_trained(path: Path):
     one line and removed, so the agent is trained again). The zip's CRCs are checked as each
     array is read: a truncated or altered file cannot half-load."""
     try:
+        with np.load(path) as stored:
+            if set(alg.AgentKnowledge.FIELDS) - set(stored.files):
+                stale = True  # made before a field existed: trained again, without a word
+            else:
+                stale = False
+        if stale:
+            path.unlink(missing_ok=True)
+            return None
         with np.load(path) as stored:
             ak = alg.AgentKnowledge(**{f: np.array(stored[f]) for f in alg.AgentKnowledge.FIELDS})
             info = {k[len("info_"):]: stored[k].item() for k in stored.files

@@ -31,8 +31,11 @@ METHODS = {"no_transfer": NO_TRANSFER, "shared_features": SHARED_FEATURES,
 # says <s,a> must be novel (fewer than t_e tries), and the authors' code tests visits of s.
 # The pair "seen at least once" of AUTHORS_CODE: their test is T.Values.Sum() > 1 on a count
 # table whose unseen entries default to 1 (LinearEgoAlloValue.cs:224, ModelBasedValue.cs:13,45).
-NOVEL, LITERAL, AUTHORS_CODE = 0, 1, 2
-PREDICATES = {"novel": NOVEL, "literal": LITERAL, "authors_code": AUTHORS_CODE}
+NOVEL, LITERAL, AUTHORS_CODE, CONFIDENT = 0, 1, 2, 3
+PREDICATES = {"novel": NOVEL, "literal": LITERAL, "authors_code": AUTHORS_CODE,
+              "confident": CONFIDENT}
+# CONFIDENT (issue 12, work in progress): the pair's most frequent outcome is, by a stated
+# bound (confidence.py), its true most likely one, and <s, a> is novel; it predicts that mode.
 AUTHORS_CODE_QUIET_STEPS = 10  # the authors' code never transfers in a task's first 10 steps
 
 

@@ -26,8 +26,9 @@ from .algorithm import (AGENT_TRAINING, BACKUPS, ENV_UPDATES, MODEL_BASED, N_COU
                         new_env_knowledge)
 from .envs.tabular import EVENT_GOAL
 from .learners.model_based import WEIGHT_PROBABILITY, queue_pop, queue_raise
-from .methods import (ABSTRACT_POLICY, AUTHORS_CODE, AUTHORS_CODE_QUIET_STEPS, LITERAL, NOVEL,
-                      PREDICTION, SHARED_FEATURES)
+from .methods import (ABSTRACT_POLICY, AUTHORS_CODE, AUTHORS_CODE_QUIET_STEPS, CONFIDENT,
+                      LITERAL, NOVEL, PREDICTION, SHARED_FEATURES)
+from .learners.predictor import OUTCOMES
 
 
 class ReferenceAgent:
@@ -40,6 +41,9 @@ class ReferenceAgent:
         self.r_hat = [0.0] * n_pairs                # predicted reward
         self.Q_agent = [sf_q_init] * n_pairs        # shared features' agent-centric values
         self.abstract_greedy = [0] * n_pairs        # abstract policy: greedy in earlier tasks
+        # the confident predicate: each pair's distinct outcomes (whole-cell changes) in the
+        # order first seen, each [count, reward sum]; at most OUTCOMES of them
+        self.outcomes = [{} for _ in range(n_pairs)]
 
     # ------------------------------------------------------------------ one task
     def run_task(self, env, n_steps, seed):
@@ -100,6 +104,18 @@ class ReferenceAgent:
         if p.method == PREDICTION:
             for a in range(self.n_actions):
                 self.counters[PREDICATE_EVALS] += 1
+                if p.predicate == CONFIDENT:
+                    known = self.known_outcome(s, d, a)
+                    if known is not None:
+                        if p.oracle:  # Fig. 6: the pair is known; the oracle answers
+                            s_hat, r_hat = self.predict(s, d, a)
+                        else:
+                            s_hat = self.state_moved(s, self.to_map_frame(s, list(known[0])))
+                            r_hat = known[1]
+                        self.counters[PREDICTIONS] += 1
+                        self.counters[PREDICTIONS_RIGHT] += s_hat == self.next_state[s][a]
+                        self.update(s, a, s_hat, r_hat, real=False)
+                    continue
                 if self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], self.visits[s], t):
                     s_hat, r_hat = self.predict(s, d, a)
                     self.counters[PREDICTIONS] += 1
@@ -127,6 +143,18 @@ class ReferenceAgent:
         # their count of visits includes this arrival: visits + 1 <= t_e
         return t >= AUTHORS_CODE_QUIET_STEPS and T_a >= 1 and visits + 1 <= p.t_e
 
+    def known_outcome(self, s, d, a):
+        """The confident predicate: (change, mean reward) of the pair's most frequent outcome
+        (the first seen on ties) if m/n - sqrt(ln(2N/delta)/(2n)) > 1/2 over the N pairs and
+        <s, a> is novel, else None."""
+        i = self.pair[d][a]
+        n, outcomes = self.T_a[i], self.outcomes[i]
+        if not outcomes or self.T_e[s][a] >= self.p.t_e:
+            return None
+        change, (m, r_sum) = max(outcomes.items(), key=lambda kv: kv[1][0])  # first of ties
+        margin = math.sqrt(math.log(2 * len(self.T_a) / self.p.conf_delta) / (2 * n))
+        return (change, r_sum / m) if m / n - margin > 0.5 else None
+
     def predict(self, s, d, a):
         """<s'^, r^>: the learned change of each state variable (rounded) and reward, or the
         true transition with random errors (Fig. 6)."""
@@ -139,14 +167,18 @@ class ReferenceAgent:
                 return self.state_moved(s, change), r
             return self.next_state[s][a], self.reward[s][a]
         i = self.pair[d][a]
-        change = [round(x) for x in self.delta[i]]
-        if self.ego:  # the (forward, sideways) move turned into the map's (dx, dy)
+        change = self.to_map_frame(s, [round(x) for x in self.delta[i]])
+        return self.state_moved(s, change), self.r_hat[i]
+
+    def to_map_frame(self, s, change):
+        """With egocentric prediction, the (forward, sideways) move as the map's (dx, dy)."""
+        if self.ego:
             xv, yv, hv = self.ego
             forward, right = self.frame(s)
             along, side = change[xv], change[yv]
             change[xv] = along * forward[0] + side * right[0]
             change[yv] = along * forward[1] + side * right[1]
-        return self.state_moved(s, change), self.r_hat[i]
+        return change
 
     def frame(self, s):
         """The agent's forward and right-hand unit vectors in s (the map's y grows down, so
@@ -214,6 +246,12 @@ class ReferenceAgent:
         for j, change in enumerate(changes):
             self.delta[i][j] += rate * (change - self.delta[i][j])
         self.r_hat[i] += rate * (r - self.r_hat[i])
+        key = tuple(changes)
+        if key in self.outcomes[i]:
+            self.outcomes[i][key][0] += 1
+            self.outcomes[i][key][1] += r
+        elif len(self.outcomes[i]) < OUTCOMES:
+            self.outcomes[i][key] = [1, r]
 
     def train_shared_features(self, d, a, s2, r):
         p = self.p

@@ -47,3 +47,39 @@ def test_wilson_by_hand_and_at_the_edges():
     assert cf.wilson_lower(0, 7, cf.Z95) == pytest.approx(0.0, abs=1e-15)
     assert cf.wilson_lower(1, 1, cf.Z95) == pytest.approx(1 / (1 + cf.Z95 ** 2))
     assert cf.wilson_lower(0, 0, cf.Z95) == 0.0
+
+
+def test_the_kernel_predicate_fires_from_the_13th_unanimous_sample():
+    """MiniGrid's front reading has N = 4 x 3 = 12 agent-centric pairs: with delta = 0.05 a
+    pair whose outcomes agree is trusted from its 13th sample on (by hand above), and then
+    predicts that outcome; a 13th sample that disagrees keeps it untrusted (12/13 - margin)."""
+    import numpy as np
+    from predtransfer import algorithm as alg, jit
+    from predtransfer.envs import minigrid as mg
+    from predtransfer.learners import predictor as pred
+    from predtransfer.methods import CONFIDENT
+    from conftest import REWARDS, params
+
+    env = mg.compile_layout(mg.load_layout("MiniGrid-DistShift1-v0", 0), "nodeath", REWARDS,
+                            "front", "ego")
+    assert env.pair.size == 12
+    p = params("q_learning", "prediction", predicate=CONFIDENT, conf_delta=0.05)
+    _, _, prediction_for = alg.step_kernels(int(p.learner), int(p.method))
+
+    @jit.kernel
+    def observe(env, ak, s, d, a, s2, r):
+        pred.train(env, ak, s, d, a, s2, r, 0.1, False)
+
+    s = mg.state_index(env.dims, 0, 1, 1, 0)
+    d, a = int(env.agent_state[s]), mg.FORWARD
+    s2 = int(env.next_state[s, a])
+    ek = alg.new_env_knowledge(env.next_state.shape[0], mg.N_ACTIONS, 0.0, p.learner)
+    for agree in (True, False):
+        ak = alg.new_agent_knowledge(env.pair.size, 4, 0.0)
+        for n in range(1, 14):
+            last = n == 13 and not agree
+            observe(env, ak, s, d, a, s if last else s2, -0.01)
+            fired, s_hat, r_hat = prediction_for(env, ek, ak, p, s, d, a, 0)
+            assert fired == (agree and n >= 13), (agree, n)
+        if agree:
+            assert s_hat == s2 and np.isclose(r_hat, -0.01)

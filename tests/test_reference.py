@@ -10,7 +10,7 @@ import pytest
 
 from predtransfer import algorithm as alg
 from predtransfer.envs import grid
-from predtransfer.methods import AUTHORS_CODE, LITERAL, NOVEL
+from predtransfer.methods import AUTHORS_CODE, CONFIDENT, LITERAL, NOVEL
 from predtransfer.reference import ReferenceAgent
 
 from conftest import REWARDS, params
@@ -45,6 +45,9 @@ CASES = {
     "prediction_novel": ("prediction", {"predicate": NOVEL}),
     "prediction_literal": ("prediction", {"predicate": LITERAL}),
     "prediction_authors_code": ("prediction", {"predicate": AUTHORS_CODE}),
+    "prediction_confident": ("prediction", {"predicate": CONFIDENT, "conf_delta": 0.05}),
+    "noisy_prediction_confident": ("prediction", {**NOISE, "error_rate": 0.1,
+                                                  "predicate": CONFIDENT, "conf_delta": 0.05}),
     "prediction_sample_mean": ("prediction", {"sample_mean": True}),
     "prediction_t_a_50": ("prediction", {"t_a": 50}),
     "noisy_prediction": ("prediction", {**NOISE, "error_rate": 0.1}),
@@ -63,6 +66,12 @@ CASES = {
     "shared_features_absorbing_goal": ("shared_features", {"goal": "absorbing"}),
 }
 AGENT_FIELDS = ("T_a", "delta", "r_hat", "Q_agent", "abstract_greedy")
+
+
+def _outcome_table(ak, i):
+    """The kernel's outcome slots of pair i as the reference agent keeps them."""
+    return {tuple(ak.out_change[i, k]): [int(ak.out_count[i, k]), float(ak.out_rsum[i, k])]
+            for k in range(ak.out_n[i])}
 
 
 @pytest.fixture(scope="module")
@@ -104,6 +113,9 @@ def test_kernel_equals_the_reference_agent(maps, learner, case):
     assert counters.tolist() == ref.counters
     for field in AGENT_FIELDS:
         assert np.array_equal(getattr(ak, field), np.array(getattr(ref, field))), field
+    if p.method == alg.PREDICTION:
+        for i in range(len(ref.outcomes)):
+            assert _outcome_table(ak, i) == ref.outcomes[i], i
     if learner == "q_learning":
         assert ek.T_e.max() > 1000  # the threshold t_e = 1000 was crossed
     if p.method == alg.PREDICTION or case.startswith("shared"):

@@ -1,6 +1,7 @@
 # Knowledge transfer methods (Section III). A figure picks some of them by name.
 prediction:                 # Algorithm 1, transfer by prediction
-  predicate: novel          # novel (the paper's prose) | literal (eq. 3 as printed) | authors_code
+  predicate: novel          # novel (the paper's prose) | literal (eq. 3 as printed) | authors_code | confident
+  delta: 0.05               # confident: the mode bound holds for all pairs at once with probability 1 - delta (predtransfer/confidence.py)
   t_a: 1                    # eq. 3 threshold on T_a[d,a] (paper)
   t_e:                      # eq. 3 threshold on T_e[s,a] (paper, per learner)
     q_learning: 1000

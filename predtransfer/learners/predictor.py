@@ -20,6 +20,9 @@ low..high (inclusive) around the agent in every state variable (the paper: U(-1,
 import numpy as np
 from ..jit import inline_kernel, kernel
 
+OUTCOMES = 8  # distinct outcomes counted per pair; further ones count in T_a only (so a pair
+              # of many outcomes is less sure of its mode, never more)
+
 
 @inline_kernel
 def _index(coords, dims, wrap, s, delta_rounded):
@@ -45,14 +48,21 @@ def predict(env, ak, s, d, a):
     scratch = ak.scratch
     for j in range(scratch.shape[0]):
         scratch[j] = int(np.rint(ak.delta[i, j]))
-    if env.ego.shape[0] > 0:  # (forward, sideways) rotated by the heading into (dx, dy)
+    return _index_from_frame(env, s, scratch), ak.r_hat[i]
+
+
+@inline_kernel
+def _index_from_frame(env, s, scratch):
+    """The state s + change, the change in ``scratch`` in the predictor's frame: with
+    ``env.ego`` its (forward, sideways) part is rotated by the heading into (dx, dy)."""
+    if env.ego.shape[0] > 0:
         xv, yv = env.ego[0], env.ego[1]
         h = env.coords[s, env.ego[2]]
         fx, fy = env.headings[h, 0], env.headings[h, 1]
         forward, side = scratch[xv], scratch[yv]
         scratch[xv] = forward * fx - side * fy
         scratch[yv] = forward * fy + side * fx
-    return _index(env.coords, env.dims, env.wrap, s, scratch), ak.r_hat[i]
+    return _index(env.coords, env.dims, env.wrap, s, scratch)
 
 
 @inline_kernel
@@ -76,7 +86,53 @@ def train(env, ak, s, d, a, s2, r, alpha, sample_mean):
             dy = env.coords[s2, env.ego[1]] - env.coords[s, env.ego[1]]
             change = dx * fx + dy * fy if j == env.ego[0] else dy * fx - dx * fy
         ak.delta[i, j] += rate * (change - ak.delta[i, j])
+        ak.scratch[j] = change
     ak.r_hat[i] += rate * (r - ak.r_hat[i])
+    record_outcome(ak, i, r)
+
+
+@inline_kernel
+def record_outcome(ak, i, r):
+    """Count the outcome in ak.scratch (the whole-cell change just observed) for pair i."""
+    n = ak.out_n[i]
+    k = 0
+    while k < n:
+        same = True
+        for j in range(ak.scratch.shape[0]):
+            if ak.out_change[i, k, j] != ak.scratch[j]:
+                same = False
+                break
+        if same:
+            break
+        k += 1
+    if k == n:
+        if n == ak.out_change.shape[1]:
+            return  # no room: counted in T_a alone
+        for j in range(ak.scratch.shape[0]):
+            ak.out_change[i, k, j] = ak.scratch[j]
+        ak.out_n[i] = n + 1
+    ak.out_count[i, k] += 1
+    ak.out_rsum[i, k] += r
+
+
+@inline_kernel
+def mode_outcome(ak, i):
+    """The slot of pair i's most frequent outcome (the first on ties), or -1 if none."""
+    best, best_k = 0, -1
+    for k in range(ak.out_n[i]):
+        if ak.out_count[i, k] > best:
+            best, best_k = ak.out_count[i, k], k
+    return best_k
+
+
+@inline_kernel
+def predict_outcome(env, ak, s, i, k):
+    """<s'^, r^> of outcome k of pair i from s: its change (rotated as in predict) and the
+    outcome's mean reward."""
+    scratch = ak.scratch
+    for j in range(scratch.shape[0]):
+        scratch[j] = ak.out_change[i, k, j]
+    return _index_from_frame(env, s, scratch), ak.out_rsum[i, k] / ak.out_count[i, k]
 
 
 @inline_kernel
