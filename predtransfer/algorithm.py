@@ -72,6 +72,9 @@ class EnvKnowledge(State):
         "Q",          # float64[nS, nA] environment-centric action values
         "T_e",        # int64[nS, nA] real experience of <s, a>
         "visits",     # int64[nS] real visits of s
+        # the confident predicate: the prediction last used for <s, a> (-1: none), checked
+        # against the first real try of <s, a>
+        "pred_s",     # int64[nS, nA]
         # model-based learner only (zero-size for Q-learning): see learners/model_based.py
         "succ", "count", "reward_sum", "n_succ", "total", "preds", "n_preds",
         "heap", "pos", "prio", "size",
@@ -95,6 +98,8 @@ class AgentKnowledge(State):
         "out_count",        # int64[nP, OUTCOMES]
         "out_rsum",         # float64[nP, OUTCOMES] reward sums
         "out_n",            # int64[nP] distinct outcomes stored
+        "val_n",            # int64[nP] used predictions checked against a first real try
+        "val_err",          # int64[nP] of them wrong (another next state)
         # the feed-forward predictor (learners/mlp.py; zero-size unless it is used)
         "mlp_w1", "mlp_b1", "mlp_w2", "mlp_b2", "mlp_x", "mlp_y", "mlp_count",
     )
@@ -111,7 +116,7 @@ Params = namedtuple("Params", [
     "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
     "oracle", "error_rate", "error_low", "error_high", "error_r_low", "error_r_high",
     "sf_alpha", "sf_gamma", "sf_visits", "tau",
-    "conf_delta",
+    "conf_delta", "val_epsilon",
 ])
 
 
@@ -166,7 +171,8 @@ def confident_outcome(env, ek, ak, p, s, d, a):
     i = env.pair[d, a]
     k = pred.mode_outcome(ak, i)
     if ek.T_e[s, a] < p.t_e and k >= 0 and cf.knows(ak.out_count[i, k], ak.T_a[i],
-                                                      ak.T_a.shape[0], p.conf_delta):
+                                                      ak.T_a.shape[0], p.conf_delta) \
+            and cf.wilson_lower(ak.val_err[i], ak.val_n[i], cf.Z95) <= p.val_epsilon:
         return k
     return -1
 
@@ -186,6 +192,7 @@ def choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters):
                         s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
                     else:  # Fig. 6's oracle, its errors drawn at query time
                         s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
+                    ek.pred_s[s, a] = s_hat
                     counters[PREDICTIONS] += 1
                     if s_hat == env.next_state[s, a]:
                         counters[PREDICTIONS_RIGHT] += 1
@@ -216,7 +223,19 @@ def learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2_seen, d2, 
     ``s2_seen`` is the state the agent observed after acting, what L_a learns to predict: s2
     itself, except where touching a goal ends the trial in an absorbing state (the robot),
     where it is the pose the robot touched it from. ``d2``: the agent-centric state after.
+
+    The confident predicate: at the first real try of <s, a>, a prediction used for it is
+    checked (its pair's validation counts), and the model-based learner drops what
+    predictions put in its model for <s, a> (before the first real try, all of it).
     """
+    if p.predicate == CONFIDENT and method == PREDICTION and ek.T_e[s, a] == 0 \
+            and ek.pred_s[s, a] >= 0:
+        i = env.pair[d, a]
+        ak.val_n[i] += 1
+        if ek.pred_s[s, a] != s2_seen:
+            ak.val_err[i] += 1
+        if learner == MODEL_BASED:
+            mb.model_forget(ek, s, a)
     update_learner(env, ek, p, learner, s, a, s2, r, True, counters)
     ek.T_e[s, a] += 1
     ek.visits[s] += 1
@@ -339,6 +358,7 @@ def new_env_knowledge(n_states, n_actions, q_init, learner, max_successors=16,
         Q=np.full((n_states, n_actions), float(q_init)),
         T_e=np.zeros((n_states, n_actions), np.int64),
         visits=np.zeros(n_states, np.int64),
+        pred_s=np.full((n_states, n_actions), -1, np.int64),
         succ=np.zeros((ms, n_actions, k), np.int64),
         count=np.zeros((ms, n_actions, k)),
         reward_sum=np.zeros((ms, n_actions, k)),
@@ -371,6 +391,8 @@ def new_agent_knowledge(n_pairs, n_state_vars, sf_q_init, mlp_weights=None, hist
         out_count=np.zeros((n_pairs, pred.OUTCOMES), np.int64),
         out_rsum=np.zeros((n_pairs, pred.OUTCOMES)),
         out_n=np.zeros(n_pairs, np.int64),
+        val_n=np.zeros(n_pairs, np.int64),
+        val_err=np.zeros(n_pairs, np.int64),
         **mlp_weights,
         mlp_x=np.zeros((history, n_features)),
         mlp_y=np.zeros(history),

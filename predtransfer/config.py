@@ -69,6 +69,12 @@ class ExperienceThresholds:
 
 
 @dataclass
+class PerLearnerRate:
+    q_learning: float = MISSING
+    model_based: float = MISSING
+
+
+@dataclass
 class MLPConfig:
     hidden: int = MISSING
     history: int = MISSING
@@ -81,6 +87,7 @@ class MLPConfig:
 class PredictionConfig:
     predicate: str = MISSING
     delta: float = MISSING
+    validation_epsilon: PerLearnerRate = field(default_factory=PerLearnerRate)
     t_a: int = MISSING
     t_e: ExperienceThresholds = field(default_factory=ExperienceThresholds)
     predictor: str = MISSING

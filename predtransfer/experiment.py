@@ -77,6 +77,8 @@ def validate(cfg) -> None:
         _number(pr, "epsilon", "method.prediction", lo=0, hi=1)
     _number(pr, "t_a", "method.prediction", lo=0, integer=True)
     _number(pr, "delta", "method.prediction", lo=0, hi=1, lo_open=True)
+    for name in alg.LEARNERS:
+        _number(pr.validation_epsilon, name, "method.prediction.validation_epsilon", lo=0, hi=1)
     _need(not (pr.predicate == "confident" and pr.predictor == "mlp"),
           "method.prediction.predicate", "confident counts the outcomes of a tabular "
           "predictor; the network's feed-forward predictor (predictor=mlp) has none")
@@ -158,14 +160,14 @@ def _method_variants(cfg, method, learner):
 # prediction runs alone (no transfer's runs keep their id).
 PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
                    "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
-                   "predicted_sweep", "conf_delta")
+                   "predicted_sweep", "conf_delta", "val_epsilon")
 ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
 MODEL_BASED_ONLY = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep")
 SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
 NEUTRAL = {bool: False, int: 0, float: 0.0}
 # Params added after results were stored: left out of a run's hash while neutral, so the runs
 # that never read them keep their ids.
-ADDED_LATER = ("conf_delta",)
+ADDED_LATER = ("conf_delta", "val_epsilon")
 
 
 def hashed_params(params: dict) -> dict:
@@ -187,7 +189,7 @@ def shaping_params(params: dict) -> dict:
     if params["method"] != METHODS["abstract_policy"]:
         unread.add("tau")
     if params["predicate"] != PREDICATES["confident"]:
-        unread.add("conf_delta")
+        unread.update(("conf_delta", "val_epsilon"))
     return {k: NEUTRAL[type(v)] if k in unread else v for k, v in params.items()}
 
 
@@ -222,6 +224,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         sf_alpha=float(me.shared_features.alpha), sf_gamma=float(me.shared_features.gamma),
         sf_visits=int(me.shared_features.visits), tau=1.0,
         conf_delta=float(me.prediction.delta),
+        val_epsilon=float(me.prediction.validation_epsilon[learner]),
     )
     q_init = float(overrides.pop("q_init", lr.q_init))
     params.update(overrides)

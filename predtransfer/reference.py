@@ -44,6 +44,9 @@ class ReferenceAgent:
         # the confident predicate: each pair's distinct outcomes (whole-cell changes) in the
         # order first seen, each [count, reward sum]; at most OUTCOMES of them
         self.outcomes = [{} for _ in range(n_pairs)]
+        # its validation: used predictions checked at a first real try, and the wrong ones
+        self.val_n = [0] * n_pairs
+        self.val_err = [0] * n_pairs
 
     # ------------------------------------------------------------------ one task
     def run_task(self, env, n_steps, seed):
@@ -90,6 +93,7 @@ class ReferenceAgent:
         self.Q = [[self.q_init] * self.n_actions for _ in range(n_states)]
         self.T_e = [[0] * self.n_actions for _ in range(n_states)]
         self.visits = [0] * n_states
+        self.used_prediction = {}  # (s, a) -> the s'^ the confident predicate last used
         # the model: successors of (s, a) in the order first seen, each [count, reward sum]
         self.model = [[{} for _ in range(self.n_actions)] for _ in range(n_states)]
         self.predecessors = [[] for _ in range(n_states)]   # (s, a) that led to s'
@@ -114,6 +118,7 @@ class ReferenceAgent:
                             r_hat = known[1]
                         self.counters[PREDICTIONS] += 1
                         self.counters[PREDICTIONS_RIGHT] += s_hat == self.next_state[s][a]
+                        self.used_prediction[s, a] = s_hat
                         self.update(s, a, s_hat, r_hat, real=False)
                     continue
                 if self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], self.visits[s], t):
@@ -153,7 +158,20 @@ class ReferenceAgent:
             return None
         change, (m, r_sum) = max(outcomes.items(), key=lambda kv: kv[1][0])  # first of ties
         margin = math.sqrt(math.log(2 * len(self.T_a) / self.p.conf_delta) / (2 * n))
-        return (change, r_sum / m) if m / n - margin > 0.5 else None
+        if m / n - margin <= 0.5 or self.wilson_lower(i) > self.p.val_epsilon:
+            return None
+        return change, r_sum / m
+
+    def wilson_lower(self, i):
+        """The 95% Wilson score interval's lower end of pair i's validation error rate."""
+        n, e = self.val_n[i], self.val_err[i]
+        if n == 0:
+            return 0.0
+        z = 1.959963984540054
+        phat = e / n
+        centre = phat + z * z / (2 * n)
+        half = z * math.sqrt(phat * (1 - phat) / n + z * z / (4 * n * n))
+        return (centre - half) / (1 + z * z / n)
 
     def predict(self, s, d, a):
         """<s'^, r^>: the learned change of each state variable (rounded) and reward, or the
@@ -216,6 +234,16 @@ class ReferenceAgent:
     # -------------------------------------------------- Algorithm 1: after acting
     def learn(self, s, d, a, s2, r):
         p = self.p
+        if p.predicate == CONFIDENT and p.method == PREDICTION and self.T_e[s][a] == 0 \
+                and (s, a) in self.used_prediction:
+            # the first real try checks the prediction used, and the model-based learner
+            # forgets what predictions told it of (s, a)
+            i = self.pair[d][a]
+            self.val_n[i] += 1
+            self.val_err[i] += self.used_prediction[s, a] != s2
+            if p.learner == MODEL_BASED:
+                for outcome in self.model[s][a].values():
+                    outcome[0] = outcome[1] = 0.0
         self.update(s, a, s2, r, real=True)
         self.T_e[s][a] += 1
         self.visits[s] += 1

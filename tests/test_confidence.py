@@ -63,7 +63,8 @@ def test_the_kernel_predicate_fires_from_the_13th_unanimous_sample():
     env = mg.compile_layout(mg.load_layout("MiniGrid-DistShift1-v0", 0), "nodeath", REWARDS,
                             "front", "ego")
     assert env.pair.size == 12
-    p = params("q_learning", "prediction", predicate=CONFIDENT, conf_delta=0.05)
+    p = params("q_learning", "prediction", predicate=CONFIDENT, conf_delta=0.05,
+               val_epsilon=0.05)
     _, _, prediction_for = alg.step_kernels(int(p.learner), int(p.method))
 
     @jit.kernel
@@ -83,3 +84,44 @@ def test_the_kernel_predicate_fires_from_the_13th_unanimous_sample():
             assert fired == (agree and n >= 13), (agree, n)
         if agree:
             assert s_hat == s2 and np.isclose(r_hat, -0.01)
+
+
+def test_one_wrong_check_distrusts_a_pair_and_one_in_twenty_does_not():
+    """By hand: 1 wrong of 1 has a Wilson lower end of 1/(1 + z^2) = 0.21 > 0.05; 1 of 20,
+    0.0089 < 0.05 (scipy's value in the test above)."""
+    assert cf.wilson_lower(1, 1, cf.Z95) > 0.05
+    assert cf.wilson_lower(1, 20, cf.Z95) < 0.05
+    assert cf.wilson_lower(3, 20, cf.Z95) > 0.05
+
+
+def test_the_model_based_learner_forgets_predictions_at_the_first_real_try():
+    """Under the confident predicate, once <s, a> has been tried its model holds only real
+    transitions (counts sum to T_e[s, a]); under the novel one the predictions stay in it.
+    (Fig. 6's 10% random predictions; the checks themselves are compared with the reference
+    agent's in test_reference.py.)"""
+    import numpy as np
+    from predtransfer import algorithm as alg
+    from predtransfer.envs import grid
+    from predtransfer.methods import CONFIDENT, NOVEL
+    from conftest import REWARDS, params
+    from test_reference import NOISE, TEST, TRAIN
+
+    train, test = (grid.compile_grid(grid.parse_map(m, n), REWARDS) for m, n in
+                   ((TRAIN, "train"), (TEST, "test")))
+    for predicate in (CONFIDENT, NOVEL):
+        p = params("model_based", "prediction", predicate=predicate, conf_delta=0.05,
+                   val_epsilon=0.05)
+        ak = alg.new_agent_knowledge(train.pair.size, 2, 10.0)
+        ek = alg.new_env_knowledge(train.next_state.shape[0], 4, 10.0, p.learner)
+        alg.run_task(train, ek, ak, p, 20000, 1)
+        q = p._replace(**NOISE, error_rate=0.1)
+        ek = alg.new_env_knowledge(test.next_state.shape[0], 4, 10.0, q.learner)
+        _, counters = alg.run_task(test, ek, ak, q, 20000, 2)
+        tried = ek.T_e > 0
+        model = ek.total[tried]
+        assert counters[alg.PREDICTIONS] > 0
+        if predicate == CONFIDENT:
+            assert np.array_equal(model, ek.T_e[tried].astype(float))
+            assert ak.val_n.sum() > 0  # first tries checked predictions
+        else:
+            assert (model > ek.T_e[tried]).any()

@@ -104,7 +104,8 @@ MG_CASES = {
     "abstract_policy": ("abstract_policy", {"tau": 3000.0}),
     "prediction": ("prediction", {}),
     "prediction_sample_mean": ("prediction", {"sample_mean": True}),
-    "prediction_confident": ("prediction", {"predicate": 3, "conf_delta": 0.05}),
+    "prediction_confident": ("prediction", {"predicate": 3, "conf_delta": 0.05,
+                                            "val_epsilon": 0.05}),
 }
 
 

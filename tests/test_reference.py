@@ -45,9 +45,11 @@ CASES = {
     "prediction_novel": ("prediction", {"predicate": NOVEL}),
     "prediction_literal": ("prediction", {"predicate": LITERAL}),
     "prediction_authors_code": ("prediction", {"predicate": AUTHORS_CODE}),
-    "prediction_confident": ("prediction", {"predicate": CONFIDENT, "conf_delta": 0.05}),
+    "prediction_confident": ("prediction", {"predicate": CONFIDENT, "conf_delta": 0.05,
+                                            "val_epsilon": 0.05}),
     "noisy_prediction_confident": ("prediction", {**NOISE, "error_rate": 0.1,
-                                                  "predicate": CONFIDENT, "conf_delta": 0.05}),
+                                                  "predicate": CONFIDENT, "conf_delta": 0.05,
+                                                  "val_epsilon": 0.05}),
     "prediction_sample_mean": ("prediction", {"sample_mean": True}),
     "prediction_t_a_50": ("prediction", {"t_a": 50}),
     "noisy_prediction": ("prediction", {**NOISE, "error_rate": 0.1}),
@@ -116,6 +118,7 @@ def test_kernel_equals_the_reference_agent(maps, learner, case):
     if p.method == alg.PREDICTION:
         for i in range(len(ref.outcomes)):
             assert _outcome_table(ak, i) == ref.outcomes[i], i
+        assert ak.val_n.tolist() == ref.val_n and ak.val_err.tolist() == ref.val_err
     if learner == "q_learning":
         assert ek.T_e.max() > 1000  # the threshold t_e = 1000 was crossed
     if p.method == alg.PREDICTION or case.startswith("shared"):

@@ -126,6 +126,17 @@ def model_add(ek, s, a, s2, r, latest):
 
 
 @inline_kernel
+def model_forget(ek, s, a):
+    """Drop what the model holds for (s, a) (its successors stay listed, with weight 0, as the
+    latest model leaves them): the confident predicate's retraction of predicted transitions
+    at the first real try of (s, a)."""
+    for j in range(ek.n_succ[s, a]):
+        ek.count[s, a, j] = 0.0
+        ek.reward_sum[s, a, j] = 0.0
+    ek.total[s, a] = 0.0
+
+
+@inline_kernel
 def backup(env, ek, s, a, gamma):
     """Eq. 4 for one pair that has been tried (ek.total[s, a] > 0); successors the latest
     model has let go (count 0) weigh nothing."""
