@@ -185,23 +185,20 @@ def choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters):
     if method == PREDICTION:
         for a in range(n_actions):
             counters[PREDICATE_EVALS] += 1
+            k = -1  # the confident predicate's known outcome of (d, a)
             if p.predicate == CONFIDENT:
                 k = confident_outcome(env, ek, ak, p, s, d, a)
-                if k >= 0:
-                    if predictor == PREDICT_TABLE:  # the known mode itself
-                        s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
-                    else:  # Fig. 6's oracle, its errors drawn at query time
-                        s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
-                    ek.pred_s[s, a] = s_hat
-                    counters[PREDICTIONS] += 1
-                    if s_hat == env.next_state[s, a]:
-                        counters[PREDICTIONS_RIGHT] += 1
-                    update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)
-                continue
-            if knowledge_transfer_predicate(p.predicate,
-                                            agent_centric_experience(env, ak, predictor, d, a),
-                                            ek.T_e[s, a], ek.visits[s], t, p.t_a, p.t_e):
-                s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
+                fire = k >= 0
+            else:
+                fire = knowledge_transfer_predicate(
+                    p.predicate, agent_centric_experience(env, ak, predictor, d, a),
+                    ek.T_e[s, a], ek.visits[s], t, p.t_a, p.t_e)
+            if fire:
+                if k >= 0 and predictor == PREDICT_TABLE:  # the known mode itself
+                    s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
+                else:  # (under confident, Fig. 6's oracle: its errors drawn at query time)
+                    s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
+                ek.pred_s[s, a] = s_hat  # what the confident predicate's validation checks
                 counters[PREDICTIONS] += 1
                 if s_hat == env.next_state[s, a]:
                     counters[PREDICTIONS_RIGHT] += 1
