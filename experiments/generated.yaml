@@ -13,6 +13,7 @@ generate: {pairs: 20, seed: 1000, width: 30, height: 12, wall_density: 0.15, lav
 readings:
   q_gamma0: []                                       # the paper's predictor (gamma = 0 Q-learners)
   sample_mean: [method.prediction.predictor=sample_mean]  # the authors' code's per-pair means
+  confident: [method.prediction.predicate=confident]  # issue 12's predicate (its study: experiments/confident.yaml)
 claims:
   G1: {better: prediction, than: no_transfer, metric: cost_of_learning,
        text: "prediction lowers the cost of learning below no transfer's (the paper's G1)"}

@@ -26,6 +26,7 @@ readings:
   front_ego: []                                    # the default: the cell ahead, moves in the agent's frame
   compass_map: [env.reading=front_compass, env.frame=map]  # the paper's reading: heading known, map-frame moves
   native: [env.rewards_kind=native]                # MiniGrid's own rewards (all >= 0: the cost of learning is 0 by construction)
+  confident: [method.prediction.predicate=confident]  # issue 12's predicate, under the default reading (its study: experiments/confident.yaml)
 claims:
   # (under native every reward is >= 0, so the cost of learning is 0 in every run: skipped)
   beats_none: {better: prediction, than: no_transfer, metric: cost_of_learning, skip_readings: [native],

@@ -116,7 +116,7 @@ Params = namedtuple("Params", [
     "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
     "oracle", "error_rate", "error_low", "error_high", "error_r_low", "error_r_high",
     "sf_alpha", "sf_gamma", "sf_visits", "tau",
-    "conf_delta", "val_epsilon",
+    "conf_delta", "val_epsilon", "sensing_error",
 ])
 
 
@@ -221,16 +221,18 @@ def learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2_seen, d2, 
     itself, except where touching a goal ends the trial in an absorbing state (the robot),
     where it is the pose the robot touched it from. ``d2``: the agent-centric state after.
 
-    The confident predicate: at the first real try of <s, a>, a prediction used for it is
-    checked (its pair's validation counts), and the model-based learner drops what
-    predictions put in its model for <s, a> (before the first real try, all of it).
+    The confident predicate: at each real try of <s, a> that follows a used prediction for
+    it, the last prediction used is checked against the real outcome (its pair's validation
+    counts): Q-learning keeps predicting until t_e real tries, so each of its predictions
+    gets its check. The model-based learner predicts only before the first real try
+    (validate() holds its t_e at 1), and then drops what predictions put in its model.
     """
-    if p.predicate == CONFIDENT and method == PREDICTION and ek.T_e[s, a] == 0 \
-            and ek.pred_s[s, a] >= 0:
+    if p.predicate == CONFIDENT and method == PREDICTION and ek.pred_s[s, a] >= 0:
         i = env.pair[d, a]
         ak.val_n[i] += 1
         if ek.pred_s[s, a] != s2_seen:
             ak.val_err[i] += 1
+        ek.pred_s[s, a] = -1
         if learner == MODEL_BASED:
             mb.model_forget(ek, s, a)
     update_learner(env, ek, p, learner, s, a, s2, r, True, counters)
@@ -242,7 +244,11 @@ def learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2_seen, d2, 
         if predictor == PREDICT_MLP:
             mlp.observe(ak, env.features[d, a], r, p.mlp_retrain_every, p.mlp_epochs, p.mlp_rate)
         else:
-            pred.train(env, ak, s, d, a, s2_seen, r, p.predictor_alpha, p.sample_mean)
+            s2_rec, r_rec = s2_seen, r  # the consequence the agent-centric system records
+            if p.sensing_error > 0.0 and np.random.random() < p.sensing_error:
+                s2_rec, r_rec = pred.random_consequence(env, ak, s, p.error_low, p.error_high,
+                                                        p.error_r_low, p.error_r_high)
+            pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha, p.sample_mean)
     elif method == SHARED_FEATURES:
         counters[AGENT_TRAINING] += 1
         shared_features_train(ak.Q_agent, env.pair, env.terminal, d, a, s2, d2, r, p.sf_alpha,

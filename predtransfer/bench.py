@@ -23,6 +23,8 @@ from .reference import ReferenceAgent
 TARGETS = {
     "q_learning_no_transfer_steps_per_s": 20e6,
     "q_learning_prediction_steps_per_s": 5e6,
+    # issue 12: the confident predicate within 2x of prediction's 11 M steps/s of then
+    "q_learning_confident_steps_per_s": 5.5e6,
     "model_based_backups_per_s": 3e6,
     "speedup_over_reference": 30,
     "peak_rss_mb_one_run": 300,
@@ -59,8 +61,8 @@ def _trained(train_env, p, steps=400000):
     return ak
 
 
-def _cond(learner, method):
-    _, conds = _params([f"figure.learners=[{learner}]", f"figure.methods=[{method}]"])
+def _cond(learner, method, *extra):
+    _, conds = _params([f"figure.learners=[{learner}]", f"figure.methods=[{method}]", *extra])
     return conds[0]
 
 
@@ -321,6 +323,13 @@ def main() -> None:
     _timed_task(test1, p, 1000, ak=ak, repeats=1)
     dt, _ = _timed_task(test1, p, 1_000_000, ak=ak)
     out["q_learning_prediction_steps_per_s"] = 1_000_000 / dt
+
+    p = alg.Params(**_cond("q_learning", "prediction", "method.prediction.predicate=confident")
+                   ["params"])
+    ak = _trained(train_env, p)
+    _timed_task(test1, p, 1000, ak=ak, repeats=1)
+    dt, _ = _timed_task(test1, p, 1_000_000, ak=ak)
+    out["q_learning_confident_steps_per_s"] = 1_000_000 / dt
 
     p = alg.Params(**_cond("model_based", "no_transfer")["params"])
     _timed_task(test1, p, 1000, repeats=1)

@@ -120,11 +120,17 @@ class NoisyPredictionConfig:
 
 
 @dataclass
+class SensingPredictionConfig:
+    error_rates: List[float] = MISSING
+
+
+@dataclass
 class MethodConfig:
     prediction: PredictionConfig = field(default_factory=PredictionConfig)
     shared_features: SharedFeaturesConfig = field(default_factory=SharedFeaturesConfig)
     abstract_policy: AbstractPolicyConfig = field(default_factory=AbstractPolicyConfig)
     noisy_prediction: NoisyPredictionConfig = field(default_factory=NoisyPredictionConfig)
+    sensing_prediction: SensingPredictionConfig = field(default_factory=SensingPredictionConfig)
 
 
 @dataclass

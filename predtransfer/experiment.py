@@ -25,10 +25,12 @@ from .seeding import phase_seeds  # noqa: F401 (part of this module's face)
 
 # Methods a figure may name: the four of the paper, Fig. 6's perfect-but-noisy predictor, and
 # prediction learned from scratch in the test task (no training task: how much of prediction's
-# gain is transfer rather than the predictor's generalisation within the task).
+# gain is transfer rather than the predictor's generalisation within the task), and prediction
+# whose agent-centric sensing errs in training (the confident predicate study).
 FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "prediction",
-                  "noisy_prediction", "prediction_scratch")
-PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch")
+                  "noisy_prediction", "prediction_scratch", "sensing_prediction")
+PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch",
+                      "sensing_prediction")
 PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
 PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
 MODELS = ("counts", "latest")
@@ -84,6 +86,11 @@ def validate(cfg) -> None:
           "predictor; the network's feed-forward predictor (predictor=mlp) has none")
     for name in alg.LEARNERS:
         _number(pr.t_e, name, "method.prediction.t_e", lo=0, integer=True)
+    # the model-based learner's predicted transitions are kept apart from real ones only
+    # while <s, a> has none: the confident predicate drops them all at the first real try
+    _need(not (pr.predicate == "confident" and pr.t_e.model_based > 1),
+          "method.prediction.t_e.model_based", "must be at most 1 under the confident "
+          "predicate (its predicted transitions are dropped at the first real try)")
     _number(pr, "predictor_alpha", "method.prediction", lo=0, hi=1, lo_open=True)
     for key in ("hidden", "history", "retrain_every", "epochs"):
         _number(pr.mlp, key, "method.prediction.mlp", lo=1, integer=True)
@@ -96,9 +103,10 @@ def validate(cfg) -> None:
     _need(len(taus) > 0 and all(isinstance(t, (int, float)) and t > 0 for t in taus),
           "method.abstract_policy.taus", f"must be a non-empty list of numbers > 0, got {taus}")
     nz = me.noisy_prediction
-    rates = list(nz.error_rates)
-    _need(len(rates) > 0 and all(isinstance(p, (int, float)) and 0 <= p <= 1 for p in rates),
-          "method.noisy_prediction.error_rates", f"must be a non-empty list in [0, 1], got {rates}")
+    for key in ("noisy_prediction", "sensing_prediction"):
+        rates = list(me[key].error_rates)
+        _need(len(rates) > 0 and all(isinstance(p, (int, float)) and 0 <= p <= 1 for p in rates),
+              f"method.{key}.error_rates", f"must be a non-empty list in [0, 1], got {rates}")
     box = list(nz.offsets)
     _need(len(box) == 2 and box[0] <= box[1], "method.noisy_prediction.offsets",
           f"must be [lowest, highest] whole-cell offsets, lowest <= highest, got {box}")
@@ -149,6 +157,9 @@ def _method_variants(cfg, method, learner):
     if method == "noisy_prediction":
         return [(error_rate_label(p), {"oracle": True, "error_rate": float(p)})
                 for p in me.noisy_prediction.error_rates]
+    if method == "sensing_prediction":
+        return [(error_rate_label(p), {"sensing_error": float(p)})
+                for p in me.sensing_prediction.error_rates]
     if method in ("prediction", "prediction_scratch"):  # a figure may compare predicates
         return [(name, {"predicate": PREDICATES[name]})
                 for name in cfg.figure.predicates or [me.prediction.predicate]]
@@ -160,14 +171,14 @@ def _method_variants(cfg, method, learner):
 # prediction runs alone (no transfer's runs keep their id).
 PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
                    "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
-                   "predicted_sweep", "conf_delta", "val_epsilon")
+                   "predicted_sweep", "conf_delta", "val_epsilon", "sensing_error")
 ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
 MODEL_BASED_ONLY = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep")
 SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
 NEUTRAL = {bool: False, int: 0, float: 0.0}
 # Params added after results were stored: left out of a run's hash while neutral, so the runs
 # that never read them keep their ids.
-ADDED_LATER = ("conf_delta", "val_epsilon")
+ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error")
 
 
 def hashed_params(params: dict) -> dict:
@@ -180,7 +191,7 @@ def shaping_params(params: dict) -> dict:
     unread = set()
     if params["method"] != METHODS["prediction"]:
         unread.update(PREDICTION_ONLY)
-    if not params["oracle"]:
+    if not params["oracle"] and params["sensing_error"] == 0.0:  # sensing errors are drawn as the oracle's are
         unread.update(ORACLE_ONLY)
     if params["learner"] != alg.MODEL_BASED:
         unread.update(MODEL_BASED_ONLY)
@@ -225,6 +236,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         sf_visits=int(me.shared_features.visits), tau=1.0,
         conf_delta=float(me.prediction.delta),
         val_epsilon=float(me.prediction.validation_epsilon[learner]),
+        sensing_error=0.0,  # the sensing_prediction method's variants set it
     )
     q_init = float(overrides.pop("q_init", lr.q_init))
     params.update(overrides)
@@ -341,7 +353,9 @@ def run_one(cond: dict, seed: int, cache_dir=None):
     p_train = (alg.Params(**shaping_params(p._replace(oracle=False)._asdict())) if p.oracle
                else p)
     ak, info = trained_agent(cond, p_train, train_seed, cache_dir)
-    rewards, counters, extra = domains.of(cond).test(cond, ak, p, test_seed)
+    # sensing errors (method.prediction.sensing_error) are the training task's alone
+    rewards, counters, extra = domains.of(cond).test(cond, ak, p._replace(sensing_error=0.0),
+                                                     test_seed)
     summary = {
         "env": cond["test_map"], "seed": seed,
         "updates_per_step": counters[alg.ENV_UPDATES] / max(counters[alg.STEPS], 1),

@@ -28,6 +28,7 @@ METHOD_STYLE = {
     "prediction": ("transfer by prediction", "tab:blue"),
     "prediction_scratch": ("prediction learned in the test task only", "tab:cyan"),
 }
+RATE_METHODS = {"noisy_prediction": "errors", "sensing_prediction": "sensing errors in training"}
 LEARNER_NAMES = {"q_learning": "Q-learning", "model_based": "model-based (prioritized sweeping)"}
 # The paper's Fig. 2 colours: blue walls, red lava, green goal; open space white.
 MAP_COLOURS = ListedColormap(["white", "#1f4fbf", "#d62728", "#2ca02c"])
@@ -127,8 +128,8 @@ def best_variants(summary: pd.DataFrame) -> pd.DataFrame:
 def condition_label(method: str, variant: str, predicates_compared: bool = False) -> str:
     """A condition's legend and table label; ``predicates_compared``: the figure shows several
     readings of the predicate, so every prediction curve names its own."""
-    if method == "noisy_prediction":
-        return f"prediction, {variant.replace('p=', '')} errors"
+    if method in RATE_METHODS:
+        return f"prediction, {variant.replace('p=', '')} {RATE_METHODS[method]}"
     name = METHOD_STYLE[method][0]
     if method == "prediction" and (predicates_compared or variant not in ("", "novel")):
         return f"{name} ({variant} predicate)"
@@ -151,7 +152,7 @@ PREDICATE_COLOURS = {"literal": "tab:purple", "authors_code": "tab:brown"}
 def _colour(method, variant, noisy_variants):
     if method == "prediction" and variant in PREDICATE_COLOURS:
         return PREDICATE_COLOURS[variant]
-    if method == "noisy_prediction":
+    if method in RATE_METHODS:
         i = noisy_variants.index(variant)
         return plt.cm.viridis(i / max(len(noisy_variants) - 1, 1) * 0.85)
     return METHOD_STYLE[method][1]
@@ -237,7 +238,7 @@ def draw_figure(results_dir, figure: str) -> None:
     both_grids = np.union1d(full_grid, early_grid)  # steps every stored run has
     draw = _conditions_to_draw(summary)
     learners = list(dict.fromkeys(c[0] for c in draw))
-    noisy = sorted({v for _, m, v in draw if m == "noisy_prediction"},
+    noisy = sorted({v for _, m, v in draw if m in RATE_METHODS},
                    key=error_rate_of)
     # the network's right-hand panel: each method's gap to the optimal policy over time
     gap = "greedy_reward_per_step" in curves and curves.greedy_reward_per_step.notna().any()

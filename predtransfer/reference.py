@@ -179,14 +179,19 @@ class ReferenceAgent:
         p = self.p
         if p.oracle:
             if p.error_rate > 0 and self.rand() < p.error_rate:
-                offsets = list(range(p.error_low, p.error_high + 1))
-                change = [offsets[int(self.rand() * len(offsets))] for _ in self.dims]
-                r = p.error_r_low + (p.error_r_high - p.error_r_low) * self.rand()
-                return self.state_moved(s, change), r
+                return self.random_consequence(s)
             return self.next_state[s][a], self.reward[s][a]
         i = self.pair[d][a]
         change = self.to_map_frame(s, [round(x) for x in self.delta[i]])
         return self.state_moved(s, change), self.r_hat[i]
+
+    def random_consequence(self, s):
+        """A random <s', r> from s: each variable moved by a uniform whole offset in the
+        errors' range, r uniform in theirs (Fig. 6's errors; sensing errors)."""
+        p = self.p
+        offsets = list(range(p.error_low, p.error_high + 1))
+        change = [offsets[int(self.rand() * len(offsets))] for _ in self.dims]
+        return self.state_moved(s, change), p.error_r_low + (p.error_r_high - p.error_r_low) * self.rand()
 
     def to_map_frame(self, s, change):
         """With egocentric prediction, the (forward, sideways) move as the map's (dx, dy)."""
@@ -234,13 +239,13 @@ class ReferenceAgent:
     # -------------------------------------------------- Algorithm 1: after acting
     def learn(self, s, d, a, s2, r):
         p = self.p
-        if p.predicate == CONFIDENT and p.method == PREDICTION and self.T_e[s][a] == 0 \
-                and (s, a) in self.used_prediction:
-            # the first real try checks the prediction used, and the model-based learner
-            # forgets what predictions told it of (s, a)
+        if p.predicate == CONFIDENT and p.method == PREDICTION and (s, a) in self.used_prediction:
+            # a real try checks the prediction last used for (s, a), and the model-based
+            # learner (which predicts only before the first real try) forgets what
+            # predictions told it of (s, a)
             i = self.pair[d][a]
             self.val_n[i] += 1
-            self.val_err[i] += self.used_prediction[s, a] != s2
+            self.val_err[i] += self.used_prediction.pop((s, a)) != s2
             if p.learner == MODEL_BASED:
                 for outcome in self.model[s][a].values():
                     outcome[0] = outcome[1] = 0.0
@@ -250,7 +255,10 @@ class ReferenceAgent:
         self.counters[STEPS] += 1
         if p.method == PREDICTION:
             self.counters[AGENT_TRAINING] += 1
-            self.train_predictor(s, d, a, s2, r)
+            if p.sensing_error > 0 and self.rand() < p.sensing_error:
+                self.train_predictor(s, d, a, *self.random_consequence(s))  # mis-sensed
+            else:
+                self.train_predictor(s, d, a, s2, r)
         elif p.method == SHARED_FEATURES:
             self.counters[AGENT_TRAINING] += 1
             self.train_shared_features(d, a, s2, r)

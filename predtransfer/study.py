@@ -28,7 +28,7 @@ from . import claims, store
 from .errors import InputError
 
 EXPERIMENTS_DIR = store.CHECKOUT / "experiments"
-KINDS = ("readings", "pairs")  # pairs: predtransfer/pairs.py
+KINDS = ("readings", "pairs", "sweep")  # pairs: predtransfer/pairs.py; sweep: sweeps.py
 DEFAULT_ROOT = "work/experiments"
 SHORT = {"q_learning": "Q", "model_based": "MB"}
 MARK = {claims.REPRODUCED: "yes", claims.NOT_REPRODUCED: "NO", claims.INCONCLUSIVE: "?"}
@@ -100,9 +100,13 @@ def run(name: str, overrides=()) -> dict:
     spec = load(name)
     root, extra = _split_root(list(overrides))
     store.check_results_dir(root, "run.results_dir")
-    if spec.get("kind", "readings") == "pairs":
+    kind = spec.get("kind", "readings")
+    if kind == "pairs":
         from . import pairs
         return pairs.run(name, spec, root, extra)
+    if kind == "sweep":
+        from . import sweeps
+        return sweeps.run(name, spec, root, extra)
     cfgs = compose_all(name, spec, root, extra)
     out_dir = Path(root) / name
     rows = {reading: [] for reading in spec.readings}

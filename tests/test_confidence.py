@@ -125,3 +125,89 @@ def test_the_model_based_learner_forgets_predictions_at_the_first_real_try():
             assert ak.val_n.sum() > 0  # first tries checked predictions
         else:
             assert (model > ek.T_e[tried]).any()
+
+
+# --------------------------------------------------------- validation and retraction by hand
+CORRIDOR = "######\n#S..G#\n######\n"  # s = y * 6 + x: the start is 7, right of it 8
+RIGHT = 3  # grid.ACTIONS[3] = (1, 0)
+
+
+def _corridor_agent(learner):
+    """A corridor whose start's move right is known to its pair (200 unanimous samples: far
+    past the bound), with the step kernels bound to it: ``c.choose()`` is Algorithm 1's choice
+    in s (which uses the predictions), ``c.real(s2)`` a real try of (s, a) that went to s2,
+    ``c.fires()`` whether the predicate holds for (s, a)."""
+    from types import SimpleNamespace
+    import numpy as np
+    from predtransfer import algorithm as alg, jit
+    from predtransfer.envs import grid
+    from predtransfer.learners import predictor as pred
+    from predtransfer.methods import CONFIDENT
+    from conftest import REWARDS, params
+
+    env = grid.compile_grid(grid.parse_map(CORRIDOR, "corridor"), REWARDS)
+    s, a = 7, RIGHT
+    d = int(env.agent_state[s])
+    assert int(env.next_state[s, a]) == 8
+    p = params(learner, "prediction", predicate=CONFIDENT, conf_delta=0.05, val_epsilon=0.05,
+               epsilon=0.0)
+
+    @jit.kernel
+    def record(env, ak, s, d, a, s2, r, n):
+        for _ in range(n):
+            pred.train(env, ak, s, d, a, s2, r, 0.2, False)
+
+    ak = alg.new_agent_knowledge(env.pair.size, 2, 10.0)
+    record(env, ak, s, d, a, 8, -0.01, 200)
+    ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
+    act, observe, prediction_for = alg.step_kernels(int(p.learner), int(p.method))
+    counters = np.zeros(alg.N_COUNTERS, np.int64)
+    return SimpleNamespace(
+        ak=ak, ek=ek, s=s, a=a, i=int(env.pair[d, a]),
+        fires=lambda: prediction_for(env, ek, ak, p, s, d, a, 0)[0],
+        choose=lambda: act(env, ek, ak, p, s, d, 0, counters),
+        real=lambda s2: observe(env, ek, ak, p, s, d, a, s2, s2, int(env.agent_state[s2]),
+                                -0.01, counters))
+
+
+def test_q_learning_checks_each_used_prediction_and_a_wrong_one_in_two_distrusts_the_pair():
+    """By hand: a check per real try that follows a used prediction (Q-learning goes on
+    predicting until t_e = 1000 tries); 0 wrong of 1 keeps the pair (Wilson lower 0); a try
+    with no prediction since the last is not a check; 1 wrong of 2 has Wilson lower
+    (0.5 + z^2/4 - z sqrt(1/8 + z^2/16)) / (1 + z^2/2) = 0.0945 > 0.05: no longer trusted."""
+    z2 = cf.Z95 ** 2
+    assert (0.5 + z2 / 4 - cf.Z95 * math.sqrt(1 / 8 + z2 / 16)) / (1 + z2 / 2) \
+        == pytest.approx(0.0945, abs=1e-4)
+    c = _corridor_agent("q_learning")
+    assert c.fires()
+    c.choose()
+    assert c.ek.pred_s[c.s, c.a] == 8
+    c.real(8)
+    assert (c.ak.val_n[c.i], c.ak.val_err[c.i], c.ek.pred_s[c.s, c.a]) == (1, 0, -1)
+    assert c.fires()
+    c.real(8)  # no prediction used since the last try: no check
+    assert (c.ak.val_n[c.i], c.ak.val_err[c.i]) == (1, 0)
+    c.choose()
+    c.real(c.s)  # the world did something else than predicted (the agent stayed)
+    assert (c.ak.val_n[c.i], c.ak.val_err[c.i]) == (2, 1)
+    assert not c.fires()
+    assert c.ak.val_n.sum() == 2  # no other pair was checked
+
+
+def test_the_model_based_learner_drops_the_predicted_transition_at_the_first_real_try():
+    """By hand: Algorithm 1's choice in s puts the predicted <7, right, 8> in the model
+    (weight 1); the first real try, which went to 9 instead (a made-up world), leaves the
+    model with that real transition alone: successor 8 weighs 0, 9 weighs 1, total 1; then
+    <s, a> is no longer novel (t_e = 1) and nothing more is predicted for it."""
+    c = _corridor_agent("model_based")
+    ek, s, a = c.ek, c.s, c.a
+
+    def weights():
+        return {int(ek.succ[s, a, k]): ek.count[s, a, k] for k in range(ek.n_succ[s, a])}
+    assert c.fires()
+    c.choose()
+    assert weights() == {8: 1.0} and ek.total[s, a] == 1.0
+    c.real(9)
+    assert weights() == {8: 0.0, 9: 1.0} and ek.total[s, a] == 1.0
+    assert (c.ak.val_n[c.i], c.ak.val_err[c.i]) == (1, 1)
+    assert not c.fires()

@@ -50,6 +50,10 @@ CASES = {
     "noisy_prediction_confident": ("prediction", {**NOISE, "error_rate": 0.1,
                                                   "predicate": CONFIDENT, "conf_delta": 0.05,
                                                   "val_epsilon": 0.05}),
+    # the confident predicate study's second noise model: 20% of recorded consequences random
+    "sensing_errors_confident": ("prediction", {**NOISE, "oracle": False, "sensing_error": 0.2,
+                                                "predicate": CONFIDENT, "conf_delta": 0.05,
+                                                "val_epsilon": 0.05}),
     "prediction_sample_mean": ("prediction", {"sample_mean": True}),
     "prediction_t_a_50": ("prediction", {"t_a": 50}),
     "noisy_prediction": ("prediction", {**NOISE, "error_rate": 0.1}),
@@ -123,7 +127,7 @@ def test_kernel_equals_the_reference_agent(maps, learner, case):
         assert ek.T_e.max() > 1000  # the threshold t_e = 1000 was crossed
     if p.method == alg.PREDICTION or case.startswith("shared"):
         assert counters[alg.AGENT_TRAINING] == TEST_STEPS
-    if case.startswith("prediction") or case == "noisy_prediction":
+    if case.startswith(("prediction", "sensing")) or case == "noisy_prediction":
         assert counters[alg.PREDICTIONS] > 0  # the predicate fired: not vacuous
 
 

@@ -27,6 +27,13 @@ def new_env_knowledge(cond, n_states, n_actions, learner):
                                  cond["max_successors"], cond["max_predecessors"])
 
 
+def used_accuracy(counters) -> float:
+    """The share of the predictions used in a task whose s'^ was the real next state (the
+    kernel's counters; NaN when none was used)."""
+    n = counters[alg.PREDICTIONS]
+    return counters[alg.PREDICTIONS_RIGHT] / n if n else float("nan")
+
+
 def file_task_names(env_cfg) -> tuple:
     """(train, test) of a domain whose tasks are files named by train_map and test_map."""
     return str(env_cfg.train_map), str(env_cfg.test_map)

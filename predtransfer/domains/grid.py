@@ -4,7 +4,7 @@ from .. import algorithm as alg
 from ..envs import grid
 from ..errors import InputError
 from ..checks import number
-from . import file_task_names as task_names, new_env_knowledge  # noqa: F401
+from . import file_task_names as task_names, new_env_knowledge, used_accuracy  # noqa: F401
 
 
 TASK_WORD = "map"  # how a figure's title names a task
@@ -45,7 +45,7 @@ def test(cond, ak, p, seed):
     env = _compile(cond, cond["test_map"])
     ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
     rewards, counters = alg.run_task(env, ek, ak, p, cond["steps"], seed)
-    return rewards, counters, {}
+    return rewards, counters, {"prediction_accuracy": used_accuracy(counters)}
 
 
 def test_env(cond):

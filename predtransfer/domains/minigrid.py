@@ -9,7 +9,7 @@ from .. import algorithm as alg
 from ..checks import need, number
 from ..envs import minigrid as mg
 from ..envs.tabular import EVENT_END, EVENT_GOAL, EVENT_LAVA
-from . import new_env_knowledge
+from . import new_env_knowledge, used_accuracy
 
 
 TASK_WORD = "layout"  # how a figure's title names a task
@@ -91,8 +91,7 @@ def test(cond, ak, p, seed):
     env = _compile(cond, "test")
     rewards, counters, events = _run(cond, p, env, ak, cond["steps"], seed)
     extra = episode_facts(events)
-    extra["prediction_accuracy"] = (counters[alg.PREDICTIONS_RIGHT] / counters[alg.PREDICTIONS]
-                                    if counters[alg.PREDICTIONS] else float("nan"))
+    extra["prediction_accuracy"] = used_accuracy(counters)
     return rewards, counters, extra
 
 

@@ -139,9 +139,16 @@ def predict_outcome(env, ak, s, i, k):
 def oracle_predict(env, ak, s, a, error_rate, low, high, r_low, r_high):
     """The true <s', r> with probability 1 - error_rate, a random one otherwise."""
     if error_rate > 0.0 and np.random.random() < error_rate:
-        scratch = ak.scratch
-        for j in range(scratch.shape[0]):
-            scratch[j] = low + int(np.random.random() * (high - low + 1))
-        r = r_low + (r_high - r_low) * np.random.random()
-        return _index(env.coords, env.dims, env.wrap, s, scratch), r
+        return random_consequence(env, ak, s, low, high, r_low, r_high)
     return env.next_state[s, a], env.reward[s, a]
+
+
+@inline_kernel
+def random_consequence(env, ak, s, low, high, r_low, r_high):
+    """A random <s', r> from s (Fig. 6's errors; the confident predicate study's sensing
+    errors): each variable moved by a uniform whole offset in low..high, r ~ U(r_low, r_high)."""
+    scratch = ak.scratch
+    for j in range(scratch.shape[0]):
+        scratch[j] = low + int(np.random.random() * (high - low + 1))
+    r = r_low + (r_high - r_low) * np.random.random()
+    return _index(env.coords, env.dims, env.wrap, s, scratch), r
