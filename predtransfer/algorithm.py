@@ -72,8 +72,8 @@ class EnvKnowledge(State):
         "Q",          # float64[nS, nA] environment-centric action values
         "T_e",        # int64[nS, nA] real experience of <s, a>
         "visits",     # int64[nS] real visits of s
-        # the confident predicate: the prediction last used for <s, a> (-1: none), checked
-        # against the first real try of <s, a>
+        # the confident predicate: the prediction last used for <s, a> (-1: none since the
+        # last real try), checked against the next real try of <s, a>
         "pred_s",     # int64[nS, nA]
         # model-based learner only (zero-size for Q-learning): see learners/model_based.py
         "succ", "count", "reward_sum", "n_succ", "total", "preds", "n_preds",
@@ -98,8 +98,11 @@ class AgentKnowledge(State):
         "out_count",        # int64[nP, OUTCOMES]
         "out_rsum",         # float64[nP, OUTCOMES] reward sums
         "out_n",            # int64[nP] distinct outcomes stored
-        "val_n",            # int64[nP] used predictions checked against a first real try
+        "val_n",            # int64[nP] used predictions checked against the next real try
         "val_err",          # int64[nP] of them wrong (another next state)
+        # kept up to date where the counts change, so that a query reads two flags:
+        "known",            # int64[nP] the slot of the pair's mode if it knows it, else -1
+        "distrusted",       # int64[nP] 1 once the checks' Wilson lower bound exceeds epsilon
         # the feed-forward predictor (learners/mlp.py; zero-size unless it is used)
         "mlp_w1", "mlp_b1", "mlp_w2", "mlp_b2", "mlp_x", "mlp_y", "mlp_count",
     )
@@ -164,30 +167,27 @@ def agent_centric_experience(env, ak, predictor, d, a):
 
 
 @inline_kernel
-def confident_outcome(env, ek, ak, p, s, d, a):
-    """The confident predicate (methods.CONFIDENT): the slot of the outcome of (d, a) to
-    predict when its pair knows its mode (confidence.knows, a union bound over all pairs) and
-    <s, a> is novel, else -1."""
-    i = env.pair[d, a]
-    k = pred.mode_outcome(ak, i)
-    if ek.T_e[s, a] < p.t_e and k >= 0 and cf.knows(ak.out_count[i, k], ak.T_a[i],
-                                                      ak.T_a.shape[0], p.conf_delta) \
-            and cf.wilson_lower(ak.val_err[i], ak.val_n[i], cf.Z95) <= p.val_epsilon:
-        return k
+def confident_outcome(ek, ak, p, s, a, i):
+    """The confident predicate (methods.CONFIDENT): the slot of pair i's outcome to predict
+    for <s, a> when the pair knows its mode (ak.known: confidence.knows, a union bound over
+    all pairs, kept by predictor.record_outcome), its checks have not distrusted it
+    (ak.distrusted, kept by learn) and <s, a> is novel, else -1."""
+    if ek.T_e[s, a] < p.t_e and ak.distrusted[i] == 0:
+        return ak.known[i]
     return -1
 
 
 # ----------------------------------------------------------------------------- Algorithm 1
 @inline_kernel
-def choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters):
+def choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, counters):
     """In the observed states s and d, transfer knowledge and select the action a' to execute."""
     n_actions = ek.Q.shape[1]
     if method == PREDICTION:
         for a in range(n_actions):
             counters[PREDICATE_EVALS] += 1
             k = -1  # the confident predicate's known outcome of (d, a)
-            if p.predicate == CONFIDENT:
-                k = confident_outcome(env, ek, ak, p, s, d, a)
+            if confident:
+                k = confident_outcome(ek, ak, p, s, a, env.pair[d, a])
                 fire = k >= 0
             else:
                 fire = knowledge_transfer_predicate(
@@ -198,7 +198,8 @@ def choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters):
                     s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
                 else:  # (under confident, Fig. 6's oracle: its errors drawn at query time)
                     s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
-                ek.pred_s[s, a] = s_hat  # what the confident predicate's validation checks
+                if confident:
+                    ek.pred_s[s, a] = s_hat  # what its validation checks
                 counters[PREDICTIONS] += 1
                 if s_hat == env.next_state[s, a]:
                     counters[PREDICTIONS_RIGHT] += 1
@@ -214,7 +215,8 @@ def choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters):
 
 
 @inline_kernel
-def learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2_seen, d2, r, counters):
+def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, s, d, a, s2, s2_seen,
+          d2, r, counters):
     """Update L_e with the real transition <s, a, s2, r> and train the agent-centric system.
 
     ``s2_seen`` is the state the agent observed after acting, what L_a learns to predict: s2
@@ -224,14 +226,18 @@ def learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2_seen, d2, 
     The confident predicate: at each real try of <s, a> that follows a used prediction for
     it, the last prediction used is checked against the real outcome (its pair's validation
     counts): Q-learning keeps predicting until t_e real tries, so each of its predictions
-    gets its check. The model-based learner predicts only before the first real try
-    (validate() holds its t_e at 1), and then drops what predictions put in its model.
+    gets its check; an error that takes the checks' Wilson lower bound past epsilon distrusts
+    the pair for good (it predicts no more, so it is checked no more). The model-based
+    learner predicts only before the first real try (validate() holds its t_e at 1), and
+    then drops what predictions put in its model.
     """
-    if p.predicate == CONFIDENT and method == PREDICTION and ek.pred_s[s, a] >= 0:
+    if confident and method == PREDICTION and ek.pred_s[s, a] >= 0:
         i = env.pair[d, a]
         ak.val_n[i] += 1
         if ek.pred_s[s, a] != s2_seen:
             ak.val_err[i] += 1
+            if cf.wilson_lower(ak.val_err[i], ak.val_n[i], cf.Z95) > p.val_epsilon:
+                ak.distrusted[i] = 1
         ek.pred_s[s, a] = -1
         if learner == MODEL_BASED:
             mb.model_forget(ek, s, a)
@@ -245,10 +251,12 @@ def learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2_seen, d2, 
             mlp.observe(ak, env.features[d, a], r, p.mlp_retrain_every, p.mlp_epochs, p.mlp_rate)
         else:
             s2_rec, r_rec = s2_seen, r  # the consequence the agent-centric system records
-            if p.sensing_error > 0.0 and np.random.random() < p.sensing_error:
+            if sensing and np.random.random() < p.sensing_error:  # (sensing: it is > 0)
                 s2_rec, r_rec = pred.random_consequence(env, ak, s, p.error_low, p.error_high,
                                                         p.error_r_low, p.error_r_high)
-            pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha, p.sample_mean)
+            pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha, p.sample_mean,
+                       confident, cf.union_log(ak.T_a.shape[0], p.conf_delta) if confident
+                       else 0.0)
     elif method == SHARED_FEATURES:
         counters[AGENT_TRAINING] += 1
         shared_features_train(ak.Q_agent, env.pair, env.terminal, d, a, s2, d2, r, p.sf_alpha,
@@ -270,10 +278,11 @@ def end_task(env, ek, ak, method):
 
 
 @functools.lru_cache(maxsize=None)
-def task_kernel(learner, method, predictor):
+def task_kernel(learner, method, predictor, confident, sensing):
     """Algorithm 1's loop over one task (a TabularEnv), compiled for one combination of parts.
 
-    ``learner``, ``method`` and ``predictor`` are closure constants, so
+    ``learner``, ``method``, ``predictor``, ``confident`` (the predicate is the confident
+    one) and ``sensing`` (sensing errors are drawn: kernel_key) are closure constants, so
     each combination gets machine code with the other parts' branches folded away: code left
     in a branch that is never taken slowed the loop several times over. numba caches each
     closure on disk by its constants.
@@ -287,14 +296,14 @@ def task_kernel(learner, method, predictor):
         episodic = env.time_limit > 0
         for t in range(n_steps):
             d = env.agent_state[s]
-            a = choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters)
+            a = choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, counters)
             s2 = env.next_state[s, a]
             r = env.reward[s, a]
             k += 1
             if episodic and env.events[s, a] & EVENT_GOAL:
                 r = r - env.success_decay * (k / env.time_limit)  # MiniGrid's own expression
-            learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2,
-                  env.agent_state[s2], r, counters)
+            learn(env, ek, ak, p, learner, method, predictor, confident, sensing, s, d, a, s2,
+                  s2, env.agent_state[s2], r, counters)
             rewards[t] = r
             truncated = k == env.time_limit  # never when time_limit is 0
             if episodic and events.shape[0] > 0:
@@ -311,7 +320,7 @@ def task_kernel(learner, method, predictor):
 
 
 @functools.lru_cache(maxsize=None)
-def step_kernels(learner, method):
+def step_kernels(learner, method, confident, sensing):
     """Algorithm 1 one step at a time, for an environment that steps outside numba.
 
     Returns (act, observe, prediction_for):
@@ -327,17 +336,18 @@ def step_kernels(learner, method):
     @kernel
     def act(env, ek, ak, p, s, d, t, counters):
         env.agent_state[s] = d
-        return choose(env, ek, ak, p, learner, method, PREDICT_TABLE, s, d, t, counters)
+        return choose(env, ek, ak, p, learner, method, PREDICT_TABLE, confident, s, d, t,
+                      counters)
 
     @kernel
     def observe(env, ek, ak, p, s, d, a, s2, s2_seen, d2, r, counters):
-        learn(env, ek, ak, p, learner, method, PREDICT_TABLE, s, d, a, s2, s2_seen, d2, r,
-              counters)
+        learn(env, ek, ak, p, learner, method, PREDICT_TABLE, confident, sensing, s, d, a, s2,
+              s2_seen, d2, r, counters)
 
     @kernel
     def prediction_for(env, ek, ak, p, s, d, a, t):
-        if p.predicate == CONFIDENT:
-            k = confident_outcome(env, ek, ak, p, s, d, a)
+        if confident:
+            k = confident_outcome(ek, ak, p, s, a, env.pair[d, a])
             if k < 0:
                 return False, -1, 0.0
             s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
@@ -396,6 +406,8 @@ def new_agent_knowledge(n_pairs, n_state_vars, sf_q_init, mlp_weights=None, hist
         out_n=np.zeros(n_pairs, np.int64),
         val_n=np.zeros(n_pairs, np.int64),
         val_err=np.zeros(n_pairs, np.int64),
+        known=np.full(n_pairs, -1, np.int64),
+        distrusted=np.zeros(n_pairs, np.int64),
         **mlp_weights,
         mlp_x=np.zeros((history, n_features)),
         mlp_y=np.zeros(history),
@@ -406,6 +418,19 @@ def new_agent_knowledge(n_pairs, n_state_vars, sf_q_init, mlp_weights=None, hist
 def kernel_predictor(p) -> int:
     """The predictor constant the kernels are compiled for, from a run's Params."""
     return PREDICT_ORACLE if p.oracle else int(p.predictor_kind)
+
+
+def kernel_key(p) -> tuple:
+    """task_kernel's constants for a run's Params: (learner, method, predictor, confident,
+    sensing)."""
+    return (int(p.learner), int(p.method), kernel_predictor(p), bool(p.predicate == CONFIDENT),
+            bool(p.sensing_error > 0.0))
+
+
+def step_kernels_for(p):
+    """step_kernels for a run's Params."""
+    learner, method, _, confident, sensing = kernel_key(p)
+    return step_kernels(learner, method, confident, sensing)
 
 
 def run_task(env, ek, ak, p, n_steps, seed, with_events=False):
@@ -421,6 +446,6 @@ def run_task(env, ek, ak, p, n_steps, seed, with_events=False):
     rewards = np.zeros(n_steps)
     counters = np.zeros(N_COUNTERS, np.int64)
     events = np.zeros(n_steps if with_events else 0, np.int8)
-    kernel = task_kernel(int(p.learner), int(p.method), kernel_predictor(p))
+    kernel = task_kernel(*kernel_key(p))
     kernel(env, ek, ak, p, np.int64(n_steps), np.int64(seed), rewards, counters, events)
     return (rewards, counters, events) if with_events else (rewards, counters)

@@ -85,7 +85,7 @@ def one_run_memory(learner="model_based", method="prediction") -> dict:
             "t = time.perf_counter(); "
             "experiment.run_one(c, 0); dt = time.perf_counter() - t; "
             "from predtransfer import algorithm as alg; from predtransfer.algorithm import task_kernel; "
-            "k = task_kernel(c['params']['learner'], c['params']['method'], alg.kernel_predictor(alg.Params(**c['params']))); "
+            "k = task_kernel(*alg.kernel_key(alg.Params(**c['params']))); "
             "print(base, peak_rss_kb(), dt, "
             "sum(k.stats.cache_hits.values()), sum(k.stats.cache_misses.values()))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -1,8 +1,8 @@
 """The statistics of the confident predicate (issue 12): when an agent-centric pair "knows".
 
-Work in progress on this branch: the bounds, derived and tested; the predicate that uses them
-(outcome counts per pair, validation of used predictions, retraction of predicted
-transitions) is not yet wired into the kernels.
+The predicate that uses them is in algorithm.py (confident_outcome, and the checks in learn):
+per-pair outcome counts (learners/predictor.py), validation of used predictions, and the
+model-based learner's retraction of predicted transitions.
 
 The mode bound. Pair (d, a) has been met n times; its most frequent discrete outcome (the
 rounded change of every state variable, with termination where the domain has it) was seen m
@@ -19,7 +19,7 @@ A unanimous pair (m = n) knows once 1 - eps(n) > 1/2, that is n > 2 ln(2 N / del
 12 and delta = 0.05, n > 2 ln 480 = 12.35, so 13 samples.
 
 The validation bound. A pair whose used predictions were checked n times against the real
-outcome (at the first real try of each (s, a)) and found wrong e times stops being trusted
+outcome (each at the next real try of its (s, a)) and found wrong e times stops being trusted
 when the 95% Wilson score interval's lower end for its error rate exceeds epsilon:
 
     lower = (phat + z^2/(2n) - z sqrt(phat (1 - phat)/n + z^2/(4 n^2))) / (1 + z^2/n),
@@ -41,11 +41,20 @@ def mode_margin(n, n_pairs, delta):
 
 
 @inline_kernel
-def knows(mode_count, n, n_pairs, delta):
-    """True when the mode's share less eps(n) exceeds one half (never for n = 0)."""
+def union_log(n_pairs, delta):
+    """ln(2 N / delta), the union bound's term of eps(n): once per run, not per query."""
+    return math.log(2.0 * n_pairs / delta)
+
+
+@inline_kernel
+def knows(mode_count, n, union):
+    """True when the mode's share less eps(n) exceeds one half (never for n = 0), with
+    ``union`` = union_log(N, delta): m/n - 1/2 > sqrt(union / (2n)), squared so that a query
+    needs no square root: m/n - 1/2 > 0 and 2n (m/n - 1/2)^2 > union."""
     if n <= 0:
         return False
-    return mode_count / n - mode_margin(n, n_pairs, delta) > 0.5
+    x = mode_count / n - 0.5
+    return x > 0.0 and 2.0 * n * x * x > union
 
 
 @inline_kernel

@@ -34,7 +34,7 @@ METHODS = {"no_transfer": NO_TRANSFER, "shared_features": SHARED_FEATURES,
 NOVEL, LITERAL, AUTHORS_CODE, CONFIDENT = 0, 1, 2, 3
 PREDICATES = {"novel": NOVEL, "literal": LITERAL, "authors_code": AUTHORS_CODE,
               "confident": CONFIDENT}
-# CONFIDENT (issue 12, work in progress): the pair's most frequent outcome is, by a stated
+# CONFIDENT (issue 12): the pair's most frequent outcome is, by a stated
 # bound (confidence.py), its true most likely one, and <s, a> is novel; it predicts that mode.
 AUTHORS_CODE_QUIET_STEPS = 10  # the authors' code never transfers in a task's first 10 steps
 

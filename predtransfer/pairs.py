@@ -220,7 +220,7 @@ def diagnose(cfg, learner: str, seed: int = 0) -> dict:
     env = domains.of(cond).test_env(cond)
     n_states, n_actions = env.next_state.shape
     ek = alg.new_env_knowledge(n_states, n_actions, 0.0, p.learner)
-    _, _, prediction_for = alg.step_kernels(int(p.learner), int(p.method))
+    _, _, prediction_for = alg.step_kernels_for(p)
     reach = _reachable(env)
     fired = wrong_s = wrong_r = wrong_rare = 0
     unseen = set()

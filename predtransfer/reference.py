@@ -44,9 +44,10 @@ class ReferenceAgent:
         # the confident predicate: each pair's distinct outcomes (whole-cell changes) in the
         # order first seen, each [count, reward sum]; at most OUTCOMES of them
         self.outcomes = [{} for _ in range(n_pairs)]
-        # its validation: used predictions checked at a first real try, and the wrong ones
+        # its validation: used predictions checked at the next real try, and the wrong ones
         self.val_n = [0] * n_pairs
         self.val_err = [0] * n_pairs
+        self.distrusted = [False] * n_pairs  # for good, once an error took the bound past epsilon
 
     # ------------------------------------------------------------------ one task
     def run_task(self, env, n_steps, seed):
@@ -158,7 +159,7 @@ class ReferenceAgent:
             return None
         change, (m, r_sum) = max(outcomes.items(), key=lambda kv: kv[1][0])  # first of ties
         margin = math.sqrt(math.log(2 * len(self.T_a) / self.p.conf_delta) / (2 * n))
-        if m / n - margin <= 0.5 or self.wilson_lower(i) > self.p.val_epsilon:
+        if m / n - margin <= 0.5 or self.distrusted[i]:
             return None
         return change, r_sum / m
 
@@ -245,7 +246,9 @@ class ReferenceAgent:
             # predictions told it of (s, a)
             i = self.pair[d][a]
             self.val_n[i] += 1
-            self.val_err[i] += self.used_prediction.pop((s, a)) != s2
+            if self.used_prediction.pop((s, a)) != s2:
+                self.val_err[i] += 1
+                self.distrusted[i] |= self.wilson_lower(i) > p.val_epsilon
             if p.learner == MODEL_BASED:
                 for outcome in self.model[s][a].values():
                     outcome[0] = outcome[1] = 0.0
@@ -283,6 +286,8 @@ class ReferenceAgent:
             self.delta[i][j] += rate * (change - self.delta[i][j])
         self.r_hat[i] += rate * (r - self.r_hat[i])
         key = tuple(changes)
+        if self.p.predicate != CONFIDENT:  # only the confident predicate counts outcomes
+            return
         if key in self.outcomes[i]:
             self.outcomes[i][key][0] += 1
             self.outcomes[i][key][1] += r

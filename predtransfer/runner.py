@@ -65,8 +65,7 @@ def _warm_up(conds: list, label: str) -> None:
     (the first run of this version of the code: a marker in numba's cache remembers)."""
     seen = {}
     for cond in conds:
-        key = (cond["env_family"], cond["learner"], cond["params"]["method"],
-               alg.kernel_predictor(alg.Params(**cond["params"])))
+        key = (cond["env_family"], *alg.kernel_key(alg.Params(**cond["params"])))
         seen.setdefault(key, cond)
     marker = Path(os.environ.get("NUMBA_CACHE_DIR", ".")) / (
         "warm-" + hashlib.sha1(repr(sorted(seen)).encode()).hexdigest()[:12])

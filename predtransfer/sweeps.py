@@ -257,7 +257,7 @@ def draw_part(comparisons, part, part_spec, predicates, path_stem) -> None:
             if i == 0:
                 ax.set_title(f"{part}: {SHORT.get(learner, learner)}", fontsize=9)
                 ax.legend(fontsize=7)
-    fig.suptitle(f"{part}: mean paired difference with no transfer and its 95% interval "
+    fig.suptitle(f"{part}: mean paired difference with no transfer\nand its 95% interval "
                  "(above 0: better than no transfer)", fontsize=8)
     fig.tight_layout()
     for ext in ("png", "pdf"):

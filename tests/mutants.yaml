@@ -387,3 +387,30 @@
   find: "left = _cell(cells, x + fy, y - fx)"
   replace: "left = _cell(cells, x - fy, y + fx)"
   tests: [tests/test_minigrid.py, -k, "tables_equal and nodeath"]
+
+# ------------------------------------------------------------- the confident predicate (issue 12)
+- id: confident-bound-not-squared
+  file: predtransfer/confidence.py
+  find: "return x > 0.0 and 2.0 * n * x * x > union"
+  replace: "return x > 0.0 and 2.0 * n * x > union"
+  tests: [tests/test_confidence.py]
+- id: confident-validation-first-try-only
+  file: predtransfer/algorithm.py
+  find: "    if confident and method == PREDICTION and ek.pred_s[s, a] >= 0:"
+  replace: "    if confident and method == PREDICTION and ek.pred_s[s, a] >= 0 and ek.T_e[s, a] == 0:"
+  tests: [tests/test_confidence.py, -k, "q_learning_checks"]
+- id: confident-prediction-not-reset
+  file: predtransfer/algorithm.py
+  find: "        ek.pred_s[s, a] = -1\n"
+  replace: "\n"
+  tests: [tests/test_confidence.py, -k, "q_learning_checks"]
+- id: confident-no-retraction
+  file: predtransfer/algorithm.py
+  find: "            mb.model_forget(ek, s, a)"
+  replace: "            pass"
+  tests: [tests/test_confidence.py, -k, "model_based"]
+- id: confident-distrust-ignored
+  file: predtransfer/algorithm.py
+  find: "    if ek.T_e[s, a] < p.t_e and ak.distrusted[i] == 0:"
+  replace: "    if ek.T_e[s, a] < p.t_e:"
+  tests: [tests/test_confidence.py, -k, "q_learning_checks"]

@@ -10,8 +10,10 @@ from predtransfer import confidence as cf
 def test_unanimous_pairs_need_13_samples_for_12_pairs_at_delta_5_percent():
     """By hand: 1 - sqrt(ln(480) / (2 n)) > 1/2 <=> n > 2 ln 480 = 12.35."""
     assert 2 * math.log(480) == pytest.approx(12.347, abs=1e-3)
-    assert not cf.knows(12, 12, 12, 0.05)
-    assert cf.knows(13, 13, 12, 0.05)
+    union = cf.union_log(12, 0.05)
+    assert union == pytest.approx(math.log(480))
+    assert not cf.knows(12, 12, union)
+    assert cf.knows(13, 13, union)
     assert cf.samples_to_know(1.0, 12, 0.05) == 13
 
 
@@ -25,12 +27,16 @@ def test_the_count_threshold_is_the_formula_solved_for_n(share, n_pairs, delta):
     assert n - 1 <= bound < n
     assert share - cf.mode_margin(n, n_pairs, delta) > 0.5
     assert share - cf.mode_margin(n - 1, n_pairs, delta) <= 0.5
+    # the kernel's square-free form agrees (m = share n rounded: whole where it matters)
+    union = cf.union_log(n_pairs, delta)
+    assert cf.knows(math.ceil(share * n), n, union)
+    assert not cf.knows(math.floor(share * (n - 1)), n - 1, union)
 
 
 def test_a_split_pair_never_knows():
     for n in (1, 10, 10_000):
-        assert not cf.knows(n // 2, n, 12, 0.05)
-    assert not cf.knows(0, 0, 12, 0.05)
+        assert not cf.knows(n // 2, n, cf.union_log(12, 0.05))
+    assert not cf.knows(0, 0, cf.union_log(12, 0.05))
     with pytest.raises(ValueError):
         cf.samples_to_know(0.5, 12, 0.05)
 
@@ -65,11 +71,11 @@ def test_the_kernel_predicate_fires_from_the_13th_unanimous_sample():
     assert env.pair.size == 12
     p = params("q_learning", "prediction", predicate=CONFIDENT, conf_delta=0.05,
                val_epsilon=0.05)
-    _, _, prediction_for = alg.step_kernels(int(p.learner), int(p.method))
+    _, _, prediction_for = alg.step_kernels_for(p)
 
     @jit.kernel
     def observe(env, ak, s, d, a, s2, r):
-        pred.train(env, ak, s, d, a, s2, r, 0.1, False)
+        pred.train(env, ak, s, d, a, s2, r, 0.1, False, True, cf.union_log(12, 0.05))
 
     s = mg.state_index(env.dims, 0, 1, 1, 0)
     d, a = int(env.agent_state[s]), mg.FORWARD
@@ -155,12 +161,13 @@ def _corridor_agent(learner):
     @jit.kernel
     def record(env, ak, s, d, a, s2, r, n):
         for _ in range(n):
-            pred.train(env, ak, s, d, a, s2, r, 0.2, False)
+            pred.train(env, ak, s, d, a, s2, r, 0.2, False, True,
+                       cf.union_log(ak.T_a.shape[0], 0.05))
 
     ak = alg.new_agent_knowledge(env.pair.size, 2, 10.0)
     record(env, ak, s, d, a, 8, -0.01, 200)
     ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
-    act, observe, prediction_for = alg.step_kernels(int(p.learner), int(p.method))
+    act, observe, prediction_for = alg.step_kernels_for(p)
     counters = np.zeros(alg.N_COUNTERS, np.int64)
     return SimpleNamespace(
         ak=ak, ek=ek, s=s, a=a, i=int(env.pair[d, a]),
@@ -192,6 +199,10 @@ def test_q_learning_checks_each_used_prediction_and_a_wrong_one_in_two_distrusts
     assert (c.ak.val_n[c.i], c.ak.val_err[c.i]) == (2, 1)
     assert not c.fires()
     assert c.ak.val_n.sum() == 2  # no other pair was checked
+    for _ in range(30):  # distrusted for good: nothing predicted, so nothing checked again
+        c.choose()
+        c.real(8)
+    assert not c.fires() and c.ak.val_n[c.i] == 2 and c.ek.pred_s[c.s, c.a] == -1
 
 
 def test_the_model_based_learner_drops_the_predicted_transition_at_the_first_real_try():

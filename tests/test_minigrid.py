@@ -144,7 +144,7 @@ def test_egocentric_moves_by_hand():
     assert layout.start == (1, 1, 0)
     @jit.kernel
     def train_then_predict(env, ak, s, d, a, s2, r, s_query):
-        pred.train(env, ak, s, d, a, s2, r, 1.0, True)
+        pred.train(env, ak, s, d, a, s2, r, 1.0, True, False, 0.0)
         return pred.predict(env, ak, s_query, d, a)
 
     for frame, expected in (("ego", (1, 2, 1)), ("map", (2, 1, 1))):

@@ -215,13 +215,13 @@ def network_kernel(learner, method, predictor):
                 abstract_policy_learn(ak.abstract_greedy, env.pair, ek.Q, ek.visits,
                                       env.terminal, env.agent_state)
             d = s  # the agent-centric features are a function of s (envs/network.py)
-            a = alg.choose(env, ek, ak, p, learner, method, predictor, s, d, t, counters)
+            a = alg.choose(env, ek, ak, p, learner, method, predictor, False, s, d, t, counters)
             s2 = env.next_state[s, a]
             r = -nw.hop_cost(beta[s // n, a])
             if env.terminal[s2]:
                 r += arrival
-            alg.learn(env, ek, ak, p, learner, method, predictor, s, d, a, s2, s2, s2, r,
-                      counters)
+            alg.learn(env, ek, ak, p, learner, method, predictor, False, False, s, d, a, s2, s2,
+                      s2, r, counters)
             rewards[t] = r
             hops += 1
             if env.terminal[s2] or hops >= max_hops:

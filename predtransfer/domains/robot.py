@@ -110,7 +110,7 @@ class RobotTask:
         ``stop_after_solves`` > 0 ends the task at that many beacon touches. ``trace``: a list
         that receives the (x, y) of every pose, with None where the robot is put back at start.
         """
-        act, observe, prediction_for = alg.step_kernels(int(p.learner), int(p.method))
+        act, observe, prediction_for = alg.step_kernels_for(p)
         alg.seed_kernels(seed)
         env, sim = self.env, self.sim
         counters = np.zeros(alg.N_COUNTERS, np.int64)
