@@ -191,8 +191,8 @@ def shaping_params(params: dict) -> dict:
     unread = set()
     if params["method"] != METHODS["prediction"]:
         unread.update(PREDICTION_ONLY)
-    if not params["oracle"] and params["sensing_error"] == 0.0:  # sensing errors are drawn as the oracle's are
-        unread.update(ORACLE_ONLY)
+    if not params["oracle"] and params["sensing_error"] == 0.0:  # (sensing errors are drawn
+        unread.update(ORACLE_ONLY)                                # as the oracle's errors are)
     if params["learner"] != alg.MODEL_BASED:
         unread.update(MODEL_BASED_ONLY)
     if params["method"] != METHODS["shared_features"]:
@@ -353,7 +353,7 @@ def run_one(cond: dict, seed: int, cache_dir=None):
     p_train = (alg.Params(**shaping_params(p._replace(oracle=False)._asdict())) if p.oracle
                else p)
     ak, info = trained_agent(cond, p_train, train_seed, cache_dir)
-    # sensing errors (method.prediction.sensing_error) are the training task's alone
+    # sensing errors (the sensing_prediction method's variants) are the training task's alone
     rewards, counters, extra = domains.of(cond).test(cond, ak, p._replace(sensing_error=0.0),
                                                      test_seed)
     summary = {
