@@ -222,3 +222,21 @@ def test_the_model_based_learner_drops_the_predicted_transition_at_the_first_rea
     assert weights() == {8: 0.0, 9: 1.0} and ek.total[s, a] == 1.0
     assert (c.ak.val_n[c.i], c.ak.val_err[c.i]) == (1, 1)
     assert not c.fires()
+
+
+@pytest.mark.parametrize("overrides,where", [
+    (["method.prediction.predictor=mlp"], "method.prediction.predicate"),
+    (["method.prediction.t_e.model_based=2"], "method.prediction.t_e.model_based"),
+    (["method.prediction.delta=0"], "method.prediction.delta"),
+    (["method.prediction.validation_epsilon.q_learning=1.5"],
+     "method.prediction.validation_epsilon"),
+])
+def test_the_confident_predicate_refuses_what_it_cannot_do(overrides, where):
+    """The network's MLP has no outcomes to count; a model-based t_e above 1 would mix
+    predicted and real transitions; delta and epsilon must be probabilities."""
+    from predtransfer.errors import InputError
+    from predtransfer.experiment import validate
+    from conftest import make_cfg
+    with pytest.raises(InputError) as e:
+        validate(make_cfg(["method.prediction.predicate=confident", *overrides]))
+    assert where in str(e.value)
