@@ -215,13 +215,14 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, count
 
 
 @inline_kernel
-def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, s, d, a, s2, s2_seen,
-          d2, r, counters):
+def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, union, s, d, a, s2,
+          s2_seen, d2, r, counters):
     """Update L_e with the real transition <s, a, s2, r> and train the agent-centric system.
 
     ``s2_seen`` is the state the agent observed after acting, what L_a learns to predict: s2
     itself, except where touching a goal ends the trial in an absorbing state (the robot),
     where it is the pose the robot touched it from. ``d2``: the agent-centric state after.
+    ``union``: the confident predicate's confidence.union_log, a constant of the task.
 
     The confident predicate: at each real try of <s, a> that follows a used prediction for
     it, the last prediction used is checked against the real outcome (its pair's validation
@@ -255,8 +256,7 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, s, d, 
                 s2_rec, r_rec = pred.random_consequence(env, ak, s, p.error_low, p.error_high,
                                                         p.error_r_low, p.error_r_high)
             pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha, p.sample_mean,
-                       confident, cf.union_log(ak.T_a.shape[0], p.conf_delta) if confident
-                       else 0.0)
+                       confident, union)
     elif method == SHARED_FEATURES:
         counters[AGENT_TRAINING] += 1
         shared_features_train(ak.Q_agent, env.pair, env.terminal, d, a, s2, d2, r, p.sf_alpha,
@@ -294,6 +294,7 @@ def task_kernel(learner, method, predictor, confident, sensing):
         s = env.start
         k = 0  # steps into the episode (an episodic task ends one at env.time_limit)
         episodic = env.time_limit > 0
+        union = cf.union_log(ak.T_a.shape[0], p.conf_delta) if confident else 0.0
         for t in range(n_steps):
             d = env.agent_state[s]
             a = choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, counters)
@@ -302,8 +303,8 @@ def task_kernel(learner, method, predictor, confident, sensing):
             k += 1
             if episodic and env.events[s, a] & EVENT_GOAL:
                 r = r - env.success_decay * (k / env.time_limit)  # MiniGrid's own expression
-            learn(env, ek, ak, p, learner, method, predictor, confident, sensing, s, d, a, s2,
-                  s2, env.agent_state[s2], r, counters)
+            learn(env, ek, ak, p, learner, method, predictor, confident, sensing, union, s, d, a,
+                  s2, s2, env.agent_state[s2], r, counters)
             rewards[t] = r
             truncated = k == env.time_limit  # never when time_limit is 0
             if episodic and events.shape[0] > 0:
@@ -341,8 +342,9 @@ def step_kernels(learner, method, confident, sensing):
 
     @kernel
     def observe(env, ek, ak, p, s, d, a, s2, s2_seen, d2, r, counters):
-        learn(env, ek, ak, p, learner, method, PREDICT_TABLE, confident, sensing, s, d, a, s2,
-              s2_seen, d2, r, counters)
+        union = cf.union_log(ak.T_a.shape[0], p.conf_delta) if confident else 0.0
+        learn(env, ek, ak, p, learner, method, PREDICT_TABLE, confident, sensing, union, s, d, a,
+              s2, s2_seen, d2, r, counters)
 
     @kernel
     def prediction_for(env, ek, ak, p, s, d, a, t):

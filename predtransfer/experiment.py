@@ -312,17 +312,16 @@ def _load_trained(path: Path):
     array is read: a truncated or altered file cannot half-load."""
     try:
         with np.load(path) as stored:
-            if set(alg.AgentKnowledge.FIELDS) - set(stored.files):
-                stale = True  # made before a field existed: trained again, without a word
-            else:
-                stale = False
+            # made before a field existed: trained again, without a word
+            stale = bool(set(alg.AgentKnowledge.FIELDS) - set(stored.files))
+            if not stale:
+                ak = alg.AgentKnowledge(**{f: np.array(stored[f])
+                                           for f in alg.AgentKnowledge.FIELDS})
+                info = {k[len("info_"):]: stored[k].item() for k in stored.files
+                        if k.startswith("info_")}
         if stale:
             path.unlink(missing_ok=True)
             return None
-        with np.load(path) as stored:
-            ak = alg.AgentKnowledge(**{f: np.array(stored[f]) for f in alg.AgentKnowledge.FIELDS})
-            info = {k[len("info_"):]: stored[k].item() for k in stored.files
-                    if k.startswith("info_")}
         return ak, info
     except Exception as e:  # any failure to read it back: zipfile, numpy, a missing field
         print(f"damaged training cache {path} ({type(e).__name__}: {str(e)[:80]}): "

@@ -28,6 +28,7 @@ from .errors import InputError
 from .experiment import error_rate_of
 from .metrics import bootstrap_mean_ci
 from .methods import PREDICATES
+from .study import SHORT
 
 METRICS = {  # metric -> positive means better for transfer: (transfer - none) or (none - transfer)
     "cost_of_learning": +1, "convergence_step": -1, "final_cumulative_reward": +1}
@@ -35,7 +36,6 @@ METRIC_TEXT = {"cost_of_learning": "cost of learning", "convergence_step": "conv
                "final_cumulative_reward": "final cumulative reward"}
 TARGET_KINDS = ("not_worse", "keeps", "at_least", "pairs_share")
 BASELINE = "no_transfer"
-SHORT = {"q_learning": "Q", "model_based": "MB"}
 
 
 # ---------------------------------------------------------------------------- the spec
@@ -119,10 +119,6 @@ def run(name, spec, root, extra) -> dict:
 
 
 # ------------------------------------------------------------------------- comparisons
-def _transfer_rows(s):
-    return s[s.method != BASELINE]
-
-
 def _x(variant: str) -> float:
     """A variant's place on the part's axis: its rate in percent, or 0 for a single one."""
     return error_rate_of(variant) if str(variant).startswith("p=") else 0.0
@@ -135,7 +131,8 @@ def compare(summary: pd.DataFrame) -> list:
     for (part, predicate, learner), s in summary.groupby(["part", "predicate", "learner"],
                                                           sort=False):
         none = {"method": BASELINE}
-        for (method, variant), t in _transfer_rows(s).groupby(["method", "variant"], sort=False):
+        for (method, variant), t in s[s.method != BASELINE].groupby(["method", "variant"],
+                                                                     sort=False):
             cond = {"method": method, "variant": variant}
             row = {"part": part, "predicate": predicate, "learner": learner, "method": method,
                    "variant": variant, "x": _x(variant), "env": s.env.iloc[0]}
@@ -210,8 +207,6 @@ def check_target(name, t, comparisons, summary, pairs_records) -> dict:
 
 
 # -------------------------------------------------------------------------------- output
-PREDICATE_COLOURS = {"novel": "tab:blue", "literal": "tab:purple", "authors_code": "tab:brown",
-                     "confident": "tab:green"}
 
 
 def draw_part(comparisons, part, part_spec, predicates, path_stem) -> None:
@@ -220,6 +215,9 @@ def draw_part(comparisons, part, part_spec, predicates, path_stem) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from .plots import METHOD_STYLE, PREDICATE_COLOURS
+    colours = {"novel": METHOD_STYLE["prediction"][1], "confident": "tab:green",
+               **PREDICATE_COLOURS}
     cs = [c for c in comparisons if c["part"] == part]
     learners = list(dict.fromkeys(c["learner"] for c in cs))
     rows = list(METRICS) + ["accuracy"]
@@ -237,7 +235,7 @@ def draw_part(comparisons, part, part_spec, predicates, path_stem) -> None:
                 r = [c[metric] for c in mine]
                 y = np.array([v.get("difference", v.get("mean")) for v in r])
                 lo, hi = np.array([v["ci_low"] for v in r]), np.array([v["ci_high"] for v in r])
-                colour = PREDICATE_COLOURS.get(predicate, f"C{k}")
+                colour = colours.get(predicate, f"C{k}")
                 if single:
                     ax.errorbar([k], y, yerr=[y - lo, hi - y], fmt="o", color=colour,
                                 label=predicate)

@@ -35,7 +35,7 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
         a = alg.choose(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), False, s,
                        d, t, counters)
         s2, r = test1.next_state[s, a], test1.reward[s, a]
-        alg.learn(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), False, False, s, d, a, s2, s2, test1.agent_state[s2],
+        alg.learn(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), False, False, 0.0, s, d, a, s2, s2, test1.agent_state[s2],
                   r, counters)
         step = counters - before
         assert 1 <= step[alg.ENV_UPDATES] <= 1 + n_actions

@@ -220,8 +220,8 @@ def network_kernel(learner, method, predictor):
             r = -nw.hop_cost(beta[s // n, a])
             if env.terminal[s2]:
                 r += arrival
-            alg.learn(env, ek, ak, p, learner, method, predictor, False, False, s, d, a, s2, s2,
-                      s2, r, counters)
+            alg.learn(env, ek, ak, p, learner, method, predictor, False, False, 0.0, s, d, a, s2,
+                      s2, s2, r, counters)
             rewards[t] = r
             hops += 1
             if env.terminal[s2] or hops >= max_hops:
