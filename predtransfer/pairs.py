@@ -112,8 +112,8 @@ def run(name, spec, root, extra) -> dict:
             print(f"[{name} {k}/{len(cfgs)}] pair {pair}, reading {reading}", flush=True)
             run_ids[pair, reading] = ids = runner.run_figure(cfg)
             directory = store.runs_dir(out_dir, pair)
-            rows += [{**store.read_summary(directory, rid), "pair": pair, "reading": reading}
-                     for rid in ids]
+            rows += [{**row, "pair": pair, "reading": reading}
+                     for row in store.summary_records(directory, ids)]
         summary = pd.DataFrame(rows)
         store.atomic_write(out_dir / "summary.parquet",
                            lambda tmp: summary.to_parquet(tmp, index=False))

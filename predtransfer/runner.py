@@ -135,7 +135,7 @@ class Progress:
 
 def _older_commits(directory, run_ids, commit: str) -> set:
     """The other code versions (git commits) that made some of these stored runs."""
-    commits = {store.read_summary(directory, rid)["git_commit"] for rid in run_ids}
+    commits = {row["git_commit"] for row in store.summary_records(directory, run_ids)}
     return commits - {commit}
 
 
@@ -161,7 +161,7 @@ def run_figure(cfg) -> list:
     todo = [(c, s) for (c, s), rid in zip(tasks, ids) if rid not in stored]
     commit = store.git_commit()
     label = cfg.figure.name
-    older = _older_commits(directory, stored, commit)
+    older = _older_commits(directory, [rid for rid in ids if rid in stored], commit)
     if older:
         print(f"[{label}] note: some stored runs were made by other code versions "
               f"({', '.join(sorted(c[:12] for c in older))}); run.recompute=true reruns them")

@@ -154,8 +154,9 @@ def is_stored(directory: Path, rid: str) -> bool:
     return run_problem(directory, rid) is None
 
 
-def read_summary(directory: Path, rid: str) -> dict:
-    return pd.read_parquet(run_files(directory, rid)[1]).iloc[0].to_dict()
+def summary_records(directory: Path, run_ids) -> list:
+    """Each run's summary row as a dict, in the order of run_ids (rows_of)."""
+    return rows_of(directory, list(run_ids), "summary").to_dict("records") if run_ids else []
 
 
 def _alive(pid: int) -> bool:
@@ -256,18 +257,58 @@ def _verified_ids(directory: Path) -> list:
     return ids
 
 
+# Reading a figure's runs file by file costs 4-5 ms a file in pandas (2 in pyarrow): `make
+# figures` spent 178 s of its time doing so (the summary of every figure is rebuilt after
+# each). rows_of keeps the concatenation beside the runs, keyed by the runs' checksum files.
+CACHE_KINDS = {"curve": 0, "summary": 1}
+
+
+def _rows_cache(directory: Path, kind: str) -> tuple:
+    return directory / f".rows-{kind}.parquet", directory / f".rows-{kind}.json"
+
+
+def rows_of(directory: Path, run_ids: list, kind: str) -> pd.DataFrame:
+    """The rows of these runs' ``kind`` files ("curve" or "summary"), in the order of
+    run_ids: pd.concat of their DataFrames (tested equal), except that a column empty (None)
+    in some runs and numbers in others comes as floats with NaN, where pandas makes it
+    objects.
+
+    From the cache beside the runs when it was made from the very same files (its key: the
+    run ids and their checksum files' texts; its own size and SHA-256 checked, so a damaged
+    cache is rebuilt, never read); else read with pyarrow, concatenated and cached."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    key = hashlib.sha256("\n".join(
+        f"{rid} {checksum_file(directory, rid).read_text()}" for rid in run_ids).encode()
+    ).hexdigest()
+    data_path, key_path = _rows_cache(directory, kind)
+    with contextlib.suppress(OSError, ValueError, KeyError, TypeError):
+        stored = json.loads(key_path.read_text())
+        if stored["key"] == key and _digest(data_path) == stored["digest"]:
+            return pd.read_parquet(data_path)
+    table = pa.concat_tables(
+        [pq.read_table(run_files(directory, rid)[CACHE_KINDS[kind]]) for rid in run_ids],
+        promote_options="default")
+    df = table.to_pandas()
+    with contextlib.suppress(OSError):  # a cache that cannot be written is only slower
+        _atomic_write_parquet(df, data_path)
+        _atomic_write_text(json.dumps({"key": key, "digest": _digest(data_path)}), key_path)
+    return df
+
+
 def load_summary(directory: Path) -> pd.DataFrame:
     ids = _verified_ids(directory)
     if not ids:
         return pd.DataFrame(columns=SUMMARY_COLUMNS)
-    return pd.concat([pd.read_parquet(run_files(directory, r)[1]) for r in ids],
-                     ignore_index=True)
+    return rows_of(directory, ids, "summary")
 
 
 def load_curves(directory: Path) -> pd.DataFrame:
     ids = _verified_ids(directory)
-    return pd.concat([pd.read_parquet(run_files(directory, r)[0]) for r in ids],
-                     ignore_index=True)
+    if not ids:
+        raise InputError(str(directory), "no stored runs: run the figure first")
+    return rows_of(directory, ids, "curve")
 
 
 def figures_stored(results_dir) -> list:

@@ -115,7 +115,7 @@ def run(name: str, overrides=()) -> dict:
             print(f"[{name} {k}/{len(cfgs)}] reading {reading}, {figure}", flush=True)
             ids = runner.run_figure(cfg)
             directory = store.runs_dir(out_dir, figure)
-            rows[reading] += [store.read_summary(directory, rid) for rid in ids]
+            rows[reading] += store.summary_records(directory, ids)
         verdicts = {reading: claims.grid_claims(pd.DataFrame(r)) + claims.error_claims(
             pd.DataFrame(r)) for reading, r in rows.items()}
         (out_dir / "verdicts.json").write_text(json.dumps(verdicts, indent=1))

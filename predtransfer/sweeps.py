@@ -90,8 +90,8 @@ def run(name, spec, root, extra) -> dict:
             print(f"[{name} {k}/{len(cfgs)}] part {part}, predicate {predicate}", flush=True)
             ids = runner.run_figure(cfg)
             directory = store.runs_dir(out_dir, cfg.figure.name)
-            rows += [{**store.read_summary(directory, rid), "part": part,
-                      "predicate": predicate} for rid in ids]
+            rows += [{**row, "part": part, "predicate": predicate}
+                     for row in store.summary_records(directory, ids)]
         summary = pd.DataFrame(rows)
         store.atomic_write(out_dir / "summary.parquet",
                            lambda tmp: summary.to_parquet(tmp, index=False))

@@ -213,6 +213,7 @@ def test_a_mistyped_key_names_the_keys_near_it(tmp_path):
 import threading  # noqa: E402
 
 import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 
 from predtransfer import experiment  # noqa: E402
 from predtransfer.__main__ import main  # noqa: E402
@@ -241,6 +242,55 @@ def test_a_damaged_stored_run_is_named_and_recomputed(tmp_path, capsys, kind):
     assert "(27 already stored, 1 run)" in out.out
     for got, want in zip(stored_results(tmp_path), reference):
         assert got.equals(want)
+
+
+def _each_run(directory, kind):
+    """A figure's rows read run by run, as the store read them before it kept a cache."""
+    index = store.CACHE_KINDS[kind]
+    return pd.concat([pd.read_parquet(store.run_files(directory, rid)[index])
+                      for rid in store.manifest_run_ids(directory)], ignore_index=True)
+
+
+def test_the_rows_cache_gives_the_runs_own_rows_and_follows_them(tmp_path):
+    main(make_cfg(["figure=fig3", *tiny(tmp_path)]))
+    runs = store.runs_dir(tmp_path, "fig3")
+    for kind, load in (("summary", store.load_summary), ("curve", store.load_curves)):
+        want = _each_run(runs, kind)
+        for _ in range(2):  # made, then read from the cache
+            got = load(runs)
+            assert got.equals(want) and list(got.dtypes) == list(want.dtypes)
+    # A run stored again with other contents: the cache is keyed by the runs' checksums.
+    rid = store.manifest_run_ids(runs)[5]
+    row = store.summary_records(runs, [rid])[0]
+    curve = pd.read_parquet(store.run_files(runs, rid)[0])
+    store.write_run(runs, rid, curve["step"].to_numpy(), curve["cumulative_reward"].to_numpy(),
+                    {**row, "cost_of_learning": 123.5})
+    got = store.load_summary(runs)
+    assert got.equals(_each_run(runs, "summary"))
+    assert got.set_index("run_id").loc[rid, "cost_of_learning"] == 123.5
+
+
+def test_a_damaged_or_altered_rows_cache_is_rebuilt_not_read(tmp_path):
+    main(make_cfg(["figure=fig3", *tiny(tmp_path)]))
+    runs = store.runs_dir(tmp_path, "fig3")
+    want = _each_run(runs, "summary")
+    cache, _ = store._rows_cache(runs, "summary")
+    store.load_summary(runs)
+    _truncate(cache)
+    assert store.load_summary(runs).equals(want)
+    # another valid parquet file in its place, its key file untouched: the digest tells
+    want.assign(cost_of_learning=0.0).to_parquet(cache, index=False)
+    assert store.load_summary(runs).equals(want)
+
+
+def test_a_column_empty_in_some_runs_reads_as_floats(tmp_path):
+    runs = tmp_path / "runs"
+    summary = {k: None for k in store.SUMMARY_COLUMNS} | {
+        k: "x" for k in store.CONDITION_COLUMNS} | {"seed": 0}
+    store.write_run(runs, "a", [1], [0.0], summary)
+    store.write_run(runs, "b", [1], [0.0], {**summary, "prediction_accuracy": 0.5})
+    got = store.rows_of(runs, ["a", "b"], "summary")["prediction_accuracy"]
+    assert got.dtype == np.float64 and np.isnan(got[0]) and got[1] == 0.5
 
 
 def test_reading_a_damaged_run_is_one_line(tmp_path):
