@@ -50,6 +50,29 @@ def test_random_driving_never_leaves_the_enclosure():
     assert collisions > 100  # the walls were hit, often: the test is not vacuous
 
 
+def test_touching_is_within_radius_plus_touch_distance_of_the_beacon_segment():
+    """The beacon [0, 0.85, 0, 1.15] lies on x = 0: the distance from (x, y) is x beside it and
+    the distance to the nearer end beyond it, derived here by hand, not with the simulator's
+    helper. Poses all round the segment, and just inside and outside the reach."""
+    sim = sim_in()
+    reach = SPEC.radius + SPEC.touch_distance
+
+    def by_hand(x, y):
+        dy = 0.0 if 0.85 <= y <= 1.15 else min(abs(y - 0.85), abs(y - 1.15))
+        return math.sqrt(x * x + dy * dy) <= reach
+
+    poses = [(reach - 1e-9, 1.0), (reach + 1e-9, 1.0), (0.05, 0.85 - 0.17), (0.05, 1.3),
+             (0.12, 1.15 + 0.13), (0.12, 1.15 + 0.14), (0.3, 1.0), (1.0, 3.0)]
+    rng = random.Random(3)
+    poses += [(rng.uniform(0.0, 0.4), rng.uniform(0.4, 1.6)) for _ in range(2000)]
+    touching = []
+    for x, y in poses:
+        sim.body.position = (x, y)
+        touching.append(sim.touching_beacon())
+        assert touching[-1] == by_hand(x, y), (x, y)
+    assert 100 < sum(touching) < len(poses) - 100  # both answers were tested often
+
+
 def test_driving_into_a_wall_is_a_collision_costing_its_reward(cfg):
     task = dom.RobotTask(cfg.env, "train")
     task.sim.set_pose(0.5, 2.5, math.pi)  # facing the west wall, 0.33 m of room

@@ -205,6 +205,14 @@ class Simulator:
         space.add(self.body, shape, self.control, pivot, gear)
         self._pushing = False
         self._command = (0.0, 0.0)
+        self._substeps = int(round(spec.action_seconds / spec.dt))
+        # Touching: within this reach of the beacon segment, so inside its bounding box grown
+        # by the reach (and a micrometre, for rounding), which touching_beacon tests first.
+        self._touch_reach = spec.radius + spec.touch_distance
+        grow = self._touch_reach + 1e-6
+        (bx0, bx1), (by0, by1) = (sorted(enclosure.beacon[[0, 2]]),
+                                  sorted(enclosure.beacon[[1, 3]]))
+        self._touch_box = (bx0 - grow, by0 - grow, bx1 + grow, by1 + grow)
         space.on_collision(ROBOT_TYPE, WALL_TYPE, pre_solve=self._contact)
         self.reset()
 
@@ -236,28 +244,32 @@ class Simulator:
         left, right = spec.wheel_speeds(action)
         v, omega = 0.5 * (left + right), (right - left) / spec.wheelbase
         collided = False
+        body, control, space = self.body, self.control, self.space
         # The motors reach their speed at once (createsim's model): without this, the drive
         # joints' first step is lost and each action falls 10% short.
-        angle = self.body.angle
-        self.body.velocity = (v * math.cos(angle), v * math.sin(angle))
-        self.body.angular_velocity = omega
-        for _ in range(int(round(spec.action_seconds / spec.dt))):
-            angle = self.body.angle
-            self._command = (v * math.cos(angle), v * math.sin(angle))
-            self.control.velocity = self._command
-            self.control.angular_velocity = omega
+        angle = body.angle
+        body.velocity = (v * math.cos(angle), v * math.sin(angle))
+        body.angular_velocity = omega
+        control.angular_velocity = omega  # a kinematic body keeps its velocity: set once
+        for _ in range(self._substeps):
+            angle = body.angle
+            self._command = command = (v * math.cos(angle), v * math.sin(angle))
+            control.velocity = command
             self._pushing = False
-            self.space.step(spec.dt)
+            space.step(spec.dt)
             collided |= self._pushing
             if self.touching_beacon():
                 return collided, True
-        self.body.velocity, self.body.angular_velocity = (0.0, 0.0), 0.0  # wheels stop
+        body.velocity, body.angular_velocity = (0.0, 0.0), 0.0  # wheels stop
         return collided, False
 
     def touching_beacon(self) -> bool:
         p = self.body.position
-        return _point_segment_distance(p.x, p.y, self.enclosure.beacon) <= (
-            self.spec.radius + self.spec.touch_distance)
+        x, y = p.x, p.y
+        x0, y0, x1, y1 = self._touch_box  # a cheap test first: 40% of act's time went here
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            return False
+        return _point_segment_distance(x, y, self.enclosure.beacon) <= self._touch_reach
 
     def ranges(self) -> list:
         """Distances from the body's edge to the nearest wall at 0, 90, 180, 270 degrees from
