@@ -171,10 +171,14 @@ def confident_outcome(ek, ak, p, s, a, i):
     """The confident predicate (methods.CONFIDENT): the slot of pair i's outcome to predict
     for <s, a> when the pair knows its mode (ak.known: confidence.knows, a union bound over
     all pairs, kept by predictor.record_outcome), its checks have not distrusted it
-    (ak.distrusted, kept by learn) and <s, a> is novel, else -1."""
-    if ek.T_e[s, a] < p.t_e and ak.distrusted[i] == 0:
-        return ak.known[i]
-    return -1
+    (ak.distrusted, kept by learn) and <s, a> is novel, else -1.
+
+    Written without branches around the reads on purpose: with each array read behind a
+    condition (`if T_e < t_e and distrusted == 0: return known`), numba could not prune the
+    reference counts of those reads, and this one query halved the whole kernel's speed
+    (4.8 against 9.7 M steps/s, make bench's case)."""
+    known, distrusted, tried = ak.known[i], ak.distrusted[i], ek.T_e[s, a]
+    return known if tried < p.t_e and distrusted == 0 else -1
 
 
 # ----------------------------------------------------------------------------- Algorithm 1
