@@ -9,12 +9,50 @@ State (an environment's tables, a learner's knowledge) lives in numba StructRefs
 namedtuples: passing a namedtuple of n arrays into a kernel costs n atomic reference-count
 updates per call, which made the per-step loop six times slower; a StructRef costs one.
 """
+import fcntl
 import functools
+import itertools
 
 import numpy as np
 from numba import njit
-from numba.core import types
+from numba.core import caching, types
 from numba.experimental import structref
+
+
+
+def _save_under_lock(self, key, data):
+    """numba's IndexDataCacheFile.save, made safe for processes compiling at once.
+
+    numba reads the cache index, picks the first free data file name, rewrites the index and
+    then writes the data, with no lock: two processes saving different kernels of one index
+    (the task kernels of every combination of parts share one) could pick the same name, and
+    one would later load the other's machine code. Here the whole save holds an exclusive lock
+    on the index, and the data is written before the index that names it, so a process reading
+    meanwhile finds either no entry or a whole one. The joblib workers compile a figure's
+    kernels side by side (runner._warm_up) under it.
+    """
+    try:
+        handle = open(self._index_path + ".lock", "a")
+    except OSError:  # a read-only cache: numba's own save fails quietly, as it would
+        return _numba_save(self, key, data)
+    with handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        overloads = self._load_index()
+        data_name = overloads.get(key)
+        new = data_name is None
+        if new:
+            existing = set(overloads.values())
+            data_name = next(name for name in map(self._data_name, itertools.count(1))
+                             if name not in existing)
+        self._save_data(data_name, data)
+        if new:
+            overloads[key] = data_name
+            self._save_index(overloads)
+
+
+_numba_save = caching.IndexDataCacheFile.save
+if _numba_save.__name__ != _save_under_lock.__name__:  # once, however often this is imported
+    caching.IndexDataCacheFile.save = _save_under_lock
 
 kernel = functools.partial(njit, cache=True, error_model="numpy")
 # Small kernels called in the inner loop are inlined into it at numba's IR level.

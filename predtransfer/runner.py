@@ -2,8 +2,9 @@
 
 Determinism: every run's random streams come from its seed index alone (experiment.phase_seeds)
 and each kernel seeds numba's generator at the start of each task, so results are bit-identical
-with any number of jobs. Compilation: one small warm-up run per compiled kernel in the parent
-fills numba's on-disk cache before the workers start, so no worker compiles.
+with any number of jobs. Compilation: one small warm-up run per compiled kernel fills numba's
+on-disk cache before the runs start, so no run compiles; the first time, the joblib workers
+compile the kernels side by side (jit.py makes numba's cache safe for that).
 """
 import contextlib
 import hashlib
@@ -60,9 +61,11 @@ def expected_seconds(cond: dict) -> float:
     return (cond["train_steps"] + cond["steps"]) / speed + 0.005
 
 
-def _warm_up(conds: list, label: str) -> None:
-    """One tiny run per compiled kernel, so no worker compiles; says so when it will compile
-    (the first run of this version of the code: a marker in numba's cache remembers)."""
+def _warm_up(conds: list, label: str, jobs: int) -> None:
+    """One tiny run per compiled kernel before the runs start, so no run compiles; says so
+    when it will compile (the first run of this version of the code: a marker in numba's
+    cache remembers). Compiling, the joblib workers share the kernels out (jit.py makes
+    numba's cache safe for that); else the kernels load here, from the cache."""
     seen = {}
     for cond in conds:
         key = (cond["env_family"], *alg.kernel_key(alg.Params(**cond["params"])))
@@ -74,8 +77,12 @@ def _warm_up(conds: list, label: str) -> None:
         print(f"[{label}] compiling {len(seen)} kernel{'s' * (len(seen) != 1)} (once per "
               "version of the code; "
               "up to a minute or two) ...", file=sys.stderr, flush=True)
-    for cond in seen.values():
-        experiment.run_one({**cond, "train_steps": 5, "steps": 5}, 0)
+    tiny = [{**cond, "train_steps": 5, "steps": 5} for cond in seen.values()]
+    if not marker.exists() and jobs != 1 and len(tiny) > 1:
+        Parallel(n_jobs=jobs)(delayed(experiment.run_one)(cond, 0) for cond in tiny)
+    else:
+        for cond in tiny:
+            experiment.run_one(cond, 0)
     if not marker.exists():
         print(f"[{label}] kernels ready in {time.perf_counter() - t0:.0f} s", file=sys.stderr,
               flush=True)
@@ -167,7 +174,7 @@ def run_figure(cfg) -> list:
               f"({', '.join(sorted(c[:12] for c in older))}); run.recompute=true reruns them")
     t0 = time.perf_counter()
     if todo:
-        _warm_up([c for c, _ in todo], label)
+        _warm_up([c for c, _ in todo], label, cfg.run.jobs)
         t0 = time.perf_counter()  # the ETA counts runs, not the one-off compilation
         # Longest runs first, so the two workers finish together (the order changes no result).
         todo.sort(key=lambda task: expected_seconds(task[0]), reverse=True)

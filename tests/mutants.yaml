@@ -411,6 +411,6 @@
   tests: [tests/test_confidence.py, -k, "model_based"]
 - id: confident-distrust-ignored
   file: predtransfer/algorithm.py
-  find: "    if ek.T_e[s, a] < p.t_e and ak.distrusted[i] == 0:"
-  replace: "    if ek.T_e[s, a] < p.t_e:"
+  find: "    return known if tried < p.t_e and distrusted == 0 else -1"
+  replace: "    return known if tried < p.t_e else -1"
   tests: [tests/test_confidence.py, -k, "q_learning_checks"]

@@ -51,3 +51,39 @@ def test_editing_an_inlined_function_in_another_file_recompiles(tmp_path):
     q_learning.write_text(text.replace(old, "    if terminal[s]:\n        return 4.0\n"))
     assert _run(root, cache) == (12.0, 0)          # r + 0.5 * 4: the edit is compiled in
     assert len(list(cache.glob("src-*"))) == 2
+
+
+def test_two_savers_of_one_index_take_turns_and_keep_both_kernels(tmp_path, monkeypatch):
+    """Two processes compiling kernels of one cache index at once (the joblib workers warming
+    up side by side): numba alone lets the second pick the first's data file while the first
+    is still saving. Here the first is held inside its save; the second must wait for it, and
+    then each key loads its own data."""
+    import threading
+
+    from numba.core import caching
+
+    from predtransfer import jit  # noqa: F401  (installs the locked save)
+
+    files = [caching.IndexDataCacheFile(str(tmp_path), "kernel", ("stamp", 1)) for _ in range(2)]
+    inside, release = threading.Event(), threading.Event()
+    write = caching.IndexDataCacheFile._save_data
+
+    def held_save_data(self, name, data):
+        if data == b"first":
+            inside.set()
+            release.wait(10)
+        write(self, name, data)
+
+    monkeypatch.setattr(caching.IndexDataCacheFile, "_save_data", held_save_data)
+    first = threading.Thread(target=files[0].save, args=("key-1", b"first"))
+    first.start()
+    assert inside.wait(10)
+    second = threading.Thread(target=files[1].save, args=("key-2", b"second"))
+    second.start()
+    second.join(0.5)
+    assert second.is_alive(), "the second save went ahead while the first held the index"
+    release.set()
+    first.join(10)
+    second.join(10)
+    loaded = caching.IndexDataCacheFile(str(tmp_path), "kernel", ("stamp", 1))
+    assert loaded.load("key-1") == b"first" and loaded.load("key-2") == b"second"
