@@ -258,8 +258,9 @@ def _verified_ids(directory: Path) -> list:
 
 
 # Reading a figure's runs file by file costs 4-5 ms a file in pandas (2 in pyarrow): `make
-# figures` spent 178 s of its time doing so (the summary of every figure is rebuilt after
-# each). rows_of keeps the concatenation beside the runs, keyed by the runs' checksum files.
+# figures` with every run stored took 178 s, mostly so (the summary of every figure was
+# rebuilt after each). rows_of keeps the concatenation beside the runs, keyed by the runs'
+# checksum files; with it, 62 s.
 CACHE_KINDS = {"curve": 0, "summary": 1}
 
 

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pymunk
+from pymunk._chipmunk import lib as chipmunk
 import yaml
 
 from ..errors import InputError
@@ -244,19 +245,24 @@ class Simulator:
         left, right = spec.wheel_speeds(action)
         v, omega = 0.5 * (left + right), (right - left) / spec.wheelbase
         collided = False
-        body, control, space = self.body, self.control, self.space
+        body, control = self.body, self.control
         # The motors reach their speed at once (createsim's model): without this, the drive
         # joints' first step is lost and each action falls 10% short.
         angle = body.angle
         body.velocity = (v * math.cos(angle), v * math.sin(angle))
         body.angular_velocity = omega
         control.angular_velocity = omega  # a kinematic body keeps its velocity: set once
+        # The physics steps call Chipmunk through pymunk's own cffi binding: pymunk's Python
+        # wrappers (Space.step's bookkeeping for bodies added or removed during a step, which
+        # never happens here, and the setters' type-checking mixin) took 30% of act's time.
+        # pymunk is pinned (requirements.lock); test_robot pins the motion and the contacts.
+        space_ptr, body_ptr, control_ptr = self.space._space, body._body, control._body
         for _ in range(self._substeps):
-            angle = body.angle
+            angle = chipmunk.cpBodyGetAngle(body_ptr)
             self._command = command = (v * math.cos(angle), v * math.sin(angle))
-            control.velocity = command
+            chipmunk.cpBodySetVelocity(control_ptr, command)
             self._pushing = False
-            space.step(spec.dt)
+            chipmunk.cpSpaceStep(space_ptr, spec.dt)
             collided |= self._pushing
             if self.touching_beacon():
                 return collided, True
