@@ -34,7 +34,7 @@ def _save_under_lock(self, key, data):
     try:
         handle = open(self._index_path + ".lock", "a")
     except OSError:  # a read-only cache: numba's own save fails quietly, as it would
-        return _numba_save(self, key, data)
+        return self.unlocked_save(key, data)
     with handle:
         fcntl.flock(handle, fcntl.LOCK_EX)
         overloads = self._load_index()
@@ -50,8 +50,8 @@ def _save_under_lock(self, key, data):
             self._save_index(overloads)
 
 
-_numba_save = caching.IndexDataCacheFile.save
-if _numba_save.__name__ != _save_under_lock.__name__:  # once, however often this is imported
+if not hasattr(caching.IndexDataCacheFile, "unlocked_save"):  # once, even if reloaded
+    caching.IndexDataCacheFile.unlocked_save = caching.IndexDataCacheFile.save
     caching.IndexDataCacheFile.save = _save_under_lock
 
 kernel = functools.partial(njit, cache=True, error_model="numpy")
