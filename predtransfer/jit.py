@@ -19,7 +19,6 @@ from numba.core import caching, types
 from numba.experimental import structref
 
 
-
 def _save_under_lock(self, key, data):
     """numba's IndexDataCacheFile.save, made safe for processes compiling at once.
 

@@ -16,6 +16,7 @@ overwritten, edited) is reported in one line and recomputed.
 import contextlib
 import fcntl
 import hashlib
+import io
 import json
 import os
 import subprocess
@@ -286,8 +287,10 @@ def rows_of(directory: Path, run_ids: list, kind: str) -> pd.DataFrame:
     data_path, key_path = _rows_cache(directory, kind)
     with contextlib.suppress(OSError, ValueError, KeyError, TypeError):
         stored = json.loads(key_path.read_text())
-        if stored["key"] == key and _digest(data_path) == stored["digest"]:
-            return pd.read_parquet(data_path)
+        data = data_path.read_bytes()  # read once: checked, then parsed
+        if stored["key"] == key and [len(data), hashlib.sha256(data).hexdigest()] == \
+                stored["digest"]:
+            return pd.read_parquet(io.BytesIO(data))
     table = pa.concat_tables(
         [pq.read_table(run_files(directory, rid)[CACHE_KINDS[kind]]) for rid in run_ids],
         promote_options="default")

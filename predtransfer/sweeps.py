@@ -207,8 +207,6 @@ def check_target(name, t, comparisons, summary, pairs_records) -> dict:
 
 
 # -------------------------------------------------------------------------------- output
-
-
 def draw_part(comparisons, part, part_spec, predicates, path_stem) -> None:
     """Rows: each metric's paired difference with no transfer (and the used predictions'
     accuracy); columns: learners; x: the part's axis; a line and 95% band per predicate."""
