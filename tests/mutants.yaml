@@ -167,6 +167,11 @@
   find: "elif priority > ek.prio[s]:"
   replace: "elif priority < ek.prio[s]:"
   tests: [tests/test_kernels.py, -k, queue]
+- id: queue-pop-leaves-the-last-state-queued
+  file: predtransfer/learners/model_based.py
+  find: "    ek.pos[last] = 0\n    ek.pos[top] = -1"
+  replace: "    ek.pos[top] = -1\n    ek.pos[last] = 0"
+  tests: [tests/test_kernels.py, -k, queue]
 - id: heap-sift-down-prefers-right-on-ties
   file: predtransfer/learners/model_based.py
   find: "if left + 1 < n and ek.prio[ek.heap[left + 1]] > ek.prio[ek.heap[left]]:"
@@ -414,3 +419,20 @@
   find: "    return known if tried < p.t_e and distrusted == 0 else -1"
   replace: "    return known if tried < p.t_e else -1"
   tests: [tests/test_confidence.py, -k, "q_learning_checks"]
+
+# ------------------------------------------------------- runs copied from other results folders
+- id: copy-any-commit
+  file: predtransfer/store.py
+  find: "    if made_by != commit:\n        return False\n"
+  replace: ""
+  tests: [tests/test_resume.py, -k, not_copied_unless]
+- id: copy-unchecked
+  file: predtransfer/store.py
+  find: "        if any([len(data), hashlib.sha256(data).hexdigest()] != expected.get(name)\n               for name, data in blobs.items()):\n            return False\n"
+  replace: ""
+  tests: [tests/test_resume.py, -k, not_copied_unless]
+- id: copy-from-dirty-checkout
+  file: predtransfer/runner.py
+  find: "commit == \"unknown\" or commit.endswith(\"-dirty\")"
+  replace: "commit == \"unknown\""
+  tests: [tests/test_resume.py, -k, not_copied_unless]

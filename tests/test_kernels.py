@@ -181,6 +181,11 @@ def test_priority_queue_pops_in_priority_order():
     popped = [mb.queue_pop(ek) for _ in range(ek.size[0])]
     assert sorted(popped) == sorted(best)
     assert [best[s] for s in popped] == sorted(best.values(), reverse=True)
+    # emptied, down to the last state popped alone: nothing is left marked queued, and a
+    # state queued again is popped again
+    assert ek.size[0] == 0 and (ek.pos == -1).all()
+    mb.queue_raise(ek, popped[-1], 0.5)
+    assert ek.size[0] == 1 and mb.queue_pop(ek) == popped[-1] and ek.pos[popped[-1]] == -1
 
 
 # --------------------------------------------- the tracking model and the predicted sweep

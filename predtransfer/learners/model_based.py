@@ -83,16 +83,21 @@ def queue_raise(ek, s, priority):
 
 @inline_kernel
 def queue_pop(ek):
-    """Remove and return the state of highest priority (the queue must not be empty)."""
+    """Remove and return the state of highest priority (the queue must not be empty).
+
+    Written without a branch (when the top was the only one, ``last`` is the top itself,
+    written back into a heap now empty): numba prunes the reference counting of ``ek``
+    across an inlined function only when its body has no branch around its reads; with an
+    ``if n > 0`` it made two atomic increments and decrements per state popped (10% of a
+    noisy model-based run)."""
     top = ek.heap[0]
     n = ek.size[0] - 1
     ek.size[0] = n
-    ek.pos[top] = -1
-    if n > 0:
-        last = ek.heap[n]
-        ek.heap[0] = last
-        ek.pos[last] = 0
-        _sift_down(ek, 0, n)
+    last = ek.heap[n]
+    ek.heap[0] = last
+    ek.pos[last] = 0
+    ek.pos[top] = -1  # after pos[last]: they are one state when n == 0
+    _sift_down(ek, 0, n)
     return top
 
 
