@@ -19,6 +19,13 @@ run:
   curve_points: 1000     # stored points per curve (plus exact minimum and zero crossing)
   bootstrap: 2000        # bootstrap resamples for the 95% bands and intervals
   recompute: false       # true: rerun this figure's runs even if stored (e.g. after a code change)
+  # Other results folders (globs, from the current directory) whose stored runs this one may
+  # copy instead of computing: the same run id (the hash of everything that shapes a run, its
+  # labels included), made by this very commit of a clean checkout, checked against its
+  # checksums. Ours: results/ and work/ and the folders two levels in (results/experiments/<study>,
+  # results/variants/<variant>), so make experiments reuses make figures' runs and its studies
+  # each other's. [] turns it off.
+  reuse_from: [results, "results/*/*", work, "work/*/*"]
 
 hydra:
   run:

@@ -6,7 +6,9 @@ question: >-
   Which of the paper's grid-world claims (G1-G3, E1-E3) hold under every reading of the
   choices the paper leaves open, and which hang on one of them?
 figures: [fig3, fig4, fig5, fig6]
-overrides: [run.seeds=10]   # half the figures' 20: 11 readings x 4 figures within make experiments' time
+# half the figures' 20, for time (11 readings x 4 figures); the paper reading's runs are
+# make figures' seeds 0-9 (copied, not run again, when make figures has stored them)
+overrides: [run.seeds=10]
 readings:                   # each: the choice changed from the paper variant (conf/, README "Two variants")
   paper: []
   q_init_0: [learner.q_init=0]                        # paper silent; authors' code 10

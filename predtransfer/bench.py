@@ -107,7 +107,8 @@ def joblib_scaling(seeds: int = 8) -> dict:
     out = {}
     Parallel(n_jobs=2)(delayed(experiment_warm)() for _ in range(2))
     for jobs in (1, 2):
-        cfg, _ = _params(["figure=fig3", f"run.seeds={seeds}", f"run.jobs={jobs}"])
+        cfg, _ = _params(["figure=fig3", f"run.seeds={seeds}", f"run.jobs={jobs}",
+                          "run.reuse_from=[]"])  # timed: every run computed, none copied
         with tempfile.TemporaryDirectory() as tmp:
             cfg.run.results_dir = tmp
             t = time.perf_counter()

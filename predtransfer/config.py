@@ -39,6 +39,7 @@ class RunConfig:
     curve_points: int = MISSING
     bootstrap: int = MISSING
     recompute: bool = MISSING
+    reuse_from: List[str] = MISSING
 
 
 @dataclass

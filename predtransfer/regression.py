@@ -68,7 +68,9 @@ def run(case: str, results_dir, extra=()) -> dict:
     """Run a case at the reduced size into results_dir; returns its reference record."""
     from . import experiment, runner
     from .config import compose
-    cfg = compose(overrides(case, [*extra, f"run.results_dir={results_dir}"]))
+    # computed, never copied from a stored run (run.reuse_from): the check is of the code
+    cfg = compose(overrides(case, [*extra, f"run.results_dir={results_dir}",
+                                   "run.reuse_from=[]"]))
     experiment.validate(cfg)
     runner.run_figure(cfg)
     record = summarise(store.runs_dir(results_dir, cfg.figure.name), int(cfg.run.steps))

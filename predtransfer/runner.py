@@ -7,6 +7,7 @@ on-disk cache before the runs start, so no run compiles; the first time, the job
 compile the kernels side by side (jit.py makes numba's cache safe for that).
 """
 import contextlib
+import glob
 import hashlib
 import os
 import sys
@@ -146,6 +147,31 @@ def _older_commits(directory, run_ids, commit: str) -> set:
     return commits - {commit}
 
 
+def _copied_from_elsewhere(cfg, directory: Path, missing: list, commit: str) -> set:
+    """The runs of ``missing`` copied from the runs folders of this figure in the results
+    folders ``run.reuse_from`` names (store.copy_run): only runs made by this very commit of a
+    clean checkout, whose same run id means the same numbers (the runs are deterministic), so
+    a checkout being edited never takes another's results for its own."""
+    if not missing or commit == "unknown" or commit.endswith("-dirty"):
+        return set()
+    here = directory.resolve()
+    sources = sorted({store.runs_dir(root, cfg.figure.name).resolve()
+                      for pattern in cfg.run.reuse_from for root in glob.glob(pattern)} - {here})
+    sources = [d for d in sources if d.is_dir()]
+    copied, by_source = set(), {}
+    for rid in missing:
+        for source in sources:
+            if store.checksum_file(source, rid).exists() and store.copy_run(
+                    source, directory, rid, commit):
+                copied.add(rid)
+                by_source[source] = by_source.get(source, 0) + 1
+                break
+    for source, n in by_source.items():
+        print(f"[{cfg.figure.name}] {n} run{'s' * (n != 1)} copied from {source} (same run "
+              "ids, this commit)", flush=True)
+    return copied
+
+
 def run_figure(cfg) -> list:
     """Run every (condition, seed) of the figure not yet stored; returns the run ids."""
     conds = experiment.conditions(cfg)
@@ -165,9 +191,12 @@ def run_figure(cfg) -> list:
             print(f"[{cfg.figure.name}] damaged stored run, recomputing it: {problem}",
                   file=sys.stderr)
             store.remove_runs(directory, [rid])
-    todo = [(c, s) for (c, s), rid in zip(tasks, ids) if rid not in stored]
     commit = store.git_commit()
     label = cfg.figure.name
+    if not cfg.run.recompute:
+        stored |= _copied_from_elsewhere(cfg, directory, [r for r in ids if r not in stored],
+                                         commit)
+    todo = [(c, s) for (c, s), rid in zip(tasks, ids) if rid not in stored]
     older = _older_commits(directory, [rid for rid in ids if rid in stored], commit)
     if older:
         print(f"[{label}] note: some stored runs were made by other code versions "

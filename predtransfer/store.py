@@ -230,6 +230,35 @@ def write_run(directory: Path, rid: str, steps, cumulative, summary: dict,
     _atomic_write_text(json.dumps(sums), checksum_file(directory, rid))  # last: a whole run
 
 
+def copy_run(source: Path, directory: Path, rid: str, commit: str) -> bool:
+    """Copy run ``rid`` whole from another runs folder into ``directory``, if it is stored
+    there whole and was made by ``commit``; returns whether it was copied.
+
+    Its files are read once, checked against its checksum file from those very bytes (a run
+    being rewritten there meanwhile is never half copied), and written as write_run writes
+    them: atomically, the checksum file last."""
+    import pyarrow.parquet as pq
+
+    try:
+        marker = checksum_file(source, rid).read_text()
+        expected = json.loads(marker)
+        blobs = {path.name: path.read_bytes() for path in run_files(source, rid)}
+        if any([len(data), hashlib.sha256(data).hexdigest()] != expected.get(name)
+               for name, data in blobs.items()):
+            return False
+        made_by = pq.read_table(io.BytesIO(blobs[run_files(source, rid)[1].name]),
+                                columns=["git_commit"]).column(0)[0].as_py()
+    except (OSError, ValueError, KeyError, TypeError):
+        return False
+    if made_by != commit:
+        return False
+    directory.mkdir(parents=True, exist_ok=True)
+    for name, data in blobs.items():
+        atomic_write(directory / name, lambda tmp, data=data: tmp.write_bytes(data))
+    _atomic_write_text(marker, checksum_file(directory, rid))  # last: a whole run
+    return True
+
+
 def write_manifest(directory: Path, run_ids: list, config: dict) -> None:
     directory.mkdir(parents=True, exist_ok=True)
     _atomic_write_text(json.dumps({"run_ids": run_ids, "config": config}, indent=1),

@@ -1,4 +1,5 @@
-"""Killing a real sweep at a random moment and running it again gives the uninterrupted results."""
+"""Killing a real sweep at a random moment and running it again gives the uninterrupted results;
+runs stored in another results folder are copied only when copying equals computing them."""
 import json
 import os
 import signal
@@ -7,6 +8,7 @@ import sys
 import time
 
 import pandas as pd
+import pytest
 
 from predtransfer import store
 
@@ -69,3 +71,65 @@ def test_runs_from_another_code_version_are_flagged_and_recompute_reruns(tmp_pat
     out = capsys.readouterr().out
     assert "(0 already stored" in out
     assert pd.read_parquet(first)["git_commit"].iloc[0] != "0123456789abcdef-old"
+
+
+CLEAN = "c0ffee" * 6 + "abcd"  # a commit of a clean checkout, as store.git_commit gives it
+
+
+def _run_counting(monkeypatch, overrides):
+    """Run a tiny fig3 with ``overrides``; the seeds of the runs actually computed."""
+    from predtransfer import experiment
+    from predtransfer.__main__ import main
+    real, computed = experiment.run_one, []
+
+    def run_one(cond, seed, cache_dir=None):
+        if cond["steps"] == 400:  # not runner._warm_up's tiny compile runs
+            computed.append(seed)
+        return real(cond, seed, cache_dir)
+
+    monkeypatch.setattr(experiment, "run_one", run_one)
+    main(make_cfg(["figure=fig3", *overrides]))
+    return computed
+
+
+def test_runs_stored_elsewhere_by_this_commit_are_copied_and_equal_computing_them(
+        tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(store, "git_commit", lambda root=None: CLEAN)
+    a, b, fresh = tmp_path / "a", tmp_path / "b", tmp_path / "fresh"
+    _run_counting(monkeypatch, tiny(a))                       # seeds 0 and 1
+    capsys.readouterr()
+    computed = _run_counting(monkeypatch, tiny(b, "run.seeds=3", f"run.reuse_from=[{a}]"))
+    out = capsys.readouterr().out
+    n_conds = len(list(store.runs_dir(a, "fig3").glob("*.sha256"))) // 2
+    assert sorted(computed) == [2] * n_conds                  # only the new seed is run
+    assert f"{2 * n_conds} runs copied from {store.runs_dir(a, 'fig3').resolve()}" in out
+    for rid in store.manifest_run_ids(store.runs_dir(a, "fig3")):  # the very files
+        for got, want in zip(store.run_files(store.runs_dir(b, "fig3"), rid),
+                             store.run_files(store.runs_dir(a, "fig3"), rid)):
+            assert got.read_bytes() == want.read_bytes()
+    # the oracle: a folder whose runs were all computed holds the same results
+    assert len(_run_counting(monkeypatch, tiny(fresh, "run.seeds=3", "run.reuse_from=[]"))) \
+        == 3 * n_conds
+    for got, want in zip(stored_results(b), stored_results(fresh)):
+        pd.testing.assert_frame_equal(got, want)
+
+
+@pytest.mark.parametrize("case", ["other commit", "dirty checkout", "damaged", "recompute"])
+def test_runs_elsewhere_are_not_copied_unless_whole_and_made_by_this_clean_commit(
+        tmp_path, monkeypatch, case):
+    monkeypatch.setattr(store, "git_commit",
+                        lambda root=None: CLEAN + "-dirty" if case == "dirty checkout" else CLEAN)
+    a, b = tmp_path / "a", tmp_path / "b"
+    _run_counting(monkeypatch, tiny(a))
+    source = store.runs_dir(a, "fig3")
+    n_runs = len(list(source.glob("*.sha256")))
+    extra = []
+    if case == "other commit":
+        monkeypatch.setattr(store, "git_commit", lambda root=None: "f" * 40)
+    elif case == "damaged":
+        victim = sorted(source.glob("*.curve.parquet"))[0]
+        victim.write_bytes(victim.read_bytes()[:-10])
+    elif case == "recompute":
+        extra = ["run.recompute=true"]
+    computed = _run_counting(monkeypatch, tiny(b, f"run.reuse_from=[{a}]", *extra))
+    assert len(computed) == (1 if case == "damaged" else n_runs)
