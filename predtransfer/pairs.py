@@ -35,7 +35,7 @@ from omegaconf import OmegaConf
 from . import claims, store
 from .errors import InputError
 from .metrics import bootstrap_mean_ci
-from .study import SHORT, compose_checked, report_path, write_index
+from .study import SHORT, compose_checked, report_path, save_figure, write_index
 
 RARE = 5  # a pair training met at most this often: a gamma = 0 learner at rate 0.1 is still
           # under 0.41 of the way to its target (1 - 0.9 ** 5), which rounds to no move
@@ -328,9 +328,7 @@ def draw_differences(comparisons, spec, path_stem) -> None:
     fig.suptitle("Per pair: mean paired difference and its 95% interval (above 0: the claim's "
                  "direction)", fontsize=8)
     fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(f"{path_stem}.{ext}", dpi=130)
-    plt.close(fig)
+    save_figure(fig, path_stem)
 
 
 def _fmt(x, f=",.0f"):

@@ -239,6 +239,16 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base) -> str:
     return "\n".join(lines)
 
 
+def save_figure(fig, path_stem) -> None:
+    """A study's figure as ``path_stem``.png and .pdf (130 dpi), and closed; the PDF without a
+    creation date, so that an unchanged figure is an unchanged file."""
+    import matplotlib.pyplot as plt
+    for ext in ("png", "pdf"):
+        fig.savefig(f"{path_stem}.{ext}", dpi=130,
+                    metadata={"CreationDate": None} if ext == "pdf" else None)
+    plt.close(fig)
+
+
 def draw_matrix(verdicts, spec, path_stem, n_seeds) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -260,9 +270,7 @@ def draw_matrix(verdicts, spec, path_stem, n_seeds) -> None:
     ax.set_title(f"Claims under each reading (green: reproduced, grey: inconclusive, red: not; "
                  f"{n_seeds} seeds)", fontsize=9)
     fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(f"{path_stem}.{ext}", dpi=130)
-    plt.close(fig)
+    save_figure(fig, path_stem)
 
 
 def main(argv) -> int:

@@ -28,7 +28,7 @@ from .errors import InputError
 from .experiment import error_rate_of
 from .metrics import bootstrap_mean_ci
 from .methods import PREDICATES
-from .study import SHORT
+from .study import SHORT, save_figure
 
 METRICS = {  # metric -> positive means better for transfer: (transfer - none) or (none - transfer)
     "cost_of_learning": +1, "convergence_step": -1, "final_cumulative_reward": +1}
@@ -256,9 +256,7 @@ def draw_part(comparisons, part, part_spec, predicates, path_stem) -> None:
     fig.suptitle(f"{part}: mean paired difference with no transfer\nand its 95% interval "
                  "(above 0: better than no transfer)", fontsize=8)
     fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(f"{path_stem}.{ext}", dpi=130)
-    plt.close(fig)
+    save_figure(fig, path_stem)
 
 
 def _ci(r, f=",.0f") -> str:

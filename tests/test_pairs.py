@@ -54,6 +54,7 @@ def test_a_generated_pairs_study_runs_end_to_end(studies):
         if c["verdict"] != "reproduced":
             assert f"- {c['pair']} {c['reading']}" in report
     assert (root / "gen" / "differences.png").stat().st_size > 0
+    assert b"/CreationDate" not in (root / "gen" / "differences.pdf").read_bytes()
     index = (studies / "out" / "EXPERIMENTS.md").read_text()
     assert "## gen" in index and "pairs reproduced" in index
     assert (root / "gen" / "maps" / "seed5" / "train.txt").read_text() == \

@@ -39,6 +39,8 @@ def test_a_study_runs_each_reading_and_shares_the_runs_it_does_not_change(studie
     report = study.report_path(root, "tiny").read_text()
     assert "Does the predicate reading move G1?" in report and "| literal |" in report
     assert (root / "tiny" / "verdicts.png").is_file() and (root / "tiny" / "verdicts.pdf").is_file()
+    # no creation date: redrawn from the same runs, the committed PDF stays the same file
+    assert b"/CreationDate" not in (root / "tiny" / "verdicts.pdf").read_bytes()
     assert json.loads((root / "tiny" / "verdicts.json").read_text()).keys() == {"paper", "literal"}
     assert "## tiny" in (studies / "out" / "EXPERIMENTS.md").read_text()
 

@@ -128,7 +128,7 @@ def test_a_sweep_study_runs_end_to_end(tmp_path, monkeypatch):
     assert {(c["predicate"], c["variant"]) for c in record["comparisons"]} == {
         (p, v) for p in ("novel", "confident") for v in ("p=0%", "p=30%")}
     assert (root / "sw" / "query_errors.png").is_file()
-    assert (root / "sw" / "query_errors.pdf").is_file()
+    assert b"/CreationDate" not in (root / "sw" / "query_errors.pdf").read_bytes()
     index = json.loads((root / "sw" / "index.json").read_text())
     assert "targets met" in index["verdict"]
     report = study.report_path(root, "sw").read_text()
