@@ -161,8 +161,7 @@ def _copied_from_elsewhere(cfg, directory: Path, missing: list, commit: str) -> 
     copied, by_source = set(), {}
     for rid in missing:
         for source in sources:
-            if store.checksum_file(source, rid).exists() and store.copy_run(
-                    source, directory, rid, commit):
+            if store.copy_run(source, directory, rid, commit):
                 copied.add(rid)
                 by_source[source] = by_source.get(source, 0) + 1
                 break

@@ -124,9 +124,13 @@ def checksum_file(directory: Path, rid: str) -> Path:
     return directory / f"{rid}.sha256"
 
 
-def _digest(path: Path) -> list:
-    data = path.read_bytes()
+def _digest_of(data: bytes) -> list:
+    """[size, SHA-256] of a file's bytes, as checksum files store them."""
     return [len(data), hashlib.sha256(data).hexdigest()]
+
+
+def _digest(path: Path) -> list:
+    return _digest_of(path.read_bytes())
 
 
 def run_problem(directory: Path, rid: str):
@@ -242,13 +246,13 @@ def copy_run(source: Path, directory: Path, rid: str, commit: str) -> bool:
     try:
         marker = checksum_file(source, rid).read_text()
         expected = json.loads(marker)
-        blobs = {path.name: path.read_bytes() for path in run_files(source, rid)}
-        if any([len(data), hashlib.sha256(data).hexdigest()] != expected.get(name)
-               for name, data in blobs.items()):
+        curve, summary = run_files(source, rid)
+        blobs = {path.name: path.read_bytes() for path in (curve, summary)}
+        if any(_digest_of(data) != expected.get(name) for name, data in blobs.items()):
             return False
-        made_by = pq.read_table(io.BytesIO(blobs[run_files(source, rid)[1].name]),
+        made_by = pq.read_table(io.BytesIO(blobs[summary.name]),
                                 columns=["git_commit"]).column(0)[0].as_py()
-    except (OSError, ValueError, KeyError, TypeError):
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):  # (not a JSON object)
         return False
     if made_by != commit:
         return False
@@ -317,8 +321,7 @@ def rows_of(directory: Path, run_ids: list, kind: str) -> pd.DataFrame:
     with contextlib.suppress(OSError, ValueError, KeyError, TypeError):
         stored = json.loads(key_path.read_text())
         data = data_path.read_bytes()  # read once: checked, then parsed
-        if stored["key"] == key and [len(data), hashlib.sha256(data).hexdigest()] == \
-                stored["digest"]:
+        if stored["key"] == key and _digest_of(data) == stored["digest"]:
             return pd.read_parquet(io.BytesIO(data))
     table = pa.concat_tables(
         [pq.read_table(run_files(directory, rid)[CACHE_KINDS[kind]]) for rid in run_ids],

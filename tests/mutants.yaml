@@ -428,7 +428,7 @@
   tests: [tests/test_resume.py, -k, not_copied_unless]
 - id: copy-unchecked
   file: predtransfer/store.py
-  find: "        if any([len(data), hashlib.sha256(data).hexdigest()] != expected.get(name)\n               for name, data in blobs.items()):\n            return False\n"
+  find: "        if any(_digest_of(data) != expected.get(name) for name, data in blobs.items()):\n            return False\n"
   replace: ""
   tests: [tests/test_resume.py, -k, not_copied_unless]
 - id: copy-from-dirty-checkout
