@@ -15,8 +15,16 @@ For a run with per-step rewards r_1..r_T and cumulative reward C_t = r_1 + ... +
   10%): the curve has joined its asymptote up to 5% of the largest departure from it, or up to
   the noise the converged curve shows anyway. Evaluated at every step, so fast learners
   (converging in a few thousand steps) are told apart.
+
+Every run reads its 400,000-step curve once, and numpy took about 20 ms a run over it (its
+cumsum alone 4 ms), as long as a Q-learning run's kernel: the passes over the whole curve are
+small numba loops doing the very floating-point operations, in the same order, that the
+numpy expressions beside them in the comments do (tests/test_pipeline.py checks them equal,
+bit for bit, on random curves).
 """
 import numpy as np
+
+from .jit import kernel
 
 FINAL_FRACTION = 0.1
 CONVERGENCE_REL_TOL = 0.05
@@ -25,7 +33,18 @@ CONVERGENCE_NOISE_SDS = 3.0
 
 def cumulative(rewards: np.ndarray) -> np.ndarray:
     """C_0..C_T (length T + 1, starting at 0)."""
-    return np.concatenate(([0.0], np.cumsum(rewards)))
+    return _cumulative(np.asarray(rewards, dtype=float))
+
+
+@kernel
+def _cumulative(rewards):
+    # np.concatenate(([0.0], np.cumsum(rewards))): numpy's cumsum adds left to right
+    C = np.zeros(rewards.shape[0] + 1)
+    if rewards.shape[0] > 0:
+        C[1] = rewards[0]  # (not 0.0 + r_1, which would turn a -0.0 into 0.0)
+    for t in range(1, rewards.shape[0]):
+        C[t + 1] = C[t] + rewards[t]
+    return C
 
 
 def curve_metrics(rewards: np.ndarray) -> dict:
@@ -64,11 +83,29 @@ def asymptote(C: np.ndarray) -> tuple:
 def convergence_step(C: np.ndarray, slope: float, intercept: float) -> int:
     T = len(C) - 1
     t0 = min(int(round((1 - FINAL_FRACTION) * T)), T - 1)
-    g = C - (intercept + slope * np.arange(T + 1))
-    delta = max(CONVERGENCE_REL_TOL * float(np.abs(g).max()),
-                CONVERGENCE_NOISE_SDS * float(np.std(g[t0:])))
-    outside = np.nonzero(np.abs(g) > delta)[0]
-    return 0 if len(outside) == 0 else int(outside[-1] + 1)
+    g, largest = _gap(np.asarray(C, dtype=float), float(slope), float(intercept))
+    delta = max(CONVERGENCE_REL_TOL * largest, CONVERGENCE_NOISE_SDS * float(np.std(g[t0:])))
+    return _last_outside(g, delta) + 1
+
+
+@kernel
+def _gap(C, slope, intercept):
+    # g = C - (intercept + slope * np.arange(T + 1)), and np.abs(g).max()
+    g = np.empty(C.shape[0])
+    largest = 0.0
+    for t in range(C.shape[0]):
+        g[t] = C[t] - (intercept + slope * float(t))
+        largest = max(largest, abs(g[t]))
+    return g, largest
+
+
+@kernel
+def _last_outside(g, delta):
+    # np.nonzero(np.abs(g) > delta)[0][-1], or -1 when there is none
+    for t in range(g.shape[0] - 1, -1, -1):
+        if abs(g[t]) > delta:
+            return t
+    return -1
 
 
 def thin_curve(rewards: np.ndarray, n_points: int, metrics: dict = None, extra_steps=()) -> tuple:

@@ -59,7 +59,9 @@ def expected_seconds(cond: dict) -> float:
     speed = ROBOT_SPEED if family == "robot" else SPEEDS.get(
         (family, cond["learner"], kind), SPEEDS.get((family, cond["learner"], "plain"),
                                                     DEFAULT_SPEED))
-    return (cond["train_steps"] + cond["steps"]) / speed + 0.005
+    # a noisy run's training is the one its sweep's runs share (experiment.trained_agent)
+    steps = cond["steps"] + (cond["train_steps"] if kind != "noisy" else 0)
+    return steps / speed + 0.005
 
 
 def _warm_up(conds: list, label: str, jobs: int) -> None:

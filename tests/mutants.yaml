@@ -100,9 +100,19 @@
   tests: [tests/test_pipeline.py, -k, metrics]
 - id: convergence-first-outside
   file: predtransfer/metrics.py
-  find: "return 0 if len(outside) == 0 else int(outside[-1] + 1)"
-  replace: "return 0 if len(outside) == 0 else int(outside[0] + 1)"
+  find: "for t in range(g.shape[0] - 1, -1, -1):"
+  replace: "for t in range(g.shape[0]):"
   tests: [tests/test_pipeline.py, -k, metrics]
+- id: convergence-largest-signed-gap
+  file: predtransfer/metrics.py
+  find: "largest = max(largest, abs(g[t]))"
+  replace: "largest = max(largest, g[t])"
+  tests: [tests/test_pipeline.py, -k, curve_loops]
+- id: cumulative-skips-a-reward
+  file: predtransfer/metrics.py
+  find: "C[t + 1] = C[t] + rewards[t]"
+  replace: "C[t + 1] = C[t] + rewards[t - 1]"
+  tests: [tests/test_pipeline.py, -k, curve_loops]
 - id: regression-tolerance-infinite
   file: predtransfer/regression.py
   find: "return abs(new - mean) <= TOLERANCE_SE * sd / np.sqrt(n) + FLOOR_REL * (1 + abs(mean))"

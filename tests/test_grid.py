@@ -53,3 +53,22 @@ def test_the_goal_move_leads_back_to_the_start():
     assert into_goal.sum() > 2  # the two moves above and the goal cell's own moves
     assert (env.next_state[~into_goal] == absorbing.next_state[~into_goal]).all()
     assert (env.reward == absorbing.reward).all()
+
+
+def test_a_run_compiles_an_edited_map_anew_and_an_unchanged_one_once(tmp_path):
+    """The grid domain compiles each map once per process (domains/grid.py): keyed by the
+    file's text, so a map edited between runs gets its new tables, and by the rewards."""
+    from predtransfer.domains import grid as domain
+    path = tmp_path / "m.txt"
+    path.write_text(TINY)
+    cond = {"env": {"rewards": REWARDS, "goal": "absorbing"}}
+    first = domain._compile(cond, str(path))
+    assert domain._compile(cond, str(path)) is first  # unchanged: not compiled again
+    path.write_text(TINY.replace("#~.#", "#.~#"))      # lava moves right of the first column
+    edited = domain._compile(cond, str(path))
+    lava = 2 * 4 + 2
+    assert edited.reward[1 * 4 + 2, DOWN] == -1.0 and first.reward[1 * 4 + 2, DOWN] == -0.01
+    assert edited.next_state[lava].tolist() == [1 * 4 + 2, lava, 2 * 4 + 1, lava]
+    cheaper = {**REWARDS, "lava": -0.5}
+    assert domain._compile({"env": {"rewards": cheaper, "goal": "absorbing"}},
+                           str(path)).reward[1 * 4 + 2, DOWN] == -0.5

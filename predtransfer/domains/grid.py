@@ -1,5 +1,7 @@
 """Grid world navigation (Section III-A) in the experiment protocol: tables, one kernel call
 per task."""
+import functools
+
 from .. import algorithm as alg
 from ..envs import grid
 from ..errors import InputError
@@ -29,7 +31,16 @@ def env_texts(cond) -> list:
 
 
 def _compile(cond, name):
-    return grid.compile_grid(grid.load_map(name), cond["env"]["rewards"], cond["env"]["goal"])
+    text = grid.read_text(grid.resolve_map_path(name), name)  # the key: an edited map compiles again
+    return _compiled(name, text, tuple(sorted(cond["env"]["rewards"].items())),
+                     cond["env"]["goal"])
+
+
+@functools.lru_cache(maxsize=64)
+def _compiled(name, text, rewards, goal):
+    """A worker parses and compiles each map once, not twice per run (it took longer than a
+    Q-learning run's kernel); the grid kernels never write an env's tables."""
+    return grid.compile_grid(grid.parse_map(text, str(name)), dict(rewards), goal)
 
 
 def train(cond, p, seed):
