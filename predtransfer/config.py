@@ -209,17 +209,48 @@ def describe(error: Exception, default_keys) -> InputError:
     return InputError("command line", message)
 
 
+def _structural(override, groups) -> bool:
+    """Whether Hydra's compose must see ``override`` (a config group's choice, a hydra key, an
+    addition, deletion or sweep), rather than a value set on the composed config."""
+    return (override.is_hydra_override() or override.is_sweep_override()
+            or override.is_delete() or override.is_add() or override.is_force_add()
+            or override.package is not None or override.key_or_group.split("/")[0] in groups)
+
+
 @contextlib.contextmanager
 def composer(config_dir=CONF_DIR, config_name="config"):
     """A function composing the config of a list of overrides (many, under one Hydra
-    initialisation); a bad key, value or file raises one InputError line."""
+    initialisation); a bad key, value or file raises one InputError line.
+
+    Hydra composes a config in two steps: the config groups' choices (figure=, env=, ...)
+    make a config, then every other override sets a value on it, in order, in struct mode
+    (ConfigLoaderImpl._apply_overrides_to_config). The first step reads and merges the YAML
+    files and took 0.2 s a config (a study composes dozens, differing only in values), so it
+    is done once per set of choices here and copied; the second is Hydra's own function.
+    tests/test_study.py checks the configs equal Hydra's compose, errors included."""
+    import copy
+
     from hydra import compose as hydra_compose, initialize_config_dir
+    from hydra._internal.config_loader_impl import ConfigLoaderImpl
+    from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.errors import HydraException
     from omegaconf.errors import OmegaConfBaseException
 
+    groups = {p.name for p in Path(config_dir).iterdir() if p.is_dir()}
+    parser = OverridesParser.create()
+    composed = {}  # the choices' overrides -> their config
+
     def one(overrides):
         try:
-            return hydra_compose(config_name=config_name, overrides=list(overrides))
+            parsed = parser.parse_overrides(list(overrides))
+            choices = tuple(o.input_line for o in parsed if _structural(o, groups))
+            if choices not in composed:
+                composed[choices] = hydra_compose(config_name=config_name,
+                                                  overrides=list(choices))
+            cfg = copy.deepcopy(composed[choices])
+            ConfigLoaderImpl._apply_overrides_to_config(
+                [o for o in parsed if not _structural(o, groups)], cfg)
+            return cfg
         except (HydraException, OmegaConfBaseException) as e:
             raise describe(e, lambda: _all_keys(hydra_compose(config_name=config_name))
                            ) from None

@@ -127,8 +127,22 @@ def validate(cfg) -> None:
 
 
 # ------------------------------------------------------------------------------ conditions
+class _Plain(dict):
+    """A config read as plain data, its keys as attributes: an OmegaConf attribute read costs
+    about 50 us, and a figure's conditions read some 80 each (70 ms for Fig. 6's 14, per
+    figure run, in the process that waits for the runs)."""
+
+    def __getattr__(self, key):
+        try:
+            value = self[key]
+        except KeyError:
+            raise AttributeError(key) from None
+        return _Plain(value) if isinstance(value, dict) else value
+
+
 def conditions(cfg) -> list:
     """Every condition of the figure: learner x method x that method's variants."""
+    cfg = _Plain(OmegaConf.to_container(cfg, resolve=True))
     out = []
     for learner in cfg.figure.learners:
         for method in cfg.figure.methods:
@@ -250,7 +264,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         # the training and test environments' names: their files, or what names them
         "train_map": train_name, "test_map": test_name,
         # the rest of the env config (rewards, the robot's spec...), as plain data
-        "env": {k: v for k, v in OmegaConf.to_container(cfg.env, resolve=True).items()
+        "env": {k: v for k, v in cfg.env.items()
                 if k not in ("family", "domain", "train_map", "test_map")},
         "method": method, "learner": learner, "variant": variant,
         "config_variant": cfg.variant.name,

@@ -294,12 +294,35 @@ def _verified_ids(directory: Path) -> list:
 # Reading a figure's runs file by file costs 4-5 ms a file in pandas (2 in pyarrow): `make
 # figures` with every run stored took 178 s, mostly so (the summary of every figure was
 # rebuilt after each). rows_of keeps the concatenation beside the runs, keyed by the runs'
-# checksum files; with it, 62 s.
+# checksum files; with it, 62 s. A runs folder is read for several sets of runs (a study's
+# readings share one: each reads its own), so it keeps an entry per set, the
+# ROWS_CACHE_ENTRIES used last: with one, each reading's read put out the other's, and a
+# study with every run stored still read every run's file (minigrid: 7,716 files, 20 s).
 CACHE_KINDS = {"curve": 0, "summary": 1}
+ROWS_CACHE_ENTRIES = 16
 
 
-def _rows_cache(directory: Path, kind: str) -> tuple:
-    return directory / f".rows-{kind}.parquet", directory / f".rows-{kind}.json"
+def _rows_cache(directory: Path, kind: str, key: str) -> tuple:
+    stem = f".rows-{kind}-{key[:16]}"
+    return directory / f"{stem}.parquet", directory / f"{stem}.json"
+
+
+def _mtime(path: Path) -> float:
+    try:
+        return path.stat().st_mtime
+    except OSError:  # (put out meanwhile)
+        return 0.0
+
+
+def _keep_last_rows_caches(directory: Path, kind: str) -> None:
+    """Remove all but the ROWS_CACHE_ENTRIES entries of ``kind`` used last (and the one-entry
+    cache of earlier versions)."""
+    keys = sorted(directory.glob(f".rows-{kind}-*.json"), key=_mtime, reverse=True)
+    for key_path in keys[ROWS_CACHE_ENTRIES:]:
+        key_path.unlink(missing_ok=True)  # first: without it the data is never read
+        key_path.with_suffix(".parquet").unlink(missing_ok=True)
+    for old in (f".rows-{kind}.json", f".rows-{kind}.parquet"):
+        (directory / old).unlink(missing_ok=True)
 
 
 def rows_of(directory: Path, run_ids: list, kind: str) -> pd.DataFrame:
@@ -317,11 +340,13 @@ def rows_of(directory: Path, run_ids: list, kind: str) -> pd.DataFrame:
     key = hashlib.sha256("\n".join(
         f"{rid} {checksum_file(directory, rid).read_text()}" for rid in run_ids).encode()
     ).hexdigest()
-    data_path, key_path = _rows_cache(directory, kind)
+    data_path, key_path = _rows_cache(directory, kind, key)
     with contextlib.suppress(OSError, ValueError, KeyError, TypeError):
         stored = json.loads(key_path.read_text())
         data = data_path.read_bytes()  # read once: checked, then parsed
         if stored["key"] == key and _digest_of(data) == stored["digest"]:
+            with contextlib.suppress(OSError):
+                os.utime(key_path)  # used last
             return pd.read_parquet(io.BytesIO(data))
     table = pa.concat_tables(
         [pq.read_table(run_files(directory, rid)[CACHE_KINDS[kind]]) for rid in run_ids],
@@ -330,6 +355,7 @@ def rows_of(directory: Path, run_ids: list, kind: str) -> pd.DataFrame:
     with contextlib.suppress(OSError):  # a cache that cannot be written is only slower
         _atomic_write_parquet(df, data_path)
         _atomic_write_text(json.dumps({"key": key, "digest": _digest(data_path)}), key_path)
+        _keep_last_rows_caches(directory, kind)
     return df
 
 

@@ -446,3 +446,23 @@
   find: "commit == \"unknown\" or commit.endswith(\"-dirty\")"
   replace: "commit == \"unknown\""
   tests: [tests/test_resume.py, -k, not_copied_unless]
+- id: rows-cache-one-entry
+  file: predtransfer/store.py
+  find: "ROWS_CACHE_ENTRIES = 16"
+  replace: "ROWS_CACHE_ENTRIES = 1"
+  tests: [tests/test_safety.py, -k, rows_cache]
+- id: rows-cache-forgets-use
+  file: predtransfer/store.py
+  find: "                os.utime(key_path)  # used last"
+  replace: "                pass"
+  tests: [tests/test_safety.py, -k, rows_cache]
+- id: composer-shares-one-config
+  file: predtransfer/config.py
+  find: "cfg = copy.deepcopy(composed[choices])"
+  replace: "cfg = composed[choices]"
+  tests: [tests/test_study.py, -k, composer]
+- id: composer-choices-as-values
+  file: predtransfer/config.py
+  find: "or override.package is not None or override.key_or_group.split(\"/\")[0] in groups)"
+  replace: "or override.package is not None)"
+  tests: [tests/test_study.py, -k, composer]

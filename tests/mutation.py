@@ -22,7 +22,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 MUTANTS = Path(__file__).resolve().parent / "mutants.yaml"
-COPIED = ("predtransfer", "conf", "tests", "pyproject.toml")
+COPIED = ("predtransfer", "conf", "experiments", "tests", "pyproject.toml")
 MIN_KILL_RATE = 0.95
 TIMEOUT_S = 600
 

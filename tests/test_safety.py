@@ -270,12 +270,44 @@ def test_the_rows_cache_gives_the_runs_own_rows_and_follows_them(tmp_path):
     assert got.set_index("run_id").loc[rid, "cost_of_learning"] == 123.5
 
 
+def test_the_rows_cache_keeps_an_entry_per_set_of_runs(tmp_path, monkeypatch):
+    """A study's readings read one runs folder for different sets of runs: each set's rows
+    come from its own cache entry (no run file read again), equal to the runs' own rows; the
+    entries used last are kept, up to ROWS_CACHE_ENTRIES."""
+    import pyarrow.parquet as pq
+    main(make_cfg(["figure=fig3", *tiny(tmp_path)]))
+    runs = store.runs_dir(tmp_path, "fig3")
+    ids = store.manifest_run_ids(runs)
+    sets = [ids[:4], ids, ids[4:9]]
+    for one in sets:  # made
+        store.rows_of(runs, one, "summary")
+    wants = [pd.concat([pd.read_parquet(store.run_files(runs, rid)[1]) for rid in one],
+                       ignore_index=True) for one in sets]
+    reads = []  # run files read (the cache's own bytes come as a BytesIO)
+    read_table = pq.read_table
+    monkeypatch.setattr(pq, "read_table", lambda source, *a, **k: (
+        reads.append(source) if isinstance(source, Path) else None) or read_table(source, *a, **k))
+    for one, want in [*zip(sets, wants), *zip(sets[::-1], wants[::-1])]:
+        assert store.rows_of(runs, one, "summary").equals(want)
+    assert reads == []
+    monkeypatch.setattr(store, "ROWS_CACHE_ENTRIES", 2)
+    store.rows_of(runs, ids[1:3], "summary")  # a fourth set: it and the one used last stay
+    kept = {p.name for p in runs.glob(".rows-summary-*")}
+    assert len(kept) == 4  # 2 entries x (data, key)
+    reads.clear()
+    store.rows_of(runs, ids[:4], "summary")  # used last before the fourth: still kept
+    store.rows_of(runs, ids[1:3], "summary")
+    assert reads == []
+    store.rows_of(runs, ids, "summary")      # put out: read again
+    assert len(reads) == len(ids)
+
+
 def test_a_damaged_or_altered_rows_cache_is_rebuilt_not_read(tmp_path):
     main(make_cfg(["figure=fig3", *tiny(tmp_path)]))
     runs = store.runs_dir(tmp_path, "fig3")
     want = _each_run(runs, "summary")
-    cache, _ = store._rows_cache(runs, "summary")
     store.load_summary(runs)
+    (cache,) = runs.glob(".rows-summary-*.parquet")
     _truncate(cache)
     assert store.load_summary(runs).equals(want)
     # another valid parquet file in its place, its key file untouched: the digest tells
