@@ -8,7 +8,7 @@ FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8,fig9,predicate
 VARIANT_FIGURES := fig3,fig4,fig5,fig6
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 # The targets whose job is to write the committed showcase, results/ (figures, tables, claims,
-# reference curves); every other command refuses to write there (predtransfer/store.py).
+# reference curves); every other command refuses to write there (predtransfer/run/store.py).
 figures plots claims bench reference experiments: export PREDTRANSFER_WRITE_SHOWCASE := 1
 
 .PHONY: figures plots claims test bench reference mutants ray clean-results setup experiments
@@ -32,9 +32,9 @@ figures: $(STAMP)
 	$(PY) -m predtransfer -m figure=$(FIGURES) run.results_dir=results && \
 	$(PY) -m predtransfer -m figure=$(VARIANT_FIGURES) variant=authors_code \
 	    run.results_dir=results/variants/authors_code && \
-	$(PY) -m predtransfer.plots results --table-only && \
-	$(PY) -m predtransfer.plots results/variants/authors_code --table-only && \
-	$(PY) -m predtransfer.claims results && \
+	$(PY) -m predtransfer.analysis.figures results --table-only && \
+	$(PY) -m predtransfer.analysis.figures results/variants/authors_code --table-only && \
+	$(PY) -m predtransfer.analysis.claims results && \
 	echo "make figures: $$(( $$(date +%s) - start )) s"
 
 # Every study of experiments/ (beyond the paper's figures): its runs into results/experiments/,
@@ -48,19 +48,19 @@ experiments: $(STAMP)
 
 # Redraw every figure and the summary table from stored results, without running anything.
 plots: $(STAMP)
-	$(PY) -m predtransfer.plots results
-	$(PY) -m predtransfer.plots results/variants/authors_code
+	$(PY) -m predtransfer.analysis.figures results
+	$(PY) -m predtransfer.analysis.figures results/variants/authors_code
 	$(PY) -m predtransfer -m figure=fig2,fig7 run.results_dir=results
 
 # The paper's claims checked against stored results only: results/CLAIMS.md, claims.json.
 claims: $(STAMP)
-	$(PY) -m predtransfer.claims results
+	$(PY) -m predtransfer.analysis.claims results
 
 test: $(STAMP)
 	$(PY) -m pytest
 
 bench: $(STAMP)
-	$(PY) -m predtransfer.bench
+	$(PY) -m benchmarks.bench
 
 # Plausible bugs (tests/mutants.yaml) planted one at a time in a copy with a fresh numba cache;
 # each must fail the unit tests it names. Prints every mutant's fate and `kill rate: K/N (P%)`,
@@ -68,10 +68,10 @@ bench: $(STAMP)
 mutants: $(STAMP)
 	$(PY) tests/mutation.py
 
-# results/reference/: every curve figure at the reduced size CI reruns (predtransfer/regression.py).
+# results/reference/: every curve figure at the reduced size CI reruns (tests/regression/curves.py).
 # Regenerate after a change that is meant to move the results, and say why in the commit.
 reference: $(STAMP)
-	$(PY) -m predtransfer.regression write results/reference
+	$(PY) -m tests.regression.curves write results/reference
 
 # The Ray launcher (hydra/launcher=ray), 240 MB, over the default install; then a small Ray
 # multirun is checked against the local runner, bit for bit.

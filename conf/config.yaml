@@ -1,7 +1,7 @@
 # predtransfer's primary config. One figure of the paper = env + learner + methods + variant
 # + seeds. Run:  python -m predtransfer figure=fig3   (see README for sweeps)
 defaults:
-  - predtransfer_schema  # the keys and their types (predtransfer/config.py); values are here
+  - predtransfer_schema  # the keys and their types (predtransfer/run/config.py); values are here
   - _self_               # first after it, so a figure may override run.* (the robot's run lengths)
   - env: grid            # the environment family and its maps
   - learner: tabular     # environment-centric learners' hyperparameters

@@ -9,7 +9,7 @@ question: >-
   every rate of prediction errors drawn at query time (Fig. 6) or of sensing errors in
   training, on the robot, and on generated grid worlds, while keeping most of the novel
   predicate's gain?
-kind: sweep
+kind: targets                      # a comparison of predicates part by part, with stated targets (predtransfer/studies/targets.py)
 overrides: []                      # the figures' own 20 seeds
 predicates: [novel, authors_code, confident]
 parts:

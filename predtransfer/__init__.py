@@ -58,5 +58,3 @@ if "numba" in _sys.modules:  # imported before us: it has read its config alread
     _numba_config.CACHE_DIR = _os.environ["NUMBA_CACHE_DIR"]
 
 __version__ = "0.1.0"
-
-from . import config as _config  # noqa: E402,F401  registers the config schema with Hydra

@@ -7,462 +7,462 @@
 
 # ----------------------------------------------------------- the knowledge transfer predicate
 - id: literal-predicate-ge
-  file: predtransfer/methods.py
+  file: predtransfer/core/predicates.py
   find: "return T_a_da > t_a and T_e_sa > t_e"
   replace: "return T_a_da > t_a and T_e_sa >= t_e"
-  tests: [tests/test_algorithm.py, -k, boundaries]
+  tests: [tests/unit/test_predicates.py, -k, boundaries]
 - id: authors-code-predicate-le
-  file: predtransfer/methods.py
+  file: predtransfer/core/predicates.py
   find: "T_a_da >= 1 and visits_s < t_e"
   replace: "T_a_da >= 1 and visits_s <= t_e"
-  tests: [tests/test_algorithm.py, -k, boundaries]
+  tests: [tests/unit/test_predicates.py, -k, boundaries]
 - id: novel-predicate-le
-  file: predtransfer/methods.py
+  file: predtransfer/core/predicates.py
   find: "return T_a_da > t_a and T_e_sa < t_e"
   replace: "return T_a_da > t_a and T_e_sa <= t_e"
-  tests: [tests/test_algorithm.py, -k, boundaries]
+  tests: [tests/unit/test_predicates.py, -k, boundaries]
 - id: novel-predicate-t_a-ge
-  file: predtransfer/methods.py
+  file: predtransfer/core/predicates.py
   find: "return T_a_da > t_a and T_e_sa < t_e"
   replace: "return T_a_da >= t_a and T_e_sa < t_e"
-  tests: [tests/test_algorithm.py, -k, boundaries]
+  tests: [tests/unit/test_predicates.py, -k, boundaries]
 - id: authors-code-quiet-steps-gt
-  file: predtransfer/methods.py
+  file: predtransfer/core/predicates.py
   find: "return t >= AUTHORS_CODE_QUIET_STEPS and"
   replace: "return t > AUTHORS_CODE_QUIET_STEPS and"
-  tests: [tests/test_algorithm.py, -k, boundaries]
+  tests: [tests/unit/test_predicates.py, -k, boundaries]
 
 # ----------------------------------------------------------------------- statistics, claims
 - id: bootstrap-90-percent
-  file: predtransfer/metrics.py
+  file: predtransfer/analysis/statistics.py
   find: "CONFIDENCE = 0.95"
   replace: "CONFIDENCE = 0.90"
-  tests: [tests/test_statistics.py]
+  tests: [tests/unit/test_statistics.py]
 - id: e1-comparison-reversed
-  file: predtransfer/claims.py
+  file: predtransfer/analysis/claims.py
   find: 'paired(s, lo, hi, "final_cumulative_reward")'
   replace: 'paired(s, hi, lo, "final_cumulative_reward")'
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: e1-argmin
-  file: predtransfer/claims.py
+  file: predtransfer/analysis/claims.py
   find: "int(np.argmax(drops)) == 0"
   replace: "int(np.argmin(drops)) == 0"
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: e2-comparison-reversed
-  file: predtransfer/claims.py
+  file: predtransfer/analysis/claims.py
   find: 'paired(s, n, none, "convergence_step")'
   replace: 'paired(s, none, n, "convergence_step")'
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: e3-comparison-reversed
-  file: predtransfer/claims.py
+  file: predtransfer/analysis/claims.py
   find: 'paired(s, n, none, "cost_of_learning")'
   replace: 'paired(s, none, n, "cost_of_learning")'
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: e2-from-10-percent
-  file: predtransfer/claims.py
+  file: predtransfer/analysis/claims.py
   find: 'error_rate_of(n["variant"]) > 10'
   replace: 'error_rate_of(n["variant"]) >= 10'
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: verdict-rule-inverted
-  file: predtransfer/claims.py
+  file: predtransfer/analysis/statistics.py
   find: "verdict = REPRODUCED if lo > 0 else NOT_REPRODUCED if hi < 0 else INCONCLUSIVE"
   replace: "verdict = NOT_REPRODUCED if lo > 0 else REPRODUCED if hi < 0 else INCONCLUSIVE"
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: combine-all-instead-of-any
-  file: predtransfer/claims.py
+  file: predtransfer/analysis/claims.py
   find: "if any(v == NOT_REPRODUCED for v in verdicts):"
   replace: "if all(v == NOT_REPRODUCED for v in verdicts):"
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: g3-benefit-all
-  file: predtransfer/claims.py
+  file: predtransfer/analysis/claims.py
   find: 'benefit = any(c["verdict"] == REPRODUCED for c in g3)'
   replace: 'benefit = all(c["verdict"] == REPRODUCED for c in g3)'
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: r1-one-sided
-  file: predtransfer/claims.py
+  file: predtransfer/analysis/claims.py
   find: "REPRODUCED if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED"
   replace: "REPRODUCED if lo <= PAPER_ACCURACY else NOT_REPRODUCED"
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: pairs-misaligned
-  file: predtransfer/claims.py
+  file: predtransfer/analysis/statistics.py
   find: "d = x[seeds].to_numpy() - y[seeds].to_numpy()"
   replace: "d = x[seeds].to_numpy() - y[seeds[::-1]].to_numpy()"
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: best-tau-lowest
-  file: predtransfer/plots.py
+  file: predtransfer/analysis/labels.py
   find: 'best = g.groupby("variant")["final_cumulative_reward"].mean().idxmax()'
   replace: 'best = g.groupby("variant")["final_cumulative_reward"].mean().idxmin()'
-  tests: [tests/test_claims.py]
+  tests: [tests/unit/test_claims.py]
 - id: zero-crossing-strict
-  file: predtransfer/metrics.py
+  file: predtransfer/core/metrics.py
   find: "after = np.nonzero(C[step_min:] >= 0)[0]"
   replace: "after = np.nonzero(C[step_min:] > 0)[0]"
-  tests: [tests/test_pipeline.py, -k, metrics]
+  tests: [tests/unit/test_metrics.py, -k, metrics]
 - id: convergence-first-outside
-  file: predtransfer/metrics.py
+  file: predtransfer/core/metrics.py
   find: "for t in range(g.shape[0] - 1, -1, -1):"
   replace: "for t in range(g.shape[0]):"
-  tests: [tests/test_pipeline.py, -k, metrics]
+  tests: [tests/unit/test_metrics.py, -k, metrics]
 - id: convergence-largest-signed-gap
-  file: predtransfer/metrics.py
+  file: predtransfer/core/metrics.py
   find: "largest = max(largest, abs(g[t]))"
   replace: "largest = max(largest, g[t])"
-  tests: [tests/test_pipeline.py, -k, curve_loops]
+  tests: [tests/unit/test_metrics.py, -k, curve_loops]
 - id: cumulative-skips-a-reward
-  file: predtransfer/metrics.py
+  file: predtransfer/core/metrics.py
   find: "C[t + 1] = C[t] + rewards[t]"
   replace: "C[t + 1] = C[t] + rewards[t - 1]"
-  tests: [tests/test_pipeline.py, -k, curve_loops]
+  tests: [tests/unit/test_metrics.py, -k, curve_loops]
 - id: regression-tolerance-infinite
-  file: predtransfer/regression.py
+  file: tests/regression/curves.py
   find: "return abs(new - mean) <= TOLERANCE_SE * sd / np.sqrt(n) + FLOOR_REL * (1 + abs(mean))"
   replace: "return True"
-  tests: [tests/test_regression.py, -k, compare_rule]
+  tests: [tests/regression/test_curves.py, -k, compare_rule]
 - id: regression-se-times-sqrt-n
-  file: predtransfer/regression.py
+  file: tests/regression/curves.py
   find: "return abs(new - mean) <= TOLERANCE_SE * sd / np.sqrt(n) + FLOOR_REL * (1 + abs(mean))"
   replace: "return abs(new - mean) <= TOLERANCE_SE * sd * np.sqrt(n) + FLOOR_REL * (1 + abs(mean))"
-  tests: [tests/test_regression.py, -k, compare_rule]
+  tests: [tests/regression/test_curves.py, -k, compare_rule]
 
 # ---------------------------------------------------------------------------------- seeds
 - id: every-seed-one-stream
-  file: predtransfer/seeding.py
+  file: predtransfer/core/seeding.py
   find: "np.random.SeedSequence(root_seed, spawn_key=(seed,))"
   replace: "np.random.SeedSequence(root_seed, spawn_key=(0,))"
-  tests: [tests/test_pipeline.py, -k, distinct_seeds]
+  tests: [tests/unit/test_store.py, -k, distinct_seeds]
 
 # -------------------------------------------------------------- prioritized sweeping, model
 - id: sweep-one-predecessor
   file: predtransfer/learners/model_based.py
   find: "for i in range(ek.n_preds[u]):"
   replace: "for i in range(min(ek.n_preds[u], 1)):"
-  tests: [tests/test_kernels.py]
+  tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
 - id: sweep-passes-on-changes-within-theta
   file: predtransfer/learners/model_based.py
   find: "        if dv <= theta:\n            continue"
   replace: "        if dv <= 0.0:\n            continue"
-  tests: [tests/test_kernels.py]
+  tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
 - id: sweep-queues-below-theta
   file: predtransfer/learners/model_based.py
   find: "if dv * w > theta:"
   replace: "if dv * w > 0.0:"
-  tests: [tests/test_kernels.py]
+  tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
 - id: sweep-budget-off-by-one
   file: predtransfer/learners/model_based.py
   find: "while n_backups < max_backups and"
   replace: "while n_backups <= max_backups and"
-  tests: [tests/test_kernels.py]
+  tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
 - id: sweep-weight-inverted
   file: predtransfer/learners/model_based.py
   find: "if weight == WEIGHT_PROBABILITY:"
   replace: "if weight != WEIGHT_PROBABILITY:"
-  tests: [tests/test_kernels.py]
+  tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
 - id: model-keeps-last-reward
   file: predtransfer/learners/model_based.py
   find: "ek.reward_sum[s, a, k] += r"
   replace: "ek.reward_sum[s, a, k] = r"
-  tests: [tests/test_reference.py, -k, "model_based and (no_transfer- or novel)"]
+  tests: [tests/integration/test_reference.py, -k, "model_based and (no_transfer- or novel)"]
 - id: backup-divides-by-successors
   file: predtransfer/learners/model_based.py
   find: "ek.Q[s, a] = q / ek.total[s, a]"
   replace: "ek.Q[s, a] = q / ek.n_succ[s, a]"
-  tests: [tests/test_reference.py, -k, "model_based and no_transfer-"]
+  tests: [tests/integration/test_reference.py, -k, "model_based and no_transfer-"]
 - id: heap-sift-up-inverted
   file: predtransfer/learners/model_based.py
   find: "if ek.prio[ek.heap[parent]] >= ek.prio[ek.heap[i]]:"
   replace: "if ek.prio[ek.heap[parent]] <= ek.prio[ek.heap[i]]:"
-  tests: [tests/test_kernels.py, -k, queue]
+  tests: [tests/unit/test_sweeping.py, -k, queue]
 - id: queue-lowers-priority
   file: predtransfer/learners/model_based.py
   find: "elif priority > ek.prio[s]:"
   replace: "elif priority < ek.prio[s]:"
-  tests: [tests/test_kernels.py, -k, queue]
+  tests: [tests/unit/test_sweeping.py, -k, queue]
 - id: queue-pop-leaves-the-last-state-queued
   file: predtransfer/learners/model_based.py
   find: "    ek.pos[last] = 0\n    ek.pos[top] = -1"
   replace: "    ek.pos[top] = -1\n    ek.pos[last] = 0"
-  tests: [tests/test_kernels.py, -k, queue]
+  tests: [tests/unit/test_sweeping.py, -k, queue]
 - id: heap-sift-down-prefers-right-on-ties
   file: predtransfer/learners/model_based.py
   find: "if left + 1 < n and ek.prio[ek.heap[left + 1]] > ek.prio[ek.heap[left]]:"
   replace: "if left + 1 < n and ek.prio[ek.heap[left + 1]] >= ek.prio[ek.heap[left]]:"
-  tests: [tests/test_kernels.py]
+  tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
   equivalent: >-
     changes only which of two equal priorities is popped first; the queue's one promise is the
     highest priority first (the reference agent uses the same queue, so it cannot tell)
 - id: predicted-transition-never-sweeps
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/algorithm.py
   find: "    if real or p.predicted_sweep:"
   replace: "    if real:"
-  tests: [tests/test_kernels.py, -k, predicted_sweep]
+  tests: [tests/unit/test_sweeping.py, -k, predicted_sweep]
 - id: predicted-transition-always-sweeps
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/algorithm.py
   find: "    if real or p.predicted_sweep:"
   replace: "    if True:"
-  tests: [tests/test_reference.py, -k, "model_based and backup_only"]
+  tests: [tests/integration/test_reference.py, -k, "model_based and backup_only"]
 - id: latest-model-keeps-old-counts
   file: predtransfer/learners/model_based.py
   find: "            ek.count[s, a, j] = 0.0"
   replace: "            ek.count[s, a, j] = ek.count[s, a, j]"
-  tests: [tests/test_kernels.py, -k, latest]
+  tests: [tests/unit/test_sweeping.py, -k, latest]
 - id: latest-model-keeps-old-rewards
   file: predtransfer/learners/model_based.py
   find: "            ek.reward_sum[s, a, j] = 0.0"
   replace: "            ek.reward_sum[s, a, j] = ek.reward_sum[s, a, j]"
-  tests: [tests/test_reference.py, -k, "model_based and latest"]
+  tests: [tests/integration/test_reference.py, -k, "model_based and latest"]
 - id: goal-restart-stays-at-goal
-  file: predtransfer/envs/grid.py
+  file: predtransfer/envs/grid/env.py
   find: "next_state[next_state == grid.goal[1] * w + grid.goal[0]] = sy * w + sx"
   replace: "next_state[next_state == grid.goal[1] * w + grid.goal[0]] = grid.goal[1] * w + grid.goal[0]"
-  tests: [tests/test_grid.py]
+  tests: [tests/unit/test_grid.py]
 
 # --------------------------------------------------------------------- Algorithm 1, learners
 - id: q-update-bootstraps-from-s
   file: predtransfer/learners/q_learning.py
   find: "r + gamma * state_value(Q, terminal, s2) - Q[s, a]"
   replace: "r + gamma * state_value(Q, terminal, s) - Q[s, a]"
-  tests: [tests/test_reference.py, -k, "q_learning and no_transfer-"]
+  tests: [tests/integration/test_reference.py, -k, "q_learning and no_transfer-"]
 - id: goal-not-absorbing
   file: predtransfer/learners/q_learning.py
   find: "    if terminal[s]:\n        return 0.0"
   replace: "    if terminal[s] and False:\n        return 0.0"
-  tests: [tests/test_kernels.py, -k, value_iteration]
+  tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py, -k, value_iteration]
 - id: ties-never-last
   file: predtransfer/learners/q_learning.py
   find: "k = int(np.random.random() * n_ties)"
   replace: "k = int(np.random.random() * (n_ties - 1))"
-  tests: [tests/test_reference.py, -k, "q_learning and no_transfer-"]
+  tests: [tests/integration/test_reference.py, -k, "q_learning and no_transfer-"]
 - id: exploration-never-last-action
   file: predtransfer/learners/q_learning.py
   find: "return int(np.random.random() * Q.shape[1])"
   replace: "return int(np.random.random() * (Q.shape[1] - 1))"
-  tests: [tests/test_reference.py, -k, "q_learning and no_transfer-"]
+  tests: [tests/integration/test_reference.py, -k, "q_learning and no_transfer-"]
 - id: wrong-gamma
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/algorithm.py
   find: "q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)"
   replace: "q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, 0.95 * p.gamma)"
-  tests: [tests/test_reference.py, -k, "q_learning and no_transfer-"]
+  tests: [tests/integration/test_reference.py, -k, "q_learning and no_transfer-"]
 - id: experience-counted-at-successor
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/algorithm.py
   find: "    ek.T_e[s, a] += 1"
   replace: "    ek.T_e[s2, a] += 1"
-  tests: [tests/test_algorithm.py, -k, per_step]
+  tests: [tests/integration/test_algorithm.py, -k, per_step]
 - id: shared-features-one-visit-too-many
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/algorithm.py
   find: "if ek.visits[s] < p.sf_visits:"
   replace: "if ek.visits[s] <= p.sf_visits:"
-  tests: [tests/test_reference.py, -k, "shared_features-q"]
+  tests: [tests/integration/test_reference.py, -k, shared_features-q]
 - id: shared-features-goal-not-terminal
-  file: predtransfer/methods.py
+  file: predtransfer/core/methods.py
   find: "    if terminal[s2]:\n        target = r"
   replace: "    if False:\n        target = r"
-  tests: [tests/test_reference.py, -k, "shared_features_absorbing_goal-q"]
+  tests: [tests/integration/test_reference.py, -k, shared_features_absorbing_goal-q]
 - id: abstract-policy-probability-inverted
-  file: predtransfer/methods.py
+  file: predtransfer/core/methods.py
   find: "if np.random.random() >= (tau - t) / tau:"
   replace: "if np.random.random() >= t / tau:"
-  tests: [tests/test_reference.py, -k, "abstract_policy-q"]
+  tests: [tests/integration/test_reference.py, -k, abstract_policy-q]
 - id: abstract-policy-learns-unvisited
-  file: predtransfer/methods.py
+  file: predtransfer/core/methods.py
   find: "if visits[s] == 0 or terminal[s]:"
   replace: "if terminal[s]:"
-  tests: [tests/test_reference.py, -k, "abstract_policy-q"]
+  tests: [tests/integration/test_reference.py, -k, abstract_policy-q]
 
 # ------------------------------------------------------------------------------ predictors
 - id: predictor-rates-swapped
   file: predtransfer/learners/predictor.py
   find: "rate = 1.0 / ak.T_a[i] if sample_mean else alpha"
   replace: "rate = alpha if sample_mean else 1.0 / ak.T_a[i]"
-  tests: [tests/test_reference.py, -k, "q_learning and (novel or sample_mean)"]
+  tests: [tests/integration/test_reference.py, -k, "q_learning and (novel or sample_mean)"]
 - id: prediction-clipped-one-beyond
   file: predtransfer/learners/predictor.py
   find: "        elif c >= n:\n            c = n - 1"
   replace: "        elif c > n:\n            c = n"
-  tests: [tests/test_algorithm.py, -k, clipped]
+  tests: [tests/unit/test_robot.py, -k, clipped]
 - id: prediction-truncated-not-rounded
   file: predtransfer/learners/predictor.py
   find: "scratch[j] = int(np.rint(ak.delta[i, j]))"
   replace: "scratch[j] = int(ak.delta[i, j])"
-  tests: [tests/test_reference.py, -k, "q_learning and novel"]
+  tests: [tests/integration/test_reference.py, -k, "q_learning and novel"]
 - id: heading-change-not-shortest
   file: predtransfer/learners/predictor.py
   find: "change = (change + n // 2) % n - n // 2"
   replace: "change = change % n"
-  tests: [tests/test_robot.py, -k, absorbing]
+  tests: [tests/integration/test_robot.py, -k, absorbing]
 - id: noise-box-one-short
   file: predtransfer/learners/predictor.py
   find: "low + int(np.random.random() * (high - low + 1))"
   replace: "low + int(np.random.random() * (high - low))"
-  tests: [tests/test_reference.py, -k, "noisy_prediction-q"]
+  tests: [tests/integration/test_reference.py, -k, noisy_prediction-q]
 - id: noise-rate-inverted
   file: predtransfer/learners/predictor.py
   find: "if error_rate > 0.0 and np.random.random() < error_rate:"
   replace: "if error_rate > 0.0 and np.random.random() > error_rate:"
-  tests: [tests/test_algorithm.py, -k, noisy]
+  tests: [tests/integration/test_algorithm.py, -k, noisy]
 
 # ----------------------------------------------------------------------- robot and network
 - id: robot-trains-on-absorbing-state
-  file: predtransfer/domains/robot.py
+  file: predtransfer/envs/robot/domain.py
   find: "observe(env, ek, ak, p, s, d, a, s2, s_seen, d2, r, counters)"
   replace: "observe(env, ek, ak, p, s, d, a, s2, s2, d2, r, counters)"
-  tests: [tests/test_robot.py, -k, absorbing]
+  tests: [tests/integration/test_robot.py, -k, absorbing]
 - id: robot-accuracy-ignores-reward
-  file: predtransfer/domains/robot.py
+  file: predtransfer/envs/robot/domain.py
   find: "right = pose and abs(r_hat - r) <= self.tolerance"
   replace: "right = pose"
-  tests: [tests/test_robot.py, -k, accuracy]
+  tests: [tests/integration/test_robot.py, -k, accuracy]
 - id: ranges-from-the-centre
-  file: predtransfer/envs/robot.py
+  file: predtransfer/envs/robot/env.py
   find: "max(hit.alpha * reach - r, 0.0)"
   replace: "max(hit.alpha * reach, 0.0)"
-  tests: [tests/test_robot.py, -k, hand_computed]
+  tests: [tests/unit/test_robot.py, -k, hand_computed]
 - id: mlp-never-retrains
   file: predtransfer/learners/mlp.py
   find: "if ak.mlp_count[0] % retrain_every == 0:"
   replace: "if False:"
-  tests: [tests/test_network.py, -k, "predictor_learns"]
+  tests: [tests/unit/test_network.py, -k, predictor_learns]
 - id: hop-cost-complement
-  file: predtransfer/envs/network.py
+  file: predtransfer/envs/network/env.py
   find: "return 1.0 - np.random.random() ** (1.0 / beta)"
   replace: "return np.random.random() ** (1.0 / beta)"
-  tests: [tests/test_network.py, -k, hop_costs]
+  tests: [tests/unit/test_network.py, -k, hop_costs]
 
 # ------------------------------------------------------------ the grid world, the protocol
 - id: predicted-update-of-the-predicted-state
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/algorithm.py
   find: "update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)"
   replace: "update_learner(env, ek, p, learner, s_hat, a, s_hat, r_hat, False, counters)"
-  tests: [tests/test_reference.py, -k, "q_learning and novel"]
+  tests: [tests/integration/test_reference.py, -k, "q_learning and novel"]
 - id: walls-walked-through
-  file: predtransfer/envs/grid.py
+  file: predtransfer/envs/grid/env.py
   find: "                    next_state[s, k] = s\n"
   replace: "                    next_state[s, k] = (y + dy) * w + (x + dx)\n"
-  tests: [tests/test_grid.py]
+  tests: [tests/unit/test_grid.py]
 - id: outside-the-map-is-open
-  file: predtransfer/envs/grid.py
+  file: predtransfer/envs/grid/env.py
   find: "    return WALL  # outside"
   replace: "    return OPEN  # outside"
-  tests: [tests/test_grid.py]
+  tests: [tests/unit/test_grid.py]
 - id: fig6-trains-with-the-oracle
-  file: predtransfer/experiment.py
-  find: "p_train = (alg.Params(**shaping_params(p._replace(oracle=False)._asdict())) if p.oracle\n               else p)"
+  file: predtransfer/run/runner.py
+  find: "p_train = (alg.Params(**conditions.shaping_params(p._replace(oracle=False)._asdict()))\n               if p.oracle\n               else p)"
   replace: "p_train = p"
-  tests: [tests/test_pipeline.py, -k, fig6_agents]
+  tests: [tests/integration/test_pipeline.py, -k, fig6_agents]
 - id: thinned-curve-loses-its-minimum
-  file: predtransfer/metrics.py
+  file: predtransfer/core/metrics.py
   find: '            [m["step_of_minimum"]]]'
   replace: "            []]"
-  tests: [tests/test_pipeline.py, -k, thinned]
+  tests: [tests/unit/test_metrics.py, -k, thinned]
 
 # ------------------------------------------------------------ the map generator, the bootstrap
 - id: generator-ignores-lava-free
-  file: predtransfer/maps/generate.py
+  file: predtransfer/envs/grid/generate.py
   find: "if spec.lava_free and not nx.has_path(_graph(cells, True), start, goal):"
   replace: "if False:"
-  tests: [tests/test_generate.py]
+  tests: [tests/unit/test_generate.py]
 - id: generator-goal-unchecked
-  file: predtransfer/maps/generate.py
+  file: predtransfer/envs/grid/generate.py
   find: "if not nx.has_path(_graph(cells, False), start, goal):"
   replace: "if False:"
-  tests: [tests/test_generate.py]
+  tests: [tests/unit/test_generate.py]
 - id: bootstrap-quantiles-too-narrow
-  file: predtransfer/metrics.py
+  file: predtransfer/analysis/statistics.py
   find: "lo, hi = np.quantile(means, [alpha, 1 - alpha], axis=0)"
   replace: "lo, hi = np.quantile(means, [2 * alpha, 1 - 2 * alpha], axis=0)"
-  tests: [tests/test_statistics.py]
+  tests: [tests/unit/test_statistics.py]
 
 # ------------------------------------------------------------------------------ MiniGrid
 - id: minigrid-sideways-sign
   file: predtransfer/learners/predictor.py
   find: "change = dx * fx + dy * fy if j == env.ego[0] else dy * fx - dx * fy"
   replace: "change = dx * fx + dy * fy if j == env.ego[0] else dx * fy - dy * fx"
-  tests: [tests/test_minigrid.py, -k, by_hand]
+  tests: [tests/unit/test_minigrid.py, -k, by_hand]
 - id: minigrid-predict-unrotated
   file: predtransfer/learners/predictor.py
   find: "scratch[xv] = forward * fx - side * fy"
   replace: "scratch[xv] = forward"
-  tests: [tests/test_minigrid.py, -k, by_hand]
+  tests: [tests/unit/test_minigrid.py, -k, by_hand]
 - id: minigrid-truncation-late
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/algorithm.py
   find: "truncated = k == env.time_limit  # never when time_limit is 0"
   replace: "truncated = k == env.time_limit + 1"
-  tests: [tests/test_minigrid.py, -k, kernel_episodes]
+  tests: [tests/integration/test_minigrid.py, -k, kernel_episodes]
 - id: minigrid-decay-before-step
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/algorithm.py
   find: "r = r - env.success_decay * (k / env.time_limit)  # MiniGrid's own expression"
   replace: "r = r - env.success_decay * ((k - 1) / env.time_limit)"
-  tests: [tests/test_minigrid.py, -k, "kernel_episodes and native"]
+  tests: [tests/integration/test_minigrid.py, tests/unit/test_minigrid.py, -k, "kernel_episodes and native"]
 - id: minigrid-native-lava-not-terminal
-  file: predtransfer/envs/minigrid.py
+  file: predtransfer/envs/minigrid/env.py
   find: "ends = ahead == GOAL or (ahead == LAVA and native)"
   replace: "ends = ahead == GOAL"
-  tests: [tests/test_minigrid.py, -k, "real_environment and native"]
+  tests: [tests/integration/test_minigrid.py, tests/unit/test_minigrid.py, -k, "real_environment and native"]
 - id: minigrid-left-cell-mirrored
-  file: predtransfer/envs/minigrid.py
+  file: predtransfer/envs/minigrid/env.py
   find: "left = _cell(cells, x + fy, y - fx)"
   replace: "left = _cell(cells, x - fy, y + fx)"
-  tests: [tests/test_minigrid.py, -k, "tables_equal and nodeath"]
+  tests: [tests/unit/test_minigrid.py, -k, "tables_equal and nodeath"]
 
 # ------------------------------------------------------------- the confident predicate (issue 12)
 - id: confident-bound-not-squared
-  file: predtransfer/confidence.py
+  file: predtransfer/core/predicates.py
   find: "return x > 0.0 and 2.0 * n * x * x > union"
   replace: "return x > 0.0 and 2.0 * n * x > union"
-  tests: [tests/test_confidence.py]
+  tests: [tests/integration/test_confident_predicate.py, tests/unit/test_config.py, tests/unit/test_predicates.py]
 - id: confident-validation-first-try-only
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/algorithm.py
   find: "    if confident and method == PREDICTION and ek.pred_s[s, a] >= 0:"
   replace: "    if confident and method == PREDICTION and ek.pred_s[s, a] >= 0 and ek.T_e[s, a] == 0:"
-  tests: [tests/test_confidence.py, -k, "q_learning_checks"]
+  tests: [tests/integration/test_confident_predicate.py, -k, q_learning_checks]
 - id: confident-prediction-not-reset
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/algorithm.py
   find: "        ek.pred_s[s, a] = -1\n"
   replace: "\n"
-  tests: [tests/test_confidence.py, -k, "q_learning_checks"]
+  tests: [tests/integration/test_confident_predicate.py, -k, q_learning_checks]
 - id: confident-no-retraction
-  file: predtransfer/algorithm.py
-  find: "            mb.model_forget(ek, s, a)"
+  file: predtransfer/core/algorithm.py
+  find: "            model_based.model_forget(ek, s, a)"
   replace: "            pass"
-  tests: [tests/test_confidence.py, -k, "model_based"]
+  tests: [tests/integration/test_confident_predicate.py, -k, "model_based"]
 - id: confident-distrust-ignored
-  file: predtransfer/algorithm.py
+  file: predtransfer/core/predicates.py
   find: "    return known if tried < p.t_e and distrusted == 0 else -1"
   replace: "    return known if tried < p.t_e else -1"
-  tests: [tests/test_confidence.py, -k, "q_learning_checks"]
+  tests: [tests/integration/test_confident_predicate.py, -k, q_learning_checks]
 
 # ------------------------------------------------------- runs copied from other results folders
 - id: copy-any-commit
-  file: predtransfer/store.py
+  file: predtransfer/run/store.py
   find: "    if made_by != commit:\n        return False\n"
   replace: ""
-  tests: [tests/test_resume.py, -k, not_copied_unless]
+  tests: [tests/integration/test_store.py, -k, not_copied_unless]
 - id: copy-unchecked
-  file: predtransfer/store.py
+  file: predtransfer/run/store.py
   find: "        if any(_digest_of(data) != expected.get(name) for name, data in blobs.items()):\n            return False\n"
   replace: ""
-  tests: [tests/test_resume.py, -k, not_copied_unless]
+  tests: [tests/integration/test_store.py, -k, not_copied_unless]
 - id: copy-from-dirty-checkout
-  file: predtransfer/runner.py
+  file: predtransfer/run/runner.py
   find: "commit == \"unknown\" or commit.endswith(\"-dirty\")"
   replace: "commit == \"unknown\""
-  tests: [tests/test_resume.py, -k, not_copied_unless]
+  tests: [tests/integration/test_store.py, -k, not_copied_unless]
 - id: rows-cache-one-entry
-  file: predtransfer/store.py
+  file: predtransfer/run/store.py
   find: "ROWS_CACHE_ENTRIES = 16"
   replace: "ROWS_CACHE_ENTRIES = 1"
-  tests: [tests/test_safety.py, -k, rows_cache]
+  tests: [tests/integration/test_store.py, -k, rows_cache]
 - id: rows-cache-forgets-use
-  file: predtransfer/store.py
+  file: predtransfer/run/store.py
   find: "                os.utime(key_path)  # used last"
   replace: "                pass"
-  tests: [tests/test_safety.py, -k, rows_cache]
+  tests: [tests/integration/test_store.py, -k, rows_cache]
 - id: composer-shares-one-config
-  file: predtransfer/config.py
+  file: predtransfer/run/config.py
   find: "cfg = copy.deepcopy(composed[choices])"
   replace: "cfg = composed[choices]"
-  tests: [tests/test_study.py, -k, composer]
+  tests: [tests/integration/test_studies.py, -k, composer]
 - id: composer-choices-as-values
-  file: predtransfer/config.py
+  file: predtransfer/run/config.py
   find: "or override.package is not None or override.key_or_group.split(\"/\")[0] in groups)"
   replace: "or override.package is not None)"
-  tests: [tests/test_study.py, -k, composer]
+  tests: [tests/integration/test_studies.py, -k, composer]

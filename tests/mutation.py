@@ -22,7 +22,8 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 MUTANTS = Path(__file__).resolve().parent / "mutants.yaml"
-COPIED = ("predtransfer", "conf", "experiments", "tests", "pyproject.toml")
+COPIED = ("predtransfer", "conf", "experiments", "tests", "benchmarks", "results/reference",
+          "pyproject.toml")
 MIN_KILL_RATE = 0.95
 TIMEOUT_S = 600
 

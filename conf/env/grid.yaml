@@ -1,6 +1,6 @@
-# Grid world navigation, paper Section III-A. Maps: shipped names (predtransfer/maps) or paths.
+# Grid world navigation, paper Section III-A. Maps: shipped names (predtransfer/envs/grid/maps) or paths.
 family: grid
-domain: predtransfer.domains.grid   # the module that runs it (predtransfer/domains/__init__.py)
+domain: predtransfer.envs.grid.domain   # the module that runs it (predtransfer/envs/__init__.py)
 train_map: train
 test_map: test1
 rewards:           # Section III-A: reward of moving into each element

@@ -1,8 +1,8 @@
 # MiniGrid (Farama) through Gymnasium: a fixed layout is a Gymnasium id plus the reset seed
-# that fixes it, compiled once from the real environment into tables (predtransfer/envs/minigrid.py;
+# that fixes it, compiled once from the real environment into tables (predtransfer/envs/minigrid/env.py;
 # tests/test_minigrid.py replays the real environment against them). Used by experiments/minigrid.yaml.
 family: minigrid
-domain: predtransfer.domains.minigrid   # the module that runs it (predtransfer/domains/__init__.py)
+domain: predtransfer.envs.minigrid.domain   # the module that runs it (predtransfer/envs/__init__.py)
 train_id: MiniGrid-DistShift1-v0
 train_seed: 0
 test_id: MiniGrid-DistShift2-v0

@@ -1,7 +1,7 @@
 # Transmission routing in a wireless mesh network, paper Section III-C. Values the paper gives
 # are marked (paper); the rest are our choices, each with its reason.
 family: network
-domain: predtransfer.domains.network   # the module that runs it (predtransfer/domains/__init__.py)
+domain: predtransfer.envs.network.domain   # the module that runs it (predtransfer/envs/__init__.py)
 test_map: mesh64          # a name for the summary's env column (the network is all config)
 network:
   nodes: 64               # (paper)

@@ -1,9 +1,9 @@
 # Simulated robot navigation, paper Section III-B: a pymunk model of the iRobot Create in a
-# 4 m x 4 m L-shaped enclosure (predtransfer/enclosures: shipped names or paths to your own).
+# 4 m x 4 m L-shaped enclosure (predtransfer/envs/robot/enclosures: shipped names or paths to your own).
 # Values the paper gives are marked (paper); the robot values of createsim, the MATLAB simulator the paper used, (createsim);
 # the rest are our choices, each with its reason.
 family: robot
-domain: predtransfer.domains.robot   # the module that runs it (predtransfer/domains/__init__.py)
+domain: predtransfer.envs.robot.domain   # the module that runs it (predtransfer/envs/__init__.py)
 train_map: train
 test_map: test
 rewards:               # (paper)

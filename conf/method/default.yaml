@@ -1,7 +1,7 @@
 # Knowledge transfer methods (Section III). A figure picks some of them by name.
 prediction:                 # Algorithm 1, transfer by prediction
   predicate: novel          # novel (the paper's prose) | literal (eq. 3 as printed) | authors_code | confident
-  delta: 0.05               # confident: the mode bound holds for all pairs at once with probability 1 - delta (predtransfer/confidence.py)
+  delta: 0.05               # confident: the mode bound holds for all pairs at once with probability 1 - delta (predtransfer/core/predicates.py)
   validation_epsilon:       # confident: a pair whose checked predictions' error rate has a 95% Wilson lower bound above this is no longer trusted
     q_learning: 0.05        # our choice, before any run: from 5% wrong predictions on, Fig. 6's Q-learning costs more than no transfer
     model_based: 0.05       # our choice, the same

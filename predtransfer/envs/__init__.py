@@ -1,7 +1,31 @@
-"""Environment families. Each compiles a task into a TabularEnv or steps it itself."""
+"""Environment families, one sub-package each: grid/, robot/, network/, minigrid/.
+
+Each family holds its environment (``env.py``: a task compiled into a TabularEnv, or a
+simulator stepped from Python), its data (maps, enclosures) and its domain module
+(``domain.py``), the glue to the experiment protocol. An env config names its domain module
+(``domain: predtransfer.envs.grid.domain``), imported by name (importlib, the plain form of
+Hydra's ``_target_``), so a new family needs no edit here. Every domain module has the same
+face, which the run layer calls:
+
+- ``validate(cfg)``: check the ``env`` config and its files; raise InputError naming the key;
+- ``task_names(env_cfg) -> (train, test)``: the names of the training and test environments
+  (their files, or what names them), for the run's summary;
+- ``env_texts(cond)``: the contents of what the run reads (maps, enclosures, layouts), hashed
+  into the run id so an edited file never reuses stale results;
+- ``train(cond, p, seed) -> (AgentKnowledge, info)``: the training task from fresh knowledge,
+  and scalar facts about it for the run's summary (e.g. how often it was solved);
+- ``test(cond, ak, p, seed) -> (rewards, counters, extra summary)``: the test task;
+- ``METRICS``: {name: what it is} of the values its ``train`` and ``test`` report beyond the
+  common ones; each is a column of the run's summary row (a value not declared here stops
+  the run, so none is dropped unseen).
+"""
+import importlib
 from pathlib import Path
 
+from ..core import algorithm
 from ..errors import InputError
+
+FACE = ("validate", "task_names", "env_texts", "train", "test")  # functions, and METRICS
 
 
 def resolve_file(name_or_path: str, shipped_dir: Path, suffix: str, what: str) -> Path:
@@ -25,3 +49,66 @@ def read_text(path: Path, where: str) -> str:
                                 f"{e.start} is not UTF-8)") from None
     except OSError as e:
         raise InputError(where, f"cannot be read ({e.strerror or e})") from None
+
+
+def new_env_knowledge(cond, n_states, n_actions, learner):
+    """Fresh environment-centric knowledge sized for a task, as the condition configures it."""
+    return algorithm.new_env_knowledge(n_states, n_actions, cond["q_init"], learner,
+                                       cond["max_successors"], cond["max_predecessors"])
+
+
+def used_accuracy(counters) -> float:
+    """The share of the predictions used in a task whose s'^ was the real next state (the
+    kernel's counters; NaN when none was used)."""
+    n = counters[algorithm.PREDICTIONS]
+    return counters[algorithm.PREDICTIONS_RIGHT] / n if n else float("nan")
+
+
+def file_task_names(env_cfg) -> tuple:
+    """(train, test) of a domain whose tasks are files named by train_map and test_map."""
+    return str(env_cfg.train_map), str(env_cfg.test_map)
+
+
+def _import(module: str, where: str):
+    try:
+        domain = importlib.import_module(module)
+    except ImportError as e:
+        raise InputError(where, f"cannot import domain module {module!r} ({e})") from None
+    missing = [name for name in FACE if not callable(getattr(domain, name, None))]
+    if not isinstance(getattr(domain, "METRICS", None), dict):
+        missing.append("METRICS")
+    if missing:
+        raise InputError(where, f"domain module {module!r} lacks {', '.join(missing)} "
+                                "(see predtransfer/envs/__init__.py)")
+    return domain
+
+
+# Domain modules by the names configs stored by earlier versions gave them (a results
+# folder's manifest keeps its config): predtransfer.domains.<family>.
+_FORMER = "predtransfer.domains."
+
+
+def module_name(env_cfg) -> str:
+    """The domain module an env config names: ``env.domain``, or for a config that names
+    only its family (or a module by its former name), predtransfer.envs.<family>.domain."""
+    module = env_cfg.get("domain") if hasattr(env_cfg, "get") else None
+    family = env_cfg.get("family") if hasattr(env_cfg, "get") else None
+    if module and str(module).startswith(_FORMER):
+        family, module = str(module)[len(_FORMER):], None
+    if not module and family:
+        module = f"{__name__}.{family}.domain"
+    if not module:
+        raise InputError("env.domain", "missing: the module of the environment family, e.g. "
+                                       "predtransfer.envs.grid.domain")
+    return str(module)
+
+
+def load(env_cfg):
+    """The domain module an env config names (module_name); InputError if it cannot."""
+    module = module_name(env_cfg)
+    return _import(module, f"env.domain={module}")
+
+
+def of(cond: dict):
+    """The domain module of a condition (run/conditions.py)."""
+    return _import(cond["env_domain"], "env.domain")

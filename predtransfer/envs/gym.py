@@ -4,7 +4,7 @@
     env = gymnasium.make("predtransfer/GridWorld-test1-v0")          # a shipped map
     env = gymnasium.make("predtransfer/GridWorld-v0", map="my.txt")  # a map file of yours
 
-The environment steps the very tables the kernels run (envs/grid.compile_grid), so a rollout
+The environment steps the very tables the kernels run (envs/grid/env.py: compile_grid), so a rollout
 equals the kernel environment step for step (tests/test_gym.py, with Gymnasium's own
 check_env). Observation: the environment-centric state, s = y * width + x (Discrete); ``info``
 carries the agent-centric state d (the four neighbours' elements, 0..255) as
@@ -16,10 +16,9 @@ grid config's (conf/env/grid.yaml). The goal (``goal``):
 - ``absorbing``: the goal move pays its reward and terminates the episode.
 """
 import gymnasium
-import numpy as np
 from gymnasium import spaces
 
-from .grid import GOAL_TRANSITIONS, compile_grid, load_map
+from .grid.env import GOAL_TRANSITIONS, compile_grid, load_map
 
 DEFAULT_REWARDS = {"open": -0.01, "wall": -0.1, "lava": -1.0, "goal": 10.0}  # conf/env/grid.yaml
 SHIPPED = ("train", "test1", "test2", "test3")

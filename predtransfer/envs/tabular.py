@@ -4,7 +4,6 @@ A deterministic tabular task is fully described by its transition and reward tab
 world compiles to this form, so Algorithm 1's loop is a table look-up per step.
 """
 import numpy as np
-
 from numba.experimental import structref
 
 from ..jit import State, StateType, define_state
@@ -37,6 +36,7 @@ class TabularEnv(State):
         "success_decay", # float64: a success's reward falls by this x (episode step / time_limit)
                          # (MiniGrid's own 1 - 0.9 t / max_steps)
         "events",        # int8[nS, nA]: EVENT_GOAL / EVENT_LAVA flags of each transition
+                         # (core/algorithm.py)
         # egocentric prediction: the predictor records a move in the agent's own frame
         "ego",           # int64[3]: the indices of the x, y and heading variables; empty: the
                          # map frame (the paper's)
@@ -48,10 +48,6 @@ class TabularEnv(State):
 
 
 define_state(TabularEnv, TabularEnvType)
-
-# Flags of env.events and of the per-step events a run records (algorithm.run_task).
-EVENT_GOAL, EVENT_LAVA, EVENT_END, EVENT_TRUNCATED = 1, 2, 4, 8
-
 
 
 def pairs_of(n_agent_states: int, n_actions: int) -> np.ndarray:

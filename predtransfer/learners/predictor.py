@@ -18,8 +18,8 @@ low..high (inclusive) around the agent in every state variable (the paper: U(-1,
 3 x 3 box -1..1; the authors' code: U(-0.1, 0) and the 2 x 2 box -1..0).
 """
 import numpy as np
-from ..confidence import knows
-from ..jit import inline_kernel, kernel
+
+from ..jit import inline_kernel
 
 OUTCOMES = 8  # distinct outcomes counted per pair; further ones count in T_a only (so a pair
               # of many outcomes is less sure of its mode, never more)
@@ -67,10 +67,9 @@ def _index_from_frame(env, s, scratch):
 
 
 @inline_kernel
-def train(env, ak, s, d, a, s2, r, alpha, sample_mean, outcomes, union):
+def train(env, ak, s, d, a, s2, r, alpha, sample_mean, outcomes):
     """One training observation <d, a> -> <s' - s, r>; counts T_a of the pair, and with
-    ``outcomes`` (the confident predicate; ``union`` = confidence.union_log) the outcome
-    itself."""
+    ``outcomes`` (the confident predicate) the outcome itself."""
     i = env.pair[d, a]
     ak.T_a[i] += 1
     rate = 1.0 / ak.T_a[i] if sample_mean else alpha
@@ -92,13 +91,13 @@ def train(env, ak, s, d, a, s2, r, alpha, sample_mean, outcomes, union):
         ak.scratch[j] = change
     ak.r_hat[i] += rate * (r - ak.r_hat[i])
     if outcomes:
-        record_outcome(ak, i, r, union)
+        record_outcome(ak, i, r)
 
 
 @inline_kernel
-def record_outcome(ak, i, r, union):
-    """Count the outcome in ak.scratch (the whole-cell change just observed) for pair i, and
-    say whether the pair now knows its mode (ak.known: confidence.knows with ``union``)."""
+def record_outcome(ak, i, r):
+    """Count the outcome in ak.scratch (the whole-cell change just observed) for pair i
+    (whether the pair then knows its mode is the confident predicate's: core/predicates.py)."""
     n = ak.out_n[i]
     k = 0
     while k < n:
@@ -117,8 +116,6 @@ def record_outcome(ak, i, r, union):
     if k < ak.out_n[i]:  # (no room: counted in T_a alone)
         ak.out_count[i, k] += 1
         ak.out_rsum[i, k] += r
-    mode = mode_outcome(ak, i)
-    ak.known[i] = mode if mode >= 0 and knows(ak.out_count[i, mode], ak.T_a[i], union) else -1
 
 
 @inline_kernel

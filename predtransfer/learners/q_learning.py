@@ -5,7 +5,7 @@ per task by the caller; every draw is ``np.random.random()`` so a plain-Python a
 ``numpy.random.RandomState(seed).random_sample()`` sees the very same stream (see reference.py).
 """
 import numpy as np
-from ..jit import inline_kernel, kernel
+from ..jit import inline_kernel
 
 
 @inline_kernel

@@ -1,0 +1,293 @@
+"""``make claims``: each claim of the paper checked against the stored results only.
+
+Writes results/CLAIMS.md and results/claims.json. Every comparison is paired by seed (seed i has
+the same random streams in every condition), and uses the seeded percentile bootstrap
+(scipy.stats.bootstrap's resamples, metrics.py) of the mean paired difference over seeds, 95%
+interval. The verdict rule, stated once:
+
+- a claim "A is better than B" is *reproduced* when the whole interval of (A - B), signed so
+  that positive means better, lies above 0; *not reproduced* when it lies below 0; otherwise
+  *inconclusive*;
+- a claim of "no significant benefit of A over B" is *reproduced* unless the interval lies
+  above 0 in the cost of learning or in the final cumulative reward (then *not reproduced*);
+- a claim made of several comparisons is reproduced when all of them are, not reproduced when
+  any is not, and inconclusive otherwise.
+
+Grid claims (Figs. 3-5, per test map and learner): G1 prediction has a lower cost of learning
+than no transfer; G2 prediction converges sooner than no transfer, shared features and abstract
+policy (best tau); G3 shared features gives no significant benefit over no transfer. Prediction
+errors (Fig. 6, test map 1, per learner): E1 the final cumulative reward falls as the error rate
+rises, and the drop from 0% to 1% is the largest; E2 above 10% errors convergence is slower than
+with no transfer; E3 at every error rate the cost of learning is lower than with no transfer.
+Robot (Fig. 8, model-based): R1 the prediction accuracy during the test is the paper's 74%
+(reproduced when the 95% interval of the mean over seeds contains 0.74), under each of four
+definitions (ACCURACY_CLAIMS); R2 prediction converges
+sooner than no transfer; R3 abstract policy (best tau) converges sooner than prediction but to a
+worse solution (lower asymptotic slope); R4 shared features does worse than no transfer, in cost
+of learning and in final cumulative reward. Network (Fig. 9, Q-learning): N1 shared features
+improves on no transfer and N2 abstract policy improves on shared features (final cumulative
+reward); N3 prediction converges sooner than each of the other three.
+"""
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..errors import InputError
+from ..run.conditions import error_rate_of
+from ..run.store import check_results_dir, locked
+from .labels import best_variants
+from .statistics import (BOOTSTRAP_METHOD, INCONCLUSIVE, N_BOOT, NOT_REPRODUCED, REPRODUCED,
+                         SEED, bootstrap_mean_ci, paired)
+
+
+
+def combine(verdicts) -> str:
+    verdicts = list(verdicts)
+    if all(v == REPRODUCED for v in verdicts):
+        return REPRODUCED
+    if any(v == NOT_REPRODUCED for v in verdicts):
+        return NOT_REPRODUCED
+    return INCONCLUSIVE
+
+
+def _best(summary, method):
+    rows = summary[summary.method == method]
+    return {"method": method, "variant": rows.variant.iloc[0]}
+
+
+def _by_learner(summary, figure):
+    """(rows, where, the shown variant of each method) for each learner of a figure's runs."""
+    fig = summary[summary.figure == figure]
+    if fig.empty:
+        return
+    fig = best_variants(fig)
+    for learner in fig.learner.unique():
+        s = fig[fig.learner == learner]
+        yield s, {"figure": figure, "env": s.env.iloc[0], "learner": learner}, {
+            m: _best(s, m) for m in s.method.unique()}
+
+
+def _claim(name, where, comparisons, verdict=None, **extra) -> dict:
+    """A claim's record; its verdict combines its comparisons' unless given."""
+    return {"claim": name, **where, "comparisons": comparisons, **extra,
+            "verdict": verdict or combine(c["verdict"] for c in comparisons)}
+
+
+def grid_claims(summary: pd.DataFrame) -> list:
+    out = []
+    for figure in ("fig3", "fig4", "fig5"):
+        for s, where, m in _by_learner(summary, figure):
+            none, pred = m["no_transfer"], m["prediction"]
+            sf, ap = m["shared_features"], m["abstract_policy"]
+            out.append(_claim("G1", where, [paired(s, pred, none, "cost_of_learning")]))
+            out.append(_claim("G2", where, [paired(s, other, pred, "convergence_step")
+                                            for other in (none, sf, ap)]))
+            g3 = [paired(s, sf, none, k) for k in ("cost_of_learning", "final_cumulative_reward")]
+            benefit = any(c["verdict"] == REPRODUCED for c in g3)
+            out.append(_claim("G3", where, g3,
+                              verdict=NOT_REPRODUCED if benefit else REPRODUCED))
+    return out
+
+
+def error_claims(summary: pd.DataFrame) -> list:
+    out = []
+    for s, where, m in _by_learner(summary, "fig6"):
+        none = m["no_transfer"]
+        rates = sorted(s[s.method == "noisy_prediction"].variant.unique(), key=error_rate_of)
+        noisy = [{"method": "noisy_prediction", "variant": v} for v in rates]
+        # E1: each step up in the error rate lowers the final reward; the 0 -> 1% drop is largest
+        falls = [paired(s, lo, hi, "final_cumulative_reward") for lo, hi in zip(noisy, noisy[1:])]
+        drops = [c["difference"] for c in falls]
+        largest = bool(drops) and int(np.argmax(drops)) == 0
+        e1 = combine([c["verdict"] for c in falls] + [REPRODUCED if largest else NOT_REPRODUCED])
+        out.append(_claim("E1", where, falls, verdict=e1, first_drop_is_largest=largest))
+        above = [n for n in noisy if error_rate_of(n["variant"]) > 10]
+        out.append(_claim("E2", where, [paired(s, n, none, "convergence_step") for n in above]))
+        out.append(_claim("E3", where, [paired(s, n, none, "cost_of_learning") for n in noisy]))
+    return out
+
+
+PAPER_ACCURACY = 0.74  # Section III-B2: "only 74% accurate"
+
+
+# R1 under each definition of the robot's prediction accuracy (domains/robot.py), the paper's
+# most plausible first: "the agent-centric system learned to predict state transitions, but its
+# predictions were only 74% accurate" speaks of the predicted state, for the actions taken,
+# wherever the system has a prediction to make: the trusted pairs, the pose cell alone.
+ACCURACY_CLAIMS = {"R1": "accuracy_trusted_pose", "R1-used": "prediction_accuracy",
+                   "R1-trusted": "accuracy_trusted", "R1-near": "accuracy_trusted_near"}
+
+
+def robot_claims(summary: pd.DataFrame) -> list:
+    """R1-R4 (Fig. 8, model-based learner). R1 (under each definition of ACCURACY_CLAIMS) is
+    reproduced when the 95% bootstrap interval of the mean accuracy over seeds contains the
+    paper's 74%."""
+    out = []
+    for s, where, m in _by_learner(summary, "fig8"):
+        none, pred = m["no_transfer"], m["prediction"]
+        sf, ap = m["shared_features"], m["abstract_policy"]
+        for name, column in ACCURACY_CLAIMS.items():
+            if column not in s:
+                continue
+            acc = s[s.method == "prediction"][column].astype(float).dropna().to_numpy()
+            mean, lo, hi = bootstrap_mean_ci(acc, N_BOOT, SEED)
+            r1 = {"metric": "prediction_accuracy", "definition": column, "a": "prediction",
+                  "b": "the paper's 74%", "n_seeds": int(len(acc)), "mean_a": float(mean),
+                  "mean_b": PAPER_ACCURACY, "difference": float(mean - PAPER_ACCURACY),
+                  "ci_low": float(lo), "ci_high": float(hi),
+                  "verdict": REPRODUCED if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED}
+            out.append(_claim(name, where, [r1]))
+        out.append(_claim("R2", where, [paired(s, none, pred, "convergence_step")]))
+        out.append(_claim("R3", where, [paired(s, pred, ap, "convergence_step"),
+                                        paired(s, pred, ap, "asymptotic_slope")]))
+        out.append(_claim("R4", where, [paired(s, none, sf, k) for k in
+                                        ("cost_of_learning", "final_cumulative_reward")]))
+    return out
+
+
+def network_claims(summary: pd.DataFrame) -> list:
+    """N1-N3 (Fig. 9, Q-learning): "improves" is read as a higher final cumulative reward."""
+    out = []
+    for s, where, m in _by_learner(summary, "fig9"):
+        none, pred = m["no_transfer"], m["prediction"]
+        sf, ap = m["shared_features"], m["abstract_policy"]
+        out.append(_claim("N1", where, [paired(s, sf, none, "final_cumulative_reward")]))
+        out.append(_claim("N2", where, [paired(s, ap, sf, "final_cumulative_reward")]))
+        out.append(_claim("N3", where, [paired(s, other, pred, "convergence_step")
+                                        for other in (none, sf, ap)]))
+    return out
+
+
+CLAIM_TEXT = {
+    "G1": "transfer by prediction has a lower cost of learning than no transfer",
+    "G2": "transfer by prediction converges sooner than no transfer, shared features and "
+          "abstract policy",
+    "G3": "transfer by shared features gives no significant benefit over no transfer",
+    "E1": "final cumulative reward falls as the error rate rises; the 0% -> 1% drop is largest",
+    "E2": "above 10% errors, convergence is slower than with no transfer",
+    "E3": "at every error rate up to 30%, the cost of learning is lower than with no transfer",
+    "R1": "prediction accuracy during the test is 74% (trusted pairs, pose cell: the "
+          "paper's most plausible definition)",
+    "R1-used": "the same, counting the predictions used (the predicate held), pose and reward",
+    "R1-trusted": "the same, every trusted pair's prediction, pose and reward",
+    "R1-near": "the same, trusted pairs, the pose within one cell",
+    "R2": "transfer by prediction converges sooner than no transfer",
+    "R3": "abstract policy converges sooner than prediction, to a worse solution (lower "
+          "asymptotic slope)",
+    "R4": "shared features does worse than no transfer (cost of learning and final reward)",
+    "N1": "shared features improves on no transfer (final cumulative reward)",
+    "N2": "abstract policy improves further, on shared features (final cumulative reward)",
+    "N3": "transfer by prediction converges fastest",
+}
+
+
+def _fmt(c):
+    if c["metric"] == "prediction_accuracy":  # an interval of the mean itself
+        return (f"{c['a']}, mean {c['definition']}: {c['mean_a']:.1%} [{c['ci_low']:.1%}, "
+                f"{c['ci_high']:.1%}] vs {c['b']}")
+    f = ",.3f" if c["metric"] == "asymptotic_slope" else ",.0f"
+    return (f"{c['a']} vs {c['b']}, {c['metric']}: {c['mean_a']:{f}} vs {c['mean_b']:{f}}, "
+            f"difference {c['difference']:{f}} [{c['ci_low']:{f}}, {c['ci_high']:{f}}]")
+
+
+VARIANTS_DIR = Path("variants")  # <results>/variants/<name>/: the grid figures under a variant
+OTHER_VARIANT = "authors_code"
+
+
+def all_claims(summary: pd.DataFrame) -> list:
+    return (grid_claims(summary) + error_claims(summary) + robot_claims(summary)
+            + network_claims(summary))
+
+
+def _outcome(c) -> str:
+    """What one comparison's interval shows (its claim's verdict is on the claim's line: for a
+    no-benefit claim such as G3, an interval above 0 is evidence against it)."""
+    if c["metric"] == "prediction_accuracy":
+        return "contains 74%" if c["verdict"] == REPRODUCED else "excludes 74%"
+    if c["ci_low"] > 0:
+        return "interval above 0"
+    if c["ci_high"] < 0:
+        return "interval below 0"
+    return "interval contains 0"
+
+
+def _numbers(claims) -> list:
+    lines = []
+    for c in claims:
+        lines.append(f"- {c['claim']} {c['figure']} {c['learner']}: **{c['verdict']}**")
+        lines += [f"  - {_fmt(x)}: {_outcome(x)}" for x in c["comparisons"]]
+        if "first_drop_is_largest" in c:
+            lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
+    return lines
+
+
+def _read_summary(path: Path) -> pd.DataFrame:
+    try:
+        return pd.read_parquet(path)
+    except Exception:  # pyarrow's errors for a truncated or altered file
+        raise InputError(str(path), "damaged: a figure's run (or make plots) rebuilds it from "
+                         "the stored runs") from None
+
+
+def write(results_dir) -> list:
+    """CLAIMS.md and claims.json from <results>/summary.parquet (the paper variant) and, where
+    `make figures` stored them, the grid figures under the authors' code's variant."""
+    claims = [{**c, "config_variant": "paper"}
+              for c in all_claims(_read_summary(Path(results_dir) / "summary.parquet"))]
+    other_path = Path(results_dir) / VARIANTS_DIR / OTHER_VARIANT / "summary.parquet"
+    other = ([{**c, "config_variant": OTHER_VARIANT}
+              for c in all_claims(_read_summary(other_path))] if other_path.exists() else [])
+    Path(results_dir, "claims.json").write_text(json.dumps(claims + other, indent=1))
+    verdict_of = {(c["claim"], c["figure"], c["learner"]): c["verdict"] for c in other}
+    lines = ["# The paper's claims, checked", "",
+             "Written by `make claims` from results/summary.parquet only (20 seeds per condition "
+             "unless the stored runs say otherwise). Rule (predtransfer/analysis/claims.py): paired by "
+             f"seed, {N_BOOT:,}-resample {BOOTSTRAP_METHOD} bootstrap (scipy.stats.bootstrap's resamples) "
+             "of the mean difference (first - second condition, ordered so that above 0 is the "
+             "claim's direction), 95% interval; a better-than claim is reproduced when the "
+             "interval is above 0, not reproduced when below, inconclusive when it contains 0; a no-benefit claim "
+             "(G3) is not reproduced when an interval shows a benefit.", "",
+             "Verdicts under the paper's text (variant `paper`, the default) and, for the grid "
+             f"claims, under the authors' code's readings (variant `{OTHER_VARIANT}`, "
+             f"results/{VARIANTS_DIR}/{OTHER_VARIANT}/).", "",
+             f"| claim | figure | map | learner | verdict (paper) | verdict ({OTHER_VARIANT}) |",
+             "|---|---|---|---|---|---|"]
+    for c in claims:
+        theirs = verdict_of.get((c["claim"], c["figure"], c["learner"]), "")
+        lines.append(f"| {c['claim']}: {CLAIM_TEXT[c['claim']]} | {c['figure']} | {c['env']} "
+                     f"| {c['learner']} | **{c['verdict']}** | {theirs} |")
+    lines += ["", "## The numbers (paper variant)", "", *_numbers(claims)]
+    if other:
+        lines += ["", f"## The numbers ({OTHER_VARIANT} variant)", "", *_numbers(other)]
+    lines.append("")
+    Path(results_dir, "CLAIMS.md").write_text("\n".join(lines))
+    print(f"claims -> {Path(results_dir) / 'CLAIMS.md'}, claims.json")
+    return claims + other
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m predtransfer.analysis.claims",
+                                 description="Check the paper's claims against a results "
+                                             "folder's stored runs: CLAIMS.md, claims.json.")
+    ap.add_argument("results_dir", nargs="?", default="work",
+                    help="the results folder (default: work; make claims checks results/)")
+    args = ap.parse_args(argv)
+    try:
+        check_results_dir(args.results_dir, "results folder")
+        if not (Path(args.results_dir) / "summary.parquet").is_file():
+            raise InputError(args.results_dir, "no stored runs (summary.parquet) to check the "
+                             "claims against: run the figures first (make figures)")
+        with locked(args.results_dir, "claims"):
+            write(args.results_dir)
+    except InputError as e:
+        print(f"predtransfer.analysis.claims: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

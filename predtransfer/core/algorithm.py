@@ -1,0 +1,447 @@
+"""Algorithm 1 of the paper: knowledge transfer in RL by predicting actions' consequences.
+
+    observe current states d, s
+    ForEach action a in A:
+        If Psi(s, d, a):
+            predict <s'^, r^> = L_a(s, d, a)
+            update L_e with predicted transition <s, a, s'^, r^>
+    select and execute action a'
+    observe new state and reward s', r
+    update L_e with transition <s, a', s', r>
+    train L_a using inputs <s, d, a'> and outputs <s', r>
+
+It is written once, as two kernels: ``choose`` (everything before the action is executed) and
+``learn`` (everything after). ``run_task`` drives them over a TabularEnv, where d is a function
+of s; a domain whose environment steps outside numba (the robot simulator) drives the same two
+kernels from Python through ``step_kernels``, observing d from its sensors.
+The comparison methods plug into the same slots (methods.py), so all four methods share
+one loop and one learner.
+
+Parts:
+- L_e, the environment-centric learner: Q-learning (eq. 2) or model-based RL with prioritized
+  sweeping (eq. 4), over ``EnvKnowledge``, cleared at each task change;
+- L_a, the agent-centric learner: the tabular predictor of learners/predictor.py, or the
+  feed-forward network of learners/mlp.py (the network domain), over ``AgentKnowledge``, kept
+  across tasks;
+- Psi, the knowledge transfer predicate (predicates.py).
+"""
+import functools
+from collections import namedtuple  # Params: scalars only, no reference counts
+
+import numpy as np
+from numba.experimental import structref
+
+from ..jit import State, StateType, define_state, inline_kernel, kernel
+from ..learners import mlp
+from ..learners import model_based
+from ..learners import predictor as pred
+from ..learners.q_learning import epsilon_greedy, q_update
+from . import predicates
+from .methods import (ABSTRACT_POLICY, PREDICTION, SHARED_FEATURES, abstract_policy_action,
+                      abstract_policy_learn, shared_features_initialise, shared_features_train)
+from .predicates import CONFIDENT, confident_outcome, knowledge_transfer_predicate
+
+# Flags of a TabularEnv's events table (envs/tabular.py) and of the per-step events a run
+# records (run_task).
+EVENT_GOAL, EVENT_LAVA, EVENT_END, EVENT_TRUNCATED = 1, 2, 4, 8
+
+Q_LEARNING, MODEL_BASED = 0, 1
+LEARNERS = {"q_learning": Q_LEARNING, "model_based": MODEL_BASED}
+# The agent-centric predictor, a compile-time constant of the kernels: the tabular predictor,
+# Fig. 6's noisy perfect predictor, or the feed-forward network (Section III-C).
+PREDICT_TABLE, PREDICT_ORACLE, PREDICT_MLP = 0, 1, 2
+
+# Counters of Algorithm 1's work, summed over a task (the invariants of Section II), and how
+# many predictions named the real next state (of a TabularEnv: its next_state table).
+ENV_UPDATES, PREDICATE_EVALS, PREDICTIONS, BACKUPS, STEPS, AGENT_TRAINING = range(6)
+PREDICTIONS_RIGHT = 6
+N_COUNTERS = 7
+
+
+@structref.register
+class EnvKnowledgeType(StateType):
+    pass
+
+
+@structref.register
+class AgentKnowledgeType(StateType):
+    pass
+
+
+class EnvKnowledge(State):
+    """Environment-centric knowledge, cleared at each task change."""
+
+    FIELDS = (
+        "Q",          # float64[nS, nA] environment-centric action values
+        "T_e",        # int64[nS, nA] real experience of <s, a>
+        "visits",     # int64[nS] real visits of s
+        # the confident predicate: the prediction last used for <s, a> (-1: none since the
+        # last real try), checked against the next real try of <s, a>
+        "pred_s",     # int64[nS, nA]
+        # model-based learner only (zero-size for Q-learning): see learners/model_based.py
+        "succ", "count", "reward_sum", "n_succ", "total", "preds", "n_preds",
+        "heap", "pos", "prio", "size",
+    )
+
+
+class AgentKnowledge(State):
+    """Agent-centric knowledge, kept across task changes."""
+
+    FIELDS = (
+        # indexed by the agent-centric pair of (d, a), env.pair[d, a] (nP pairs):
+        "T_a",              # int64[nP] experience of the pair
+        "delta",            # float64[nP, k] predicted change of each state variable
+        "r_hat",            # float64[nP] predicted reward
+        "Q_agent",          # float64[nP] shared features: agent-centric action values
+        "abstract_greedy",  # int64[nP] abstract policy: 1 if the pair's action was greedy before
+        "scratch",          # int64[k] work space of the predictor
+        # the confident predicate's outcome counts (learners/predictor.py: up to OUTCOMES
+        # distinct discrete outcomes per pair: the whole-cell change of each variable)
+        "out_change",       # int64[nP, OUTCOMES, k]
+        "out_count",        # int64[nP, OUTCOMES]
+        "out_rsum",         # float64[nP, OUTCOMES] reward sums
+        "out_n",            # int64[nP] distinct outcomes stored
+        "val_n",            # int64[nP] used predictions checked against the next real try
+        "val_err",          # int64[nP] of them wrong (another next state)
+        # kept up to date where the counts change, so that a query reads two flags:
+        "known",            # int64[nP] the slot of the pair's mode if it knows it, else -1
+        "distrusted",       # int64[nP] 1 once the checks' Wilson lower bound exceeds epsilon
+        # the feed-forward predictor (learners/mlp.py; zero-size unless it is used)
+        "mlp_w1", "mlp_b1", "mlp_w2", "mlp_b2", "mlp_x", "mlp_y", "mlp_count",
+    )
+
+
+define_state(EnvKnowledge, EnvKnowledgeType)
+define_state(AgentKnowledge, AgentKnowledgeType)
+
+Params = namedtuple("Params", [
+    "learner", "alpha", "gamma", "epsilon", "random_ties",
+    "max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep",
+    "method", "predicate", "t_a", "t_e",
+    "predictor_alpha", "sample_mean",
+    "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
+    "oracle", "error_rate", "error_low", "error_high", "error_r_low", "error_r_high",
+    "sf_alpha", "sf_gamma", "sf_visits", "tau",
+    "conf_delta", "val_epsilon", "sensing_error",
+])
+
+
+# ------------------------------------------------------------------------------ the parts
+@inline_kernel
+def update_learner(env, ek, p, learner, s, a, s2, r, real, counters):
+    """Update L_e with one transition, real or predicted (one 'update' of Section II).
+
+    Model-based: the transition enters the model (counts, or the latest transition alone)
+    as if it had happened (Section II); a real one then starts a prioritized sweep, and so
+    does a predicted one with ``p.predicted_sweep`` (the same update, as the authors' code
+    does), else it backs up Q[s, a] alone.
+    """
+    counters[ENV_UPDATES] += 1
+    if learner == Q_LEARNING:
+        q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)
+        return
+    model_based.model_add(ek, s, a, s2, r, p.model_latest)
+    if real or p.predicted_sweep:
+        counters[BACKUPS] += model_based.prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta,
+                                                  p.ps_weight)
+    else:
+        model_based.backup(env, ek, s, a, p.gamma)
+
+
+@inline_kernel
+def agent_centric_predict(env, ak, p, predictor, s, d, a):
+    """L_a(s, d, a) -> <s'^, r^>: the learned tabular predictor, the oracle with errors
+    (Fig. 6), or the network's reward predictor (whose next state is known a priori)."""
+    if predictor == PREDICT_ORACLE:
+        return pred.oracle_predict(env, ak, s, a, p.error_rate, p.error_low, p.error_high,
+                                   p.error_r_low, p.error_r_high)
+    if predictor == PREDICT_MLP:
+        return env.next_state[s, a], mlp.predict(ak, env.features[d, a])
+    return pred.predict(env, ak, s, d, a)
+
+
+@inline_kernel
+def agent_centric_experience(env, ak, predictor, d, a):
+    """T_a of the predicate: the pair's experience, or for the network predictor the number of
+    transitions it has been trained on."""
+    if predictor == PREDICT_MLP:
+        return ak.mlp_count[1]
+    return ak.T_a[env.pair[d, a]]
+
+
+# ----------------------------------------------------------------------------- Algorithm 1
+@inline_kernel
+def choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, counters):
+    """In the observed states s and d, transfer knowledge and select the action a' to execute."""
+    n_actions = ek.Q.shape[1]
+    if method == PREDICTION:
+        for a in range(n_actions):
+            counters[PREDICATE_EVALS] += 1
+            k = -1  # the confident predicate's known outcome of (d, a)
+            if confident:
+                k = confident_outcome(ek, ak, p, s, a, env.pair[d, a])
+                fire = k >= 0
+            else:
+                fire = knowledge_transfer_predicate(
+                    p.predicate, agent_centric_experience(env, ak, predictor, d, a),
+                    ek.T_e[s, a], ek.visits[s], t, p.t_a, p.t_e)
+            if fire:
+                if k >= 0 and predictor == PREDICT_TABLE:  # the known mode itself
+                    s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
+                else:  # (under confident, Fig. 6's oracle: its errors drawn at query time)
+                    s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
+                if confident:
+                    ek.pred_s[s, a] = s_hat  # what its validation checks
+                counters[PREDICTIONS] += 1
+                if s_hat == env.next_state[s, a]:
+                    counters[PREDICTIONS_RIGHT] += 1
+                update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)
+    elif method == SHARED_FEATURES:
+        if ek.visits[s] < p.sf_visits:
+            shared_features_initialise(ek.Q, ak.Q_agent, env.pair, s, d)
+    elif method == ABSTRACT_POLICY:
+        a = abstract_policy_action(ak.abstract_greedy, env.pair, d, t, p.tau)
+        if a >= 0:
+            return a
+    return epsilon_greedy(ek.Q, s, p.epsilon, p.random_ties)
+
+
+@inline_kernel
+def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, union, s, d, a, s2,
+          s2_seen, d2, r, counters):
+    """Update L_e with the real transition <s, a, s2, r> and train the agent-centric system.
+
+    ``s2_seen`` is the state the agent observed after acting, what L_a learns to predict: s2
+    itself, except where touching a goal ends the trial in an absorbing state (the robot),
+    where it is the pose the robot touched it from. ``d2``: the agent-centric state after.
+    ``union``: the confident predicate's predicates.union_log, a constant of the task.
+
+    The confident predicate: at each real try of <s, a> that follows a used prediction for
+    it, the last prediction used is checked against the real outcome (its pair's validation
+    counts): Q-learning keeps predicting until t_e real tries, so each of its predictions
+    gets its check; an error that takes the checks' Wilson lower bound past epsilon distrusts
+    the pair for good (it predicts no more, so it is checked no more). The model-based
+    learner predicts only before the first real try (validate() holds its t_e at 1), and
+    then drops what predictions put in its model.
+    """
+    if confident and method == PREDICTION and ek.pred_s[s, a] >= 0:
+        i = env.pair[d, a]
+        ak.val_n[i] += 1
+        if ek.pred_s[s, a] != s2_seen:
+            ak.val_err[i] += 1
+            if predicates.wilson_lower(ak.val_err[i], ak.val_n[i], predicates.Z95) > p.val_epsilon:
+                ak.distrusted[i] = 1
+        ek.pred_s[s, a] = -1
+        if learner == MODEL_BASED:
+            model_based.model_forget(ek, s, a)
+    update_learner(env, ek, p, learner, s, a, s2, r, True, counters)
+    ek.T_e[s, a] += 1
+    ek.visits[s] += 1
+    counters[STEPS] += 1
+    if method == PREDICTION:
+        counters[AGENT_TRAINING] += 1
+        if predictor == PREDICT_MLP:
+            mlp.observe(ak, env.features[d, a], r, p.mlp_retrain_every, p.mlp_epochs, p.mlp_rate)
+        else:
+            s2_rec, r_rec = s2_seen, r  # the consequence the agent-centric system records
+            if sensing and np.random.random() < p.sensing_error:  # (sensing: it is > 0)
+                s2_rec, r_rec = pred.random_consequence(env, ak, s, p.error_low, p.error_high,
+                                                        p.error_r_low, p.error_r_high)
+            pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha, p.sample_mean,
+                       confident)
+            if confident:  # the outcome counts changed: does the pair know its mode now?
+                predicates.update_known(ak, env.pair[d, a], union)
+    elif method == SHARED_FEATURES:
+        counters[AGENT_TRAINING] += 1
+        shared_features_train(ak.Q_agent, env.pair, env.terminal, d, a, s2, d2, r, p.sf_alpha,
+                              p.sf_gamma)
+
+
+@kernel
+def seed_kernels(seed):
+    """Seed numba's generator (the one the kernels draw from) at a task's start."""
+    np.random.seed(seed)
+
+
+@kernel
+def end_task(env, ek, ak, method):
+    """Task change: the abstract policy adds this task's greedy actions to its sets."""
+    if method == ABSTRACT_POLICY:
+        abstract_policy_learn(ak.abstract_greedy, env.pair, ek.Q, ek.visits, env.terminal,
+                              env.agent_state)
+
+
+@functools.lru_cache(maxsize=None)
+def task_kernel(learner, method, predictor, confident, sensing):
+    """Algorithm 1's loop over one task (a TabularEnv), compiled for one combination of parts.
+
+    ``learner``, ``method``, ``predictor``, ``confident`` (the predicate is the confident
+    one) and ``sensing`` (sensing errors are drawn: kernel_key) are closure constants, so
+    each combination gets machine code with the other parts' branches folded away: code left
+    in a branch that is never taken slowed the loop several times over. numba caches each
+    closure on disk by its constants.
+    """
+
+    @kernel
+    def run_task_kernel(env, ek, ak, p, n_steps, seed, rewards, counters, events):
+        np.random.seed(seed)
+        s = env.start
+        k = 0  # steps into the episode (an episodic task ends one at env.time_limit)
+        episodic = env.time_limit > 0
+        union = predicates.union_log(ak.T_a.shape[0], p.conf_delta) if confident else 0.0
+        for t in range(n_steps):
+            d = env.agent_state[s]
+            a = choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, counters)
+            s2 = env.next_state[s, a]
+            r = env.reward[s, a]
+            k += 1
+            if episodic and env.events[s, a] & EVENT_GOAL:
+                r = r - env.success_decay * (k / env.time_limit)  # MiniGrid's own expression
+            learn(env, ek, ak, p, learner, method, predictor, confident, sensing, union, s, d, a,
+                  s2, s2, env.agent_state[s2], r, counters)
+            rewards[t] = r
+            truncated = k == env.time_limit  # never when time_limit is 0
+            if episodic and events.shape[0] > 0:
+                events[t] = env.events[s, a] | (EVENT_END if env.terminal[s2] or truncated
+                                                else 0) | (EVENT_TRUNCATED if truncated else 0)
+            if env.terminal[s2] or truncated:
+                s = env.start
+                k = 0
+            else:
+                s = s2
+        end_task(env, ek, ak, method)
+
+    return run_task_kernel
+
+
+@functools.lru_cache(maxsize=None)
+def step_kernels(learner, method, confident, sensing):
+    """Algorithm 1 one step at a time, for an environment that steps outside numba.
+
+    Returns (act, observe, prediction_for):
+    - ``act(env, ek, ak, p, s, d, t, counters) -> a'``: choose (records d as the agent-centric
+      state last seen in s, which the abstract policy reads at the task's end);
+    - ``observe(env, ek, ak, p, s, d, a, s2, s2_seen, d2, r, counters)``: learn;
+    - ``prediction_for(env, ek, ak, p, s, d, a, t) -> (fired, s'^, r^)``: whether the predicate
+      held for a, as ``choose`` evaluated it, and the prediction it then used, for measuring
+      accuracy (it draws no random numbers and changes nothing).
+    Constants are folded as in ``task_kernel``.
+    """
+
+    @kernel
+    def act(env, ek, ak, p, s, d, t, counters):
+        env.agent_state[s] = d
+        return choose(env, ek, ak, p, learner, method, PREDICT_TABLE, confident, s, d, t,
+                      counters)
+
+    @kernel
+    def observe(env, ek, ak, p, s, d, a, s2, s2_seen, d2, r, counters):
+        union = predicates.union_log(ak.T_a.shape[0], p.conf_delta) if confident else 0.0
+        learn(env, ek, ak, p, learner, method, PREDICT_TABLE, confident, sensing, union, s, d, a,
+              s2, s2_seen, d2, r, counters)
+
+    @kernel
+    def prediction_for(env, ek, ak, p, s, d, a, t):
+        if confident:
+            k = confident_outcome(ek, ak, p, s, a, env.pair[d, a])
+            if k < 0:
+                return False, -1, 0.0
+            s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
+            return True, s_hat, r_hat
+        fired = knowledge_transfer_predicate(
+            p.predicate, agent_centric_experience(env, ak, PREDICT_TABLE, d, a), ek.T_e[s, a],
+            ek.visits[s], t, p.t_a, p.t_e)
+        s_hat, r_hat = pred.predict(env, ak, s, d, a)
+        return fired, s_hat, r_hat
+
+    return act, observe, prediction_for
+
+
+# ------------------------------------------------------------------------------ Python face
+def new_env_knowledge(n_states, n_actions, q_init, learner, max_successors=16,
+                      max_predecessors=64):
+    """Fresh environment-centric knowledge (cleared at each task change)."""
+    model = learner == MODEL_BASED
+    ms, k, m = (n_states, max_successors, max_predecessors) if model else (0, 0, 0)
+    return EnvKnowledge(
+        Q=np.full((n_states, n_actions), float(q_init)),
+        T_e=np.zeros((n_states, n_actions), np.int64),
+        visits=np.zeros(n_states, np.int64),
+        pred_s=np.full((n_states, n_actions), -1, np.int64),
+        succ=np.zeros((ms, n_actions, k), np.int64),
+        count=np.zeros((ms, n_actions, k)),
+        reward_sum=np.zeros((ms, n_actions, k)),
+        n_succ=np.zeros((ms, n_actions), np.int64),
+        total=np.zeros((ms, n_actions)),
+        preds=np.zeros((ms, m), np.int64),
+        n_preds=np.zeros(ms, np.int64),
+        heap=np.zeros(ms, np.int64),
+        pos=np.full(ms, -1, np.int64),
+        prio=np.zeros(ms),
+        size=np.zeros(1, np.int64),
+    )
+
+
+def new_agent_knowledge(n_pairs, n_state_vars, sf_q_init, mlp_weights=None, history=0):
+    """Fresh agent-centric knowledge (kept across task changes) over ``n_pairs`` agent-centric
+    pairs; ``mlp_weights`` (learners/mlp.initial_weights) and ``history`` for the network
+    predictor."""
+    if mlp_weights is None:
+        mlp_weights = mlp.initial_weights(0, 0, 0)
+    n_features = mlp_weights["mlp_w1"].shape[0]
+    return AgentKnowledge(
+        T_a=np.zeros(n_pairs, np.int64),
+        delta=np.zeros((n_pairs, n_state_vars)),
+        r_hat=np.zeros(n_pairs),
+        Q_agent=np.full(n_pairs, float(sf_q_init)),
+        abstract_greedy=np.zeros(n_pairs, np.int64),
+        scratch=np.zeros(n_state_vars, np.int64),
+        out_change=np.zeros((n_pairs, pred.OUTCOMES, n_state_vars), np.int64),
+        out_count=np.zeros((n_pairs, pred.OUTCOMES), np.int64),
+        out_rsum=np.zeros((n_pairs, pred.OUTCOMES)),
+        out_n=np.zeros(n_pairs, np.int64),
+        val_n=np.zeros(n_pairs, np.int64),
+        val_err=np.zeros(n_pairs, np.int64),
+        known=np.full(n_pairs, -1, np.int64),
+        distrusted=np.zeros(n_pairs, np.int64),
+        **mlp_weights,
+        mlp_x=np.zeros((history, n_features)),
+        mlp_y=np.zeros(history),
+        mlp_count=np.zeros(2, np.int64),
+    )
+
+
+def kernel_predictor(p) -> int:
+    """The predictor constant the kernels are compiled for, from a run's Params."""
+    return PREDICT_ORACLE if p.oracle else int(p.predictor_kind)
+
+
+def kernel_key(p) -> tuple:
+    """task_kernel's constants for a run's Params: (learner, method, predictor, confident,
+    sensing)."""
+    return (int(p.learner), int(p.method), kernel_predictor(p), bool(p.predicate == CONFIDENT),
+            bool(p.sensing_error > 0.0))
+
+
+def step_kernels_for(p):
+    """step_kernels for a run's Params."""
+    learner, method, _, confident, sensing = kernel_key(p)
+    return step_kernels(learner, method, confident, sensing)
+
+
+def run_task(env, ek, ak, p, n_steps, seed, with_events=False):
+    """Run one task; returns (rewards per step, counters), and with ``with_events`` the
+    per-step flags of an episodic task (envs/tabular.py EVENT_*) after them. Validates what
+    the kernel trusts."""
+    if n_steps < 0:
+        raise ValueError(f"n_steps must be >= 0, got {n_steps}")
+    if not 0 <= seed < 2 ** 32:
+        raise ValueError(f"seed must be in [0, 2**32), got {seed}")
+    if ek.Q.shape != env.next_state.shape:
+        raise ValueError("environment-centric knowledge does not match the environment")
+    rewards = np.zeros(n_steps)
+    counters = np.zeros(N_COUNTERS, np.int64)
+    events = np.zeros(n_steps if with_events else 0, np.int8)
+    kernel = task_kernel(*kernel_key(p))
+    kernel(env, ek, ak, p, np.int64(n_steps), np.int64(seed), rewards, counters, events)
+    return (rewards, counters, events) if with_events else (rewards, counters)

@@ -1,0 +1,65 @@
+"""Grid world navigation (Section III-A) in the experiment protocol: tables, one kernel call
+per task."""
+import functools
+
+from ...core import algorithm as alg
+from ...errors import InputError
+from ...schema import number
+from .. import file_task_names as task_names, new_env_knowledge, used_accuracy  # noqa: F401
+from . import env as grid
+
+
+TASK_WORD = "map"  # how a figure's title names a task
+METRICS = {"prediction_accuracy": "share of the predictions used whose s'^ was the real next state"}
+
+def validate(cfg) -> None:
+    for key in ("open", "wall", "lava", "goal"):
+        number(cfg.env.rewards, key, "env.rewards")
+    if cfg.env.goal not in grid.GOAL_TRANSITIONS:
+        raise InputError("env.goal", f"must be one of {', '.join(grid.GOAL_TRANSITIONS)}, "
+                         f"got {cfg.env.goal!r}")
+    for key in ("train_map", "test_map"):
+        try:
+            grid.load_map(str(cfg.env[key]))
+        except InputError as e:
+            raise InputError(f"env.{key}={e.where}", e.problem) from None
+    for name in cfg.figure.maps:
+        grid.load_map(str(name))
+
+
+def env_texts(cond) -> list:
+    return [grid.resolve_map_path(cond[k]).read_text() for k in ("train_map", "test_map")]
+
+
+def _compile(cond, name):
+    text = grid.read_text(grid.resolve_map_path(name), name)  # the key: an edited map compiles again
+    return _compiled(name, text, tuple(sorted(cond["env"]["rewards"].items())),
+                     cond["env"]["goal"])
+
+
+@functools.lru_cache(maxsize=64)
+def _compiled(name, text, rewards, goal):
+    """A worker parses and compiles each map once, not twice per run (it took longer than a
+    Q-learning run's kernel); the grid kernels never write an env's tables."""
+    return grid.compile_grid(grid.parse_map(text, str(name)), dict(rewards), goal)
+
+
+def train(cond, p, seed):
+    """The training task; returns (agent-centric knowledge, facts about the training)."""
+    env = _compile(cond, cond["train_map"])
+    ak = alg.new_agent_knowledge(env.pair.size, len(env.dims), cond["sf_q_init"])
+    ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
+    alg.run_task(env, ek, ak, p, cond["train_steps"], seed)
+    return ak, {}
+
+
+def test(cond, ak, p, seed):
+    env = _compile(cond, cond["test_map"])
+    ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
+    rewards, counters = alg.run_task(env, ek, ak, p, cond["steps"], seed)
+    return rewards, counters, {"prediction_accuracy": used_accuracy(counters)}
+
+
+def test_env(cond):
+    """The test task's tables (pairs.diagnose)."""
+    return _compile(cond, cond["test_map"])

@@ -1,0 +1,109 @@
+"""MiniGrid layouts (envs/minigrid.py) in the experiment protocol: each task a fixed layout
+(a Gymnasium id and its reset seed) compiled into tables, run by Algorithm 1's kernel with
+MiniGrid's episodes (termination, truncation at max_steps, reset)."""
+import functools
+
+import numpy as np
+
+from ...core import algorithm as alg
+from ...core.algorithm import EVENT_END, EVENT_GOAL, EVENT_LAVA
+from ...schema import need, number
+from .. import new_env_knowledge, used_accuracy
+from . import env as mg
+
+
+TASK_WORD = "layout"  # how a figure's title names a task
+METRICS = {
+    "lava_deaths": "steps into lava in the test",
+    "lava_deaths_before_success": "of them, before the first success",
+    "episodes": "episodes in the test",
+    "successes": "episodes that reached the goal",
+    "episodes_to_first_success": "the episode (1-based) of the first success",
+    "train_successes": "successes in training",
+    "prediction_accuracy": "share of the predictions used whose s'^ was the real next state",
+}
+
+def validate(cfg) -> None:
+    env = cfg.env
+    for key in ("train", "test"):
+        env_id = env.get(f"{key}_id")
+        need(isinstance(env_id, str) and env_id != "", f"env.{key}_id",
+             "must be a Gymnasium id, e.g. MiniGrid-DistShift1-v0")
+        number(env, f"{key}_seed", "env", lo=0, integer=True)
+        mg.check_id(env_id, f"env.{key}_id={env_id}")
+    need(env.rewards_kind in mg.REWARD_KINDS, "env.rewards_kind",
+         f"must be one of {', '.join(mg.REWARD_KINDS)}, got {env.rewards_kind!r}")
+    for key in ("open", "wall", "lava", "goal"):
+        number(env.rewards, key, "env.rewards")
+    need(env.reading in mg.READINGS, "env.reading",
+         f"must be one of {', '.join(mg.READINGS)}, got {env.reading!r}")
+    need(env.frame in mg.FRAMES, "env.frame",
+         f"must be one of {', '.join(mg.FRAMES)}, got {env.frame!r}")
+
+
+def task_names(env_cfg) -> tuple:
+    return (f"{env_cfg.train_id}@{env_cfg.train_seed}", f"{env_cfg.test_id}@{env_cfg.test_seed}")
+
+
+def _layout(cond, key):
+    return mg.load_layout(cond["env"][f"{key}_id"], int(cond["env"][f"{key}_seed"]))
+
+
+def env_texts(cond) -> list:
+    """The layouts themselves (a new minigrid release that moves a wall reruns the runs)."""
+    return [_layout(cond, key).text() for key in ("train", "test")]
+
+
+def _compile(cond, key):
+    e = cond["env"]
+    return _compiled(e[f"{key}_id"], int(e[f"{key}_seed"]), e["rewards_kind"],
+                     tuple(sorted(e["rewards"].items())), e["reading"], e["frame"])
+
+
+@functools.lru_cache(maxsize=32)
+def _compiled(env_id, seed, rewards_kind, rewards, reading, frame):
+    """A worker compiles each layout once (the kernels never write an env's tables)."""
+    return mg.compile_layout(mg.load_layout(env_id, seed), rewards_kind, dict(rewards),
+                             reading, frame)
+
+
+def _run(cond, p, env, ak, steps, seed):
+    ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
+    return alg.run_task(env, ek, ak, p, steps, seed, with_events=True)
+
+
+def episode_facts(events: np.ndarray) -> dict:
+    """Lava entries (total, and before the first success), episodes and successes, and the
+    episode (1-based) of the first success (NaN if none), from a run's per-step events."""
+    goal = np.flatnonzero(events & EVENT_GOAL)
+    lava = events & EVENT_LAVA != 0
+    ends = np.flatnonzero(events & EVENT_END)
+    first = int(goal[0]) if goal.size else len(events)
+    return {
+        "lava_deaths": int(lava.sum()),
+        "lava_deaths_before_success": int(lava[:first].sum()),
+        "episodes": int(ends.size),
+        "successes": int(goal.size),
+        "episodes_to_first_success": (float(np.searchsorted(ends, first) + 1) if goal.size
+                                      else float("nan")),
+    }
+
+
+def train(cond, p, seed):
+    env = _compile(cond, "train")
+    ak = alg.new_agent_knowledge(env.pair.size, len(env.dims), cond["sf_q_init"])
+    _, _, events = _run(cond, p, env, ak, cond["train_steps"], seed)
+    return ak, {"train_successes": int((events & EVENT_GOAL != 0).sum())}
+
+
+def test(cond, ak, p, seed):
+    env = _compile(cond, "test")
+    rewards, counters, events = _run(cond, p, env, ak, cond["steps"], seed)
+    extra = episode_facts(events)
+    extra["prediction_accuracy"] = used_accuracy(counters)
+    return rewards, counters, extra
+
+
+def test_env(cond):
+    """The test task's tables (pairs.diagnose)."""
+    return _compile(cond, "test")

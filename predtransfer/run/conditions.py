@@ -1,0 +1,283 @@
+"""From a composed config to conditions: validate, expand a figure into conditions, run ids.
+
+A condition is (figure, method, learner, variant) with all parameters resolved; a run is a
+condition and a seed index. Conditions are plain dicts, so they pickle into joblib workers.
+"""
+import hashlib
+import json
+
+from omegaconf import OmegaConf
+
+from .. import envs
+from ..core import algorithm as alg
+from ..core.methods import METHODS
+from ..core.predicates import PREDICATES
+from ..learners.model_based import WEIGHT_COUNT, WEIGHT_PROBABILITY
+from ..schema import need as _need, number as _number
+from . import store
+
+# Methods a figure may name: the four of the paper, Fig. 6's perfect-but-noisy predictor, and
+# prediction learned from scratch in the test task (no training task: how much of prediction's
+# gain is transfer rather than the predictor's generalisation within the task), and prediction
+# whose agent-centric sensing errs in training (the confident predicate study).
+FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "prediction",
+                  "noisy_prediction", "prediction_scratch", "sensing_prediction")
+PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch",
+                      "sensing_prediction")
+PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
+PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
+MODELS = ("counts", "latest")
+PREDICTED_UPDATES = ("sweep", "backup")
+# Part of every run's hash: bump it when what a stored run holds changes meaning (a metric's
+# definition, the curve format), so older stored runs are recomputed, not reused.
+RESULTS_VERSION = 4
+
+
+# ------------------------------------------------------------------------------ validation
+def validate(cfg) -> None:
+    """Check every value a run will use; raise InputError naming the key. The environment's
+    files (maps, enclosures) are loaded and checked too, by its domain."""
+    run, lr, mb, me = cfg.run, cfg.learner, cfg.learner.model_based, cfg.method
+    for key in ("seeds", "curve_points", "bootstrap"):
+        _number(run, key, "run", lo=1, integer=True)
+    _number(run, "train_steps", "run", lo=0, integer=True)
+    if cfg.figure.kind == "curves":  # a curve needs a step to have a cost of learning
+        _number(run, "steps", "run", lo=1, integer=True)
+    _need(run.results_dir.strip() != "", "run.results_dir", "must be a folder name, got ''")
+    store.check_results_dir(run.results_dir)
+    _number(run, "root_seed", "run", lo=0, integer=True)
+    jobs = _number(run, "jobs", "run", integer=True)
+    _need(jobs != 0 and jobs >= -1, "run.jobs", f"must be >= 1 or -1 (all cores), got {jobs}")
+    _number(lr, "alpha", "learner", lo=0, hi=1, lo_open=True)
+    _number(lr, "gamma", "learner", lo=0, hi=1)
+    _number(lr, "epsilon", "learner", lo=0, hi=1)
+    _number(lr, "q_init", "learner")
+    _number(mb, "epsilon", "learner.model_based", lo=0, hi=1)
+    _number(mb, "max_backups", "learner.model_based", lo=1, integer=True)
+    _number(mb, "theta", "learner.model_based", lo=0)
+    _number(mb, "max_successors", "learner.model_based", lo=1, integer=True)
+    _number(mb, "max_predecessors", "learner.model_based", lo=1, integer=True)
+    _need(mb.model in MODELS, "learner.model_based.model",
+          f"unknown model {mb.model!r} (known: {', '.join(MODELS)})")
+    _need(mb.priority_weight in PRIORITY_WEIGHTS, "learner.model_based.priority_weight",
+          f"unknown {mb.priority_weight!r} (known: {', '.join(PRIORITY_WEIGHTS)})")
+    pr = me.prediction
+    _need(pr.predicate in PREDICATES, "method.prediction.predicate",
+          f"unknown predicate {pr.predicate!r} (known: {', '.join(PREDICATES)})")
+    _need(pr.predictor in PREDICTORS, "method.prediction.predictor",
+          f"unknown predictor {pr.predictor!r} (known: {', '.join(PREDICTORS)})")
+    _need(pr.predicted_update in PREDICTED_UPDATES, "method.prediction.predicted_update",
+          f"unknown {pr.predicted_update!r} (known: {', '.join(PREDICTED_UPDATES)})")
+    if pr.epsilon is not None:
+        _number(pr, "epsilon", "method.prediction", lo=0, hi=1)
+    _number(pr, "t_a", "method.prediction", lo=0, integer=True)
+    _number(pr, "delta", "method.prediction", lo=0, hi=1, lo_open=True)
+    for name in alg.LEARNERS:
+        _number(pr.validation_epsilon, name, "method.prediction.validation_epsilon", lo=0, hi=1)
+    _need(not (pr.predicate == "confident" and pr.predictor == "mlp"),
+          "method.prediction.predicate", "confident counts the outcomes of a tabular "
+          "predictor; the network's feed-forward predictor (predictor=mlp) has none")
+    for name in alg.LEARNERS:
+        _number(pr.t_e, name, "method.prediction.t_e", lo=0, integer=True)
+    # the model-based learner's predicted transitions are kept apart from real ones only
+    # while <s, a> has none: the confident predicate drops them all at the first real try
+    _need(not (pr.predicate == "confident" and pr.t_e.model_based > 1),
+          "method.prediction.t_e.model_based", "must be at most 1 under the confident "
+          "predicate (its predicted transitions are dropped at the first real try)")
+    _number(pr, "predictor_alpha", "method.prediction", lo=0, hi=1, lo_open=True)
+    for key in ("hidden", "history", "retrain_every", "epochs"):
+        _number(pr.mlp, key, "method.prediction.mlp", lo=1, integer=True)
+    _number(pr.mlp, "rate", "method.prediction.mlp", lo=0, lo_open=True)
+    sf = me.shared_features
+    _number(sf, "alpha", "method.shared_features", lo=0, hi=1, lo_open=True)
+    _number(sf, "gamma", "method.shared_features", lo=0, hi=1)
+    _number(sf, "visits", "method.shared_features", lo=0, integer=True)
+    taus = list(me.abstract_policy.taus)
+    _need(len(taus) > 0 and all(isinstance(t, (int, float)) and t > 0 for t in taus),
+          "method.abstract_policy.taus", f"must be a non-empty list of numbers > 0, got {taus}")
+    nz = me.noisy_prediction
+    for key in ("noisy_prediction", "sensing_prediction"):
+        rates = list(me[key].error_rates)
+        _need(len(rates) > 0 and all(isinstance(p, (int, float)) and 0 <= p <= 1 for p in rates),
+              f"method.{key}.error_rates", f"must be a non-empty list in [0, 1], got {rates}")
+    box = list(nz.offsets)
+    _need(len(box) == 2 and box[0] <= box[1], "method.noisy_prediction.offsets",
+          f"must be [lowest, highest] whole-cell offsets, lowest <= highest, got {box}")
+    _need(nz.reward_low <= nz.reward_high, "method.noisy_prediction.reward_low",
+          "must be <= reward_high")
+    fig = cfg.figure
+    _need(fig.kind in ("curves", "maps", "enclosures"), "figure.kind", f"unknown kind {fig.kind!r}")
+    for m in fig.methods:
+        _need(m in FIGURE_METHODS, "figure.methods",
+              f"unknown method {m!r} (known: {', '.join(FIGURE_METHODS)})")
+    for name in fig.predicates or []:
+        _need(name in PREDICATES, "figure.predicates",
+              f"unknown predicate {name!r} (known: {', '.join(PREDICATES)})")
+    for learner in fig.learners:
+        _need(learner in alg.LEARNERS, "figure.learners",
+              f"unknown learner {learner!r} (known: {', '.join(alg.LEARNERS)})")
+    envs.load(cfg.env).validate(cfg)
+
+
+# ------------------------------------------------------------------------------ conditions
+class _Plain(dict):
+    """A config read as plain data, its keys as attributes: an OmegaConf attribute read costs
+    about 50 us, and a figure's conditions read some 80 each (70 ms for Fig. 6's 14, per
+    figure run, in the process that waits for the runs)."""
+
+    def __getattr__(self, key):
+        try:
+            value = self[key]
+        except KeyError:
+            raise AttributeError(key) from None
+        return _Plain(value) if isinstance(value, dict) else value
+
+
+def conditions(cfg) -> list:
+    """Every condition of the figure: learner x method x that method's variants."""
+    cfg = _Plain(OmegaConf.to_container(cfg, resolve=True))
+    out = []
+    for learner in cfg.figure.learners:
+        for method in cfg.figure.methods:
+            for variant, params in _method_variants(cfg, method, learner):
+                out.append(_condition(cfg, method, learner, variant, params))
+    return out
+
+
+def error_rate_label(p: float) -> str:
+    """The variant label of a Fig. 6 error rate: 0.05 -> 'p=5%'."""
+    return f"p={100 * p:g}%"
+
+
+def error_rate_of(label: str) -> float:
+    """The error rate, in percent, of a label made by error_rate_label: 'p=5%' -> 5.0."""
+    return float(label[len("p="):-len("%")])
+
+
+def _method_variants(cfg, method, learner):
+    """(variant label, Params overrides) for each variant of a method."""
+    me = cfg.method
+    if method == "abstract_policy":
+        return [(f"tau={int(tau) if float(tau).is_integer() else tau}",
+                 {"tau": float(tau), "q_init": float(me.abstract_policy.q_init)})
+                for tau in me.abstract_policy.taus]
+    if method == "noisy_prediction":
+        return [(error_rate_label(p), {"oracle": True, "error_rate": float(p)})
+                for p in me.noisy_prediction.error_rates]
+    if method == "sensing_prediction":
+        return [(error_rate_label(p), {"sensing_error": float(p)})
+                for p in me.sensing_prediction.error_rates]
+    if method in ("prediction", "prediction_scratch"):  # a figure may compare predicates
+        return [(name, {"predicate": PREDICATES[name]})
+                for name in cfg.figure.predicates or [me.prediction.predicate]]
+    return [("", {})]
+
+
+# The Params that only some runs read: the rest are set to NEUTRAL (of the same type), so a
+# run's id hashes only what shapes it, and a study that changes, say, the predicate reruns the
+# prediction runs alone (no transfer's runs keep their id).
+PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
+                   "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
+                   "predicted_sweep", "conf_delta", "val_epsilon", "sensing_error")
+ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
+MODEL_BASED_ONLY = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep")
+SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
+NEUTRAL = {bool: False, int: 0, float: 0.0}
+# Params added after results were stored: left out of a run's hash while neutral, so the runs
+# that never read them keep their ids.
+ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error")
+
+
+def hashed_params(params: dict) -> dict:
+    return {k: v for k, v in params.items()
+            if k not in ADDED_LATER or v != NEUTRAL[type(v)]}
+
+
+def shaping_params(params: dict) -> dict:
+    """``params`` with every value its run never reads set to NEUTRAL."""
+    unread = set()
+    if params["method"] != METHODS["prediction"]:
+        unread.update(PREDICTION_ONLY)
+    if not params["oracle"] and params["sensing_error"] == 0.0:  # (sensing errors are drawn
+        unread.update(ORACLE_ONLY)                                # as the oracle's errors are)
+    if params["learner"] != alg.MODEL_BASED:
+        unread.update(MODEL_BASED_ONLY)
+    if params["method"] != METHODS["shared_features"]:
+        unread.update(SHARED_FEATURES_ONLY)
+    if params["method"] != METHODS["abstract_policy"]:
+        unread.add("tau")
+    if params["predicate"] != PREDICATES["confident"]:
+        unread.update(("conf_delta", "val_epsilon"))
+    return {k: NEUTRAL[type(v)] if k in unread else v for k, v in params.items()}
+
+
+def _condition(cfg, method, learner, variant, overrides) -> dict:
+    lr, mb, me = cfg.learner, cfg.learner.model_based, cfg.method
+    model = learner == "model_based"
+    epsilon = mb.epsilon if model else lr.epsilon
+    if method in PREDICTION_METHODS and me.prediction.epsilon is not None:
+        epsilon = me.prediction.epsilon  # the prediction agent's own (authors' code: greedy)
+    params = dict(
+        learner=alg.LEARNERS[learner],
+        alpha=float(lr.alpha), gamma=float(lr.gamma),
+        epsilon=float(epsilon),
+        random_ties=bool(lr.random_ties),
+        max_backups=int(mb.max_backups), theta=float(mb.theta),
+        ps_weight=PRIORITY_WEIGHTS[mb.priority_weight],
+        model_latest=mb.model == "latest",
+        predicted_sweep=me.prediction.predicted_update == "sweep",
+        method=METHODS["prediction" if method in PREDICTION_METHODS else method],
+        predicate=PREDICATES[me.prediction.predicate],
+        t_a=int(me.prediction.t_a), t_e=int(me.prediction.t_e[learner]),
+        predictor_alpha=float(me.prediction.predictor_alpha),
+        sample_mean=me.prediction.predictor == "sample_mean",
+        predictor_kind=alg.PREDICT_MLP if me.prediction.predictor == "mlp" else alg.PREDICT_TABLE,
+        mlp_retrain_every=int(me.prediction.mlp.retrain_every),
+        mlp_epochs=int(me.prediction.mlp.epochs), mlp_rate=float(me.prediction.mlp.rate),
+        oracle=False, error_rate=0.0,
+        error_low=int(me.noisy_prediction.offsets[0]),
+        error_high=int(me.noisy_prediction.offsets[1]),
+        error_r_low=float(me.noisy_prediction.reward_low),
+        error_r_high=float(me.noisy_prediction.reward_high),
+        sf_alpha=float(me.shared_features.alpha), sf_gamma=float(me.shared_features.gamma),
+        sf_visits=int(me.shared_features.visits), tau=1.0,
+        conf_delta=float(me.prediction.delta),
+        val_epsilon=float(me.prediction.validation_epsilon[learner]),
+        sensing_error=0.0,  # the sensing_prediction method's variants set it
+    )
+    q_init = float(overrides.pop("q_init", lr.q_init))
+    params.update(overrides)
+    params = shaping_params(params)
+    domain = envs.load(cfg.env)
+    train_name, test_name = domain.task_names(cfg.env)
+    cond = {
+        "figure": cfg.figure.name,
+        "env_family": cfg.env.family,
+        "env_domain": str(cfg.env.domain),  # the module that runs it (code: not hashed)
+        # the training and test environments' names: their files, or what names them
+        "train_map": train_name, "test_map": test_name,
+        # the rest of the env config (rewards, the robot's spec...), as plain data
+        "env": {k: v for k, v in cfg.env.items()
+                if k not in ("family", "domain", "train_map", "test_map")},
+        "method": method, "learner": learner, "variant": variant,
+        "config_variant": cfg.variant.name,
+        "params": params, "q_init": q_init, "sf_q_init": float(me.shared_features.q_init),
+        "max_successors": int(mb.max_successors), "max_predecessors": int(mb.max_predecessors),
+        "mlp": {k: int(me.prediction.mlp[k]) for k in ("hidden", "history")},
+        "train_steps": 0 if method == "prediction_scratch" else int(cfg.run.train_steps),
+        "steps": int(cfg.run.steps),
+        "root_seed": int(cfg.run.root_seed), "n_seeds": int(cfg.run.seeds),
+        "curve_points": int(cfg.run.curve_points),
+    }
+    # The hash covers everything that shapes a run's numbers, including the maps' contents,
+    # so a changed value or an edited map never reuses stale results.
+    hashed = {k: v for k, v in cond.items() if k not in ("n_seeds", "env_domain")}
+    hashed["params"] = hashed_params(cond["params"])
+    hashed["results_version"] = RESULTS_VERSION
+    hashed["env_texts"] = domain.env_texts(cond)
+    cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]
+    return cond
+
+
+def run_id(cond: dict, seed: int) -> str:
+    return f"{cond['config_hash']}-s{seed:03d}"

@@ -1,0 +1,326 @@
+"""One run (train, then test), and a figure's runs (condition x seed) fanned out over the cores
+with joblib and stored.
+
+Determinism: every run's random streams come from its seed index alone (core/seeding.py) and
+each kernel seeds numba's generator at the start of each task, so results are bit-identical
+with any number of jobs. Compilation: one small warm-up run per compiled kernel fills numba's
+on-disk cache before the runs start, so no run compiles; the first time, the joblib workers
+compile the kernels side by side (jit.py makes numba's cache safe for that).
+"""
+import contextlib
+import glob
+import hashlib
+import io
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from joblib import Parallel, delayed
+from omegaconf import OmegaConf
+from tqdm import tqdm
+
+from .. import envs
+from ..core import algorithm as alg
+from ..core.methods import PREDICTION
+from ..core.metrics import curve_metrics, thin_curve
+from ..core.seeding import phase_seeds
+from . import conditions, store
+
+
+# ----------------------------------------------------------------------------------- a run
+def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
+    """(agent-centric knowledge after the training task, facts about the training).
+
+    The test environment plays no part. Figs. 3-6 train the same agents (same parameters,
+    training map and seed) before different test maps, so with ``cache_dir`` the result is
+    stored once under a hash of everything that shapes it and loaded after: the paper's
+    protocol of one trained agent meeting each test map. Loading gives the very arrays training
+    would (tested).
+    """
+    domain = envs.of(cond)
+    keyed = {k: cond[k] for k in ("env_family", "env", "q_init", "sf_q_init", "max_successors",
+                                  "max_predecessors", "mlp", "train_steps")}
+    keyed.update(params=conditions.hashed_params(p_train._asdict()), train_seed=train_seed,
+                 version=conditions.RESULTS_VERSION,
+                 train_text=domain.env_texts(cond)[:1])
+    key = hashlib.sha1(json.dumps(keyed, sort_keys=True).encode()).hexdigest()[:16]
+    path = Path(cache_dir) / f"{key}.npz" if cache_dir is not None else None
+    if path is not None and path.exists():
+        loaded = _load_trained(path)
+        if loaded is not None:
+            return loaded
+    ak, info = domain.train(cond, p_train, train_seed)
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        arrays = {name: getattr(ak, name) for name in alg.AgentKnowledge.FIELDS}
+        arrays.update({f"info_{k}": np.asarray(v) for k, v in info.items()})
+        store.atomic_write(path, lambda tmp: tmp.write_bytes(_npz_bytes(arrays)))
+    return ak, info
+
+
+def _load_trained(path: Path):
+    """(agent-centric knowledge, info) from a cache file, or None if it is damaged (reported in
+    one line and removed, so the agent is trained again). The zip's CRCs are checked as each
+    array is read: a truncated or altered file cannot half-load."""
+    try:
+        with np.load(path) as stored:
+            # made before a field existed: trained again, without a word
+            stale = bool(set(alg.AgentKnowledge.FIELDS) - set(stored.files))
+            if not stale:
+                ak = alg.AgentKnowledge(**{f: np.array(stored[f])
+                                           for f in alg.AgentKnowledge.FIELDS})
+                info = {k[len("info_"):]: stored[k].item() for k in stored.files
+                        if k.startswith("info_")}
+        if stale:
+            path.unlink(missing_ok=True)
+            return None
+        return ak, info
+    except Exception as e:  # any failure to read it back: zipfile, numpy, a missing field
+        print(f"damaged training cache {path} ({type(e).__name__}: {str(e)[:80]}): "
+              "training again", file=sys.stderr)
+        path.unlink(missing_ok=True)
+        return None
+
+
+def _npz_bytes(arrays: dict) -> bytes:
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    return buffer.getvalue()
+
+
+def run_one(cond: dict, seed: int, cache_dir=None):
+    """Train in the training environment, then learn the test one; returns (test rewards,
+    summary).
+
+    Environment-centric knowledge is cleared at the task change; agent-centric knowledge is
+    kept. ``cache_dir``: where trained agents are stored for reuse (see trained_agent).
+    """
+    t0 = time.perf_counter()
+    p = alg.Params(**cond["params"])
+    train_seed, test_seed = phase_seeds(cond["root_seed"], seed)
+    # Fig. 6 "replaces the agent-centric system" by the noisy perfect predictor in the test
+    # map; the agent is trained as the prediction method is (which gives the predicate its
+    # T_a counts), so its training is the very one of the Figs. 3-5 prediction runs.
+    p_train = (alg.Params(**conditions.shaping_params(p._replace(oracle=False)._asdict()))
+               if p.oracle
+               else p)
+    ak, info = trained_agent(cond, p_train, train_seed, cache_dir)
+    # sensing errors (the sensing_prediction method's variants) are the training task's alone
+    domain = envs.of(cond)
+    rewards, counters, extra = domain.test(cond, ak, p._replace(sensing_error=0.0), test_seed)
+    summary = {
+        "env": cond["test_map"], "seed": seed,
+        "updates_per_step": counters[alg.ENV_UPDATES] / max(counters[alg.STEPS], 1),
+        "predictions_per_step": counters[alg.PREDICTIONS] / max(counters[alg.STEPS], 1),
+        "backups_per_step": counters[alg.BACKUPS] / max(counters[alg.STEPS], 1),
+        **info, **extra,
+    }
+    undeclared = (set(info) | set(extra)) - {"_series"} - set(domain.METRICS)
+    if undeclared:
+        raise ValueError(f"domain {cond['env_domain']} reports {', '.join(sorted(undeclared))} "
+                         "without declaring it in its METRICS")
+    if len(rewards):
+        summary.update(curve_metrics(rewards))
+    summary["wall_seconds"] = time.perf_counter() - t0
+    return rewards, summary
+
+
+def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> str:
+    rid = conditions.run_id(cond, seed)
+    if store.is_stored(directory, rid):
+        return rid
+    rewards, summary = run_one(cond, seed, cache_dir)
+    series = summary.pop("_series", {})
+    extra_steps = [at for at, _ in series.values()]
+    steps, cumulative = thin_curve(rewards, cond["curve_points"], summary, extra_steps)
+    summary.update({k: cond[k] for k in ("figure", "method", "learner", "variant",
+                                         "config_variant", "config_hash")})
+    summary.update(git_commit=commit, run_id=rid)
+    store.write_run(directory, rid, steps, cumulative, summary, series,
+                    list(envs.of(cond).METRICS))
+    return rid
+
+
+# Rough speeds (steps per second on one core of this project's 2-core machine, from make bench)
+# by (family, learner, kind of method): they order the runs, longest first, and weigh the
+# progress so that the ETA is not thrown off by the slow runs going first. They change no
+# result.
+SPEEDS = {("grid", "q_learning", "plain"): 25e6, ("grid", "q_learning", "prediction"): 10e6,
+          ("grid", "model_based", "plain"): 5e6, ("grid", "model_based", "prediction"): 3e6,
+          ("grid", "model_based", "noisy"): 0.2e6, ("network", "q_learning", "plain"): 5e6,
+          ("network", "q_learning", "prediction"): 0.25e6}
+ROBOT_SPEED = 3500.0
+DEFAULT_SPEED = 5e6
+
+
+def expected_seconds(cond: dict) -> float:
+    """A run's rough cost in seconds (see SPEEDS)."""
+    p = cond["params"]
+    kind = ("noisy" if p["error_rate"] > 0 and cond["learner"] == "model_based" else
+            "prediction" if p["method"] == PREDICTION else "plain")
+    family = cond["env_family"]
+    speed = ROBOT_SPEED if family == "robot" else SPEEDS.get(
+        (family, cond["learner"], kind), SPEEDS.get((family, cond["learner"], "plain"),
+                                                    DEFAULT_SPEED))
+    # a noisy run's training is the one its sweep's runs share (trained_agent)
+    steps = cond["steps"] + (cond["train_steps"] if kind != "noisy" else 0)
+    return steps / speed + 0.005
+
+
+def _warm_up(conds: list, label: str, jobs: int) -> None:
+    """One tiny run per compiled kernel before the runs start, so no run compiles; says so
+    when it will compile (the first run of this version of the code: a marker in numba's
+    cache remembers). Compiling, the joblib workers share the kernels out (jit.py makes
+    numba's cache safe for that); else the kernels load here, from the cache."""
+    seen = {}
+    for cond in conds:
+        key = (cond["env_family"], *alg.kernel_key(alg.Params(**cond["params"])))
+        seen.setdefault(key, cond)
+    marker = Path(os.environ.get("NUMBA_CACHE_DIR", ".")) / (
+        "warm-" + hashlib.sha1(repr(sorted(seen)).encode()).hexdigest()[:12])
+    t0 = time.perf_counter()
+    if not marker.exists():
+        print(f"[{label}] compiling {len(seen)} kernel{'s' * (len(seen) != 1)} (once per "
+              "version of the code; "
+              "up to a minute or two) ...", file=sys.stderr, flush=True)
+    tiny = [{**cond, "train_steps": 5, "steps": 5} for cond in seen.values()]
+    if not marker.exists() and jobs != 1 and len(tiny) > 1:
+        Parallel(n_jobs=jobs)(delayed(run_one)(cond, 0) for cond in tiny)
+    else:
+        for cond in tiny:
+            run_one(cond, 0)
+    if not marker.exists():
+        print(f"[{label}] kernels ready in {time.perf_counter() - t0:.0f} s", file=sys.stderr,
+              flush=True)
+        with contextlib.suppress(OSError):
+            marker.touch()
+
+
+class Progress:
+    """Runs done of total, elapsed time and an ETA weighed by each run's expected cost: a
+    tqdm bar on a terminal, a plain line every PLAIN_EVERY_S seconds (and at the end) when
+    stderr is a file or a pipe."""
+
+    PLAIN_EVERY_S = 15.0
+
+    def __init__(self, label, total, done, costs):
+        self.label, self.total, self.done = label, total, done
+        self.costs, self.cost_done, self.t0 = costs, 0.0, time.perf_counter()
+        self.last_plain = self.t0
+        self.bar = None
+        if sys.stderr.isatty():
+            self.bar = tqdm(total=total, initial=done, desc=f"[{label}]", unit="run",
+                            file=sys.stderr, bar_format="{desc} {bar} {n_fmt}/{total_fmt} runs"
+                                                        " [{elapsed}{postfix}]")
+        else:
+            self._plain()
+
+    def eta(self) -> str:
+        elapsed = time.perf_counter() - self.t0
+        left = sum(self.costs) - self.cost_done
+        if self.done >= self.total:
+            return "0 s"
+        if self.cost_done <= 0 or elapsed < 1.0:
+            return "estimating"
+        return f"{elapsed / self.cost_done * left:,.0f} s"
+
+    def _plain(self):
+        elapsed = time.perf_counter() - self.t0
+        print(f"[{self.label}] {self.done}/{self.total} runs, {elapsed:,.0f} s elapsed, "
+              f"ETA {self.eta()}", file=sys.stderr, flush=True)
+        self.last_plain = time.perf_counter()
+
+    def update(self, cost):
+        self.done += 1
+        self.cost_done += cost
+        if self.bar is not None:
+            self.bar.set_postfix_str(f"ETA {self.eta()}", refresh=False)
+            self.bar.update(1)
+        elif (time.perf_counter() - self.last_plain >= self.PLAIN_EVERY_S
+              or self.done == self.total):
+            self._plain()
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _older_commits(directory, run_ids, commit: str) -> set:
+    """The other code versions (git commits) that made some of these stored runs."""
+    commits = {row["git_commit"] for row in store.summary_records(directory, run_ids)}
+    return commits - {commit}
+
+
+def _copied_from_elsewhere(cfg, directory: Path, missing: list, commit: str) -> set:
+    """The runs of ``missing`` copied from the runs folders of this figure in the results
+    folders ``run.reuse_from`` names (store.copy_run): only runs made by this very commit of a
+    clean checkout, whose same run id means the same numbers (the runs are deterministic), so
+    a checkout being edited never takes another's results for its own."""
+    if not missing or commit == "unknown" or commit.endswith("-dirty"):
+        return set()
+    here = directory.resolve()
+    sources = sorted({store.runs_dir(root, cfg.figure.name).resolve()
+                      for pattern in cfg.run.reuse_from for root in glob.glob(pattern)} - {here})
+    sources = [d for d in sources if d.is_dir()]
+    copied, by_source = set(), {}
+    for rid in missing:
+        for source in sources:
+            if store.copy_run(source, directory, rid, commit):
+                copied.add(rid)
+                by_source[source] = by_source.get(source, 0) + 1
+                break
+    for source, n in by_source.items():
+        print(f"[{cfg.figure.name}] {n} run{'s' * (n != 1)} copied from {source} (same run "
+              "ids, this commit)", flush=True)
+    return copied
+
+
+def run_figure(cfg) -> list:
+    """Run every (condition, seed) of the figure not yet stored; returns the run ids."""
+    conds = conditions.conditions(cfg)
+    directory = store.runs_dir(cfg.run.results_dir, cfg.figure.name)
+    cache_dir = store.training_cache_dir(cfg.run.results_dir)
+    tasks = [(c, s) for c in conds for s in range(cfg.run.seeds)]
+    ids = [conditions.run_id(c, s) for c, s in tasks]
+    store.remove_partial_files(directory)  # left by a run killed while writing
+    if cfg.run.recompute:
+        store.remove_runs(directory, ids)
+    stored = set()
+    for rid in ids:
+        problem = store.run_problem(directory, rid)
+        if problem is None:
+            stored.add(rid)
+        elif problem != "not stored":
+            print(f"[{cfg.figure.name}] damaged stored run, recomputing it: {problem}",
+                  file=sys.stderr)
+            store.remove_runs(directory, [rid])
+    commit = store.git_commit()
+    label = cfg.figure.name
+    if not cfg.run.recompute:
+        stored |= _copied_from_elsewhere(cfg, directory, [r for r in ids if r not in stored],
+                                         commit)
+    todo = [(c, s) for (c, s), rid in zip(tasks, ids) if rid not in stored]
+    older = _older_commits(directory, [rid for rid in ids if rid in stored], commit)
+    if older:
+        print(f"[{label}] note: some stored runs were made by other code versions "
+              f"({', '.join(sorted(c[:12] for c in older))}); run.recompute=true reruns them")
+    t0 = time.perf_counter()
+    if todo:
+        _warm_up([c for c, _ in todo], label, cfg.run.jobs)
+        t0 = time.perf_counter()  # the ETA counts runs, not the one-off compilation
+        # Longest runs first, so the two workers finish together (the order changes no result).
+        todo.sort(key=lambda task: expected_seconds(task[0]), reverse=True)
+        cost = {conditions.run_id(c, s): expected_seconds(c) for c, s in todo}
+        progress = Progress(label, len(tasks), len(stored), list(cost.values()))
+        results = Parallel(n_jobs=cfg.run.jobs, return_as="generator_unordered")(
+            delayed(_run_and_store)(c, s, directory, cache_dir, commit) for c, s in todo)
+        for rid in results:
+            progress.update(cost[rid])
+        progress.close()
+    store.write_manifest(directory, ids, OmegaConf.to_container(cfg, resolve=True))
+    print(f"[{label}] {len(tasks)} runs ({len(tasks) - len(todo)} already stored, "
+          f"{len(todo)} run) in {time.perf_counter() - t0:.1f} s -> {directory}")
+    return ids

@@ -1,0 +1,396 @@
+"""Studies over many train/test pairs (``kind: pairs`` in experiments/NAME.yaml).
+
+A pairs study runs one figure config (``figure``: its methods and learners) on each pair of
+training and test environments, under each reading, and checks its claims pair by pair:
+- ``pairs``: name -> the overrides that make the pair (env.train_id=..., env.test_map=...), or
+  ``generate``: MapSpec fields plus ``pairs`` (how many) and ``seed`` (the first seed): grid
+  map pairs drawn by maps/generate.py, written to <study>/maps/;
+- ``readings``: name -> overrides (e.g. the predictor), ``{default: []}`` if absent;
+- ``claims``: name -> {better: method, than: method, metric: column, text: sentence}: "better
+  has a higher ``metric`` than ``than``" (cost of learning: less negative is lower cost),
+  paired by seed, 95% bootstrap interval of the mean difference (statistics.paired); optional
+  ``skip_readings``: readings where the metric means nothing (stated in the study file);
+- ``curves``: draw each pair's cumulative-reward figure (for few pairs).
+
+Every pair's runs share one folder, <study>/runs/<pair>/, across readings: a run a reading does
+not change has one id and is run once. Outputs: <study>/summary.parquet (every run, with its
+pair and reading), comparisons.json, differences.png/.pdf (each pair's paired difference and
+interval, per learner and reading), and the report (the study's name in capitals, .md) beside the study's root.
+
+From the command line, overrides of a pair's keys (those the study's pairs set, e.g.
+env.train_id ... env.test_seed) make one pair of the user's: it is run alone, into
+run.results_dir itself (DIR/summary.parquet, DIR/comparisons.json, DIR/differences.png).
+
+Where a claim fails, ``diagnose`` says what the predictor got wrong in that pair's test task:
+the trained agent's predictions for every (s, a) of the test task, at the first visit
+(where the knowledge transfer predicate would use them), against the true consequence.
+"""
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from omegaconf import OmegaConf  # noqa: E402
+
+from .. import envs  # noqa: E402
+from ..analysis import figures, statistics  # noqa: E402
+from ..analysis.statistics import bootstrap_mean_ci  # noqa: E402
+from ..core import algorithm as alg  # noqa: E402
+from ..core.seeding import phase_seeds  # noqa: E402
+from ..envs.grid.generate import MapSpec, write_pair  # noqa: E402
+from ..errors import InputError  # noqa: E402
+from ..run import runner, store  # noqa: E402
+from ..run.conditions import conditions  # noqa: E402
+from ..run.config import composer  # noqa: E402
+from .common import SHORT, compose_checked, report_path, save_figure, write_index  # noqa: E402
+
+RARE = 5  # a pair training met at most this often: a gamma = 0 learner at rate 0.1 is still
+          # under 0.41 of the way to its target (1 - 0.9 ** 5), which rounds to no move
+FOLLOWED = ["cost_of_learning", "final_cumulative_reward", "convergence_step",
+            "lava_deaths", "lava_deaths_before_success", "episodes_to_first_success",
+            "prediction_accuracy"]
+
+
+# ---------------------------------------------------------------------------- the spec
+def _pairs(name, spec, out_dir) -> dict:
+    """{pair: overrides}: the spec's own, or the generated maps (written to out_dir/maps)."""
+    if "generate" in spec:
+        g = OmegaConf.to_container(spec.generate)
+        n, first = int(g.pop("pairs")), int(g.pop("seed"))
+        try:
+            map_spec = MapSpec(**g)
+        except TypeError as e:
+            raise InputError(f"experiments/{name}.yaml: generate", str(e)) from None
+        out = {}
+        for seed in range(first, first + n):
+            train, test = write_pair(seed, map_spec, Path(out_dir) / "maps" / f"seed{seed}")
+            out[f"seed{seed}"] = [f"env.train_map={train}", f"env.test_map={test}"]
+        return out
+    return {k: list(v) for k, v in spec.pairs.items()}
+
+
+def _pair_keys(pairs) -> set:
+    """The keys the study's pairs set: overriding one of them makes a pair of the user's."""
+    return {str(o).split("=", 1)[0] for overrides in pairs.values() for o in overrides}
+
+
+def check_spec(name, spec) -> None:
+    path = f"experiments/{name}.yaml"
+    for key in ("question", "figure", "overrides", "claims"):
+        if key not in spec:
+            raise InputError(path, f"missing key {key!r}")
+    if ("pairs" in spec) == ("generate" in spec):
+        raise InputError(path, "give exactly one of 'pairs' and 'generate'")
+    for claim, c in spec.claims.items():
+        for key in ("better", "than", "metric", "text"):
+            if key not in c:
+                raise InputError(path, f"claim {claim} lacks {key!r}")
+
+
+# ------------------------------------------------------------------------------- running
+def run(name, spec, root, extra) -> dict:
+    check_spec(name, spec)
+    readings = dict(spec.get("readings") or {"default": []})
+    out_dir = Path(root) / name
+    keys = ({"env.train_map", "env.test_map"} if "generate" in spec
+            else _pair_keys(spec.pairs))
+    user = [o for o in extra if o.split("=", 1)[0] in keys]
+    if user:  # the user's own pair: run alone, into run.results_dir itself
+        out_dir, pairs = Path(root), {"command_line": user}
+        extra = [o for o in extra if o not in user]
+    else:
+        pairs = _pairs(name, spec, out_dir)
+    cfgs = {}
+    with composer() as compose:
+        for pair, pair_overrides in pairs.items():
+            for reading, changes in readings.items():
+                overrides = [f"figure={spec.figure}", *spec.overrides, *pair_overrides,
+                             *changes, *extra, f"figure.name={pair}",
+                             f"figure.title='Pair {pair}, reading {reading}'",
+                             f"run.results_dir={out_dir}"]
+                cfgs[pair, reading] = compose_checked(
+                    compose, overrides, f"study {name}, pair {pair}, reading {reading}")
+    rows, run_ids = [], {}
+    with store.locked(out_dir, f"experiment={name}"):
+        for k, ((pair, reading), cfg) in enumerate(cfgs.items(), start=1):
+            print(f"[{name} {k}/{len(cfgs)}] pair {pair}, reading {reading}", flush=True)
+            run_ids[pair, reading] = ids = runner.run_figure(cfg)
+            directory = store.runs_dir(out_dir, pair)
+            rows += [{**row, "pair": pair, "reading": reading}
+                     for row in store.summary_records(directory, ids)]
+        summary = pd.DataFrame(rows)
+        store.atomic_write(out_dir / "summary.parquet",
+                           lambda tmp: summary.to_parquet(tmp, index=False))
+        comparisons = compare(summary, spec.claims)
+        failing = [c for c in comparisons if c["verdict"] != statistics.REPRODUCED]
+        diagnoses = {}
+        for c in failing:  # what the predictor gets wrong where a claim fails
+            key = (c["pair"], c["reading"], c["learner"])
+            if key not in diagnoses:
+                diagnoses[key] = diagnose(cfgs[c["pair"], c["reading"]], c["learner"])
+        passing = {(c["pair"], c["reading"], c["learner"]) for c in comparisons} - set(diagnoses)
+        for key in sorted(passing)[:: max(1, len(passing) // 6)]:  # a few, for contrast
+            diagnoses[key] = diagnose(cfgs[key[0], key[1]], key[2])
+        record = {"comparisons": comparisons,
+                  "diagnoses": [{"pair": k[0], "reading": k[1], "learner": k[2], **v}
+                                for k, v in diagnoses.items()]}
+        (out_dir / "comparisons.json").write_text(json.dumps(record, indent=1))
+        draw_differences(comparisons, spec, out_dir / "differences")
+        if spec.get("curves") and not user:  # each pair's curves, under the first reading
+            first = next(iter(readings))
+            for pair in pairs:
+                store.write_manifest(store.runs_dir(out_dir, pair), run_ids[pair, first],
+                                     OmegaConf.to_container(cfgs[pair, first], resolve=True))
+                figures.draw_figure(out_dir, pair)
+        if not user:
+            report = report_path(root, name)
+            report.write_text(markdown(name, spec, summary, record, out_dir, report.parent))
+            index = {"question": spec.question, "setup": setup_line(spec, pairs, readings),
+                     "figure": "differences.png", "verdict": verdict_line(comparisons, spec)}
+            (out_dir / "index.json").write_text(json.dumps(index, indent=1))
+            write_index(root)
+            print(f"[{name}] -> {report}, {out_dir / 'differences.png'}")
+    return record
+
+
+# ------------------------------------------------------------------------------ verdicts
+def compare(summary: pd.DataFrame, spec_claims) -> list:
+    out = []
+    for (pair, reading, learner), s in summary.groupby(["pair", "reading", "learner"],
+                                                      sort=False):
+        for claim, c in spec_claims.items():
+            if not {c.better, c.than} <= set(s.method) or reading in c.get("skip_readings", []):
+                continue
+            better = {"method": c.better, "variant": s[s.method == c.better].variant.iloc[0]}
+            than = {"method": c.than, "variant": s[s.method == c.than].variant.iloc[0]}
+            r = statistics.paired(s, better, than, c.metric)
+            out.append({"claim": claim, "pair": pair, "reading": reading, "learner": learner,
+                        "env": s.env.iloc[0], **r})
+    return out
+
+
+def pooled(comparisons, claim, reading, learner) -> dict:
+    """Over pairs: the share reproduced, and the mean of the per-pair mean differences with
+    its 95% bootstrap interval over pairs (each pair one unit: the question is about worlds)."""
+    cs = [c for c in comparisons
+          if (c["claim"], c["reading"], c["learner"]) == (claim, reading, learner)]
+    if not cs:
+        return {}
+    d = np.array([c["difference"] for c in cs])
+    mean, lo, hi = bootstrap_mean_ci(d, statistics.N_BOOT, statistics.SEED)
+    n_rep = sum(c["verdict"] == statistics.REPRODUCED for c in cs)
+    return {"pairs": len(cs), "reproduced": n_rep, "not_reproduced":
+            sum(c["verdict"] == statistics.NOT_REPRODUCED for c in cs),
+            "share": n_rep / len(cs), "mean": float(mean), "ci_low": float(lo),
+            "ci_high": float(hi)}
+
+
+def _groups(comparisons):
+    return list(dict.fromkeys((c["claim"], c["reading"], c["learner"]) for c in comparisons))
+
+
+def verdict_line(comparisons, spec) -> str:
+    parts = []
+    for claim, reading, learner in _groups(comparisons):
+        p = pooled(comparisons, claim, reading, learner)
+        parts.append(f"{claim} ({reading}, {SHORT[learner]}): {p['reproduced']} of "
+                     f"{p['pairs']} pairs reproduced, {p['not_reproduced']} not")
+    return "; ".join(parts) + "."
+
+
+def setup_line(spec, pairs, readings) -> str:
+    return (f"figure {spec.figure}; {len(pairs)} pairs; readings {', '.join(readings)}; "
+            f"overrides {' '.join(spec.overrides)}")
+
+
+# ----------------------------------------------------------------------------- diagnosis
+def diagnose(cfg, learner: str, seed: int = 0) -> dict:
+    """What the trained agent's predictor would tell the learner in the test task.
+
+    For every (s, a) of the test task's states reachable from its start, with fresh
+    environment-centric knowledge (a first visit, where the predicate is meant to fire): does
+    the knowledge transfer predicate fire, and is the prediction's s' the real one, and its
+    reward within 0.05 of the real one (the smallest gap between two of the grid's rewards is
+    0.09)? Also how many of the test task's agent-centric states training never met."""
+    cond = next(c for c in conditions(cfg) if c["method"] == "prediction"
+                and c["learner"] == learner)
+    p = alg.Params(**cond["params"])
+    train_seed, _ = phase_seeds(cond["root_seed"], seed)
+    ak, _ = runner.trained_agent(cond, p, train_seed,
+                                 store.training_cache_dir(cfg.run.results_dir))
+    env = envs.of(cond).test_env(cond)
+    n_states, n_actions = env.next_state.shape
+    ek = alg.new_env_knowledge(n_states, n_actions, 0.0, p.learner)
+    _, _, prediction_for = alg.step_kernels_for(p)
+    reach = _reachable(env)
+    fired = wrong_s = wrong_r = wrong_rare = 0
+    unseen = set()
+    wrong_pairs = {}
+    for s in reach:
+        d = int(env.agent_state[s])
+        for a in range(n_actions):
+            if ak.T_a[env.pair[d, a]] == 0:
+                unseen.add(d)
+            ok, s_hat, r_hat = prediction_for(env, ek, ak, p, s, d, a, 10 ** 9)
+            if not ok:
+                continue
+            fired += 1
+            bad_s = s_hat != env.next_state[s, a]
+            bad_r = abs(r_hat - env.reward[s, a]) > 0.05
+            wrong_s += bad_s
+            wrong_r += bad_r
+            if bad_s or bad_r:
+                wrong_pairs[(d, a)] = wrong_pairs.get((d, a), 0) + 1
+                wrong_rare += ak.T_a[env.pair[d, a]] <= RARE
+    n_d = len({int(env.agent_state[s]) for s in reach})
+    worst = sorted(wrong_pairs.items(), key=lambda kv: -kv[1])[:3]
+    return {"test_pairs": len(reach) * n_actions, "predicted": fired,
+            "wrong_next_state": wrong_s / max(fired, 1), "wrong_reward": wrong_r / max(fired, 1),
+            "wrong_from_rare_pairs": wrong_rare / max(sum(wrong_pairs.values()), 1),
+            "agent_states_in_test": n_d, "agent_states_unseen_in_training": len(unseen),
+            "worst_pairs": [{"d": int(d), "a": int(a), "cells": int(n), "T_a":
+                             int(ak.T_a[env.pair[d, a]])} for (d, a), n in worst]}
+
+
+def _reachable(env) -> list:
+    seen, todo = {int(env.start)}, [int(env.start)]
+    while todo:
+        s = todo.pop()
+        if env.terminal[s]:
+            continue
+        for s2 in env.next_state[s]:
+            if int(s2) not in seen:
+                seen.add(int(s2))
+                todo.append(int(s2))
+    return sorted(s for s in seen if not env.terminal[s])
+
+
+def explain(d: dict, typical: dict) -> str:
+    """One sentence on a failing pair's diagnosis, against the passing pairs' medians."""
+    if not d:
+        return ""
+    wrong = d["wrong_next_state"] + d["wrong_reward"]
+    unseen = (f"{d['agent_states_unseen_in_training']} of the test task's "
+              f"{d['agent_states_in_test']} agent-centric states never met in training")
+    if wrong < 0.01:
+        return ("the predictions the predicate would use are right (under 1% wrong): the "
+                "cause is not a wrong prediction, and this diagnosis does not find it; "
+                f"{unseen} (no prediction there)")
+    parts = [f"{100 * d['wrong_next_state']:.0f}% of the predictions the predicate would use "
+             f"name the wrong next state (passing pairs: {100 * typical['wrong_next_state']:.0f}%)",
+             f"{100 * d['wrong_reward']:.0f}% the wrong reward "
+             f"({100 * typical['wrong_reward']:.0f}%)",
+             f"{100 * d['wrong_from_rare_pairs']:.0f}% of the wrong ones from agent-centric "
+             f"pairs training met at most {RARE} times", unseen]
+    if d["worst_pairs"]:
+        w = d["worst_pairs"][0]
+        parts.append(f"worst: agent-centric state {w['d']}, action {w['a']} (wrong in "
+                     f"{w['cells']} states; met {w['T_a']} times in training)")
+    return "; ".join(parts)
+
+
+# ---------------------------------------------------------------------------- the outputs
+def draw_differences(comparisons, spec, path_stem) -> None:
+    groups = _groups(comparisons)
+    claims_ = list(dict.fromkeys(g[0] for g in groups))
+    learners = list(dict.fromkeys(g[2] for g in groups))
+    readings = list(dict.fromkeys(g[1] for g in groups))
+    pairs = list(dict.fromkeys(c["pair"] for c in comparisons))
+    fig, axes = plt.subplots(len(claims_), len(learners), squeeze=False,
+                             figsize=(3.2 + 0.28 * len(pairs) * len(learners),
+                                      2.6 * len(claims_) + 0.6))
+    colours = plt.cm.tab10.colors
+    for i, claim in enumerate(claims_):
+        for j, learner in enumerate(learners):
+            ax = axes[i, j]
+            for k, reading in enumerate(readings):
+                cs = {c["pair"]: c for c in comparisons
+                      if (c["claim"], c["learner"], c["reading"]) == (claim, learner, reading)}
+                if not cs:  # a reading the claim skips
+                    continue
+                x = np.array([pairs.index(p) for p in cs]) + (k - (len(readings) - 1) / 2) * 0.25
+                y = np.array([c["difference"] for c in cs.values()])
+                lo = np.array([c["ci_low"] for c in cs.values()])
+                hi = np.array([c["ci_high"] for c in cs.values()])
+                p = pooled(comparisons, claim, reading, learner)
+                ax.errorbar(x, y, yerr=[y - lo, hi - y], fmt="o", ms=3, lw=1,
+                            color=colours[k % 10],
+                            label=f"{reading}: {p['reproduced']}/{p['pairs']} reproduced")
+            ax.axhline(0, color="black", lw=0.7)
+            ax.set_yscale("symlog", linthresh=10)
+            ax.set_xticks(range(len(pairs)), pairs, rotation=60, fontsize=6)
+            c0 = spec.claims[claim]
+            ax.set_title(f"{claim}, {SHORT[learner]}: {c0.better} - {c0.than}", fontsize=8)
+            ax.set_ylabel(f"paired diff., {c0.metric}", fontsize=7)
+            ax.legend(fontsize=6)
+    fig.suptitle("Per pair: mean paired difference and its 95% interval (above 0: the claim's "
+                 "direction)", fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path_stem)
+
+
+def _fmt(x, f=",.0f"):
+    return "–" if x is None or (isinstance(x, float) and np.isnan(x)) else format(x, f)
+
+
+def markdown(name, spec, summary, record, out_dir, base) -> str:
+    comparisons = record["comparisons"]
+    lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
+             f"Written by `python -m predtransfer experiment={name}` (`make experiments`), "
+             f"from experiments/{name}.yaml. Claims, each paired by seed with the 95% bootstrap "
+             "interval of the mean difference (CLAIMS.md's rule):", ""]
+    lines += [f"- **{k}**: {c.text} ({c.better} vs {c.than}, {c.metric})"
+              for k, c in spec.claims.items()]
+    n_seeds = int(summary.seed.nunique())
+    lines += ["", f"{n_seeds} seeds per condition. Pooled: the share of pairs where the claim is "
+              "reproduced, and the mean over pairs of the per-pair mean difference with its "
+              "95% bootstrap interval over pairs.", "",
+              f"![per-pair differences]({(Path(out_dir) / 'differences.png').relative_to(base)})",
+              "", "## Pooled", "",
+              "| claim | reading | learner | pairs reproduced | not reproduced | mean difference "
+              "[95% CI over pairs] |", "|---|---|---|---|---|---|"]
+    for claim, reading, learner in _groups(comparisons):
+        p = pooled(comparisons, claim, reading, learner)
+        lines.append(f"| {claim} | {reading} | {SHORT[learner]} | {p['reproduced']} of "
+                     f"{p['pairs']} | {p['not_reproduced']} | {_fmt(p['mean'])} "
+                     f"[{_fmt(p['ci_low'])}, {_fmt(p['ci_high'])}] |")
+    lines += ["", "## Per pair", "", "| pair | reading | learner | claim | mean better | mean "
+              "than | difference [95% CI] | verdict |", "|---|---|---|---|---|---|---|---|"]
+    for c in comparisons:
+        lines.append(f"| {c['pair']} | {c['reading']} | {SHORT[c['learner']]} | {c['claim']} | "
+                     f"{_fmt(c['mean_a'])} | {_fmt(c['mean_b'])} | {_fmt(c['difference'])} "
+                     f"[{_fmt(c['ci_low'])}, {_fmt(c['ci_high'])}] | {c['verdict']} |")
+    cols = [c for c in FOLLOWED if c in summary and summary[c].notna().any()]
+    means = summary.groupby(["pair", "reading", "learner", "method"], sort=False)[cols].mean()
+    lines += ["", "## Means per condition", "", "| pair | reading | learner | method | " +
+              " | ".join(c.replace("_", " ") for c in cols) + " |",
+              "|---" * (4 + len(cols)) + "|"]
+    for (pair, reading, learner, method), row in means.iterrows():
+        vals = [_fmt(row[c], ".2f" if c == "prediction_accuracy" else ",.1f") for c in cols]
+        lines.append(f"| {pair} | {reading} | {SHORT[learner]} | {method} | " +
+                     " | ".join(vals) + " |")
+    diag = {(d["pair"], d["reading"], d["learner"]): d for d in record["diagnoses"]}
+    fails = [c for c in comparisons if c["verdict"] != statistics.REPRODUCED]
+    lines += ["", "## Where a claim is not reproduced, and why", ""]
+    if not fails:
+        lines.append("Every claim is reproduced on every pair.")
+    failing_keys = {(c["pair"], c["reading"], c["learner"]) for c in fails}
+    ok = [d for k, d in diag.items() if k not in failing_keys]
+    typical = {k: float(np.median([d[k] for d in ok])) if ok else float("nan")
+               for k in ("wrong_next_state", "wrong_reward")}
+    lines.append("Diagnosis (pairs.diagnose): the seed-0 trained agent's predictions for every "
+                 "reachable (s, a) of the test task at a first visit, against the truth; the "
+                 f"passing pairs' medians in brackets (from {len(ok)} passing pairs).")
+    lines.append("")
+    for c in fails:
+        d = diag.get((c["pair"], c["reading"], c["learner"]), {})
+        lines.append(f"- {c['pair']} {c['reading']} {SHORT[c['learner']]}, {c['claim']} "
+                     f"{c['verdict']} ({_fmt(c['difference'])} [{_fmt(c['ci_low'])}, "
+                     f"{_fmt(c['ci_high'])}]): {explain(d, typical)}.")
+    lines.append("")
+    return "\n".join(lines)
+

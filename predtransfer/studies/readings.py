@@ -1,0 +1,177 @@
+"""Studies of kind ``readings``: the paper's grid claims under each reading of its open choices.
+
+The spec (experiments/NAME.yaml):
+- ``question``: the question, one sentence (EXPERIMENTS.md shows it);
+- ``figures``: the paper figures whose runs it needs (fig3, ...), from the paper variant;
+- ``overrides``: Hydra overrides every run of the study shares (e.g. run.seeds=10);
+- ``readings``: name -> overrides, each changing one open choice from the paper variant
+  (``paper: []`` is the variant itself).
+Every reading's runs of a figure share one runs folder, <root>/<study>/runs/<figure>/: a run
+that a reading does not change (no transfer under a predicate reading) has the same id
+(run/conditions.py hashes only the parameters that shape a run) and is run once. For each
+reading the grid claims (analysis/claims.py: G1-G3 on Figs. 3-5, E1-E3 on Fig. 6) are
+checked; the study writes <root>/<study>/verdicts.json, its verdict-matrix figure (PNG and
+PDF), and a Markdown report (READINGS.md beside <root>: results/READINGS.md for
+``make experiments``).
+"""
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+
+from ..analysis import claims, statistics  # noqa: E402
+from ..run import runner, store  # noqa: E402
+from ..run.config import composer  # noqa: E402
+from .common import SHORT, compose_checked, report_path, save_figure, write_index  # noqa: E402
+
+
+def compose_all(name, spec, root, extra) -> dict:
+    """{(reading, figure): config}, every one composed and validated before any run."""
+    out_dir = Path(root) / name
+    cfgs = {}
+    with composer() as compose:
+        for reading, changes in spec.readings.items():
+            for figure in spec.figures:
+                overrides = [f"figure={figure}", *spec.overrides, *changes, *extra,
+                             f"run.results_dir={out_dir}"]
+                cfgs[reading, figure] = compose_checked(compose, overrides,
+                                                        f"study {name}, reading {reading}")
+    return cfgs
+
+
+def run(name, spec, root, extra) -> dict:
+    """Run a readings study (what is not stored yet) and write its outputs; returns the
+    verdicts."""
+    cfgs = compose_all(name, spec, root, extra)
+    out_dir = Path(root) / name
+    rows = {reading: [] for reading in spec.readings}
+    with store.locked(out_dir, f"experiment={name}"):
+        for k, ((reading, figure), cfg) in enumerate(cfgs.items(), start=1):
+            print(f"[{name} {k}/{len(cfgs)}] reading {reading}, {figure}", flush=True)
+            ids = runner.run_figure(cfg)
+            directory = store.runs_dir(out_dir, figure)
+            rows[reading] += store.summary_records(directory, ids)
+        verdicts = {reading: claims.grid_claims(pd.DataFrame(r)) + claims.error_claims(
+            pd.DataFrame(r)) for reading, r in rows.items()}
+        (out_dir / "verdicts.json").write_text(json.dumps(verdicts, indent=1))
+        n_seeds = int(cfgs[next(iter(cfgs))].run.seeds)
+        draw_matrix(verdicts, spec, out_dir / "verdicts", n_seeds)
+        report = report_path(root, name)
+        report.write_text(markdown(name, spec, verdicts, n_seeds, out_dir / "verdicts.png",
+                                   report.parent))
+        keys = cells(verdicts)
+        table = _lookup(verdicts)
+        robust = sum(len({table[r][k]["verdict"] for r in verdicts}) == 1 for k in keys)
+        index = {"question": spec.question,
+                 "setup": f"figures {', '.join(spec.figures)}; {len(verdicts)} readings; "
+                          f"overrides {' '.join(spec.overrides)}",
+                 "figure": "verdicts.png",
+                 "verdict": f"{robust} of {len(keys)} claim cells keep one verdict under "
+                            "every reading; the others are listed, with the readings that "
+                            f"move them, in {name.upper()}.md."}
+        (out_dir / "index.json").write_text(json.dumps(index, indent=1))
+        write_index(root)
+    print(f"[{name}] -> {report}, {out_dir / 'verdicts.png'}")
+    return verdicts
+
+
+def cells(verdicts: dict) -> list:
+    """The claim cells, in order: (claim, figure, env, learner)."""
+    first = next(iter(verdicts.values()))
+    return [(c["claim"], c["figure"], c["env"], c["learner"]) for c in first]
+
+
+def _lookup(verdicts):
+    return {reading: {(c["claim"], c["figure"], c["env"], c["learner"]): c for c in cs}
+            for reading, cs in verdicts.items()}
+
+
+def deciding(c: dict) -> dict:
+    """The comparison a claim's verdict turns on: for a better-than claim its weakest (lowest
+    interval end); for G3, a no-benefit claim that any interval above 0 refutes, its strongest."""
+    pick = max if c["claim"] == "G3" else min
+    return pick(c["comparisons"], key=lambda x: x["ci_low"])
+
+
+def markdown(name, spec, verdicts, n_seeds, figure_path, base) -> str:
+    table = _lookup(verdicts)
+    readings = list(verdicts)
+    lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
+             f"Written by `python -m predtransfer experiment={name}` (`make experiments`); "
+             f"{n_seeds} seeds per condition; every run from the paper variant with one choice "
+             "changed (the reading's overrides below). Verdict rule as in CLAIMS.md "
+             "(predtransfer/analysis/claims.py): paired by seed, 95% bootstrap interval of the mean "
+             "difference. Each cell: the verdict and the interval of the comparison it turns on "
+             "(for a claim of several comparisons the one with the lowest interval; for G3, "
+             "which any benefit refutes, the highest).", "",
+             "| reading | overrides |", "|---|---|"]
+    lines += [f"| {r} | {' '.join(spec.readings[r]) or '(the paper variant)'} |"
+              for r in readings]
+    lines += ["", f"![verdict matrix]({Path(figure_path).relative_to(base)})", ""]
+    for claim in dict.fromkeys(c[0] for c in cells(verdicts)):
+        keys = [k for k in cells(verdicts) if k[0] == claim]
+        lines += [f"## {claim}: {claims.CLAIM_TEXT[claim]}", "",
+                  "| reading | " + " | ".join(f"{k[2]} {SHORT[k[3]]}" for k in keys) + " |",
+                  "|---" * (len(keys) + 1) + "|"]
+        for r in readings:
+            row = []
+            for k in keys:
+                c = table[r][k]
+                x = deciding(c)
+                f = ",.0f"
+                row.append(f"{c['verdict']} [{x['ci_low']:{f}}, {x['ci_high']:{f}}]")
+            lines.append(f"| {r} | " + " | ".join(row) + " |")
+        lines.append("")
+    robust = [k for k in cells(verdicts)
+              if len({table[r][k]["verdict"] for r in readings}) == 1]
+    lines += ["## How many verdicts each reading moves", "",
+              f"Of the {len(cells(verdicts))} claim cells, how many get a verdict other than "
+              f"under {readings[0]}:", "", "| reading | verdicts moved | which |", "|---|---|---|"]
+    for r in readings[1:]:
+        moved = [k for k in cells(verdicts)
+                 if table[r][k]["verdict"] != table[readings[0]][k]["verdict"]]
+        lines.append(f"| {r} | {len(moved)} | " + ", ".join(
+            f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in moved) + " |")
+    lines += ["", "## Robust and fragile", "",
+              f"{len(robust)} of {len(cells(verdicts))} claim cells have one verdict under "
+              "every reading: " + ", ".join(f"{k[0]} {k[2]} {SHORT[k[3]]} "
+                                            f"({table[readings[0]][k]['verdict']})"
+                                            for k in robust) + ".", ""]
+    for k in cells(verdicts):
+        if k in robust:
+            continue
+        base_v = table[readings[0]][k]["verdict"]
+        moved = [f"{r} ({table[r][k]['verdict']})" for r in readings
+                 if table[r][k]["verdict"] != base_v]
+        lines.append(f"- {k[0]} {k[2]} {SHORT[k[3]]}: {base_v} under {readings[0]}; "
+                     f"differs under {', '.join(moved)}")
+    lines.append("")
+    return "\n".join(lines)
+
+
+
+
+def draw_matrix(verdicts, spec, path_stem, n_seeds) -> None:
+    table = _lookup(verdicts)
+    readings, keys = list(verdicts), cells(verdicts)
+    code = {statistics.REPRODUCED: 2, statistics.INCONCLUSIVE: 1, statistics.NOT_REPRODUCED: 0}
+    m = np.array([[code[table[r][k]["verdict"]] for r in readings] for k in keys])
+    fig, ax = plt.subplots(figsize=(1.0 + 0.75 * len(readings), 0.9 + 0.3 * len(keys)))
+    ax.imshow(m, cmap=ListedColormap(["#d7301f", "#bdbdbd", "#31a354"]), vmin=0, vmax=2,
+              aspect="auto")
+    for i in range(len(keys)):
+        for j in range(len(readings)):
+            ax.text(j, i, {2: "yes", 1: "?", 0: "no"}[m[i, j]], ha="center", va="center",
+                    fontsize=7, color="white" if m[i, j] != 1 else "black")
+    ax.set_xticks(range(len(readings)), readings, rotation=40, ha="right", fontsize=8)
+    ax.set_yticks(range(len(keys)), [f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in keys], fontsize=8)
+    ax.set_title(f"Claims under each reading (green: reproduced, grey: inconclusive, red: not; "
+                 f"{n_seeds} seeds)", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, path_stem)

@@ -1,0 +1,317 @@
+"""Studies of kind ``sweep``: readings of the knowledge transfer predicate compared with no
+transfer, part by part, at every variant of each part's transfer method (an error rate, say).
+
+The spec (experiments/NAME.yaml):
+- ``question``, ``overrides`` as in every study (study.py);
+- ``predicates``: the readings of the predicate compared (methods.PREDICATES);
+- ``parts``: name -> {figure, overrides, axis}: a figure whose runs are made under each
+  predicate (``method.prediction.predicate=P``); its no-transfer runs read no predicate, so
+  they have one id and run once. ``axis`` names what the variants sweep (the x axis);
+- ``pairs`` (optional): name -> a pairs study (pairs.py) run first, whose comparisons the
+  targets may read;
+- ``targets``: name -> a stated target, each of one kind (``TARGET_KINDS``), checked and
+  reported met or not, with its numbers.
+
+Every comparison is paired by seed with the 95% bootstrap interval of the mean difference
+(statistics.paired), signed so that a positive difference is better for the transfer method: a
+higher cost of learning (it is the negative area of the cumulative reward below 0) and final
+cumulative reward, an earlier convergence.
+"""
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from ..analysis import statistics  # noqa: E402
+from ..analysis.labels import METHOD_STYLE  # noqa: E402
+from ..analysis.figures import PREDICATE_COLOURS  # noqa: E402
+from ..analysis.statistics import bootstrap_mean_ci  # noqa: E402
+from ..core.predicates import PREDICATES  # noqa: E402
+from ..errors import InputError  # noqa: E402
+from ..run import runner, store  # noqa: E402
+from ..run.conditions import error_rate_of  # noqa: E402
+from ..run.config import composer  # noqa: E402
+from . import pairs  # noqa: E402
+from .common import SHORT, compose_checked, load, report_path, save_figure, write_index  # noqa: E402
+
+METRICS = {  # metric -> positive means better for transfer: (transfer - none) or (none - transfer)
+    "cost_of_learning": +1, "convergence_step": -1, "final_cumulative_reward": +1}
+METRIC_TEXT = {"cost_of_learning": "cost of learning", "convergence_step": "convergence (steps sooner)",
+               "final_cumulative_reward": "final cumulative reward"}
+TARGET_KINDS = ("not_worse", "keeps", "at_least", "pairs_share")
+BASELINE = "no_transfer"
+
+
+# ---------------------------------------------------------------------------- the spec
+def check_spec(name, spec) -> None:
+    path = f"experiments/{name}.yaml"
+    for key in ("question", "overrides", "predicates", "parts", "targets"):
+        if key not in spec:
+            raise InputError(path, f"missing key {key!r}")
+    for p in spec.predicates:
+        if p not in PREDICATES:
+            raise InputError(path, f"predicates: unknown predicate {p!r} "
+                             f"(known: {', '.join(PREDICATES)})")
+    for part, p in spec.parts.items():
+        if "figure" not in p:
+            raise InputError(path, f"part {part} lacks 'figure'")
+    for t, c in spec.targets.items():
+        if c.get("kind") not in TARGET_KINDS:
+            raise InputError(path, f"target {t}: kind must be one of {', '.join(TARGET_KINDS)}")
+        for key in ("text",) + (("study", "claim", "reading", "share") if c.kind == "pairs_share"
+                                else ("predicate", "metric", "parts")):
+            if key not in c:
+                raise InputError(path, f"target {t} lacks {key!r}")
+        if c.kind == "pairs_share" and c.study not in spec.get("pairs", {}):
+            raise InputError(path, f"target {t}: study {c.study!r} is not among 'pairs'")
+        for part in c.get("parts", []):
+            if part not in spec.parts:
+                raise InputError(path, f"target {t}: unknown part {part!r}")
+
+
+# ------------------------------------------------------------------------------- running
+def run(name, spec, root, extra) -> dict:
+    check_spec(name, spec)
+    out_dir = Path(root) / name
+    cfgs = {}
+    with composer() as compose:
+        for part, p in spec.parts.items():
+            for predicate in spec.predicates:
+                overrides = [f"figure={p.figure}", *spec.overrides, *p.get("overrides", []),
+                             f"method.prediction.predicate={predicate}", *extra,
+                             f"run.results_dir={out_dir}"]
+                cfgs[part, predicate] = compose_checked(
+                    compose, overrides, f"study {name}, part {part}, predicate {predicate}")
+    pairs_records = {}
+    for study in spec.get("pairs", {}):  # each a study of its own, with its own report
+        pairs_records[study] = pairs.run(study, load(study), root, extra)
+    rows = []
+    with store.locked(out_dir, f"experiment={name}"):
+        for k, ((part, predicate), cfg) in enumerate(cfgs.items(), start=1):
+            print(f"[{name} {k}/{len(cfgs)}] part {part}, predicate {predicate}", flush=True)
+            ids = runner.run_figure(cfg)
+            directory = store.runs_dir(out_dir, cfg.figure.name)
+            rows += [{**row, "part": part, "predicate": predicate}
+                     for row in store.summary_records(directory, ids)]
+        summary = pd.DataFrame(rows)
+        store.atomic_write(out_dir / "summary.parquet",
+                           lambda tmp: summary.to_parquet(tmp, index=False))
+        comparisons = compare(summary)
+        targets = [check_target(t, c, comparisons, summary, pairs_records)
+                   for t, c in spec.targets.items()]
+        record = {"comparisons": comparisons, "targets": targets}
+        (out_dir / "comparisons.json").write_text(json.dumps(record, indent=1))
+        for part in spec.parts:
+            draw_part(comparisons, part, spec.parts[part], spec.predicates, out_dir / part)
+        report = report_path(root, name)
+        report.write_text(markdown(name, spec, summary, record, out_dir, report.parent))
+        met = sum(t["met"] for t in targets)
+        index = {"question": spec.question,
+                 "setup": f"parts {', '.join(spec.parts)}; predicates "
+                          f"{', '.join(spec.predicates)}; overrides {' '.join(spec.overrides)}",
+                 "figure": f"{next(iter(spec.parts))}.png",
+                 "verdict": f"{met} of {len(targets)} targets met: " + "; ".join(
+                     f"{t['target']} {'met' if t['met'] else 'NOT met'}" for t in targets)
+                     + f" (the numbers in {name.upper()}.md)."}
+        (out_dir / "index.json").write_text(json.dumps(index, indent=1))
+        write_index(root)
+    print(f"[{name}] -> {report}")
+    return record
+
+
+# ------------------------------------------------------------------------- comparisons
+def _x(variant: str) -> float:
+    """A variant's place on the part's axis: its rate in percent, or 0 for a single one."""
+    return error_rate_of(variant) if str(variant).startswith("p=") else 0.0
+
+
+def compare(summary: pd.DataFrame) -> list:
+    """For each part, predicate, learner and transfer variant: each metric's paired
+    difference with no transfer (positive: better), and the used predictions' accuracy."""
+    out = []
+    for (part, predicate, learner), s in summary.groupby(["part", "predicate", "learner"],
+                                                          sort=False):
+        none = {"method": BASELINE}
+        for (method, variant), t in s[s.method != BASELINE].groupby(["method", "variant"],
+                                                                     sort=False):
+            cond = {"method": method, "variant": variant}
+            row = {"part": part, "predicate": predicate, "learner": learner, "method": method,
+                   "variant": variant, "x": _x(variant), "env": s.env.iloc[0]}
+            for metric, sign in METRICS.items():
+                a, b = (cond, none) if sign > 0 else (none, cond)
+                row[metric] = statistics.paired(s, a, b, metric)
+            acc = t.prediction_accuracy.dropna().to_numpy(float)
+            if len(acc):
+                mean, lo, hi = bootstrap_mean_ci(acc, statistics.N_BOOT, statistics.SEED)
+                row["accuracy"] = {"mean": float(mean), "ci_low": float(lo), "ci_high": float(hi),
+                                   "n_seeds": int(len(acc))}
+            row["predictions_per_step"] = float(t.predictions_per_step.mean())
+            out.append(row)
+    return out
+
+
+def _rows(comparisons, target):
+    return [c for c in comparisons if c["predicate"] == target.predicate
+            and c["part"] in target.parts]
+
+
+def _against(summary, c, other, metric) -> dict:
+    """statistics.paired of comparison c's transfer runs against the same runs under predicate
+    ``other`` (a prediction run's variant is its predicate's name), positive: better."""
+    s = summary[(summary.part == c["part"]) & (summary.learner == c["learner"])
+                & (summary.method == c["method"])]
+    other_variant = other if c["variant"] == c["predicate"] else c["variant"]
+    mine = s[(s.predicate == c["predicate"]) & (s.variant == c["variant"])].assign(side="a")
+    theirs = s[(s.predicate == other) & (s.variant == other_variant)].assign(side="b")
+    a, b = ({"side": "a"}, {"side": "b"}) if METRICS[metric] > 0 else ({"side": "b"}, {"side": "a"})
+    return statistics.paired(pd.concat([mine, theirs]), a, b, metric)
+
+
+def check_target(name, t, comparisons, summary, pairs_records) -> dict:
+    """A target's verdict (met or not) and the numbers it rests on."""
+    out = {"target": name, "text": t.text, "kind": t.kind}
+    if t.kind == "pairs_share":
+        cs = [c for c in pairs_records[t.study]["comparisons"]
+              if (c["claim"], c["reading"]) == (t.claim, t.reading)]
+        out["per_learner"] = {}
+        for learner in dict.fromkeys(c["learner"] for c in cs):
+            mine = [c for c in cs if c["learner"] == learner]
+            n = sum(c["verdict"] == statistics.REPRODUCED for c in mine)
+            out["per_learner"][learner] = {"reproduced": n, "pairs": len(mine),
+                                           "share": n / len(mine)}
+        out["met"] = bool(out["per_learner"]) and all(
+            v["share"] >= t.share for v in out["per_learner"].values())
+        return out
+    rows = _rows(comparisons, t)
+    checks = []
+    for c in rows:
+        where = {k: c[k] for k in ("part", "learner", "variant")}
+        if t.kind == "not_worse":  # the interval of (predicate - other) does not lie below 0
+            than = t.get("than", BASELINE)
+            r = c[t.metric] if than == BASELINE else _against(summary, c, than, t.metric)
+            checks.append({**where, **r, "ok": r["ci_high"] >= 0})
+        elif t.kind == "keeps":  # share of another predicate's gain over the baseline kept
+            if c["variant"] != t.get("variant", c["variant"]):
+                continue
+            theirs = [o for o in comparisons if (o["part"], o["learner"], o["variant"],
+                      o["predicate"]) == (c["part"], c["learner"], c["variant"], t.of)]
+            gain, base = c[t.metric]["difference"], theirs[0][t.metric]["difference"]
+            kept = gain / base if base > 0 else float("nan")
+            checks.append({**where, "gain": gain, "gain_of": base, "kept": kept,
+                           "ok": bool(base > 0 and kept >= t.share)})
+        elif t.kind == "at_least":  # the mean over seeds of a per-run share
+            acc = c.get("accuracy")
+            checks.append({**where, **(acc or {}), "ok": bool(acc and acc["mean"] >= t.value)})
+    out["checks"] = checks
+    out["met"] = bool(checks) and all(x["ok"] for x in checks)
+    return out
+
+
+# -------------------------------------------------------------------------------- output
+def draw_part(comparisons, part, part_spec, predicates, path_stem) -> None:
+    """Rows: each metric's paired difference with no transfer (and the used predictions'
+    accuracy); columns: learners; x: the part's axis; a line and 95% band per predicate."""
+    colours = {"novel": METHOD_STYLE["prediction"][1], "confident": "tab:green",
+               **PREDICATE_COLOURS}
+    cs = [c for c in comparisons if c["part"] == part]
+    learners = list(dict.fromkeys(c["learner"] for c in cs))
+    rows = list(METRICS) + ["accuracy"]
+    fig, axes = plt.subplots(len(rows), len(learners), squeeze=False,
+                             figsize=(4.2 * len(learners), 2.3 * len(rows) + 0.6))
+    single = len({c["x"] for c in cs}) == 1
+    for j, learner in enumerate(learners):
+        for i, metric in enumerate(rows):
+            ax = axes[i, j]
+            for k, predicate in enumerate(predicates):
+                mine = sorted((c for c in cs if (c["learner"], c["predicate"]) ==
+                               (learner, predicate) and metric in c), key=lambda c: c["x"])
+                if not mine:
+                    continue
+                r = [c[metric] for c in mine]
+                y = np.array([v.get("difference", v.get("mean")) for v in r])
+                lo, hi = np.array([v["ci_low"] for v in r]), np.array([v["ci_high"] for v in r])
+                colour = colours.get(predicate, f"C{k}")
+                if single:
+                    ax.errorbar([k], y, yerr=[y - lo, hi - y], fmt="o", color=colour,
+                                label=predicate)
+                else:
+                    x = np.array([c["x"] for c in mine])
+                    ax.plot(x, y, "o-", ms=3, color=colour, label=predicate)
+                    ax.fill_between(x, lo, hi, color=colour, alpha=0.2, lw=0)
+            if metric != "accuracy":
+                ax.axhline(0, color="black", lw=0.7)
+                ax.set_yscale("symlog", linthresh=10)
+            ax.set_ylabel(METRIC_TEXT.get(metric, "used predictions right")
+                          + ("" if metric == "accuracy" else "\nvs no transfer"), fontsize=7)
+            if single:
+                ax.set_xticks([])
+            elif i == len(rows) - 1:
+                ax.set_xlabel(f"{part_spec.get('axis', 'variant')} (%)", fontsize=8)
+            if i == 0:
+                ax.set_title(f"{part}: {SHORT.get(learner, learner)}", fontsize=9)
+                ax.legend(fontsize=7)
+    fig.suptitle(f"{part}: mean paired difference with no transfer\nand its 95% interval "
+                 "(above 0: better than no transfer)", fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path_stem)
+
+
+def _ci(r, f=",.0f") -> str:
+    v = r.get("difference", r.get("mean"))
+    return f"{v:{f}} [{r['ci_low']:{f}}, {r['ci_high']:{f}}]"
+
+
+def _check_line(x) -> str:
+    where = f"{x['part']} {SHORT.get(x['learner'], x['learner'])} {x['variant']}"
+    if "kept" in x:
+        return f"{where}: kept {x['kept']:.0%} ({x['gain']:,.0f} of {x['gain_of']:,.0f})"
+    if "difference" in x:
+        return f"{where}: {_ci(x)}"
+    return f"{where}: {_ci(x, '.3f')}" if "mean" in x else f"{where}: no used predictions"
+
+
+def markdown(name, spec, summary, record, out_dir, base) -> str:
+    n_seeds = int(summary.seed.nunique())
+    lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
+             f"Written by `python -m predtransfer experiment={name}` (`make experiments`), from "
+             f"experiments/{name}.yaml; {n_seeds} seeds per condition. Each difference is the "
+             "mean paired difference with no transfer (or the named predicate) over seeds, with "
+             "its 95% bootstrap interval (CLAIMS.md's rule), signed so that above 0 is better "
+             "for the predicate's transfer. Targets were set in the issue before any run.", "",
+             "## Targets", "", "| target | what | met | the deciding numbers |", "|---|---|---|---|"]
+    for t in record["targets"]:
+        if t["kind"] == "pairs_share":
+            numbers = "; ".join(f"{SHORT[k]} {v['reproduced']} of {v['pairs']}"
+                                for k, v in t["per_learner"].items())
+        else:
+            bad = [x for x in t["checks"] if not x["ok"]]
+            shown = bad or t["checks"][:1]
+            numbers = (f"{len(bad)} of {len(t['checks'])} checks fail: " if bad else
+                       f"all {len(t['checks'])} checks pass, e.g. ") + "; ".join(
+                _check_line(x) for x in shown[:6]) + (" ..." if len(shown) > 6 else "")
+        lines.append(f"| {t['target']} | {t['text']} | {'yes' if t['met'] else '**no**'} | "
+                     f"{numbers} |")
+    for part, p in spec.parts.items():
+        cs = [c for c in record["comparisons"] if c["part"] == part]
+        lines += ["", f"## {part}", "", f"Figure {p.figure}, {p.get('axis', '')}; overrides "
+                  f"{' '.join(p.get('overrides', [])) or '(none)'}.", "",
+                  f"![{part}]({(Path(out_dir) / f'{part}.png').relative_to(base)})", "",
+                  "| learner | variant | predicate | " + " | ".join(
+                      METRIC_TEXT[m] for m in METRICS) + " | used predictions right | "
+                  "predictions per step |", "|---" * (5 + len(METRICS)) + "|"]
+        for c in sorted(cs, key=lambda c: (c["learner"], c["x"], c["predicate"])):
+            acc = _ci(c["accuracy"], ".3f") if "accuracy" in c else "–"
+            lines.append(f"| {SHORT[c['learner']]} | {c['variant']} | {c['predicate']} | " +
+                         " | ".join(_ci(c[m]) for m in METRICS) +
+                         f" | {acc} | {c['predictions_per_step']:.2f} |")
+    for study in spec.get("pairs", {}):
+        lines += ["", f"## {study}", "", f"The pairs study `{study}` "
+                  f"([{study.upper()}.md]({study.upper()}.md)), run first; its "
+                  "per-pair verdicts under each reading are there."]
+    lines.append("")
+    return "\n".join(lines)

@@ -1,0 +1,44 @@
+"""A small multirun through Hydra's submitit_local launcher (and, where `make ray` installed
+it, the Ray launcher), for real, gives the local runner's results bit for bit."""
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+
+from tests.helpers import stored_results
+
+SWEEP = ["figure=fig3", "learner.alpha=0.1,0.2", "run.seeds=2", "run.steps=3000",
+         "run.train_steps=3000", "run.jobs=1", "run.curve_points=20", "run.bootstrap=50"]
+
+
+def _multirun(tmp_path, name, *launcher):
+    subprocess.run([sys.executable, "-m", "predtransfer", "-m", *launcher, *SWEEP,
+                    f"run.results_dir={tmp_path / name}/alpha_${{learner.alpha}}",
+                    f"hydra.sweep.dir={tmp_path / name}/hydra"],
+                   check=True, capture_output=True, text=True)
+
+
+def _matches_local(tmp_path, name, launcher):
+    """The sweep through ``launcher`` stores the very results of the local runner's."""
+    _multirun(tmp_path, "local")
+    _multirun(tmp_path, name, launcher)
+    for alpha in ("0.1", "0.2"):
+        local = stored_results(tmp_path / "local" / f"alpha_{alpha}")
+        other = stored_results(tmp_path / name / f"alpha_{alpha}")
+        assert len(local[0]) == 28
+        pd.testing.assert_frame_equal(local[0], other[0])
+        pd.testing.assert_frame_equal(local[1], other[1])
+    assert not stored_results(tmp_path / "local" / "alpha_0.1")[0].cost_of_learning.equals(
+        stored_results(tmp_path / "local" / "alpha_0.2")[0].cost_of_learning)  # the sweep did sweep
+
+
+def test_submitit_local_multirun_matches_the_local_runner(tmp_path):
+    _matches_local(tmp_path, "submitit", "hydra/launcher=submitit_local")
+
+
+def test_ray_multirun_matches_the_local_runner(tmp_path):
+    """Runs only where `make ray` installed the Ray launcher (`make ray` runs it); the default
+    install leaves Ray out (240 MB)."""
+    pytest.importorskip("hydra_plugins.hydra_ray_launcher")
+    _matches_local(tmp_path, "ray", "hydra/launcher=ray")

@@ -1,0 +1,80 @@
+"""What the tests share: configs composed from the checkout's conf/, tiny runs, results read
+back in a fixed order, and the command line run as a user runs it."""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from predtransfer.core import algorithm as alg
+from predtransfer.run import store
+from predtransfer.run.conditions import conditions
+from predtransfer.run.config import compose
+
+ROOT = Path(__file__).resolve().parent.parent
+CONF = str(ROOT / "conf")
+REWARDS = {"open": -0.01, "wall": -0.1, "lava": -1.0, "goal": 10.0}
+
+
+def make_cfg(overrides=()):
+    return compose(overrides, config_dir=CONF)
+
+
+def tiny(results_dir, *extra):
+    """Overrides that shrink any figure to seconds."""
+    return ["run.seeds=2", "run.steps=400", "run.train_steps=400", "run.curve_points=20",
+            "run.bootstrap=50", "run.jobs=1", f"run.results_dir={results_dir}", *extra]
+
+
+def study_folder(tmp_path, monkeypatch, studies: dict):
+    """An experiments/ folder of the given study files ({name: YAML text}) in tmp_path, in
+    place of the checkout's; returns tmp_path."""
+    from predtransfer.studies import common
+    folder = tmp_path / "experiments"
+    folder.mkdir()
+    for name, text in studies.items():
+        (folder / f"{name}.yaml").write_text(text)
+    monkeypatch.setattr(common, "EXPERIMENTS_DIR", folder)
+    return tmp_path
+
+
+def params(learner="q_learning", method="no_transfer", **kw):
+    """Params of one condition, taken from the default config (so tests use real values)."""
+    cfg = make_cfg([f"figure.methods=[{method}]", f"figure.learners=[{learner}]"])
+    p = dict(conditions(cfg)[0]["params"])
+    p.update(kw)
+    return alg.Params(**p)
+
+
+def stored_results(results_dir, figure="fig3"):
+    """A figure's stored summary rows (less wall time) and curves, in a fixed order, so two
+    result folders can be compared bit for bit."""
+    d = store.runs_dir(results_dir, figure)
+    s = store.load_summary(d).drop(columns=["wall_seconds"]).sort_values("run_id")
+    c = store.load_curves(d).sort_values(["method", "learner", "variant", "seed", "step"])
+    return s.reset_index(drop=True), c.reset_index(drop=True)
+
+
+def cli(*args, cwd=None):
+    """``python ARGS`` as a user runs it (not allowed to write the showcase)."""
+    env = {k: v for k, v in os.environ.items() if k != store.SHOWCASE_ENV}
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=cwd,
+                          env=env)
+
+
+def one_line_error(proc, *expected):
+    """The process stopped with exit code 2 and one line on stderr holding ``expected``."""
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    for text in expected:
+        assert text in lines[0], lines[0]
+
+
+def snapshot(folder):
+    return {p: p.read_bytes() for p in Path(folder).rglob("*") if p.is_file()}
+
+
+def truncate(path, keep=0.5):
+    """Cut a file short, as a killed writer or a full disk would."""
+    data = path.read_bytes()
+    path.write_bytes(data[:int(len(data) * keep)])

@@ -1,0 +1,152 @@
+"""Every figure config composes and runs in a tiny size; determinism; the trained-agent
+cache; the authors' code variant; a domain of the user's."""
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from predtransfer import envs
+from predtransfer.cli import main
+from predtransfer.errors import InputError
+from predtransfer.run import runner, store
+from predtransfer.run.conditions import conditions, validate
+from predtransfer.run.config import compose
+from tests.helpers import CONF, make_cfg, stored_results, tiny
+
+FIGURES = sorted(p.stem for p in Path(CONF, "figure").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("figure", FIGURES)
+def test_every_figure_config_runs_tiny(tmp_path, figure):
+    cfg = make_cfg([f"figure={figure}", *tiny(tmp_path)])
+    main(cfg)
+    assert (tmp_path / "figures" / f"{figure}.png").exists()
+    assert (tmp_path / "figures" / f"{figure}.pdf").exists()
+    if cfg.figure.kind == "curves":
+        summary = pd.read_parquet(tmp_path / "summary.parquet")
+        assert len(summary) == len(conditions(cfg)) * cfg.run.seeds
+        assert set(store.summary_columns(envs.load(cfg.env).METRICS)) <= set(summary.columns)
+        curve = store.load_curves(store.runs_dir(tmp_path, figure))
+        runs = curve.groupby(["method", "learner", "variant", "seed"])
+        assert len(runs) == len(summary) and runs.step.max().eq(cfg.run.steps).all()
+
+
+def test_results_are_identical_with_one_or_two_jobs(tmp_path):
+    out = []
+    for jobs in (1, 2):
+        cfg = make_cfg(["figure=fig3", *tiny(tmp_path / f"j{jobs}"), f"run.jobs={jobs}",
+                        "run.steps=3000"])
+        main(cfg)
+        out.append(stored_results(tmp_path / f"j{jobs}", "fig3"))
+    pd.testing.assert_frame_equal(out[0][0], out[1][0])
+    pd.testing.assert_frame_equal(out[0][1], out[1][1])
+
+
+def test_rerun_skips_stored_runs_and_a_changed_value_reruns(tmp_path, capsys):
+    cfg = make_cfg(["figure=fig3", *tiny(tmp_path)])
+    main(cfg)
+    main(cfg)
+    assert "already stored, 0 run" in capsys.readouterr().out
+    main(make_cfg(["figure=fig3", *tiny(tmp_path), "learner.alpha=0.1"]))
+    assert "(0 already stored" in capsys.readouterr().out
+
+
+def test_a_cached_trained_agent_gives_the_same_run(tmp_path):
+    cfg = make_cfg(["figure=fig3", "figure.learners=[model_based]", "figure.methods=[prediction]",
+                    "run.train_steps=5000", "run.steps=3000"])
+    cond = conditions(cfg)[0]
+    fresh, _ = runner.run_one(cond, 1)
+    stored, _ = runner.run_one(cond, 1, cache_dir=tmp_path)   # trains and stores
+    loaded, _ = runner.run_one(cond, 1, cache_dir=tmp_path)   # loads
+    assert len(list(tmp_path.glob("*.npz"))) == 1
+    assert np.array_equal(fresh, stored) and np.array_equal(fresh, loaded)
+    other_map, _ = runner.run_one({**cond, "test_map": "test2"}, 1, cache_dir=tmp_path)
+    assert len(list(tmp_path.glob("*.npz"))) == 1  # the test map is no part of training
+
+
+def test_fig6_agents_are_trained_as_the_prediction_method_is(tmp_path):
+    """Fig. 6 replaces the agent-centric system by a noisy oracle in the test only: its agent
+    is the very one Figs. 3-5's prediction method trains (one training, cached once)."""
+    cfg = make_cfg(["figure=fig6", "figure.learners=[model_based]", "run.train_steps=3000",
+                    "run.steps=500"])
+    noisy = next(c for c in conditions(cfg) if c["variant"] == "p=30%")
+    cfg3 = make_cfg(["figure=fig3", "figure.learners=[model_based]",
+                     "figure.methods=[prediction]", "run.train_steps=3000", "run.steps=500"])
+    (prediction,) = conditions(cfg3)
+    runner.run_one(prediction, 2, cache_dir=tmp_path)
+    runner.run_one(noisy, 2, cache_dir=tmp_path)
+    assert len(list(tmp_path.glob("*.npz"))) == 1
+
+
+def test_authors_code_variant_runs_and_differs(tmp_path):
+    for variant in ("paper", "authors_code"):
+        main(make_cfg(["figure=fig3", *tiny(tmp_path / variant), f"variant={variant}",
+                       "run.steps=3000", "run.train_steps=3000"]))
+    paper, authors = (stored_results(tmp_path / v)[0].sort_values(
+        ["method", "learner", "seed", "variant"]).reset_index(drop=True)
+        for v in ("paper", "authors_code"))
+    assert set(authors.config_variant) == {"authors_code"}
+    assert set(authors[authors.method == "prediction"].variant) == {"authors_code"}
+    assert not np.allclose(paper.final_cumulative_reward, authors.final_cumulative_reward)
+
+
+TINY = ["run.seeds=2", "run.steps=3000", "run.train_steps=3000", "run.curve_points=20",
+        "run.bootstrap=50", "run.jobs=1"]
+
+
+TOY_DOMAIN = '''
+"""A domain of a user's: the grid world's, counting its tasks (no edit to predtransfer)."""
+from predtransfer.envs.grid import domain as grid
+from predtransfer.envs.grid.domain import METRICS, validate, task_names, env_texts  # noqa: F401
+CALLS = []
+
+
+def train(cond, p, seed):
+    CALLS.append("train")
+    return grid.train(cond, p, seed)
+
+
+def test(cond, ak, p, seed):
+    CALLS.append("test")
+    return grid.test(cond, ak, p, seed)
+'''
+
+
+def test_a_new_domain_is_one_module_and_one_config(tmp_path, monkeypatch):
+    """A module of the user's, named by env.domain, runs a figure; one lacking part of the
+    face is refused in one line before any run."""
+    (tmp_path / "toy_domain.py").write_text(TOY_DOMAIN)
+    (tmp_path / "half_domain.py").write_text("def validate(cfg):\n    pass\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    cfg = compose(["env.domain=toy_domain", *TINY, "figure.methods=[no_transfer]",
+                   "figure.learners=[q_learning]", f"run.results_dir={tmp_path / 'r'}"])
+    validate(cfg)
+    import toy_domain
+    cond = conditions(cfg)[0]
+    runner.run_one(cond, 0)
+    assert toy_domain.CALLS == ["train", "test"]
+    bad = compose(["env.domain=half_domain", f"run.results_dir={tmp_path / 'r'}"])
+    with pytest.raises(InputError, match="lacks task_names, env_texts, train, test"):
+        validate(bad)
+
+
+def test_a_small_figure_says_so_and_names_coinciding_curves(tmp_path, monkeypatch):
+    """Drawn from a tiny run: the legend says that Q-learning's prediction with the literal
+    predicate (which needs T_e > 1000: it cannot fire in 400 steps, so its curve is no
+    transfer's) coincides with no transfer, and a note says that 2 seeds are few."""
+    import matplotlib.figure
+    texts = []
+    real_text = matplotlib.figure.Figure.text
+    monkeypatch.setattr(matplotlib.figure.Figure, "text",
+                        lambda self, x, y, s, **kw: texts.append(s) or real_text(self, x, y, s,
+                                                                                  **kw))
+    labels = []
+    real_legend = matplotlib.axes.Axes.legend
+    monkeypatch.setattr(matplotlib.axes.Axes, "legend", lambda self, *a, **kw: labels.extend(
+        self.get_legend_handles_labels()[1]) or real_legend(self, *a, **kw))
+    main(make_cfg(["figure=fig3", "figure.learners=[q_learning]",
+                   "figure.methods=[no_transfer,prediction]", "figure.predicates=[literal]",
+                   *tiny(tmp_path)]))
+    assert any("Only 2 seeds" in t for t in texts)
+    assert any("(≈ no transfer, drawn under it)" in lb for lb in labels), labels

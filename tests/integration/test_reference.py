@@ -1,0 +1,140 @@
+"""The kernels against the plain-Python reference agent (predtransfer/reference.py), bit for bit.
+
+Every learner, method, predicate reading and predictor: a training task, then a test task on
+another map with agent-centric knowledge kept, both long enough that Q-learning's T_e crosses
+its threshold of 1000 (so the novel predicate stops firing and the literal one starts). Rewards,
+Q, the agent-centric knowledge and the work counters must all be equal.
+"""
+import numpy as np
+import pytest
+
+from predtransfer.core import algorithm as alg
+from predtransfer.core.predicates import AUTHORS_CODE, CONFIDENT, LITERAL, NOVEL
+from predtransfer.envs.grid import env as grid
+from tests.helpers import REWARDS, params
+from tests.reference_agent import ReferenceAgent
+
+TRAIN = """\
+########
+#S..~..#
+#.##~#.#
+#....~G#
+########
+"""
+TEST = """\
+#######
+#S.~..#
+#.#~#.#
+#.....#
+#.~#.G#
+#######
+"""
+TRAIN_STEPS, TEST_STEPS = 6000, 20000
+
+# Fig. 6's random predictions as conf/method/default.yaml sets them (a prediction condition's
+# Params hold neutral values there: it never reads them)
+NOISE = {"oracle": True, "error_low": -1, "error_high": 1, "error_r_low": -1.0,
+         "error_r_high": 0.0}
+CASES = {
+    "no_transfer": ("no_transfer", {}),
+    "no_transfer_first_ties": ("no_transfer", {"random_ties": False}),
+    "shared_features": ("shared_features", {}),
+    "shared_features_visits_3": ("shared_features", {"sf_visits": 3}),
+    "abstract_policy": ("abstract_policy", {"tau": 3000.0}),
+    "prediction_novel": ("prediction", {"predicate": NOVEL}),
+    "prediction_literal": ("prediction", {"predicate": LITERAL}),
+    "prediction_authors_code": ("prediction", {"predicate": AUTHORS_CODE}),
+    "prediction_confident": ("prediction", {"predicate": CONFIDENT, "conf_delta": 0.05,
+                                            "val_epsilon": 0.05}),
+    "noisy_prediction_confident": ("prediction", {**NOISE, "error_rate": 0.1,
+                                                  "predicate": CONFIDENT, "conf_delta": 0.05,
+                                                  "val_epsilon": 0.05}),
+    # the confident predicate study's second noise model: 20% of recorded consequences random
+    "sensing_errors_confident": ("prediction", {**NOISE, "oracle": False, "sensing_error": 0.2,
+                                                "predicate": CONFIDENT, "conf_delta": 0.05,
+                                                "val_epsilon": 0.05}),
+    "prediction_sample_mean": ("prediction", {"sample_mean": True}),
+    "prediction_t_a_50": ("prediction", {"t_a": 50}),
+    "noisy_prediction": ("prediction", {**NOISE, "error_rate": 0.1}),
+    "noisy_prediction_authors_box": ("prediction", {**NOISE, "error_rate": 0.1,
+                                                    "error_high": 0, "error_r_low": -0.1}),
+    # the model-based options (Q-learning ignores them: its cases are the plain ones again)
+    "prediction_latest_model": ("prediction", {"model_latest": True}),
+    "prediction_backup_only": ("prediction", {"predicted_sweep": False}),
+    "noisy_prediction_latest_backup": ("prediction", {**NOISE, "error_rate": 0.1,
+                                                      "model_latest": True,
+                                                      "predicted_sweep": False}),
+    "prediction_probability_weight": ("prediction", {"ps_weight": 0}),
+    # the goal as an absorbing cell rather than a jump back to the start
+    "no_transfer_absorbing_goal": ("no_transfer", {"goal": "absorbing"}),
+    "prediction_absorbing_goal": ("prediction", {"goal": "absorbing"}),
+    "shared_features_absorbing_goal": ("shared_features", {"goal": "absorbing"}),
+}
+AGENT_FIELDS = ("T_a", "delta", "r_hat", "Q_agent", "abstract_greedy")
+
+
+def _outcome_table(ak, i):
+    """The kernel's outcome slots of pair i as the reference agent keeps them."""
+    return {tuple(ak.out_change[i, k]): [int(ak.out_count[i, k]), float(ak.out_rsum[i, k])]
+            for k in range(ak.out_n[i])}
+
+
+@pytest.fixture(scope="module")
+def maps():
+    return {goal: tuple(grid.compile_grid(grid.parse_map(text, name), REWARDS, goal)
+                        for text, name in ((TRAIN, "train"), (TEST, "test")))
+            for goal in grid.GOAL_TRANSITIONS}
+
+
+def _both(maps, learner, case, **extra):
+    method, kw = CASES[case]
+    kw = dict(kw)
+    goal = kw.pop("goal", "restart")
+    p = params(learner, method, **{**kw, **extra})
+    p_train = p._replace(oracle=False, error_rate=0.0)   # Fig. 6 trains as prediction does
+    train_env, test_env = maps[goal]
+    n_pairs = train_env.pair.size
+    ak = alg.new_agent_knowledge(n_pairs, 2, 10.0)
+    ref = ReferenceAgent(p_train, n_pairs, 2)
+    out = {}
+    for name, env, q, steps, seed in (("train", train_env, p_train, TRAIN_STEPS, 11),
+                                      ("test", test_env, p, TEST_STEPS, 12)):
+        ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, q.learner)
+        rewards, counters = alg.run_task(env, ek, ak, q, steps, seed)
+        ref.p = q
+        ref_rewards = ref.run_task(env, steps, seed)
+        out[name] = (rewards, ek, counters, np.array(ref_rewards), ref)
+    return p, ak, ref, out
+
+
+@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
+@pytest.mark.parametrize("case", CASES)
+def test_kernel_equals_the_reference_agent(maps, learner, case):
+    p, ak, ref, out = _both(maps, learner, case)
+    for name, (rewards, ek, counters, ref_rewards, _) in out.items():
+        assert np.array_equal(rewards, ref_rewards), f"{name}: trajectories differ"
+    rewards, ek, counters, _, _ = out["test"]
+    assert np.array_equal(ek.Q, np.array(ref.Q))
+    assert counters.tolist() == ref.counters
+    for field in AGENT_FIELDS:
+        assert np.array_equal(getattr(ak, field), np.array(getattr(ref, field))), field
+    if p.method == alg.PREDICTION:
+        for i in range(len(ref.outcomes)):
+            assert _outcome_table(ak, i) == ref.outcomes[i], i
+        assert ak.val_n.tolist() == ref.val_n and ak.val_err.tolist() == ref.val_err
+    if learner == "q_learning":
+        assert ek.T_e.max() > 1000  # the threshold t_e = 1000 was crossed
+    if p.method == alg.PREDICTION or case.startswith("shared"):
+        assert counters[alg.AGENT_TRAINING] == TEST_STEPS
+    if case.startswith(("prediction", "sensing")) or case == "noisy_prediction":
+        assert counters[alg.PREDICTIONS] > 0  # the predicate fired: not vacuous
+
+
+def test_the_cases_exercise_what_they_name(maps):
+    """The readings differ where they should: literal predictions only once T_e > t_e,
+    abstract policy and shared features leave agent-centric traces."""
+    _, _, ref, out = _both(maps, "q_learning", "prediction_literal")
+    _, _, ref_novel, out_novel = _both(maps, "q_learning", "prediction_novel")
+    assert out["test"][2][alg.PREDICTIONS] != out_novel["test"][2][alg.PREDICTIONS]
+    _, ak, _, _ = _both(maps, "q_learning", "abstract_policy")
+    assert ak.abstract_greedy.sum() > 0

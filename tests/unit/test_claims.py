@@ -1,0 +1,204 @@
+"""Every claim's verdict rule on synthetic results whose verdicts are known in advance.
+
+Each synthetic value is  mean(condition, metric) + shared(seed, metric) + own(condition, seed,
+metric):  the shared part (large) is common to every condition of a seed, as common random
+numbers make it; the own part is drawn per condition as symmetric pairs (v, -v), |v| < 1. So the
+paired difference of two conditions over seeds is their difference of means plus a sample that
+is symmetric about 0 and smaller than 2 in size: means 3 or more apart give a difference of
+that sign at every seed (every bootstrap resample agrees: the verdict is certain), equal means
+give a symmetric sample of mean exactly 0 (the interval contains 0: inconclusive).
+"""
+import numpy as np
+import pandas as pd
+import pytest
+
+from predtransfer.analysis import claims
+
+N_SEEDS = 12
+METRICS = ("cost_of_learning", "convergence_step", "final_cumulative_reward",
+           "asymptotic_slope", "prediction_accuracy", "accuracy_trusted",
+           "accuracy_trusted_pose", "accuracy_trusted_near")
+R, NR, INC = claims.REPRODUCED, claims.NOT_REPRODUCED, claims.INCONCLUSIVE
+
+
+def synthetic(figure, env, learner, means, seed=0):
+    """Rows for ``means``: {(method, variant): {metric: mean}} (missing metrics: 0)."""
+    rng = np.random.default_rng(seed)
+    shared = rng.normal(0, 100, (N_SEEDS, len(METRICS)))
+    rows = []
+    for (method, variant), m in means.items():
+        v = rng.uniform(-1, 1, (N_SEEDS // 2, len(METRICS)))
+        own = np.concatenate([v, -v])
+        for seed_index in range(N_SEEDS):
+            row = dict(figure=figure, env=env, learner=learner, method=method, variant=variant,
+                       seed=seed_index)
+            for j, metric in enumerate(METRICS):
+                row[metric] = m.get(metric, 0.0) + shared[seed_index, j] + own[seed_index, j]
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def grid(cost=None, conv=None, final=None, learner="q_learning"):
+    """Figs. 3-5 methods; each argument maps a method to its mean (default 0)."""
+    names = {"no_transfer": "", "shared_features": "", "abstract_policy": "tau=100",
+             "prediction": "novel"}
+    means = {(m, v): {"cost_of_learning": (cost or {}).get(m, 0.0),
+                      "convergence_step": (conv or {}).get(m, 0.0),
+                      "final_cumulative_reward": (final or {}).get(m, 0.0)}
+             for m, v in names.items()}
+    return synthetic("fig3", "test1", learner, means)
+
+
+def verdicts(found):
+    return {c["claim"]: c["verdict"] for c in found}
+
+
+@pytest.mark.parametrize("cost, conv, final, expected", [
+    # prediction costs less, converges sooner than all three; shared features equal to none
+    ({"prediction": 10}, {"prediction": -10}, {}, {"G1": R, "G2": R, "G3": R}),
+    # prediction costs more; converges later than none only; shared features lowers the cost
+    ({"prediction": -10, "shared_features": 10}, {"prediction": 0, "shared_features": 5,
+                                                   "abstract_policy": 5}, {},
+     {"G1": NR, "G2": INC, "G3": NR}),
+    # equal costs; prediction converges later than abstract policy; shared features' final
+    # reward higher (a benefit: G3 not reproduced)
+    ({}, {"prediction": -10, "abstract_policy": -20}, {"shared_features": 10},
+     {"G1": INC, "G2": NR, "G3": NR}),
+])
+def test_grid_claims(cost, conv, final, expected):
+    assert verdicts(claims.grid_claims(grid(cost, conv, final))) == expected
+
+
+def test_g3_is_reproduced_when_shared_features_is_worse():
+    """A no-benefit claim has two outcomes: a worse method shows no benefit."""
+    found = verdicts(claims.grid_claims(grid({"shared_features": -10}, {}, {"shared_features": -10})))
+    assert found["G3"] == R
+
+
+def test_paired_intervals_are_narrower_than_unpaired_when_noise_is_shared():
+    """The comparison pairs by seed: the shared part cancels. An unpaired percentile bootstrap of
+    the same two samples (resampled independently) is far wider."""
+    s = grid({"prediction": 10})
+    c = claims.paired(s, {"method": "prediction"}, {"method": "no_transfer"},
+                      "cost_of_learning")
+    x = s[s.method == "prediction"].cost_of_learning.to_numpy()
+    y = s[s.method == "no_transfer"].cost_of_learning.to_numpy()
+    rng = np.random.default_rng(1)
+    diffs = [rng.choice(x, len(x)).mean() - rng.choice(y, len(y)).mean() for _ in range(4000)]
+    lo, hi = np.percentile(diffs, [2.5, 97.5])
+    assert 0 < c["ci_high"] - c["ci_low"] < (hi - lo) / 10
+    assert c["ci_low"] > 0 and lo < 0   # paired: reproduced; unpaired would not see it
+    assert c["difference"] == pytest.approx(10, abs=1)
+    assert c["n_seeds"] == N_SEEDS
+
+
+def fig6(final, conv, cost, learner="q_learning"):
+    """Fig. 6 conditions: no transfer and the error rates; each argument maps a label
+    ('none', 0, 1, 5, 10, 20, 30 in %) to its mean."""
+    means = {("no_transfer", ""): {"final_cumulative_reward": final.get("none", 0.0),
+                                   "convergence_step": conv.get("none", 0.0),
+                                   "cost_of_learning": cost.get("none", 0.0)}}
+    for rate in (0, 1, 5, 10, 20, 30):
+        means[("noisy_prediction", f"p={rate}%")] = {
+            "final_cumulative_reward": final.get(rate, 0.0),
+            "convergence_step": conv.get(rate, 0.0), "cost_of_learning": cost.get(rate, 0.0)}
+    return synthetic("fig6", "test1", learner, means)
+
+
+FALLING = {0: 100, 1: 50, 5: 40, 10: 30, 20: 20, 30: 10}   # the 0 -> 1% drop (50) largest
+
+
+@pytest.mark.parametrize("final, conv, cost, expected, first_largest", [
+    # falls at every step, first drop largest; above 10% slower than none; every rate cheaper
+    (FALLING, {"none": 0, 20: 10, 30: 10}, {"none": -10},
+     {"E1": R, "E2": R, "E3": R}, True),
+    # falls at every step but the 5 -> 10% drop (60) is the largest; 20% converges sooner than
+    # none; the 30% rate costs more than none
+    ({**FALLING, 10: -20, 20: -30, 30: -40}, {"none": 0, 20: -10, 30: 10},
+     {"none": -10, 30: -20}, {"E1": NR, "E2": NR, "E3": NR}, False),
+    # the 20 -> 30% step does not fall (equal): inconclusive; above 10% equal convergence;
+    # 1% costs the same as none, the rest less
+    ({**FALLING, 30: 20}, {}, {"none": -10, 1: -10}, {"E1": INC, "E2": INC, "E3": INC}, True),
+])
+def test_error_claims(final, conv, cost, expected, first_largest):
+    found = claims.error_claims(fig6(final, conv, cost))
+    assert verdicts(found) == expected
+    assert found[0]["first_drop_is_largest"] is first_largest
+    # E2 looks only above 10% errors, E3 at every rate
+    assert [c["a"] for c in found[1]["comparisons"]] == ["noisy_prediction p=20%",
+                                                         "noisy_prediction p=30%"]
+    assert len(found[2]["comparisons"]) == 6
+
+
+def robot(conv, slope, cost, final, accuracy):
+    names = {"no_transfer": "", "shared_features": "", "abstract_policy": "tau=100",
+             "prediction": "novel"}
+    means = {(m, v): {"convergence_step": conv.get(m, 0.0), "asymptotic_slope": slope.get(m, 0.0),
+                      "cost_of_learning": cost.get(m, 0.0),
+                      "final_cumulative_reward": final.get(m, 0.0)} for m, v in names.items()}
+    s = synthetic("fig8", "test", "model_based", means)
+    # accuracy: the paper's 74% plus a per-seed spread of +-1% (symmetric), on prediction only
+    spread = np.tile([-0.01, 0.0, 0.01], N_SEEDS // 3)
+    # each definition of the accuracy its own level, so a claim reading the wrong one shows
+    for column, shift in SHIFTS.items():
+        s[column] = np.where(s.method == "prediction",
+                             accuracy + shift + spread[s.seed.to_numpy()], np.nan)
+    return s
+
+
+# the definitions' levels around ``accuracy`` (that of R1's definition, the pose cell alone)
+SHIFTS = {"accuracy_trusted_pose": 0.0, "prediction_accuracy": -0.04, "accuracy_trusted": 0.04,
+          "accuracy_trusted_near": 0.20}
+
+
+@pytest.mark.parametrize("conv, slope, cost, final, accuracy, expected", [
+    # 74% on average; prediction 10 sooner than none; abstract policy sooner still and to a
+    # lower slope; shared features worse than none in both
+    ({"no_transfer": 10, "abstract_policy": -10}, {"abstract_policy": -10},
+     {"shared_features": -10}, {"shared_features": -10}, 0.74,
+     {"R1": R, "R1-used": NR, "R1-trusted": NR, "R1-near": NR, "R2": R, "R3": R, "R4": R}),
+    # 70%: outside any interval of a +-1% spread; prediction later than none; abstract policy
+    # later than prediction; shared features better than none in cost
+    ({"no_transfer": -10, "abstract_policy": 10}, {"abstract_policy": -10},
+     {"shared_features": 10}, {}, 0.70,
+     {"R1": NR, "R1-used": NR, "R1-trusted": R, "R1-near": NR, "R2": NR, "R3": NR, "R4": NR}),
+    # equal convergence everywhere; equal slope; shared features worse in cost, equal final
+    ({}, {}, {"shared_features": -10}, {}, 0.78,
+     {"R1": NR, "R1-used": R, "R1-trusted": NR, "R1-near": NR, "R2": INC, "R3": INC, "R4": INC}),
+])
+def test_robot_claims(conv, slope, cost, final, accuracy, expected):
+    assert verdicts(claims.robot_claims(robot(conv, slope, cost, final, accuracy))) == expected
+
+
+def network(conv, final):
+    names = {"no_transfer": "", "shared_features": "", "abstract_policy": "tau=100",
+             "prediction": "novel"}
+    means = {(m, v): {"convergence_step": conv.get(m, 0.0),
+                      "final_cumulative_reward": final.get(m, 0.0)} for m, v in names.items()}
+    return synthetic("fig9", "mesh64", "q_learning", means)
+
+
+@pytest.mark.parametrize("conv, final, expected", [
+    ({"prediction": -10}, {"shared_features": 10, "abstract_policy": 20},
+     {"N1": R, "N2": R, "N3": R}),
+    ({"prediction": 10}, {"shared_features": -10, "abstract_policy": -20},
+     {"N1": NR, "N2": NR, "N3": NR}),
+    ({"prediction": -10, "no_transfer": -10}, {"shared_features": 10, "abstract_policy": 10},
+     {"N1": R, "N2": INC, "N3": INC}),
+])
+def test_network_claims(conv, final, expected):
+    assert verdicts(claims.network_claims(network(conv, final))) == expected
+
+
+def test_best_tau_is_the_highest_mean_final_reward():
+    """Claims compare the abstract policy's best tau: here tau=1000, whose convergence is
+    sooner than prediction's (G2 not reproduced), while tau=100 converges later."""
+    s = grid({}, {"prediction": -10})
+    other = s[s.method == "abstract_policy"].copy()
+    other["variant"] = "tau=1000"
+    other["final_cumulative_reward"] += 50
+    other["convergence_step"] -= 30
+    found = claims.grid_claims(pd.concat([s, other], ignore_index=True))
+    g2 = next(c for c in found if c["claim"] == "G2")
+    assert g2["comparisons"][2]["a"] == "abstract_policy tau=1000"
+    assert g2["verdict"] == NR

@@ -1,0 +1,64 @@
+"""Every config file fits the schema, and bad values are named, before any run."""
+import os
+from pathlib import Path
+
+import pytest
+
+from predtransfer.errors import InputError
+from predtransfer.run import store
+from predtransfer.run.conditions import validate
+from tests.helpers import CONF, ROOT, make_cfg
+
+
+def test_the_default_results_folder_is_not_the_showcase():
+    cfg = make_cfg([])
+    assert cfg.run.results_dir == "work"
+    assert not store.is_showcase(cfg.run.results_dir)
+    assert store.is_showcase(ROOT / "results") and store.is_showcase(ROOT / "results" / "x")
+
+
+def test_every_config_file_fits_the_schema():
+    """Each figure composes (its file's keys and types checked against predtransfer/config.py)
+    and keeps its values: the schema adds types, not values."""
+    for name in sorted(p.stem for p in Path(CONF, "figure").glob("*.yaml")):
+        cfg = make_cfg([f"figure={name}"])
+        assert cfg.figure.name == name and isinstance(cfg.learner.alpha, float)
+    assert make_cfg([]).method.abstract_policy.taus == [100, 1000, 10000, 100000]
+
+
+@pytest.mark.parametrize("override, key", [
+    ("figure.methods=[teleport]", "figure.methods"),
+    ("run.steps=-5", "run.steps"),
+    ("learner.epsilon=1.5", "learner.epsilon"),
+    ("learner.alpha=fast", "learner.alpha"),
+    ("method.prediction.predicate=sometimes", "method.prediction.predicate"),
+])
+def test_bad_config_values_are_named(override, key):
+    with pytest.raises(InputError, match=key.replace(".", r"\.")):
+        validate(make_cfg(["figure=fig3", override]))
+
+
+@pytest.mark.parametrize("overrides,where", [
+    (["method.prediction.predictor=mlp"], "method.prediction.predicate"),
+    (["method.prediction.t_e.model_based=2"], "method.prediction.t_e.model_based"),
+    (["method.prediction.delta=0"], "method.prediction.delta"),
+    (["method.prediction.validation_epsilon.q_learning=1.5"],
+     "method.prediction.validation_epsilon"),
+])
+def test_the_confident_predicate_refuses_what_it_cannot_do(overrides, where):
+    """The network's MLP has no outcomes to count; a model-based t_e above 1 would mix
+    predicted and real transitions; delta and epsilon must be probabilities."""
+    with pytest.raises(InputError) as e:
+        validate(make_cfg(["method.prediction.predicate=confident", *overrides]))
+    assert where in str(e.value)
+
+
+def test_a_read_only_results_folder_is_refused(tmp_path, monkeypatch):
+    """(Run as root, as CI is, no folder is read-only: the permission check is stubbed.)"""
+    target = tmp_path / "ro"
+    target.mkdir()
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode: False if Path(p) == target
+                        else real(p, mode))
+    with pytest.raises(InputError, match="is not writable"):
+        store.check_results_dir(target / "sub")

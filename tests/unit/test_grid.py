@@ -1,0 +1,132 @@
+"""The grid world's tables against values worked out by hand (Section III-A), and its map
+parser against malformed and arbitrary input."""
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from predtransfer.envs.grid import domain
+from predtransfer.envs.grid import env as grid
+from predtransfer.errors import InputError
+from tests.helpers import REWARDS
+
+# y grows downwards; actions up, down, left, right; s = y * width + x
+TINY = """\
+####
+#SG#
+#~.#
+####
+"""
+
+
+UP, DOWN, LEFT, RIGHT = range(4)
+
+
+def test_tables_of_a_tiny_map_with_an_absorbing_goal():
+    env = grid.compile_grid(grid.parse_map(TINY, "tiny"), REWARDS, "absorbing")
+    start, goal, lava, below_goal = 1 * 4 + 1, 1 * 4 + 2, 2 * 4 + 1, 2 * 4 + 2
+    assert env.start == start
+    assert env.next_state[start].tolist() == [start, lava, start, goal]  # walls: no move
+    assert env.reward[start].tolist() == [-0.1, -1.0, -0.1, 10.0]
+    assert env.next_state[lava].tolist() == [start, lava, lava, below_goal]
+    assert env.reward[lava].tolist() == [-0.01, -0.1, -0.1, -0.01]
+    assert env.terminal.nonzero()[0].tolist() == [goal]
+    assert env.coords[below_goal].tolist() == [2, 2]
+    # d = sum over (up, down, left, right) of element * 4^k; wall 1, lava 2, goal 3, open 0
+    assert env.agent_state[start] == 1 * 1 + 2 * 4 + 1 * 16 + 3 * 64
+    assert env.agent_state[below_goal] == 3 * 1 + 1 * 4 + 2 * 16 + 1 * 64
+    assert env.pair[env.agent_state[start], RIGHT] == env.agent_state[start] * 4 + RIGHT
+
+
+def test_outside_the_map_senses_and_acts_as_wall():
+    env = grid.compile_grid(grid.parse_map("S.G\n", "open"), REWARDS)
+    assert env.next_state[0].tolist() == [0, 0, 0, 1]
+    assert env.reward[0].tolist() == [-0.1, -0.1, -0.1, -0.01]
+    assert env.agent_state[0] == 1 * 1 + 1 * 4 + 1 * 16 + 0 * 64
+    assert np.array_equal(env.dims, [1, 3])
+
+
+def test_the_goal_move_leads_back_to_the_start():
+    """The paper's "teleported the agent back to the start state": every move into the goal
+    has the start as its s' (reward 10), nothing is terminal, all else as with an absorbing goal."""
+    tiny = grid.parse_map(TINY, "tiny")
+    env = grid.compile_grid(tiny, REWARDS, "restart")
+    absorbing = grid.compile_grid(tiny, REWARDS, "absorbing")
+    start, goal, below_goal = 1 * 4 + 1, 1 * 4 + 2, 2 * 4 + 2
+    assert env.next_state[start, RIGHT] == start and env.reward[start, RIGHT] == 10.0
+    assert env.next_state[below_goal, UP] == start and env.reward[below_goal, UP] == 10.0
+    assert not env.terminal.any()
+    into_goal = absorbing.next_state == goal
+    assert into_goal.sum() > 2  # the two moves above and the goal cell's own moves
+    assert (env.next_state[~into_goal] == absorbing.next_state[~into_goal]).all()
+    assert (env.reward == absorbing.reward).all()
+
+
+def test_a_run_compiles_an_edited_map_anew_and_an_unchanged_one_once(tmp_path):
+    """The grid domain compiles each map once per process (envs/grid/domain.py): keyed by the
+    file's text, so a map edited between runs gets its new tables, and by the rewards."""
+    path = tmp_path / "m.txt"
+    path.write_text(TINY)
+    cond = {"env": {"rewards": REWARDS, "goal": "absorbing"}}
+    first = domain._compile(cond, str(path))
+    assert domain._compile(cond, str(path)) is first  # unchanged: not compiled again
+    path.write_text(TINY.replace("#~.#", "#.~#"))      # lava moves right of the first column
+    edited = domain._compile(cond, str(path))
+    lava = 2 * 4 + 2
+    assert edited.reward[1 * 4 + 2, DOWN] == -1.0 and first.reward[1 * 4 + 2, DOWN] == -0.01
+    assert edited.next_state[lava].tolist() == [1 * 4 + 2, lava, 2 * 4 + 1, lava]
+    cheaper = {**REWARDS, "lava": -0.5}
+    assert domain._compile({"env": {"rewards": cheaper, "goal": "absorbing"}},
+                           str(path)).reward[1 * 4 + 2, DOWN] == -0.5
+
+
+# ------------------------------------------------------------------------------ bad input
+BAD_MAPS = {
+    "ragged": ("#####\n#S.G#\n###\n", "ragged rows"),
+    "unknown": ("#####\n#S?G#\n#####\n", "unknown character '?'"),
+    "nostart": ("#####\n#..G#\n#####\n", "no start"),
+    "nogoal": ("#####\n#S..#\n#####\n", "no goal"),
+    "unreachable": ("#####\n#S#G#\n#####\n", "unreachable"),
+}
+
+
+@pytest.mark.parametrize("name", BAD_MAPS)
+def test_malformed_maps_are_named_with_their_problem(tmp_path, name):
+    text, problem = BAD_MAPS[name]
+    path = tmp_path / f"{name}.txt"
+    path.write_text(text)
+    with pytest.raises(InputError, match=problem) as err:
+        grid.load_map(str(path))
+    assert str(path) in str(err.value)
+
+
+# derandomize: the same 300 examples on every run, so CI cannot fail by chance (a bug found
+# is then found every time); no example database left in the checkout.
+FUZZ = settings(max_examples=300, deadline=None, derandomize=True, database=None,
+                suppress_health_check=[HealthCheck.too_slow])
+
+
+def _load_bytes(data: bytes, suffix, load):
+    """load(path) of a file holding ``data``: a valid result, or one InputError naming it."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / f"fuzz{suffix}"
+        path.write_bytes(data)
+        try:
+            return load(str(path))
+        except InputError as e:
+            assert str(path) in str(e) and "\n" not in str(e)
+            return None
+
+
+MAP_TEXT = st.text(alphabet=".#~GS\n\r x\t", max_size=120)
+
+
+@FUZZ
+@given(st.one_of(st.binary(max_size=200), MAP_TEXT.map(str.encode)))
+def test_any_bytes_give_a_valid_map_or_one_line(data):
+    m = _load_bytes(data, ".txt", grid.load_map)
+    if m is not None:  # valid: one start, one goal, reachable
+        assert (m.cells >= 0).all() and m.cells[m.start[1], m.start[0]] != grid.WALL

@@ -1,0 +1,32 @@
+"""The project's own promises about its files: comments point nowhere outside it, and every
+mutant of tests/mutants.yaml still applies."""
+import re
+
+import pytest
+
+from tests import mutation
+from tests.helpers import ROOT
+
+
+def test_comments_name_no_file_outside_the_repository():
+    """Docstrings and comments say the fact in place: no pointer to notes outside this
+    repository (a .md that is not one of ours). The authors' C# files may be named: as the
+    source of a value stated beside them (conf/variant/authors_code.yaml gives the commit)."""
+    ours = {"README.md", "CLAIMS.md", "summary.md", "BENCH.md", "READINGS.md", "EXPERIMENTS.md",
+            "GENERATED.md", "MINIGRID.md", "CONFIDENT.md"}
+    for folder in ("predtransfer", "conf", "tests", "experiments"):
+        for path in (ROOT / folder).rglob("*"):
+            if path.suffix not in (".py", ".yaml") or "__pycache__" in path.parts:
+                continue
+            for name in re.findall(r"[\w.-]+\.md\b", path.read_text()):
+                assert name in ours, f"{path.relative_to(ROOT)} names {name}"
+
+
+def test_every_mutant_still_applies():
+    """Each mutant of tests/mutants.yaml names text that occurs exactly once in its file, so a
+    refactoring that moves code cannot quietly leave `make mutants` unable to start."""
+    try:
+        mutants = mutation.load()
+    except SystemExit as e:  # load reports a stale mutant and exits
+        pytest.fail(str(e))
+    assert len({m["id"] for m in mutants}) == len(mutants)

@@ -1,0 +1,127 @@
+"""The run store and the runner's own rules, without running anything: provenance, partial
+files, column types, the ETA, the order of runs, seeds, numba's cache save."""
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+
+from predtransfer.core.seeding import phase_seeds
+from predtransfer.run import runner, store
+from predtransfer.run.conditions import conditions
+from predtransfer.run.runner import expected_seconds
+from tests.helpers import make_cfg
+
+
+def test_provenance_ignores_what_the_pipeline_writes(tmp_path):
+    """A run's git_commit is -dirty only for changes outside results/."""
+    def git(*args):
+        subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=tmp_path,
+                       check=True, capture_output=True)
+    git("init", "-q")
+    (tmp_path / "code.py").write_text("x = 1\n")
+    (tmp_path / "results").mkdir()
+    (tmp_path / "results" / "summary.md").write_text("old\n")
+    git("add", ".")
+    git("commit", "-q", "-m", "c")
+    clean = store.git_commit(tmp_path)
+    assert re.fullmatch("[0-9a-f]{40}", clean)
+    (tmp_path / "results" / "summary.md").write_text("new\n")
+    assert store.git_commit(tmp_path) == clean
+    (tmp_path / "code.py").write_text("x = 2\n")
+    assert store.git_commit(tmp_path) == clean + "-dirty"
+
+
+def test_a_column_empty_in_some_runs_reads_as_floats(tmp_path):
+    runs = tmp_path / "runs"
+    summary = {k: None for k in store.summary_columns(["prediction_accuracy"])} | {
+        k: "x" for k in store.CONDITION_COLUMNS} | {"seed": 0}
+    store.write_run(runs, "a", [1], [0.0], summary, domain_metrics=["prediction_accuracy"])
+    store.write_run(runs, "b", [1], [0.0], {**summary, "prediction_accuracy": 0.5},
+                    domain_metrics=["prediction_accuracy"])
+    got = store.rows_of(runs, ["a", "b"], "summary")["prediction_accuracy"]
+    assert got.dtype == np.float64 and np.isnan(got[0]) and got[1] == 0.5
+
+
+def test_temporary_files_of_live_writers_are_kept(tmp_path):
+    finished = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                              capture_output=True, text=True).stdout.strip()
+    live = tmp_path / f".a.summary.parquet.{os.getpid()}.tmp"
+    dead = tmp_path / f".b.summary.parquet.{finished}.tmp"
+    for p in (live, dead):
+        p.write_text("x")
+    store.remove_partial_files(tmp_path)
+    assert live.exists() and not dead.exists()
+
+
+def test_the_eta_weighs_runs_by_their_expected_cost(monkeypatch):
+    """The slow run first (9 units of 12), done after 9 s: 3 units are left, so 3 s, not the
+    27 s that counting runs (1 of 4 done) would say."""
+    clock = iter([0.0, 9.0, 9.0, 9.0, 9.0])
+    monkeypatch.setattr(runner.time, "perf_counter", lambda: next(clock))
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: False)
+    progress = runner.Progress("x", 4, 0, [9.0, 1.0, 1.0, 1.0])
+    progress.cost_done, progress.done = 9.0, 1
+    assert progress.eta() == "3 s"
+
+
+def test_runs_are_ordered_longest_first_by_family_and_method():
+    cfg3 = make_cfg(["figure=fig3"])
+    by_cost = sorted(conditions(cfg3), key=runner_cost, reverse=True)
+    assert by_cost[0]["learner"] == "model_based" and by_cost[-1]["learner"] == "q_learning"
+    robot = conditions(make_cfg(["figure=fig8"]))[0]
+    assert runner_cost(robot) > runner_cost(by_cost[0])
+
+
+def runner_cost(cond):
+    return expected_seconds(cond)
+
+
+def test_distinct_seeds_get_distinct_streams():
+    """Seed indices 0..999 of a root: 2000 task seeds (training, test), no two alike, and the
+    first draws of the kernels' generator under them all differ (numba's generator is the
+    Mersenne Twister that numpy's RandomState is, seeded alike: the reference agent relies on
+    it). The same index under another root gets other seeds."""
+    seeds = [phase_seeds(2018, i) for i in range(1000)]
+    flat = [s for pair in seeds for s in pair]
+    assert len(set(flat)) == len(flat)
+    first = [np.random.RandomState(s).random_sample() for s in flat]
+    assert len(set(first)) == len(first)
+    assert phase_seeds(2019, 0) != seeds[0]
+    assert phase_seeds(2018, 3) == seeds[3]
+
+
+def test_two_savers_of_one_index_take_turns_and_keep_both_kernels(tmp_path, monkeypatch):
+    """Two processes compiling kernels of one cache index at once (the joblib workers warming
+    up side by side): numba alone lets the second pick the first's data file while the first
+    is still saving. Here the first is held inside its save; the second must wait for it, and
+    then each key loads its own data."""
+    import threading
+
+    from numba.core import caching
+
+
+    files = [caching.IndexDataCacheFile(str(tmp_path), "kernel", ("stamp", 1)) for _ in range(2)]
+    inside, release = threading.Event(), threading.Event()
+    write = caching.IndexDataCacheFile._save_data
+
+    def held_save_data(self, name, data):
+        if data == b"first":
+            inside.set()
+            release.wait(10)
+        write(self, name, data)
+
+    monkeypatch.setattr(caching.IndexDataCacheFile, "_save_data", held_save_data)
+    first = threading.Thread(target=files[0].save, args=("key-1", b"first"))
+    first.start()
+    assert inside.wait(10)
+    second = threading.Thread(target=files[1].save, args=("key-2", b"second"))
+    second.start()
+    second.join(0.5)
+    assert second.is_alive(), "the second save went ahead while the first held the index"
+    release.set()
+    first.join(10)
+    second.join(10)
+    loaded = caching.IndexDataCacheFile(str(tmp_path), "kernel", ("stamp", 1))
+    assert loaded.load("key-1") == b"first" and loaded.load("key-2") == b"second"

@@ -1,0 +1,99 @@
+"""Studies of kind targets (studies/targets.py): the targets' arithmetic on a made-up summary
+whose verdicts are known by hand."""
+import numpy as np
+import pandas as pd
+import pytest
+from omegaconf import OmegaConf
+
+from predtransfer.studies import targets
+
+SEEDS = range(5)
+
+
+def _rows(part, predicate, learner, method, variant, costs, accuracy=np.nan):
+    return [{"part": part, "predicate": predicate, "learner": learner, "method": method,
+             "variant": variant, "seed": seed, "env": "test1", "cost_of_learning": c,
+             "convergence_step": 1000.0, "final_cumulative_reward": c,
+             "prediction_accuracy": accuracy, "predictions_per_step": 1.0}
+            for seed, c in zip(SEEDS, costs)]
+
+
+@pytest.fixture(scope="module")
+def made_up():
+    """No transfer costs -100 on every seed. At 0% errors the novel predicate gains 60, the
+    confident one 50 (50/60 = 83% kept); at 10% the confident one costs 20 more than no
+    transfer on every seed (its interval lies below 0), the novel one gains 10 +- 1."""
+    rows = []
+    for predicate in ("novel", "confident"):
+        rows += _rows("errors", predicate, "q_learning", "no_transfer", "", [-100.0] * 5)
+    rows += _rows("errors", "novel", "q_learning", "noisy_prediction", "p=0%", [-40.0] * 5)
+    rows += _rows("errors", "confident", "q_learning", "noisy_prediction", "p=0%", [-50.0] * 5)
+    rows += _rows("errors", "novel", "q_learning", "noisy_prediction", "p=10%",
+                  [-91.0, -89.0, -90.0, -91.0, -89.0])
+    rows += _rows("errors", "confident", "q_learning", "noisy_prediction", "p=10%", [-120.0] * 5)
+    # a robot-like part: one prediction run per predicate, its variant the predicate's name
+    for predicate, cost, acc in (("novel", -30.0, 0.6), ("confident", -35.0, 0.9)):
+        rows += _rows("robot", predicate, "model_based", "no_transfer", "", [-50.0] * 5)
+        rows += _rows("robot", predicate, "model_based", "prediction", predicate,
+                      [cost + k for k in (-1, 0, 1, 0, 0)], acc)
+    summary = pd.DataFrame(rows)
+    return summary, targets.compare(summary)
+
+
+def _target(**kw):
+    return OmegaConf.create({"text": "t", **kw})
+
+
+def test_differences_are_signed_so_that_above_zero_is_better(made_up):
+    _, cs = made_up
+    c = {(c["part"], c["predicate"], c["variant"]): c for c in cs}
+    assert c["errors", "confident", "p=0%"]["cost_of_learning"]["difference"] == 50.0
+    assert c["errors", "confident", "p=10%"]["cost_of_learning"]["ci_high"] == -20.0
+    # the same convergence step everywhere: 0 sooner
+    assert c["errors", "novel", "p=0%"]["convergence_step"]["difference"] == 0.0
+    assert c["robot", "confident", "confident"]["accuracy"]["mean"] == pytest.approx(0.9)
+
+
+def test_not_worse_fails_exactly_where_the_interval_lies_below_zero(made_up):
+    summary, cs = made_up
+    t = targets.check_target("T1", _target(kind="not_worse", predicate="confident",
+                                          metric="cost_of_learning", parts=["errors"]),
+                            cs, summary, {})
+    assert not t["met"]
+    assert [(x["variant"], x["ok"]) for x in t["checks"]] == [("p=0%", True), ("p=10%", False)]
+
+
+def test_keeps_compares_the_gains_over_no_transfer(made_up):
+    summary, cs = made_up
+    kw = dict(kind="keeps", predicate="confident", of="novel", variant="p=0%",
+              metric="cost_of_learning", parts=["errors"])
+    t = targets.check_target("T2", _target(share=0.8, **kw), cs, summary, {})
+    assert t["met"] and t["checks"][0]["kept"] == pytest.approx(50 / 60)
+    assert not targets.check_target("T2", _target(share=0.9, **kw), cs, summary, {})["met"]
+
+
+def test_robot_targets_accuracy_and_cost_against_the_novel_predicate(made_up):
+    summary, cs = made_up
+    acc = targets.check_target("T3", _target(kind="at_least", predicate="confident",
+                                            metric="prediction_accuracy", value=0.85,
+                                            parts=["robot"]), cs, summary, {})
+    assert acc["met"]
+    cost = targets.check_target("T4", _target(kind="not_worse", predicate="confident",
+                                             than="novel", metric="cost_of_learning",
+                                             parts=["robot"]), cs, summary, {})
+    # confident - novel: -5 on every seed (the same +-1 pattern in both): below 0
+    assert not cost["met"] and cost["checks"][0]["difference"] == pytest.approx(-5.0)
+
+
+def test_pairs_share_counts_pairs_per_learner():
+    record = {"comparisons": [
+        {"claim": "G1", "reading": "confident", "learner": learner, "verdict": v}
+        for learner, verdicts in (("q_learning", ["reproduced"] * 19 + ["inconclusive"]),
+                                  ("model_based", ["reproduced"] * 20))
+        for v in verdicts] + [{"claim": "G1", "reading": "other", "learner": "q_learning",
+                               "verdict": "not reproduced"}]}
+    t = _target(kind="pairs_share", study="gen", reading="confident", claim="G1", share=0.95)
+    out = targets.check_target("T5", t, [], None, {"gen": record})
+    assert out["met"] and out["per_learner"]["q_learning"]["share"] == 0.95
+    assert not targets.check_target("T5", _target(**{**t, "share": 0.96}), [], None,
+                                   {"gen": record})["met"]
