@@ -11,7 +11,7 @@ export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 # reference curves); every other command refuses to write there (predtransfer/run/store.py).
 figures plots claims bench reference experiments: export PREDTRANSFER_WRITE_SHOWCASE := 1
 
-.PHONY: figures plots claims test bench reference mutants ray clean-results setup experiments
+.PHONY: figures plots claims test test-fast bench reference mutants ray clean-results setup experiments
 
 setup: $(STAMP)
 
@@ -56,8 +56,13 @@ plots: $(STAMP)
 claims: $(STAMP)
 	$(PY) -m predtransfer.analysis.claims results
 
+# Every tier (tests/unit, integration, cli, regression) on every core (pytest-xdist): what CI runs.
 test: $(STAMP)
-	$(PY) -m pytest
+	$(PY) -m pytest -n auto
+
+# The unit tier alone, for the edit-test loop (docs/testing.md).
+test-fast: $(STAMP)
+	$(PY) -m pytest -n auto tests/unit
 
 bench: $(STAMP)
 	$(PY) -m benchmarks.bench
@@ -77,7 +82,7 @@ reference: $(STAMP)
 # multirun is checked against the local runner, bit for bit.
 ray: $(STAMP)
 	$(PY) -m pip install -q -r requirements-ray.lock
-	$(PY) -m pytest tests/test_launchers.py -k ray
+	$(PY) -m pytest tests/cli/test_launchers.py -k ray
 
 clean-results:
 	rm -rf results/runs results/cache results/summary.parquet

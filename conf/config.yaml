@@ -1,5 +1,5 @@
 # predtransfer's primary config. One figure of the paper = env + learner + methods + variant
-# + seeds. Run:  python -m predtransfer figure=fig3   (see README for sweeps)
+# + seeds. Run:  python -m predtransfer figure=fig3   (README: sweeps; experiment=NAME: a study)
 defaults:
   - predtransfer_schema  # the keys and their types (predtransfer/run/config.py); values are here
   - _self_               # first after it, so a figure may override run.* (the robot's run lengths)
@@ -8,6 +8,7 @@ defaults:
   - method: default      # every transfer method's hyperparameters
   - figure: fig3         # which paper figure: picks test map, methods, learners, plot
   - variant: paper       # paper (default) or the authors' code's readings (authors_code)
+  - experiment: null     # a study of experiments/ (experiment=readings, ...): last, so it may override the rest
 
 run:
   seeds: 20              # seeds per condition (the paper showed single runs)
@@ -28,6 +29,9 @@ run:
   reuse_from: [results, "results/*/*", work, "work/*/*"]
 
 hydra:
+  callbacks:
+    check_sweep:         # every sweep point composed and checked before the first one runs
+      _target_: predtransfer.cli.CheckSweep
   run:
     dir: outputs/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

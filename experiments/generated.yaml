@@ -1,21 +1,25 @@
+# @package _global_
 # Question: does transfer by prediction lower the cost of learning on grid worlds nobody chose?
 # 20 train/test pairs drawn by the seeded generator (predtransfer/maps/generate.py: the
 # generator's defaults, 30 x 12 cells, set before any run), the paper's protocol (400,000
 # steps each), both learners, the four methods, under both predictor readings.
-question: >-
-  Does transfer by prediction lower the cost of learning (G1) on generated grid worlds, and
-  where it does not, what in the map makes the prediction wrong?
-kind: pairs
-figure: transfer
-overrides: [run.seeds=10]
-generate: {pairs: 20, seed: 1000, width: 30, height: 12, wall_density: 0.15, lava_pools: 4,
-           pool_size: 5, lava_free: false}
-readings:
-  q_gamma0: []                                       # the paper's predictor (gamma = 0 Q-learners)
-  sample_mean: [method.prediction.predictor=sample_mean]  # the authors' code's per-pair means
-  confident: [method.prediction.predicate=confident]  # issue 12's predicate (its study: experiments/confident.yaml)
-claims:
-  G1: {better: prediction, than: no_transfer, metric: cost_of_learning,
-       text: "prediction lowers the cost of learning below no transfer's (the paper's G1)"}
-  final: {better: prediction, than: no_transfer, metric: final_cumulative_reward,
-          text: "prediction ends with more cumulative reward than no transfer (not a worse final policy)"}
+study:
+  question: >-
+    Does transfer by prediction lower the cost of learning (G1) on generated grid worlds, and
+    where it does not, what in the map makes the prediction wrong?
+  kind: pairs
+  figure: transfer
+  overrides: [run.seeds=10]
+  generate: {pairs: 20, seed: 1000, width: 30, height: 12, wall_density: 0.15, lava_pools: 4,
+             pool_size: 5, lava_free: false}
+  readings:
+    q_gamma0: []                                       # the paper's predictor (gamma = 0 Q-learners)
+    sample_mean: [method.prediction.predictor=sample_mean]  # the authors' code's per-pair means
+    confident: [method.prediction.predicate=confident]  # the confident predicate (its study: experiments/confident.yaml)
+  claims:
+    G1: {better: prediction, than: no_transfer, metric: cost_of_learning,
+         text: "prediction lowers the cost of learning below no transfer's (the paper's G1)"}
+    final: {better: prediction, than: no_transfer, metric: final_cumulative_reward,
+            text: "prediction ends with more cumulative reward than no transfer (not a worse final policy)"}
+run:
+  results_dir: work/experiments   # the study's folder is <results_dir>/generated; make experiments: results/experiments

@@ -15,6 +15,9 @@ _PACKAGE = _Path(__file__).resolve().parent
 # checkout's top-level conf/ to predtransfer/conf), beside it in a checkout.
 CONF_DIR = str(_PACKAGE / "conf" if (_PACKAGE / "conf" / "config.yaml").is_file()
                else _PACKAGE.parent / "conf")
+# The studies (experiments/NAME.yaml, the config group ``experiment``): shipped alike.
+EXPERIMENTS_DIR = (_PACKAGE / "experiments" if (_PACKAGE / "experiments").is_dir()
+                   else _PACKAGE.parent / "experiments")
 # Compiled kernels older than this, of sources that no longer exist, are removed.
 _STALE_CACHE_SECONDS = 7 * 24 * 3600
 

@@ -1,9 +1,11 @@
-"""Command line: ``python -m predtransfer figure=fig3 [key=value ...]`` (Hydra), or
-``python -m predtransfer experiment=NAME [key=value ...]`` for a study of experiments/ (study.py).
+"""The command line: ``python -m predtransfer figure=fig3 [key=value ...]`` runs a paper figure,
+``python -m predtransfer experiment=NAME [key=value ...]`` a study of experiments/.
 
-Runs the figure's sweep (skipping runs already stored), rebuilds results/summary.parquet and
-draws the figure. Bad input stops before any run with one line naming the key or file: every
-point of a multirun sweep is composed and validated before the first one starts.
+Hydra parses the command line and composes the config (@hydra.main); ``main`` is the plain
+function behind it, which tests call with a composed config. Bad input stops before any run
+with one line naming the key or file (``entry``): Hydra's own errors are raised to it
+(HYDRA_FULL_ERROR) and said in one line, and a multirun's sweep points are each composed and
+checked before the first one starts (CheckSweep, a Hydra callback).
 """
 import itertools
 import math
@@ -12,56 +14,51 @@ import sys
 from pathlib import Path
 
 import hydra
-from omegaconf import DictConfig
+from hydra.core.hydra_config import HydraConfig
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.errors import HydraException
+from hydra.experimental.callback import Callback
+from hydra.types import RunMode
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
 
-from . import CONF_DIR
+from . import CONF_DIR, studies
+from .analysis import figures
 from .errors import InputError
+from .run import runner, store
+from .run.config import composing, describe, validate
+
 MAX_PRECHECKED = 10_000  # sweep points composed up front; a larger sweep checks this many
+SWEEP_POINTS_ENV = "PREDTRANSFER_SWEEP_POINTS"
 
 
-def main(cfg: DictConfig) -> None:
-    """Plain function behind the Hydra entry point; tests call it with a composed config."""
-    from .analysis import figures as plots
-    from .run import conditions as experiment
-    from .run import runner, store
+class Refused(BaseException):
+    """Bad input found inside Hydra's run of the application (a job, a callback): carried
+    past Hydra, which reports an Exception of a job in lines of its own and turns one of a
+    callback into a warning, to ``entry``, which says it in one line."""
 
-    experiment.validate(cfg)
+    def __init__(self, error: InputError):
+        super().__init__(str(error))
+        self.error = error
+
+
+def main(cfg: DictConfig, overrides=()) -> None:
+    """Run what ``cfg`` describes: a study (``cfg.study``), or a figure's runs that are not
+    stored yet, results/summary.parquet and the figure. ``overrides``: the command line's, which
+    a study applies to every config it composes."""
+    validate(cfg)
+    if cfg.study is not None:
+        studies.run(cfg, overrides)
+        return
     with store.locked(cfg.run.results_dir, cfg.figure.name):  # one writer at a time
         if cfg.figure.kind == "maps":
-            plots.draw_maps(cfg)
+            figures.draw_maps(cfg)
         elif cfg.figure.kind == "enclosures":
-            plots.draw_enclosures(cfg)
+            figures.draw_enclosures(cfg)
         else:
             runner.run_figure(cfg)
             store.write_summary(cfg.run.results_dir)
-            plots.draw_figure(cfg.run.results_dir, cfg.figure.name)
-
-
-# Hydra's own flags: those that only show something (no run: nothing to check), and those
-# whose value is the next argument (not an override).
-SHOW_FLAGS = {"--help", "-h", "--hydra-help", "--version", "--cfg", "-c", "--info", "-i",
-              "--shell-completion", "-sc", "--experimental-rerun", "--resolve"}
-VALUE_FLAGS = {"--package", "-p", "--config-path", "-cp", "--config-name", "-cn",
-               "--config-dir", "-cd", "--cfg", "-c", "--experimental-rerun"}
-
-
-def split_argv(argv: list) -> tuple:
-    """(overrides, {flag: value}) of a command line, Hydra's flags and their values apart."""
-    overrides, flags, i = [], {}, 0
-    while i < len(argv):
-        arg = argv[i]
-        name, eq, value = arg.partition("=")
-        if arg.startswith("-") and name in VALUE_FLAGS:
-            if not eq and i + 1 < len(argv):
-                i += 1
-                value = argv[i]
-            flags[name] = value
-        elif arg.startswith("-"):
-            flags[name] = value if eq else True
-        elif not arg.startswith(("hydra.", "hydra/")):
-            overrides.append(arg)
-        i += 1
-    return overrides, flags
+            figures.draw_figure(cfg.run.results_dir, cfg.figure.name)
 
 
 def _shared_folder(first, second, cfg) -> str:
@@ -75,82 +72,86 @@ def _shared_folder(first, second, cfg) -> str:
                 f"{k.split('.')[-1]}${{{k}}}" for k in keys) + "'")
 
 
-def precheck(argv: list) -> int:
-    """Compose and validate every sweep point of the command line; raise InputError. Returns
-    the number of sweep points (1 without a sweep)."""
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-    from hydra.errors import HydraException
-    from omegaconf.errors import OmegaConfBaseException
-
-    from .run.config import composer, describe
-    from .run.conditions import validate
-
-    args, flags = split_argv(argv)
-    if SHOW_FLAGS & set(flags):
-        return 0  # Hydra shows the config, its help or its info: nothing runs
-    config_name = str(flags.get("--config-name", flags.get("-cn", "config")))
-    config_dir = flags.get("--config-dir", flags.get("-cd", flags.get(
-        "--config-path", flags.get("-cp", CONF_DIR))))
-    try:
-        parsed = OverridesParser.create().parse_overrides(args)
-    except (HydraException, OmegaConfBaseException) as e:
-        raise describe(e, list) from None
+def sweep_choices(overrides) -> list:
+    """Each override of a multirun's command line as the list of its sweep's values (one value
+    for an override that does not sweep), by Hydra's own override parser."""
+    parsed = OverridesParser.create().parse_overrides(list(overrides))
     choices = [[f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()]
                if o.is_sweep_override() else [o.input_line] for o in parsed]
-    sweep = any(len(c) > 1 for c in choices)
-    writers = {}  # (results folder, figure) -> the sweep point writing it
-    with composer(config_dir, config_name) as compose:
-        for point in itertools.islice(itertools.product(*choices), MAX_PRECHECKED):
-            try:
-                cfg = compose(point)
-                validate(cfg)
-            except InputError as e:
-                if sweep:
+    return choices
+
+
+class CheckSweep(Callback):
+    """Before a multirun's first job: compose and validate every sweep point, and refuse two
+    points that would write one figure into one folder; each job then says which point of how
+    many it is."""
+
+    def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
+        try:
+            self._check(task_overrides(config.hydra), config.hydra.job.config_name)
+        except InputError as e:
+            raise Refused(e) from None
+
+    @staticmethod
+    def _check(overrides, config_name) -> None:
+        choices = sweep_choices(overrides)
+        writers = {}  # (results folder, figure) -> the sweep point writing it
+        with composing(config_name=config_name) as compose:
+            for point in itertools.islice(itertools.product(*choices), MAX_PRECHECKED):
+                try:
+                    cfg = compose(point)
+                    validate(cfg)
+                except InputError as e:
                     raise InputError(e.where, f"{e.problem} (in sweep point "
                                               f"{' '.join(point)})") from None
-                raise
-            where = (str(Path(cfg.run.results_dir).resolve()), cfg.figure.name)
-            if where in writers and ("-m" in flags or "--multirun" in flags):
-                raise InputError("run.results_dir", _shared_folder(writers[where], point, cfg))
-            writers[where] = point
-    return math.prod(len(c) for c in choices)
+                if cfg.study is not None:
+                    continue  # a study checks its own configs before it runs
+                where = (str(Path(cfg.run.results_dir).resolve()), cfg.figure.name)
+                if where in writers:
+                    raise InputError("run.results_dir", _shared_folder(writers[where], point, cfg))
+                writers[where] = point
+        os.environ[SWEEP_POINTS_ENV] = str(math.prod(len(c) for c in choices))
 
-
-SWEEP_POINTS_ENV = "PREDTRANSFER_SWEEP_POINTS"
-
-
-def _announce_sweep_point() -> None:
-    """'[sweep point k of N] overrides' at the start of each point of a multirun."""
-    from hydra.core.hydra_config import HydraConfig
-    from hydra.types import RunMode
-    try:
+    def on_job_start(self, config: DictConfig, **kwargs) -> None:
         hc = HydraConfig.get()
-    except ValueError:
-        return
-    if hc.mode == RunMode.MULTIRUN:
-        total = os.environ.get(SWEEP_POINTS_ENV, "?")
-        print(f"[sweep point {hc.job.num + 1} of {total}] {' '.join(hc.overrides.task)}",
-              flush=True)
+        if hc.mode == RunMode.MULTIRUN:
+            total = os.environ.get(SWEEP_POINTS_ENV, "?")
+            print(f"[sweep point {hc.job.num + 1} of {total}] {' '.join(hc.overrides.task)}",
+                  flush=True)
+
+
+def task_overrides(hydra_cfg) -> list:
+    """The command line's overrides as typed (an interpolation such as ${learner.alpha} in
+    one of them left as it is, not resolved)."""
+    return list(OmegaConf.to_container(hydra_cfg.overrides.task, resolve=False))
 
 
 @hydra.main(version_base="1.3", config_path=CONF_DIR, config_name="config")
 def cli(cfg: DictConfig) -> None:
     try:
-        _announce_sweep_point()
-        main(cfg)
+        main(cfg, task_overrides(HydraConfig.get()))
     except InputError as e:
-        print(f"predtransfer: error: {e}", file=sys.stderr)
-        sys.exit(2)
+        raise Refused(e) from None
+
+
+def _error(message: str, code: int = 2) -> None:
+    print(f"predtransfer: {message}", file=sys.stderr)
+    sys.exit(code)
 
 
 def entry() -> None:
-    """The command line: a study of experiments/, or a figure (Hydra)."""
-    if any(arg.startswith("experiment=") for arg in sys.argv[1:]):  # a study (studies/)
-        from .studies import main as study_main
-        sys.exit(study_main(sys.argv[1:]))
+    """``python -m predtransfer``: Hydra's application, every error in one line (unless the
+    user asked Hydra for full tracebacks with HYDRA_FULL_ERROR=1)."""
+    full = os.environ.get("HYDRA_FULL_ERROR") == "1"
+    os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra raises its errors here instead of printing them
     try:
-        os.environ[SWEEP_POINTS_ENV] = str(precheck(sys.argv[1:]))
-    except InputError as e:
-        print(f"predtransfer: error: {e}", file=sys.stderr)
-        sys.exit(2)
-    cli()
+        cli()
+    except (InputError, Refused) as e:
+        _error(f"error: {e}")
+    except (HydraException, OmegaConfBaseException) as e:
+        if full:
+            raise
+        _error(f"error: {describe(e)}")
+    except KeyboardInterrupt:
+        _error("interrupted; the runs stored so far are kept: run the same command again to "
+               "resume", 130)

@@ -5,10 +5,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+from predtransfer import studies
 from predtransfer.core import algorithm as alg
 from predtransfer.run import store
 from predtransfer.run.conditions import conditions
-from predtransfer.run.config import compose
+from predtransfer.run.config import compose, register_studies, validate
 
 ROOT = Path(__file__).resolve().parent.parent
 CONF = str(ROOT / "conf")
@@ -25,16 +26,25 @@ def tiny(results_dir, *extra):
             "run.bootstrap=50", "run.jobs=1", f"run.results_dir={results_dir}", *extra]
 
 
-def study_folder(tmp_path, monkeypatch, studies: dict):
-    """An experiments/ folder of the given study files ({name: YAML text}) in tmp_path, in
-    place of the checkout's; returns tmp_path."""
-    from predtransfer.studies import common
+def study_folder(tmp_path, studies: dict):
+    """Study files in tmp_path/experiments ({name: the YAML text of its study block}), each
+    registered as the config ``experiment=NAME``; returns tmp_path."""
     folder = tmp_path / "experiments"
     folder.mkdir()
     for name, text in studies.items():
-        (folder / f"{name}.yaml").write_text(text)
-    monkeypatch.setattr(common, "EXPERIMENTS_DIR", folder)
+        block = "".join(f"  {line}\n" if line.strip() else "\n" for line in text.splitlines())
+        (folder / f"{name}.yaml").write_text(f"# @package _global_\nstudy:\n{block}")
+    register_studies(folder)
     return tmp_path
+
+
+def run_study(name, *overrides):
+    """``python -m predtransfer experiment=NAME OVERRIDES`` in this process: the study's config
+    composed and checked, the study run and reported; returns its report's record."""
+    overrides = [f"experiment={name}", *overrides]
+    cfg = make_cfg(overrides)
+    validate(cfg)
+    return studies.run(cfg, overrides)
 
 
 def params(learner="q_learning", method="no_transfer", **kw):

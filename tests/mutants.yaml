@@ -456,13 +456,18 @@
   find: "                os.utime(key_path)  # used last"
   replace: "                pass"
   tests: [tests/integration/test_store.py, -k, rows_cache]
-- id: composer-shares-one-config
-  file: predtransfer/run/config.py
-  find: "cfg = copy.deepcopy(composed[choices])"
-  replace: "cfg = composed[choices]"
-  tests: [tests/integration/test_studies.py, -k, composer]
-- id: composer-choices-as-values
-  file: predtransfer/run/config.py
-  find: "or override.package is not None or override.key_or_group.split(\"/\")[0] in groups)"
-  replace: "or override.package is not None)"
-  tests: [tests/integration/test_studies.py, -k, composer]
+- id: schema-open-bound-closed
+  file: predtransfer/schema.py
+  find: "        need(value > lo if lo_open else value >= lo, where,"
+  replace: "        need(value >= lo, where,"
+  tests: [tests/unit/test_config.py]
+- id: schema-unknown-key-passes
+  file: predtransfer/schema.py
+  find: "            raise unknown_key(f\"{path}.{name}\" if path else name, name, fields)"
+  replace: "            pass"
+  tests: [tests/unit/test_config.py]
+- id: schema-list-items-unchecked
+  file: predtransfer/schema.py
+  find: "            _check_scalar(item, args[0] if args else typing.Any, item_meta, where)"
+  replace: "            pass"
+  tests: [tests/unit/test_config.py]

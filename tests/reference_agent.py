@@ -21,12 +21,27 @@ import math
 
 import numpy as np
 
-from predtransfer.core.algorithm import (AGENT_TRAINING, BACKUPS, ENV_UPDATES, EVENT_GOAL,
-                                         MODEL_BASED, N_COUNTERS, PREDICATE_EVALS, PREDICTIONS,
-                                         PREDICTIONS_RIGHT, STEPS, new_env_knowledge)
+from predtransfer.core.algorithm import (
+    AGENT_TRAINING,
+    BACKUPS,
+    ENV_UPDATES,
+    EVENT_GOAL,
+    MODEL_BASED,
+    N_COUNTERS,
+    PREDICATE_EVALS,
+    PREDICTIONS,
+    PREDICTIONS_RIGHT,
+    STEPS,
+    new_env_knowledge,
+)
 from predtransfer.core.methods import ABSTRACT_POLICY, PREDICTION, SHARED_FEATURES
-from predtransfer.core.predicates import (AUTHORS_CODE, AUTHORS_CODE_QUIET_STEPS, CONFIDENT,
-                                          LITERAL, NOVEL)
+from predtransfer.core.predicates import (
+    AUTHORS_CODE,
+    AUTHORS_CODE_QUIET_STEPS,
+    CONFIDENT,
+    LITERAL,
+    NOVEL,
+)
 from predtransfer.learners.model_based import WEIGHT_PROBABILITY, queue_pop, queue_raise
 from predtransfer.learners.predictor import OUTCOMES
 

@@ -25,6 +25,9 @@ import numpy as np
 from ..jit import kernel
 
 NO_TRANSFER, SHARED_FEATURES, ABSTRACT_POLICY, PREDICTION = 0, 1, 2, 3
+# What a predicted transition updates in the model-based learner: the prioritized sweep a real
+# one starts (Section II's "as if it had happened"), or Q[s, a] alone (algorithm.update_learner).
+PREDICTED_UPDATES = ("sweep", "backup")
 METHODS = {"no_transfer": NO_TRANSFER, "shared_features": SHARED_FEATURES,
            "abstract_policy": ABSTRACT_POLICY, "prediction": PREDICTION}
 

@@ -27,6 +27,8 @@ from .q_learning import state_value
 from ..jit import inline_kernel, kernel
 
 WEIGHT_PROBABILITY, WEIGHT_COUNT = 0, 1
+PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
+MODELS = ("counts", "latest")  # learner.model_based.model (module docstring)
 
 
 # ----------------------------------------------------------------------------- priority queue

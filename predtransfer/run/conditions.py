@@ -1,4 +1,4 @@
-"""From a composed config to conditions: validate, expand a figure into conditions, run ids.
+"""From a composed, validated config to conditions: a figure expanded into conditions, run ids.
 
 A condition is (figure, method, learner, variant) with all parameters resolved; a run is a
 condition and a seed index. Conditions are plain dicts, so they pickle into joblib workers.
@@ -12,9 +12,7 @@ from .. import envs
 from ..core import algorithm as alg
 from ..core.methods import METHODS
 from ..core.predicates import PREDICATES
-from ..learners.model_based import WEIGHT_COUNT, WEIGHT_PROBABILITY
-from ..schema import need as _need, number as _number
-from . import store
+from ..learners.model_based import PRIORITY_WEIGHTS
 
 # Methods a figure may name: the four of the paper, Fig. 6's perfect-but-noisy predictor, and
 # prediction learned from scratch in the test task (no training task: how much of prediction's
@@ -24,99 +22,9 @@ FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "predicti
                   "noisy_prediction", "prediction_scratch", "sensing_prediction")
 PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch",
                       "sensing_prediction")
-PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
-PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
-MODELS = ("counts", "latest")
-PREDICTED_UPDATES = ("sweep", "backup")
 # Part of every run's hash: bump it when what a stored run holds changes meaning (a metric's
 # definition, the curve format), so older stored runs are recomputed, not reused.
 RESULTS_VERSION = 4
-
-
-# ------------------------------------------------------------------------------ validation
-def validate(cfg) -> None:
-    """Check every value a run will use; raise InputError naming the key. The environment's
-    files (maps, enclosures) are loaded and checked too, by its domain."""
-    run, lr, mb, me = cfg.run, cfg.learner, cfg.learner.model_based, cfg.method
-    for key in ("seeds", "curve_points", "bootstrap"):
-        _number(run, key, "run", lo=1, integer=True)
-    _number(run, "train_steps", "run", lo=0, integer=True)
-    if cfg.figure.kind == "curves":  # a curve needs a step to have a cost of learning
-        _number(run, "steps", "run", lo=1, integer=True)
-    _need(run.results_dir.strip() != "", "run.results_dir", "must be a folder name, got ''")
-    store.check_results_dir(run.results_dir)
-    _number(run, "root_seed", "run", lo=0, integer=True)
-    jobs = _number(run, "jobs", "run", integer=True)
-    _need(jobs != 0 and jobs >= -1, "run.jobs", f"must be >= 1 or -1 (all cores), got {jobs}")
-    _number(lr, "alpha", "learner", lo=0, hi=1, lo_open=True)
-    _number(lr, "gamma", "learner", lo=0, hi=1)
-    _number(lr, "epsilon", "learner", lo=0, hi=1)
-    _number(lr, "q_init", "learner")
-    _number(mb, "epsilon", "learner.model_based", lo=0, hi=1)
-    _number(mb, "max_backups", "learner.model_based", lo=1, integer=True)
-    _number(mb, "theta", "learner.model_based", lo=0)
-    _number(mb, "max_successors", "learner.model_based", lo=1, integer=True)
-    _number(mb, "max_predecessors", "learner.model_based", lo=1, integer=True)
-    _need(mb.model in MODELS, "learner.model_based.model",
-          f"unknown model {mb.model!r} (known: {', '.join(MODELS)})")
-    _need(mb.priority_weight in PRIORITY_WEIGHTS, "learner.model_based.priority_weight",
-          f"unknown {mb.priority_weight!r} (known: {', '.join(PRIORITY_WEIGHTS)})")
-    pr = me.prediction
-    _need(pr.predicate in PREDICATES, "method.prediction.predicate",
-          f"unknown predicate {pr.predicate!r} (known: {', '.join(PREDICATES)})")
-    _need(pr.predictor in PREDICTORS, "method.prediction.predictor",
-          f"unknown predictor {pr.predictor!r} (known: {', '.join(PREDICTORS)})")
-    _need(pr.predicted_update in PREDICTED_UPDATES, "method.prediction.predicted_update",
-          f"unknown {pr.predicted_update!r} (known: {', '.join(PREDICTED_UPDATES)})")
-    if pr.epsilon is not None:
-        _number(pr, "epsilon", "method.prediction", lo=0, hi=1)
-    _number(pr, "t_a", "method.prediction", lo=0, integer=True)
-    _number(pr, "delta", "method.prediction", lo=0, hi=1, lo_open=True)
-    for name in alg.LEARNERS:
-        _number(pr.validation_epsilon, name, "method.prediction.validation_epsilon", lo=0, hi=1)
-    _need(not (pr.predicate == "confident" and pr.predictor == "mlp"),
-          "method.prediction.predicate", "confident counts the outcomes of a tabular "
-          "predictor; the network's feed-forward predictor (predictor=mlp) has none")
-    for name in alg.LEARNERS:
-        _number(pr.t_e, name, "method.prediction.t_e", lo=0, integer=True)
-    # the model-based learner's predicted transitions are kept apart from real ones only
-    # while <s, a> has none: the confident predicate drops them all at the first real try
-    _need(not (pr.predicate == "confident" and pr.t_e.model_based > 1),
-          "method.prediction.t_e.model_based", "must be at most 1 under the confident "
-          "predicate (its predicted transitions are dropped at the first real try)")
-    _number(pr, "predictor_alpha", "method.prediction", lo=0, hi=1, lo_open=True)
-    for key in ("hidden", "history", "retrain_every", "epochs"):
-        _number(pr.mlp, key, "method.prediction.mlp", lo=1, integer=True)
-    _number(pr.mlp, "rate", "method.prediction.mlp", lo=0, lo_open=True)
-    sf = me.shared_features
-    _number(sf, "alpha", "method.shared_features", lo=0, hi=1, lo_open=True)
-    _number(sf, "gamma", "method.shared_features", lo=0, hi=1)
-    _number(sf, "visits", "method.shared_features", lo=0, integer=True)
-    taus = list(me.abstract_policy.taus)
-    _need(len(taus) > 0 and all(isinstance(t, (int, float)) and t > 0 for t in taus),
-          "method.abstract_policy.taus", f"must be a non-empty list of numbers > 0, got {taus}")
-    nz = me.noisy_prediction
-    for key in ("noisy_prediction", "sensing_prediction"):
-        rates = list(me[key].error_rates)
-        _need(len(rates) > 0 and all(isinstance(p, (int, float)) and 0 <= p <= 1 for p in rates),
-              f"method.{key}.error_rates", f"must be a non-empty list in [0, 1], got {rates}")
-    box = list(nz.offsets)
-    _need(len(box) == 2 and box[0] <= box[1], "method.noisy_prediction.offsets",
-          f"must be [lowest, highest] whole-cell offsets, lowest <= highest, got {box}")
-    _need(nz.reward_low <= nz.reward_high, "method.noisy_prediction.reward_low",
-          "must be <= reward_high")
-    fig = cfg.figure
-    _need(fig.kind in ("curves", "maps", "enclosures"), "figure.kind", f"unknown kind {fig.kind!r}")
-    for m in fig.methods:
-        _need(m in FIGURE_METHODS, "figure.methods",
-              f"unknown method {m!r} (known: {', '.join(FIGURE_METHODS)})")
-    for name in fig.predicates or []:
-        _need(name in PREDICATES, "figure.predicates",
-              f"unknown predicate {name!r} (known: {', '.join(PREDICATES)})")
-    for learner in fig.learners:
-        _need(learner in alg.LEARNERS, "figure.learners",
-              f"unknown learner {learner!r} (known: {', '.join(alg.LEARNERS)})")
-    envs.load(cfg.env).validate(cfg)
 
 
 # ------------------------------------------------------------------------------ conditions

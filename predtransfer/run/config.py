@@ -1,128 +1,153 @@
-"""The config's schema (Hydra structured configs) and the one way configs are composed.
+"""The config's schema (Hydra structured configs), its one check, and composing configs.
 
-The YAML files in conf/ hold every value, each with where it comes from; these dataclasses hold
-only the keys and their types (every value is MISSING here, so nothing is said twice). Hydra
-checks each config file and command-line override against them: a mistyped key or a value of
-the wrong type stops at composition. Ranges (alpha in (0, 1], ...) are checked by
-experiment.validate, one line each. ``env`` is untyped here: each environment family's domain
-validates its own keys.
+The YAML files in conf/ hold every value, each with where it comes from; the dataclasses here
+declare each key once: its type and, with schema.key, its help line and the values it takes.
+Hydra checks every config file and command-line override against the types; ``validate``
+checks the rest (bounds, choices, keys added with ``+``), the rules that tie keys together
+(RULES), the results folder, and the environment family's own ``env`` block and files (its
+domain's validate): one InputError line naming the key.
 
-``compose`` composes a config from overrides and turns Hydra's and OmegaConf's errors into one
-InputError line naming the key (with the keys nearest a mistyped one).
+Studies (experiments/NAME.yaml) are the config group ``experiment``: ``experiment=NAME``
+composes a study's config (its ``study`` block, and what it sets of the rest).
+
+``compose`` and ``composing`` compose configs with Hydra's compose API and turn Hydra's and
+OmegaConf's errors into one InputError line naming the key (``describe``).
 """
 import contextlib
-import difflib
+import functools
 import itertools
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, List, Optional
+from typing import Any, Dict, List, Optional
 
+from hydra import compose as hydra_compose
+from hydra import initialize_config_dir
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING, DictConfig
-from omegaconf.errors import ConfigAttributeError, ConfigKeyError
+from hydra.core.global_hydra import GlobalHydra
+from hydra.errors import HydraException
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
 
-from .. import CONF_DIR
+from .. import CONF_DIR, EXPERIMENTS_DIR, envs
+from ..core.algorithm import LEARNERS
+from ..core.methods import PREDICTED_UPDATES
+from ..core.predicates import PREDICATES
 from ..errors import InputError
+from ..learners import PREDICTORS
+from ..learners.model_based import MODELS, PRIORITY_WEIGHTS
+from ..schema import check, help_lines, key, need, unknown_key
+from . import store
+from .conditions import FIGURE_METHODS
 
 SCHEMA = "predtransfer_schema"
+STUDY_KINDS = ("readings", "pairs", "targets")  # one module each in predtransfer/studies/
+UNIT = {"lo": 0, "hi": 1}                        # a probability or a share
+RATE = {"lo": 0, "hi": 1, "lo_open": True}       # a learning rate: (0, 1]
 
 
 @dataclass
 class RunConfig:
-    seeds: int = MISSING
-    root_seed: int = MISSING
-    train_steps: int = MISSING
-    steps: int = MISSING
-    jobs: int = MISSING
-    results_dir: str = MISSING
-    curve_points: int = MISSING
-    bootstrap: int = MISSING
-    recompute: bool = MISSING
-    reuse_from: List[str] = MISSING
+    seeds: int = key("seeds per condition", lo=1)
+    root_seed: int = key("every run's random streams are spawned from it (SeedSequence)", lo=0)
+    train_steps: int = key("steps in the training task (the robot: a cap on them)", lo=0)
+    steps: int = key("steps in the test task", lo=1)
+    jobs: int = key("joblib workers (-1: all cores)", lo=-1)
+    results_dir: str = key("where runs, figures and tables go (results/ is make figures')")
+    curve_points: int = key("stored points per curve", lo=1)
+    bootstrap: int = key("bootstrap resamples of the figures' bands", lo=1)
+    recompute: bool = key("rerun runs already stored")
+    reuse_from: List[str] = key("other results folders whose runs of this commit are copied")
 
 
 @dataclass
 class ModelBasedConfig:
-    epsilon: float = MISSING
-    max_backups: int = MISSING
-    model: str = MISSING
-    theta: float = MISSING
-    priority_weight: str = MISSING
-    max_successors: int = MISSING
-    max_predecessors: int = MISSING
+    epsilon: float = key("the model-based learner's exploration", **UNIT)
+    max_backups: int = key("prioritized sweeping's backups per transition", lo=1)
+    model: str = key("counts: eq. 4's T[s,a,s'] | latest: the last transition alone",
+                     choices=MODELS)
+    theta: float = key("the sweep stops at priorities <= theta", lo=0)
+    priority_weight: str = key("a predecessor's priority weight", choices=tuple(PRIORITY_WEIGHTS))
+    max_successors: int = key("the model's capacity per (s, a)", lo=1)
+    max_predecessors: int = key("the predecessor list's capacity per state", lo=1)
 
 
 @dataclass
 class LearnerConfig:
-    alpha: float = MISSING
-    gamma: float = MISSING
-    epsilon: float = MISSING
-    q_init: float = MISSING
-    random_ties: bool = MISSING
+    alpha: float = key("Q-learning's rate, eq. 2", **RATE)
+    gamma: float = key("the discount, both learners", **UNIT)
+    epsilon: float = key("Q-learning's exploration", **UNIT)
+    q_init: float = key("the initial Q value")
+    random_ties: bool = key("greedy ties broken at random (else to the first action)")
     model_based: ModelBasedConfig = field(default_factory=ModelBasedConfig)
 
 
 @dataclass
-class ExperienceThresholds:
-    q_learning: int = MISSING
-    model_based: int = MISSING
+class PerLearnerCount:
+    q_learning: int = key("with Q-learning", lo=0)
+    model_based: int = key("with the model-based learner", lo=0)
 
 
 @dataclass
-class PerLearnerRate:
-    q_learning: float = MISSING
-    model_based: float = MISSING
+class PerLearnerShare:
+    q_learning: float = key("with Q-learning", **UNIT)
+    model_based: float = key("with the model-based learner", **UNIT)
 
 
 @dataclass
 class MLPConfig:
-    hidden: int = MISSING
-    history: int = MISSING
-    retrain_every: int = MISSING
-    epochs: int = MISSING
-    rate: float = MISSING
+    hidden: int = key("hidden units of the network's predictor", lo=1)
+    history: int = key("transitions it is trained on (the most recent)", lo=1)
+    retrain_every: int = key("steps between retrainings", lo=1)
+    epochs: int = key("passes over the history per retraining", lo=1)
+    rate: float = key("SGD step size", lo=0, lo_open=True)
 
 
 @dataclass
 class PredictionConfig:
-    predicate: str = MISSING
-    delta: float = MISSING
-    validation_epsilon: PerLearnerRate = field(default_factory=PerLearnerRate)
-    t_a: int = MISSING
-    t_e: ExperienceThresholds = field(default_factory=ExperienceThresholds)
-    predictor: str = MISSING
-    predictor_alpha: float = MISSING
-    predicted_update: str = MISSING
-    epsilon: Optional[float] = MISSING
+    predicate: str = key("the knowledge transfer predicate's reading", choices=tuple(PREDICATES))
+    delta: float = key("confident: the mode bound fails with probability at most delta",
+                       lo=0, hi=1, lo_open=True)
+    validation_epsilon: PerLearnerShare = field(default_factory=PerLearnerShare)
+    t_a: int = key("eq. 3's threshold on T_a[d, a]", lo=0)
+    t_e: PerLearnerCount = field(default_factory=PerLearnerCount)
+    predictor: str = key("the agent-centric predictor", choices=PREDICTORS)
+    predictor_alpha: float = key("the gamma = 0 predictor's rate", **RATE)
+    predicted_update: str = key("model-based: what a predicted transition updates",
+                                choices=PREDICTED_UPDATES)
+    epsilon: Optional[float] = key("the prediction agent's exploration (null: the learner's)",
+                                   **UNIT)
     mlp: MLPConfig = field(default_factory=MLPConfig)
 
 
 @dataclass
 class SharedFeaturesConfig:
-    alpha: float = MISSING
-    gamma: float = MISSING
-    visits: int = MISSING
-    q_init: float = MISSING
+    alpha: float = key("the agent-centric Q-learner's rate", **RATE)
+    gamma: float = key("its discount", **UNIT)
+    visits: int = key("Q_env[s, :] = Q_agent[d, :] on the first visits of s", lo=0)
+    q_init: float = key("the agent-centric Q start")
 
 
 @dataclass
 class AbstractPolicyConfig:
-    taus: List[float] = MISSING
-    q_init: float = MISSING
+    taus: List[float] = key("the decay lengths tried (the figures show the best)",
+                            each={"lo": 0, "lo_open": True}, min_items=1)
+    q_init: float = key("the learner's Q start under this method")
 
 
 @dataclass
 class NoisyPredictionConfig:
-    error_rates: List[float] = MISSING
-    offsets: List[int] = MISSING
-    reward_low: float = MISSING
-    reward_high: float = MISSING
+    error_rates: List[float] = key("Fig. 6's rates of random predictions", each=UNIT,
+                                   min_items=1)
+    offsets: List[int] = key("[lowest, highest] whole-cell offset of a random s'")
+    reward_low: float = key("a random r ~ U(reward_low, reward_high)")
+    reward_high: float = key("its upper end")
 
 
 @dataclass
 class SensingPredictionConfig:
-    error_rates: List[float] = MISSING
+    error_rates: List[float] = key("rates of random consequences recorded in training",
+                                   each=UNIT, min_items=1)
 
 
 @dataclass
@@ -136,22 +161,51 @@ class MethodConfig:
 
 @dataclass
 class FigureConfig:
-    name: str = MISSING
-    kind: str = MISSING
-    title: str = MISSING
-    methods: List[str] = MISSING
-    learners: List[str] = MISSING
-    # optional: the readings of the predicate a figure compares (else method.prediction's),
-    # the maps a maps figure draws, and the curves' x axis
-    predicates: Optional[List[str]] = None
-    maps: List[str] = field(default_factory=list)
-    x_label: str = "steps in the test environment"
-    x_per_step: float = 1.0
+    name: str = key("the figure's name: its runs folder and its files")
+    kind: str = key("what it draws", choices=("curves", "maps", "enclosures"))
+    title: str = key("its title")
+    methods: List[str] = key("the transfer methods compared", choices=FIGURE_METHODS)
+    learners: List[str] = key("the environment-centric learners", choices=tuple(LEARNERS))
+    predicates: Optional[List[str]] = key("readings of the predicate compared (null: "
+                                          "method.prediction.predicate's)",
+                                          choices=tuple(PREDICATES), default=None)
+    maps: List[str] = key("the maps a maps figure draws", default_factory=list)
+    x_label: str = key("the curves' x axis", default="steps in the test environment")
+    x_per_step: float = key("x units per step (the robot: seconds)", lo=0, lo_open=True,
+                            default=1.0)
 
 
 @dataclass
 class VariantConfig:
-    name: str = MISSING
+    name: str = key("paper | authors_code: whose reading of the open choices")
+
+
+@dataclass
+class StudyConfig:
+    """A study of experiments/ (its kind's module in predtransfer/studies/ says what each key
+    means for it)."""
+    name: str = key("the study's name (its file's)")
+    kind: str = key("what it compares", choices=STUDY_KINDS)
+    question: str = key("its question, one sentence")
+    overrides: List[str] = key("overrides every run of it shares", default_factory=list)
+    figures: Optional[List[str]] = key("readings: the paper figures it checks", default=None)
+    figure: Optional[str] = key("pairs: the figure run on every pair", default=None)
+    readings: Optional[Dict[str, List[str]]] = key("name -> the overrides of each reading",
+                                                   default=None)
+    pairs: Optional[Dict[str, List[str]]] = key("pairs: name -> the overrides of each pair",
+                                                default=None)
+    generate: Optional[Dict[str, Any]] = key("pairs: generated grid pairs instead",
+                                             default=None)
+    claims: Optional[Dict[str, Any]] = key("pairs: the claims checked pair by pair",
+                                           default=None)
+    curves: bool = key("pairs: draw each pair's curves", default=False)
+    predicates: Optional[List[str]] = key("targets: the readings of the predicate compared",
+                                          choices=tuple(PREDICATES), default=None)
+    parts: Optional[Dict[str, Any]] = key("targets: name -> a figure run under each predicate",
+                                          default=None)
+    pairs_studies: Optional[List[str]] = key("targets: pairs studies run first",
+                                             default=None)
+    targets: Optional[Dict[str, Any]] = key("targets: the stated targets", default=None)
 
 
 @dataclass
@@ -161,13 +215,93 @@ class Config:
     method: MethodConfig = field(default_factory=MethodConfig)
     figure: FigureConfig = field(default_factory=FigureConfig)
     variant: VariantConfig = field(default_factory=VariantConfig)
-    env: Any = MISSING
+    env: Any = key("the environment family's keys (its domain's schema)")
+    study: Optional[StudyConfig] = key("a study of experiments/ (experiment=NAME)",
+                                       default=None)
 
 
 ConfigStore.instance().store(name=SCHEMA, node=Config)
 
 
-# ------------------------------------------------------------------------- composition
+def register_studies(folder=EXPERIMENTS_DIR) -> list:
+    """Each study file of ``folder`` (experiments/NAME.yaml) as the config ``experiment=NAME``
+    (package _global_: a study may set other keys, such as run.results_dir, and override a
+    config group); returns the names."""
+    names = []
+    for path in sorted(Path(folder).glob("*.yaml")):
+        try:
+            node = OmegaConf.load(path)
+        except Exception as e:  # YAML syntax: named when the study is chosen
+            node = OmegaConf.create({"study": {"name": path.stem, "kind": f"unreadable: {e}"}})
+        if isinstance(node.get("study"), DictConfig):
+            node.study.name = path.stem
+        ConfigStore.instance().store(group="experiment", name=path.stem, node=node,
+                                     package="_global_")
+        names.append(path.stem)
+    return names
+
+
+register_studies()
+
+
+# ------------------------------------------------------------------------------ the rules
+def _rule(where, holds, problem):
+    return where, holds, problem
+
+
+def _confident(c):
+    return c.method.prediction.predicate == "confident"
+
+
+# Rules that tie keys together: (key, holds(cfg), problem).
+RULES = (
+    _rule("run.jobs", lambda c: c.run.jobs != 0, "must be >= 1 or -1 (all cores), got 0"),
+    _rule("run.results_dir", lambda c: c.run.results_dir.strip() != "",
+          "must be a folder name, got ''"),
+    _rule("method.prediction.predicate",
+          lambda c: not (_confident(c) and c.method.prediction.predictor == "mlp"),
+          "confident counts the outcomes of a tabular predictor; the network's feed-forward "
+          "predictor (predictor=mlp) has none"),
+    # the model-based learner's predicted transitions are kept apart from real ones only
+    # while <s, a> has none: the confident predicate drops them all at the first real try
+    _rule("method.prediction.t_e.model_based",
+          lambda c: not (_confident(c) and c.method.prediction.t_e.model_based > 1),
+          "must be at most 1 under the confident predicate (its predicted transitions are "
+          "dropped at the first real try)"),
+    _rule("method.noisy_prediction.offsets",
+          lambda c: len(c.method.noisy_prediction.offsets) == 2
+          and c.method.noisy_prediction.offsets[0] <= c.method.noisy_prediction.offsets[1],
+          "must be [lowest, highest] whole-cell offsets, lowest <= highest"),
+    _rule("method.noisy_prediction.reward_low",
+          lambda c: c.method.noisy_prediction.reward_low <= c.method.noisy_prediction.reward_high,
+          "must be <= reward_high"),
+)
+
+
+def validate(cfg) -> None:
+    """Check every value a run will use; raise InputError naming the key. The environment's
+    keys and files (maps, enclosures) are checked by its domain. A study's own config
+    (experiment=NAME) is its study block and its folder: the configs it runs are each composed
+    and checked as the study composes them, before any run."""
+    if cfg.get("study") is not None:
+        check(cfg.study, StudyConfig, "study")
+        store.check_results_dir(cfg.run.results_dir)
+        return
+    check(cfg, Config)
+    for where, holds, problem in RULES:
+        need(holds(cfg), where, problem)
+    store.check_results_dir(cfg.run.results_dir)
+    envs.load(cfg.env).validate(cfg)
+
+
+def help_text() -> str:
+    """Every key with its help line (``--help``)."""
+    lines = help_lines(Config)
+    width = max(len(k) for k, _ in lines)
+    return "\n".join(f"  {k:<{width}}  {h}" for k, h in lines)
+
+
+# ------------------------------------------------------------------------------ composing
 def _all_keys(node, prefix="") -> list:
     keys = []
     for k in node.keys():
@@ -191,78 +325,51 @@ def _first_line(error: Exception) -> str:
     return head
 
 
-def describe(error: Exception, default_keys) -> InputError:
-    """One InputError line for a Hydra or OmegaConf composition error; ``default_keys()``
-    lists the keys a mistyped one is compared with."""
+def describe(error: Exception, keys=None) -> InputError:
+    """One InputError line for a Hydra or OmegaConf composition error; ``keys`` lists the keys
+    a mistyped one is compared with (default: the schema's)."""
     cause = error.__cause__ or error
     message = _first_line(error)
     missing = re.search(r"Could not override '([^']+)'", message)
     if missing and isinstance(cause, (ConfigKeyError, ConfigAttributeError)):  # no such key
-        key = missing.group(1)
-        close = difflib.get_close_matches(key, default_keys(), n=3, cutoff=0.6)
-        hint = f" (did you mean {', '.join(close)}?)" if close else ""
-        return InputError("command line", f"Could not override '{key}': no such key{hint}; "
-                          f"+{key}=... would add it")
+        name = missing.group(1)
+        known = keys if keys is not None else [k for k, _ in help_lines(Config)]
+        return unknown_key(name, name, known)
     full_key = getattr(cause, "full_key", None)
     if full_key:  # a value of the wrong type, in a file or on the command line
         return InputError(str(full_key), _first_line(cause))
+    if "LexerNoViableAlt" in message or "mismatched input" in message \
+            or "no viable alternative" in message:
+        return InputError("command line", f"{message} (a value with spaces or other special "
+                          "characters must be quoted, e.g. 'run.results_dir=\"my runs\"')")
     return InputError("command line", message)
 
 
-def _structural(override, groups) -> bool:
-    """Whether Hydra's compose must see ``override`` (a config group's choice, a hydra key, an
-    addition, deletion or sweep), rather than a value set on the composed config."""
-    return (override.is_hydra_override() or override.is_sweep_override()
-            or override.is_delete() or override.is_add() or override.is_force_add()
-            or override.package is not None or override.key_or_group.split("/")[0] in groups)
+def _compose(config_name, overrides):
+    try:
+        return hydra_compose(config_name=config_name, overrides=list(overrides))
+    except (HydraException, OmegaConfBaseException) as e:
+        raise describe(e) from None
 
 
 @contextlib.contextmanager
-def composer(config_dir=CONF_DIR, config_name="config"):
-    """A function composing the config of a list of overrides (many, under one Hydra
-    initialisation); a bad key, value or file raises one InputError line.
-
-    Hydra composes a config in two steps: the config groups' choices (figure=, env=, ...)
-    make a config, then every other override sets a value on it, in order, in struct mode
-    (ConfigLoaderImpl._apply_overrides_to_config). The first step reads and merges the YAML
-    files and took 0.2 s a config (a study composes dozens, differing only in values), so it
-    is done once per set of choices here and copied; the second is Hydra's own function.
-    tests/test_study.py checks the configs equal Hydra's compose, errors included."""
-    import copy
-
-    from hydra import compose as hydra_compose, initialize_config_dir
-    from hydra._internal.config_loader_impl import ConfigLoaderImpl
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-    from hydra.errors import HydraException
-    from omegaconf.errors import OmegaConfBaseException
-
-    groups = {p.name for p in Path(config_dir).iterdir() if p.is_dir()}
-    parser = OverridesParser.create()
-    composed = {}  # the choices' overrides -> their config
-
-    def one(overrides):
-        try:
-            parsed = parser.parse_overrides(list(overrides))
-            choices = tuple(o.input_line for o in parsed if _structural(o, groups))
-            if choices not in composed:
-                composed[choices] = hydra_compose(config_name=config_name,
-                                                  overrides=list(choices))
-            cfg = copy.deepcopy(composed[choices])
-            ConfigLoaderImpl._apply_overrides_to_config(
-                [o for o in parsed if not _structural(o, groups)], cfg)
-            return cfg
-        except (HydraException, OmegaConfBaseException) as e:
-            raise describe(e, lambda: _all_keys(hydra_compose(config_name=config_name))
-                           ) from None
+def composing(config_dir=CONF_DIR, config_name="config"):
+    """A function composing the config of a list of overrides with Hydra's compose API:
+    within the running application (a study under the command line's @hydra.main), or
+    within an initialisation of its own (tests, tools). A bad key, value or file raises one
+    InputError line."""
+    if GlobalHydra.instance().is_initialized():
+        yield functools.partial(_compose, config_name)
+        return
     try:
         with initialize_config_dir(config_dir=str(Path(config_dir).resolve()),
                                    version_base="1.3"):
-            yield one
+            yield functools.partial(_compose, config_name)
     except (HydraException, OmegaConfBaseException) as e:
         raise InputError("command line", _first_line(e)) from None
 
 
-def compose(overrides, config_dir=CONF_DIR, config_name="config") -> DictConfig:
-    """The config of ``overrides`` (see composer)."""
-    with composer(config_dir, config_name) as one:
+def compose(overrides=(), config_dir=CONF_DIR, config_name="config") -> DictConfig:
+    """The config of ``overrides`` (see composing)."""
+    with composing(config_dir, config_name) as one:
         return one(overrides)

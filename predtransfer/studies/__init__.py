@@ -1,43 +1,39 @@
 """Studies beyond the paper's figures: ``python -m predtransfer experiment=NAME [overrides]``.
 
-A study is one YAML file in experiments/ that opens with its question in a comment, of one
-kind (``kind``, default ``readings``), each kind a module here:
+A study is one file in experiments/ (the config group ``experiment``), of one kind, each kind a
+module here:
 - readings.py: the paper's grid claims under each reading of its open choices;
 - pairs.py: one figure's methods on many train/test pairs (generated maps, MiniGrid), claims
   checked pair by pair;
 - targets.py: readings of the predicate compared part by part, with stated targets.
 
-Command-line overrides after ``experiment=NAME`` apply to every run; ``run.results_dir=DIR``
-sets the root (default work/experiments; results/experiments is ``make experiments``' alone).
+Running and judging are apart: a kind's ``run`` composes and checks every config of the study
+before any run, stores what is not stored yet and writes the study's record (study.json:
+what it ran); its ``report`` reads the record and the stored runs only, and writes the
+verdicts, figures and Markdown report, so ``python -m predtransfer.studies.report FOLDER``
+redraws a report without running anything. Command-line overrides after ``experiment=NAME``
+apply to every run; ``run.results_dir=DIR`` sets the root (the study's folder is DIR/NAME).
 """
-import sys
+from pathlib import Path
 
-from ..errors import InputError
-from ..run import store
-from . import pairs, readings, targets
-from .common import _split_root, known, load
+from . import common, pairs, readings, targets
 
 KIND_MODULES = {"readings": readings, "pairs": pairs, "targets": targets}
+# Command-line overrides a study does not pass on to the configs it composes: its choice, its
+# root (each config gets its own folder), its own keys.
+NOT_PASSED_ON = ("experiment=", "run.results_dir=", "study.", "+study.", "++study.")
 
 
-def run(name: str, overrides=()) -> dict:
-    """Run a study (what is not stored yet) and write its outputs; returns its record."""
-    spec = load(name)
-    root, extra = _split_root(list(overrides))
-    store.check_results_dir(root, "run.results_dir")
-    return KIND_MODULES[spec.get("kind", "readings")].run(name, spec, root, extra)
+def run(cfg, overrides=()) -> dict:
+    """Run the study ``cfg`` describes (what is not stored yet), then write its report;
+    returns the report's record (verdicts, comparisons)."""
+    extra = [o for o in overrides if not o.startswith(NOT_PASSED_ON)]
+    module = KIND_MODULES[cfg.study.kind]
+    folder = module.run(cfg.study, cfg.run.results_dir, extra)
+    return report(folder)
 
 
-def main(argv) -> int:
-    """``experiment=NAME [overrides]`` (argv without the program name)."""
-    names = [a.split("=", 1)[1] for a in argv if a.startswith("experiment=")]
-    rest = [a for a in argv if not a.startswith("experiment=")]
-    try:
-        if len(names) != 1 or "," in names[0]:
-            raise InputError("experiment", "give exactly one study, e.g. experiment=readings "
-                             f"(known: {', '.join(known())})")
-        run(names[0], rest)
-    except InputError as e:
-        print(f"predtransfer: error: {e}", file=sys.stderr)
-        return 2
-    return 0
+def report(folder) -> dict:
+    """A stored study's verdicts, figures and report, from its record and runs only."""
+    record = common.load_record(folder)
+    return KIND_MODULES[record["kind"]].report(record, Path(folder))

@@ -1,5 +1,6 @@
-"""What every study shares: its spec file in experiments/, the configs it composes (each
-validated before any run), where its outputs go, the index of studies, its figures' files."""
+"""What every study shares: the configs it composes (each validated before any run), its record
+of what it ran (study.json, which its report reads), where its outputs go, the index of
+studies, its figures' files."""
 import json
 from pathlib import Path
 
@@ -9,47 +10,30 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
 
+from .. import EXPERIMENTS_DIR  # noqa: E402
 from ..errors import InputError  # noqa: E402
 from ..run import store  # noqa: E402
-from ..run.conditions import validate  # noqa: E402
+from ..run.config import validate  # noqa: E402
 
-EXPERIMENTS_DIR = store.CHECKOUT / "experiments"
-KINDS = ("readings", "pairs", "targets")  # one module each, in this folder
-DEFAULT_ROOT = "work/experiments"
 SHORT = {"q_learning": "Q", "model_based": "MB"}
+RECORD = "study.json"  # <study folder>/study.json: what the study ran, for its report
 
 
-def known() -> list:
-    return sorted(p.stem for p in EXPERIMENTS_DIR.glob("*.yaml"))
+def known(folder=EXPERIMENTS_DIR) -> list:
+    """The studies of experiments/ (the config group ``experiment``)."""
+    return sorted(p.stem for p in Path(folder).glob("*.yaml"))
 
 
-def load(name: str):
-    path = EXPERIMENTS_DIR / f"{name}.yaml"
-    if not path.is_file():
-        raise InputError(f"experiment={name}", f"no such study in {EXPERIMENTS_DIR} "
-                         f"(known: {', '.join(known()) or 'none'})")
-    try:
-        spec = OmegaConf.load(path)
-    except Exception as e:  # YAML syntax
-        raise InputError(str(path), f"not a valid study file ({str(e).splitlines()[0]})") from None
-    kind = spec.get("kind", "readings")
-    if kind not in KINDS:
-        raise InputError(str(path), f"unknown kind {kind!r} (known: {', '.join(KINDS)})")
-    if kind == "readings":
-        for key in ("question", "figures", "overrides", "readings"):
-            if key not in spec:
-                raise InputError(str(path), f"missing key {key!r}")
-    return spec
+def spec_file(name: str) -> str:
+    """How a study's messages name its file."""
+    return f"experiments/{name}.yaml"
 
 
-def _split_root(overrides):
-    root, rest = DEFAULT_ROOT, []
-    for o in overrides:
-        if o.startswith("run.results_dir="):
-            root = o.split("=", 1)[1]
-        else:
-            rest.append(o)
-    return root, rest
+def need_keys(spec, keys, where) -> None:
+    """InputError naming the study's file unless every key of ``keys`` is given."""
+    for k in keys:
+        if spec.get(k) is None:
+            raise InputError(where, f"missing key {k!r}")
 
 
 def compose_checked(compose, overrides, where: str):
@@ -61,6 +45,29 @@ def compose_checked(compose, overrides, where: str):
     except InputError as e:
         raise InputError(e.where, f"{e.problem} ({where})") from None
     return cfg
+
+
+def plain(node):
+    """A config node as plain data (what a study's record keeps of its spec)."""
+    return OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
+
+
+def write_record(folder, record: dict) -> None:
+    """The study's record: its name, kind, spec, root, and what it ran (kind-specific)."""
+    store.atomic_write(Path(folder) / RECORD,
+                       lambda tmp: tmp.write_text(json.dumps(record, indent=1)))
+
+
+def load_record(folder) -> dict:
+    """A stored study's record; InputError if the folder holds none (or a damaged one)."""
+    path = Path(folder) / RECORD
+    if not path.is_file():
+        raise InputError(str(folder), f"no stored study here (no {RECORD}): run it first, "
+                         "e.g. python -m predtransfer experiment=NAME")
+    try:
+        return json.loads(path.read_text())
+    except ValueError:
+        raise InputError(str(path), "damaged: run the study again to rewrite it") from None
 
 
 def report_path(root, name: str) -> Path:
@@ -88,6 +95,12 @@ def write_index(root) -> None:
     (root.parent / "EXPERIMENTS.md").write_text("\n".join(lines))
 
 
+def write_index_entry(folder, index: dict, root) -> None:
+    """A study's index.json (its line in EXPERIMENTS.md), and EXPERIMENTS.md again."""
+    (Path(folder) / "index.json").write_text(json.dumps(index, indent=1))
+    write_index(root)
+
+
 def save_figure(fig, path_stem) -> None:
     """A study's figure as ``path_stem``.png and .pdf (130 dpi), and closed; the PDF without a
     creation date, so that an unchanged figure is an unchanged file."""
@@ -95,5 +108,3 @@ def save_figure(fig, path_stem) -> None:
         fig.savefig(f"{path_stem}.{ext}", dpi=130,
                     metadata={"CreationDate": None} if ext == "pdf" else None)
     plt.close(fig)
-
-

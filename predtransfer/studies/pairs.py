@@ -45,8 +45,9 @@ from ..envs.grid.generate import MapSpec, write_pair  # noqa: E402
 from ..errors import InputError  # noqa: E402
 from ..run import runner, store  # noqa: E402
 from ..run.conditions import conditions  # noqa: E402
-from ..run.config import composer  # noqa: E402
-from .common import SHORT, compose_checked, report_path, save_figure, write_index  # noqa: E402
+from ..run.config import composing  # noqa: E402
+from .common import (SHORT, compose_checked, need_keys, plain, report_path,  # noqa: E402
+                     save_figure, spec_file, write_index_entry, write_record)
 
 RARE = 5  # a pair training met at most this often: a gamma = 0 learner at rate 0.1 is still
           # under 0.41 of the way to its target (1 - 0.9 ** 5), which rounds to no move
@@ -56,15 +57,15 @@ FOLLOWED = ["cost_of_learning", "final_cumulative_reward", "convergence_step",
 
 
 # ---------------------------------------------------------------------------- the spec
-def _pairs(name, spec, out_dir) -> dict:
+def _pairs(spec, out_dir) -> dict:
     """{pair: overrides}: the spec's own, or the generated maps (written to out_dir/maps)."""
-    if "generate" in spec:
+    if spec.get("generate") is not None:
         g = OmegaConf.to_container(spec.generate)
         n, first = int(g.pop("pairs")), int(g.pop("seed"))
         try:
             map_spec = MapSpec(**g)
         except TypeError as e:
-            raise InputError(f"experiments/{name}.yaml: generate", str(e)) from None
+            raise InputError(f"{spec_file(spec.name)}: generate", str(e)) from None
         out = {}
         for seed in range(first, first + n):
             train, test = write_pair(seed, map_spec, Path(out_dir) / "maps" / f"seed{seed}")
@@ -78,34 +79,36 @@ def _pair_keys(pairs) -> set:
     return {str(o).split("=", 1)[0] for overrides in pairs.values() for o in overrides}
 
 
-def check_spec(name, spec) -> None:
-    path = f"experiments/{name}.yaml"
-    for key in ("question", "figure", "overrides", "claims"):
-        if key not in spec:
-            raise InputError(path, f"missing key {key!r}")
-    if ("pairs" in spec) == ("generate" in spec):
+def check_spec(spec) -> None:
+    path = spec_file(spec.name)
+    need_keys(spec, ("question", "figure", "claims"), path)
+    if (spec.get("pairs") is None) == (spec.get("generate") is None):
         raise InputError(path, "give exactly one of 'pairs' and 'generate'")
     for claim, c in spec.claims.items():
-        for key in ("better", "than", "metric", "text"):
-            if key not in c:
-                raise InputError(path, f"claim {claim} lacks {key!r}")
+        for k in ("better", "than", "metric", "text"):
+            if k not in c:
+                raise InputError(path, f"claim {claim} lacks {k!r}")
 
 
 # ------------------------------------------------------------------------------- running
-def run(name, spec, root, extra) -> dict:
-    check_spec(name, spec)
+def run(spec, root, extra) -> Path:
+    """Run a pairs study (what is not stored yet) and write its record, the diagnosis of every
+    pair's prediction runs included; returns its folder. Overrides of a pair's keys on the
+    command line make one pair of the user's, run alone into ``root`` itself."""
+    check_spec(spec)
+    name = spec.name
     readings = dict(spec.get("readings") or {"default": []})
     out_dir = Path(root) / name
-    keys = ({"env.train_map", "env.test_map"} if "generate" in spec
+    keys = ({"env.train_map", "env.test_map"} if spec.get("generate") is not None
             else _pair_keys(spec.pairs))
     user = [o for o in extra if o.split("=", 1)[0] in keys]
     if user:  # the user's own pair: run alone, into run.results_dir itself
         out_dir, pairs = Path(root), {"command_line": user}
         extra = [o for o in extra if o not in user]
     else:
-        pairs = _pairs(name, spec, out_dir)
+        pairs = _pairs(spec, out_dir)
     cfgs = {}
-    with composer() as compose:
+    with composing() as compose:
         for pair, pair_overrides in pairs.items():
             for reading, changes in readings.items():
                 overrides = [f"figure={spec.figure}", *spec.overrides, *pair_overrides,
@@ -114,47 +117,82 @@ def run(name, spec, root, extra) -> dict:
                              f"run.results_dir={out_dir}"]
                 cfgs[pair, reading] = compose_checked(
                     compose, overrides, f"study {name}, pair {pair}, reading {reading}")
-    rows, run_ids = [], {}
+    parts, diagnoses = [], []
     with store.locked(out_dir, f"experiment={name}"):
         for k, ((pair, reading), cfg) in enumerate(cfgs.items(), start=1):
             print(f"[{name} {k}/{len(cfgs)}] pair {pair}, reading {reading}", flush=True)
-            run_ids[pair, reading] = ids = runner.run_figure(cfg)
-            directory = store.runs_dir(out_dir, pair)
-            rows += [{**row, "pair": pair, "reading": reading}
-                     for row in store.summary_records(directory, ids)]
-        summary = pd.DataFrame(rows)
-        store.atomic_write(out_dir / "summary.parquet",
-                           lambda tmp: summary.to_parquet(tmp, index=False))
-        comparisons = compare(summary, spec.claims)
-        failing = [c for c in comparisons if c["verdict"] != statistics.REPRODUCED]
-        diagnoses = {}
-        for c in failing:  # what the predictor gets wrong where a claim fails
-            key = (c["pair"], c["reading"], c["learner"])
-            if key not in diagnoses:
-                diagnoses[key] = diagnose(cfgs[c["pair"], c["reading"]], c["learner"])
-        passing = {(c["pair"], c["reading"], c["learner"]) for c in comparisons} - set(diagnoses)
-        for key in sorted(passing)[:: max(1, len(passing) // 6)]:  # a few, for contrast
-            diagnoses[key] = diagnose(cfgs[key[0], key[1]], key[2])
-        record = {"comparisons": comparisons,
-                  "diagnoses": [{"pair": k[0], "reading": k[1], "learner": k[2], **v}
-                                for k, v in diagnoses.items()]}
-        (out_dir / "comparisons.json").write_text(json.dumps(record, indent=1))
-        draw_differences(comparisons, spec, out_dir / "differences")
+            parts.append({"pair": pair, "reading": reading, "run_ids": runner.run_figure(cfg)})
         if spec.get("curves") and not user:  # each pair's curves, under the first reading
             first = next(iter(readings))
-            for pair in pairs:
-                store.write_manifest(store.runs_dir(out_dir, pair), run_ids[pair, first],
-                                     OmegaConf.to_container(cfgs[pair, first], resolve=True))
-                figures.draw_figure(out_dir, pair)
-        if not user:
-            report = report_path(root, name)
-            report.write_text(markdown(name, spec, summary, record, out_dir, report.parent))
-            index = {"question": spec.question, "setup": setup_line(spec, pairs, readings),
-                     "figure": "differences.png", "verdict": verdict_line(comparisons, spec)}
-            (out_dir / "index.json").write_text(json.dumps(index, indent=1))
-            write_index(root)
-            print(f"[{name}] -> {report}, {out_dir / 'differences.png'}")
-    return record
+            for part in parts:
+                if part["reading"] == first:
+                    store.write_manifest(store.runs_dir(out_dir, part["pair"]),
+                                         part["run_ids"], OmegaConf.to_container(
+                                             cfgs[part["pair"], first], resolve=True))
+        for (pair, reading), cfg in cfgs.items():  # what each pair's predictor gets wrong
+            for learner in cfg.figure.learners:
+                if "prediction" in cfg.figure.methods:
+                    diagnoses.append({"pair": pair, "reading": reading, "learner": learner,
+                                      **diagnose(cfg, learner)})
+        write_record(out_dir, {"name": name, "kind": "pairs", "spec": plain(spec),
+                               "root": str(root), "user": bool(user), "pairs": list(pairs),
+                               "readings": list(readings), "parts": parts,
+                               "diagnoses": diagnoses})
+    return out_dir
+
+
+def summary_of(record, out_dir) -> pd.DataFrame:
+    """Every run's summary row of a stored pairs study, with its pair and reading."""
+    rows = []
+    for part in record["parts"]:
+        rows += [{**row, "pair": part["pair"], "reading": part["reading"]}
+                 for row in store.summary_records(store.runs_dir(out_dir, part["pair"]),
+                                                  part["run_ids"])]
+    return pd.DataFrame(rows)
+
+
+def judge(record, out_dir) -> dict:
+    """The claims pair by pair, and the diagnoses a report shows: of every pair where a claim
+    is not reproduced, and of a few where all are (for contrast)."""
+    spec = OmegaConf.create(record["spec"])
+    summary = summary_of(record, out_dir)
+    comparisons = compare(summary, spec.claims)
+    stored = {(d["pair"], d["reading"], d["learner"]): d for d in record["diagnoses"]}
+    shown = {}
+    for c in comparisons:  # what the predictor gets wrong where a claim fails
+        key = (c["pair"], c["reading"], c["learner"])
+        if c["verdict"] != statistics.REPRODUCED and key not in shown:
+            shown[key] = stored[key]
+    passing = {(c["pair"], c["reading"], c["learner"]) for c in comparisons} - set(shown)
+    for key in sorted(passing)[:: max(1, len(passing) // 6)]:  # a few, for contrast
+        shown[key] = stored[key]
+    return {"summary": summary, "comparisons": comparisons, "diagnoses": list(shown.values())}
+
+
+def report(record, out_dir) -> dict:
+    """The pairs' comparisons (comparisons.json, summary.parquet), their figure, each pair's
+    curves, the report and the index entry, from the study's record and stored runs; returns
+    the comparisons and diagnoses."""
+    spec, name, root = OmegaConf.create(record["spec"]), record["name"], record["root"]
+    judged = judge(record, out_dir)
+    summary = judged.pop("summary")
+    store.atomic_write(out_dir / "summary.parquet",
+                       lambda tmp: summary.to_parquet(tmp, index=False))
+    (out_dir / "comparisons.json").write_text(json.dumps(judged, indent=1))
+    draw_differences(judged["comparisons"], spec, out_dir / "differences")
+    if record["user"]:
+        return judged
+    if spec.get("curves"):
+        for pair in record["pairs"]:
+            figures.draw_figure(out_dir, pair)
+    path = report_path(root, name)
+    path.write_text(markdown(name, spec, summary, judged, out_dir, path.parent))
+    write_index_entry(out_dir, {"question": spec.question,
+                                "setup": setup_line(spec, record["pairs"], record["readings"]),
+                                "figure": "differences.png",
+                                "verdict": verdict_line(judged["comparisons"], spec)}, root)
+    print(f"[{name}] -> {path}, {out_dir / 'differences.png'}")
+    return judged
 
 
 # ------------------------------------------------------------------------------ verdicts

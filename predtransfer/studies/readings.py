@@ -24,60 +24,72 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
+from omegaconf import OmegaConf  # noqa: E402
 
 from ..analysis import claims, statistics  # noqa: E402
 from ..run import runner, store  # noqa: E402
-from ..run.config import composer  # noqa: E402
-from .common import SHORT, compose_checked, report_path, save_figure, write_index  # noqa: E402
+from ..run.config import composing  # noqa: E402
+from .common import (SHORT, compose_checked, need_keys, plain, report_path,  # noqa: E402
+                     save_figure, spec_file, write_index_entry, write_record)
 
 
-def compose_all(name, spec, root, extra) -> dict:
-    """{(reading, figure): config}, every one composed and validated before any run."""
-    out_dir = Path(root) / name
+def check_spec(spec) -> None:
+    need_keys(spec, ("question", "figures", "readings"), spec_file(spec.name))
+
+
+def run(spec, root, extra) -> Path:
+    """Run a readings study (what is not stored yet) and write its record; returns its folder.
+    Every config is composed and checked before the first run."""
+    check_spec(spec)
+    out_dir = Path(root) / spec.name
     cfgs = {}
-    with composer() as compose:
+    with composing() as compose:
         for reading, changes in spec.readings.items():
             for figure in spec.figures:
                 overrides = [f"figure={figure}", *spec.overrides, *changes, *extra,
                              f"run.results_dir={out_dir}"]
                 cfgs[reading, figure] = compose_checked(compose, overrides,
-                                                        f"study {name}, reading {reading}")
-    return cfgs
-
-
-def run(name, spec, root, extra) -> dict:
-    """Run a readings study (what is not stored yet) and write its outputs; returns the
-    verdicts."""
-    cfgs = compose_all(name, spec, root, extra)
-    out_dir = Path(root) / name
-    rows = {reading: [] for reading in spec.readings}
-    with store.locked(out_dir, f"experiment={name}"):
+                                                        f"study {spec.name}, reading {reading}")
+    parts = []
+    with store.locked(out_dir, f"experiment={spec.name}"):
         for k, ((reading, figure), cfg) in enumerate(cfgs.items(), start=1):
-            print(f"[{name} {k}/{len(cfgs)}] reading {reading}, {figure}", flush=True)
-            ids = runner.run_figure(cfg)
-            directory = store.runs_dir(out_dir, figure)
-            rows[reading] += store.summary_records(directory, ids)
-        verdicts = {reading: claims.grid_claims(pd.DataFrame(r)) + claims.error_claims(
-            pd.DataFrame(r)) for reading, r in rows.items()}
-        (out_dir / "verdicts.json").write_text(json.dumps(verdicts, indent=1))
-        n_seeds = int(cfgs[next(iter(cfgs))].run.seeds)
-        draw_matrix(verdicts, spec, out_dir / "verdicts", n_seeds)
-        report = report_path(root, name)
-        report.write_text(markdown(name, spec, verdicts, n_seeds, out_dir / "verdicts.png",
-                                   report.parent))
-        keys = cells(verdicts)
-        table = _lookup(verdicts)
-        robust = sum(len({table[r][k]["verdict"] for r in verdicts}) == 1 for k in keys)
-        index = {"question": spec.question,
-                 "setup": f"figures {', '.join(spec.figures)}; {len(verdicts)} readings; "
-                          f"overrides {' '.join(spec.overrides)}",
-                 "figure": "verdicts.png",
-                 "verdict": f"{robust} of {len(keys)} claim cells keep one verdict under "
-                            "every reading; the others are listed, with the readings that "
-                            f"move them, in {name.upper()}.md."}
-        (out_dir / "index.json").write_text(json.dumps(index, indent=1))
-        write_index(root)
-    print(f"[{name}] -> {report}, {out_dir / 'verdicts.png'}")
+            print(f"[{spec.name} {k}/{len(cfgs)}] reading {reading}, {figure}", flush=True)
+            parts.append({"reading": reading, "figure": figure,
+                          "run_ids": runner.run_figure(cfg)})
+        write_record(out_dir, {"name": spec.name, "kind": "readings", "spec": plain(spec),
+                               "root": str(root), "n_seeds": int(next(iter(cfgs.values())).run.seeds),
+                               "parts": parts})
+    return out_dir
+
+
+def report(record, out_dir) -> dict:
+    """The verdicts of every reading, their matrix figure, the report and the index entry,
+    from the study's record and stored runs; returns the verdicts."""
+    spec, name, root = OmegaConf.create(record["spec"]), record["name"], record["root"]
+    rows = {reading: [] for reading in spec.readings}
+    for part in record["parts"]:
+        rows[part["reading"]] += store.summary_records(store.runs_dir(out_dir, part["figure"]),
+                                                       part["run_ids"])
+    verdicts = {reading: claims.grid_claims(pd.DataFrame(r)) + claims.error_claims(
+        pd.DataFrame(r)) for reading, r in rows.items()}
+    (out_dir / "verdicts.json").write_text(json.dumps(verdicts, indent=1))
+    n_seeds = record["n_seeds"]
+    draw_matrix(verdicts, spec, out_dir / "verdicts", n_seeds)
+    path = report_path(root, name)
+    path.write_text(markdown(name, spec, verdicts, n_seeds, out_dir / "verdicts.png",
+                             path.parent))
+    keys = cells(verdicts)
+    table = _lookup(verdicts)
+    robust = sum(len({table[r][k]["verdict"] for r in verdicts}) == 1 for k in keys)
+    write_index_entry(out_dir, {
+        "question": spec.question,
+        "setup": f"figures {', '.join(spec.figures)}; {len(verdicts)} readings; "
+                 f"overrides {' '.join(spec.overrides)}",
+        "figure": "verdicts.png",
+        "verdict": f"{robust} of {len(keys)} claim cells keep one verdict under every "
+                   "reading; the others are listed, with the readings that move them, in "
+                   f"{name.upper()}.md."}, root)
+    print(f"[{name}] -> {path}, {out_dir / 'verdicts.png'}")
     return verdicts
 
 

@@ -26,18 +26,19 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from omegaconf import OmegaConf  # noqa: E402
 
 from ..analysis import statistics  # noqa: E402
 from ..analysis.labels import METHOD_STYLE  # noqa: E402
 from ..analysis.figures import PREDICATE_COLOURS  # noqa: E402
 from ..analysis.statistics import bootstrap_mean_ci  # noqa: E402
-from ..core.predicates import PREDICATES  # noqa: E402
 from ..errors import InputError  # noqa: E402
 from ..run import runner, store  # noqa: E402
 from ..run.conditions import error_rate_of  # noqa: E402
-from ..run.config import composer  # noqa: E402
+from ..run.config import composing  # noqa: E402
 from . import pairs  # noqa: E402
-from .common import SHORT, compose_checked, load, report_path, save_figure, write_index  # noqa: E402
+from .common import (SHORT, compose_checked, load_record, need_keys, plain,  # noqa: E402
+                     report_path, save_figure, spec_file, write_index_entry, write_record)
 
 METRICS = {  # metric -> positive means better for transfer: (transfer - none) or (none - transfer)
     "cost_of_learning": +1, "convergence_step": -1, "final_cumulative_reward": +1}
@@ -48,38 +49,37 @@ BASELINE = "no_transfer"
 
 
 # ---------------------------------------------------------------------------- the spec
-def check_spec(name, spec) -> None:
-    path = f"experiments/{name}.yaml"
-    for key in ("question", "overrides", "predicates", "parts", "targets"):
-        if key not in spec:
-            raise InputError(path, f"missing key {key!r}")
-    for p in spec.predicates:
-        if p not in PREDICATES:
-            raise InputError(path, f"predicates: unknown predicate {p!r} "
-                             f"(known: {', '.join(PREDICATES)})")
+def check_spec(spec) -> None:
+    path = spec_file(spec.name)
+    need_keys(spec, ("question", "predicates", "parts", "targets"), path)
+    studies = spec.get("pairs_studies") or []
     for part, p in spec.parts.items():
         if "figure" not in p:
             raise InputError(path, f"part {part} lacks 'figure'")
     for t, c in spec.targets.items():
         if c.get("kind") not in TARGET_KINDS:
             raise InputError(path, f"target {t}: kind must be one of {', '.join(TARGET_KINDS)}")
-        for key in ("text",) + (("study", "claim", "reading", "share") if c.kind == "pairs_share"
-                                else ("predicate", "metric", "parts")):
-            if key not in c:
-                raise InputError(path, f"target {t} lacks {key!r}")
-        if c.kind == "pairs_share" and c.study not in spec.get("pairs", {}):
-            raise InputError(path, f"target {t}: study {c.study!r} is not among 'pairs'")
+        for k in ("text",) + (("study", "claim", "reading", "share") if c.kind == "pairs_share"
+                              else ("predicate", "metric", "parts")):
+            if k not in c:
+                raise InputError(path, f"target {t} lacks {k!r}")
+        if c.kind == "pairs_share" and c.study not in studies:
+            raise InputError(path, f"target {t}: study {c.study!r} is not among 'pairs_studies'")
         for part in c.get("parts", []):
             if part not in spec.parts:
                 raise InputError(path, f"target {t}: unknown part {part!r}")
 
 
 # ------------------------------------------------------------------------------- running
-def run(name, spec, root, extra) -> dict:
-    check_spec(name, spec)
+def run(spec, root, extra) -> Path:
+    """Run a targets study (what is not stored yet: its parts under each predicate, and the
+    pairs studies it names, each a study of its own) and write its record; returns its folder.
+    Every config is composed and checked before the first run."""
+    check_spec(spec)
+    name = spec.name
     out_dir = Path(root) / name
-    cfgs = {}
-    with composer() as compose:
+    cfgs, studies = {}, {}
+    with composing() as compose:
         for part, p in spec.parts.items():
             for predicate in spec.predicates:
                 overrides = [f"figure={p.figure}", *spec.overrides, *p.get("overrides", []),
@@ -87,41 +87,61 @@ def run(name, spec, root, extra) -> dict:
                              f"run.results_dir={out_dir}"]
                 cfgs[part, predicate] = compose_checked(
                     compose, overrides, f"study {name}, part {part}, predicate {predicate}")
-    pairs_records = {}
-    for study in spec.get("pairs", {}):  # each a study of its own, with its own report
-        pairs_records[study] = pairs.run(study, load(study), root, extra)
-    rows = []
+        for study in spec.get("pairs_studies") or []:
+            studies[study] = compose_checked(compose, [f"experiment={study}", *extra],
+                                             f"study {name}, its pairs study {study}").study
+    for study, study_spec in studies.items():  # each a study of its own, with its own report
+        pairs.run(study_spec, root, extra)
+    parts = []
     with store.locked(out_dir, f"experiment={name}"):
         for k, ((part, predicate), cfg) in enumerate(cfgs.items(), start=1):
             print(f"[{name} {k}/{len(cfgs)}] part {part}, predicate {predicate}", flush=True)
-            ids = runner.run_figure(cfg)
-            directory = store.runs_dir(out_dir, cfg.figure.name)
-            rows += [{**row, "part": part, "predicate": predicate}
-                     for row in store.summary_records(directory, ids)]
-        summary = pd.DataFrame(rows)
-        store.atomic_write(out_dir / "summary.parquet",
-                           lambda tmp: summary.to_parquet(tmp, index=False))
-        comparisons = compare(summary)
-        targets = [check_target(t, c, comparisons, summary, pairs_records)
-                   for t, c in spec.targets.items()]
-        record = {"comparisons": comparisons, "targets": targets}
-        (out_dir / "comparisons.json").write_text(json.dumps(record, indent=1))
-        for part in spec.parts:
-            draw_part(comparisons, part, spec.parts[part], spec.predicates, out_dir / part)
-        report = report_path(root, name)
-        report.write_text(markdown(name, spec, summary, record, out_dir, report.parent))
-        met = sum(t["met"] for t in targets)
-        index = {"question": spec.question,
-                 "setup": f"parts {', '.join(spec.parts)}; predicates "
-                          f"{', '.join(spec.predicates)}; overrides {' '.join(spec.overrides)}",
-                 "figure": f"{next(iter(spec.parts))}.png",
-                 "verdict": f"{met} of {len(targets)} targets met: " + "; ".join(
-                     f"{t['target']} {'met' if t['met'] else 'NOT met'}" for t in targets)
-                     + f" (the numbers in {name.upper()}.md)."}
-        (out_dir / "index.json").write_text(json.dumps(index, indent=1))
-        write_index(root)
-    print(f"[{name}] -> {report}")
-    return record
+            parts.append({"part": part, "predicate": predicate, "figure": cfg.figure.name,
+                          "run_ids": runner.run_figure(cfg)})
+        write_record(out_dir, {"name": name, "kind": "targets", "spec": plain(spec),
+                               "root": str(root), "parts": parts,
+                               "pairs_studies": list(studies)})
+    return out_dir
+
+
+def report(record, out_dir) -> dict:
+    """The comparisons with no transfer and the targets' verdicts (comparisons.json,
+    summary.parquet), a figure per part, the report and the index entry, from the study's
+    record and stored runs (the pairs studies it names are reported first, from theirs);
+    returns the comparisons and the targets."""
+    spec, name, root = OmegaConf.create(record["spec"]), record["name"], record["root"]
+    pairs_records = {}
+    for study in record["pairs_studies"]:
+        folder = Path(root) / study
+        pairs_records[study] = pairs.report(load_record(folder), folder)
+    rows = []
+    for part in record["parts"]:
+        rows += [{**row, "part": part["part"], "predicate": part["predicate"]}
+                 for row in store.summary_records(store.runs_dir(out_dir, part["figure"]),
+                                                  part["run_ids"])]
+    summary = pd.DataFrame(rows)
+    store.atomic_write(out_dir / "summary.parquet",
+                       lambda tmp: summary.to_parquet(tmp, index=False))
+    comparisons = compare(summary)
+    targets = [check_target(t, c, comparisons, summary, pairs_records)
+               for t, c in spec.targets.items()]
+    judged = {"comparisons": comparisons, "targets": targets}
+    (out_dir / "comparisons.json").write_text(json.dumps(judged, indent=1))
+    for part in spec.parts:
+        draw_part(comparisons, part, spec.parts[part], spec.predicates, out_dir / part)
+    path = report_path(root, name)
+    path.write_text(markdown(name, spec, summary, judged, out_dir, path.parent))
+    met = sum(t["met"] for t in targets)
+    write_index_entry(out_dir, {
+        "question": spec.question,
+        "setup": f"parts {', '.join(spec.parts)}; predicates {', '.join(spec.predicates)}; "
+                 f"overrides {' '.join(spec.overrides)}",
+        "figure": f"{next(iter(spec.parts))}.png",
+        "verdict": f"{met} of {len(targets)} targets met: " + "; ".join(
+            f"{t['target']} {'met' if t['met'] else 'NOT met'}" for t in targets)
+        + f" (the numbers in {name.upper()}.md)."}, root)
+    print(f"[{name}] -> {path}")
+    return judged
 
 
 # ------------------------------------------------------------------------- comparisons
@@ -309,7 +329,7 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
             lines.append(f"| {SHORT[c['learner']]} | {c['variant']} | {c['predicate']} | " +
                          " | ".join(_ci(c[m]) for m in METRICS) +
                          f" | {acc} | {c['predictions_per_step']:.2f} |")
-    for study in spec.get("pairs", {}):
+    for study in spec.get("pairs_studies") or []:
         lines += ["", f"## {study}", "", f"The pairs study `{study}` "
                   f"([{study.upper()}.md]({study.upper()}.md)), run first; its "
                   "per-pair verdicts under each reading are there."]

@@ -178,13 +178,14 @@ def test_an_installed_package_runs_a_figure_from_any_directory(tmp_path):
     a figure from an unrelated directory: the configs, maps and enclosures ship with it."""
     site, elsewhere, source = tmp_path / "site", tmp_path / "elsewhere", tmp_path / "source"
     elsewhere.mkdir()
-    for name in ("predtransfer", "conf"):  # a copy: building leaves build/ in the source tree
+    for name in ("predtransfer", "conf", "experiments"):  # a copy: a build leaves build/ in it
         shutil.copytree(ROOT / name, source / name,
                         ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
     shutil.copy2(ROOT / "pyproject.toml", source)
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target",
                     str(site), str(source)], check=True, capture_output=True)
     assert (site / "predtransfer" / "conf" / "figure" / "fig3.yaml").is_file()
+    assert (site / "predtransfer" / "experiments" / "readings.yaml").is_file()
     env = {**os.environ, "PYTHONPATH": str(site),
            "PREDTRANSFER_NUMBA_CACHE_ROOT": str(tmp_path / "cache")}
     env.pop("NUMBA_CACHE_DIR", None)
@@ -221,7 +222,7 @@ def test_cli_bad_input_is_one_line_and_touches_nothing(tmp_path):
 
 @pytest.mark.parametrize("args, expected", [
     (["figure=fig99"], "Could not find 'figure/fig99' (available: fig2"),
-    (["run.stepz=5"], "Could not override 'run.stepz'"),
+    (["run.stepz=5"], "run.stepz: no such key (did you mean run.steps"),
     (["-m", "learner.alpha=0.1,7"], "learner.alpha: must be <= 1, got 7 (in sweep point"),
 ])
 def test_cli_reports_hydra_and_sweep_errors_in_one_line(tmp_path, args, expected):

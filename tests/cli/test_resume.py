@@ -11,7 +11,7 @@ import pandas as pd
 from predtransfer.run import store
 from tests.helpers import stored_results
 
-ARGS = ["figure=fig3", "run.seeds=6", "run.steps=300000", "run.train_steps=50000", "run.jobs=2",
+ARGS = ["figure=fig3", "run.seeds=4", "run.steps=150000", "run.train_steps=30000", "run.jobs=2",
         "run.curve_points=50", "run.bootstrap=50"]
 
 
@@ -20,20 +20,26 @@ def _cmd(results, tmp_path):
             f"hydra.run.dir={tmp_path / 'hydra'}"]
 
 
+def _stored_whole(runs) -> int:
+    """Runs stored whole: a run's checksum file, written last, marks it so (a killed writer
+    may leave a run's parquet files without it: that run is not stored, and is rerun)."""
+    return len(list(runs.glob("*.sha256")))
+
+
 def test_killed_sweep_resumes_to_exactly_the_uninterrupted_results(tmp_path):
     reference, killed = tmp_path / "reference", tmp_path / "killed"
     subprocess.run(_cmd(reference, tmp_path), check=True, capture_output=True)
-    total = len(list(store.runs_dir(reference, "fig3").glob("*.summary.parquet")))
+    total = _stored_whole(store.runs_dir(reference, "fig3"))
 
     proc = subprocess.Popen(_cmd(killed, tmp_path), start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     runs = store.runs_dir(killed, "fig3")
     deadline = time.monotonic() + 120
-    while len(list(runs.glob("*.summary.parquet"))) < 5 and time.monotonic() < deadline:
+    while _stored_whole(runs) < 5 and time.monotonic() < deadline:
         time.sleep(0.01)
     os.killpg(proc.pid, signal.SIGKILL)  # the main process and its joblib workers, mid-write
     proc.wait()
-    at_kill = len(list(runs.glob("*.summary.parquet")))
+    at_kill = _stored_whole(runs)
     assert 0 < at_kill < total, "the kill did not land mid-sweep"
     assert not (runs / "manifest.json").exists()
 

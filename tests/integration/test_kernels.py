@@ -4,9 +4,9 @@ import gymnasium
 import numpy as np
 import pytest
 
+import predtransfer.envs.gym  # noqa: F401 (registers the ids)
 from benchmarks import bare_loops
 from predtransfer.core import algorithm as alg
-import predtransfer.envs.gym  # noqa: F401 (registers the ids)
 from predtransfer.envs.grid import env as grid
 from tests.helpers import REWARDS, params
 

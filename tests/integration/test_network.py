@@ -5,7 +5,8 @@ import pytest
 from predtransfer.core import algorithm as alg
 from predtransfer.envs.network import domain
 from predtransfer.run import runner
-from predtransfer.run.conditions import conditions, validate
+from predtransfer.run.conditions import conditions
+from predtransfer.run.config import validate
 from tests.helpers import make_cfg
 
 

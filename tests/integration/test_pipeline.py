@@ -10,8 +10,8 @@ from predtransfer import envs
 from predtransfer.cli import main
 from predtransfer.errors import InputError
 from predtransfer.run import runner, store
-from predtransfer.run.conditions import conditions, validate
-from predtransfer.run.config import compose
+from predtransfer.run.conditions import conditions
+from predtransfer.run.config import compose, validate
 from tests.helpers import CONF, make_cfg, stored_results, tiny
 
 FIGURES = sorted(p.stem for p in Path(CONF, "figure").glob("*.yaml"))

@@ -1,22 +1,20 @@
 """Studies end to end at a tiny size (readings, pairs, targets), their inputs checked, and
 the pairs study's diagnosis."""
 import json
-import re
 
 import pandas as pd
 import pytest
 from omegaconf import OmegaConf
 
-from predtransfer import CONF_DIR, studies
 from predtransfer.envs.grid import env as grid
 from predtransfer.envs.grid.generate import MapSpec, generate_pair
 from predtransfer.errors import InputError
-from predtransfer.run.config import compose, composer, describe
+from predtransfer.run.config import compose
 from predtransfer.studies import common, pairs
-from tests.helpers import study_folder
+from tests.helpers import run_study, study_folder
 
 STUDY = """\
-# Question: a test.
+kind: readings
 question: Does the predicate reading move G1?
 figures: [fig3]
 overrides: [run.seeds=2, run.steps=400, run.train_steps=400, run.curve_points=20,
@@ -28,13 +26,13 @@ readings:
 
 
 @pytest.fixture
-def readings_study(tmp_path, monkeypatch):
-    return study_folder(tmp_path, monkeypatch, {"tiny": STUDY})
+def readings_study(tmp_path):
+    return study_folder(tmp_path, {"tiny": STUDY})
 
 
 def test_a_study_runs_each_reading_and_shares_the_runs_it_does_not_change(readings_study):
     root = readings_study / "out" / "experiments"
-    verdicts = studies.run("tiny", [f"run.results_dir={root}"])
+    verdicts = run_study("tiny", f"run.results_dir={root}")
     assert list(verdicts) == ["paper", "literal"]
     assert {c["claim"] for c in verdicts["paper"]} == {"G1", "G2", "G3"}
     assert len(verdicts["paper"]) == 6  # 3 claims x 2 learners of fig3
@@ -54,76 +52,11 @@ def test_a_study_runs_each_reading_and_shares_the_runs_it_does_not_change(readin
 
 def test_bad_studies_stop_before_any_run(readings_study):
     root = readings_study / "out2"
-    with pytest.raises(InputError, match="no such study"):
-        studies.run("nope", [f"run.results_dir={root}"])
+    with pytest.raises(InputError, match="Could not find 'experiment/nope'"):
+        run_study("nope", f"run.results_dir={root}")
     with pytest.raises(InputError, match="reading paper"):
-        studies.run("tiny", ["learner.alpha=7", f"run.results_dir={root}"])
+        run_study("tiny", "learner.alpha=7", f"run.results_dir={root}")
     assert not root.exists()
-
-
-def _every_study_override_list() -> list:
-    """The override lists the studies of experiments/ compose (as study.py, pairs.py and
-    targets.py build them), and some a user could type, right and wrong."""
-    from omegaconf import OmegaConf
-    lists = []
-    for name in common.known():
-        spec = OmegaConf.to_container(common.load(name))
-        kind = spec.get("kind", "readings")
-        if kind == "readings":
-            lists += [[f"figure={f}", *spec["overrides"], *changes, "run.results_dir=x"]
-                      for changes in spec["readings"].values() for f in spec["figures"]]
-        elif kind == "pairs":
-            pairs = spec.get("pairs") or {"g": ["env.train_map=train", "env.test_map=test2"]}
-            lists += [[f"figure={spec['figure']}", *spec["overrides"], *p, *changes,
-                       f"figure.name={k}", f"figure.title='Pair {k}'", "run.results_dir=x"]
-                      for k, p in pairs.items()
-                      for changes in (spec.get("readings") or {"d": []}).values()]
-        else:
-            lists += [[f"figure={p['figure']}", *spec["overrides"], *p.get("overrides", []),
-                       f"method.prediction.predicate={pred}", "run.results_dir=x"]
-                      for p in spec["parts"].values() for pred in spec["predicates"]]
-    return lists + [
-        [], ["figure=fig6", "variant=authors_code", "learner.alpha=0.1", "env=grid"],
-        ["learner.alpha=0.1", "figure=fig3"],             # a value before a group's choice
-        ["figure=fig3", "+extra.key=1"], ["figure=fig3", "~run.bootstrap"],
-        ["figure=fig3", "run.seed=3"], ["figure=fig3", "run.seeds=many"],
-        ["figure=fig3", "run.seeds=1,2"], ["figur=fig3"], ["figure=nosuch"],
-        ["figure=fig3", "learner.alpha=0.1", "learner.alpha=0.3"], ["figure=fig3", "run.steps"]]
-
-
-def test_the_composer_makes_hydras_very_configs_and_errors():
-    """config.composer composes each set of group choices once and sets the values itself
-    with Hydra's own function: every config a study composes, and a user's right and wrong
-    overrides, against Hydra's compose itself (the oracle): the same YAML and flags, or the
-    same error line."""
-    from hydra import compose as hydra_compose
-    from hydra import initialize_config_dir
-    from omegaconf import OmegaConf
-
-    def hydra(overrides):
-        try:
-            with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-                cfg = hydra_compose(config_name="config", overrides=overrides)
-            return OmegaConf.to_yaml(cfg), OmegaConf.is_struct(cfg), OmegaConf.is_readonly(cfg)
-        except Exception as e:
-            return str(describe(e, lambda: ["run.seeds", "run.steps"]))
-
-    lists = _every_study_override_list()
-    assert len(lists) > 80
-    wants = [hydra(overrides) for overrides in lists]
-    with composer() as compose:
-        for overrides, want in zip(lists, wants):
-            try:
-                cfg = compose(overrides)
-                got = OmegaConf.to_yaml(cfg), OmegaConf.is_struct(cfg), OmegaConf.is_readonly(cfg)
-            except InputError as e:
-                got = str(e)
-            if isinstance(got, str):  # (the hint's keys differ: the oracle's are two)
-                got, want = (re.sub(r" \(did you mean [^)]*\)", "", x) for x in (got, want))
-            assert got == want, overrides
-        a, b = compose(["figure=fig3"]), compose(["figure=fig3"])
-        a.learner.alpha = 0.5  # each config its own: a copy of the composed choices
-        assert b.learner.alpha != 0.5
 
 
 TINY = ["run.seeds=2", "run.steps=3000", "run.train_steps=3000", "run.curve_points=20",
@@ -131,7 +64,6 @@ TINY = ["run.seeds=2", "run.steps=3000", "run.train_steps=3000", "run.curve_poin
 
 
 GENERATED = f"""\
-# Question: a test.
 question: Does G1 hold on two small generated pairs?
 kind: pairs
 figure: transfer
@@ -146,13 +78,13 @@ claims:
 
 
 @pytest.fixture
-def generated_study(tmp_path, monkeypatch):
-    return study_folder(tmp_path, monkeypatch, {"gen": GENERATED})
+def generated_study(tmp_path):
+    return study_folder(tmp_path, {"gen": GENERATED})
 
 
 def test_a_generated_pairs_study_runs_end_to_end(generated_study):
     root = generated_study / "out" / "experiments"
-    record = studies.run("gen", [f"run.results_dir={root}"])
+    record = run_study("gen", f"run.results_dir={root}")
     cs = record["comparisons"]
     # 2 pairs x 2 readings x 2 learners, one claim
     assert len(cs) == 8 and {c["pair"] for c in cs} == {"seed5", "seed6"}
@@ -233,12 +165,12 @@ SWEEP = {
 
 
 def _spec_text(spec) -> str:
-    return "# Question: a test.\n" + OmegaConf.to_yaml(OmegaConf.create(spec))
+    return OmegaConf.to_yaml(OmegaConf.create(spec))
 
 
-def test_a_sweep_study_runs_end_to_end(tmp_path, monkeypatch):
-    root = study_folder(tmp_path, monkeypatch, {"sw": _spec_text(SWEEP)}) / "out" / "experiments"
-    record = studies.run("sw", [f"run.results_dir={root}"])
+def test_a_targets_study_runs_end_to_end(tmp_path):
+    root = study_folder(tmp_path, {"sw": _spec_text(SWEEP)}) / "out" / "experiments"
+    record = run_study("sw", f"run.results_dir={root}")
     assert {(c["predicate"], c["variant"]) for c in record["comparisons"]} == {
         (p, v) for p in ("novel", "confident") for v in ("p=0%", "p=30%")}
     assert (root / "sw" / "query_errors.png").is_file()
@@ -253,17 +185,20 @@ def test_a_sweep_study_runs_end_to_end(tmp_path, monkeypatch):
     assert none.run_id.nunique() == 2 and len(none) == 4
 
 
-@pytest.mark.parametrize("change,expected", [
-    ({"predicates": ["novel", "wise"]}, "unknown predicate 'wise'"),
-    ({"targets": {"T1": {"kind": "best", "text": "x"}}}, "kind must be one of"),
+@pytest.mark.parametrize("change,where,expected", [
+    ({"predicates": ["novel", "wise"]}, "study.predicates", "unknown value 'wise'"),
+    ({"targets": {"T1": {"kind": "best", "text": "x"}}}, "experiments/sw.yaml",
+     "kind must be one of"),
     ({"targets": {"T1": {"kind": "at_least", "text": "x", "predicate": "confident",
-                         "metric": "m", "parts": ["nope"]}}}, "unknown part 'nope'"),
+                         "metric": "m", "parts": ["nope"]}}}, "experiments/sw.yaml",
+     "unknown part 'nope'"),
     ({"targets": {"T1": {"kind": "pairs_share", "text": "x", "study": "gen", "claim": "G1",
-                         "reading": "r", "share": 0.9}}}, "study 'gen' is not among 'pairs'"),
+                         "reading": "r", "share": 0.9}}}, "experiments/sw.yaml",
+     "study 'gen' is not among 'pairs_studies'"),
 ])
-def test_a_bad_sweep_spec_stops_before_any_run(tmp_path, monkeypatch, change, expected):
-    study_folder(tmp_path, monkeypatch, {"sw": _spec_text({**SWEEP, **change})})
+def test_a_bad_targets_spec_stops_before_any_run(tmp_path, change, where, expected):
+    study_folder(tmp_path, {"sw": _spec_text({**SWEEP, **change})})
     with pytest.raises(InputError, match=expected) as e:
-        studies.run("sw", [f"run.results_dir={tmp_path / 'out'}"])
-    assert "experiments/sw.yaml" in str(e.value)
+        run_study("sw", f"run.results_dir={tmp_path / 'out'}")
+    assert e.value.where == where
     assert not (tmp_path / "out").exists()

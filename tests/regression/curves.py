@@ -23,8 +23,7 @@ import numpy as np
 
 from predtransfer.analysis.statistics import bootstrap_mean_ci
 from predtransfer.run import runner, store
-from predtransfer.run.conditions import validate
-from predtransfer.run.config import compose
+from predtransfer.run.config import compose, validate
 
 # The reduced size: fewer seeds everywhere, shorter test tasks (training is kept whole, so the
 # transferred knowledge is the real one). One list per environment family.

@@ -6,7 +6,7 @@ import pytest
 
 from predtransfer.errors import InputError
 from predtransfer.run import store
-from predtransfer.run.conditions import validate
+from predtransfer.run.config import validate
 from tests.helpers import CONF, ROOT, make_cfg
 
 
@@ -62,3 +62,28 @@ def test_a_read_only_results_folder_is_refused(tmp_path, monkeypatch):
                         else real(p, mode))
     with pytest.raises(InputError, match="is not writable"):
         store.check_results_dir(target / "sub")
+
+
+@pytest.mark.parametrize("overrides, where, problem", [
+    (["learner.alpha=0"], "learner.alpha", "must be > 0"),            # an open bound
+    (["learner.gamma=0"], None, None),                                 # a closed one: fine
+    (["+run.foo=1"], "run.foo", "no such key"),                        # added with +
+    (["+env.bogus=1"], "env.bogus", "no such key"),                    # env: its domain's schema
+    (["method.abstract_policy.taus=[100,-5]"], "method.abstract_policy.taus", "must be > 0"),
+    (["method.abstract_policy.taus=[]"], "method.abstract_policy.taus", "must not be empty"),
+    (["figure.learners=[q_learning,sarsa]"], "figure.learners", "unknown value 'sarsa'"),
+    (["env=robot", "figure=fig8", "env.states.range_bins=[1.0,0.3]"], "env.states.range_bins",
+     "increasing"),
+    (["env=network", "figure=fig9", "env.network.randomise=3"], "env.network.randomise",
+     "must be true or false"),
+])
+def test_every_key_is_checked_by_its_one_declaration(overrides, where, problem):
+    """Bounds, choices and unknown keys from the schema's declarations, the env block's by its
+    domain's schema; a closed bound admits its end."""
+    cfg = make_cfg(overrides)
+    if where is None:
+        validate(cfg)
+        return
+    with pytest.raises(InputError) as e:
+        validate(cfg)
+    assert e.value.where == where and problem in e.value.problem

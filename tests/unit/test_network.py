@@ -9,7 +9,7 @@ from predtransfer.envs.network import domain
 from predtransfer.envs.network import env as nw
 from predtransfer.errors import InputError
 from predtransfer.learners import mlp
-from predtransfer.run.conditions import validate
+from predtransfer.run.config import validate
 from tests.helpers import make_cfg
 
 

@@ -3,6 +3,7 @@ mutant of tests/mutants.yaml still applies."""
 import re
 
 import pytest
+from importlinter.cli import lint_imports
 
 from tests import mutation
 from tests.helpers import ROOT
@@ -14,7 +15,7 @@ def test_comments_name_no_file_outside_the_repository():
     source of a value stated beside them (conf/variant/authors_code.yaml gives the commit)."""
     ours = {"README.md", "CLAIMS.md", "summary.md", "BENCH.md", "READINGS.md", "EXPERIMENTS.md",
             "GENERATED.md", "MINIGRID.md", "CONFIDENT.md"}
-    for folder in ("predtransfer", "conf", "tests", "experiments"):
+    for folder in ("predtransfer", "conf", "tests", "experiments", "benchmarks"):
         for path in (ROOT / folder).rglob("*"):
             if path.suffix not in (".py", ".yaml") or "__pycache__" in path.parts:
                 continue
@@ -30,3 +31,10 @@ def test_every_mutant_still_applies():
     except SystemExit as e:  # load reports a stale mutant and exits
         pytest.fail(str(e))
     assert len({m["id"] for m in mutants}) == len(mutants)
+
+
+def test_the_layers_keep_their_contracts():
+    """pyproject.toml's import-linter contracts: each layer imports only those below it, the
+    core nothing of running or judging, the analysis nothing of the studies, and no import
+    circle anywhere in the package."""
+    assert lint_imports(config_filename=str(ROOT / "pyproject.toml"), no_cache=True) == 0

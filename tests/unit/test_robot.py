@@ -1,5 +1,6 @@
 """The simulated robot (Section III-B): physics, sensors, discretisation and enclosures,
 against hand-computed values and arbitrary input."""
+import dataclasses
 import math
 import random
 import tempfile
@@ -16,17 +17,15 @@ from predtransfer.envs.robot import env as rb
 from predtransfer.envs.robot import env as robot
 from predtransfer.errors import InputError
 from predtransfer.learners import predictor
-from predtransfer.run.conditions import validate
+from predtransfer.run.config import validate
 from tests.helpers import make_cfg
 
-SPEC = rb.RobotSpec()
-
-
+SPEC = domain.spec_of(make_cfg(["figure=fig8"]).env)  # conf/env/robot.yaml's robot
 R = SPEC.radius
 
 
 def sim_in(name="train", **spec):
-    spec = rb.RobotSpec(**spec)
+    spec = dataclasses.replace(SPEC, **spec)
     return rb.Simulator(rb.load_enclosure(name, spec.radius), spec)
 
 

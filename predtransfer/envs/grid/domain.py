@@ -1,28 +1,44 @@
 """Grid world navigation (Section III-A) in the experiment protocol: tables, one kernel call
 per task."""
 import functools
+from dataclasses import dataclass, field
 
 from ...core import algorithm as alg
 from ...errors import InputError
-from ...schema import number
+from ...schema import check, key
 from .. import file_task_names as task_names, new_env_knowledge, used_accuracy  # noqa: F401
 from . import env as grid
+
+
+@dataclass
+class Rewards:
+    open: float = key("moving onto an open cell")
+    wall: float = key("moving into a wall (no move)")
+    lava: float = key("moving into lava")
+    goal: float = key("moving into the goal")
+
+
+@dataclass
+class GridEnvConfig:
+    """conf/env/grid.yaml's keys (its values and their sources are there)."""
+    family: str = key("the environment family")
+    domain: str = key("the module that runs it")
+    train_map: str = key("the training map: a shipped name or a path")
+    test_map: str = key("the test map: a shipped name or a path")
+    rewards: Rewards = field(default_factory=Rewards)
+    goal: str = key("the goal move's transition", choices=grid.GOAL_TRANSITIONS)
 
 
 TASK_WORD = "map"  # how a figure's title names a task
 METRICS = {"prediction_accuracy": "share of the predictions used whose s'^ was the real next state"}
 
 def validate(cfg) -> None:
-    for key in ("open", "wall", "lava", "goal"):
-        number(cfg.env.rewards, key, "env.rewards")
-    if cfg.env.goal not in grid.GOAL_TRANSITIONS:
-        raise InputError("env.goal", f"must be one of {', '.join(grid.GOAL_TRANSITIONS)}, "
-                         f"got {cfg.env.goal!r}")
-    for key in ("train_map", "test_map"):
+    check(cfg.env, GridEnvConfig, "env")
+    for name in ("train_map", "test_map"):
         try:
-            grid.load_map(str(cfg.env[key]))
+            grid.load_map(str(cfg.env[name]))
         except InputError as e:
-            raise InputError(f"env.{key}={e.where}", e.problem) from None
+            raise InputError(f"env.{name}={e.where}", e.problem) from None
     for name in cfg.figure.maps:
         grid.load_map(str(name))
 

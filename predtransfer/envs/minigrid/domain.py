@@ -2,14 +2,40 @@
 (a Gymnasium id and its reset seed) compiled into tables, run by Algorithm 1's kernel with
 MiniGrid's episodes (termination, truncation at max_steps, reset)."""
 import functools
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ...core import algorithm as alg
 from ...core.algorithm import EVENT_END, EVENT_GOAL, EVENT_LAVA
-from ...schema import need, number
+from ...schema import check, key, need
 from .. import new_env_knowledge, used_accuracy
 from . import env as mg
+
+
+@dataclass
+class Rewards:
+    open: float = key("a turn, or a step onto open floor")
+    wall: float = key("a forward move into something that blocks (no move)")
+    lava: float = key("a step into lava (the agent lives on)")
+    goal: float = key("reaching the goal; the episode ends")
+
+
+@dataclass
+class MiniGridEnvConfig:
+    """conf/env/minigrid.yaml's keys (its values and their reasons are there)."""
+    family: str = key("the environment family")
+    domain: str = key("the module that runs it")
+    train_id: str = key("the training layout's Gymnasium id")
+    train_seed: int = key("the reset seed that fixes the training layout", lo=0)
+    test_id: str = key("the test layout's Gymnasium id")
+    test_seed: int = key("the reset seed that fixes the test layout", lo=0)
+    rewards_kind: str = key("nodeath: lava passable, the grid's rewards | native: MiniGrid's",
+                            choices=mg.REWARD_KINDS)
+    rewards: Rewards = field(default_factory=Rewards)
+    reading: str = key("the agent-centric state from the egocentric view",
+                       choices=tuple(mg.READINGS))
+    frame: str = key("ego: moves in the agent's frame | map: the map's", choices=mg.FRAMES)
 
 
 TASK_WORD = "layout"  # how a figure's title names a task
@@ -24,21 +50,11 @@ METRICS = {
 }
 
 def validate(cfg) -> None:
-    env = cfg.env
-    for key in ("train", "test"):
-        env_id = env.get(f"{key}_id")
-        need(isinstance(env_id, str) and env_id != "", f"env.{key}_id",
-             "must be a Gymnasium id, e.g. MiniGrid-DistShift1-v0")
-        number(env, f"{key}_seed", "env", lo=0, integer=True)
-        mg.check_id(env_id, f"env.{key}_id={env_id}")
-    need(env.rewards_kind in mg.REWARD_KINDS, "env.rewards_kind",
-         f"must be one of {', '.join(mg.REWARD_KINDS)}, got {env.rewards_kind!r}")
-    for key in ("open", "wall", "lava", "goal"):
-        number(env.rewards, key, "env.rewards")
-    need(env.reading in mg.READINGS, "env.reading",
-         f"must be one of {', '.join(mg.READINGS)}, got {env.reading!r}")
-    need(env.frame in mg.FRAMES, "env.frame",
-         f"must be one of {', '.join(mg.FRAMES)}, got {env.frame!r}")
+    check(cfg.env, MiniGridEnvConfig, "env")
+    for task in ("train", "test"):
+        env_id = cfg.env[f"{task}_id"]
+        need(env_id != "", f"env.{task}_id", "must be a Gymnasium id, e.g. MiniGrid-DistShift1-v0")
+        mg.check_id(env_id, f"env.{task}_id={env_id}")
 
 
 def task_names(env_cfg) -> tuple:

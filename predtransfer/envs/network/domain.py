@@ -20,6 +20,7 @@ mean rewards, gamma as the learner's) is evaluated the same way, and the run's s
 the gap between the two at the end.
 """
 import functools
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -27,11 +28,35 @@ from ...core import algorithm as alg
 from ...core.methods import ABSTRACT_POLICY, abstract_policy_learn
 from ...jit import kernel
 from ...learners import mlp
-from ...schema import need, number
+from ...schema import check, key
 from .. import new_env_knowledge
 from . import env as nw
 
 N_FEATURES = 2  # log beta, is-destination
+
+
+@dataclass
+class NetworkConfig:
+    nodes: int = key("nodes of the mesh", lo=2)
+    degree: int = key("links per node (Havel-Hakimi)", lo=1)
+    seed: int = key("the network's seed (graph and link qualities)", lo=0)
+    randomise: bool = key("degree- and connectivity-preserving edge swaps")
+    beta_low: float = key("link quality beta, log-uniform from", lo=0, lo_open=True)
+    beta_high: float = key("to", lo=0, lo_open=True)
+    beta_bins: int = key("bins of beta for shared features and abstract policy", lo=1)
+    arrival_reward: float = key("the reward on arrival")
+    max_hops: int = key("hops after which a message is dropped", lo=1)
+    abstract_rebuild_every: int = key("steps between rebuilds of the abstract policy", lo=1)
+    checkpoints: int = key("evaluations of the greedy policy in a run", lo=1)
+
+
+@dataclass
+class NetworkEnvConfig:
+    """conf/env/network.yaml's keys (its values and their reasons are there)."""
+    family: str = key("the environment family")
+    domain: str = key("the module that runs it")
+    test_map: str = key("a name for the summary's env column")
+    network: NetworkConfig = field(default_factory=NetworkConfig)
 METRICS = {
     "greedy_reward_per_step": "expected reward per transmission of the final greedy policy",
     "optimal_reward_per_step": "the same of the optimal policy (value iteration)",
@@ -40,20 +65,8 @@ METRICS = {
 
 
 def validate(cfg) -> None:
-    net = cfg.env.network
-    number(net, "nodes", "env.network", lo=2, integer=True)
-    number(net, "degree", "env.network", lo=1, integer=True)
-    number(net, "seed", "env.network", lo=0, integer=True)
-    need(isinstance(net.randomise, bool), "env.network.randomise",
-         f"must be true or false, got {net.randomise!r}")
-    number(net, "beta_low", "env.network", lo=0, lo_open=True)
-    number(net, "beta_high", "env.network", lo=0, lo_open=True)
-    number(net, "beta_bins", "env.network", lo=1, integer=True)
-    number(net, "arrival_reward", "env.network")
-    number(net, "max_hops", "env.network", lo=1, integer=True)
-    number(net, "abstract_rebuild_every", "env.network", lo=1, integer=True)
-    number(net, "checkpoints", "env.network", lo=1, integer=True)
-    nw.make_network(net)  # not graphical, disconnected, beta_low > beta_high: one line
+    check(cfg.env, NetworkEnvConfig, "env")
+    nw.make_network(cfg.env.network)  # not graphical, disconnected, beta_low > beta_high
 
 
 def task_names(env_cfg) -> tuple:

@@ -21,6 +21,8 @@ ends the trial in an absorbing state of value 0, and the predictor learns the po
 robot touched the beacon from.
 """
 import math
+from dataclasses import dataclass, field
+from typing import List
 
 import numpy as np
 
@@ -28,9 +30,41 @@ from ...core import algorithm as alg
 from ...core.methods import PREDICTION
 from ...core.seeding import phase_seeds
 from ...errors import InputError
-from ...schema import need, number
+from ...schema import check, key, need
 from .. import file_task_names as task_names, new_env_knowledge  # noqa: F401
 from . import env as rb
+
+
+@dataclass
+class Rewards:
+    collision: float = key("an action that drives into a wall")
+    step: float = key("any other action")
+    beacon: float = key("touching the beacon")
+
+
+@dataclass
+class States:
+    nx: int = key("environment-centric x bins", lo=1)
+    ny: int = key("y bins", lo=1)
+    n_headings: int = key("heading bins", lo=1)
+    range_bins: List[float] = key("the range sensors' bin edges, increasing (m)",
+                                  each={"lo": 0, "lo_open": True})
+
+
+@dataclass
+class RobotEnvConfig:
+    """conf/env/robot.yaml's keys (its values and their sources are there)."""
+    family: str = key("the environment family")
+    domain: str = key("the module that runs it")
+    train_map: str = key("the training enclosure: a shipped name or a path")
+    test_map: str = key("the test enclosure")
+    rewards: Rewards = field(default_factory=Rewards)
+    robot: rb.RobotSpec = field(default_factory=rb.RobotSpec)
+    states: States = field(default_factory=States)
+    goal: str = key("touching the beacon: the start pose as s' | an absorbing state",
+                    choices=("restart", "absorbing"))
+    training_solves: int = key("beacon touches that end training", lo=1)
+    reward_tolerance: float = key("prediction accuracy: r^ within this of r", lo=0)
 
 
 def spec_of(env_cfg) -> rb.RobotSpec:
@@ -50,32 +84,19 @@ METRICS = {
 
 def validate(cfg) -> None:
     env = cfg.env
-    for key in ("collision", "step", "beacon"):
-        number(env.rewards, key, "env.rewards")
-    for key in rb.RobotSpec.__dataclass_fields__:
-        need(key in env.robot, f"env.robot.{key}", "missing")
-        number(env.robot, key, "env.robot", lo=0, lo_open=key != "collision_slop")
-    for key in env.robot:
-        need(key in rb.RobotSpec.__dataclass_fields__, f"env.robot.{key}", "unknown key")
-    number(env.robot, "camera_half_angle_degrees", "env.robot", hi=180)
+    check(env, RobotEnvConfig, "env")
     steps = env.robot.action_seconds / env.robot.dt
     need(abs(steps - round(steps)) < 1e-9, "env.robot.action_seconds",
          "must be a whole number of physics steps (env.robot.dt)")
-    for key in ("nx", "ny", "n_headings"):
-        number(env.states, key, "env.states", lo=1, integer=True)
     bins = list(env.states.range_bins)
-    need(all(isinstance(b, (int, float)) and b > 0 for b in bins) and bins == sorted(bins),
-         "env.states.range_bins", f"must be increasing distances > 0, got {bins}")
-    number(env, "training_solves", "env", lo=1, integer=True)
-    number(env, "reward_tolerance", "env", lo=0)
-    need(env.goal in ("restart", "absorbing"), "env.goal",
-         f"must be restart or absorbing, got {env.goal!r}")
+    need(bins == sorted(bins), "env.states.range_bins",
+         f"must be increasing distances > 0, got {bins}")
     spec = spec_of(env)
-    for key in ("train_map", "test_map"):
+    for task in ("train_map", "test_map"):
         try:
-            rb.Simulator(rb.load_enclosure(str(env[key]), spec.radius), spec)
+            rb.Simulator(rb.load_enclosure(str(env[task]), spec.radius), spec)
         except InputError as e:
-            raise InputError(f"env.{key}={e.where}", e.problem) from None
+            raise InputError(f"env.{task}={e.where}", e.problem) from None
 
 
 def env_texts(cond) -> list:
@@ -220,8 +241,8 @@ def sample_trajectories(cond, seed=0) -> dict:
     ak, _ = train(cond, p, train_seed, trace=train_trace)
     test(cond, ak, p, test_seed, trace=test_trace)
     out = {}
-    for key, trace in (("train_map", train_trace), ("test_map", test_trace)):
-        task = RobotTask(cond["env"], cond[key])
+    for which, trace in (("train_map", train_trace), ("test_map", test_trace)):
+        task = RobotTask(cond["env"], cond[which])
         start = task.enclosure.start[:2]
-        out[cond[key]] = (task.enclosure, task.disc, [start] + _last_trial(trace))
+        out[cond[which]] = (task.enclosure, task.disc, [start] + _last_trial(trace))
     return out

@@ -26,6 +26,7 @@ from pymunk._chipmunk import lib as chipmunk
 import yaml
 
 from ...errors import InputError
+from ...schema import key
 from .. import read_text, resolve_file
 from ..tabular import NO_FEATURES, TabularEnv, pairs_of
 
@@ -87,9 +88,9 @@ def parse_enclosure(data, where: str, radius: float) -> Enclosure:
     """
     if not isinstance(data, dict):
         raise InputError(where, "must be a mapping with keys walls, beacon, start")
-    for key in ("walls", "beacon", "start"):
-        if key not in data:
-            raise InputError(where, f"missing key {key!r}")
+    for name in ("walls", "beacon", "start"):
+        if name not in data:
+            raise InputError(where, f"missing key {name!r}")
     try:
         walls = np.array(data["walls"], dtype=float)
         beacon = np.array(data["beacon"], dtype=float)
@@ -146,20 +147,25 @@ def load_enclosure(name_or_path: str, radius: float) -> Enclosure:
 # ------------------------------------------------------------------------------ simulator
 @dataclass(frozen=True)
 class RobotSpec:
-    """The robot, its drive and its sensors (values and reasons in conf/env/robot.yaml)."""
+    """The robot, its drive and its sensors (the values and their reasons are in
+    conf/env/robot.yaml's ``robot`` block, whose schema this is)."""
 
-    radius: float = 0.17
-    wheelbase: float = 0.258
-    max_wheel_speed: float = 0.5
-    mass: float = 2.5
-    dt: float = 0.025
-    action_seconds: float = 0.5
-    turn_degrees: float = 45.0
-    range_max: float = 3.0
-    camera_half_angle_degrees: float = 60.0
-    camera_range: float = 6.0
-    touch_distance: float = 0.01
-    collision_slop: float = 0.002
+    radius: float = key("m: the body's radius", lo=0, lo_open=True)
+    wheelbase: float = key("m", lo=0, lo_open=True)
+    max_wheel_speed: float = key("m/s: the motors' clamp", lo=0, lo_open=True)
+    mass: float = key("kg", lo=0, lo_open=True)
+    dt: float = key("s: the physics step", lo=0, lo_open=True)
+    action_seconds: float = key("s per action (a whole number of physics steps)", lo=0,
+                                lo_open=True)
+    turn_degrees: float = key("degrees a turn action turns", lo=0, lo_open=True)
+    range_max: float = key("m: the range sensors' reach from the body's edge", lo=0,
+                           lo_open=True)
+    camera_half_angle_degrees: float = key("the camera's half field of view", lo=0, hi=180,
+                                           lo_open=True)
+    camera_range: float = key("m: how far the camera sees the beacon", lo=0, lo_open=True)
+    touch_distance: float = key("m: this near the beacon counts as touching it", lo=0,
+                                lo_open=True)
+    collision_slop: float = key("m: pymunk's allowed overlap", lo=0)
 
     def wheel_speeds(self, action: int) -> tuple:
         """(left, right) wheel speeds of an action, m/s, within +-max_wheel_speed."""
