@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 from joblib import Parallel, delayed
 
+from predtransfer.analysis.tables import markdown_table
 from predtransfer.core import algorithm as alg
 from predtransfer.envs.grid import env as grid
 from predtransfer.envs.minigrid import env as mg
@@ -34,7 +35,7 @@ from . import bare_loops
 TARGETS = {
     "q_learning_no_transfer_steps_per_s": 20e6,
     "q_learning_prediction_steps_per_s": 5e6,
-    # issue 12: the confident predicate within 2x of prediction's 11 M steps/s of then
+    # the confident predicate within 2x of the novel predicate's 11 M steps/s
     "q_learning_confident_steps_per_s": 5.5e6,
     "model_based_backups_per_s": 3e6,
     "speedup_over_reference": 30,
@@ -86,19 +87,33 @@ def peak_rss_kb() -> int:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # not Linux
 
 
+# A fresh process doing one run, as a joblib worker does: it imports the runner, reads the
+# condition (made here, in the benchmark's process) and runs it. Its kernel was compiled by
+# the warm-up here first, so what is measured is the run, not numba compiling it.
+ONE_RUN = """
+import json, sys, time
+from predtransfer.core import algorithm as alg
+from predtransfer.run import runner
+def peak():
+    return next(int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmHWM:"))
+c = json.loads(sys.stdin.read())
+base = peak()
+t = time.perf_counter()
+runner.run_one(c, 0)
+dt = time.perf_counter() - t
+k = alg.task_kernel(*alg.kernel_key(alg.Params(**c["params"])))
+print(base, peak(), dt, sum(k.stats.cache_hits.values()), sum(k.stats.cache_misses.values()))
+"""
+
+
 def one_run_memory(learner="model_based", method="prediction") -> dict:
-    """Peak resident memory of a fresh process doing one full run (training and test)."""
-    code = ("import time; from benchmarks.bench import _cond, peak_rss_kb; "
-            "from predtransfer.run import runner; "
-            f"c = _cond({learner!r}, {method!r}); "
-            "base = peak_rss_kb(); "
-            "t = time.perf_counter(); "
-            "runner.run_one(c, 0); dt = time.perf_counter() - t; "
-            "from predtransfer.core import algorithm as alg; "
-            "k = alg.task_kernel(*alg.kernel_key(alg.Params(**c['params']))); "
-            "print(base, peak_rss_kb(), dt, "
-            "sum(k.stats.cache_hits.values()), sum(k.stats.cache_misses.values()))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    """Peak resident memory (VmHWM) of a fresh process doing one full run (training and
+    test), with the kernel it runs already compiled (numba's cache), as a sweep's workers
+    meet it."""
+    cond = _cond(learner, method)
+    run_one({**cond, "train_steps": 5, "steps": 5}, 0)  # compiles the kernel, if need be
+    out = subprocess.run([sys.executable, "-c", ONE_RUN], input=json.dumps(cond),
+                         capture_output=True, text=True, check=True)
     base, peak, dt, hits, misses = out.stdout.split()
     return {"peak_rss_mb_one_run": int(peak) / 1024, "rss_mb_before_run": int(base) / 1024,
             "one_run_wall_s": float(dt), "kernel_cache_hits": int(hits),
@@ -283,15 +298,15 @@ def minigrid(steps: int = 4_000_000, gym_steps: int = 20_000, repeats: int = 3) 
 
 
 def write_markdown(out: dict, path: Path) -> None:
-    lines = ["# make bench", "", "Measured by `make bench` on this machine "
-             f"({os.cpu_count()} cores); targets from the issues.", "",
-             "| measure | value | target |", "|---|---|---|"]
+    rows = []
     for k, v in out.items():
         target = TARGETS.get(k)
         shown = str(v) if isinstance(v, bool) else f"{v:,.2f}"
-        t = "" if target is None else (f"<= {target:,.6g}" if k.startswith("peak")
-                                       else f">= {target:,.6g}")
-        lines.append(f"| {k} | {shown} | {t} |")
+        rows.append([k, shown, "" if target is None else (
+            f"<= {target:,.6g}" if k.startswith("peak") else f">= {target:,.6g}")])
+    lines = ["# make bench", "", "Measured by `make bench` on this machine "
+             f"({os.cpu_count()} cores); targets from the issues.", "",
+             *markdown_table(["measure", "value", "target"], rows)]
     path.write_text("\n".join(lines) + "\n")
 
 

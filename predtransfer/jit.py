@@ -7,7 +7,7 @@ has a denominator known to be positive.
 
 State (an environment's tables, a learner's knowledge) lives in numba StructRefs, not
 namedtuples: passing a namedtuple of n arrays into a kernel costs n atomic reference-count
-updates per call, which made the per-step loop six times slower; a StructRef costs one.
+updates per call, which makes the per-step loop six times slower; a StructRef costs one.
 """
 import fcntl
 import functools

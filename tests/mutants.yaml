@@ -403,7 +403,7 @@
   replace: "left = _cell(cells, x - fy, y + fx)"
   tests: [tests/unit/test_minigrid.py, -k, "tables_equal and nodeath"]
 
-# ------------------------------------------------------------- the confident predicate (issue 12)
+# ------------------------------------------------------------------- the confident predicate
 - id: confident-bound-not-squared
   file: predtransfer/core/predicates.py
   find: "return x > 0.0 and 2.0 * n * x * x > union"

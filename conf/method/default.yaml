@@ -32,5 +32,5 @@ noisy_prediction:           # Section III-A3: a perfect predictor with simulated
   offsets: [-1, 1]          # random s' from the box of offsets -1..1 per state variable, 3x3 around the agent (paper); authors' code: [-1, 0]
   reward_low: -1.0          # random r ~ U(-1, 0) (paper)
   reward_high: 0.0
-sensing_prediction:         # transfer by prediction whose agent-centric sensing errs in training (issue 12's second noise model): with probability p a recorded consequence is a random one, drawn as noisy_prediction's errors are
+sensing_prediction:         # transfer by prediction whose agent-centric sensing errs in training (a noise model the counts can see): with probability p a recorded consequence is a random one, drawn as noisy_prediction's errors are
   error_rates: [0.0, 0.05, 0.1, 0.2, 0.3]  # up to 30%, as Fig. 6's sweep

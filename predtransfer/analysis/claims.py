@@ -40,6 +40,7 @@ from ..errors import InputError
 from ..run.conditions import error_rate_of
 from ..run.store import check_results_dir, locked
 from .labels import best_variants
+from .tables import markdown_table
 from .statistics import (BOOTSTRAP_METHOD, INCONCLUSIVE, N_BOOT, NOT_REPRODUCED, REPRODUCED,
                          SEED, bootstrap_mean_ci, paired)
 
@@ -253,13 +254,12 @@ def write(results_dir) -> list:
              "(G3) is not reproduced when an interval shows a benefit.", "",
              "Verdicts under the paper's text (variant `paper`, the default) and, for the grid "
              f"claims, under the authors' code's readings (variant `{OTHER_VARIANT}`, "
-             f"results/{VARIANTS_DIR}/{OTHER_VARIANT}/).", "",
-             f"| claim | figure | map | learner | verdict (paper) | verdict ({OTHER_VARIANT}) |",
-             "|---|---|---|---|---|---|"]
-    for c in claims:
-        theirs = verdict_of.get((c["claim"], c["figure"], c["learner"]), "")
-        lines.append(f"| {c['claim']}: {CLAIM_TEXT[c['claim']]} | {c['figure']} | {c['env']} "
-                     f"| {c['learner']} | **{c['verdict']}** | {theirs} |")
+             f"results/{VARIANTS_DIR}/{OTHER_VARIANT}/).", ""]
+    lines += markdown_table(
+        ["claim", "figure", "map", "learner", "verdict (paper)", f"verdict ({OTHER_VARIANT})"],
+        [[f"{c['claim']}: {CLAIM_TEXT[c['claim']]}", c["figure"], c["env"], c["learner"],
+          f"**{c['verdict']}**", verdict_of.get((c["claim"], c["figure"], c["learner"]), "")]
+         for c in claims])
     lines += ["", "## The numbers (paper variant)", "", *_numbers(claims)]
     if other:
         lines += ["", f"## The numbers ({OTHER_VARIANT} variant)", "", *_numbers(other)]

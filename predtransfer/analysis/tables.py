@@ -1,10 +1,17 @@
-"""The tables of stored results: results/summary.md's cost of learning, convergence and zero
-crossing per condition, and the network's gap to the optimal policy."""
+"""Markdown tables (one helper writes every table of the reports), and the tables of stored
+results: results/summary.md's cost of learning, convergence and zero crossing per condition,
+and the network's gap to the optimal policy."""
 import numpy as np
 
 from ..run import store
 from .labels import best_variants, condition_label, predicates_compared
 from .statistics import BOOTSTRAP_SEED, bootstrap_mean_ci
+
+
+def markdown_table(header, rows) -> list:
+    """A Markdown table's lines: the header, its rule, and a line per row (its cells as text)."""
+    return (["| " + " | ".join(map(str, header)) + " |", "|" + "---|" * len(header)]
+            + ["| " + " | ".join(map(str, row)) + " |" for row in rows])
 
 
 def _interval(values, n_boot):
@@ -18,8 +25,7 @@ def _interval(values, n_boot):
 
 def summary_table(results_dir, n_boot: int = 2000) -> str:
     """Markdown: cost of learning and convergence step, mean [95% CI], per condition."""
-    lines = ["| figure | test map | learner | method | cost of learning | convergence step | "
-             "zero crossing (runs that recoup) |", "|---|---|---|---|---|---|---|"]
+    rows = []
     for figure in store.figures_stored(results_dir):
         summary = store.load_summary(store.runs_dir(results_dir, figure))
         if summary.empty:
@@ -29,13 +35,13 @@ def summary_table(results_dir, n_boot: int = 2000) -> str:
         for (learner, method, variant), g in shown.groupby(["learner", "method", "variant"],
                                                            sort=False):
             zc = g.zero_crossing_step.astype(float)
-            lines.append(
-                f"| {figure} | {g.env.iloc[0]} | {learner} "
-                f"| {condition_label(method, variant, compared)} "
-                f"| {_interval(g.cost_of_learning, n_boot)} "
-                f"| {_interval(g.convergence_step, n_boot)} "
-                f"| {_interval(zc, n_boot)} ({int(zc.notna().sum())}/{len(g)}) |")
-    return "\n".join(lines) + "\n"
+            rows.append([figure, g.env.iloc[0], learner, condition_label(method, variant, compared),
+                         _interval(g.cost_of_learning, n_boot),
+                         _interval(g.convergence_step, n_boot),
+                         f"{_interval(zc, n_boot)} ({int(zc.notna().sum())}/{len(g)})"])
+    return "\n".join(markdown_table(
+        ["figure", "test map", "learner", "method", "cost of learning", "convergence step",
+         "zero crossing (runs that recoup)"], rows)) + "\n"
 
 
 def gap_table(results_dir, n_boot: int = 2000) -> str:
@@ -48,14 +54,14 @@ def gap_table(results_dir, n_boot: int = 2000) -> str:
         optimal = summary.optimal_reward_per_step.astype(float)
         lines += [f"Expected reward per transmission of each method's final greedy policy "
                   f"({figure}; the optimal policy, by value iteration: {optimal.mean():.3f}); "
-                  "mean [95% CI] over seeds.", "",
-                  "| learner | method | greedy policy | gap to optimal |", "|---|---|---|---|"]
+                  "mean [95% CI] over seeds.", ""]
+        rows = []
         for (learner, method, variant), g in best_variants(summary).groupby(
                 ["learner", "method", "variant"], sort=False):
             values = [bootstrap_mean_ci(g[c].astype(float).to_numpy(), n_boot, BOOTSTRAP_SEED)
                       for c in ("greedy_reward_per_step", "gap_to_optimal")]
-            cells = [f"{m:.3f} [{lo:.3f}, {hi:.3f}]" for m, lo, hi in values]
-            lines.append(f"| {learner} | {condition_label(method, variant)} | {cells[0]} | "
-                         f"{cells[1]} |")
+            rows.append([learner, condition_label(method, variant)]
+                        + [f"{m:.3f} [{lo:.3f}, {hi:.3f}]" for m, lo, hi in values])
+        lines += markdown_table(["learner", "method", "greedy policy", "gap to optimal"], rows)
         lines.append("")
     return "\n".join(lines)

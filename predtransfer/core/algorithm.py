@@ -278,7 +278,7 @@ def task_kernel(learner, method, predictor, confident, sensing):
     ``learner``, ``method``, ``predictor``, ``confident`` (the predicate is the confident
     one) and ``sensing`` (sensing errors are drawn: kernel_key) are closure constants, so
     each combination gets machine code with the other parts' branches folded away: code left
-    in a branch that is never taken slowed the loop several times over. numba caches each
+    in a branch that is never taken slows the loop several times over. numba caches each
     closure on disk by its constants.
     """
 

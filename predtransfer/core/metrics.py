@@ -16,7 +16,7 @@ For a run with per-step rewards r_1..r_T and cumulative reward C_t = r_1 + ... +
   the noise the converged curve shows anyway. Evaluated at every step, so fast learners
   (converging in a few thousand steps) are told apart.
 
-Every run reads its 400,000-step curve once, and numpy took about 35 ms a run over it
+Every run reads its 400,000-step curve once, and numpy takes about 35 ms a run over it
 (measured with the machine busy; its cumsum alone 4 ms), about as long as a Q-learning run's
 kernel: the passes over the whole curve are small numba loops doing the very floating-point
 operations, in the same order, that the numpy expressions beside them in the comments do

@@ -128,6 +128,6 @@ def confident_outcome(ek, ak, p, s, a, i):
 
     Written without branches around the reads on purpose: with each array read behind a
     condition (`if T_e < t_e and distrusted == 0: return known`), numba could not prune the
-    reference counts of those reads, and this one query halved the whole kernel's speed."""
+    reference counts of those reads, and this one query halves the whole kernel's speed."""
     known, distrusted, tried = ak.known[i], ak.distrusted[i], ek.T_e[s, a]
     return known if tried < p.t_e and distrusted == 0 else -1

@@ -19,7 +19,7 @@ sweep. Pairs (s, a) never tried keep their initial value (optimism).
 
 The kernels take the environment (``env``: its ``terminal`` flags) and the learner's
 EnvKnowledge (``ek``) StructRefs and read their arrays where they use them: unpacking arrays
-into arguments costs an atomic reference count per array per call, which halved the speed.
+into arguments costs an atomic reference count per array per call, which halves the speed.
 """
 import numpy as np
 

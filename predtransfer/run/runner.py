@@ -200,11 +200,13 @@ def _warm_up(conds: list, label: str, jobs: int) -> None:
 
 
 class Progress:
-    """Runs done of total, elapsed time and an ETA weighed by each run's expected cost: a
-    tqdm bar on a terminal, a plain line every PLAIN_EVERY_S seconds (and at the end) when
-    stderr is a file or a pipe."""
+    """Runs done of total, elapsed time and an ETA weighed by each run's expected cost, by
+    tqdm: a bar on a terminal; when stderr is a file or a pipe, tqdm's line (no carriage
+    returns) every PLAIN_EVERY_S seconds and at the end."""
 
     PLAIN_EVERY_S = 15.0
+    BAR = "{desc} {bar} {n_fmt}/{total_fmt} runs [{elapsed}{postfix}]"
+    LINE = "{desc} {n_fmt}/{total_fmt} runs, {elapsed} elapsed{postfix}"
 
     def __init__(self, label, total, done, costs):
         self.label, self.total, self.done = label, total, done
@@ -213,8 +215,7 @@ class Progress:
         self.bar = None
         if sys.stderr.isatty():
             self.bar = tqdm(total=total, initial=done, desc=f"[{label}]", unit="run",
-                            file=sys.stderr, bar_format="{desc} {bar} {n_fmt}/{total_fmt} runs"
-                                                        " [{elapsed}{postfix}]")
+                            file=sys.stderr, bar_format=self.BAR)
         else:
             self._plain()
 
@@ -228,9 +229,9 @@ class Progress:
         return f"{elapsed / self.cost_done * left:,.0f} s"
 
     def _plain(self):
-        elapsed = time.perf_counter() - self.t0
-        print(f"[{self.label}] {self.done}/{self.total} runs, {elapsed:,.0f} s elapsed, "
-              f"ETA {self.eta()}", file=sys.stderr, flush=True)
+        print(tqdm.format_meter(self.done, self.total, time.perf_counter() - self.t0,
+                                prefix=f"[{self.label}]", bar_format=self.LINE,
+                                postfix=f"ETA {self.eta()}"), file=sys.stderr, flush=True)
         self.last_plain = time.perf_counter()
 
     def update(self, cost):

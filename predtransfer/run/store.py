@@ -288,13 +288,12 @@ def _verified_ids(directory: Path) -> list:
     return ids
 
 
-# Reading a figure's runs file by file costs 4-5 ms a file in pandas (2 in pyarrow): `make
-# figures` with every run stored took 178 s, mostly so (the summary of every figure was
-# rebuilt after each). rows_of keeps the concatenation beside the runs, keyed by the runs'
-# checksum files; with it, 62 s. A runs folder is read for several sets of runs (a study's
-# readings share one: each reads its own), so it keeps an entry per set, the
-# ROWS_CACHE_ENTRIES used last: with one, each reading's read put out the other's, and a
-# study with every run stored still read every run's file (minigrid: 7,716 files, 20 s).
+# Reading a figure's runs file by file costs 4-5 ms a file in pandas (2 in pyarrow), and every
+# figure's runs are read again for results/summary.parquet after each figure: rows_of keeps
+# the concatenation beside the runs, keyed by the runs' checksum files. A runs folder is read
+# for several sets of runs (a study's readings share one: each reads its own), so it keeps an
+# entry per set, the ROWS_CACHE_ENTRIES used last (with one entry, each reading's read would
+# put out the other's, and a study with every run stored would read each run's files again).
 CACHE_KINDS = {"curve": 0, "summary": 1}
 ROWS_CACHE_ENTRIES = 16
 
@@ -312,8 +311,8 @@ def _mtime(path: Path) -> float:
 
 
 def _keep_last_rows_caches(directory: Path, kind: str) -> None:
-    """Remove all but the ROWS_CACHE_ENTRIES entries of ``kind`` used last (and the one-entry
-    cache of earlier versions)."""
+    """Remove all but the ROWS_CACHE_ENTRIES entries of ``kind`` used last (and a one-entry
+    cache an older layout of the store kept)."""
     keys = sorted(directory.glob(f".rows-{kind}-*.json"), key=_mtime, reverse=True)
     for key_path in keys[ROWS_CACHE_ENTRIES:]:
         key_path.unlink(missing_ok=True)  # first: without it the data is never read

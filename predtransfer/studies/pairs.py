@@ -39,6 +39,7 @@ from omegaconf import OmegaConf  # noqa: E402
 from .. import envs  # noqa: E402
 from ..analysis import figures, statistics  # noqa: E402
 from ..analysis.statistics import bootstrap_mean_ci  # noqa: E402
+from ..analysis.tables import markdown_table  # noqa: E402
 from ..core import algorithm as alg  # noqa: E402
 from ..core.seeding import phase_seeds  # noqa: E402
 from ..envs.grid.generate import MapSpec, write_pair  # noqa: E402
@@ -46,8 +47,8 @@ from ..errors import InputError  # noqa: E402
 from ..run import runner, store  # noqa: E402
 from ..run.conditions import conditions  # noqa: E402
 from ..run.config import composing  # noqa: E402
-from .common import (SHORT, compose_checked, need_keys, plain, report_path,  # noqa: E402
-                     save_figure, spec_file, write_index_entry, write_record)
+from .common import (SHORT, compose_checked, load_record, need_keys, plain,  # noqa: E402
+                     report_path, save_figure, spec_file, write_index_entry, write_record)
 
 RARE = 5  # a pair training met at most this often: a gamma = 0 learner at rate 0.1 is still
           # under 0.41 of the way to its target (1 - 0.9 ** 5), which rounds to no move
@@ -129,16 +130,33 @@ def run(spec, root, extra) -> Path:
                     store.write_manifest(store.runs_dir(out_dir, part["pair"]),
                                          part["run_ids"], OmegaConf.to_container(
                                              cfgs[part["pair"], first], resolve=True))
+        known = _stored_diagnoses(out_dir, parts)
         for (pair, reading), cfg in cfgs.items():  # what each pair's predictor gets wrong
             for learner in cfg.figure.learners:
                 if "prediction" in cfg.figure.methods:
+                    found = known.get((pair, reading, learner)) or diagnose(cfg, learner)
                     diagnoses.append({"pair": pair, "reading": reading, "learner": learner,
-                                      **diagnose(cfg, learner)})
+                                      **found})
         write_record(out_dir, {"name": name, "kind": "pairs", "spec": plain(spec),
                                "root": str(root), "user": bool(user), "pairs": list(pairs),
                                "readings": list(readings), "parts": parts,
                                "diagnoses": diagnoses})
     return out_dir
+
+
+def _stored_diagnoses(out_dir, parts) -> dict:
+    """The diagnoses of the study's record already stored, for the (pair, reading) whose runs
+    are the very ones stored (the same run ids: the same trained agents and test tasks, so the
+    same diagnosis), keyed by (pair, reading, learner)."""
+    try:
+        record = load_record(out_dir)
+    except InputError:
+        return {}
+    same = {(p["pair"], p["reading"]) for p in record.get("parts", [])
+            if {"pair": p["pair"], "reading": p["reading"], "run_ids": p["run_ids"]} in parts}
+    return {(d["pair"], d["reading"], d["learner"]): {k: v for k, v in d.items()
+                                                       if k not in ("pair", "reading", "learner")}
+            for d in record.get("diagnoses", []) if (d["pair"], d["reading"]) in same}
 
 
 def summary_of(record, out_dir) -> pd.DataFrame:
@@ -180,6 +198,7 @@ def report(record, out_dir) -> dict:
                        lambda tmp: summary.to_parquet(tmp, index=False))
     (out_dir / "comparisons.json").write_text(json.dumps(judged, indent=1))
     draw_differences(judged["comparisons"], spec, out_dir / "differences")
+    write_tables(summary, judged["comparisons"], out_dir)
     if record["user"]:
         return judged
     if spec.get("curves"):
@@ -375,6 +394,21 @@ def _fmt(x, f=",.0f"):
     return "–" if x is None or (isinstance(x, float) and np.isnan(x)) else format(x, f)
 
 
+PER_PAIR, MEANS = "per_pair.csv", "means.csv"  # beside comparisons.json, in the study's folder
+
+
+def write_tables(summary, comparisons, out_dir) -> None:
+    """The per-pair tables a report links to, as CSV: each claim's comparison on each pair,
+    and each condition's means of the followed metrics."""
+    keep = ["pair", "reading", "learner", "claim", "metric", "n_seeds", "mean_a", "mean_b",
+            "difference", "ci_low", "ci_high", "verdict"]
+    pd.DataFrame([{k: c[k] for k in keep} for c in comparisons], columns=keep).to_csv(
+        Path(out_dir) / PER_PAIR, index=False)
+    cols = [c for c in FOLLOWED if c in summary and summary[c].notna().any()]
+    summary.groupby(["pair", "reading", "learner", "method"], sort=False)[cols].mean() \
+        .reset_index().to_csv(Path(out_dir) / MEANS, index=False)
+
+
 def markdown(name, spec, summary, record, out_dir, base) -> str:
     comparisons = record["comparisons"]
     lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
@@ -388,29 +422,19 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
               "reproduced, and the mean over pairs of the per-pair mean difference with its "
               "95% bootstrap interval over pairs.", "",
               f"![per-pair differences]({(Path(out_dir) / 'differences.png').relative_to(base)})",
-              "", "## Pooled", "",
-              "| claim | reading | learner | pairs reproduced | not reproduced | mean difference "
-              "[95% CI over pairs] |", "|---|---|---|---|---|---|"]
+              "", "## Pooled", ""]
+    rows = []
     for claim, reading, learner in _groups(comparisons):
         p = pooled(comparisons, claim, reading, learner)
-        lines.append(f"| {claim} | {reading} | {SHORT[learner]} | {p['reproduced']} of "
-                     f"{p['pairs']} | {p['not_reproduced']} | {_fmt(p['mean'])} "
-                     f"[{_fmt(p['ci_low'])}, {_fmt(p['ci_high'])}] |")
-    lines += ["", "## Per pair", "", "| pair | reading | learner | claim | mean better | mean "
-              "than | difference [95% CI] | verdict |", "|---|---|---|---|---|---|---|---|"]
-    for c in comparisons:
-        lines.append(f"| {c['pair']} | {c['reading']} | {SHORT[c['learner']]} | {c['claim']} | "
-                     f"{_fmt(c['mean_a'])} | {_fmt(c['mean_b'])} | {_fmt(c['difference'])} "
-                     f"[{_fmt(c['ci_low'])}, {_fmt(c['ci_high'])}] | {c['verdict']} |")
-    cols = [c for c in FOLLOWED if c in summary and summary[c].notna().any()]
-    means = summary.groupby(["pair", "reading", "learner", "method"], sort=False)[cols].mean()
-    lines += ["", "## Means per condition", "", "| pair | reading | learner | method | " +
-              " | ".join(c.replace("_", " ") for c in cols) + " |",
-              "|---" * (4 + len(cols)) + "|"]
-    for (pair, reading, learner, method), row in means.iterrows():
-        vals = [_fmt(row[c], ".2f" if c == "prediction_accuracy" else ",.1f") for c in cols]
-        lines.append(f"| {pair} | {reading} | {SHORT[learner]} | {method} | " +
-                     " | ".join(vals) + " |")
+        rows.append([claim, reading, SHORT[learner], f"{p['reproduced']} of {p['pairs']}",
+                     p["not_reproduced"],
+                     f"{_fmt(p['mean'])} [{_fmt(p['ci_low'])}, {_fmt(p['ci_high'])}]"])
+    lines += markdown_table(["claim", "reading", "learner", "pairs reproduced",
+                             "not reproduced", "mean difference [95% CI over pairs]"], rows)
+    lines += ["", "## Per pair", "",
+              f"Every pair's verdicts: [{PER_PAIR}]({(Path(out_dir) / PER_PAIR).relative_to(base)})"
+              " (each claim's means, paired difference, its 95% interval and verdict); every "
+              f"condition's means: [{MEANS}]({(Path(out_dir) / MEANS).relative_to(base)})."]
     diag = {(d["pair"], d["reading"], d["learner"]): d for d in record["diagnoses"]}
     fails = [c for c in comparisons if c["verdict"] != statistics.REPRODUCED]
     lines += ["", "## Where a claim is not reproduced, and why", ""]

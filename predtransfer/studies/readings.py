@@ -27,6 +27,7 @@ from matplotlib.colors import ListedColormap  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
 
 from ..analysis import claims, statistics  # noqa: E402
+from ..analysis.tables import markdown_table  # noqa: E402
 from ..run import runner, store  # noqa: E402
 from ..run.config import composing  # noqa: E402
 from .common import (SHORT, compose_checked, need_keys, plain, report_path,  # noqa: E402
@@ -121,35 +122,31 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base) -> str:
              "(predtransfer/analysis/claims.py): paired by seed, 95% bootstrap interval of the mean "
              "difference. Each cell: the verdict and the interval of the comparison it turns on "
              "(for a claim of several comparisons the one with the lowest interval; for G3, "
-             "which any benefit refutes, the highest).", "",
-             "| reading | overrides |", "|---|---|"]
-    lines += [f"| {r} | {' '.join(spec.readings[r]) or '(the paper variant)'} |"
-              for r in readings]
+             "which any benefit refutes, the highest).", ""]
+    lines += markdown_table(["reading", "overrides"],
+                            [[r, " ".join(spec.readings[r]) or "(the paper variant)"]
+                             for r in readings])
     lines += ["", f"![verdict matrix]({Path(figure_path).relative_to(base)})", ""]
     for claim in dict.fromkeys(c[0] for c in cells(verdicts)):
         keys = [k for k in cells(verdicts) if k[0] == claim]
-        lines += [f"## {claim}: {claims.CLAIM_TEXT[claim]}", "",
-                  "| reading | " + " | ".join(f"{k[2]} {SHORT[k[3]]}" for k in keys) + " |",
-                  "|---" * (len(keys) + 1) + "|"]
-        for r in readings:
-            row = []
-            for k in keys:
-                c = table[r][k]
-                x = deciding(c)
-                f = ",.0f"
-                row.append(f"{c['verdict']} [{x['ci_low']:{f}}, {x['ci_high']:{f}}]")
-            lines.append(f"| {r} | " + " | ".join(row) + " |")
+        lines += [f"## {claim}: {claims.CLAIM_TEXT[claim]}", ""]
+        lines += markdown_table(
+            ["reading", *(f"{k[2]} {SHORT[k[3]]}" for k in keys)],
+            [[r, *(f"{table[r][k]['verdict']} [{deciding(table[r][k])['ci_low']:,.0f}, "
+                   f"{deciding(table[r][k])['ci_high']:,.0f}]" for k in keys)]
+             for r in readings])
         lines.append("")
     robust = [k for k in cells(verdicts)
               if len({table[r][k]["verdict"] for r in readings}) == 1]
     lines += ["## How many verdicts each reading moves", "",
               f"Of the {len(cells(verdicts))} claim cells, how many get a verdict other than "
-              f"under {readings[0]}:", "", "| reading | verdicts moved | which |", "|---|---|---|"]
-    for r in readings[1:]:
-        moved = [k for k in cells(verdicts)
+              f"under {readings[0]}:", ""]
+    moves = {r: [k for k in cells(verdicts)
                  if table[r][k]["verdict"] != table[readings[0]][k]["verdict"]]
-        lines.append(f"| {r} | {len(moved)} | " + ", ".join(
-            f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in moved) + " |")
+             for r in readings[1:]}
+    lines += markdown_table(["reading", "verdicts moved", "which"],
+                            [[r, len(ks), ", ".join(f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in ks)]
+                             for r, ks in moves.items()])
     lines += ["", "## Robust and fragile", "",
               f"{len(robust)} of {len(cells(verdicts))} claim cells have one verdict under "
               "every reading: " + ", ".join(f"{k[0]} {k[2]} {SHORT[k[3]]} "

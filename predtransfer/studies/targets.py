@@ -32,6 +32,7 @@ from ..analysis import statistics  # noqa: E402
 from ..analysis.labels import METHOD_STYLE  # noqa: E402
 from ..analysis.figures import PREDICATE_COLOURS  # noqa: E402
 from ..analysis.statistics import bootstrap_mean_ci  # noqa: E402
+from ..analysis.tables import markdown_table  # noqa: E402
 from ..errors import InputError  # noqa: E402
 from ..run import runner, store  # noqa: E402
 from ..run.conditions import error_rate_of  # noqa: E402
@@ -303,7 +304,8 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
              "mean paired difference with no transfer (or the named predicate) over seeds, with "
              "its 95% bootstrap interval (CLAIMS.md's rule), signed so that above 0 is better "
              "for the predicate's transfer. Targets were set in the issue before any run.", "",
-             "## Targets", "", "| target | what | met | the deciding numbers |", "|---|---|---|---|"]
+             "## Targets", ""]
+    rows = []
     for t in record["targets"]:
         if t["kind"] == "pairs_share":
             numbers = "; ".join(f"{SHORT[k]} {v['reproduced']} of {v['pairs']}"
@@ -314,21 +316,20 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
             numbers = (f"{len(bad)} of {len(t['checks'])} checks fail: " if bad else
                        f"all {len(t['checks'])} checks pass, e.g. ") + "; ".join(
                 _check_line(x) for x in shown[:6]) + (" ..." if len(shown) > 6 else "")
-        lines.append(f"| {t['target']} | {t['text']} | {'yes' if t['met'] else '**no**'} | "
-                     f"{numbers} |")
+        rows.append([t["target"], t["text"], "yes" if t["met"] else "**no**", numbers])
+    lines += markdown_table(["target", "what", "met", "the deciding numbers"], rows)
     for part, p in spec.parts.items():
         cs = [c for c in record["comparisons"] if c["part"] == part]
         lines += ["", f"## {part}", "", f"Figure {p.figure}, {p.get('axis', '')}; overrides "
                   f"{' '.join(p.get('overrides', [])) or '(none)'}.", "",
-                  f"![{part}]({(Path(out_dir) / f'{part}.png').relative_to(base)})", "",
-                  "| learner | variant | predicate | " + " | ".join(
-                      METRIC_TEXT[m] for m in METRICS) + " | used predictions right | "
-                  "predictions per step |", "|---" * (5 + len(METRICS)) + "|"]
-        for c in sorted(cs, key=lambda c: (c["learner"], c["x"], c["predicate"])):
-            acc = _ci(c["accuracy"], ".3f") if "accuracy" in c else "–"
-            lines.append(f"| {SHORT[c['learner']]} | {c['variant']} | {c['predicate']} | " +
-                         " | ".join(_ci(c[m]) for m in METRICS) +
-                         f" | {acc} | {c['predictions_per_step']:.2f} |")
+                  f"![{part}]({(Path(out_dir) / f'{part}.png').relative_to(base)})", ""]
+        lines += markdown_table(
+            ["learner", "variant", "predicate", *(METRIC_TEXT[m] for m in METRICS),
+             "used predictions right", "predictions per step"],
+            [[SHORT[c["learner"]], c["variant"], c["predicate"], *(_ci(c[m]) for m in METRICS),
+              _ci(c["accuracy"], ".3f") if "accuracy" in c else "–",
+              f"{c['predictions_per_step']:.2f}"]
+             for c in sorted(cs, key=lambda c: (c["learner"], c["x"], c["predicate"]))])
     for study in spec.get("pairs_studies") or []:
         lines += ["", f"## {study}", "", f"The pairs study `{study}` "
                   f"([{study.upper()}.md]({study.upper()}.md)), run first; its "

@@ -158,7 +158,8 @@ def test_progress_in_a_log_is_plain_lines_and_compiling_is_announced(tmp_path):
     env.pop("NUMBA_CACHE_DIR", None)
     args = [sys.executable, "-m", "predtransfer", "-m", "figure=fig3",
             "figure.learners=[q_learning]", "figure.methods=[no_transfer]", "run.seed=0",
-            "run.seeds=2", "run.steps=500", "run.train_steps=500", "learner.alpha=0.1,0.2",
+            "run.seeds=2", "run.steps=500", "run.train_steps=500", "run.jobs=1",
+            "learner.alpha=0.1,0.2",
             f"run.results_dir={tmp_path}/a${{learner.alpha}}"]
     args.remove("run.seed=0")
     first = subprocess.run(args, capture_output=True, text=True, env=env)
@@ -273,7 +274,7 @@ MINIGRID_PAIR = ["env.train_id=MiniGrid-DistShift1-v0", "env.train_seed=0",
 
 
 def test_any_minigrid_pair_from_the_command_line(tmp_path):
-    """The issue's command, exactly, at a tiny size: DIR/summary.parquet with the usual
+    """The documented command, at a tiny size: DIR/summary.parquet with the usual
     columns and the MiniGrid ones."""
     out = tmp_path / "DIR"
     r = cli("-m", "predtransfer", "experiment=minigrid", *MINIGRID_PAIR, "run.seeds=2", "run.train_steps=2000",

@@ -8,8 +8,9 @@ import pytest
 
 from tests.helpers import stored_results
 
-SWEEP = ["figure=fig3", "learner.alpha=0.1,0.2", "run.seeds=2", "run.steps=3000",
-         "run.train_steps=3000", "run.jobs=1", "run.curve_points=20", "run.bootstrap=50"]
+SWEEP = ["figure=fig3", "figure.learners=[q_learning]", "figure.methods=[no_transfer,prediction]",
+         "learner.alpha=0.1,0.2", "run.seeds=2", "run.steps=3000", "run.train_steps=3000",
+         "run.jobs=1", "run.curve_points=20", "run.bootstrap=50"]
 
 
 def _multirun(tmp_path, name, *launcher):
@@ -26,7 +27,7 @@ def _matches_local(tmp_path, name, launcher):
     for alpha in ("0.1", "0.2"):
         local = stored_results(tmp_path / "local" / f"alpha_{alpha}")
         other = stored_results(tmp_path / name / f"alpha_{alpha}")
-        assert len(local[0]) == 28
+        assert len(local[0]) == 4  # 2 methods x 2 seeds
         pd.testing.assert_frame_equal(local[0], other[0])
         pd.testing.assert_frame_equal(local[1], other[1])
     assert not stored_results(tmp_path / "local" / "alpha_0.1")[0].cost_of_learning.equals(

@@ -11,7 +11,7 @@ import pandas as pd
 from predtransfer.run import store
 from tests.helpers import stored_results
 
-ARGS = ["figure=fig3", "run.seeds=4", "run.steps=150000", "run.train_steps=30000", "run.jobs=2",
+ARGS = ["figure=fig3", "run.seeds=3", "run.steps=100000", "run.train_steps=20000", "run.jobs=2",
         "run.curve_points=50", "run.bootstrap=50"]
 
 

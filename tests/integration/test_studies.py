@@ -82,7 +82,7 @@ def generated_study(tmp_path):
     return study_folder(tmp_path, {"gen": GENERATED})
 
 
-def test_a_generated_pairs_study_runs_end_to_end(generated_study):
+def test_a_generated_pairs_study_runs_end_to_end(generated_study, monkeypatch):
     root = generated_study / "out" / "experiments"
     record = run_study("gen", f"run.results_dir={root}")
     cs = record["comparisons"]
@@ -104,6 +104,12 @@ def test_a_generated_pairs_study_runs_end_to_end(generated_study):
     assert "## gen" in index and "pairs reproduced" in index
     assert (root / "gen" / "maps" / "seed5" / "train.txt").read_text() == \
         generate_pair(5, MapSpec(width=12, height=8, lava_pools=2, pool_size=3))[0]
+    # run again, every run stored: the record's diagnoses are those of the very runs stored,
+    # so none is made again, and the report is the same file
+    before = (root / "gen" / "comparisons.json").read_bytes()
+    monkeypatch.setattr(pairs, "diagnose", lambda *a: pytest.fail("diagnosed again"))
+    run_study("gen", f"run.results_dir={root}")
+    assert (root / "gen" / "comparisons.json").read_bytes() == before
 
 
 def test_generated_maps_are_not_shipped_maps():

@@ -55,7 +55,7 @@ def _compile(cond, name):
 
 @functools.lru_cache(maxsize=64)
 def _compiled(name, text, rewards, goal):
-    """A worker parses and compiles each map once, not twice per run (it took longer than a
+    """A worker parses and compiles each map once, not twice per run (that takes longer than a
     Q-learning run's kernel); the grid kernels never write an env's tables."""
     return grid.compile_grid(grid.parse_map(text, str(name)), dict(rewards), goal)
 

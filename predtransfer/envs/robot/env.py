@@ -260,7 +260,7 @@ class Simulator:
         control.angular_velocity = omega  # a kinematic body keeps its velocity: set once
         # The physics steps call Chipmunk through pymunk's own cffi binding: pymunk's Python
         # wrappers (Space.step's bookkeeping for bodies added or removed during a step, which
-        # never happens here, and the setters' type-checking mixin) took 30% of act's time.
+        # never happens here, and the setters' type-checking mixin) take 30% of act's time.
         # pymunk is pinned (requirements.lock); test_robot pins the motion and the contacts.
         space_ptr, body_ptr, control_ptr = self.space._space, body._body, control._body
         for _ in range(self._substeps):
