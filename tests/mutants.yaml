@@ -191,12 +191,12 @@
     changes only which of two equal priorities is popped first; the queue's one promise is the
     highest priority first (the reference agent uses the same queue, so it cannot tell)
 - id: predicted-transition-never-sweeps
-  file: predtransfer/core/algorithm.py
+  file: predtransfer/learners/model_based.py
   find: "    if real or p.predicted_sweep:"
   replace: "    if real:"
   tests: [tests/unit/test_sweeping.py, -k, predicted_sweep]
 - id: predicted-transition-always-sweeps
-  file: predtransfer/core/algorithm.py
+  file: predtransfer/learners/model_based.py
   find: "    if real or p.predicted_sweep:"
   replace: "    if True:"
   tests: [tests/integration/test_reference.py, -k, "model_based and backup_only"]
@@ -238,7 +238,7 @@
   replace: "return int(np.random.random() * (Q.shape[1] - 1))"
   tests: [tests/integration/test_reference.py, -k, "q_learning and no_transfer-"]
 - id: wrong-gamma
-  file: predtransfer/core/algorithm.py
+  file: predtransfer/learners/q_learning.py
   find: "q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)"
   replace: "q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, 0.95 * p.gamma)"
   tests: [tests/integration/test_reference.py, -k, "q_learning and no_transfer-"]
@@ -421,8 +421,8 @@
   tests: [tests/integration/test_confident_predicate.py, -k, q_learning_checks]
 - id: confident-no-retraction
   file: predtransfer/core/algorithm.py
-  find: "            model_based.model_forget(ek, s, a)"
-  replace: "            pass"
+  find: "        learners.forget(ek, learner, s, a)"
+  replace: "        pass"
   tests: [tests/integration/test_confident_predicate.py, -k, "model_based"]
 - id: confident-distrust-ignored
   file: predtransfer/core/predicates.py

@@ -2,6 +2,8 @@
 the tables and the claims."""
 import pandas as pd
 
+from ..learners import LEARNERS
+
 METHOD_STYLE = {
     "no_transfer": ("no transfer", "black"),
     "shared_features": ("transfer by shared features", "tab:orange"),
@@ -10,7 +12,7 @@ METHOD_STYLE = {
     "prediction_scratch": ("prediction learned in the test task only", "tab:cyan"),
 }
 RATE_METHODS = {"noisy_prediction": "errors", "sensing_prediction": "sensing errors in training"}
-LEARNER_NAMES = {"q_learning": "Q-learning", "model_based": "model-based (prioritized sweeping)"}
+LEARNER_NAMES = {name: m.TITLE for name, m in LEARNERS.items()}
 
 
 def best_variants(summary: pd.DataFrame) -> pd.DataFrame:

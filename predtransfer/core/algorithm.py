@@ -19,7 +19,8 @@ one loop and one learner.
 
 Parts:
 - L_e, the environment-centric learner: Q-learning (eq. 2) or model-based RL with prioritized
-  sweeping (eq. 4), over ``EnvKnowledge``, cleared at each task change;
+  sweeping (eq. 4), one of learners.LEARNERS, over ``EnvKnowledge``, cleared at each task
+  change;
 - L_a, the agent-centric learner: the tabular predictor of learners/predictor.py, or the
   feed-forward network of learners/mlp.py (the network domain), over ``AgentKnowledge``, kept
   across tasks;
@@ -31,11 +32,11 @@ from collections import namedtuple  # Params: scalars only, no reference counts
 import numpy as np
 from numba.experimental import structref
 
+from .. import learners
 from ..jit import State, StateType, define_state, inline_kernel, kernel
 from ..learners import mlp
-from ..learners import model_based
 from ..learners import predictor as pred
-from ..learners.q_learning import epsilon_greedy, q_update
+from ..learners.q_learning import epsilon_greedy
 from . import predicates
 from .methods import (ABSTRACT_POLICY, PREDICTION, SHARED_FEATURES, abstract_policy_action,
                       abstract_policy_learn, shared_features_initialise, shared_features_train)
@@ -45,8 +46,9 @@ from .predicates import CONFIDENT, confident_outcome, knowledge_transfer_predica
 # records (run_task).
 EVENT_GOAL, EVENT_LAVA, EVENT_END, EVENT_TRUNCATED = 1, 2, 4, 8
 
-Q_LEARNING, MODEL_BASED = 0, 1
-LEARNERS = {"q_learning": Q_LEARNING, "model_based": MODEL_BASED}
+# The environment-centric learners' constants, by name (each learner's face: learners/).
+LEARNERS = {name: m.ID for name, m in learners.LEARNERS.items()}
+Q_LEARNING, MODEL_BASED = LEARNERS["q_learning"], LEARNERS["model_based"]
 # The agent-centric predictor, a compile-time constant of the kernels: the tabular predictor,
 # Fig. 6's noisy perfect predictor, or the feed-forward network (Section III-C).
 PREDICT_TABLE, PREDICT_ORACLE, PREDICT_MLP = 0, 1, 2
@@ -78,9 +80,8 @@ class EnvKnowledge(State):
         # the confident predicate: the prediction last used for <s, a> (-1: none since the
         # last real try), checked against the next real try of <s, a>
         "pred_s",     # int64[nS, nA]
-        # model-based learner only (zero-size for Q-learning): see learners/model_based.py
-        "succ", "count", "reward_sum", "n_succ", "total", "preds", "n_preds",
-        "heap", "pos", "prio", "size",
+        # each learner's own (learners/: KNOWLEDGE), zero-size in a run of another learner
+        *learners.KNOWLEDGE,
     )
 
 
@@ -116,7 +117,7 @@ define_state(AgentKnowledge, AgentKnowledgeType)
 
 Params = namedtuple("Params", [
     "learner", "alpha", "gamma", "epsilon", "random_ties",
-    "max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep",
+    *learners.PARAMS,  # each learner's own (learners/: PARAMS)
     "method", "predicate", "t_a", "t_e",
     "predictor_alpha", "sample_mean",
     "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
@@ -129,23 +130,10 @@ Params = namedtuple("Params", [
 # ------------------------------------------------------------------------------ the parts
 @inline_kernel
 def update_learner(env, ek, p, learner, s, a, s2, r, real, counters):
-    """Update L_e with one transition, real or predicted (one 'update' of Section II).
-
-    Model-based: the transition enters the model (counts, or the latest transition alone)
-    as if it had happened (Section II); a real one then starts a prioritized sweep, and so
-    does a predicted one with ``p.predicted_sweep`` (the same update, as the authors' code
-    does), else it backs up Q[s, a] alone.
-    """
+    """Update L_e with one transition, real or predicted (one 'update' of Section II): the
+    learner's own update (learners/), which counts the state backups it does."""
     counters[ENV_UPDATES] += 1
-    if learner == Q_LEARNING:
-        q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)
-        return
-    model_based.model_add(ek, s, a, s2, r, p.model_latest)
-    if real or p.predicted_sweep:
-        counters[BACKUPS] += model_based.prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta,
-                                                  p.ps_weight)
-    else:
-        model_based.backup(env, ek, s, a, p.gamma)
+    counters[BACKUPS] += learners.update(env, ek, p, learner, s, a, s2, r, real)
 
 
 @inline_kernel
@@ -220,9 +208,10 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, union,
     it, the last prediction used is checked against the real outcome (its pair's validation
     counts): Q-learning keeps predicting until t_e real tries, so each of its predictions
     gets its check; an error that takes the checks' Wilson lower bound past epsilon distrusts
-    the pair for good (it predicts no more, so it is checked no more). The model-based
-    learner predicts only before the first real try (validate() holds its t_e at 1), and
-    then drops what predictions put in its model.
+    the pair for good (it predicts no more, so it is checked no more). The learner then
+    drops what predictions put into its knowledge of the pair (learners.forget: the
+    model-based learner, which predicts only before the first real try, validate() holding
+    its t_e at 1, drops them from its model).
     """
     if confident and method == PREDICTION and ek.pred_s[s, a] >= 0:
         i = env.pair[d, a]
@@ -232,8 +221,7 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, union,
             if predicates.wilson_lower(ak.val_err[i], ak.val_n[i], predicates.Z95) > p.val_epsilon:
                 ak.distrusted[i] = 1
         ek.pred_s[s, a] = -1
-        if learner == MODEL_BASED:
-            model_based.model_forget(ek, s, a)
+        learners.forget(ek, learner, s, a)
     update_learner(env, ek, p, learner, s, a, s2, r, True, counters)
     ek.T_e[s, a] += 1
     ek.visits[s] += 1
@@ -360,25 +348,14 @@ def step_kernels(learner, method, confident, sensing):
 # ------------------------------------------------------------------------------ Python face
 def new_env_knowledge(n_states, n_actions, q_init, learner, max_successors=16,
                       max_predecessors=64):
-    """Fresh environment-centric knowledge (cleared at each task change)."""
-    model = learner == MODEL_BASED
-    ms, k, m = (n_states, max_successors, max_predecessors) if model else (0, 0, 0)
+    """Fresh environment-centric knowledge (cleared at each task change) for ``learner``."""
+    capacities = {"max_successors": max_successors, "max_predecessors": max_predecessors}
     return EnvKnowledge(
         Q=np.full((n_states, n_actions), float(q_init)),
         T_e=np.zeros((n_states, n_actions), np.int64),
         visits=np.zeros(n_states, np.int64),
         pred_s=np.full((n_states, n_actions), -1, np.int64),
-        succ=np.zeros((ms, n_actions, k), np.int64),
-        count=np.zeros((ms, n_actions, k)),
-        reward_sum=np.zeros((ms, n_actions, k)),
-        n_succ=np.zeros((ms, n_actions), np.int64),
-        total=np.zeros((ms, n_actions)),
-        preds=np.zeros((ms, m), np.int64),
-        n_preds=np.zeros(ms, np.int64),
-        heap=np.zeros(ms, np.int64),
-        pos=np.full(ms, -1, np.int64),
-        prio=np.zeros(ms),
-        size=np.zeros(1, np.int64),
+        **learners.knowledge(learner, n_states, n_actions, capacities),
     )
 
 

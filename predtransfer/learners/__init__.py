@@ -1,7 +1,63 @@
-"""Environment-centric learners L_e (q_learning.py: eq. 2; model_based.py: eq. 4 with
-prioritized sweeping) and agent-centric predictors L_a (predictor.py: the tabular predictors;
-mlp.py: the network domain's feed-forward network)."""
+"""The environment-centric learners L_e, and the agent-centric predictors L_a.
+
+Learners: q_learning.py (eq. 2) and model_based.py (eq. 4 with prioritized sweeping). Each
+learner module declares its face, which the rest of the package reads from LEARNERS:
+
+- ``NAME`` (its name in configs: ``figure.learners``), ``ID`` (the compile-time constant the
+  kernels are built for), ``TITLE`` and ``SHORT`` (figure and table labels);
+- ``Config``: the keys of its block ``learner.NAME`` (a schema dataclass), or None;
+- ``PARAMS``: the fields of Algorithm 1's Params that it alone reads (a run of another learner
+  holds them neutral, so they do not enter its id), and ``params(cfg)``: their values;
+- ``KNOWLEDGE``: its fields of the environment-centric knowledge beyond Q, T_e and visits, and
+  ``knowledge(n_states, n_actions, capacities, used)``: their arrays (empty unless used);
+- the kernels ``update(env, ek, p, s, a, s2, r, real) -> backups`` (L_e updated with one
+  transition, real or predicted) and ``forget(ek, s, a)`` (what predicted transitions put
+  into its knowledge of (s, a) dropped: the confident predicate's retraction).
+
+A new learner is a module here, its line in LEARNERS and its branch in the two dispatchers
+below, and its block in conf/learner/tabular.yaml. The dispatchers branch on the learner's
+constant, which folds away in each compiled kernel; a kernel handed the learner's function
+instead could not be cached on disk (numba keys a closure by a pickle of what it captures,
+and a compiled function pickles differently in each process).
+
+Predictors: predictor.py (the tabular predictors) and mlp.py (the network domain's
+feed-forward network).
+"""
+from ..jit import inline_kernel
+from . import model_based, q_learning
+
+LEARNERS = {m.NAME: m for m in (q_learning, model_based)}
 
 # method.prediction.predictor: gamma = 0 Q-learners (the paper) | per-pair sample means (the
 # authors' code) | the feed-forward network (the network domain)
 PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
+
+
+@inline_kernel
+def update(env, ek, p, learner, s, a, s2, r, real):
+    """The learner's update with <s, a, s2, r>; returns the state backups it did."""
+    if learner == q_learning.ID:
+        return q_learning.update(env, ek, p, s, a, s2, r, real)
+    return model_based.update(env, ek, p, s, a, s2, r, real)
+
+
+@inline_kernel
+def forget(ek, learner, s, a):
+    """The learner drops what predicted transitions put into its knowledge of (s, a)."""
+    if learner == q_learning.ID:
+        q_learning.forget(ek, s, a)
+    else:
+        model_based.forget(ek, s, a)
+
+
+def knowledge(learner: int, n_states: int, n_actions: int, capacities: dict) -> dict:
+    """Every learner's knowledge arrays, full-size for ``learner`` and empty for the rest
+    (the kernels take one type of knowledge whatever the learner)."""
+    arrays = {}
+    for m in sorted(LEARNERS.values(), key=lambda m: m.ID == learner):  # the used one last
+        arrays.update(m.knowledge(n_states, n_actions, capacities, m.ID == learner))
+    return arrays
+
+
+KNOWLEDGE = tuple(dict.fromkeys(f for m in LEARNERS.values() for f in m.KNOWLEDGE))
+PARAMS = tuple(dict.fromkeys(f for m in LEARNERS.values() for f in m.PARAMS))

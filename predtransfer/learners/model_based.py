@@ -1,4 +1,5 @@
-"""Model-based RL with prioritized sweeping (paper eq. 4; Moore & Atkeson 1993).
+"""Model-based RL with prioritized sweeping (paper eq. 4; Moore & Atkeson 1993), a learner of
+the package (its face: learners/__init__.py).
 
 The model keeps, for each (s, a), up to K observed successors with their counts T[s,a,s'] and
 reward sums (so R[s,a,s'] is a mean), and for each s' the list of (s, a) that led to it. Q is
@@ -21,14 +22,70 @@ The kernels take the environment (``env``: its ``terminal`` flags) and the learn
 EnvKnowledge (``ek``) StructRefs and read their arrays where they use them: unpacking arrays
 into arguments costs an atomic reference count per array per call, which halves the speed.
 """
+from dataclasses import dataclass
+
 import numpy as np
 
-from .q_learning import state_value
 from ..jit import inline_kernel, kernel
+from ..schema import key
+from .q_learning import state_value
 
 WEIGHT_PROBABILITY, WEIGHT_COUNT = 0, 1
 PRIORITY_WEIGHTS = {"probability": WEIGHT_PROBABILITY, "count": WEIGHT_COUNT}
 MODELS = ("counts", "latest")  # learner.model_based.model (module docstring)
+
+# ------------------------------------------------------------------- its face (learners/)
+NAME, ID = "model_based", 1
+TITLE, SHORT = "model-based (prioritized sweeping)", "MB"
+
+
+@dataclass
+class Config:
+    epsilon: float = key("the model-based learner's exploration", lo=0, hi=1)
+    max_backups: int = key("prioritized sweeping's backups per transition", lo=1)
+    model: str = key("counts: eq. 4's T[s,a,s'] | latest: the last transition alone",
+                     choices=MODELS)
+    theta: float = key("the sweep stops at priorities <= theta", lo=0)
+    priority_weight: str = key("a predecessor's priority weight", choices=tuple(PRIORITY_WEIGHTS))
+    max_successors: int = key("the model's capacity per (s, a)", lo=1)
+    max_predecessors: int = key("the predecessor list's capacity per state", lo=1)
+
+
+# predicted_sweep: how a predicted transition updates it (method.prediction.predicted_update)
+PARAMS = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep")
+
+
+def params(cfg) -> dict:
+    mb = cfg.learner.model_based
+    return dict(max_backups=int(mb.max_backups), theta=float(mb.theta),
+                ps_weight=PRIORITY_WEIGHTS[mb.priority_weight],
+                model_latest=mb.model == "latest",
+                predicted_sweep=cfg.method.prediction.predicted_update == "sweep")
+
+
+# The model (successors, counts, reward sums, predecessors) and the sweep's priority queue.
+KNOWLEDGE = ("succ", "count", "reward_sum", "n_succ", "total", "preds", "n_preds",
+             "heap", "pos", "prio", "size")
+
+
+def knowledge(n_states, n_actions, capacities, used) -> dict:
+    """The model for ``capacities`` (max_successors, max_predecessors); unless used, empty
+    (the queue's size counter aside)."""
+    ms, k, m = ((n_states, capacities["max_successors"], capacities["max_predecessors"])
+                if used else (0, 0, 0))
+    return dict(
+        succ=np.zeros((ms, n_actions, k), np.int64),
+        count=np.zeros((ms, n_actions, k)),
+        reward_sum=np.zeros((ms, n_actions, k)),
+        n_succ=np.zeros((ms, n_actions), np.int64),
+        total=np.zeros((ms, n_actions)),
+        preds=np.zeros((ms, m), np.int64),
+        n_preds=np.zeros(ms, np.int64),
+        heap=np.zeros(ms, np.int64),
+        pos=np.full(ms, -1, np.int64),
+        prio=np.zeros(ms),
+        size=np.zeros(1, np.int64),
+    )
 
 
 # ----------------------------------------------------------------------------- priority queue
@@ -184,3 +241,21 @@ def prioritized_sweep(env, ek, s, gamma, max_backups, theta, weight):
             if dv * w > theta:
                 queue_raise(ek, p, dv * w)
     return n_backups
+
+
+@inline_kernel
+def update(env, ek, p, s, a, s2, r, real):
+    """The transition enters the model (counts, or the latest transition alone) as if it had
+    happened (Section II); a real one then starts a prioritized sweep, and so does a predicted
+    one with ``p.predicted_sweep`` (the same update, as the authors' code does), else it backs
+    up Q[s, a] alone. Returns the state backups done."""
+    model_add(ek, s, a, s2, r, p.model_latest)
+    if real or p.predicted_sweep:
+        return prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta, p.ps_weight)
+    backup(env, ek, s, a, p.gamma)
+    return 0
+
+
+@inline_kernel
+def forget(ek, s, a):
+    model_forget(ek, s, a)

@@ -1,11 +1,28 @@
-"""Tabular Q-learning (paper eq. 2) and the action selection both learners share.
+"""Tabular Q-learning (paper eq. 2), a learner of the package (its face: learners/__init__.py),
+and the action selection every learner shares.
 
 Kernels take arrays and scalars only. Random numbers come from numba's generator, seeded once
 per task by the caller; every draw is ``np.random.random()`` so a plain-Python agent using
-``numpy.random.RandomState(seed).random_sample()`` sees the very same stream (see reference.py).
+``numpy.random.RandomState(seed).random_sample()`` sees the very same stream
+(tests/reference_agent.py).
 """
 import numpy as np
+
 from ..jit import inline_kernel
+
+NAME, ID = "q_learning", 0
+TITLE, SHORT = "Q-learning", "Q"
+Config = None  # its rate, discount and exploration are the learner block's common keys
+PARAMS = ()    # Params' alpha, gamma, epsilon and random_ties are every learner's
+KNOWLEDGE = ()
+
+
+def params(cfg) -> dict:
+    return {}
+
+
+def knowledge(n_states, n_actions, capacities, used) -> dict:
+    return {}
 
 
 @inline_kernel
@@ -58,3 +75,15 @@ def epsilon_greedy(Q, s, epsilon, random_ties):
     if epsilon > 0.0 and np.random.random() < epsilon:
         return int(np.random.random() * Q.shape[1])
     return greedy_action(Q, s, random_ties)
+
+
+@inline_kernel
+def update(env, ek, p, s, a, s2, r, real):
+    """Eq. 2 with one transition, real or predicted alike; no state backups."""
+    q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)
+    return 0
+
+
+@inline_kernel
+def forget(ek, s, a):
+    """Nothing to drop: a predicted transition left only its update of Q."""

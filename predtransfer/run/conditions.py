@@ -12,7 +12,7 @@ from .. import envs
 from ..core import algorithm as alg
 from ..core.methods import METHODS
 from ..core.predicates import PREDICATES
-from ..learners.model_based import PRIORITY_WEIGHTS
+from ..learners import LEARNERS
 
 # Methods a figure may name: the four of the paper, Fig. 6's perfect-but-noisy predictor, and
 # prediction learned from scratch in the test task (no training task: how much of prediction's
@@ -88,7 +88,6 @@ PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
                    "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
                    "predicted_sweep", "conf_delta", "val_epsilon", "sensing_error")
 ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
-MODEL_BASED_ONLY = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep")
 SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
 NEUTRAL = {bool: False, int: 0, float: 0.0}
 # Params added after results were stored: left out of a run's hash while neutral, so the runs
@@ -108,8 +107,9 @@ def shaping_params(params: dict) -> dict:
         unread.update(PREDICTION_ONLY)
     if not params["oracle"] and params["sensing_error"] == 0.0:  # (sensing errors are drawn
         unread.update(ORACLE_ONLY)                                # as the oracle's errors are)
-    if params["learner"] != alg.MODEL_BASED:
-        unread.update(MODEL_BASED_ONLY)
+    for learner in LEARNERS.values():  # each learner's own, in another's runs
+        if params["learner"] != learner.ID:
+            unread.update(learner.PARAMS)
     if params["method"] != METHODS["shared_features"]:
         unread.update(SHARED_FEATURES_ONLY)
     if params["method"] != METHODS["abstract_policy"]:
@@ -121,19 +121,15 @@ def shaping_params(params: dict) -> dict:
 
 def _condition(cfg, method, learner, variant, overrides) -> dict:
     lr, mb, me = cfg.learner, cfg.learner.model_based, cfg.method
-    model = learner == "model_based"
-    epsilon = mb.epsilon if model else lr.epsilon
+    epsilon = lr.get(learner, {}).get("epsilon", lr.epsilon)  # the learner's own, if it has one
     if method in PREDICTION_METHODS and me.prediction.epsilon is not None:
         epsilon = me.prediction.epsilon  # the prediction agent's own (authors' code: greedy)
     params = dict(
-        learner=alg.LEARNERS[learner],
+        learner=LEARNERS[learner].ID,
         alpha=float(lr.alpha), gamma=float(lr.gamma),
         epsilon=float(epsilon),
         random_ties=bool(lr.random_ties),
-        max_backups=int(mb.max_backups), theta=float(mb.theta),
-        ps_weight=PRIORITY_WEIGHTS[mb.priority_weight],
-        model_latest=mb.model == "latest",
-        predicted_sweep=me.prediction.predicted_update == "sweep",
+        **{k: v for m in LEARNERS.values() for k, v in m.params(cfg).items()},
         method=METHODS["prediction" if method in PREDICTION_METHODS else method],
         predicate=PREDICATES[me.prediction.predicate],
         t_a=int(me.prediction.t_a), t_e=int(me.prediction.t_e[learner]),
@@ -170,6 +166,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         "method": method, "learner": learner, "variant": variant,
         "config_variant": cfg.variant.name,
         "params": params, "q_init": q_init, "sf_q_init": float(me.shared_features.q_init),
+        # the model-based learner's capacities (new_env_knowledge), in every condition's hash
         "max_successors": int(mb.max_successors), "max_predecessors": int(mb.max_predecessors),
         "mlp": {k: int(me.prediction.mlp[k]) for k in ("hidden", "history")},
         "train_steps": 0 if method == "prediction_scratch" else int(cfg.run.train_steps),

@@ -17,7 +17,7 @@ import contextlib
 import functools
 import itertools
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, make_dataclass
 from pathlib import Path
 from typing import Any, Dict, List, Optional
 
@@ -30,12 +30,10 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
 
 from .. import CONF_DIR, EXPERIMENTS_DIR, envs
-from ..core.algorithm import LEARNERS
 from ..core.methods import PREDICTED_UPDATES
 from ..core.predicates import PREDICATES
 from ..errors import InputError
-from ..learners import PREDICTORS
-from ..learners.model_based import MODELS, PRIORITY_WEIGHTS
+from ..learners import LEARNERS, PREDICTORS
 from ..schema import check, help_lines, key, need, unknown_key
 from . import store
 from .conditions import FIGURE_METHODS
@@ -61,37 +59,27 @@ class RunConfig:
 
 
 @dataclass
-class ModelBasedConfig:
-    epsilon: float = key("the model-based learner's exploration", **UNIT)
-    max_backups: int = key("prioritized sweeping's backups per transition", lo=1)
-    model: str = key("counts: eq. 4's T[s,a,s'] | latest: the last transition alone",
-                     choices=MODELS)
-    theta: float = key("the sweep stops at priorities <= theta", lo=0)
-    priority_weight: str = key("a predecessor's priority weight", choices=tuple(PRIORITY_WEIGHTS))
-    max_successors: int = key("the model's capacity per (s, a)", lo=1)
-    max_predecessors: int = key("the predecessor list's capacity per state", lo=1)
-
-
-@dataclass
-class LearnerConfig:
+class CommonLearnerConfig:
     alpha: float = key("Q-learning's rate, eq. 2", **RATE)
-    gamma: float = key("the discount, both learners", **UNIT)
+    gamma: float = key("the discount, every learner's", **UNIT)
     epsilon: float = key("Q-learning's exploration", **UNIT)
     q_init: float = key("the initial Q value")
     random_ties: bool = key("greedy ties broken at random (else to the first action)")
-    model_based: ModelBasedConfig = field(default_factory=ModelBasedConfig)
 
 
-@dataclass
-class PerLearnerCount:
-    q_learning: int = key("with Q-learning", lo=0)
-    model_based: int = key("with the model-based learner", lo=0)
+def _per_learner(name, typ, **bounds):
+    """A dataclass of one key per learner (learners.LEARNERS): a value that depends on it."""
+    return make_dataclass(name, [(n, typ, key(f"with {m.TITLE}", **bounds))
+                                 for n, m in LEARNERS.items()])
 
 
-@dataclass
-class PerLearnerShare:
-    q_learning: float = key("with Q-learning", **UNIT)
-    model_based: float = key("with the model-based learner", **UNIT)
+# The learner block: the keys every learner reads, and each learner's own block (its Config).
+LearnerConfig = make_dataclass(
+    "LearnerConfig", [(n, m.Config, field(default_factory=m.Config))
+                      for n, m in LEARNERS.items() if m.Config is not None],
+    bases=(CommonLearnerConfig,))
+PerLearnerCount = _per_learner("PerLearnerCount", int, lo=0)
+PerLearnerShare = _per_learner("PerLearnerShare", float, **UNIT)
 
 
 @dataclass

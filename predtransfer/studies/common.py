@@ -12,10 +12,11 @@ from omegaconf import OmegaConf  # noqa: E402
 
 from .. import EXPERIMENTS_DIR  # noqa: E402
 from ..errors import InputError  # noqa: E402
+from ..learners import LEARNERS  # noqa: E402
 from ..run import store  # noqa: E402
 from ..run.config import validate  # noqa: E402
 
-SHORT = {"q_learning": "Q", "model_based": "MB"}
+SHORT = {name: m.SHORT for name, m in LEARNERS.items()}
 RECORD = "study.json"  # <study folder>/study.json: what the study ran, for its report
 
 
