@@ -1,6 +1,6 @@
 # @package _global_
 # Question: does transfer by prediction lower the cost of learning on grid worlds nobody chose?
-# 20 train/test pairs drawn by the seeded generator (predtransfer/maps/generate.py: the
+# 20 train/test pairs drawn by the seeded generator (predtransfer/envs/grid/generate.py: the
 # generator's defaults, 30 x 12 cells, set before any run), the paper's protocol (400,000
 # steps each), both learners, the four methods, under both predictor readings.
 study:

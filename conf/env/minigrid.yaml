@@ -1,6 +1,6 @@
 # MiniGrid (Farama) through Gymnasium: a fixed layout is a Gymnasium id plus the reset seed
 # that fixes it, compiled once from the real environment into tables (predtransfer/envs/minigrid/env.py;
-# tests/test_minigrid.py replays the real environment against them). Used by experiments/minigrid.yaml.
+# tests/unit/test_minigrid.py replays the real environment against them). Used by experiments/minigrid.yaml.
 family: minigrid
 domain: predtransfer.envs.minigrid.domain   # the module that runs it (predtransfer/envs/__init__.py)
 train_id: MiniGrid-DistShift1-v0

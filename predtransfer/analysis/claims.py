@@ -115,7 +115,7 @@ def error_claims(summary: pd.DataFrame) -> list:
 PAPER_ACCURACY = 0.74  # Section III-B2: "only 74% accurate"
 
 
-# R1 under each definition of the robot's prediction accuracy (domains/robot.py), the paper's
+# R1 under each definition of the robot's prediction accuracy (envs/robot/domain.py), the paper's
 # most plausible first: "the agent-centric system learned to predict state transitions, but its
 # predictions were only 74% accurate" speaks of the predicted state, for the actions taken,
 # wherever the system has a prediction to make: the trusted pairs, the pose cell alone.

@@ -22,7 +22,7 @@ def bootstrap_mean_ci(values: np.ndarray, n_boot: int, seed: int = 0, axis: int 
 
     It is scipy.stats.bootstrap's percentile interval of the mean (the same resamples: one
     ``rng.integers(0, n, (n_boot, n))`` draw of a default_rng(seed); the same linear quantiles;
-    tests/test_statistics.py checks the two agree to 1e-12), computed as a matrix product of
+    tests/unit/test_statistics.py checks the two agree to 1e-12), computed as a matrix product of
     how often each value is drawn with the values: a curve of 20 seeds x 1000 points takes
     milliseconds instead of half a second, without scipy's 2000 x 20 x 1000 gather. Fewer than
     two values: the interval is the value itself."""

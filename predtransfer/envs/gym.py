@@ -5,7 +5,7 @@
     env = gymnasium.make("predtransfer/GridWorld-v0", map="my.txt")  # a map file of yours
 
 The environment steps the very tables the kernels run (envs/grid/env.py: compile_grid), so a rollout
-equals the kernel environment step for step (tests/test_gym.py, with Gymnasium's own
+equals the kernel environment step for step (tests/unit/test_gym.py, with Gymnasium's own
 check_env). Observation: the environment-centric state, s = y * width + x (Discrete); ``info``
 carries the agent-centric state d (the four neighbours' elements, 0..255) as
 ``agent_centric`` and the cell as ``xy``. Actions: up, down, left, right. Rewards as the

@@ -1,7 +1,9 @@
 """The confident predicate in the kernels: when it fires, what it checks, what the
 model-based learner forgets (hand-derived, on scripted experience)."""
 import math
+from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 from predtransfer import jit
@@ -19,8 +21,6 @@ def test_the_kernel_predicate_fires_from_the_13th_unanimous_sample():
     """MiniGrid's front reading has N = 4 x 3 = 12 agent-centric pairs: with delta = 0.05 a
     pair whose outcomes agree is trusted from its 13th sample on (by hand above), and then
     predicts that outcome; a 13th sample that disagrees keeps it untrusted (12/13 - margin)."""
-    import numpy as np
-
     env = mg.compile_layout(mg.load_layout("MiniGrid-DistShift1-v0", 0), "nodeath", REWARDS,
                             "front", "ego")
     assert env.pair.size == 12
@@ -53,8 +53,6 @@ def test_the_model_based_learner_forgets_predictions_at_the_first_real_try():
     transitions (counts sum to T_e[s, a]); under the novel one the predictions stay in it.
     (Fig. 6's 10% random predictions; the checks themselves are compared with the reference
     agent's in test_reference.py.)"""
-    import numpy as np
-
     train, test = (grid.compile_grid(grid.parse_map(m, n), REWARDS) for m, n in
                    ((TRAIN, "train"), (TEST, "test")))
     for predicate in (CONFIDENT, NOVEL):
@@ -88,10 +86,6 @@ def _corridor_agent(learner):
     past the bound), with the step kernels bound to it: ``c.choose()`` is Algorithm 1's choice
     in s (which uses the predictions), ``c.real(s2)`` a real try of (s, a) that went to s2,
     ``c.fires()`` whether the predicate holds for (s, a)."""
-    from types import SimpleNamespace
-
-    import numpy as np
-
     env = grid.compile_grid(grid.parse_map(CORRIDOR, "corridor"), REWARDS)
     s, a = 7, RIGHT
     d = int(env.agent_state[s])

@@ -2,6 +2,7 @@
 cache; the authors' code variant; a domain of the user's."""
 from pathlib import Path
 
+import matplotlib.figure
 import numpy as np
 import pandas as pd
 import pytest
@@ -135,7 +136,6 @@ def test_a_small_figure_says_so_and_names_coinciding_curves(tmp_path, monkeypatc
     """Drawn from a tiny run: the legend says that Q-learning's prediction with the literal
     predicate (which needs T_e > 1000: it cannot fire in 400 steps, so its curve is no
     transfer's) coincides with no transfer, and a note says that 2 seeds are few."""
-    import matplotlib.figure
     texts = []
     real_text = matplotlib.figure.Figure.text
     monkeypatch.setattr(matplotlib.figure.Figure, "text",

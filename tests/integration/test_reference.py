@@ -1,4 +1,4 @@
-"""The kernels against the plain-Python reference agent (predtransfer/reference.py), bit for bit.
+"""The kernels against the plain-Python reference agent (tests/reference_agent.py), bit for bit.
 
 Every learner, method, predicate reading and predictor: a training task, then a test task on
 another map with agent-centric knowledge kept, both long enough that Q-learning's T_e crosses

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow.parquet as pq
 import pytest
 
 from predtransfer.cli import main
@@ -61,7 +62,6 @@ def test_the_rows_cache_keeps_an_entry_per_set_of_runs(tmp_path, monkeypatch):
     """A study's readings read one runs folder for different sets of runs: each set's rows
     come from its own cache entry (no run file read again), equal to the runs' own rows; the
     entries used last are kept, up to ROWS_CACHE_ENTRIES."""
-    import pyarrow.parquet as pq
     main(make_cfg(["figure=fig3", *tiny(tmp_path)]))
     runs = store.runs_dir(tmp_path, "fig3")
     ids = store.manifest_run_ids(runs)

@@ -1,12 +1,12 @@
 """Reference curves and the regression check CI runs against them.
 
-``python -m predtransfer.regression write [results/reference]`` (``make reference``) reruns
+``python -m tests.regression.curves write [results/reference]`` (``make reference``) reruns
 every case (each curve figure, and the grid figures under the authors' code's variant) at the
 reduced size below (the size CI can afford) and writes results/reference/<case>.json: per
 condition, the mean and seed-to-seed standard deviation of each summary metric, and the mean cumulative-reward curve with its 95% bootstrap band and its
 standard deviation at REFERENCE_POINTS steps, with the command and git commit that made it.
 
-``python -m predtransfer.regression check`` (and tests/test_regression.py) reruns them at the
+``python -m tests.regression.curves check`` (and tests/regression/test_curves.py) reruns them at the
 same size and seeds and compares. The rule: a value passes when it is within TOLERANCE_SE
 standard errors of the reference mean, the standard error being the reference's seed-to-seed
 standard deviation / sqrt(number of seeds), plus a floor of FLOOR_REL * (1 + |reference|) for

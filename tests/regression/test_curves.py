@@ -1,6 +1,6 @@
 """CI regression: every case (each curve figure, and the grid figures under the authors' code's
 variant) rerun at a reduced size matches results/reference/ within the tolerance of
-predtransfer/regression.py (TOLERANCE_SE standard errors of the reference's seed-to-seed spread,
+tests/regression/curves.py (TOLERANCE_SE standard errors of the reference's seed-to-seed spread,
 plus a floor for values that do not vary), and the check can fail.
 
 This finds changes, not bugs: it compares the code with its own earlier output. The oracles

@@ -18,7 +18,7 @@ def test_the_default_results_folder_is_not_the_showcase():
 
 
 def test_every_config_file_fits_the_schema():
-    """Each figure composes (its file's keys and types checked against predtransfer/config.py)
+    """Each figure composes (its file's keys and types checked against predtransfer/run/config.py)
     and keeps its values: the schema adds types, not values."""
     for name in sorted(p.stem for p in Path(CONF, "figure").glob("*.yaml")):
         cfg = make_cfg([f"figure={name}"])

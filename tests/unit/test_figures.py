@@ -1,10 +1,11 @@
 """The figures' own rules: the zoom panel, coinciding curves, titles."""
+import pandas as pd
+
 from predtransfer.analysis.figures import _zoom_end, coinciding_labels, figure_title
 
 
 # ------------------------------------------------------------------------------ figures
 def test_the_zoom_panel_reaches_past_every_minimum():
-    import pandas as pd
     T = 400_000
     early = pd.Series([0.0, -5.0, -1.0], index=[0, 100, 200])        # minimum at step 100
     late = pd.Series([0.0, -3.0, -9.0, -2.0], index=[0, 1000, 300_000, 400_000])
@@ -16,7 +17,6 @@ def test_the_zoom_panel_reaches_past_every_minimum():
 
 
 def test_coinciding_curves_are_named_at_the_scale_they_coincide():
-    import pandas as pd
     steps = [0, 100, 1000, 100_000]
     none = pd.Series([0.0, -50.0, 0.0, 30_000.0], index=steps)
     same = none + 0.01                                   # hidden throughout

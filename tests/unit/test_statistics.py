@@ -1,6 +1,7 @@
 """The bootstrap intervals behind every band and claim, against their known coverage."""
 import numpy as np
 import pytest
+from scipy import stats
 
 from predtransfer.analysis.statistics import bootstrap_mean_ci
 
@@ -40,7 +41,6 @@ def test_intervals_over_an_axis_are_per_column_and_seeded():
 def test_the_bootstrap_is_scipys_percentile_bootstrap(shape):
     """metrics.bootstrap_mean_ci computes scipy.stats.bootstrap's percentile interval of the
     mean by a matrix product: the very same resamples and quantiles, so equal up to rounding."""
-    from scipy import stats
     values = np.random.default_rng(3).normal(50.0, 20.0, size=shape)
     mean, lo, hi = bootstrap_mean_ci(values, 2000, 11)
     ref = stats.bootstrap((values,), np.mean, n_resamples=2000, axis=0, vectorized=True,

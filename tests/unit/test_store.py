@@ -4,8 +4,10 @@ import os
 import re
 import subprocess
 import sys
+import threading
 
 import numpy as np
+from numba.core import caching
 
 from predtransfer.core.seeding import phase_seeds
 from predtransfer.run import runner, store
@@ -97,11 +99,6 @@ def test_two_savers_of_one_index_take_turns_and_keep_both_kernels(tmp_path, monk
     up side by side): numba alone lets the second pick the first's data file while the first
     is still saving. Here the first is held inside its save; the second must wait for it, and
     then each key loads its own data."""
-    import threading
-
-    from numba.core import caching
-
-
     files = [caching.IndexDataCacheFile(str(tmp_path), "kernel", ("stamp", 1)) for _ in range(2)]
     inside, release = threading.Event(), threading.Event()
     write = caching.IndexDataCacheFile._save_data

@@ -3,7 +3,7 @@
 A fixed layout is a Gymnasium id plus the reset seed that fixes it (LavaCrossing draws its
 crossings from the seed; DistShift has one layout). ``load_layout`` resets the real
 environment once and reads its grid; ``compile_layout`` turns it into a TabularEnv, so runs go
-at kernel speed. tests/test_minigrid.py replays random actions through ``gymnasium.make(id)``
+at kernel speed. tests/unit/test_minigrid.py replays random actions through ``gymnasium.make(id)``
 and through the tables and requires the same pose, reward, terminated and truncated at every
 step.
 

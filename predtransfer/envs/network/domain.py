@@ -166,7 +166,6 @@ def reward_per_step(env, policy, max_hops):
     """Expected reward per transmission of a deterministic routing policy, messages between
     uniformly random distinct nodes, each dropped after max_hops hops (renewal-reward)."""
     n_states = env.next_state.shape[0]
-    n = int(np.sqrt(n_states) + 0.5)
     total_reward = 0.0
     total_hops = 0.0
     for s0 in range(n_states):

@@ -84,7 +84,7 @@ def compile_network(net: Network, arrival_reward: float, beta_low: float, beta_h
     """The tables Algorithm 1's kernels read. ``reward`` holds each hop's expected reward
     (-1 / (1 + beta), + arrival_reward into the destination): the value iteration baseline and
     the tests use it; the run loop draws the cost itself."""
-    n, k = net.n_nodes, net.degree
+    n = net.n_nodes
     node = np.repeat(np.arange(n), n)           # s = node * n + destination
     dest = np.tile(np.arange(n), n)
     nxt = net.neighbours[node]                  # [nS, k]
