@@ -1,7 +1,7 @@
 """Algorithm 1 in plain Python: slow and readable, the correctness reference of the kernels.
 
-One agent with both environment-centric learners (Q-learning, eq. 2; model-based RL with
-prioritized sweeping, eq. 4), the four transfer methods (none, shared features, abstract
+One agent with every environment-centric learner (Q-learning, eq. 2; model-based RL with
+prioritized sweeping, eq. 4; Dyna-Q, Q-learning planning on its own model), the four transfer methods (none, shared features, abstract
 policy, prediction), every reading of the knowledge transfer predicate (novel, literal,
 authors_code), both tabular predictors (gamma = 0 Q-learners, per-pair sample means) and
 Fig. 6's perfect predictor with random errors. It takes the kernels' parameters (a Params) and
@@ -42,6 +42,7 @@ from predtransfer.core.predicates import (
     LITERAL,
     NOVEL,
 )
+from predtransfer.learners import dyna_q
 from predtransfer.learners.model_based import WEIGHT_PROBABILITY, queue_pop, queue_raise
 from predtransfer.learners.predictor import OUTCOMES
 
@@ -114,6 +115,9 @@ class ReferenceAgent:
         self.model = [[{} for _ in range(self.n_actions)] for _ in range(n_states)]
         self.predecessors = [[] for _ in range(n_states)]   # (s, a) that led to s'
         self.queue = new_env_knowledge(n_states, self.n_actions, 0.0, MODEL_BASED, 1, 1)
+        # Dyna-Q's model: (s, a) -> (s', r) of its latest real try, and the pairs tried, in
+        # the order first tried
+        self.last_outcome, self.tried = {}, []
 
     def rand(self):
         return self.rng.random_sample()
@@ -336,7 +340,9 @@ class ReferenceAgent:
         p = self.p
         self.counters[ENV_UPDATES] += 1
         if p.learner != MODEL_BASED:
-            self.Q[s][a] += p.alpha * (r + p.gamma * self.value(s2) - self.Q[s][a])
+            self.q_learning(s, a, s2, r)
+            if p.learner == dyna_q.ID and real:
+                self.plan(s, a, s2, r)
             return
         outcomes = self.model[s][a]
         if s2 not in outcomes:
@@ -351,6 +357,21 @@ class ReferenceAgent:
             self.counters[BACKUPS] += self.sweep(s)
         else:
             self.backup(s, a)
+
+    def q_learning(self, s, a, s2, r):
+        self.Q[s][a] += self.p.alpha * (r + self.p.gamma * self.value(s2) - self.Q[s][a])
+
+    def plan(self, s, a, s2, r):
+        """Dyna-Q: the real transition remembered, then Q-learning on remembered transitions of
+        pairs drawn uniformly among those tried: as many as asked, or one per action."""
+        if (s, a) not in self.last_outcome:
+            self.tried.append((s, a))
+        self.last_outcome[(s, a)] = (s2, r)
+        n = self.p.planning_steps or self.n_actions
+        for _ in range(n):
+            u, b = self.tried[int(self.rand() * len(self.tried))]
+            self.q_learning(u, b, *self.last_outcome[(u, b)])
+        self.counters[BACKUPS] += n
 
     def backup(self, s, a):
         """Eq. 4: Q[s,a] = sum_s' P(s'|s,a) (R(s,a,s') + gamma V(s'))."""

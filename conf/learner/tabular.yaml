@@ -12,3 +12,5 @@ model_based:
   priority_weight: count    # predecessor priority |dV| * T[p,b,u]: paper silent; authors' code (ModelBasedValue.cs:246) | probability: |dV| * P(u|p,b) (Moore & Atkeson)
   max_successors: 16        # capacity of the model per (s, a); a run stops with an error if exceeded
   max_predecessors: 64      # capacity of the predecessor list per state
+dyna_q:
+  planning_steps: 0         # planning updates a real step; 0: |A|, transfer by prediction's budget with Q-learning (learners/dyna_q.py)

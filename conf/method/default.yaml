@@ -5,10 +5,12 @@ prediction:                 # Algorithm 1, transfer by prediction
   validation_epsilon:       # confident: a pair whose checked predictions' error rate has a 95% Wilson lower bound above this is no longer trusted
     q_learning: 0.05        # our choice, before any run: from 5% wrong predictions on, Fig. 6's Q-learning costs more than no transfer
     model_based: 0.05       # our choice, the same
+    dyna_q: 0.05            # as Q-learning's, whose updates it makes
   t_a: 1                    # eq. 3 threshold on T_a[d,a] (paper)
   t_e:                      # eq. 3 threshold on T_e[s,a] (paper, per learner)
     q_learning: 1000
     model_based: 1
+    dyna_q: 1000            # as Q-learning's (a Dyna-Q agent with prediction is not the paper's)
   predictor: q_gamma0       # q_gamma0: gamma = 0 Q-learners (paper) | sample_mean (authors' code)
   predictor_alpha: 0.2      # paper
   predicted_update: sweep   # model-based: a predicted transition gets the update a real one gets, a prioritized sweep (paper: "as if the predicted transition had actually happened"; authors' code the same) | backup: Q[s,a] alone

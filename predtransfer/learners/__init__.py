@@ -1,7 +1,8 @@
 """The environment-centric learners L_e, and the agent-centric predictors L_a.
 
-Learners: q_learning.py (eq. 2) and model_based.py (eq. 4 with prioritized sweeping). Each
-learner module declares its face, which the rest of the package reads from LEARNERS:
+Learners: q_learning.py (eq. 2), model_based.py (eq. 4 with prioritized sweeping) and
+dyna_q.py (Q-learning planning on its own model: the compute-matched control). Each learner
+module declares its face, which the rest of the package reads from LEARNERS:
 
 - ``NAME`` (its name in configs: ``figure.learners``), ``ID`` (the compile-time constant the
   kernels are built for), ``TITLE`` and ``SHORT`` (figure and table labels);
@@ -24,9 +25,9 @@ Predictors: predictor.py (the tabular predictors) and mlp.py (the network domain
 feed-forward network).
 """
 from ..jit import inline_kernel
-from . import model_based, q_learning
+from . import dyna_q, model_based, q_learning
 
-LEARNERS = {m.NAME: m for m in (q_learning, model_based)}
+LEARNERS = {m.NAME: m for m in (q_learning, model_based, dyna_q)}
 
 # method.prediction.predictor: gamma = 0 Q-learners (the paper) | per-pair sample means (the
 # authors' code) | the feed-forward network (the network domain)
@@ -38,6 +39,8 @@ def update(env, ek, p, learner, s, a, s2, r, real):
     """The learner's update with <s, a, s2, r>; returns the state backups it did."""
     if learner == q_learning.ID:
         return q_learning.update(env, ek, p, s, a, s2, r, real)
+    if learner == dyna_q.ID:
+        return dyna_q.update(env, ek, p, s, a, s2, r, real)
     return model_based.update(env, ek, p, s, a, s2, r, real)
 
 
@@ -46,6 +49,8 @@ def forget(ek, learner, s, a):
     """The learner drops what predicted transitions put into its knowledge of (s, a)."""
     if learner == q_learning.ID:
         q_learning.forget(ek, s, a)
+    elif learner == dyna_q.ID:
+        dyna_q.forget(ek, s, a)
     else:
         model_based.forget(ek, s, a)
 

@@ -92,7 +92,7 @@ SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
 NEUTRAL = {bool: False, int: 0, float: 0.0}
 # Params added after results were stored: left out of a run's hash while neutral, so the runs
 # that never read them keep their ids.
-ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error")
+ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error", "planning_steps")
 
 
 def hashed_params(params: dict) -> dict:

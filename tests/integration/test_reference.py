@@ -130,6 +130,26 @@ def test_kernel_equals_the_reference_agent(maps, learner, case):
         assert counters[alg.PREDICTIONS] > 0  # the predicate fired: not vacuous
 
 
+# Dyna-Q (the compute-matched control) without transfer, with predicted transitions and with
+# the confident predicate's retraction, and with a planning budget of its own (each kernel
+# compiles afresh: the cases are few)
+DYNA_CASES = ("no_transfer", "prediction_novel", "prediction_confident")
+
+
+@pytest.mark.parametrize("case, planning", [*((c, 0) for c in DYNA_CASES), ("no_transfer", 3)])
+def test_dyna_q_equals_the_reference_agent(maps, case, planning):
+    """Bit for bit, and its planning budget spent: |A| = 4 updates (or the 3 asked) after each
+    real step, so 1 + 4 value updates a step without transfer, as prediction's at most."""
+    p, ak, ref, out = _both(maps, "dyna_q", case, planning_steps=planning)
+    for name, (rewards, ek, counters, ref_rewards, _) in out.items():
+        assert np.array_equal(rewards, ref_rewards), f"{name}: trajectories differ"
+    rewards, ek, counters, _, _ = out["test"]
+    assert np.array_equal(ek.Q, np.array(ref.Q))
+    assert counters.tolist() == ref.counters
+    assert counters[alg.BACKUPS] == (planning or 4) * TEST_STEPS
+    assert ek.dyna_n[0] == len(ref.tried) == ek.dyna_tried.sum()
+
+
 def test_the_cases_exercise_what_they_name(maps):
     """The readings differ where they should: literal predictions only once T_e > t_e,
     abstract policy and shared features leave agent-centric traces."""
