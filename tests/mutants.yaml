@@ -65,8 +65,8 @@
   tests: [tests/unit/test_claims.py]
 - id: verdict-rule-inverted
   file: predtransfer/analysis/statistics.py
-  find: "verdict = REPRODUCED if lo > 0 else NOT_REPRODUCED if hi < 0 else INCONCLUSIVE"
-  replace: "verdict = NOT_REPRODUCED if lo > 0 else REPRODUCED if hi < 0 else INCONCLUSIVE"
+  find: "return REPRODUCED if lo > 0 else NOT_REPRODUCED if hi < 0 else INCONCLUSIVE"
+  replace: "return NOT_REPRODUCED if lo > 0 else REPRODUCED if hi < 0 else INCONCLUSIVE"
   tests: [tests/unit/test_claims.py]
 - id: combine-all-instead-of-any
   file: predtransfer/analysis/claims.py
@@ -75,9 +75,19 @@
   tests: [tests/unit/test_claims.py]
 - id: g3-benefit-all
   file: predtransfer/analysis/claims.py
-  find: 'benefit = any(c["verdict"] == REPRODUCED for c in g3)'
-  replace: 'benefit = all(c["verdict"] == REPRODUCED for c in g3)'
+  find: 'return NOT_REPRODUCED if REPRODUCED in verdicts else REPRODUCED'
+  replace: 'return NOT_REPRODUCED if all(v == REPRODUCED for v in verdicts) else REPRODUCED'
   tests: [tests/unit/test_claims.py]
+- id: holm-not-applied
+  file: predtransfer/analysis/claims.py
+  find: 'x["verdict_holm"] = x["verdict"] if p < ALPHA else INCONCLUSIVE'
+  replace: 'x["verdict_holm"] = x["verdict"]'
+  tests: [tests/unit/test_claims.py, -k, holm]
+- id: halves-in-row-order
+  file: predtransfer/analysis/statistics.py
+  find: "np.array_split(d[np.argsort(seeds.to_numpy())], 2)"
+  replace: "np.array_split(d, 2)"
+  tests: [tests/unit/test_claims.py, -k, halves]
 - id: r1-one-sided
   file: predtransfer/analysis/claims.py
   find: "REPRODUCED if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED"
@@ -190,6 +200,16 @@
   equivalent: >-
     changes only which of two equal priorities is popped first; the queue's one promise is the
     highest priority first (the reference agent uses the same queue, so it cannot tell)
+- id: dyna-q-plans-on-the-first-pair-only
+  file: predtransfer/learners/dyna_q.py
+  find: "pair = ek.dyna_pairs[int(np.random.random() * ek.dyna_n[0])]"
+  replace: "pair = ek.dyna_pairs[int(np.random.random() * (ek.dyna_n[0] - 1))]"
+  tests: [tests/unit/test_dyna_q.py]
+- id: dyna-q-plans-after-predicted-transitions
+  file: predtransfer/learners/dyna_q.py
+  find: "    if not real:"
+  replace: "    if False:"
+  tests: [tests/unit/test_dyna_q.py]
 - id: predicted-transition-never-sweeps
   file: predtransfer/learners/model_based.py
   find: "    if real or p.predicted_sweep:"
@@ -367,8 +387,8 @@
   tests: [tests/unit/test_generate.py]
 - id: bootstrap-quantiles-too-narrow
   file: predtransfer/analysis/statistics.py
-  find: "lo, hi = np.quantile(means, [alpha, 1 - alpha], axis=0)"
-  replace: "lo, hi = np.quantile(means, [2 * alpha, 1 - 2 * alpha], axis=0)"
+  find: "lo, hi = np.quantile(bootstrap_means(values, n_boot, seed), [alpha, 1 - alpha], axis=0)"
+  replace: "lo, hi = np.quantile(bootstrap_means(values, n_boot, seed), [2 * alpha, 1 - 2 * alpha], axis=0)"
   tests: [tests/unit/test_statistics.py]
 
 # ------------------------------------------------------------------------------ MiniGrid

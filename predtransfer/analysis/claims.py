@@ -41,8 +41,9 @@ from ..run.conditions import error_rate_of
 from ..run.store import check_results_dir, locked
 from .labels import best_variants
 from .tables import markdown_table
-from .statistics import (BOOTSTRAP_METHOD, INCONCLUSIVE, N_BOOT, NOT_REPRODUCED, REPRODUCED,
-                         SEED, bootstrap_mean_ci, paired)
+from .statistics import (ALPHA, BOOTSTRAP_METHOD, DIFFERENT, EQUIVALENCE_MARGIN, EQUIVALENT,
+                         INCONCLUSIVE, N_BOOT, NOT_REPRODUCED, REPRODUCED, SEED, UNDECIDED,
+                         bootstrap_mean_ci, holm, paired)
 
 
 
@@ -72,10 +73,55 @@ def _by_learner(summary, figure):
             m: _best(s, m) for m in s.method.unique()}
 
 
-def _claim(name, where, comparisons, verdict=None, **extra) -> dict:
-    """A claim's record; its verdict combines its comparisons' unless given."""
-    return {"claim": name, **where, "comparisons": comparisons, **extra,
-            "verdict": verdict or combine(c["verdict"] for c in comparisons)}
+NO_BENEFIT = ("G3",)  # read from the intervals: reproduced unless an interval shows a benefit
+
+
+def rule(claim: dict, verdicts: list) -> str:
+    """A claim cell's verdict from its comparisons' verdicts (raw, corrected or one half's)."""
+    if claim["claim"] in NO_BENEFIT:
+        return NOT_REPRODUCED if REPRODUCED in verdicts else REPRODUCED
+    if "first_drop_is_largest" in claim:
+        verdicts = [*verdicts, REPRODUCED if claim["first_drop_is_largest"] else NOT_REPRODUCED]
+    return combine(verdicts)
+
+
+def _claim(name, where, comparisons, **extra) -> dict:
+    """A claim's record: its verdict by ``rule``, the same rule on each half of the seeds
+    (seed-unstable when the halves disagree) and, where its comparisons carry one, the
+    equivalence tests' joint outcome (equivalent when all are, different when any is)."""
+    out = {"claim": name, **where, "comparisons": comparisons, **extra}
+    out["verdict"] = rule(out, [c["verdict"] for c in comparisons])
+    if all(c.get("halves") for c in comparisons):
+        out["halves"] = [rule(out, [c["halves"][i] for c in comparisons]) for i in (0, 1)]
+        out["seed_unstable"] = out["halves"][0] != out["halves"][1]
+    tosts = [c["tost"]["outcome"] for c in comparisons if "tost" in c]
+    if tosts:
+        out["tost"] = (EQUIVALENT if all(t == EQUIVALENT for t in tosts)
+                       else DIFFERENT if DIFFERENT in tosts else UNDECIDED)
+    return out
+
+
+def correct(claims: list) -> list:
+    """Holm-Bonferroni within each claim's family (its comparisons over all its cells, one
+    config variant): a comparison keeps its verdict when its adjusted p-value is below 5% and
+    is inconclusive otherwise; the cell's corrected verdict is its rule over those. R1's
+    comparisons (an interval containing 74%, not a test against 0) are not corrected."""
+    families = {}
+    for c in claims:
+        families.setdefault(c["claim"], []).extend(x for x in c["comparisons"] if "p_value" in x)
+    for family in families.values():
+        for x, p in zip(family, holm([x["p_value"] for x in family])):
+            x["p_holm"] = float(p)
+            x["verdict_holm"] = x["verdict"] if p < ALPHA else INCONCLUSIVE
+    for c in claims:
+        c["verdict_holm"] = rule(c, [x.get("verdict_holm", x["verdict"]) for x in c["comparisons"]])
+    return claims
+
+
+def _margin(s, condition, metric) -> float:
+    """The equivalence margin: EQUIVALENCE_MARGIN of the condition's mean |metric|."""
+    rows = s[(s.method == condition["method"]) & (s.variant == condition["variant"])]
+    return EQUIVALENCE_MARGIN * abs(float(rows[metric].astype(float).mean()))
 
 
 def grid_claims(summary: pd.DataFrame) -> list:
@@ -87,10 +133,9 @@ def grid_claims(summary: pd.DataFrame) -> list:
             out.append(_claim("G1", where, [paired(s, pred, none, "cost_of_learning")]))
             out.append(_claim("G2", where, [paired(s, other, pred, "convergence_step")
                                             for other in (none, sf, ap)]))
-            g3 = [paired(s, sf, none, k) for k in ("cost_of_learning", "final_cumulative_reward")]
-            benefit = any(c["verdict"] == REPRODUCED for c in g3)
-            out.append(_claim("G3", where, g3,
-                              verdict=NOT_REPRODUCED if benefit else REPRODUCED))
+            out.append(_claim("G3", where, [paired(s, sf, none, k, _margin(s, none, k))
+                                            for k in ("cost_of_learning",
+                                                      "final_cumulative_reward")]))
     return out
 
 
@@ -104,8 +149,7 @@ def error_claims(summary: pd.DataFrame) -> list:
         falls = [paired(s, lo, hi, "final_cumulative_reward") for lo, hi in zip(noisy, noisy[1:])]
         drops = [c["difference"] for c in falls]
         largest = bool(drops) and int(np.argmax(drops)) == 0
-        e1 = combine([c["verdict"] for c in falls] + [REPRODUCED if largest else NOT_REPRODUCED])
-        out.append(_claim("E1", where, falls, verdict=e1, first_drop_is_largest=largest))
+        out.append(_claim("E1", where, falls, first_drop_is_largest=largest))
         above = [n for n in noisy if error_rate_of(n["variant"]) > 10]
         out.append(_claim("E2", where, [paired(s, n, none, "convergence_step") for n in above]))
         out.append(_claim("E3", where, [paired(s, n, none, "cost_of_learning") for n in noisy]))
@@ -145,7 +189,7 @@ def robot_claims(summary: pd.DataFrame) -> list:
         out.append(_claim("R2", where, [paired(s, none, pred, "convergence_step")]))
         out.append(_claim("R3", where, [paired(s, pred, ap, "convergence_step"),
                                         paired(s, pred, ap, "asymptotic_slope")]))
-        out.append(_claim("R4", where, [paired(s, none, sf, k) for k in
+        out.append(_claim("R4", where, [paired(s, none, sf, k, _margin(s, none, k)) for k in
                                         ("cost_of_learning", "final_cumulative_reward")]))
     return out
 
@@ -200,8 +244,8 @@ OTHER_VARIANT = "authors_code"
 
 
 def all_claims(summary: pd.DataFrame) -> list:
-    return (grid_claims(summary) + error_claims(summary) + robot_claims(summary)
-            + network_claims(summary))
+    return correct(grid_claims(summary) + error_claims(summary) + robot_claims(summary)
+                   + network_claims(summary))
 
 
 def _outcome(c) -> str:
@@ -216,11 +260,26 @@ def _outcome(c) -> str:
     return "interval contains 0"
 
 
+def _tests(x) -> str:
+    """A comparison's p-values, its halves' verdicts and its equivalence test, in words."""
+    if "p_value" not in x:
+        return ""
+    out = f"; p {x['p_value']:.4f}, Holm {x['p_holm']:.4f}"
+    if x.get("halves"):
+        out += f"; halves: {' / '.join(x['halves'])}"
+    if "tost" in x:
+        t = x["tost"]
+        out += f"; TOST, margin {t['margin']:,.0f}: {t['outcome']} (p {t['p_value']:.4f})"
+    return out
+
+
 def _numbers(claims) -> list:
     lines = []
     for c in claims:
-        lines.append(f"- {c['claim']} {c['figure']} {c['learner']}: **{c['verdict']}**")
-        lines += [f"  - {_fmt(x)}: {_outcome(x)}" for x in c["comparisons"]]
+        lines.append(f"- {c['claim']} {c['figure']} {c['learner']}: **{c['verdict']}**, "
+                     f"Holm **{c['verdict_holm']}**" + (
+                         f", halves {' / '.join(c['halves'])}" if "halves" in c else ""))
+        lines += [f"  - {_fmt(x)}: {_outcome(x)}{_tests(x)}" for x in c["comparisons"]]
         if "first_drop_is_largest" in c:
             lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
     return lines
@@ -243,7 +302,7 @@ def write(results_dir) -> list:
     other = ([{**c, "config_variant": OTHER_VARIANT}
               for c in all_claims(_read_summary(other_path))] if other_path.exists() else [])
     Path(results_dir, "claims.json").write_text(json.dumps(claims + other, indent=1))
-    verdict_of = {(c["claim"], c["figure"], c["learner"]): c["verdict"] for c in other}
+    other_of = {(c["claim"], c["figure"], c["learner"]): c for c in other}
     lines = ["# The paper's claims, checked", "",
              "Written by `make claims` from results/summary.parquet only (20 seeds per condition "
              "unless the stored runs say otherwise). Rule (predtransfer/analysis/claims.py): paired by "
@@ -252,13 +311,32 @@ def write(results_dir) -> list:
              "claim's direction), 95% interval; a better-than claim is reproduced when the "
              "interval is above 0, not reproduced when below, inconclusive when it contains 0; a no-benefit claim "
              "(G3) is not reproduced when an interval shows a benefit.", "",
+             "Beside each verdict (predtransfer/analysis/statistics.py): **Holm**, the verdict "
+             "after the Holm-Bonferroni correction within the claim's family (all its "
+             "comparisons over all its cells; a comparison whose adjusted two-sided bootstrap "
+             "p-value is not below 5% becomes inconclusive); **halves**, the verdict on the "
+             "first and on the second half of the seeds, and *unstable* where they disagree; "
+             f"**TOST** (G3, R4), statsmodels' paired equivalence test with a margin of "
+             f"{EQUIVALENCE_MARGIN:.0%} of no transfer's mean: equivalent, different (not "
+             "equivalent and the interval excludes 0) or undecided.", "",
              "Verdicts under the paper's text (variant `paper`, the default) and, for the grid "
              f"claims, under the authors' code's readings (variant `{OTHER_VARIANT}`, "
              f"results/{VARIANTS_DIR}/{OTHER_VARIANT}/).", ""]
+
+    def halves(c):
+        if "halves" not in c:
+            return ""
+        return " / ".join(c["halves"]) + (" (*unstable*)" if c["seed_unstable"] else "")
+
+    def both(c):
+        return "" if c is None else f"**{c['verdict']}** (Holm: {c['verdict_holm']})"
+
     lines += markdown_table(
-        ["claim", "figure", "map", "learner", "verdict (paper)", f"verdict ({OTHER_VARIANT})"],
+        ["claim", "figure", "map", "learner", "verdict (paper)", "Holm (paper)",
+         "halves (paper)", "TOST (paper)", f"verdict and Holm ({OTHER_VARIANT})"],
         [[f"{c['claim']}: {CLAIM_TEXT[c['claim']]}", c["figure"], c["env"], c["learner"],
-          f"**{c['verdict']}**", verdict_of.get((c["claim"], c["figure"], c["learner"]), "")]
+          f"**{c['verdict']}**", c["verdict_holm"], halves(c), c.get("tost", ""),
+          both(other_of.get((c["claim"], c["figure"], c["learner"])))]
          for c in claims])
     lines += ["", "## The numbers (paper variant)", "", *_numbers(claims)]
     if other:

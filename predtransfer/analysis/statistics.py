@@ -5,8 +5,19 @@ streams in every condition, so differences are taken seed by seed).
 The verdict of one comparison: *reproduced* when the whole 95% interval of the mean paired
 difference (signed so that positive is the claim's direction) lies above 0; *not
 reproduced* when it lies below 0; otherwise *inconclusive*.
+
+Beside it, for a skeptical reader:
+- its two-sided p-value by the seeds' sign-flip permutation test (``sign_flip_p``), so that
+  the Holm-Bonferroni correction (statsmodels' ``multipletests``) can be applied within a
+  claim's family of comparisons (``holm``);
+- its verdict on each of two disjoint halves of the seeds (the first and the second half in
+  seed order), so that a verdict the halves disagree on is marked seed-unstable;
+- for a claim of no benefit, an equivalence test: statsmodels' paired TOST (``equivalence``).
 """
 import numpy as np
+from scipy.stats import permutation_test
+from statsmodels.stats.multitest import multipletests
+from statsmodels.stats.weightstats import ttost_paired
 
 N_BOOT = 10_000  # the claims' resamples
 SEED = 2018
@@ -28,21 +39,83 @@ def bootstrap_mean_ci(values: np.ndarray, n_boot: int, seed: int = 0, axis: int 
     two values: the interval is the value itself."""
     values = np.moveaxis(np.asarray(values, dtype=float), axis, 0)
     mean = values.mean(axis=0)
-    n = values.shape[0]
-    if n < 2:
+    if values.shape[0] < 2:
         return mean, mean, mean
-    draws = np.random.default_rng(seed).integers(0, n, (n_boot, n))
-    counts = (draws[:, :, None] == np.arange(n)).sum(axis=1).astype(float)  # n_boot x n
-    means = (counts @ values.reshape(n, -1) / n).reshape((n_boot,) + values.shape[1:])
     alpha = (1 - CONFIDENCE) / 2
-    lo, hi = np.quantile(means, [alpha, 1 - alpha], axis=0)
+    lo, hi = np.quantile(bootstrap_means(values, n_boot, seed), [alpha, 1 - alpha], axis=0)
     return mean, lo, hi
 
 
-def paired(summary, a: dict, b: dict, metric: str) -> dict:
+def bootstrap_means(values: np.ndarray, n_boot: int, seed: int) -> np.ndarray:
+    """The n_boot resampled means over the first axis (bootstrap_mean_ci's resamples)."""
+    n = values.shape[0]
+    draws = np.random.default_rng(seed).integers(0, n, (n_boot, n))
+    counts = (draws[:, :, None] == np.arange(n)).sum(axis=1).astype(float)  # n_boot x n
+    return (counts @ values.reshape(n, -1) / n).reshape((n_boot,) + values.shape[1:])
+
+
+def sign_flip_p(differences: np.ndarray, n_resamples: int, seed: int) -> float:
+    """Two-sided p-value of "the paired conditions are exchangeable within a seed": scipy's
+    permutation test of the mean difference with the seeds' signs flipped at random (exact
+    when 2^n is at most n_resamples). Exact at every level, as the percentile bootstrap is not
+    in the tails at 20 seeds, where Holm's thresholds (5% / 18 for G2) lie: planted nulls
+    showed the bootstrap's p-values rejecting 12% of families after Holm (test_statistics.py)."""
+    d = np.asarray(differences, dtype=float)
+    if len(d) < 2 or np.all(d == 0):
+        return 1.0
+    return float(permutation_test((d,), _mean, permutation_type="samples", vectorized=True,
+                                  n_resamples=n_resamples, alternative="two-sided",
+                                  rng=np.random.default_rng(seed)).pvalue)
+
+
+def _mean(x, axis):
+    return np.mean(x, axis=axis)
+
+
+N_PERMUTATIONS = 9_999
+
+
+def verdict_of(lo: float, hi: float) -> str:
+    return REPRODUCED if lo > 0 else NOT_REPRODUCED if hi < 0 else INCONCLUSIVE
+
+
+ALPHA = 1 - CONFIDENCE
+
+
+def holm(p_values) -> np.ndarray:
+    """Holm-Bonferroni adjusted p-values of one family (statsmodels' multipletests)."""
+    p = np.asarray(p_values, dtype=float)
+    if len(p) == 0:
+        return p
+    return multipletests(p, alpha=ALPHA, method="holm")[1]
+
+
+EQUIVALENT, DIFFERENT, UNDECIDED = "equivalent", "different", "undecided"
+EQUIVALENCE_MARGIN = 0.10  # of the reference condition's mean |value|: a tenth is "no benefit"
+
+
+def equivalence(x: np.ndarray, y: np.ndarray, margin: float, lo: float, hi: float) -> dict:
+    """Paired TOST of |mean(x - y)| < margin (statsmodels' ttost_paired, level 5%):
+    *equivalent* when it rejects both one-sided nulls; otherwise *different* when the 95%
+    bootstrap interval [lo, hi] of the difference excludes 0; otherwise *undecided*. A
+    difference that is the same for every seed is equivalent exactly when it is within the
+    margin (the t statistics are infinite)."""
+    d = np.asarray(x, dtype=float) - np.asarray(y, dtype=float)
+    if len(d) < 2 or margin <= 0:
+        p = 1.0
+    elif np.all(d == d[0]):
+        p = 0.0 if abs(d[0]) < margin else 1.0
+    else:
+        p = float(ttost_paired(np.asarray(x, float), np.asarray(y, float), -margin, margin)[0])
+    outcome = (EQUIVALENT if p < ALPHA else DIFFERENT if lo > 0 or hi < 0 else UNDECIDED)
+    return {"margin": float(margin), "p_value": p, "outcome": outcome}
+
+
+def paired(summary, a: dict, b: dict, metric: str, margin=None) -> dict:
     """Mean of ``metric`` under conditions a and b, and the bootstrap interval of the mean paired
     difference a - b over seeds (the callers order a and b so that positive is the claim's
-    direction: a lower cost or later convergence of b, say)."""
+    direction: a lower cost or later convergence of b, say), its p-value, its verdict on each
+    half of the seeds (from 4 seeds) and, given an equivalence margin, the equivalence test."""
     def pick(cond):
         rows = summary
         for k, v in cond.items():
@@ -54,11 +127,16 @@ def paired(summary, a: dict, b: dict, metric: str) -> dict:
         raise ValueError(f"no common seeds for {a} and {b}")
     d = x[seeds].to_numpy() - y[seeds].to_numpy()
     mean, lo, hi = bootstrap_mean_ci(d, N_BOOT, SEED)
-    verdict = REPRODUCED if lo > 0 else NOT_REPRODUCED if hi < 0 else INCONCLUSIVE
-    return {"metric": metric, "a": _label(a), "b": _label(b), "n_seeds": int(len(seeds)),
-            "mean_a": float(x[seeds].mean()), "mean_b": float(y[seeds].mean()),
-            "difference": float(mean), "ci_low": float(lo), "ci_high": float(hi),
-            "verdict": verdict}
+    out = {"metric": metric, "a": _label(a), "b": _label(b), "n_seeds": int(len(seeds)),
+           "mean_a": float(x[seeds].mean()), "mean_b": float(y[seeds].mean()),
+           "difference": float(mean), "ci_low": float(lo), "ci_high": float(hi),
+           "verdict": verdict_of(lo, hi), "p_value": sign_flip_p(d, N_PERMUTATIONS, SEED),
+           "halves": [verdict_of(*bootstrap_mean_ci(h, N_BOOT, SEED)[1:])
+                      for h in np.array_split(d[np.argsort(seeds.to_numpy())], 2)]
+                     if len(d) >= 4 else None}
+    if margin is not None:
+        out["tost"] = equivalence(x[seeds].to_numpy(), y[seeds].to_numpy(), margin, lo, hi)
+    return out
 
 
 def _label(cond: dict) -> str:

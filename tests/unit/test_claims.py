@@ -202,3 +202,59 @@ def test_best_tau_is_the_highest_mean_final_reward():
     g2 = next(c for c in found if c["claim"] == "G2")
     assert g2["comparisons"][2]["a"] == "abstract_policy tau=1000"
     assert g2["verdict"] == NR
+
+
+def _cell(name, verdicts_and_p, **extra):
+    """A claim cell with hand-set comparisons (verdict, p-value)."""
+    comparisons = [{"verdict": v, "p_value": p} for v, p in verdicts_and_p]
+    return {"claim": name, "figure": "fig3", "learner": "q_learning",
+            "comparisons": comparisons, **extra}
+
+
+def test_holm_within_a_claim_family_by_hand():
+    """G1 over three cells with p = 0.01, 0.03, 0.04: Holm's adjusted p-values are 0.03, 0.06,
+    0.06, so only the first cell keeps its verdict (the third's "not reproduced" becomes
+    inconclusive too). G3 (no benefit) over two cells, p = 0.04, 0.5 and 0.001: adjusted 0.08,
+    0.5, 0.003, so the first cell's benefit is corrected away (G3 reproduced there) and the
+    second's stays (not reproduced). G2 is a family of its own: its one p 0.04 stays."""
+    found = claims.correct([
+        _cell("G1", [(R, 0.01)]), _cell("G1", [(R, 0.03)]), _cell("G1", [(NR, 0.04)]),
+        _cell("G3", [(R, 0.04), (INC, 0.5)]), _cell("G3", [(R, 0.001)]),
+        _cell("G2", [(R, 0.04)])])
+    assert [c["verdict_holm"] for c in found] == [R, INC, INC, R, NR, R]
+    p_holm = [x["p_holm"] for c in found for x in c["comparisons"]]
+    assert p_holm == pytest.approx([0.03, 0.06, 0.06, 0.08, 0.5, 0.003, 0.04])
+
+
+def test_the_halves_are_the_first_and_second_half_of_the_seeds_in_seed_order():
+    """Prediction's cost is 10 better than none's at the first 6 seeds only: the full sample and
+    the first half reproduce G1, the second half (a symmetric sample about 0) is inconclusive:
+    the cell is seed-unstable. The rows are shuffled so that seed order, not row order, counts."""
+    s = grid({"prediction": 0})
+    first = (s.method == "prediction") & (s.seed < N_SEEDS // 2)
+    s.loc[first, "cost_of_learning"] += 10
+    s = s.sample(frac=1.0, random_state=3)
+    g1 = verdicts_of(claims.grid_claims(s), "G1")
+    assert g1["comparisons"][0]["halves"] == [R, INC]
+    assert g1["halves"] == [R, INC] and g1["seed_unstable"]
+    assert not verdicts_of(claims.grid_claims(grid({"prediction": 10})), "G1")["seed_unstable"]
+
+
+def verdicts_of(found, name):
+    return next(c for c in found if c["claim"] == name)
+
+
+def test_g3_equivalence_margin_is_a_tenth_of_no_transfers_mean():
+    """No transfer's mean cost -100 (margin 10) and final reward 200 (margin 20): shared
+    features equal to it is equivalent in both; 5 better in cost is still equivalent (within
+    10); 15 better in cost is not equivalent and its interval excludes 0: different."""
+    def g3(cost):
+        s = grid({"no_transfer": -100, "shared_features": cost}, {},
+                 {"no_transfer": 200, "shared_features": 200})
+        return verdicts_of(claims.grid_claims(s), "G3")
+    same = g3(-100)
+    assert [x["tost"]["margin"] for x in same["comparisons"]] == pytest.approx([10, 20], rel=0.2)
+    assert same["tost"] == claims.EQUIVALENT
+    assert g3(-95)["tost"] == claims.EQUIVALENT
+    assert g3(-85)["tost"] == claims.DIFFERENT
+    assert g3(-85)["comparisons"][0]["tost"]["outcome"] == claims.DIFFERENT

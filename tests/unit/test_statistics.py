@@ -1,9 +1,13 @@
-"""The bootstrap intervals behind every band and claim, against their known coverage."""
+"""The bootstrap intervals behind every band and claim, against their known coverage; the
+multiplicity correction and the equivalence test against values computed by hand."""
+import gc
+
 import numpy as np
 import pytest
 from scipy import stats
 
-from predtransfer.analysis.statistics import bootstrap_mean_ci
+from predtransfer.analysis.statistics import (DIFFERENT, EQUIVALENT, UNDECIDED, bootstrap_mean_ci,
+                                              equivalence, holm, sign_flip_p)
 
 
 def test_percentile_bootstrap_covers_the_mean_about_95_percent_of_the_time():
@@ -49,3 +53,82 @@ def test_the_bootstrap_is_scipys_percentile_bootstrap(shape):
     assert np.allclose(lo, ref.low, rtol=1e-12, atol=1e-10)
     assert np.allclose(hi, ref.high, rtol=1e-12, atol=1e-10)
     assert np.allclose(mean, values.mean(axis=0), rtol=1e-15)
+
+
+def test_holm_adjusts_as_by_hand():
+    """Holm by hand for p = (0.01, 0.04, 0.03, 0.2): sorted 0.01, 0.03, 0.04, 0.2 times 4, 3, 2,
+    1 gives 0.04, 0.09, 0.08, 0.2; made monotone: 0.04, 0.09, 0.09, 0.2; back in the given order."""
+    assert np.allclose(holm([0.01, 0.04, 0.03, 0.2]), [0.04, 0.09, 0.09, 0.2])
+    assert np.allclose(holm([0.5, 0.3]), [0.6, 0.6])  # 0.3 x 2 = 0.6; 0.5 x 1 raised to 0.6
+    assert np.allclose(holm([0.9]), [0.9]) and len(holm([])) == 0
+
+
+def test_sign_flip_p_by_hand():
+    """Five positive differences: of the 2^5 sign patterns only all-plus and all-minus give a mean
+    as far from 0, so p = 2/32 exactly (scipy enumerates them all); all zero: p = 1."""
+    assert sign_flip_p(np.arange(1.0, 6.0), 9999, 0) == pytest.approx(2 / 32)
+    # (1, 2, 3, -4, 5): |mean| reached by flips of sums >= 7 in either direction: the sign
+    # patterns with sum of (+-1, +-2, ..., +-5) >= 7 are 5 of 32 (15, 13, 11, 9, 7 are the sums
+    # of flipping none, 1, 2, 3, 4; also flipping 1 and 2 gives 9, 1 and 3 gives 7: 7 patterns)
+    assert sign_flip_p(np.array([1.0, 2, 3, -4, 5]), 9999, 0) == pytest.approx(2 * 7 / 32)
+    assert sign_flip_p(np.zeros(8), 999, 0) == 1.0
+    assert sign_flip_p(np.array([3.0]), 999, 0) == 1.0
+
+
+def test_tost_against_the_t_distribution_by_hand():
+    """d = x - y = (0.1, 0, -0.1, 0.05, 0.2): mean 0.05, sd 0.1118 (by hand: deviations 0.05,
+    -0.05, -0.15, 0, 0.15, squares sum 0.05, / 4, root), se 0.05; against margin 0.3 the two
+    one-sided t's are (0.05 + 0.3)/0.05 = 7 and (0.05 - 0.3)/0.05 = -5 on 4 degrees of freedom;
+    p = max(P(T > 7), P(T < -5)) = P(T_4 < -5) = 0.003745."""
+    y = np.array([10.0, 11.0, 12.0, 13.0, 14.0])
+    x = y + np.array([0.1, 0.0, -0.1, 0.05, 0.2])
+    t = equivalence(x, y, 0.3, -1.0, 1.0)
+    assert t["p_value"] == pytest.approx(stats.t.cdf(-5.0, 4), rel=1e-6)
+    assert t["p_value"] == pytest.approx(0.003745, abs=1e-6)
+    assert t["outcome"] == EQUIVALENT
+    # a margin of 0.1: t's (0.15/0.05 = 3, -0.05/0.05 = -1): p = P(T_4 < -1) = 0.1870
+    narrow = equivalence(x, y, 0.1, 0.01, 0.1)
+    assert narrow["p_value"] == pytest.approx(stats.t.cdf(-1.0, 4), rel=1e-6)
+    assert narrow["outcome"] == DIFFERENT  # not equivalent, and the interval excludes 0
+    assert equivalence(x, y, 0.1, -0.01, 0.1)["outcome"] == UNDECIDED
+
+
+def test_tost_of_a_constant_difference():
+    y = np.arange(6.0)
+    assert equivalence(y + 0.5, y, 1.0, 0.5, 0.5)["outcome"] == EQUIVALENT
+    assert equivalence(y + 2.0, y, 1.0, 2.0, 2.0)["outcome"] == DIFFERENT
+    assert equivalence(y, y, 0.0, 0.0, 0.0)["outcome"] == UNDECIDED  # no margin: no test
+
+
+def test_holm_controls_the_familywise_error_on_planted_nulls():
+    """200 families of 6 comparisons of 20 seeds, every true difference 0: uncorrected, about
+    1 - 0.95^6 = 26% of the families reject somewhere; after Holm at most 5% (8% is 2
+    standard errors of 200 families above it; a family no raw p-value of which is below 5%
+    cannot reject after Holm, so only the others are corrected). With one comparison of each
+    of 50 families planted at 1.5 standard deviations, Holm still finds it in most."""
+    gc.freeze()  # statsmodels' Holm runs gc.collect on every call: over this process's heap, slow
+    try:
+        raw, corrected, found = _planted_families()
+    finally:
+        gc.unfreeze()
+    assert raw / 200 > 0.2
+    assert corrected / 200 <= 0.08
+    assert found / 50 > 0.9
+
+
+def _planted_families():
+    rng = np.random.default_rng(7)
+    raw = corrected = 0
+    for f in range(200):
+        p = np.array([sign_flip_p(row, 999, 100 * f + j)
+                      for j, row in enumerate(rng.normal(0, 1, (6, 20)))])
+        if (p < 0.05).any():
+            raw += 1
+            corrected += (holm(p) < 0.05).any()
+    found = 0
+    for f in range(50):
+        d = rng.normal(0, 1, (6, 20))
+        d[0] += 1.5
+        p = np.array([sign_flip_p(row, 999, 100 * f + j) for j, row in enumerate(d)])
+        found += holm(p)[0] < 0.05
+    return raw, corrected, found
