@@ -14,13 +14,32 @@ def test_comments_name_no_file_outside_the_repository():
     repository (a .md that is not one of ours). The authors' C# files may be named: as the
     source of a value stated beside them (conf/variant/authors_code.yaml gives the commit)."""
     ours = {"README.md", "CLAIMS.md", "summary.md", "BENCH.md", "READINGS.md", "EXPERIMENTS.md",
-            "GENERATED.md", "MINIGRID.md", "CONFIDENT.md"}
+            "GENERATED.md", "MINIGRID.md", "CONFIDENT.md", "CHANGELOG.md",
+            *(p.name for p in (ROOT / "docs").glob("*.md"))}
     for folder in ("predtransfer", "conf", "tests", "experiments", "benchmarks"):
         for path in (ROOT / folder).rglob("*"):
             if path.suffix not in (".py", ".yaml") or "__pycache__" in path.parts:
                 continue
             for name in re.findall(r"[\w.-]+\.md\b", path.read_text()):
                 assert name in ours, f"{path.relative_to(ROOT)} names {name}"
+
+
+def test_every_source_path_named_exists():
+    """A path into the source tree named in a docstring, comment or document (say
+    ``tests/unit/test_gym.py``) is a file that exists: moving a module leaves no pointer at its
+    old place. Placeholders (``conf/env/NAME.yaml``) and outputs under results/ are not paths."""
+    named = re.compile(r"(?<![\w/.])((?:predtransfer|tests|benchmarks|docs|conf|experiments)"
+                       r"/[\w/.-]*\w\.(?:py|yaml|md|txt))")
+    files = [p for folder in ("predtransfer", "conf", "tests", "experiments", "benchmarks", "docs")
+             for p in (ROOT / folder).rglob("*")
+             if p.suffix in (".py", ".yaml", ".md") and "__pycache__" not in p.parts]
+    files += [ROOT / "README.md", ROOT / "Makefile", ROOT / "pyproject.toml"]
+    for path in files:
+        for name in named.findall(path.read_text()):
+            if "NAME" in name or (path.is_relative_to(ROOT / "tests") and
+                                  name.startswith("experiments/")):  # a test's own study file
+                continue
+            assert (ROOT / name).exists(), f"{path.relative_to(ROOT)} names {name}"
 
 
 def test_every_mutant_still_applies():

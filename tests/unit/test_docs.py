@@ -1,0 +1,115 @@
+"""The documents state results only as the stored results have them: every summary row in the
+README and docs/ is a row of results/summary.md, every verdict in the README's claim tables is
+the one results/claims.json gives, and every link and picture points at a file that exists."""
+import json
+import re
+
+import pytest
+
+from tests.helpers import ROOT
+
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+# The README's claim-table columns: (test map, learner) per column header.
+COLUMNS = {"Q": "q_learning", "MB": "model_based"}
+
+
+def rows(text):
+    """The cells of every Markdown table row, header and rule rows included."""
+    return [[c.strip() for c in line.strip().strip("|").split("|")]
+            for line in text.splitlines() if line.startswith("|")]
+
+
+def section(text, heading):
+    body = text.split(f"\n## {heading}\n", 1)[1]
+    return body.split("\n## ", 1)[0]
+
+
+def test_the_readme_stays_short():
+    assert len((ROOT / "README.md").read_text().splitlines()) <= 250
+
+
+@pytest.mark.parametrize("path", DOCS, ids=lambda p: p.name)
+def test_every_summary_row_is_the_stored_one(path):
+    """A row that looks like results/summary.md's (figure, map, learner, method, three measures)
+    must be one of its lines, verbatim: a rerun that moves a number makes the copy fail."""
+    stored = set((ROOT / "results" / "summary.md").read_text().splitlines())
+    copied = [line for line in path.read_text().splitlines()
+              if re.match(r"\| (fig\d|predicate) \| \w+ \| (q_learning|model_based) \|", line)]
+    for line in copied:
+        assert line in stored, f"{path.name}: {line}"
+    if path.name == "README.md":
+        assert len(copied) == 24  # Figs. 3-5: 3 maps x 2 learners x 4 methods
+
+
+def described(c) -> str:
+    notes = [f"Holm: {c['verdict_holm']}"] if c["verdict_holm"] != c["verdict"] else []
+    notes += ["halves disagree"] if c.get("seed_unstable") else []
+    notes += [f"TOST: {c['tost']}"] if "tost" in c else []
+    return "; ".join([c["verdict"], *notes])
+
+
+def test_the_readme_verdicts_are_the_stored_ones():
+    """Each cell of the README's claim tables against claims.json: the paper variant's verdict,
+    its Holm-corrected verdict where that differs, "halves disagree" where the cell is
+    seed-unstable, the equivalence test's outcome where there is one, and the authors_code
+    variant's verdict in brackets exactly where it differs."""
+    records = {(c["claim"], c["env"], c["learner"], c["config_variant"]): c
+               for c in json.loads((ROOT / "results" / "claims.json").read_text())}
+    verdicts = {k: described(c) if k[3] == "paper" else c["verdict"] for k, c in records.items()}
+    text = section((ROOT / "README.md").read_text(), "The paper's claims, checked")
+    tables = [t for t in re.split(r"\n\s*\n", text) if t.startswith("|")]
+    assert len(tables) == 2
+    grid, rest = rows(tables[0]), rows(tables[1])
+    places = [tuple(h.split()) for h in grid[0][1:]]
+    seen = set()
+    for cells in grid[2:]:
+        claim = cells[0].split(":")[0]
+        for (env, short), cell in zip(places, cells[1:]):
+            key = (claim, env, COLUMNS[short])
+            paper = verdicts.get((*key, "paper"))
+            authors = verdicts.get((*key, "authors_code"))
+            expected = "" if paper is None else (
+                paper if authors in (None, paper.split(";")[0])
+                else f"{paper} (authors_code: {authors})")
+            assert cell == expected, (key, cell)
+            if paper:
+                seen.add(key)
+    for claim, verdict in ((c[0].split(":")[0], c[1]) for c in rest[2:]):
+        matches = [v for (name, _, _, variant), v in verdicts.items()
+                   if name == claim and variant == "paper"]
+        assert matches == [verdict], claim
+        seen.add(claim)
+    # every claim of the paper variant is in one of the two tables
+    stored = {k[:3] if k[0][0] in "GE" else k[0] for k in verdicts if k[3] == "paper"}
+    assert stored == seen
+
+
+@pytest.mark.parametrize("path", DOCS, ids=lambda p: p.name)
+def test_every_link_and_picture_exists(path):
+    for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", path.read_text()):
+        if re.match(r"\w+://", target):
+            continue
+        assert (path.parent / target).exists(), f"{path.name} links {target}"
+
+
+def test_the_cheapest_method_is_where_the_docs_say():
+    """docs/results.md: in Figs. 3-5 prediction's cost of learning is below no transfer's in
+    all six map and learner cells and the lowest of the four methods in all but test map 2
+    with Q-learning (where abstract policy's is). The cost of learning is stored as the
+    (negative) reward lost, so the lowest cost is the largest value."""
+    costs = {}
+    for line in (ROOT / "results" / "summary.md").read_text().splitlines():
+        cells = [c.strip() for c in line.split("|")[1:-1]]
+        if cells and cells[0] in ("fig3", "fig4", "fig5"):
+            costs.setdefault((cells[1], cells[2]), {})[cells[3].split(" (")[0]] = float(
+                cells[4].split(" [")[0].replace(",", ""))
+    assert len(costs) == 6
+    for cell, by_method in costs.items():
+        assert by_method["transfer by prediction"] > by_method["no transfer"], cell
+    lowest = {cell: max(by_method, key=by_method.get) for cell, by_method in costs.items()}
+    assert {cell for cell, m in lowest.items() if m != "transfer by prediction"} == {
+        ("test2", "q_learning")}
+    assert lowest[("test2", "q_learning")] == "transfer by abstract policy"
+    text = " ".join((ROOT / "docs" / "results.md").read_text().split())
+    assert "the lowest of the four methods in five of the six map and learner cells: in test " \
+           "map 2 with Q-learning abstract policy's is lower" in text
