@@ -13,6 +13,11 @@ interval. The verdict rule, stated once:
 - a claim made of several comparisons is reproduced when all of them are, not reproduced when
   any is not, and inconclusive otherwise.
 
+Beside each verdict (``rule`` gives all of them from the comparisons'): the verdict after the
+Holm-Bonferroni correction within the claim's family (``correct``), the verdict on each half of
+the seeds (a cell whose halves disagree is seed-unstable), and for G3 and R4 the equivalence
+test's outcome (analysis/statistics.py).
+
 Grid claims (Figs. 3-5, per test map and learner): G1 prediction has a lower cost of learning
 than no transfer; G2 prediction converges sooner than no transfer, shared features and abstract
 policy (best tau); G3 shared features gives no significant benefit over no transfer. Prediction
