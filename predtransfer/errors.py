@@ -1,4 +1,5 @@
 """One error type for bad input, reported as one line without a traceback."""
+import sys
 
 
 class InputError(ValueError):
@@ -11,3 +12,14 @@ class InputError(ValueError):
         self.where = where
         self.problem = problem
         super().__init__(f"{where}: {problem}")
+
+
+def exit_status(prog: str, body) -> int:
+    """A module's command line: 0 when ``body()`` returns, and 2, after the one line
+    ``prog: error: where: problem`` on stderr, when it raises InputError."""
+    try:
+        body()
+    except InputError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return 2
+    return 0

@@ -41,7 +41,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..errors import InputError
+from ..errors import InputError, exit_status
 from ..run.conditions import error_rate_of
 from ..run.store import check_results_dir, locked
 from .labels import best_variants
@@ -359,17 +359,16 @@ def main(argv=None) -> int:
     ap.add_argument("results_dir", nargs="?", default="work",
                     help="the results folder (default: work; make claims checks results/)")
     args = ap.parse_args(argv)
-    try:
+
+    def body():
         check_results_dir(args.results_dir, "results folder")
         if not (Path(args.results_dir) / "summary.parquet").is_file():
             raise InputError(args.results_dir, "no stored runs (summary.parquet) to check the "
                              "claims against: run the figures first (make figures)")
         with locked(args.results_dir, "claims"):
             write(args.results_dir)
-    except InputError as e:
-        print(f"predtransfer.analysis.claims: error: {e}", file=sys.stderr)
-        return 2
-    return 0
+
+    return exit_status("predtransfer.analysis.claims", body)
 
 
 if __name__ == "__main__":

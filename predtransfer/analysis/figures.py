@@ -20,7 +20,7 @@ from omegaconf import OmegaConf  # noqa: E402
 from .. import envs  # noqa: E402
 from ..envs.grid import env as grid  # noqa: E402
 from ..envs.robot import domain as robot  # noqa: E402
-from ..errors import InputError  # noqa: E402
+from ..errors import InputError, exit_status  # noqa: E402
 from ..run import store  # noqa: E402
 from ..run.conditions import conditions, error_rate_of  # noqa: E402
 from . import tables  # noqa: E402
@@ -302,7 +302,8 @@ def main(argv=None) -> int:
                          "make plots redraws)")
     ap.add_argument("--table-only", action="store_true", help="write summary.md only")
     args = ap.parse_args(argv)
-    try:
+
+    def body():
         store.check_results_dir(args.results_dir, "results folder")
         if not store.figures_stored(args.results_dir):
             raise InputError(args.results_dir, "no stored runs to draw (run a figure first, "
@@ -310,10 +311,8 @@ def main(argv=None) -> int:
                              f"run.results_dir={args.results_dir})")
         with store.locked(args.results_dir, "plots"):
             draw_all(args.results_dir, table_only=args.table_only)
-    except InputError as e:
-        print(f"predtransfer.analysis.figures: error: {e}", file=sys.stderr)
-        return 2
-    return 0
+
+    return exit_status("predtransfer.analysis.figures", body)
 
 
 if __name__ == "__main__":

@@ -63,13 +63,9 @@ def sign_flip_p(differences: np.ndarray, n_resamples: int, seed: int) -> float:
     d = np.asarray(differences, dtype=float)
     if len(d) < 2 or np.all(d == 0):
         return 1.0
-    return float(permutation_test((d,), _mean, permutation_type="samples", vectorized=True,
+    return float(permutation_test((d,), np.mean, permutation_type="samples", vectorized=True,
                                   n_resamples=n_resamples, alternative="two-sided",
                                   rng=np.random.default_rng(seed)).pvalue)
-
-
-def _mean(x, axis):
-    return np.mean(x, axis=axis)
 
 
 N_PERMUTATIONS = 9_999

@@ -20,10 +20,20 @@ face, which the run layer calls:
   the run, so none is dropped unseen).
 """
 import importlib
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..core import algorithm
 from ..errors import InputError
+from ..schema import key
+
+
+@dataclass
+class EnvFamilyConfig:
+    """The keys every environment family's config has; each family's schema adds its own."""
+    family: str = key("the environment family")
+    domain: str = key("the module that runs it")
+
 
 FACE = ("validate", "task_names", "env_texts", "train", "test")  # functions, and METRICS
 

@@ -3,7 +3,7 @@ report, redrawn from its record and stored runs only (nothing runs)."""
 import argparse
 import sys
 
-from ..errors import InputError
+from ..errors import exit_status
 from ..run import store
 from . import report
 
@@ -14,14 +14,13 @@ def main(argv=None) -> int:
                                              "figures without running anything.")
     ap.add_argument("folder", help="the study's folder, e.g. work/experiments/readings")
     args = ap.parse_args(argv)
-    try:
+
+    def body():
         store.check_results_dir(args.folder, "study folder")
         with store.locked(args.folder, "report"):
             report(args.folder)
-    except InputError as e:
-        print(f"predtransfer.studies.report: error: {e}", file=sys.stderr)
-        return 2
-    return 0
+
+    return exit_status("predtransfer.studies.report", body)
 
 
 if __name__ == "__main__":

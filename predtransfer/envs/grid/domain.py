@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from ...core import algorithm as alg
 from ...errors import InputError
 from ...schema import check, key
+from .. import EnvFamilyConfig
 from .. import file_task_names as task_names, new_env_knowledge, used_accuracy  # noqa: F401
 from . import env as grid
 
@@ -19,10 +20,8 @@ class Rewards:
 
 
 @dataclass
-class GridEnvConfig:
+class GridEnvConfig(EnvFamilyConfig):
     """conf/env/grid.yaml's keys (its values and their sources are there)."""
-    family: str = key("the environment family")
-    domain: str = key("the module that runs it")
     train_map: str = key("the training map: a shipped name or a path")
     test_map: str = key("the test map: a shipped name or a path")
     rewards: Rewards = field(default_factory=Rewards)

@@ -22,7 +22,7 @@ from pathlib import Path
 import networkx as nx
 import numpy as np
 
-from ...errors import InputError
+from ...errors import InputError, exit_status
 from . import env as grid
 
 MAX_TRIES = 1000
@@ -164,7 +164,8 @@ def main(argv=None) -> int:
                     help="N pairs, seeds --seed .. --seed+N-1, into OUT/pair-<seed>/")
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
-    try:
+
+    def body():
         if args.seed < 0:
             raise InputError("--seed", f"must be >= 0, got {args.seed}")
         w, h = _size(args.size)
@@ -174,10 +175,8 @@ def main(argv=None) -> int:
             out = Path(args.out) / f"pair-{seed}" if args.pairs > 1 else Path(args.out)
             paths = write_pair(seed, spec, out)
             print(f"seed {seed}: {paths[0]}, {paths[1]}")
-    except InputError as e:
-        print(f"predtransfer.envs.grid.generate: error: {e}", file=sys.stderr)
-        return 2
-    return 0
+
+    return exit_status("predtransfer.envs.grid.generate", body)
 
 
 if __name__ == "__main__":

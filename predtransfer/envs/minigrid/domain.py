@@ -9,7 +9,7 @@ import numpy as np
 from ...core import algorithm as alg
 from ...core.algorithm import EVENT_END, EVENT_GOAL, EVENT_LAVA
 from ...schema import check, key, need
-from .. import new_env_knowledge, used_accuracy
+from .. import EnvFamilyConfig, new_env_knowledge, used_accuracy
 from . import env as mg
 
 
@@ -22,10 +22,8 @@ class Rewards:
 
 
 @dataclass
-class MiniGridEnvConfig:
+class MiniGridEnvConfig(EnvFamilyConfig):
     """conf/env/minigrid.yaml's keys (its values and their reasons are there)."""
-    family: str = key("the environment family")
-    domain: str = key("the module that runs it")
     train_id: str = key("the training layout's Gymnasium id")
     train_seed: int = key("the reset seed that fixes the training layout", lo=0)
     test_id: str = key("the test layout's Gymnasium id")

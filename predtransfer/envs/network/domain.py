@@ -29,7 +29,7 @@ from ...core.methods import ABSTRACT_POLICY, abstract_policy_learn
 from ...jit import kernel
 from ...learners import mlp
 from ...schema import check, key
-from .. import new_env_knowledge
+from .. import EnvFamilyConfig, new_env_knowledge
 from . import env as nw
 
 N_FEATURES = 2  # log beta, is-destination
@@ -51,10 +51,8 @@ class NetworkConfig:
 
 
 @dataclass
-class NetworkEnvConfig:
+class NetworkEnvConfig(EnvFamilyConfig):
     """conf/env/network.yaml's keys (its values and their reasons are there)."""
-    family: str = key("the environment family")
-    domain: str = key("the module that runs it")
     test_map: str = key("a name for the summary's env column")
     network: NetworkConfig = field(default_factory=NetworkConfig)
 METRICS = {

@@ -31,6 +31,7 @@ from ...core.methods import PREDICTION
 from ...core.seeding import phase_seeds
 from ...errors import InputError
 from ...schema import check, key, need
+from .. import EnvFamilyConfig
 from .. import file_task_names as task_names, new_env_knowledge  # noqa: F401
 from . import env as rb
 
@@ -52,10 +53,8 @@ class States:
 
 
 @dataclass
-class RobotEnvConfig:
+class RobotEnvConfig(EnvFamilyConfig):
     """conf/env/robot.yaml's keys (its values and their sources are there)."""
-    family: str = key("the environment family")
-    domain: str = key("the module that runs it")
     train_map: str = key("the training enclosure: a shipped name or a path")
     test_map: str = key("the test enclosure")
     rewards: Rewards = field(default_factory=Rewards)
