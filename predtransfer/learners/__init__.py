@@ -17,9 +17,14 @@ module declares its face, which the rest of the package reads from LEARNERS:
 
 A new learner is a module here, its line in LEARNERS and its branch in the two dispatchers
 below, and its block in conf/learner/tabular.yaml. The dispatchers branch on the learner's
-constant, which folds away in each compiled kernel; a kernel handed the learner's function
-instead could not be cached on disk (numba keys a closure by a pickle of what it captures,
-and a compiled function pickles differently in each process).
+constant, which numba prunes in each compiled kernel before typing it, so a kernel compiles
+its own learner alone; it prunes a comparison with a plain global only, not with a module's
+attribute (hence _Q_LEARNING; tests/integration/test_kernels.py checks it). A kernel handed
+the learner's function instead could not be cached on disk (numba keys a closure by a pickle
+of what it captures, and a compiled function pickles differently in each process). An update
+bigger than a few lines is a kernel of its own (``kernel``, not ``inline_kernel``): inlined,
+its IR is rebuilt and copied into each of a figure's kernels, which doubled their compile
+time; called, it compiles once, at no measurable cost per step (make bench).
 
 Predictors: predictor.py (the tabular predictors) and mlp.py (the network domain's
 feed-forward network).
@@ -28,6 +33,8 @@ from ..jit import inline_kernel
 from . import dyna_q, model_based, q_learning
 
 LEARNERS = {m.NAME: m for m in (q_learning, model_based, dyna_q)}
+# The dispatchers' constants as plain globals, which numba's branch pruning reads.
+_Q_LEARNING, _DYNA_Q = q_learning.ID, dyna_q.ID
 
 # method.prediction.predictor: gamma = 0 Q-learners (the paper) | per-pair sample means (the
 # authors' code) | the feed-forward network (the network domain)
@@ -37,9 +44,9 @@ PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
 @inline_kernel
 def update(env, ek, p, learner, s, a, s2, r, real):
     """The learner's update with <s, a, s2, r>; returns the state backups it did."""
-    if learner == q_learning.ID:
+    if learner == _Q_LEARNING:
         return q_learning.update(env, ek, p, s, a, s2, r, real)
-    if learner == dyna_q.ID:
+    if learner == _DYNA_Q:
         return dyna_q.update(env, ek, p, s, a, s2, r, real)
     return model_based.update(env, ek, p, s, a, s2, r, real)
 
@@ -47,9 +54,9 @@ def update(env, ek, p, learner, s, a, s2, r, real):
 @inline_kernel
 def forget(ek, learner, s, a):
     """The learner drops what predicted transitions put into its knowledge of (s, a)."""
-    if learner == q_learning.ID:
+    if learner == _Q_LEARNING:
         q_learning.forget(ek, s, a)
-    elif learner == dyna_q.ID:
+    elif learner == _DYNA_Q:
         dyna_q.forget(ek, s, a)
     else:
         model_based.forget(ek, s, a)

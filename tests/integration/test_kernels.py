@@ -1,5 +1,9 @@
 """Whole kernel runs against known values: value iteration, make bench's bare loops, and
-Gymnasium rollouts of the grid worlds."""
+Gymnasium rollouts of the grid worlds; what a kernel compiles."""
+import os
+import subprocess
+import sys
+
 import gymnasium
 import numpy as np
 import pytest
@@ -8,7 +12,7 @@ import predtransfer.envs.gym  # noqa: F401 (registers the ids)
 from benchmarks import bare_loops
 from predtransfer.core import algorithm as alg
 from predtransfer.envs.grid import env as grid
-from tests.helpers import REWARDS, params
+from tests.helpers import REWARDS, ROOT, params
 
 
 def _value_iteration(env, gamma, sweeps=2000):
@@ -111,3 +115,35 @@ def test_rollout_equals_the_kernel(tmp_path, goal):
         else:
             s = s2
     assert goals > 0
+
+
+_DISPATCH = """
+from numba import njit
+from predtransfer import learners
+from predtransfer.core import algorithm as alg
+from predtransfer.learners import dyna_q, model_based, q_learning
+from tests.helpers import params
+from tests.unit.test_sweeping import _bare_env
+LEARNER = alg.LEARNERS[{name!r}]
+
+@njit
+def step(env, ek, p):
+    return learners.update(env, ek, p, LEARNER, 0, 0, 1, -1.0, True)
+
+step(_bare_env(3, [2]), alg.new_env_knowledge(3, 4, 10.0, LEARNER), params({name!r}))
+print(*(len(m.update.overloads) for m in (q_learning, model_based, dyna_q)))
+"""
+
+
+@pytest.mark.parametrize("name, compiled", [("q_learning", "0 0 0"), ("model_based", "0 1 0"),
+                                            ("dyna_q", "0 0 1")])
+def test_a_kernel_compiles_only_its_own_learner(tmp_path, name, compiled):
+    """learners.update branches on the learner, a constant of each kernel; numba prunes the
+    other learners' branches before typing only if they compare against plain constants. The
+    model-based and Dyna-Q updates are kernels of their own, so compiling one is seen in its
+    overloads (Q-learning's is inlined: 0 always). A fresh process and an empty cache: a kernel
+    loaded from the cache would compile nothing whatever the pruning did."""
+    env = {**os.environ, "PREDTRANSFER_NUMBA_CACHE_ROOT": str(tmp_path)}
+    out = subprocess.run([sys.executable, "-c", _DISPATCH.format(name=name)], env=env,
+                         capture_output=True, text=True, check=True, cwd=ROOT).stdout
+    assert out.split("\n")[-2] == compiled
