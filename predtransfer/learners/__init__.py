@@ -16,24 +16,24 @@ module declares its face, which the rest of the package reads from LEARNERS:
   into its knowledge of (s, a) dropped: the confident predicate's retraction).
 
 A new learner is a module here, its line in LEARNERS and its branch in the two dispatchers
-below, and its block in conf/learner/tabular.yaml. The dispatchers branch on the learner's
-constant, which numba prunes in each compiled kernel before typing it, so a kernel compiles
-its own learner alone; it prunes a comparison with a plain global only, not with a module's
-attribute (hence _Q_LEARNING; tests/integration/test_kernels.py checks it). A kernel handed
-the learner's function instead could not be cached on disk (numba keys a closure by a pickle
-of what it captures, and a compiled function pickles differently in each process). An update
-bigger than a few lines is a kernel of its own (``kernel``, not ``inline_kernel``): inlined,
-its IR is rebuilt and copied into each of a figure's kernels, which doubled their compile
-time; called, it compiles once, at no measurable cost per step (make bench).
+below, and its block in conf/learner/tabular.yaml. In a kernel the learner is a constant of
+the kernel (a literal type), and the dispatchers compile to its own update alone: no other
+learner's code is typed or inlined into the kernel (tests/integration/test_kernels.py checks
+it). Inlined, every learner's code would be copied into every kernel and pruned only after,
+which doubled a figure's compile time; a kernel handed the learner's function instead could
+not be cached on disk (numba keys a closure by a pickle of what it captures, and a compiled
+function pickles differently in each process).
 
 Predictors: predictor.py (the tabular predictors) and mlp.py (the network domain's
 feed-forward network).
 """
-from ..jit import inline_kernel
+from numba.core import types
+from numba.extending import overload
+
 from . import dyna_q, model_based, q_learning
 
 LEARNERS = {m.NAME: m for m in (q_learning, model_based, dyna_q)}
-# The dispatchers' constants as plain globals, which numba's branch pruning reads.
+_BY_ID = {m.ID: m for m in LEARNERS.values()}
 _Q_LEARNING, _DYNA_Q = q_learning.ID, dyna_q.ID
 
 # method.prediction.predictor: gamma = 0 Q-learners (the paper) | per-pair sample means (the
@@ -41,25 +41,54 @@ _Q_LEARNING, _DYNA_Q = q_learning.ID, dyna_q.ID
 PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
 
 
-@inline_kernel
 def update(env, ek, p, learner, s, a, s2, r, real):
     """The learner's update with <s, a, s2, r>; returns the state backups it did."""
-    if learner == _Q_LEARNING:
-        return q_learning.update(env, ek, p, s, a, s2, r, real)
-    if learner == _DYNA_Q:
-        return dyna_q.update(env, ek, p, s, a, s2, r, real)
-    return model_based.update(env, ek, p, s, a, s2, r, real)
+    return _BY_ID[learner].update(env, ek, p, s, a, s2, r, real)
 
 
-@inline_kernel
 def forget(ek, learner, s, a):
     """The learner drops what predicted transitions put into its knowledge of (s, a)."""
-    if learner == _Q_LEARNING:
-        q_learning.forget(ek, s, a)
-    elif learner == _DYNA_Q:
-        dyna_q.forget(ek, s, a)
-    else:
-        model_based.forget(ek, s, a)
+    _BY_ID[learner].forget(ek, s, a)
+
+
+# The learner a constant: its own update. Known only at run time (a part of Algorithm 1
+# called directly, as tests do): a branch over every learner.
+
+@overload(update, inline="always", prefer_literal=True)
+def _update(env, ek, p, learner, s, a, s2, r, real):
+    if isinstance(learner, types.IntegerLiteral):
+        own = _BY_ID[learner.literal_value].update
+
+        def impl(env, ek, p, learner, s, a, s2, r, real):
+            return own(env, ek, p, s, a, s2, r, real)
+        return impl
+
+    def branched(env, ek, p, learner, s, a, s2, r, real):
+        if learner == _Q_LEARNING:
+            return q_learning.update(env, ek, p, s, a, s2, r, real)
+        if learner == _DYNA_Q:
+            return dyna_q.update(env, ek, p, s, a, s2, r, real)
+        return model_based.update(env, ek, p, s, a, s2, r, real)
+    return branched
+
+
+@overload(forget, inline="always", prefer_literal=True)
+def _forget(ek, learner, s, a):
+    if isinstance(learner, types.IntegerLiteral):
+        own = _BY_ID[learner.literal_value].forget
+
+        def impl(ek, learner, s, a):
+            own(ek, s, a)
+        return impl
+
+    def branched(ek, learner, s, a):
+        if learner == _Q_LEARNING:
+            q_learning.forget(ek, s, a)
+        elif learner == _DYNA_Q:
+            dyna_q.forget(ek, s, a)
+        else:
+            model_based.forget(ek, s, a)
+    return branched
 
 
 def knowledge(learner: int, n_states: int, n_actions: int, capacities: dict) -> dict:

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..jit import inline_kernel, kernel
+from ..jit import inline_kernel
 from ..schema import key
 from .q_learning import q_update
 
@@ -52,7 +52,7 @@ def knowledge(n_states, n_actions, capacities, used) -> dict:
                 dyna_n=np.zeros(1, np.int64))
 
 
-@kernel  # compiled once, not inlined into every kernel (learners/__init__.py)
+@inline_kernel
 def update(env, ek, p, s, a, s2, r, real):
     """Eq. 2 with the transition; after a real one, the model's record and the planning
     updates. Returns the planning updates done."""

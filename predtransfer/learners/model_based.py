@@ -243,7 +243,7 @@ def prioritized_sweep(env, ek, s, gamma, max_backups, theta, weight):
     return n_backups
 
 
-@kernel  # compiled once, not inlined into every kernel (learners/__init__.py)
+@inline_kernel
 def update(env, ek, p, s, a, s2, r, real):
     """The transition enters the model (counts, or the latest transition alone) as if it had
     happened (Section II); a real one then starts a prioritized sweep, and so does a predicted

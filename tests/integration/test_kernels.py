@@ -117,33 +117,27 @@ def test_rollout_equals_the_kernel(tmp_path, goal):
     assert goals > 0
 
 
-_DISPATCH = """
-from numba import njit
-from predtransfer import learners
+_TASKS = """
 from predtransfer.core import algorithm as alg
-from predtransfer.learners import dyna_q, model_based, q_learning
 from tests.helpers import params
 from tests.unit.test_sweeping import _bare_env
-LEARNER = alg.LEARNERS[{name!r}]
-
-@njit
-def step(env, ek, p):
-    return learners.update(env, ek, p, LEARNER, 0, 0, 1, -1.0, True)
-
-step(_bare_env(3, [2]), alg.new_env_knowledge(3, 4, 10.0, LEARNER), params({name!r}))
-print(*(len(m.update.overloads) for m in (q_learning, model_based, dyna_q)))
+for name in ("q_learning", "model_based", "dyna_q"):
+    p = params(name)
+    env = _bare_env(3, [2])
+    ek = alg.new_env_knowledge(3, 4, 10.0, p.learner)
+    alg.run_task(env, ek, alg.new_agent_knowledge(env.pair.size, 1, 10.0), p, 50, 1)
+    kernel = alg.task_kernel(*alg.kernel_key(p))
+    print(name, "prioritized_sweep" in "".join(kernel.inspect_llvm().values()))
 """
 
 
-@pytest.mark.parametrize("name, compiled", [("q_learning", "0 0 0"), ("model_based", "0 1 0"),
-                                            ("dyna_q", "0 0 1")])
-def test_a_kernel_compiles_only_its_own_learner(tmp_path, name, compiled):
-    """learners.update branches on the learner, a constant of each kernel; numba prunes the
-    other learners' branches before typing only if they compare against plain constants. The
-    model-based and Dyna-Q updates are kernels of their own, so compiling one is seen in its
-    overloads (Q-learning's is inlined: 0 always). A fresh process and an empty cache: a kernel
-    loaded from the cache would compile nothing whatever the pruning did."""
+def test_a_kernel_compiles_only_its_own_learner(tmp_path):
+    """learners.update picks the learner's update when the kernel is typed (the learner is a
+    constant of each kernel), so no kernel carries another learner's code: only the
+    model-based learner's calls its prioritized sweep (a kernel of its own, so named in the
+    machine code). A fresh process and an empty cache: a kernel loaded from the cache has no
+    IR to inspect."""
     env = {**os.environ, "PREDTRANSFER_NUMBA_CACHE_ROOT": str(tmp_path)}
-    out = subprocess.run([sys.executable, "-c", _DISPATCH.format(name=name)], env=env,
-                         capture_output=True, text=True, check=True, cwd=ROOT).stdout
-    assert out.split("\n")[-2] == compiled
+    out = subprocess.run([sys.executable, "-c", _TASKS], env=env, capture_output=True,
+                         text=True, check=True, cwd=ROOT).stdout
+    assert out.split("\n")[-4:-1] == ["q_learning False", "model_based True", "dyna_q False"]
