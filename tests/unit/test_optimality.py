@@ -1,0 +1,123 @@
+"""core/optimality.py against oracles that share none of its code: every deterministic policy
+enumerated and valued by a linear solve, Monte Carlo rollouts, and a corridor by hand."""
+import itertools
+import random
+
+import numpy as np
+import pytest
+
+from predtransfer.core import optimality as opt
+from predtransfer.envs.tabular import NO_FEATURES, TabularEnv, pairs_of
+
+
+def _env(next_state, reward, terminal, start=0):
+    next_state = np.asarray(next_state, np.int64)
+    n_states, n_actions = next_state.shape
+    flags = np.zeros(n_states, bool)
+    flags[terminal] = True
+    return TabularEnv(next_state=np.asarray(next_state, np.int64), reward=np.asarray(reward, float),
+                      agent_state=np.zeros(n_states, np.int64), terminal=flags,
+                      start=np.int64(start), coords=np.zeros((n_states, 1), np.int64),
+                      dims=np.array([n_states]), wrap=np.zeros(1, bool),
+                      pair=pairs_of(1, n_actions), features=NO_FEATURES)
+
+
+def _solve(env, policy, gamma):
+    """V of a deterministic policy: (I - gamma P) V = r over the non-terminal states."""
+    n = env.next_state.shape[0]
+    P, r = np.zeros((n, n)), np.zeros(n)
+    for s in range(n):
+        if not env.terminal[s]:
+            s2 = env.next_state[s, policy[s]]
+            r[s] = env.reward[s, policy[s]]
+            if not env.terminal[s2]:
+                P[s, s2] = gamma
+    return np.linalg.solve(np.eye(n) - P, r)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_value_iteration_is_the_best_of_every_deterministic_policy(seed):
+    rng = np.random.default_rng(seed)
+    n_states, n_actions, gamma = 5, 3, 0.9
+    env = _env(rng.integers(0, n_states, (n_states, n_actions)),
+               rng.normal(0.0, 1.0, (n_states, n_actions)), [n_states - 1])
+    values = []
+    for policy in itertools.product(range(n_actions), repeat=n_states):
+        V = _solve(env, policy, gamma)
+        values.append(V)
+        pi = np.zeros((n_states, n_actions))
+        pi[np.arange(n_states), policy] = 1.0
+        V_eval = opt.policy_evaluation(env.next_state, env.reward, env.terminal, pi, gamma,
+                                       opt.TOL)
+        assert np.allclose(V_eval, V, atol=1e-8)
+    assert np.allclose(opt.optimal_values(env, gamma), np.max(values, axis=0), atol=1e-8)
+
+
+def _corridor():
+    """States 0 -> 1 -> 2 -> 3 (terminal). Action 0 steps forward: -1, or +10 into the goal;
+    action 1 stays put: -1."""
+    return _env([[1, 0], [2, 1], [3, 2], [3, 3]],
+                [[-1.0, -1.0], [-1.0, -1.0], [10.0, -1.0], [0.0, 0.0]], [3])
+
+
+def test_the_corridor_by_hand():
+    env, gamma = _corridor(), 0.9
+    # V*(0) = -1 + 0.9 (-1 + 0.9 x 10) = 6.2
+    assert opt.optimal_values(env, gamma)[0] == pytest.approx(6.2, abs=1e-9)
+    Q = np.zeros((4, 2))  # every action tied
+    # the first of the ties is forward: optimal
+    assert opt.policy_gap(env, Q, gamma, random_ties=False) == pytest.approx(0.0, abs=1e-9)
+    # ties at random: V2 = (10 + (-1 + 0.9 V2)) / 2, so V2 = 4.5 / 0.55; then
+    # V1 = (-1 + 0.45 V2) / 0.55 and V0 = (-1 + 0.45 V1) / 0.55
+    v2 = 4.5 / 0.55
+    v1 = (-1 + 0.45 * v2) / 0.55
+    v0 = (-1 + 0.45 * v1) / 0.55
+    assert opt.greedy_value(env, Q, gamma) == pytest.approx(v0, abs=1e-9)
+    assert opt.policy_gap(env, Q, gamma) == pytest.approx(6.2 - v0, abs=1e-9)
+    Q[2] = [0.0, 1.0]  # staying is greedy in state 2: the goal is never reached
+    v2 = -1 / (1 - gamma)  # -1 a step for ever
+    v1 = (-1 + 0.45 * v2) / 0.55
+    v0 = (-1 + 0.45 * v1) / 0.55
+    assert opt.greedy_value(env, Q, gamma) == pytest.approx(v0, abs=1e-8)
+
+
+def test_the_greedy_value_with_ties_is_the_mean_of_rollouts_breaking_them_at_random():
+    """Integer Q values make ties common; rollouts draw among the tied actions uniformly."""
+    rng = np.random.default_rng(3)
+    n_states, n_actions, gamma = 8, 4, 0.8
+    env = _env(rng.integers(0, n_states, (n_states, n_actions)),
+               rng.normal(0.0, 1.0, (n_states, n_actions)), [n_states - 1])
+    Q = rng.integers(0, 2, (n_states, n_actions)).astype(float)
+    exact = opt.greedy_value(env, Q, gamma)
+    draw = random.Random(5)
+    tied = [[a for a in range(n_actions) if Q[s, a] == Q[s].max()] for s in range(n_states)]
+    next_state, reward = env.next_state.tolist(), env.reward.tolist()
+    terminal = env.terminal.tolist()
+    returns = []
+    for _ in range(20000):
+        s, g, discount = int(env.start), 0.0, 1.0
+        while not terminal[s] and discount > 1e-9:  # what is cut is below 1e-8
+            a = draw.choice(tied[s])
+            g += discount * reward[s][a]
+            discount *= gamma
+            s = next_state[s][a]
+        returns.append(g)
+    se = np.std(returns) / np.sqrt(len(returns))
+    assert se > 0  # the ties made the return random
+    assert abs(np.mean(returns) - exact) < 4 * se
+
+
+def test_an_undiscounted_or_terminal_start_is_refused():
+    env = _corridor()
+    with pytest.raises(ValueError, match="gamma"):
+        opt.optimal_values(env, 1.0)
+    with pytest.raises(ValueError, match="terminal"):
+        opt.optimal_values(_env(env.next_state, env.reward, [3], start=3), 0.9)
+
+
+def test_the_optimal_episode_walks_the_corridor():
+    states, actions = opt.optimal_episode(_corridor(), 0.9, 100)
+    assert list(states) == [0, 1, 2] and list(actions) == [0, 0, 0]
+    states, _ = opt.optimal_episode(_env([[1, 0], [0, 1], [2, 2]], np.zeros((3, 2)), [2]),
+                                    0.9, 5)
+    assert len(states) == 5  # no terminal reachable: cut at max_steps
