@@ -25,7 +25,8 @@ TOL = 1e-10
 
 @kernel
 def value_iteration(next_state, reward, terminal, gamma, tol):
-    """Q* by Bellman optimality sweeps (in place, states in order)."""
+    """Q* by Bellman optimality sweeps (in place, states in order), until no value moves by
+    ``tol`` or more."""
     n_states, n_actions = next_state.shape
     V = np.zeros(n_states)
     Q = np.zeros((n_states, n_actions))
@@ -41,7 +42,7 @@ def value_iteration(next_state, reward, terminal, gamma, tol):
                 best = max(best, Q[s, a])
             delta = max(delta, abs(best - V[s]))
             V[s] = best
-        if delta <= tol:
+        if delta < tol:
             return Q
 
 

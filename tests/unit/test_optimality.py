@@ -15,7 +15,7 @@ def _env(next_state, reward, terminal, start=0):
     n_states, n_actions = next_state.shape
     flags = np.zeros(n_states, bool)
     flags[terminal] = True
-    return TabularEnv(next_state=np.asarray(next_state, np.int64), reward=np.asarray(reward, float),
+    return TabularEnv(next_state=next_state, reward=np.asarray(reward, float),
                       agent_state=np.zeros(n_states, np.int64), terminal=flags,
                       start=np.int64(start), coords=np.zeros((n_states, 1), np.int64),
                       dims=np.array([n_states]), wrap=np.zeros(1, bool),

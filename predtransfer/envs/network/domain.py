@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...core import algorithm as alg
+from ...core import optimality
 from ...core.methods import ABSTRACT_POLICY, abstract_policy_learn
 from ...jit import kernel
 from ...learners import mlp
@@ -180,26 +181,9 @@ def reward_per_step(env, policy, max_hops):
     return total_reward / total_hops
 
 
-@kernel
 def value_iteration(env, gamma, tol):
     """Q* of the routing MDP with the mean rewards (deterministic next states)."""
-    n_states, n_actions = env.next_state.shape
-    V = np.zeros(n_states)
-    Q = np.zeros((n_states, n_actions))
-    while True:
-        delta = 0.0
-        for s in range(n_states):
-            if env.terminal[s]:
-                continue
-            best = -np.inf
-            for a in range(n_actions):
-                s2 = env.next_state[s, a]
-                Q[s, a] = env.reward[s, a] + (0.0 if env.terminal[s2] else gamma * V[s2])
-                best = max(best, Q[s, a])
-            delta = max(delta, abs(best - V[s]))
-            V[s] = best
-        if delta < tol:
-            return Q
+    return optimality.value_iteration(env.next_state, env.reward, env.terminal, gamma, tol)
 
 
 def optimal_reward_per_step(env, gamma, max_hops) -> float:
