@@ -318,7 +318,7 @@ def write(results_dir) -> list:
              "(G3) is not reproduced when an interval shows a benefit.", "",
              "Beside each verdict (predtransfer/analysis/statistics.py): **Holm**, the verdict "
              "after the Holm-Bonferroni correction within the claim's family (all its "
-             "comparisons over all its cells; a comparison whose adjusted two-sided bootstrap "
+             "comparisons over all its cells; a comparison whose adjusted two-sided sign-flip "
              "p-value is not below 5% becomes inconclusive); **halves**, the verdict on the "
              "first and on the second half of the seeds, and *unstable* where they disagree; "
              f"**TOST** (G3, R4), statsmodels' paired equivalence test with a margin of "
