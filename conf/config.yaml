@@ -18,6 +18,14 @@ run:
   jobs: 2                # joblib workers (-1: all cores)
   results_dir: work      # runs/, summary.parquet, figures/ go here; results/ (the committed showcase) is make figures' alone
   curve_points: 1000     # stored points per curve (plus exact minimum and zero crossing)
+  # The optimum as yardstick (tabular tasks whose true tables are known): the greedy policy of
+  # the learner's Q, at this many evenly spaced steps (100: every 1% of the test), its exact
+  # reward per step from the start (the curve's slope) against value iteration's policy's
+  # (the run's gamma). Ties go to the first action: a deterministic policy's gain is exact.
+  # epsilon-optimal: within epsilon_optimal x (optimal - random policy's reward per step): 1%
+  # of what learning can gain.
+  policy_checkpoints: 100
+  epsilon_optimal: 0.01
   bootstrap: 2000        # bootstrap resamples for the 95% bands and intervals
   recompute: false       # true: rerun this figure's runs even if stored (e.g. after a code change)
   # Other results folders (globs, from the current directory) whose stored runs this one may

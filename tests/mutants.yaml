@@ -491,3 +491,20 @@
   find: "            _check_scalar(item, args[0] if args else typing.Any, item_meta, where)"
   replace: "            pass"
   tests: [tests/unit/test_config.py]
+
+# ------------------------------------------------------------------ the optimum as yardstick
+- id: gain-cycle-from-the-start
+  file: predtransfer/core/optimality.py
+  find: "return (total - reward_before[first_visit[s]]) / (t - first_visit[s])"
+  replace: "return total / t"
+  tests: [tests/unit/test_optimality.py, -k, gain]
+- id: epsilon-optimal-strict
+  file: predtransfer/core/metrics.py
+  find: "outside = np.nonzero(gaps > epsilon)[0]"
+  replace: "outside = np.nonzero(gaps >= epsilon)[0]"
+  tests: [tests/unit/test_metrics.py, -k, epsilon]
+- id: snapshot-before-learning
+  file: predtransfer/core/algorithm.py
+  find: "while c < snap_at.shape[0] and snap_at[c] == t + 1:"
+  replace: "while c < snap_at.shape[0] and snap_at[c] == t + 2:"
+  tests: [tests/integration/test_kernels.py, -k, snapshots]

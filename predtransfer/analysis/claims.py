@@ -32,6 +32,10 @@ worse solution (lower asymptotic slope); R4 shared features does worse than no t
 of learning and in final cumulative reward. Network (Fig. 9, Q-learning): N1 shared features
 improves on no transfer and N2 abstract policy improves on shared features (final cumulative
 reward); N3 prediction converges sooner than each of the other three.
+
+Read against the optimum (optimality_claims), where the runs valued the greedy policy exactly:
+G2-opt, E2-opt (the time to an epsilon-optimal policy), E3b (most seeds end epsilon-optimal at
+every error rate) and N3-opt (prediction ends nearest the optimum, gap_to_optimal).
 """
 import argparse
 import json
@@ -144,18 +148,23 @@ def grid_claims(summary: pd.DataFrame) -> list:
     return out
 
 
+def _error_rates(s) -> tuple:
+    """Fig. 6's noisy conditions in order of error rate, and those above 10% (E2's)."""
+    rates = sorted(s[s.method == "noisy_prediction"].variant.unique(), key=error_rate_of)
+    noisy = [{"method": "noisy_prediction", "variant": v} for v in rates]
+    return noisy, [n for n in noisy if error_rate_of(n["variant"]) > 10]
+
+
 def error_claims(summary: pd.DataFrame) -> list:
     out = []
     for s, where, m in _by_learner(summary, "fig6"):
         none = m["no_transfer"]
-        rates = sorted(s[s.method == "noisy_prediction"].variant.unique(), key=error_rate_of)
-        noisy = [{"method": "noisy_prediction", "variant": v} for v in rates]
+        noisy, above = _error_rates(s)
         # E1: each step up in the error rate lowers the final reward; the 0 -> 1% drop is largest
         falls = [paired(s, lo, hi, "final_cumulative_reward") for lo, hi in zip(noisy, noisy[1:])]
         drops = [c["difference"] for c in falls]
         largest = bool(drops) and int(np.argmax(drops)) == 0
         out.append(_claim("E1", where, falls, first_drop_is_largest=largest))
-        above = [n for n in noisy if error_rate_of(n["variant"]) > 10]
         out.append(_claim("E2", where, [paired(s, n, none, "convergence_step") for n in above]))
         out.append(_claim("E3", where, [paired(s, n, none, "cost_of_learning") for n in noisy]))
     return out
@@ -212,6 +221,58 @@ def network_claims(summary: pd.DataFrame) -> list:
     return out
 
 
+EPSILON_OPTIMAL_MAJORITY = 0.5  # E3b: "reaches" = most seeds end epsilon-optimal
+
+
+def _share_reached(s, cond) -> dict:
+    """E3b's comparison: the share of seeds whose final greedy policy is epsilon-optimal, its
+    95% bootstrap interval, against a majority: reproduced when the interval lies above
+    one half, not reproduced when below, else inconclusive (an interval of a share, not a test
+    against 0: not Holm-corrected, as R1)."""
+    rows = s[(s.method == cond["method"]) & (s.variant == cond["variant"])]
+    ends = rows.ends_epsilon_optimal.astype(float).dropna().to_numpy()
+    mean, lo, hi = bootstrap_mean_ci(ends, N_BOOT, SEED)
+    return {"metric": "ends_epsilon_optimal", "a": f"{cond['method']} {cond['variant']}",
+            "b": "a majority of seeds", "n_seeds": int(len(ends)), "mean_a": float(mean),
+            "mean_b": EPSILON_OPTIMAL_MAJORITY, "difference": float(mean - EPSILON_OPTIMAL_MAJORITY),
+            "ci_low": float(lo), "ci_high": float(hi),
+            "verdict": (REPRODUCED if lo > EPSILON_OPTIMAL_MAJORITY else NOT_REPRODUCED
+                        if hi < EPSILON_OPTIMAL_MAJORITY else INCONCLUSIVE)}
+
+
+def _has(s, column) -> bool:
+    return column in s and s[column].notna().all()
+
+
+def optimality_claims(summary: pd.DataFrame) -> list:
+    """The claims about converging read against the optimum (runs with policy checkpoints:
+    envs/grid/domain.py; the network's exact evaluation): G2-opt and E2-opt, the time to an
+    epsilon-optimal policy beside G2's and E2's curve reading; E3b, the learner still reaches
+    an epsilon-optimal policy at every error rate (E3 is the cost half); N3-opt, prediction
+    ends nearest the optimum."""
+    out = []
+    for figure in ("fig3", "fig4", "fig5"):
+        for s, where, m in _by_learner(summary, figure):
+            if _has(s, "epsilon_optimal_step"):
+                pred = m["prediction"]
+                out.append(_claim("G2-opt", where, [
+                    paired(s, m[o], pred, "epsilon_optimal_step")
+                    for o in ("no_transfer", "shared_features", "abstract_policy")]))
+    for s, where, m in _by_learner(summary, "fig6"):
+        if not _has(s, "epsilon_optimal_step"):
+            continue
+        noisy, above = _error_rates(s)
+        out.append(_claim("E2-opt", where, [paired(s, n, m["no_transfer"], "epsilon_optimal_step")
+                                            for n in above]))
+        out.append(_claim("E3b", where, [_share_reached(s, n) for n in noisy]))
+    for s, where, m in _by_learner(summary, "fig9"):
+        if _has(s, "gap_to_optimal"):
+            out.append(_claim("N3-opt", where, [
+                paired(s, m[o], m["prediction"], "gap_to_optimal")
+                for o in ("no_transfer", "shared_features", "abstract_policy")]))
+    return out
+
+
 CLAIM_TEXT = {
     "G1": "transfer by prediction has a lower cost of learning than no transfer",
     "G2": "transfer by prediction converges sooner than no transfer, shared features and "
@@ -232,6 +293,12 @@ CLAIM_TEXT = {
     "N1": "shared features improves on no transfer (final cumulative reward)",
     "N2": "abstract policy improves further, on shared features (final cumulative reward)",
     "N3": "transfer by prediction converges fastest",
+    "G2-opt": "G2 against the optimum: prediction's greedy policy is epsilon-optimal sooner",
+    "E2-opt": "E2 against the optimum: above 10% errors, an epsilon-optimal policy comes later "
+              "than with no transfer",
+    "E3b": "at every error rate up to 30%, most seeds still end with an epsilon-optimal policy",
+    "N3-opt": "N3 against the optimum: prediction's final greedy policy is nearest the optimal "
+              "one",
 }
 
 
@@ -239,7 +306,10 @@ def _fmt(c):
     if c["metric"] == "prediction_accuracy":  # an interval of the mean itself
         return (f"{c['a']}, mean {c['definition']}: {c['mean_a']:.1%} [{c['ci_low']:.1%}, "
                 f"{c['ci_high']:.1%}] vs {c['b']}")
-    f = ",.3f" if c["metric"] == "asymptotic_slope" else ",.0f"
+    if c["metric"] == "ends_epsilon_optimal":
+        return (f"{c['a']}, seeds ending epsilon-optimal: {c['mean_a']:.0%} [{c['ci_low']:.0%}, "
+                f"{c['ci_high']:.0%}] vs {c['b']}")
+    f = ",.3f" if c["metric"] in ("asymptotic_slope", "gap_to_optimal") else ",.0f"
     return (f"{c['a']} vs {c['b']}, {c['metric']}: {c['mean_a']:{f}} vs {c['mean_b']:{f}}, "
             f"difference {c['difference']:{f}} [{c['ci_low']:{f}}, {c['ci_high']:{f}}]")
 
@@ -250,7 +320,7 @@ OTHER_VARIANT = "authors_code"
 
 def all_claims(summary: pd.DataFrame) -> list:
     return correct(grid_claims(summary) + error_claims(summary) + robot_claims(summary)
-                   + network_claims(summary))
+                   + network_claims(summary) + optimality_claims(summary))
 
 
 def _outcome(c) -> str:
@@ -258,6 +328,9 @@ def _outcome(c) -> str:
     no-benefit claim such as G3, an interval above 0 is evidence against it)."""
     if c["metric"] == "prediction_accuracy":
         return "contains 74%" if c["verdict"] == REPRODUCED else "excludes 74%"
+    if c["metric"] == "ends_epsilon_optimal":
+        return {REPRODUCED: "interval above one half", NOT_REPRODUCED: "interval below one half",
+                INCONCLUSIVE: "interval contains one half"}[c["verdict"]]
     if c["ci_low"] > 0:
         return "interval above 0"
     if c["ci_high"] < 0:

@@ -282,14 +282,63 @@ def draw_figure(results_dir, figure: str) -> None:
     _save(fig, results_dir, figure)
 
 
+def draw_policy_gap(results_dir, figure: str) -> None:
+    """<figure>_policy_gap: per learner, each shown condition's policy gap (the optimal less its
+    greedy policy's reward per step, envs/grid/domain.py) at the run's checkpoints, mean and
+    95% band, and epsilon; nothing for runs without checkpoints."""
+    directory = store.runs_dir(results_dir, figure)
+    summary = store.load_summary(directory)
+    if "final_policy_gap" not in summary or summary.final_policy_gap.isna().all():
+        return
+    curves = store.load_curves(directory)
+    config = store.manifest_config(directory)
+    draw = _conditions_to_draw(summary)
+    learners = list(dict.fromkeys(c[0] for c in draw))
+    noisy = sorted({v for _, m, v in draw if m in RATE_METHODS}, key=error_rate_of)
+    compared = predicates_compared(summary)
+    fig, axes = plt.subplots(1, len(learners), figsize=(6 * len(learners), 4), squeeze=False)
+    # optimal less random policy's reward per step: the gap of a policy no better than chance
+    highest = float(summary.epsilon_tolerance.max() / config["run"]["epsilon_optimal"])
+    for ax, learner in zip(axes[0], learners):
+        for _, method, variant in [c for c in draw if c[0] == learner]:
+            c = curves[(curves.learner == learner) & (curves.method == method)
+                       & (curves.variant == variant) & curves.policy_gap.notna()]
+            sel = c.pivot_table(index="seed", columns="step", values="policy_gap")
+            mean, lo, hi = bootstrap_mean_ci(sel.to_numpy(), config["run"]["bootstrap"],
+                                             BOOTSTRAP_SEED)
+            colour = _colour(method, variant, noisy)
+            x = sel.columns.to_numpy()
+            ax.plot(x, mean, color=colour, lw=1.4, label=condition_label(method, variant,
+                                                                         compared),
+                    ls="--" if method == "no_transfer" else "-")
+            ax.fill_between(x, lo, hi, color=colour, alpha=0.2, lw=0)
+        epsilon = float(summary[summary.learner == learner].epsilon_tolerance.mean())
+        ax.axhline(epsilon, color="black", lw=0.8, ls=":",
+                   label=f"epsilon ({config['run']['epsilon_optimal']:.0%} of optimal - random)")
+        ax.set_yscale("symlog", linthresh=epsilon)
+        ax.set_ylim(top=max(ax.get_ylim()[1], 2 * highest))
+        ax.set_title(LEARNER_NAMES.get(learner, learner))
+        ax.set_xlabel("steps in the test environment")
+        ax.set_ylabel("optimal - greedy policy's reward per step")
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x / 1000:g}k" if x else "0"))
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7.5, loc="lower left")
+    seeds = int(summary.groupby(["learner", "method", "variant"]).size().min())
+    fig.suptitle(f"{figure_title(config)} — the greedy policy's gap to the optimum, mean and "
+                 f"95% bootstrap band over {seeds} seeds", fontsize=10)
+    fig.tight_layout()
+    _save(fig, results_dir, f"{figure}_policy_gap")
+
+
 def draw_all(results_dir, table_only=False) -> None:
     """Every stored figure (unless ``table_only``) and results/summary.md."""
     if not table_only:
         for figure in store.figures_stored(results_dir):
             draw_figure(results_dir, figure)
-    table = tables.summary_table(results_dir)
-    gaps = tables.gap_table(results_dir)
-    (Path(results_dir) / "summary.md").write_text(table + ("\n" + gaps if gaps else ""))
+            draw_policy_gap(results_dir, figure)
+    parts = [tables.summary_table(results_dir), tables.optimality_table(results_dir),
+             tables.gap_table(results_dir)]
+    (Path(results_dir) / "summary.md").write_text("\n".join(p for p in parts if p))
     print(f"table -> {Path(results_dir) / 'summary.md'}")
 
 

@@ -1,6 +1,7 @@
 """Markdown tables (one helper writes every table of the reports), and the tables of stored
 results: results/summary.md's cost of learning, convergence and zero crossing per condition,
-and the network's gap to the optimal policy."""
+the grid runs' greedy policies against the optimum, and the network's gap to the optimal
+policy."""
 import numpy as np
 
 from ..run import store
@@ -65,3 +66,38 @@ def gap_table(results_dir, n_boot: int = 2000) -> str:
         lines += markdown_table(["learner", "method", "greedy policy", "gap to optimal"], rows)
         lines.append("")
     return "\n".join(lines)
+
+
+def optimality_table(results_dir, n_boot: int = 2000) -> str:
+    """Markdown: per condition of the runs that valued their greedy policy exactly (grid
+    figures: envs/grid/domain.py), the final policy gap and the time to an epsilon-optimal
+    policy, mean [95% CI] over seeds, and how many runs end epsilon-optimal."""
+    rows = []
+    for figure in store.figures_stored(results_dir):
+        summary = store.load_summary(store.runs_dir(results_dir, figure))
+        if "final_policy_gap" not in summary or summary.final_policy_gap.isna().all():
+            continue
+        compared = predicates_compared(summary)
+        for (learner, method, variant), g in best_variants(summary).groupby(
+                ["learner", "method", "variant"], sort=False):
+            gap = bootstrap_mean_ci(g.final_policy_gap.astype(float).to_numpy(), n_boot,
+                                    BOOTSTRAP_SEED)
+            optimal = float(g.optimal_reward_per_step.astype(float).mean())
+            ends = g.ends_epsilon_optimal.astype(float)
+            rows.append([figure, g.env.iloc[0], learner,
+                         condition_label(method, variant, compared),
+                         f"{optimal:.4f}", f"{gap[0]:.4f} [{gap[1]:.4f}, {gap[2]:.4f}]",
+                         _interval(g.epsilon_optimal_step, n_boot),
+                         f"{int(ends.sum())}/{len(g)}"])
+    if not rows:
+        return ""
+    return "\n".join([
+        "The greedy policy of each run's Q against the optimal one (value iteration on the "
+        "test map's true tables, gamma as the learner's), in reward per step from the start "
+        "(the slope of the curve the policy would draw), mean [95% CI] over seeds: the final "
+        "gap (optimal less greedy), and the first checkpoint from which the policy stays "
+        "epsilon-optimal (a run that does not end epsilon-optimal counts as its length + 1).",
+        "", *markdown_table(["figure", "test map", "learner", "method",
+                             "optimal reward per step", "final policy gap",
+                             "epsilon-optimal from step",
+                             "runs ending epsilon-optimal"], rows)]) + "\n"

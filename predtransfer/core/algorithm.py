@@ -271,10 +271,12 @@ def task_kernel(learner, method, predictor, confident, sensing):
     """
 
     @kernel
-    def run_task_kernel(env, ek, ak, p, n_steps, seed, rewards, counters, events):
+    def run_task_kernel(env, ek, ak, p, n_steps, seed, rewards, counters, events, snap_at,
+                        snaps):
         np.random.seed(seed)
         s = env.start
         k = 0  # steps into the episode (an episodic task ends one at env.time_limit)
+        c = 0  # the next snapshot of Q to take (after step snap_at[c])
         episodic = env.time_limit > 0
         union = predicates.union_log(ak.T_a.shape[0], p.conf_delta) if confident else 0.0
         for t in range(n_steps):
@@ -297,6 +299,9 @@ def task_kernel(learner, method, predictor, confident, sensing):
                 k = 0
             else:
                 s = s2
+            while c < snap_at.shape[0] and snap_at[c] == t + 1:  # reads Q, draws nothing
+                snaps[c] = ek.Q
+                c += 1
         end_task(env, ek, ak, method)
 
     return run_task_kernel
@@ -406,9 +411,12 @@ def step_kernels_for(p):
     return step_kernels(learner, method, confident, sensing)
 
 
-def run_task(env, ek, ak, p, n_steps, seed, with_events=False):
+def run_task(env, ek, ak, p, n_steps, seed, with_events=False, snapshot_at=None):
     """Run one task; returns (rewards per step, counters), and with ``with_events`` the
-    per-step flags of an episodic task (envs/tabular.py EVENT_*) after them. Validates what
+    per-step flags of an episodic task (envs/tabular.py EVENT_*) after them. With
+    ``snapshot_at`` (increasing step counts in [1, n_steps]), a copy of Q after each of those
+    steps comes last, as an array [checkpoint, state, action] (for the greedy policy's exact
+    value during learning: optimality.py); taking it changes nothing in the run. Validates what
     the kernel trusts."""
     if n_steps < 0:
         raise ValueError(f"n_steps must be >= 0, got {n_steps}")
@@ -416,9 +424,15 @@ def run_task(env, ek, ak, p, n_steps, seed, with_events=False):
         raise ValueError(f"seed must be in [0, 2**32), got {seed}")
     if ek.Q.shape != env.next_state.shape:
         raise ValueError("environment-centric knowledge does not match the environment")
+    snap_at = np.asarray([] if snapshot_at is None else snapshot_at, np.int64)
+    if len(snap_at) and (snap_at[0] < 1 or snap_at[-1] > n_steps or np.any(np.diff(snap_at) <= 0)):
+        raise ValueError(f"snapshot_at must increase within [1, {n_steps}]")
     rewards = np.zeros(n_steps)
     counters = np.zeros(N_COUNTERS, np.int64)
     events = np.zeros(n_steps if with_events else 0, np.int8)
+    snaps = np.zeros((len(snap_at), *ek.Q.shape))
     kernel = task_kernel(*kernel_key(p))
-    kernel(env, ek, ak, p, np.int64(n_steps), np.int64(seed), rewards, counters, events)
-    return (rewards, counters, events) if with_events else (rewards, counters)
+    kernel(env, ek, ak, p, np.int64(n_steps), np.int64(seed), rewards, counters, events, snap_at,
+           snaps)
+    out = (rewards, counters, events) if with_events else (rewards, counters)
+    return (*out, snaps) if snapshot_at is not None else out

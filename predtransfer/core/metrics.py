@@ -15,6 +15,10 @@ For a run with per-step rewards r_1..r_T and cumulative reward C_t = r_1 + ... +
   10%): the curve has joined its asymptote up to 5% of the largest departure from it, or up to
   the noise the converged curve shows anyway. Evaluated at every step, so fast learners
   (converging in a few thousand steps) are told apart.
+- epsilon_optimal_step (beyond the paper, where a task's true tables are known): the first
+  checkpoint from which the learner's greedy policy stays epsilon-optimal (its policy gap,
+  optimality.py, within epsilon), a reading of "converges" that the optimum anchors: a curve
+  may join its own asymptote with a poor policy.
 
 Every run reads its 400,000-step curve once, and numpy takes about 35 ms a run over it
 (measured with the machine busy; its cumsum alone 4 ms), about as long as a Q-learning run's
@@ -125,3 +129,24 @@ def thin_curve(rewards: np.ndarray, n_points: int, metrics: dict = None, extra_s
     keep.extend(np.asarray(e, dtype=int) for e in extra_steps)
     steps = np.unique(np.clip(np.concatenate(keep), 0, T))
     return steps, C[steps]
+
+
+def checkpoint_steps(n_steps: int, n_checkpoints: int) -> np.ndarray:
+    """``n_checkpoints`` evenly spaced steps in (0, n_steps], the last at n_steps (repeats,
+    when there are more checkpoints than steps, dropped)."""
+    if n_steps < 1 or n_checkpoints < 1:
+        return np.zeros(0, np.int64)
+    at = np.linspace(0, n_steps, n_checkpoints + 1)[1:].round().astype(np.int64)
+    return np.unique(np.maximum(at, 1))
+
+
+def epsilon_optimal_step(at, gaps, epsilon: float):
+    """Time to an epsilon-optimal policy: the first checkpoint step of ``at`` from which the
+    policy gap stays within ``epsilon`` at every later checkpoint; None when the last gap is
+    above it (the run ends further from the optimum)."""
+    at, gaps = np.asarray(at), np.asarray(gaps, dtype=float)
+    outside = np.nonzero(gaps > epsilon)[0]
+    if len(outside) == 0:
+        return int(at[0]) if len(at) else None
+    first_within = outside[-1] + 1
+    return int(at[first_within]) if first_within < len(at) else None

@@ -8,6 +8,12 @@ worth 0, as the learners value them).
   (so its value is the mean over the tied actions, the expectation of what the learner does),
   else all on the first of them, as ``q_learning.greedy_action`` does;
 - ``policy_evaluation`` -> V of a (stochastic) policy, by sweeps to a tolerance;
+- ``greedy_gain`` / ``gains``: the reward per step of a greedy policy from the start, the
+  slope of the cumulative-reward curve it would draw (exact: a deterministic policy's path
+  ends in a cycle); ``random_policy_gain`` the uniform random policy's. A run's policy gap
+  (envs/grid/domain.py) is read on this scale: under the paper's gamma 0.9 a goal 100 steps
+  away is worth 0.9^100 x 10 ~ 3e-4 at the start, so the discounted value there hardly tells
+  a policy that reaches the goal from one that never does;
 - ``policy_gap(env, Q, gamma, random_ties)``: V*(start) - V^greedy(Q)(start), 0 for a learner
   whose greedy policy is optimal from the start state;
 - ``optimal_episode(env, gamma, max_steps)``: the optimal policy's own episode from the start
@@ -88,6 +94,61 @@ def policy_evaluation(next_state, reward, terminal, pi, gamma, tol):
             return V
 
 
+@kernel
+def greedy_gain(next_state, reward, terminal, start, Q):
+    """The reward per step, from the start state, of the deterministic greedy policy of Q (the
+    first of tied actions), the agent restarting after a terminal state as the runs do: the
+    path from the start enters a cycle, and the gain is the cycle's mean reward (exact)."""
+    n_states = next_state.shape[0]
+    first_visit = np.full(n_states, -1)
+    reward_before = np.zeros(n_states + 1)  # the rewards summed before each step of the path
+    s, t, total = start, 0, 0.0
+    while first_visit[s] < 0:
+        first_visit[s] = t
+        reward_before[t] = total
+        a = np.argmax(Q[s])
+        total += reward[s, a]
+        s2 = next_state[s, a]
+        s = start if terminal[s2] else s2
+        t += 1
+    return (total - reward_before[first_visit[s]]) / (t - first_visit[s])
+
+
+@kernel
+def greedy_gains(next_state, reward, terminal, start, snapshots):
+    """greedy_gain of each Q of ``snapshots`` [checkpoint, state, action]."""
+    out = np.zeros(snapshots.shape[0])
+    for c in range(snapshots.shape[0]):
+        out[c] = greedy_gain(next_state, reward, terminal, start, snapshots[c])
+    return out
+
+
+@kernel
+def random_gain(next_state, reward, terminal, start, steps):
+    """The uniform random policy's reward per step from the start state: the state
+    distribution of the lazy chain (stay with probability 1/2, which keeps the stationary
+    distribution and removes periodicity) over ``steps`` steps, its expected rewards averaged
+    (the Cesaro mean, to O(1/steps))."""
+    n_states, n_actions = next_state.shape
+    x = np.zeros(n_states)
+    x[start] = 1.0
+    total = 0.0
+    for _ in range(steps):
+        y = 0.5 * x
+        r = 0.0
+        for s in range(n_states):
+            if x[s] == 0.0:
+                continue
+            for a in range(n_actions):
+                w = x[s] / n_actions
+                r += w * reward[s, a]
+                s2 = next_state[s, a]
+                y[start if terminal[s2] else s2] += 0.5 * w
+        total += r  # the expected reward of a move from this step's distribution
+        x = y
+    return total / steps
+
+
 def _check(env, gamma):
     if not 0.0 <= gamma < 1.0:
         raise ValueError(f"gamma must be in [0, 1) for a discounted optimum, got {gamma}")
@@ -114,6 +175,27 @@ def policy_gap(env, Q, gamma, random_ties=True) -> float:
     """V*(start) - V^greedy(Q)(start): how far the learner's greedy policy is from optimal."""
     return float(optimal_values(env, gamma)[env.start]) - greedy_value(env, Q, gamma,
                                                                         random_ties)
+
+
+def gain(env, Q) -> float:
+    """greedy_gain of Q in a TabularEnv."""
+    return float(greedy_gain(env.next_state, env.reward, env.terminal, int(env.start),
+                             np.ascontiguousarray(Q, dtype=np.float64)))
+
+
+def gains(env, snapshots) -> np.ndarray:
+    """greedy_gain of each Q of ``snapshots`` (algorithm.run_task's snapshot_at)."""
+    return greedy_gains(env.next_state, env.reward, env.terminal, int(env.start),
+                        np.ascontiguousarray(snapshots, dtype=np.float64))
+
+
+RANDOM_GAIN_STEPS = 20_000
+
+
+def random_policy_gain(env) -> float:
+    """random_gain over RANDOM_GAIN_STEPS steps."""
+    return float(random_gain(env.next_state, env.reward, env.terminal, int(env.start),
+                             RANDOM_GAIN_STEPS))
 
 
 def optimal_episode(env, gamma, max_steps) -> tuple:

@@ -24,7 +24,7 @@ PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch",
                       "sensing_prediction")
 # Part of every run's hash: bump it when what a stored run holds changes meaning (a metric's
 # definition, the curve format), so older stored runs are recomputed, not reused.
-RESULTS_VERSION = 4
+RESULTS_VERSION = 5
 
 
 # ------------------------------------------------------------------------------ conditions
@@ -173,6 +173,8 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         "steps": int(cfg.run.steps),
         "root_seed": int(cfg.run.root_seed), "n_seeds": int(cfg.run.seeds),
         "curve_points": int(cfg.run.curve_points),
+        "policy_checkpoints": int(cfg.run.policy_checkpoints),
+        "epsilon_optimal": float(cfg.run.epsilon_optimal),
     }
     # The hash covers everything that shapes a run's numbers, including the maps' contents,
     # so a changed value or an edited map never reuses stale results.

@@ -53,6 +53,11 @@ class RunConfig:
     jobs: int = key("joblib workers (-1: all cores)", lo=-1)
     results_dir: str = key("where runs, figures and tables go (results/ is make figures')")
     curve_points: int = key("stored points per curve", lo=1)
+    policy_checkpoints: int = key("exact evaluations of the greedy policy in a tabular test "
+                                  "task (0: none)", lo=0)
+    epsilon_optimal: float = key("an epsilon-optimal policy's tolerance, as a share of the "
+                                 "optimal over the random policy's reward per step", lo=0,
+                                 hi=1, lo_open=True)
     bootstrap: int = key("bootstrap resamples of the figures' bands", lo=1)
     recompute: bool = key("rerun runs already stored")
     reuse_from: List[str] = key("other results folders whose runs of this commit are copied")

@@ -141,3 +141,28 @@ def test_a_kernel_compiles_only_its_own_learner(tmp_path):
     out = subprocess.run([sys.executable, "-c", _TASKS], env=env, capture_output=True,
                          text=True, check=True, cwd=ROOT).stdout
     assert out.split("\n")[-4:-1] == ["q_learning False", "model_based True", "dyna_q False"]
+
+
+@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
+def test_snapshots_of_q_are_the_q_of_the_shorter_run_and_change_nothing(learner):
+    """A snapshot after step t is the Q that a run of t steps (same seed, same start) ends with;
+    the run with snapshots has the very rewards of the run without."""
+    env = grid.compile_grid(grid.parse_map(SMALL_MAP, "small"), REWARDS, grid.GOAL_TRANSITIONS[0])
+    p = params(learner, "no_transfer")
+    n_states = env.next_state.shape[0]
+
+    def run(steps, **kw):
+        ek = alg.new_env_knowledge(n_states, 4, 10.0, p.learner)
+        ak = alg.new_agent_knowledge(grid.N_AGENT_STATES * 4, 2, 10.0)
+        return ek, alg.run_task(env, ek, ak, p, steps, 7, **kw)
+
+    ek, (rewards, _, snaps) = run(900, snapshot_at=[1, 250, 600, 900])
+    _, (plain, _) = run(900)
+    assert np.array_equal(rewards, plain)
+    assert np.array_equal(snaps[-1], ek.Q)
+    for i, t in enumerate([1, 250, 600]):
+        shorter, _ = run(t)
+        assert np.array_equal(snaps[i], shorter.Q)
+    assert not np.array_equal(snaps[1], snaps[2])  # learning happened between them
+    with pytest.raises(ValueError, match="snapshot_at"):
+        run(900, snapshot_at=[0, 900])

@@ -21,18 +21,18 @@ METRICS = ("cost_of_learning", "convergence_step", "final_cumulative_reward",
 R, NR, INC = claims.REPRODUCED, claims.NOT_REPRODUCED, claims.INCONCLUSIVE
 
 
-def synthetic(figure, env, learner, means, seed=0):
+def synthetic(figure, env, learner, means, seed=0, metrics=METRICS):
     """Rows for ``means``: {(method, variant): {metric: mean}} (missing metrics: 0)."""
     rng = np.random.default_rng(seed)
-    shared = rng.normal(0, 100, (N_SEEDS, len(METRICS)))
+    shared = rng.normal(0, 100, (N_SEEDS, len(metrics)))
     rows = []
     for (method, variant), m in means.items():
-        v = rng.uniform(-1, 1, (N_SEEDS // 2, len(METRICS)))
+        v = rng.uniform(-1, 1, (N_SEEDS // 2, len(metrics)))
         own = np.concatenate([v, -v])
         for seed_index in range(N_SEEDS):
             row = dict(figure=figure, env=env, learner=learner, method=method, variant=variant,
                        seed=seed_index)
-            for j, metric in enumerate(METRICS):
+            for j, metric in enumerate(metrics):
                 row[metric] = m.get(metric, 0.0) + shared[seed_index, j] + own[seed_index, j]
             rows.append(row)
     return pd.DataFrame(rows)
@@ -258,3 +258,58 @@ def test_g3_equivalence_margin_is_a_tenth_of_no_transfers_mean():
     assert g3(-95)["tost"] == claims.EQUIVALENT
     assert g3(-85)["tost"] == claims.DIFFERENT
     assert g3(-85)["comparisons"][0]["tost"]["outcome"] == claims.DIFFERENT
+
+
+OPTIMALITY_METRICS = ("epsilon_optimal_step", "convergence_step", "final_cumulative_reward",
+                      "gap_to_optimal")
+
+
+@pytest.mark.parametrize("pred, expected", [(-10, R), (10, NR), (0, INC)])
+def test_g2_against_the_optimum_compares_the_time_to_an_epsilon_optimal_policy(pred, expected):
+    names = {"no_transfer": "", "shared_features": "", "abstract_policy": "tau=100",
+             "prediction": "novel"}
+    means = {(m, v): {"epsilon_optimal_step": pred if m == "prediction" else 0.0,
+                      "convergence_step": -50.0 if m == "prediction" else 0.0}
+             for m, v in names.items()}
+    s = synthetic("fig3", "test1", "q_learning", means, metrics=OPTIMALITY_METRICS)
+    found = claims.optimality_claims(s)
+    assert verdicts(found) == {"G2-opt": expected}
+    assert [c["metric"] for c in found[0]["comparisons"]] == ["epsilon_optimal_step"] * 3
+    # without the runs' checkpoints there is no such claim
+    no_checkpoints = s.assign(epsilon_optimal_step=np.nan)
+    assert claims.optimality_claims(no_checkpoints) == []
+
+
+def _ends(shares):
+    """Fig. 6 rows whose ends_epsilon_optimal is 1 for the first k of 12 seeds (k per rate)."""
+    rows = []
+    for (method, variant), k in shares.items():
+        for seed in range(N_SEEDS):
+            rows.append(dict(figure="fig6", env="test1", learner="model_based", method=method,
+                             variant=variant, seed=seed, epsilon_optimal_step=float(seed),
+                             ends_epsilon_optimal=float(seed < k)))
+    return pd.DataFrame(rows)
+
+
+@pytest.mark.parametrize("k30, expected", [(12, R), (1, NR), (6, INC)])
+def test_e3b_asks_that_most_seeds_end_epsilon_optimal_at_every_error_rate(k30, expected):
+    shares = {("no_transfer", ""): 12, **{("noisy_prediction", f"p={r}%"): 12
+                                           for r in (0, 1, 5, 10, 20)},
+              ("noisy_prediction", "p=30%"): k30}
+    found = {c["claim"]: c for c in claims.optimality_claims(_ends(shares))}
+    assert found["E3b"]["verdict"] == expected
+    last = found["E3b"]["comparisons"][-1]
+    assert last["mean_a"] == pytest.approx(k30 / N_SEEDS)
+    assert len(found["E3b"]["comparisons"]) == 6
+    assert "p_value" not in last  # an interval of a share: not in a Holm family
+
+
+@pytest.mark.parametrize("pred_gap, expected", [(-10, R), (10, NR)])
+def test_n3_against_the_optimum_compares_the_final_gaps(pred_gap, expected):
+    names = {"no_transfer": "", "shared_features": "", "abstract_policy": "tau=100",
+             "prediction": "novel"}
+    means = {(m, v): {"gap_to_optimal": pred_gap if m == "prediction" else 0.0}
+             for m, v in names.items()}
+    s = synthetic("fig9", "network", "q_learning", means, metrics=OPTIMALITY_METRICS).drop(
+        columns="epsilon_optimal_step")
+    assert verdicts(claims.optimality_claims(s)) == {"N3-opt": expected}

@@ -71,3 +71,20 @@ def test_the_curve_loops_equal_their_numpy_definitions_bit_for_bit(name):
         for tilt in (0.0, 1e-3, -0.3):  # lines that leave parts of the curve outside
             assert metrics.convergence_step(C, slope + tilt, intercept) == \
                 _numpy_convergence_step(expected, slope + tilt, intercept)
+
+
+def test_checkpoints_are_evenly_spaced_and_end_at_the_last_step():
+    assert list(metrics.checkpoint_steps(1000, 4)) == [250, 500, 750, 1000]
+    assert list(metrics.checkpoint_steps(3, 10)) == [1, 2, 3]  # repeats dropped
+    assert len(metrics.checkpoint_steps(1000, 0)) == 0
+
+
+@pytest.mark.parametrize("gaps, want", [
+    ([5.0, 2.0, 0.5, 0.0], 300),       # within 1 from the third checkpoint on
+    ([0.5, 2.0, 0.5, 0.0], 300),       # an early visit within it that does not last counts not
+    ([0.0, 0.0, 0.0, 0.0], 100),       # optimal at the first checkpoint
+    ([0.0, 0.0, 0.0, 1.5], None),      # not within it at the end
+    ([5.0, 1.0, 1.0, 1.0], 200),       # exactly epsilon is within
+])
+def test_time_to_an_epsilon_optimal_policy_by_hand(gaps, want):
+    assert metrics.epsilon_optimal_step([100, 200, 300, 400], gaps, 1.0) == want

@@ -121,3 +121,62 @@ def test_the_optimal_episode_walks_the_corridor():
     states, _ = opt.optimal_episode(_env([[1, 0], [0, 1], [2, 2]], np.zeros((3, 2)), [2]),
                                     0.9, 5)
     assert len(states) == 5  # no terminal reachable: cut at max_steps
+
+
+
+def _ring():
+    """A continuing task: 0 -> 1 -> 2 -> goal (3, terminal: the agent restarts at 0).
+    Action 0 steps forward (-1 a step, +10 into the goal), action 1 stays (-2)."""
+    return _env([[1, 0], [2, 1], [3, 2], [3, 3]],
+                [[-1.0, -2.0], [-1.0, -2.0], [10.0, -2.0], [0.0, 0.0]], [3])
+
+
+def _walk(env, policy, steps, draw=None):
+    """Mean reward per step of ``policy`` (a state's action list: one, or several drawn
+    uniformly) over ``steps`` plain-Python steps from the start, restarting after terminal."""
+    s, total = int(env.start), 0.0
+    for _ in range(steps):
+        acts = policy[s]
+        a = acts[0] if draw is None else draw.choice(acts)
+        total += float(env.reward[s, a])
+        s2 = int(env.next_state[s, a])
+        s = int(env.start) if env.terminal[s2] else s2
+    return total / steps
+
+
+def test_the_gain_of_the_ring_by_hand():
+    env = _ring()
+    forward = np.array([[1.0, 0.0]] * 4)
+    assert opt.gain(env, forward) == pytest.approx((-1 - 1 + 10) / 3)
+    stay_in_1 = forward.copy()
+    stay_in_1[1] = [0.0, 1.0]  # walks to 1 and stays: -2 a step for ever
+    assert opt.gain(env, stay_in_1) == pytest.approx(-2.0)
+    assert opt.gain(env, np.zeros((4, 2))) == pytest.approx(8 / 3)  # ties: the first, forward
+    assert list(opt.gains(env, np.stack([forward, stay_in_1]))) == pytest.approx([8 / 3, -2])
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_gain_of_a_greedy_policy_is_its_long_run_mean_reward(seed):
+    """The cycle's mean against a long plain-Python walk of the same deterministic policy."""
+    rng = np.random.default_rng(seed)
+    n_states, n_actions = 30, 4
+    env = _env(rng.integers(0, n_states, (n_states, n_actions)),
+               rng.normal(0.0, 1.0, (n_states, n_actions)), [n_states - 1])
+    Q = rng.normal(0.0, 1.0, (n_states, n_actions))
+    policy = [[int(np.argmax(Q[s]))] for s in range(n_states)]
+    steps = 200_000  # the walk's mean is within (cycle's transient) / steps of the gain
+    assert opt.gain(env, Q) == pytest.approx(_walk(env, policy, steps), abs=n_states * 10 / steps)
+
+
+def test_the_random_policys_gain_is_a_long_random_walks_mean_reward():
+    rng = np.random.default_rng(4)
+    n_states, n_actions = 12, 3
+    next_state = rng.integers(0, n_states, (n_states, n_actions))
+    next_state[:, 0] = (np.arange(n_states) + 1) % n_states  # one class: a walk's mean is the gain
+    env = _env(next_state, rng.normal(0.0, 1.0, (n_states, n_actions)), [n_states - 1])
+    walk = _walk(env, [list(range(n_actions))] * n_states, 400_000, random.Random(2))
+    assert opt.random_policy_gain(env) == pytest.approx(walk, abs=0.01)
+    # and the ring's by hand: each action half the time; the chain over 0, 1, 2 (3 restarts
+    # at 0) has the stationary distribution of (0 -> 1 -> 2 -> 0 w.p. 1/2, else stay),
+    # uniform over the three: mean reward (-1.5 -1.5 + 4) / 3
+    assert opt.random_policy_gain(_ring()) == pytest.approx(1 / 3, abs=1e-3)
