@@ -100,7 +100,7 @@ def test_the_cheapest_method_is_where_the_docs_say():
     costs = {}
     for line in (ROOT / "results" / "summary.md").read_text().splitlines():
         cells = [c.strip() for c in line.split("|")[1:-1]]
-        if cells and cells[0] in ("fig3", "fig4", "fig5"):
+        if len(cells) == 7 and cells[0] in ("fig3", "fig4", "fig5"):  # the cost-of-learning table
             costs.setdefault((cells[1], cells[2]), {})[cells[3].split(" (")[0]] = float(
                 cells[4].split(" [")[0].replace(",", ""))
     assert len(costs) == 6
