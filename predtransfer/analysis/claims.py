@@ -397,6 +397,14 @@ def write(results_dir) -> list:
              f"**TOST** (G3, R4), statsmodels' paired equivalence test with a margin of "
              f"{EQUIVALENCE_MARGIN:.0%} of no transfer's mean: equivalent, different (not "
              "equivalent and the interval excludes 0) or undecided.", "",
+             "Against the optimum (the runs' exact values of their greedy policies, summary.md): "
+             "G2-opt and E2-opt compare the time to an epsilon-optimal policy as G2 and E2 "
+             "compare the curves' convergence steps (a run that does not end epsilon-optimal "
+             "counts as its length + 1); N3-opt compares the network's final gaps to the "
+             "optimal policy; E3b asks, per error rate, for the 95% interval of the share of "
+             f"seeds ending epsilon-optimal to lie above {EPSILON_OPTIMAL_MAJORITY:.0%} "
+             "(below: not reproduced), and is not Holm-corrected (an interval of a share, as "
+             "R1's of a mean).", "",
              "Verdicts under the paper's text (variant `paper`, the default) and, for the grid "
              f"claims, under the authors' code's readings (variant `{OTHER_VARIANT}`, "
              f"results/{VARIANTS_DIR}/{OTHER_VARIANT}/).", ""]
