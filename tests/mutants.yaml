@@ -79,7 +79,7 @@
   replace: 'return NOT_REPRODUCED if all(v == REPRODUCED for v in verdicts) else REPRODUCED'
   tests: [tests/unit/test_claims.py]
 - id: holm-not-applied
-  file: predtransfer/analysis/claims.py
+  file: predtransfer/analysis/statistics.py
   find: 'x["verdict_holm"] = x["verdict"] if p < ALPHA else INCONCLUSIVE'
   replace: 'x["verdict_holm"] = x["verdict"]'
   tests: [tests/unit/test_claims.py, -k, holm]

@@ -50,9 +50,9 @@ from ..run.conditions import error_rate_of
 from ..run.store import check_results_dir, locked
 from .labels import best_variants
 from .tables import markdown_table
-from .statistics import (ALPHA, BOOTSTRAP_METHOD, DIFFERENT, EQUIVALENCE_MARGIN, EQUIVALENT,
+from .statistics import (BOOTSTRAP_METHOD, DIFFERENT, EQUIVALENCE_MARGIN, EQUIVALENT,
                          INCONCLUSIVE, N_BOOT, NOT_REPRODUCED, REPRODUCED, SEED, UNDECIDED,
-                         bootstrap_mean_ci, holm, paired)
+                         bootstrap_mean_ci, holm_verdicts, paired)
 
 
 
@@ -119,9 +119,7 @@ def correct(claims: list) -> list:
     for c in claims:
         families.setdefault(c["claim"], []).extend(x for x in c["comparisons"] if "p_value" in x)
     for family in families.values():
-        for x, p in zip(family, holm([x["p_value"] for x in family])):
-            x["p_holm"] = float(p)
-            x["verdict_holm"] = x["verdict"] if p < ALPHA else INCONCLUSIVE
+        holm_verdicts(family)
     for c in claims:
         c["verdict_holm"] = rule(c, [x.get("verdict_holm", x["verdict"]) for x in c["comparisons"]])
     return claims

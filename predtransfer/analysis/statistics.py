@@ -86,6 +86,15 @@ def holm(p_values) -> np.ndarray:
     return multipletests(p, alpha=ALPHA, method="holm")[1]
 
 
+def holm_verdicts(family: list) -> None:
+    """Holm-Bonferroni over one family of comparisons (``paired``'s records): each gets its
+    adjusted p-value (``p_holm``) and keeps its verdict when that is below 5%, else is
+    inconclusive (``verdict_holm``)."""
+    for x, p in zip(family, holm([x["p_value"] for x in family])):
+        x["p_holm"] = float(p)
+        x["verdict_holm"] = x["verdict"] if p < ALPHA else INCONCLUSIVE
+
+
 EQUIVALENT, DIFFERENT, UNDECIDED = "equivalent", "different", "undecided"
 EQUIVALENCE_MARGIN = 0.10  # of the reference condition's mean |value|: a tenth is "no benefit"
 

@@ -175,6 +175,8 @@ def judge(record, out_dir) -> dict:
     spec = OmegaConf.create(record["spec"])
     summary = summary_of(record, out_dir)
     comparisons = compare(summary, spec.claims)
+    for group in _groups(comparisons):  # a claim's family: its pairs, one reading and learner
+        statistics.holm_verdicts([c for c in comparisons if _group(c) == group])
     stored = {(d["pair"], d["reading"], d["learner"]): d for d in record["diagnoses"]}
     shown = {}
     for c in comparisons:  # what the predictor gets wrong where a claim fails
@@ -233,8 +235,7 @@ def compare(summary: pd.DataFrame, spec_claims) -> list:
 def pooled(comparisons, claim, reading, learner) -> dict:
     """Over pairs: the share reproduced, and the mean of the per-pair mean differences with
     its 95% bootstrap interval over pairs (each pair one unit: the question is about worlds)."""
-    cs = [c for c in comparisons
-          if (c["claim"], c["reading"], c["learner"]) == (claim, reading, learner)]
+    cs = [c for c in comparisons if _group(c) == (claim, reading, learner)]
     if not cs:
         return {}
     d = np.array([c["difference"] for c in cs])
@@ -242,12 +243,19 @@ def pooled(comparisons, claim, reading, learner) -> dict:
     n_rep = sum(c["verdict"] == statistics.REPRODUCED for c in cs)
     return {"pairs": len(cs), "reproduced": n_rep, "not_reproduced":
             sum(c["verdict"] == statistics.NOT_REPRODUCED for c in cs),
+            "reproduced_holm": sum(c.get("verdict_holm") == statistics.REPRODUCED for c in cs),
+            "not_reproduced_holm": sum(c.get("verdict_holm") == statistics.NOT_REPRODUCED
+                                       for c in cs),
             "share": n_rep / len(cs), "mean": float(mean), "ci_low": float(lo),
             "ci_high": float(hi)}
 
 
+def _group(c) -> tuple:
+    return c["claim"], c["reading"], c["learner"]
+
+
 def _groups(comparisons):
-    return list(dict.fromkeys((c["claim"], c["reading"], c["learner"]) for c in comparisons))
+    return list(dict.fromkeys(map(_group, comparisons)))
 
 
 def verdict_line(comparisons, spec) -> str:
@@ -401,8 +409,8 @@ def write_tables(summary, comparisons, out_dir) -> None:
     """The per-pair tables a report links to, as CSV: each claim's comparison on each pair,
     and each condition's means of the followed metrics."""
     keep = ["pair", "reading", "learner", "claim", "metric", "n_seeds", "mean_a", "mean_b",
-            "difference", "ci_low", "ci_high", "verdict"]
-    pd.DataFrame([{k: c[k] for k in keep} for c in comparisons], columns=keep).to_csv(
+            "difference", "ci_low", "ci_high", "verdict", "p_value", "p_holm", "verdict_holm"]
+    pd.DataFrame([{k: c.get(k) for k in keep} for c in comparisons], columns=keep).to_csv(
         Path(out_dir) / PER_PAIR, index=False)
     cols = [c for c in FOLLOWED if c in summary and summary[c].notna().any()]
     summary.groupby(["pair", "reading", "learner", "method"], sort=False)[cols].mean() \
@@ -419,8 +427,14 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
               for k, c in spec.claims.items()]
     n_seeds = int(summary.seed.nunique())
     lines += ["", f"{n_seeds} seeds per condition. Pooled: the share of pairs where the claim is "
-              "reproduced, and the mean over pairs of the per-pair mean difference with its "
-              "95% bootstrap interval over pairs.", "",
+              "reproduced, the same after the Holm-Bonferroni correction over the pairs of "
+              "the claim, reading and learner (sign-flip p-values: a pair's verdict whose "
+              "adjusted p-value is not below 5% becomes inconclusive"
+              + (f"; with {n_seeds} seeds the test is exact and its smallest p-value is "
+                 f"2/2^{n_seeds} = {2 / 2 ** n_seeds:.4f}, against Holm's first threshold of "
+                 "5% / the number of pairs" if 2 ** n_seeds <= statistics.N_PERMUTATIONS else "")
+              + "), and the mean over pairs of the per-pair mean difference with its 95% "
+              "bootstrap interval over pairs.", "",
               f"![per-pair differences]({(Path(out_dir) / 'differences.png').relative_to(base)})",
               "", "## Pooled", ""]
     rows = []
@@ -428,9 +442,11 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
         p = pooled(comparisons, claim, reading, learner)
         rows.append([claim, reading, SHORT[learner], f"{p['reproduced']} of {p['pairs']}",
                      p["not_reproduced"],
+                     f"{p['reproduced_holm']} / {p['not_reproduced_holm']}",
                      f"{_fmt(p['mean'])} [{_fmt(p['ci_low'])}, {_fmt(p['ci_high'])}]"])
     lines += markdown_table(["claim", "reading", "learner", "pairs reproduced",
-                             "not reproduced", "mean difference [95% CI over pairs]"], rows)
+                             "not reproduced", "after Holm: reproduced / not",
+                             "mean difference [95% CI over pairs]"], rows)
     lines += ["", "## Per pair", "",
               f"Every pair's verdicts: [{PER_PAIR}]({(Path(out_dir) / PER_PAIR).relative_to(base)})"
               " (each claim's means, paired difference, its 95% interval and verdict); every "

@@ -76,22 +76,62 @@ def report(record, out_dir) -> dict:
     (out_dir / "verdicts.json").write_text(json.dumps(verdicts, indent=1))
     n_seeds = record["n_seeds"]
     draw_matrix(verdicts, spec, out_dir / "verdicts", n_seeds)
+    idle = degenerate(rows)
     path = report_path(root, name)
     path.write_text(markdown(name, spec, verdicts, n_seeds, out_dir / "verdicts.png",
-                             path.parent))
-    keys = cells(verdicts)
-    table = _lookup(verdicts)
-    robust = sum(len({table[r][k]["verdict"] for r in verdicts}) == 1 for k in keys)
+                             path.parent, idle))
+    counts = robustness(verdicts, idle)
     write_index_entry(out_dir, {
         "question": spec.question,
         "setup": f"figures {', '.join(spec.figures)}; {len(verdicts)} readings; "
                  f"overrides {' '.join(spec.overrides)}",
         "figure": "verdicts.png",
-        "verdict": f"{robust} of {len(keys)} claim cells keep one verdict under every "
-                   "reading; the others are listed, with the readings that move them, in "
-                   f"{name.upper()}.md."}, root)
+        "verdict": f"{counts['robust']} of {counts['cells']} claim cells keep one verdict "
+                   f"under every reading; {counts['robust_used']} of {counts['cells']} under "
+                   "every reading that uses prediction (a degenerate reading, whose "
+                   "prediction runs made no prediction, left out where it is one); "
+                   f"{counts['unstable']} of the other cells are seed-unstable under "
+                   f"{next(iter(verdicts))}. The cells and the readings that move them are "
+                   f"in {name.upper()}.md."}, root)
     print(f"[{name}] -> {path}, {out_dir / 'verdicts.png'}")
     return verdicts
+
+
+PREDICTION_METHODS = ("prediction", "noisy_prediction")
+
+
+def degenerate(rows: dict) -> set:
+    """(reading, figure, learner) whose transfer by prediction never transferred: every one of
+    its prediction runs made 0 predictions a step, so its runs are no transfer's and its
+    verdicts say nothing about the reading's prediction (predicate_literal never fires for
+    Q-learning: its T_e threshold is never passed in a test task)."""
+    out = set()
+    for reading, records in rows.items():
+        df = pd.DataFrame(records)
+        pred = df[df.method.isin(PREDICTION_METHODS)]
+        for (figure, learner), g in pred.groupby(["figure", "learner"]):
+            if (g.predictions_per_step.astype(float) == 0).all():
+                out.add((reading, figure, learner))
+    return out
+
+
+def _counted(verdicts, idle, k) -> list:
+    """The readings whose verdict of cell k counts: those that use prediction there."""
+    return [r for r in verdicts if (r, k[1], k[3]) not in idle]
+
+
+def robustness(verdicts: dict, idle: set) -> dict:
+    """How many cells keep one verdict under every reading, under every reading that uses
+    prediction there, and how many of the rest are seed-unstable under the first reading
+    (its halves of the seeds disagree: a change there is not the reading's effect)."""
+    table, keys, first = _lookup(verdicts), cells(verdicts), next(iter(verdicts))
+    one = [k for k in keys if len({table[r][k]["verdict"] for r in verdicts}) == 1]
+    used = [k for k in keys
+            if len({table[r][k]["verdict"] for r in _counted(verdicts, idle, k)}) <= 1]
+    unstable = [k for k in keys if k not in used and table[first][k].get("seed_unstable")]
+    return {"cells": len(keys), "robust": len(one), "robust_used": len(used),
+            "unstable": len(unstable), "robust_keys": one, "used_keys": used,
+            "unstable_keys": unstable}
 
 
 def cells(verdicts: dict) -> list:
@@ -112,7 +152,7 @@ def deciding(c: dict) -> dict:
     return pick(c["comparisons"], key=lambda x: x["ci_low"])
 
 
-def markdown(name, spec, verdicts, n_seeds, figure_path, base) -> str:
+def markdown(name, spec, verdicts, n_seeds, figure_path, base, idle=frozenset()) -> str:
     table = _lookup(verdicts)
     readings = list(verdicts)
     lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
@@ -136,30 +176,45 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base) -> str:
                    f"{deciding(table[r][k])['ci_high']:,.0f}]" for k in keys)]
              for r in readings])
         lines.append("")
-    robust = [k for k in cells(verdicts)
-              if len({table[r][k]["verdict"] for r in readings}) == 1]
+    counts = robustness(verdicts, idle)
+    robust = counts["robust_keys"]
+    unstable = set(counts["unstable_keys"])
+
+    def named(ks):
+        return ", ".join(f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in ks) or "none"
+
     lines += ["## How many verdicts each reading moves", "",
               f"Of the {len(cells(verdicts))} claim cells, how many get a verdict other than "
-              f"under {readings[0]}:", ""]
-    moves = {r: [k for k in cells(verdicts)
+              f"under {readings[0]}. A cell where the reading is degenerate (its prediction "
+              "runs made no prediction: they are no transfer's runs) and a cell that is "
+              f"seed-unstable under {readings[0]} (its two halves of the seeds disagree) are "
+              "listed apart: neither change is the reading's effect.", ""]
+    rows = []
+    for r in readings[1:]:
+        moved = [k for k in cells(verdicts)
                  if table[r][k]["verdict"] != table[readings[0]][k]["verdict"]]
-             for r in readings[1:]}
-    lines += markdown_table(["reading", "verdicts moved", "which"],
-                            [[r, len(ks), ", ".join(f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in ks)]
-                             for r, ks in moves.items()])
+        idle_r = [k for k in moved if (r, k[1], k[3]) in idle]
+        shaky = [k for k in moved if k not in idle_r and k in unstable]
+        effect = [k for k in moved if k not in idle_r and k not in shaky]
+        rows.append([r, len(moved), len(effect), named(effect), named(idle_r), named(shaky)])
+    lines += markdown_table(["reading", "verdicts moved", "of which the reading's effect",
+                             "which", "degenerate there", "seed-unstable"], rows)
     lines += ["", "## Robust and fragile", "",
-              f"{len(robust)} of {len(cells(verdicts))} claim cells have one verdict under "
-              "every reading: " + ", ".join(f"{k[0]} {k[2]} {SHORT[k[3]]} "
-                                            f"({table[readings[0]][k]['verdict']})"
-                                            for k in robust) + ".", ""]
+              f"{counts['robust']} of {counts['cells']} claim cells have one verdict under "
+              "every reading" + (": " + named(robust) if robust else "") + "; "
+              f"{counts['robust_used']} of {counts['cells']} under every reading that uses "
+              "prediction in the cell; of the other cells, "
+              f"{counts['unstable']} are seed-unstable under {readings[0]}.", ""]
     for k in cells(verdicts):
         if k in robust:
             continue
         base_v = table[readings[0]][k]["verdict"]
-        moved = [f"{r} ({table[r][k]['verdict']})" for r in readings
+        moved = [f"{r} ({table[r][k]['verdict']}"
+                 + (", degenerate)" if (r, k[1], k[3]) in idle else ")") for r in readings
                  if table[r][k]["verdict"] != base_v]
-        lines.append(f"- {k[0]} {k[2]} {SHORT[k[3]]}: {base_v} under {readings[0]}; "
-                     f"differs under {', '.join(moved)}")
+        lines.append(f"- {k[0]} {k[2]} {SHORT[k[3]]}: {base_v} under {readings[0]}"
+                     + (" (seed-unstable)" if k in unstable else "")
+                     + f"; differs under {', '.join(moved)}")
     lines.append("")
     return "\n".join(lines)
 

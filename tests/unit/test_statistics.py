@@ -7,7 +7,7 @@ import pytest
 from scipy import stats
 
 from predtransfer.analysis.statistics import (DIFFERENT, EQUIVALENT, UNDECIDED, bootstrap_mean_ci,
-                                              equivalence, holm, sign_flip_p)
+                                              equivalence, holm, holm_verdicts, sign_flip_p)
 
 
 def test_percentile_bootstrap_covers_the_mean_about_95_percent_of_the_time():
@@ -132,3 +132,24 @@ def _planted_families():
         p = np.array([sign_flip_p(row, 999, 100 * f + j) for j, row in enumerate(d)])
         found += holm(p)[0] < 0.05
     return raw, corrected, found
+
+
+def test_holm_verdicts_of_one_family_by_hand():
+    """p 0.01, 0.04, 0.03: Holm multiplies the sorted ones by 3, 2, 1 (0.03, 0.06, 0.04) and
+    keeps them monotone (0.03, 0.06, 0.06): only the first stays below 5%."""
+    family = [{"p_value": 0.01, "verdict": "reproduced"},
+              {"p_value": 0.04, "verdict": "not reproduced"},
+              {"p_value": 0.03, "verdict": "reproduced"}]
+    holm_verdicts(family)
+    assert [x["p_holm"] for x in family] == pytest.approx([0.03, 0.06, 0.06])
+    assert [x["verdict_holm"] for x in family] == ["reproduced", "inconclusive", "inconclusive"]
+
+
+def test_a_pairs_study_counts_its_verdicts_after_holm_within_a_claims_pairs():
+    from predtransfer.studies import pairs
+    cs = [{"claim": "G1", "reading": "r", "learner": "q_learning", "difference": d,
+           "verdict": v, "verdict_holm": vh}
+          for d, v, vh in [(1.0, "reproduced", "reproduced"), (2.0, "reproduced", "inconclusive"),
+                           (-1.0, "not reproduced", "not reproduced")]]
+    p = pairs.pooled(cs, "G1", "r", "q_learning")
+    assert (p["reproduced"], p["reproduced_holm"], p["not_reproduced_holm"]) == (2, 1, 1)
