@@ -29,6 +29,7 @@ from omegaconf import OmegaConf  # noqa: E402
 from ..analysis import claims, statistics  # noqa: E402
 from ..analysis.tables import markdown_table  # noqa: E402
 from ..run import runner, store  # noqa: E402
+from ..run.conditions import PREDICTION_METHODS  # noqa: E402
 from ..run.config import composing  # noqa: E402
 from .common import (SHORT, compose_checked, need_keys, plain, report_path,  # noqa: E402
                      save_figure, spec_file, write_index_entry, write_record)
@@ -97,14 +98,11 @@ def report(record, out_dir) -> dict:
     return verdicts
 
 
-PREDICTION_METHODS = ("prediction", "noisy_prediction")
-
-
 def degenerate(rows: dict) -> set:
     """(reading, figure, learner) whose transfer by prediction never transferred: every one of
     its prediction runs made 0 predictions a step, so its runs are no transfer's and its
-    verdicts say nothing about the reading's prediction (predicate_literal never fires for
-    Q-learning: its T_e threshold is never passed in a test task)."""
+    verdicts say nothing about the reading's prediction (the literal predicate with Q-learning
+    in test map 1: T_e never passes its threshold there)."""
     out = set()
     for reading, records in rows.items():
         df = pd.DataFrame(records)
