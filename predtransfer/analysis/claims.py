@@ -125,6 +125,15 @@ def correct(claims: list) -> list:
     return claims
 
 
+OTHER_METHODS = ("no_transfer", "shared_features", "abstract_policy")
+
+
+def _prediction_first(s, m, metric) -> list:
+    """Each other method of a figure against prediction on ``metric`` (other - prediction:
+    above 0 is prediction's lower value, sooner or nearer the optimum)."""
+    return [paired(s, m[other], m["prediction"], metric) for other in OTHER_METHODS]
+
+
 def _margin(s, condition, metric) -> float:
     """The equivalence margin: EQUIVALENCE_MARGIN of the condition's mean |metric|."""
     rows = s[(s.method == condition["method"]) & (s.variant == condition["variant"])]
@@ -135,11 +144,9 @@ def grid_claims(summary: pd.DataFrame) -> list:
     out = []
     for figure in ("fig3", "fig4", "fig5"):
         for s, where, m in _by_learner(summary, figure):
-            none, pred = m["no_transfer"], m["prediction"]
-            sf, ap = m["shared_features"], m["abstract_policy"]
+            none, pred, sf = m["no_transfer"], m["prediction"], m["shared_features"]
             out.append(_claim("G1", where, [paired(s, pred, none, "cost_of_learning")]))
-            out.append(_claim("G2", where, [paired(s, other, pred, "convergence_step")
-                                            for other in (none, sf, ap)]))
+            out.append(_claim("G2", where, _prediction_first(s, m, "convergence_step")))
             out.append(_claim("G3", where, [paired(s, sf, none, k, _margin(s, none, k))
                                             for k in ("cost_of_learning",
                                                       "final_cumulative_reward")]))
@@ -210,12 +217,10 @@ def network_claims(summary: pd.DataFrame) -> list:
     """N1-N3 (Fig. 9, Q-learning): "improves" is read as a higher final cumulative reward."""
     out = []
     for s, where, m in _by_learner(summary, "fig9"):
-        none, pred = m["no_transfer"], m["prediction"]
-        sf, ap = m["shared_features"], m["abstract_policy"]
+        none, sf, ap = m["no_transfer"], m["shared_features"], m["abstract_policy"]
         out.append(_claim("N1", where, [paired(s, sf, none, "final_cumulative_reward")]))
         out.append(_claim("N2", where, [paired(s, ap, sf, "final_cumulative_reward")]))
-        out.append(_claim("N3", where, [paired(s, other, pred, "convergence_step")
-                                        for other in (none, sf, ap)]))
+        out.append(_claim("N3", where, _prediction_first(s, m, "convergence_step")))
     return out
 
 
@@ -252,10 +257,8 @@ def optimality_claims(summary: pd.DataFrame) -> list:
     for figure in ("fig3", "fig4", "fig5"):
         for s, where, m in _by_learner(summary, figure):
             if _has(s, "epsilon_optimal_step"):
-                pred = m["prediction"]
-                out.append(_claim("G2-opt", where, [
-                    paired(s, m[o], pred, "epsilon_optimal_step")
-                    for o in ("no_transfer", "shared_features", "abstract_policy")]))
+                out.append(_claim("G2-opt", where,
+                                  _prediction_first(s, m, "epsilon_optimal_step")))
     for s, where, m in _by_learner(summary, "fig6"):
         if not _has(s, "epsilon_optimal_step"):
             continue
@@ -265,9 +268,7 @@ def optimality_claims(summary: pd.DataFrame) -> list:
         out.append(_claim("E3b", where, [_share_reached(s, n) for n in noisy]))
     for s, where, m in _by_learner(summary, "fig9"):
         if _has(s, "gap_to_optimal"):
-            out.append(_claim("N3-opt", where, [
-                paired(s, m[o], m["prediction"], "gap_to_optimal")
-                for o in ("no_transfer", "shared_features", "abstract_policy")]))
+            out.append(_claim("N3-opt", where, _prediction_first(s, m, "gap_to_optimal")))
     return out
 
 

@@ -243,8 +243,8 @@ def pooled(comparisons, claim, reading, learner) -> dict:
     n_rep = sum(c["verdict"] == statistics.REPRODUCED for c in cs)
     return {"pairs": len(cs), "reproduced": n_rep, "not_reproduced":
             sum(c["verdict"] == statistics.NOT_REPRODUCED for c in cs),
-            "reproduced_holm": sum(c.get("verdict_holm") == statistics.REPRODUCED for c in cs),
-            "not_reproduced_holm": sum(c.get("verdict_holm") == statistics.NOT_REPRODUCED
+            "reproduced_holm": sum(c["verdict_holm"] == statistics.REPRODUCED for c in cs),
+            "not_reproduced_holm": sum(c["verdict_holm"] == statistics.NOT_REPRODUCED
                                        for c in cs),
             "share": n_rep / len(cs), "mean": float(mean), "ci_low": float(lo),
             "ci_high": float(hi)}
@@ -374,7 +374,7 @@ def draw_differences(comparisons, spec, path_stem) -> None:
             ax = axes[i, j]
             for k, reading in enumerate(readings):
                 cs = {c["pair"]: c for c in comparisons
-                      if (c["claim"], c["learner"], c["reading"]) == (claim, learner, reading)}
+                      if _group(c) == (claim, reading, learner)}
                 if not cs:  # a reading the claim skips
                     continue
                 x = np.array([pairs.index(p) for p in cs]) + (k - (len(readings) - 1) / 2) * 0.25
@@ -410,7 +410,7 @@ def write_tables(summary, comparisons, out_dir) -> None:
     and each condition's means of the followed metrics."""
     keep = ["pair", "reading", "learner", "claim", "metric", "n_seeds", "mean_a", "mean_b",
             "difference", "ci_low", "ci_high", "verdict", "p_value", "p_holm", "verdict_holm"]
-    pd.DataFrame([{k: c.get(k) for k in keep} for c in comparisons], columns=keep).to_csv(
+    pd.DataFrame([{k: c[k] for k in keep} for c in comparisons], columns=keep).to_csv(
         Path(out_dir) / PER_PAIR, index=False)
     cols = [c for c in FOLLOWED if c in summary and summary[c].notna().any()]
     summary.groupby(["pair", "reading", "learner", "method"], sort=False)[cols].mean() \
