@@ -6,6 +6,9 @@ STAMP := $(VENV)/.installed
 FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8,fig9,predicate
 # The grid figures again under the authors' code's readings, for the claims' second verdicts.
 VARIANT_FIGURES := fig3,fig4,fig5,fig6
+# The conditions of the authors' own C# runs (results/reference/authors_csharp_test1.csv): their
+# model-based prediction runs used t_e = 1 (predtransfer/analysis/authors.py checks it).
+AUTHORS_CSHARP := figure=authors_csharp variant=authors_code method.prediction.t_e.model_based=1
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 # The targets whose job is to write the committed showcase, results/ (figures, tables, claims,
 # reference curves); every other command refuses to write there (predtransfer/run/store.py).
@@ -32,6 +35,8 @@ figures: $(STAMP)
 	$(PY) -m predtransfer -m figure=$(FIGURES) run.results_dir=results && \
 	$(PY) -m predtransfer -m figure=$(VARIANT_FIGURES) variant=authors_code \
 	    run.results_dir=results/variants/authors_code && \
+	$(PY) -m predtransfer $(AUTHORS_CSHARP) run.results_dir=results/variants/authors_code && \
+	$(PY) -m predtransfer.analysis.authors results/variants/authors_code > /dev/null && \
 	$(PY) -m predtransfer.analysis.figures results --table-only && \
 	$(PY) -m predtransfer.analysis.figures results/variants/authors_code --table-only && \
 	$(PY) -m predtransfer.analysis.claims results && \
@@ -50,6 +55,7 @@ experiments: $(STAMP)
 plots: $(STAMP)
 	$(PY) -m predtransfer.analysis.figures results
 	$(PY) -m predtransfer.analysis.figures results/variants/authors_code
+	$(PY) -m predtransfer.analysis.authors results/variants/authors_code > /dev/null
 	$(PY) -m predtransfer -m figure=fig2,fig7 run.results_dir=results
 
 # The paper's claims checked against stored results only: results/CLAIMS.md, claims.json.

@@ -13,8 +13,8 @@
   tests: [tests/unit/test_predicates.py, -k, boundaries]
 - id: authors-code-predicate-le
   file: predtransfer/core/predicates.py
-  find: "T_a_da >= 1 and visits_s < t_e"
-  replace: "T_a_da >= 1 and visits_s <= t_e"
+  find: "T_a_da >= 1 and 0 <= visits_s < t_e"
+  replace: "T_a_da >= 1 and 0 <= visits_s <= t_e"
   tests: [tests/unit/test_predicates.py, -k, boundaries]
 - id: novel-predicate-le
   file: predtransfer/core/predicates.py
@@ -31,6 +31,26 @@
   find: "return t >= AUTHORS_CODE_QUIET_STEPS and"
   replace: "return t > AUTHORS_CODE_QUIET_STEPS and"
   tests: [tests/unit/test_predicates.py, -k, boundaries]
+- id: authors-code-placement-is-a-visit
+  file: predtransfer/core/predicates.py
+  find: "T_a_da >= 1 and 0 <= visits_s < t_e"
+  replace: "T_a_da >= 1 and visits_s < t_e"
+  tests: [tests/unit/test_predicates.py, -k, boundaries]
+- id: authors-counts-visits-by-departures
+  file: predtransfer/core/algorithm.py
+  find: "visits = ek.arrivals[s] - 1 if p.count_arrivals else ek.visits[s]"
+  replace: "visits = ek.visits[s]"
+  tests: [tests/integration/test_reference.py, -k, authors_counts]
+- id: authors-counts-steps-per-task
+  file: predtransfer/core/algorithm.py
+  find: "return visits, ak.steps[0] if p.quiet_from_agent else t"
+  replace: "return visits, t"
+  tests: [tests/integration/test_reference.py, -k, authors_counts]
+- id: authors-rounding-of-the-change
+  file: predtransfer/learners/predictor.py
+  find: "by_position = round_position and env.ego.shape[0] == 0"
+  replace: "by_position = False"
+  tests: [tests/unit/test_grid.py, -k, rounds]
 
 # ----------------------------------------------------------------------- statistics, claims
 - id: bootstrap-90-percent
@@ -508,3 +528,15 @@
   find: "while c < snap_at.shape[0] and snap_at[c] == t + 1:"
   replace: "while c < snap_at.shape[0] and snap_at[c] == t + 2:"
   tests: [tests/integration/test_kernels.py, -k, snapshots]
+
+# ------------------------------------------------------- the authors' program as an oracle
+- id: authors-no-difference-test-ignored
+  file: predtransfer/analysis/authors.py
+  find: "out[\"verdict\"] = [DIFFERENT if ph < ALPHA_DIFFERENCE else EQUIVALENT if p < ALPHA"
+  replace: "out[\"verdict\"] = [EQUIVALENT if p < ALPHA"
+  tests: [tests/unit/test_authors.py]
+- id: authors-margin-of-the-metrics-mean
+  file: predtransfer/analysis/authors.py
+  find: "abs(means.loc[(learner, METHODS[1]), metric]"
+  replace: "abs(0 * means.loc[(learner, METHODS[1]), metric]"
+  tests: [tests/unit/test_authors.py]

@@ -64,6 +64,7 @@ class ReferenceAgent:
         self.val_n = [0] * n_pairs
         self.val_err = [0] * n_pairs
         self.distrusted = [False] * n_pairs  # for good, once an error took the bound past epsilon
+        self.steps = 0  # real steps since the agent was made (the authors' `steps`, never reset)
 
     # ------------------------------------------------------------------ one task
     def run_task(self, env, n_steps, seed):
@@ -110,6 +111,7 @@ class ReferenceAgent:
         self.Q = [[self.q_init] * self.n_actions for _ in range(n_states)]
         self.T_e = [[0] * self.n_actions for _ in range(n_states)]
         self.visits = [0] * n_states
+        self.arrivals = [0] * n_states  # the authors' count: raised when the agent comes into s
         self.used_prediction = {}  # (s, a) -> the s'^ the confident predicate last used
         # the model: successors of (s, a) in the order first seen, each [count, reward sum]
         self.model = [[{} for _ in range(self.n_actions)] for _ in range(n_states)]
@@ -141,7 +143,7 @@ class ReferenceAgent:
                         self.used_prediction[s, a] = s_hat
                         self.update(s, a, s_hat, r_hat, real=False)
                     continue
-                if self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], self.visits[s], t):
+                if self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], s, t):
                     s_hat, r_hat = self.predict(s, d, a)
                     self.counters[PREDICTIONS] += 1
                     self.counters[PREDICTIONS_RIGHT] += s_hat == self.next_state[s][a]
@@ -158,15 +160,20 @@ class ReferenceAgent:
             return int(self.rand() * self.n_actions)
         return self.greedy(s)
 
-    def predicate(self, T_a, T_e, visits, t):
+    def predicate(self, T_a, T_e, s, t):
         p = self.p
         if p.predicate == NOVEL:          # the pair is known and <s, a> is novel
             return T_a > p.t_a and T_e < p.t_e
         if p.predicate == LITERAL:        # eq. 3 as printed
             return T_a > p.t_a and T_e > p.t_e
         assert p.predicate == AUTHORS_CODE
-        # their count of visits includes this arrival: visits + 1 <= t_e
-        return t >= AUTHORS_CODE_QUIET_STEPS and T_a >= 1 and visits + 1 <= p.t_e
+        steps = self.steps if p.quiet_from_agent else t
+        if steps < AUTHORS_CODE_QUIET_STEPS or T_a < 1:
+            return False
+        if p.count_arrivals:  # their test, made on arrival only: 1 <= arrivals <= t_e
+            return 1 <= self.arrivals[s] <= p.t_e
+        # our count of visits leaves out this one: visits + 1 <= t_e
+        return self.visits[s] + 1 <= p.t_e
 
     def known_outcome(self, s, d, a):
         """The confident predicate: (change, mean reward) of the pair's most frequent outcome
@@ -202,7 +209,10 @@ class ReferenceAgent:
                 return self.random_consequence(s)
             return self.next_state[s][a], self.reward[s][a]
         i = self.pair[d][a]
-        change = self.to_map_frame(s, [round(x) for x in self.delta[i]])
+        if p.round_position and not self.ego:  # their Math.Round(delta + s), half to even
+            change = [round(c + x) - c for c, x in zip(self.coords[s], self.delta[i])]
+        else:
+            change = self.to_map_frame(s, [round(x) for x in self.delta[i]])
         return self.state_moved(s, change), self.r_hat[i]
 
     def random_consequence(self, s):
@@ -274,6 +284,8 @@ class ReferenceAgent:
         self.update(s, a, s2, r, real=True)
         self.T_e[s][a] += 1
         self.visits[s] += 1
+        self.arrivals[s2] += 1
+        self.steps += 1
         self.counters[STEPS] += 1
         if p.method == PREDICTION:
             self.counters[AGENT_TRAINING] += 1

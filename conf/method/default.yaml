@@ -13,6 +13,13 @@ prediction:                 # Algorithm 1, transfer by prediction
     dyna_q: 1000            # as Q-learning's (a Dyna-Q agent with prediction is not the paper's)
   predictor: q_gamma0       # q_gamma0: gamma = 0 Q-learners (paper) | sample_mean (authors' code)
   predictor_alpha: 0.2      # paper
+  # How the authors_code predicate counts (the paper's prose predicate counts neither): ours
+  # (kept so that the readings study's authors_code reading stays what it was measured as) or
+  # as their code counts (the authors_code variant): from the agent's creation, since their
+  # step counter is never reset between tasks, and on arrival (LinearEgoAlloValue.cs:166, 202-207)
+  steps_counted: task       # task | agent: the 10 steps without transfer, from each task's start or the agent's creation
+  visits_counted: departures  # departures | arrivals: on arrival, the start's initial placement is no visit
+  rounding: change          # change: s + round(change) (ours) | position: round(s + change) (LinearEgoAlloValue.cs:212)
   predicted_update: sweep   # model-based: a predicted transition gets the update a real one gets, a prioritized sweep (paper: "as if the predicted transition had actually happened"; authors' code the same) | backup: Q[s,a] alone
   epsilon: null             # the prediction agent's exploration: null = the learner's (paper: one epsilon); authors' code: 0, greedy
   mlp:                      # predictor: mlp, the network domain's L_a (Section III-C)

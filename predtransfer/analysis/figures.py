@@ -23,7 +23,7 @@ from ..envs.robot import domain as robot  # noqa: E402
 from ..errors import InputError, exit_status  # noqa: E402
 from ..run import store  # noqa: E402
 from ..run.conditions import conditions, error_rate_of  # noqa: E402
-from . import tables  # noqa: E402
+from . import authors, tables  # noqa: E402
 from .labels import (LEARNER_NAMES, METHOD_STYLE, RATE_METHODS, best_variants,  # noqa: E402
                      condition_label, predicates_compared)
 from .statistics import BOOTSTRAP_SEED, bootstrap_mean_ci  # noqa: E402
@@ -330,12 +330,72 @@ def draw_policy_gap(results_dir, figure: str) -> None:
     _save(fig, results_dir, f"{figure}_policy_gap")
 
 
+def draw_authors_csharp(results_dir, figure: str) -> None:
+    """<figure>_<test map>: per learner, the project's mean cumulative reward and 95% band for
+    each condition, and the authors' C# runs' summary points (mean ± s.d. over their seeds)
+    on top: the minimum (the cost of learning) at its step, the first step back at 0, and the
+    final reward. Log steps, so that the early minima and the last step both show."""
+    directory = store.runs_dir(results_dir, figure)
+    config = store.manifest_config(directory)
+    test_map = authors.shipped_map(config["env"]["test_map"])
+    if test_map is None or not authors.reference_path(test_map).exists():
+        print(f"[{figure}] no run of the authors' program in {config['env']['test_map']} to "
+              "draw beside it", file=sys.stderr)
+        return
+    reference = authors.load_reference(authors.reference_path(test_map))
+    summary, curves = store.load_summary(directory), store.load_curves(directory)
+    T = int(config["run"]["steps"])
+    learners = list(dict.fromkeys(reference.learner))
+    fig, axes = plt.subplots(1, len(learners), figsize=(6.5 * len(learners), 4.6),
+                             squeeze=False)
+    for ax, learner in zip(axes[0], learners):
+        for method in authors.METHODS:
+            name, colour = METHOD_STYLE[method]
+            c = curves[(curves.learner == learner) & (curves.method == method) & (curves.step > 0)]
+            if c.empty:
+                continue
+            sel = c.pivot_table(index="seed", columns="step", values="cumulative_reward")
+            sel = sel.loc[:, sel.notna().all()]  # the steps every run stored
+            mean, lo, hi = bootstrap_mean_ci(sel.to_numpy(), config["run"]["bootstrap"],
+                                             BOOTSTRAP_SEED)
+            n_ours = int(summary[(summary.learner == learner)
+                                 & (summary.method == method)].seed.nunique())
+            ax.plot(sel.columns, mean, color=colour, lw=1.4,
+                    label=f"{name}: project authors_code ({n_ours} seeds)")
+            ax.fill_between(sel.columns, lo, hi, color=colour, alpha=0.2, lw=0)
+            theirs = reference[(reference.learner == learner) & (reference.method == method)]
+            points = [(theirs.step_of_minimum, theirs.cost_of_learning),
+                      (theirs.zero_crossing_step.dropna(), 0.0 * theirs.cost_of_learning),
+                      (T + 0.0 * theirs.seed, theirs.final_cumulative_reward)]
+            for i, (x, y) in enumerate(points):
+                ax.errorbar(x.mean(), y.mean(), xerr=x.std(ddof=1), yerr=y.std(ddof=1),
+                            fmt="D", ms=6, mfc="white", mec=colour, ecolor="black",
+                            elinewidth=1, capsize=3, zorder=5,
+                            label=f"{name}: authors' C# ({len(theirs)} "
+                                  "seeds): minimum, back at 0, final" if i == 0 else None)
+        ax.set_xscale("log")
+        ax.set_yscale("symlog", linthresh=100)
+        ax.axhline(0, color="grey", lw=0.6, ls=":")
+        ax.set_xlim(100, T * 1.3)
+        ax.set_title(LEARNER_NAMES.get(learner, learner))
+        ax.set_xlabel("steps in the test environment (log)")
+        ax.set_ylabel("cumulative reward (symlog)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left")
+    fig.suptitle(f"{figure_title(config)}: project mean and 95% bootstrap band; the authors' "
+                 "program's runs as mean ± s.d. (diamonds)", fontsize=10)
+    fig.tight_layout()
+    _save(fig, results_dir, f"{figure}_{test_map}")
+
+
 def draw_all(results_dir, table_only=False) -> None:
     """Every stored figure (unless ``table_only``) and results/summary.md."""
     if not table_only:
         for figure in store.figures_stored(results_dir):
             draw_figure(results_dir, figure)
             draw_policy_gap(results_dir, figure)
+            if figure == authors.FIGURE:  # the authors' C# runs beside ours
+                draw_authors_csharp(results_dir, figure)
     parts = [tables.summary_table(results_dir), tables.optimality_table(results_dir),
              tables.gap_table(results_dir)]
     (Path(results_dir) / "summary.md").write_text("\n".join(p for p in parts if p))

@@ -76,7 +76,8 @@ class EnvKnowledge(State):
     FIELDS = (
         "Q",          # float64[nS, nA] environment-centric action values
         "T_e",        # int64[nS, nA] real experience of <s, a>
-        "visits",     # int64[nS] real visits of s
+        "visits",     # int64[nS] real visits of s (departures from s)
+        "arrivals",   # int64[nS] real arrivals in s (the authors' code's count of visits)
         # the confident predicate: the prediction last used for <s, a> (-1: none since the
         # last real try), checked against the next real try of <s, a>
         "pred_s",     # int64[nS, nA]
@@ -96,6 +97,7 @@ class AgentKnowledge(State):
         "Q_agent",          # float64[nP] shared features: agent-centric action values
         "abstract_greedy",  # int64[nP] abstract policy: 1 if the pair's action was greedy before
         "scratch",          # int64[k] work space of the predictor
+        "steps",            # int64[1] real steps since the agent's creation
         # the confident predicate's outcome counts (learners/predictor.py: up to OUTCOMES
         # distinct discrete outcomes per pair: the whole-cell change of each variable)
         "out_change",       # int64[nP, OUTCOMES, k]
@@ -122,6 +124,7 @@ Params = namedtuple("Params", [
     "predictor_alpha", "sample_mean",
     "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
     "oracle", "error_rate", "error_low", "error_high", "error_r_low", "error_r_high",
+    "quiet_from_agent", "count_arrivals", "round_position",
     "sf_alpha", "sf_gamma", "sf_visits", "tau",
     "conf_delta", "val_epsilon", "sensing_error",
 ])
@@ -145,7 +148,17 @@ def agent_centric_predict(env, ak, p, predictor, s, d, a):
                                    p.error_r_low, p.error_r_high)
     if predictor == PREDICT_MLP:
         return env.next_state[s, a], mlp.predict(ak, env.features[d, a])
-    return pred.predict(env, ak, s, d, a)
+    return pred.predict(env, ak, s, d, a, p.round_position)
+
+
+@inline_kernel
+def predicate_counts(ek, ak, p, s, t):
+    """The visits of s before this one and the steps taken, as the authors_code predicate
+    reads them: counted by departures and from the task's start (ours), or as the authors'
+    code counts them (``p.count_arrivals``: by arrivals, so the start's initial placement is no
+    visit and leaves -1 earlier ones; ``p.quiet_from_agent``: from the agent's creation)."""
+    visits = ek.arrivals[s] - 1 if p.count_arrivals else ek.visits[s]
+    return visits, ak.steps[0] if p.quiet_from_agent else t
 
 
 @inline_kernel
@@ -170,9 +183,10 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, count
                 k = confident_outcome(ek, ak, p, s, a, env.pair[d, a])
                 fire = k >= 0
             else:
+                visits, steps = predicate_counts(ek, ak, p, s, t)
                 fire = knowledge_transfer_predicate(
                     p.predicate, agent_centric_experience(env, ak, predictor, d, a),
-                    ek.T_e[s, a], ek.visits[s], t, p.t_a, p.t_e)
+                    ek.T_e[s, a], visits, steps, p.t_a, p.t_e)
             if fire:
                 if k >= 0 and predictor == PREDICT_TABLE:  # the known mode itself
                     s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
@@ -225,6 +239,8 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, union,
     update_learner(env, ek, p, learner, s, a, s2, r, True, counters)
     ek.T_e[s, a] += 1
     ek.visits[s] += 1
+    ek.arrivals[s2] += 1
+    ak.steps[0] += 1
     counters[STEPS] += 1
     if method == PREDICTION:
         counters[AGENT_TRAINING] += 1
@@ -341,10 +357,11 @@ def step_kernels(learner, method, confident, sensing):
                 return False, -1, 0.0
             s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
             return True, s_hat, r_hat
+        visits, steps = predicate_counts(ek, ak, p, s, t)
         fired = knowledge_transfer_predicate(
             p.predicate, agent_centric_experience(env, ak, PREDICT_TABLE, d, a), ek.T_e[s, a],
-            ek.visits[s], t, p.t_a, p.t_e)
-        s_hat, r_hat = pred.predict(env, ak, s, d, a)
+            visits, steps, p.t_a, p.t_e)
+        s_hat, r_hat = pred.predict(env, ak, s, d, a, p.round_position)
         return fired, s_hat, r_hat
 
     return act, observe, prediction_for
@@ -359,6 +376,7 @@ def new_env_knowledge(n_states, n_actions, q_init, learner, max_successors=16,
         Q=np.full((n_states, n_actions), float(q_init)),
         T_e=np.zeros((n_states, n_actions), np.int64),
         visits=np.zeros(n_states, np.int64),
+        arrivals=np.zeros(n_states, np.int64),
         pred_s=np.full((n_states, n_actions), -1, np.int64),
         **learners.knowledge(learner, n_states, n_actions, capacities),
     )
@@ -378,6 +396,7 @@ def new_agent_knowledge(n_pairs, n_state_vars, sf_q_init, mlp_weights=None, hist
         Q_agent=np.full(n_pairs, float(sf_q_init)),
         abstract_greedy=np.zeros(n_pairs, np.int64),
         scratch=np.zeros(n_state_vars, np.int64),
+        steps=np.zeros(1, np.int64),
         out_change=np.zeros((n_pairs, pred.OUTCOMES, n_state_vars), np.int64),
         out_count=np.zeros((n_pairs, pred.OUTCOMES), np.int64),
         out_rsum=np.zeros((n_pairs, pred.OUTCOMES)),

@@ -7,7 +7,10 @@ says <s,a> must be novel (fewer than t_e tries), and the authors' code tests vis
   fewer than t_e times;
 - LITERAL (eq. 3 as printed): T_a[d,a] > t_a and T_e[s,a] > t_e;
 - AUTHORS_CODE: after the first 10 steps, <d,a> seen at least once and s visited fewer than
-  t_e times before this visit. Their pair "seen at least once" is T.Values.Sum() > 1 on a count
+  t_e times before this visit. How the steps and visits are counted is the config's
+  (algorithm.predicate_counts): from each task's start and by departures (ours), or as the
+  authors' code counts them, from the agent's creation (their counter is never reset between
+  tasks) and by arrivals (the initial placement on the start is none). Their pair "seen at least once" is T.Values.Sum() > 1 on a count
   table whose unseen entries default to 1 (LinearEgoAlloValue.cs:224, ModelBasedValue.cs:13,45);
 - CONFIDENT: the pair's most frequent outcome is, by the bound below, its true most likely one,
   its checked predictions have not erred too often, and <s, a> is novel; it predicts that
@@ -48,7 +51,7 @@ from ..learners.predictor import mode_outcome
 NOVEL, LITERAL, AUTHORS_CODE, CONFIDENT = 0, 1, 2, 3
 PREDICATES = {"novel": NOVEL, "literal": LITERAL, "authors_code": AUTHORS_CODE,
               "confident": CONFIDENT}
-AUTHORS_CODE_QUIET_STEPS = 10  # the authors' code never transfers in a task's first 10 steps
+AUTHORS_CODE_QUIET_STEPS = 10  # their code transfers from its 10th step (LinearEgoAlloValue.cs:207)
 
 
 @inline_kernel
@@ -56,14 +59,17 @@ def knowledge_transfer_predicate(kind, T_a_da, T_e_sa, visits_s, t, t_a, t_e):
     """Psi(s, d, a) from the experience counts, under the reading ``kind`` (not CONFIDENT,
     whose query is confident_outcome).
 
-    AUTHORS_CODE counts the visit on arrival, before the test ``visits <= t_e``
-    (LinearEgoAlloValue.cs, lines 200-207), so theirs fires on the first t_e visits.
+    AUTHORS_CODE: ``visits_s`` is the number of earlier visits of s, ``t`` the steps taken
+    (algorithm.predicate_counts). Their code counts the visit on arrival, before the test
+    ``visits <= t_e`` (LinearEgoAlloValue.cs, lines 200-207), so theirs fires on the first t_e
+    visits; counted by arrivals, a state the agent was placed in without arriving has -1
+    earlier visits, and their code never tests it (its test runs on arrival).
     """
     if kind == NOVEL:
         return T_a_da > t_a and T_e_sa < t_e
     if kind == LITERAL:
         return T_a_da > t_a and T_e_sa > t_e
-    return t >= AUTHORS_CODE_QUIET_STEPS and T_a_da >= 1 and visits_s < t_e
+    return t >= AUTHORS_CODE_QUIET_STEPS and T_a_da >= 1 and 0 <= visits_s < t_e
 
 
 Z95 = 1.959963984540054  # scipy.stats.norm.ppf(0.975)

@@ -43,12 +43,21 @@ def _index(coords, dims, wrap, s, delta_rounded):
 
 
 @inline_kernel
-def predict(env, ak, s, d, a):
-    """The learned prediction <s'^, r^> for action a from s with agent-centric state d."""
+def predict(env, ak, s, d, a, round_position):
+    """The learned prediction <s'^, r^> for action a from s with agent-centric state d: s plus
+    the rounded change, or with ``round_position`` (the authors' code, Math.Round(delta + s)
+    in LinearEgoAlloValue.cs:212) s plus the change, rounded; both round half to even, as
+    numpy and C#'s Math.Round do. A change in the agent's frame (env.ego) is rounded before it
+    is turned into the map's."""
     i = env.pair[d, a]
     scratch = ak.scratch
+    by_position = round_position and env.ego.shape[0] == 0
     for j in range(scratch.shape[0]):
-        scratch[j] = int(np.rint(ak.delta[i, j]))
+        if by_position:
+            c = env.coords[s, j]
+            scratch[j] = int(np.rint(c + ak.delta[i, j])) - c
+        else:
+            scratch[j] = int(np.rint(ak.delta[i, j]))
     return _index_from_frame(env, s, scratch), ak.r_hat[i]
 
 

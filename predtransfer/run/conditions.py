@@ -86,13 +86,15 @@ def _method_variants(cfg, method, learner):
 # prediction runs alone (no transfer's runs keep their id).
 PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
                    "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
-                   "predicted_sweep", "conf_delta", "val_epsilon", "sensing_error")
+                   "predicted_sweep", "conf_delta", "val_epsilon", "sensing_error",
+                   "quiet_from_agent", "count_arrivals", "round_position")
 ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
 SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
 NEUTRAL = {bool: False, int: 0, float: 0.0}
 # Params added after results were stored: left out of a run's hash while neutral, so the runs
 # that never read them keep their ids.
-ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error", "planning_steps")
+ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error", "planning_steps",
+               "quiet_from_agent", "count_arrivals", "round_position")
 
 
 def hashed_params(params: dict) -> dict:
@@ -135,6 +137,9 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         t_a=int(me.prediction.t_a), t_e=int(me.prediction.t_e[learner]),
         predictor_alpha=float(me.prediction.predictor_alpha),
         sample_mean=me.prediction.predictor == "sample_mean",
+        quiet_from_agent=me.prediction.steps_counted == "agent",
+        count_arrivals=me.prediction.visits_counted == "arrivals",
+        round_position=me.prediction.rounding == "position",
         predictor_kind=alg.PREDICT_MLP if me.prediction.predictor == "mlp" else alg.PREDICT_TABLE,
         mlp_retrain_every=int(me.prediction.mlp.retrain_every),
         mlp_epochs=int(me.prediction.mlp.epochs), mlp_rate=float(me.prediction.mlp.rate),

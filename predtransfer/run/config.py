@@ -106,6 +106,12 @@ class PredictionConfig:
     t_e: PerLearnerCount = field(default_factory=PerLearnerCount)
     predictor: str = key("the agent-centric predictor", choices=PREDICTORS)
     predictor_alpha: float = key("the gamma = 0 predictor's rate", **RATE)
+    steps_counted: str = key("authors_code predicate: its first 10 steps counted from each "
+                             "task's start or from the agent's creation", choices=("task", "agent"))
+    visits_counted: str = key("authors_code predicate: a state's visits counted as departures "
+                              "or as arrivals", choices=("departures", "arrivals"))
+    rounding: str = key("a learned prediction: s + the rounded change, or s + change rounded",
+                        choices=("change", "position"))
     predicted_update: str = key("model-based: what a predicted transition updates",
                                 choices=PREDICTED_UPDATES)
     epsilon: Optional[float] = key("the prediction agent's exploration (null: the learner's)",

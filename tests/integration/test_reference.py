@@ -44,6 +44,11 @@ CASES = {
     "prediction_novel": ("prediction", {"predicate": NOVEL}),
     "prediction_literal": ("prediction", {"predicate": LITERAL}),
     "prediction_authors_code": ("prediction", {"predicate": AUTHORS_CODE}),
+    # ... counted as their code counts (variant=authors_code), its predictor rounding s + change
+    "prediction_authors_counts": ("prediction", {"predicate": AUTHORS_CODE, "sample_mean": True,
+                                                 "quiet_from_agent": True,
+                                                 "count_arrivals": True,
+                                                 "round_position": True}),
     "prediction_confident": ("prediction", {"predicate": CONFIDENT, "conf_delta": 0.05,
                                             "val_epsilon": 0.05}),
     "noisy_prediction_confident": ("prediction", {**NOISE, "error_rate": 0.1,
@@ -118,6 +123,7 @@ def test_kernel_equals_the_reference_agent(maps, learner, case):
     assert counters.tolist() == ref.counters
     for field in AGENT_FIELDS:
         assert np.array_equal(getattr(ak, field), np.array(getattr(ref, field))), field
+    assert ak.steps[0] == ref.steps == TRAIN_STEPS + TEST_STEPS  # kept across the tasks
     if p.method == alg.PREDICTION:
         for i in range(len(ref.outcomes)):
             assert _outcome_table(ak, i) == ref.outcomes[i], i

@@ -130,3 +130,25 @@ def test_any_bytes_give_a_valid_map_or_one_line(data):
     m = _load_bytes(data, ".txt", grid.load_map)
     if m is not None:  # valid: one start, one goal, reachable
         assert (m.cells >= 0).all() and m.cells[m.start[1], m.start[0]] != grid.WALL
+
+
+def test_a_prediction_rounds_the_change_or_as_the_authors_the_position():
+    """Both round half to even (numpy's rint, C#'s Math.Round). From (y, x) = (3, 2), a
+    learned change of (0.5, 0.5) rounds to (0, 0) and stays at (3, 2); the authors' code
+    rounds (3.5, 2.5) to (4, 2) (LinearEgoAlloValue.cs:212). A change of (-0.5, 1.5): (0, 2)
+    gives (3, 4); theirs, (2.5, 3.5), gives (2, 4)."""
+    from predtransfer.core import algorithm as alg
+    from predtransfer.learners import predictor
+    env = grid.compile_grid(grid.parse_map("\n".join(["......"] * 5 + ["S....G"]), "open"),
+                            REWARDS)
+    width = 6
+    ak = alg.new_agent_knowledge(env.pair.size, 2, 0.0)
+    s = 3 * width + 2
+    assert env.coords[s].tolist() == [3, 2]
+    d, a = env.agent_state[s], RIGHT
+    for change, ours, theirs in (((0.5, 0.5), (3, 2), (4, 2)),
+                                 ((-0.5, 1.5), (3, 4), (2, 4))):
+        ak.delta[env.pair[d, a]] = change
+        for round_position, (y, x) in ((False, ours), (True, theirs)):
+            s_hat, _ = predictor.predict(env, ak, s, d, a, round_position)
+            assert s_hat == y * width + x, (change, round_position)

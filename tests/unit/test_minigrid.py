@@ -84,7 +84,7 @@ def test_egocentric_moves_by_hand():
     @jit.kernel
     def train_then_predict(env, ak, s, d, a, s2, r, s_query):
         pred.train(env, ak, s, d, a, s2, r, 1.0, True, False)
-        return pred.predict(env, ak, s_query, d, a)
+        return pred.predict(env, ak, s_query, d, a, False)
 
     for frame, expected in (("ego", (1, 2, 1)), ("map", (2, 1, 1))):
         env = mg.compile_layout(layout, "nodeath", REWARDS, "front", frame)

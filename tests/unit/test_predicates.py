@@ -52,6 +52,10 @@ def test_authors_code_predicate_boundaries():
                 # quiet for the first 10 steps of a task (t = 0..9)
                 assert knowledge_transfer_predicate(AUTHORS_CODE, T_a, T_e, visits, 9, T_A,
                                                     T_E) is False
+                # counted by arrivals, a placement without arrival has -1 earlier visits:
+                # their code makes no test there
+                assert knowledge_transfer_predicate(AUTHORS_CODE, T_a, T_e, -1, 10, T_A,
+                                                    T_E) is False
 
 
 def test_unanimous_pairs_need_13_samples_for_12_pairs_at_delta_5_percent():

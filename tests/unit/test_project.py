@@ -14,7 +14,7 @@ def test_comments_name_no_file_outside_the_repository():
     repository (a .md that is not one of ours). The authors' C# files may be named: as the
     source of a value stated beside them (conf/variant/authors_code.yaml gives the commit)."""
     ours = {"README.md", "CLAIMS.md", "summary.md", "BENCH.md", "READINGS.md", "EXPERIMENTS.md",
-            "GENERATED.md", "MINIGRID.md", "CONFIDENT.md", "CHANGELOG.md",
+            "GENERATED.md", "MINIGRID.md", "CONFIDENT.md", "CHANGELOG.md", "AUTHORS_CSHARP.md",
             *(p.name for p in (ROOT / "docs").glob("*.md"))}
     for folder in ("predtransfer", "conf", "tests", "experiments", "benchmarks"):
         for path in (ROOT / folder).rglob("*"):

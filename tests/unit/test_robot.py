@@ -194,7 +194,7 @@ def test_predictions_are_clipped_to_the_space_and_wrap_round_headings():
         s = (start[0] * 15 + start[1]) * 8 + start[2]
         ak.delta[env.pair[d, a]] = change
         ak.r_hat[env.pair[d, a]] = -0.5
-        assert predictor.predict(env, ak, s, d, a) == (expected, -0.5)
+        assert predictor.predict(env, ak, s, d, a, False) == (expected, -0.5)
 
 
 # derandomize: the same 300 examples on every run, so CI cannot fail by chance (a bug found
