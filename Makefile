@@ -6,9 +6,8 @@ STAMP := $(VENV)/.installed
 FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8,fig9,predicate
 # The grid figures again under the authors' code's readings, for the claims' second verdicts.
 VARIANT_FIGURES := fig3,fig4,fig5,fig6
-# The conditions of the authors' own C# runs (results/reference/authors_csharp_test1.csv): their
-# model-based prediction runs used t_e = 1 (predtransfer/analysis/authors.py checks it).
-AUTHORS_CSHARP := figure=authors_csharp variant=authors_code method.prediction.t_e.model_based=1
+# The conditions of the authors' own C# runs, one figure per map (results/reference/authors_csharp_MAP.csv).
+AUTHORS_MAPS := $(patsubst results/reference/authors_csharp_%.csv,%,$(wildcard results/reference/authors_csharp_*.csv))
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 # The targets whose job is to write the committed showcase, results/ (figures, tables, claims,
 # reference curves); every other command refuses to write there (predtransfer/run/store.py).
@@ -35,7 +34,10 @@ figures: $(STAMP)
 	$(PY) -m predtransfer -m figure=$(FIGURES) run.results_dir=results && \
 	$(PY) -m predtransfer -m figure=$(VARIANT_FIGURES) variant=authors_code \
 	    run.results_dir=results/variants/authors_code && \
-	$(PY) -m predtransfer $(AUTHORS_CSHARP) run.results_dir=results/variants/authors_code && \
+	for m in $(AUTHORS_MAPS); do \
+	    $(PY) -m predtransfer figure=authors_csharp variant=authors_code env.test_map=$$m \
+	        figure.name=authors_csharp_$$m run.results_dir=results/variants/authors_code || exit 1; \
+	done && \
 	$(PY) -m predtransfer.analysis.authors results/variants/authors_code > /dev/null && \
 	$(PY) -m predtransfer.analysis.figures results --table-only && \
 	$(PY) -m predtransfer.analysis.figures results/variants/authors_code --table-only && \

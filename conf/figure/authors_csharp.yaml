@@ -1,10 +1,9 @@
 # @package _global_
-# The authors' own C# program beside variant=authors_code on test map 1: the conditions of their
-# runs in results/reference/authors_csharp_test1.csv (10 seeds each; README.md beside it).
-# Their model-based prediction runs used t_e = 1, which the command line must give, since the
-# variant (composed after this file) sets their GUI's 1000 (predtransfer/analysis/authors.py
-# checks the stored runs' t_e against the CSV's):
-# python -m predtransfer figure=authors_csharp variant=authors_code method.prediction.t_e.model_based=1
+# The authors' own C# program beside variant=authors_code: the conditions of their runs in
+# results/reference/authors_csharp_<map>.csv (10 seeds each; README.md beside them; their t_e,
+# which predtransfer/analysis/authors.py checks against the stored runs', is the variant's).
+# make figures runs one per map, named authors_csharp_<map>:
+# python -m predtransfer figure=authors_csharp variant=authors_code env.test_map=test2 figure.name=authors_csharp_test2
 figure:
   name: authors_csharp
   kind: curves

@@ -16,8 +16,9 @@ method:
   prediction:
     predicate: authors_code   # LinearEgoAlloValue.cs:200-207, 224 (methods.py)
     predictor: sample_mean    # LinearEgoAlloValue.cs:60-67, 186-188: gamma = 0 models whose value is the mean
-    t_e:
-      model_based: 1000       # Form1.cs:359: the GUI passes updateTerminationStepCount = 1000 for every learner (the paper's model-based t_e: 1)
+    # t_e stays the paper's per learner: their GUI's 1000 (Form1.cs:356-359) is that of the only
+    # prediction agent it builds, a Q-learning one (LinearEgoAlloValue.cs:38-44 with `false`);
+    # their code sets none for a model-based one, so the paper's 1 stands (results/reference/README.md)
     steps_counted: agent      # LinearEgoAlloValue.cs:11, 166, 207: `steps` is set once, at the agent's creation; ResetAllocentric (76-90) keeps it
     visits_counted: arrivals  # LinearEgoAlloValue.cs:202-207: the count of s grows when the agent arrives in s, then the test visits <= t_e
     rounding: position        # LinearEgoAlloValue.cs:212: Math.Round(d0 + alloNewState[0])

@@ -3,7 +3,8 @@
 results/reference/authors_csharp_<map>.csv holds per-seed numbers measured from the authors'
 published program (echalmers/MultiLevelRL, run on our maps; its README beside it says how).
 The project's side is the figure ``authors_csharp`` (conf/figure/authors_csharp.yaml) run
-under ``variant=authors_code`` with the CSV's t_e; ``compare`` sets the two side by side.
+under ``variant=authors_code`` with the CSV's t_e, one figure per map named
+``authors_csharp_<map>`` (``run_overrides``); ``compare`` sets the two side by side.
 
 The rule, for each learner, method and metric (cost of learning, step of the minimum, first
 step back at 0, final cumulative reward): Welch's two one-sided tests (statsmodels'
@@ -69,6 +70,25 @@ TRAIN_MAP = "train"
 
 def reference_path(test_map: str) -> Path:
     return REFERENCE_DIR / f"authors_csharp_{test_map}.csv"
+
+
+def reference_maps() -> list:
+    """The test maps the authors' program has been run on (a CSV each)."""
+    return sorted(p.stem[len(FIGURE) + 1:] for p in REFERENCE_DIR.glob(f"{FIGURE}_*.csv"))
+
+
+def figure_for(test_map: str) -> str:
+    return f"{FIGURE}_{test_map}"
+
+
+def run_overrides(reference: pd.DataFrame, test_map: str) -> list:
+    """The command line of the project's side of a reference table: the figure, the variant,
+    the map, the CSV's t_e per learner for the prediction runs, as many seeds."""
+    t_e = reference[reference.method == "prediction"].groupby("learner").t_e.first()
+    return [f"figure={FIGURE}", f"variant={VARIANT}", f"env.test_map={test_map}",
+            f"figure.name={figure_for(test_map)}",
+            *(f"method.prediction.t_e.{learner}={int(v)}" for learner, v in t_e.items()),
+            f"run.seeds={reference.seed.nunique()}"]
 
 
 def load_reference(path: Path) -> pd.DataFrame:
@@ -156,16 +176,15 @@ def compare(reference: pd.DataFrame, ours: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
-def project_runs(results_dir):
-    """The project's stored runs of the figure (summary rows), each condition's Params, and
+def project_runs(results_dir, figure):
+    """The project's stored runs of a figure (summary rows), each condition's Params, and
     the test map; one line naming the key where their run lengths or training map are not
     those of the authors' runs."""
-    directory = store.runs_dir(results_dir, FIGURE)
+    directory = store.runs_dir(results_dir, figure)
     summary = store.load_summary(directory)
     if summary.empty:
         raise InputError(str(directory), "no stored runs: python -m predtransfer "
-                         f"figure={FIGURE} variant={VARIANT} "
-                         "method.prediction.t_e.model_based=1 run.results_dir=...")
+                         f"figure={FIGURE} variant={VARIANT} run.results_dir=...")
     if set(summary.config_variant) != {VARIANT}:
         raise InputError(str(directory), f"its runs are not all variant={VARIANT}'s")
     config = store.manifest_config(directory)
@@ -192,12 +211,26 @@ def shipped_map(name: str):
     return path.stem if path.parent == grid.MAPS_DIR.resolve() else None
 
 
-def comparison(results_dir) -> tuple:
-    """(the comparison's rows, the test map) for the stored runs of a results folder."""
-    ours, params, test_map = project_runs(results_dir)
+def comparison(results_dir, figure) -> tuple:
+    """(the comparison's rows, the test map) for the stored runs of a figure."""
+    ours, params, test_map = project_runs(results_dir, figure)
     reference = load_reference(reference_path(test_map))
     check_conditions(reference, ours, params)
     return compare(reference, ours), test_map
+
+
+def comparisons(results_dir) -> dict:
+    """test map -> its comparison's rows, for every stored figure of the authors' runs."""
+    figures = [f for f in store.figures_stored(results_dir) if f.startswith(FIGURE)]
+    if not figures:
+        raise InputError(str(results_dir), "no stored runs of the authors' conditions: make "
+                         "figures runs them (python -m predtransfer "
+                         f"{' '.join(run_overrides(load_reference(reference_path('test1')), 'test1'))})")
+    out = {}
+    for figure in figures:
+        rows, test_map = comparison(results_dir, figure)
+        out[test_map] = rows
+    return dict(sorted(out.items()))
 
 
 def _number(x: float) -> str:
@@ -241,18 +274,30 @@ def side_by_side(rows: pd.DataFrame) -> str:
     return "\n".join(out)
 
 
-def report(rows: pd.DataFrame, test_map: str) -> str:
-    n_eq, n = int((rows.verdict == EQUIVALENT).sum()), len(rows)
-    seeds = f"{int(rows.authors_n.min())} seeds of theirs, {int(rows.ours_n.min())} of ours"
-    return "\n".join([
-        f"# The authors' C# program beside variant=authors_code, {test_map}", "",
-        f"{n_eq} of {n} comparisons shown equivalent ({seeds}). The rule "
-        "(predtransfer/analysis/authors.py): Welch's TOST at 5% with a margin of "
-        f"{MARGIN_SHARE:.0%} of the authors' own transfer effect (prediction - no transfer) on "
-        "the metric, for the learner, and Welch's t-test of no difference, Holm-corrected at "
-        "a family-wise 1%, not rejecting; the check passes when every comparison is "
-        f"equivalent. Data: results/reference/authors_csharp_{test_map}.csv (README.md there).",
-        "", side_by_side(rows), "", full_table(rows), ""])
+def per_map(by_map: dict) -> str:
+    """One row per test map: seeds, and how many comparisons came out which way."""
+    out = ["| test map | seeds (theirs, ours) | equivalent | not shown equivalent | different |",
+           "|---|---|---|---|---|"]
+    for test_map, rows in by_map.items():
+        counts = rows.verdict.value_counts()
+        out.append(f"| {test_map} | {int(rows.authors_n.min())}, {int(rows.ours_n.min())} | "
+                   + " | ".join(f"{int(counts.get(v, 0))} of {len(rows)}"
+                                for v in (EQUIVALENT, NOT_SHOWN, DIFFERENT)) + " |")
+    return "\n".join(out)
+
+
+def report(by_map: dict) -> str:
+    parts = ["# The authors' C# program beside variant=authors_code", "",
+             "The rule (predtransfer/analysis/authors.py): Welch's TOST at 5% with a margin of "
+             f"{MARGIN_SHARE:.0%} of the authors' own transfer effect (prediction - no "
+             "transfer) on the metric, for the learner, and Welch's t-test of no difference, "
+             "Holm-corrected at a family-wise 1% over a map's comparisons, not rejecting; a "
+             "map's check passes when every comparison is equivalent. Data: "
+             "results/reference/authors_csharp_<map>.csv (README.md there).", "",
+             per_map(by_map)]
+    for test_map, rows in by_map.items():
+        parts += ["", f"## {test_map}", "", side_by_side(rows), "", full_table(rows)]
+    return "\n".join(parts) + "\n"
 
 
 def main(argv=None) -> int:
@@ -265,8 +310,7 @@ def main(argv=None) -> int:
 
     def body():
         store.check_results_dir(args.results_dir, "results folder")
-        rows, test_map = comparison(args.results_dir)
-        text = report(rows, test_map)
+        text = report(comparisons(args.results_dir))
         out = Path(args.results_dir) / REPORT
         store.atomic_write(out, lambda tmp: tmp.write_text(text))
         print(text)

@@ -331,7 +331,7 @@ def draw_policy_gap(results_dir, figure: str) -> None:
 
 
 def draw_authors_csharp(results_dir, figure: str) -> None:
-    """<figure>_<test map>: per learner, the project's mean cumulative reward and 95% band for
+    """<figure>_vs_csharp: per learner, the project's mean cumulative reward and 95% band for
     each condition, and the authors' C# runs' summary points (mean ± s.d. over their seeds)
     on top: the minimum (the cost of learning) at its step, the first step back at 0, and the
     final reward. Log steps, so that the early minima and the last step both show."""
@@ -385,7 +385,7 @@ def draw_authors_csharp(results_dir, figure: str) -> None:
     fig.suptitle(f"{figure_title(config)}: project mean and 95% bootstrap band; the authors' "
                  "program's runs as mean ± s.d. (diamonds)", fontsize=10)
     fig.tight_layout()
-    _save(fig, results_dir, f"{figure}_{test_map}")
+    _save(fig, results_dir, f"{figure}_vs_csharp")
 
 
 def draw_all(results_dir, table_only=False) -> None:
@@ -394,7 +394,7 @@ def draw_all(results_dir, table_only=False) -> None:
         for figure in store.figures_stored(results_dir):
             draw_figure(results_dir, figure)
             draw_policy_gap(results_dir, figure)
-            if figure == authors.FIGURE:  # the authors' C# runs beside ours
+            if figure.startswith(authors.FIGURE):  # the authors' C# runs beside ours
                 draw_authors_csharp(results_dir, figure)
     parts = [tables.summary_table(results_dir), tables.optimality_table(results_dir),
              tables.gap_table(results_dir)]

@@ -1,6 +1,7 @@
 """The authors' own program as an oracle: ``variant=authors_code`` rerun on the conditions of
-their C# runs (results/reference/authors_csharp_test1.csv: full length, 10 seeds) must be
-shown equivalent to them on every metric by the rule of predtransfer/analysis/authors.py.
+their C# runs (results/reference/authors_csharp_<map>.csv: full length, as many seeds) must be
+shown equivalent to them on every metric by the rule of predtransfer/analysis/authors.py, in
+every map their program was run on.
 
 Unlike test_curves.py, the reference here is not the project's own earlier output but another
 program's, so a failure means the variant no longer does what the authors' code does. The
@@ -13,30 +14,24 @@ from predtransfer.run import runner
 from predtransfer.run.config import compose, validate
 
 
-def _overrides(reference, results_dir, extra=()):
-    """The project's side of the reference: its figure, the variant, the CSV's t_e per
-    learner for the prediction runs; computed afresh (no stored run copied)."""
-    t_e = reference[reference.method == "prediction"].groupby("learner").t_e.first()
-    return [f"figure={authors.FIGURE}", f"variant={authors.VARIANT}",
-            *(f"method.prediction.t_e.{learner}={int(v)}" for learner, v in t_e.items()),
-            f"run.seeds={reference.seed.nunique()}", f"run.results_dir={results_dir}",
-            "run.reuse_from=[]", "run.jobs=2", *extra]
-
-
-def _rerun(reference, results_dir, extra=()):
-    cfg = compose(_overrides(reference, results_dir, extra))
+def _rerun(reference, test_map, results_dir, extra=()):
+    """The project's side of a reference table, computed afresh (no stored run copied)."""
+    cfg = compose([*authors.run_overrides(reference, test_map), f"run.results_dir={results_dir}",
+                   "run.reuse_from=[]", "run.jobs=2", *extra])
     validate(cfg)
     runner.run_figure(cfg)
-    return authors.project_runs(results_dir)
+    return authors.project_runs(results_dir, authors.figure_for(test_map))
 
 
-@pytest.fixture(scope="module")
-def reference():
-    return authors.load_reference(authors.reference_path("test1"))
+def test_the_reference_tables_are_found():
+    assert "test1" in authors.reference_maps()
 
 
-def test_the_variant_is_equivalent_to_the_authors_program(reference, tmp_path):
-    ours, params, _ = _rerun(reference, tmp_path)
+@pytest.mark.parametrize("test_map", authors.reference_maps())
+def test_the_variant_is_equivalent_to_the_authors_program(test_map, tmp_path):
+    reference = authors.load_reference(authors.reference_path(test_map))
+    ours, params, got_map = _rerun(reference, test_map, tmp_path)
+    assert got_map == test_map
     authors.check_conditions(reference, ours, params)
     rows = authors.compare(reference, ours)
     assert len(rows) == 4 * len(authors.METRICS)
@@ -44,13 +39,15 @@ def test_the_variant_is_equivalent_to_the_authors_program(reference, tmp_path):
     assert failed.empty, "\n" + authors.full_table(failed)
 
 
-def test_a_planted_change_fails_the_check(reference, tmp_path):
+def test_a_planted_change_fails_the_check(tmp_path):
     """Q-learning without transfer from Q = 0 (theirs: 10) is a different program: its cost of
     learning is a third of theirs."""
+    reference = authors.load_reference(authors.reference_path("test1"))
     no_transfer = reference[(reference.learner == "q_learning")
                             & (reference.method == "no_transfer")]
-    ours, _, _ = _rerun(no_transfer, tmp_path, ["learner.q_init=0", "figure.learners=[q_learning]",
-                                            "figure.methods=[no_transfer]"])
-    rows = authors.compare(reference, ours[ours.method == "no_transfer"])
-    rows = rows[(rows.learner == "q_learning") & (rows.method == "no_transfer")]
+    ours, _, _ = _rerun(no_transfer, "test1", tmp_path,
+                        ["learner.q_init=0", "figure.learners=[q_learning]",
+                         "figure.methods=[no_transfer]"])
+    rows = authors.compare(reference, ours)
+    assert len(rows) == len(authors.METRICS)
     assert (rows.verdict == authors.DIFFERENT).all(), authors.full_table(rows)
