@@ -58,8 +58,7 @@ def main(cfg: DictConfig, overrides=()) -> None:
         else:
             runner.run_figure(cfg)
             store.write_summary(cfg.run.results_dir)
-            figures.draw_figure(cfg.run.results_dir, cfg.figure.name)
-            figures.draw_policy_gap(cfg.run.results_dir, cfg.figure.name)
+            figures.draw_curves(cfg.run.results_dir, cfg.figure.name)
 
 
 def _shared_folder(first, second, cfg) -> str:

@@ -337,6 +337,8 @@ def draw_authors_csharp(results_dir, figure: str) -> None:
     final reward. Log steps, so that the early minima and the last step both show."""
     directory = store.runs_dir(results_dir, figure)
     config = store.manifest_config(directory)
+    if config["variant"]["name"] != authors.VARIANT:
+        return  # the authors' runs are the reference of their variant alone
     test_map = authors.shipped_map(config["env"]["test_map"])
     if test_map is None or not authors.reference_path(test_map).exists():
         print(f"[{figure}] no run of the authors' program in {config['env']['test_map']} to "
@@ -388,14 +390,20 @@ def draw_authors_csharp(results_dir, figure: str) -> None:
     _save(fig, results_dir, f"{figure}_vs_csharp")
 
 
+def draw_curves(results_dir, figure: str) -> None:
+    """A curves figure's drawings from its stored runs: the curves, the policy gap, and for
+    the authors' conditions their C# runs beside ours."""
+    draw_figure(results_dir, figure)
+    draw_policy_gap(results_dir, figure)
+    if figure.startswith(authors.FIGURE):
+        draw_authors_csharp(results_dir, figure)
+
+
 def draw_all(results_dir, table_only=False) -> None:
     """Every stored figure (unless ``table_only``) and results/summary.md."""
     if not table_only:
         for figure in store.figures_stored(results_dir):
-            draw_figure(results_dir, figure)
-            draw_policy_gap(results_dir, figure)
-            if figure.startswith(authors.FIGURE):  # the authors' C# runs beside ours
-                draw_authors_csharp(results_dir, figure)
+            draw_curves(results_dir, figure)
     parts = [tables.summary_table(results_dir), tables.optimality_table(results_dir),
              tables.gap_table(results_dir)]
     (Path(results_dir) / "summary.md").write_text("\n".join(p for p in parts if p))

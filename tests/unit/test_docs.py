@@ -113,3 +113,17 @@ def test_the_cheapest_method_is_where_the_docs_say():
     text = " ".join((ROOT / "docs" / "results.md").read_text().split())
     assert "the lowest of the four methods in five of the six map and learner cells: in test " \
            "map 2 with Q-learning abstract policy's is lower" in text
+
+
+def test_the_readme_tables_of_the_authors_program_are_the_stored_ones():
+    """The README's tables of the authors' C# program beside variant=authors_code are rows of
+    the comparison make figures writes from the stored runs
+    (results/variants/authors_code/AUTHORS_CSHARP.md), and every map compared is shown."""
+    stored = (ROOT / "results" / "variants" / "authors_code" / "AUTHORS_CSHARP.md").read_text()
+    text = section((ROOT / "README.md").read_text(), "The authors' own program")
+    copied = [line for line in text.splitlines() if line.startswith("|")]
+    assert copied
+    for line in copied:
+        assert line in stored.splitlines(), line
+    maps = [cells[0] for cells in rows(stored.split("\n## ")[0])[2:]]
+    assert maps and all(any(line.startswith(f"| {m} |") for line in copied) for m in maps)
