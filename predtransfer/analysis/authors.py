@@ -139,7 +139,9 @@ def tost(x: np.ndarray, y: np.ndarray, margin: float) -> float:
 def no_difference(x: np.ndarray, y: np.ndarray) -> float:
     """Welch's two-sided p-value of equal means: 0 where one side misses a value the other
     has (a run that never came back to 0) or neither varies and they differ, 1 where both are
-    all missing or equal constants."""
+    all missing or equal constants, or a side has fewer than two values."""
+    if len(x) < 2 or len(y) < 2:
+        return 1.0  # no variance to test against
     nx, ny = np.isnan(x), np.isnan(y)
     if nx.any() or ny.any():
         return 1.0 if nx.all() and ny.all() else 0.0

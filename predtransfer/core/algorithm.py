@@ -176,6 +176,7 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, count
     """In the observed states s and d, transfer knowledge and select the action a' to execute."""
     n_actions = ek.Q.shape[1]
     if method == PREDICTION:
+        visits, steps = predicate_counts(ek, ak, p, s, t)
         for a in range(n_actions):
             counters[PREDICATE_EVALS] += 1
             k = -1  # the confident predicate's known outcome of (d, a)
@@ -183,7 +184,6 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, count
                 k = confident_outcome(ek, ak, p, s, a, env.pair[d, a])
                 fire = k >= 0
             else:
-                visits, steps = predicate_counts(ek, ak, p, s, t)
                 fire = knowledge_transfer_predicate(
                     p.predicate, agent_centric_experience(env, ak, predictor, d, a),
                     ek.T_e[s, a], visits, steps, p.t_a, p.t_e)

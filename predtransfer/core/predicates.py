@@ -7,11 +7,12 @@ says <s,a> must be novel (fewer than t_e tries), and the authors' code tests vis
   fewer than t_e times;
 - LITERAL (eq. 3 as printed): T_a[d,a] > t_a and T_e[s,a] > t_e;
 - AUTHORS_CODE: after the first 10 steps, <d,a> seen at least once and s visited fewer than
-  t_e times before this visit. How the steps and visits are counted is the config's
+  t_e times before this visit. Their pair "seen at least once" is T.Values.Sum() > 1 on a
+  count table whose unseen entries default to 1 (LinearEgoAlloValue.cs:224,
+  ModelBasedValue.cs:13,45). How the steps and visits are counted is the config's
   (algorithm.predicate_counts): from each task's start and by departures (ours), or as the
   authors' code counts them, from the agent's creation (their counter is never reset between
-  tasks) and by arrivals (the initial placement on the start is none). Their pair "seen at least once" is T.Values.Sum() > 1 on a count
-  table whose unseen entries default to 1 (LinearEgoAlloValue.cs:224, ModelBasedValue.cs:13,45);
+  tasks) and by arrivals (the initial placement on the start is none);
 - CONFIDENT: the pair's most frequent outcome is, by the bound below, its true most likely one,
   its checked predictions have not erred too often, and <s, a> is novel; it predicts that
   mode. Its counts are kept by the predictor (learners/predictor.py: record_outcome), the

@@ -118,6 +118,8 @@ def shaping_params(params: dict) -> dict:
         unread.add("tau")
     if params["predicate"] != PREDICATES["confident"]:
         unread.update(("conf_delta", "val_epsilon"))
+    if params["predicate"] != PREDICATES["authors_code"]:  # how only that reading counts
+        unread.update(("quiet_from_agent", "count_arrivals"))
     return {k: NEUTRAL[type(v)] if k in unread else v for k, v in params.items()}
 
 

@@ -40,6 +40,21 @@ def test_a_shared_value_changes_every_run_and_a_methods_only_its_own():
     assert moved and all(method == "prediction" for _, method, _ in moved)
 
 
+def test_the_authors_counts_move_only_the_runs_of_their_predicate():
+    """How the authors_code predicate counts reruns its prediction runs and nothing else; under
+    the prose predicate, which counts neither, no id moves. The rounding is every learned
+    prediction's."""
+    counts = ["method.prediction.steps_counted=agent", "method.prediction.visits_counted=arrivals"]
+    assert changed(counts) == set()
+    predicate = ["method.prediction.predicate=authors_code"]
+    before = ids(*predicate)
+    after = ids(*predicate, *counts)
+    assert {k for k in before if before[k] != after[k]} == {k for k in before
+                                                          if k[1] == "prediction"}
+    assert changed(["method.prediction.rounding=position"]) == {k for k in ids()
+                                                                if k[1] == "prediction"}
+
+
 def test_every_learner_declares_its_face():
     assert len({m.ID for m in learners.LEARNERS.values()}) == len(learners.LEARNERS)
     for name, m in learners.LEARNERS.items():
