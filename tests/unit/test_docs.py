@@ -127,3 +127,18 @@ def test_the_readme_tables_of_the_authors_program_are_the_stored_ones():
         assert line in stored.splitlines(), line
     maps = [cells[0] for cells in rows(stored.split("\n## ")[0])[2:]]
     assert maps and all(any(line.startswith(f"| {m} |") for line in copied) for m in maps)
+
+
+def test_the_readmes_sentence_on_test_map_3_is_the_stored_comparison():
+    """The one comparison of the authors' program not shown equivalent, as the README words it,
+    is the stored one: its difference, margin and TOST p."""
+    stored = (ROOT / "results" / "variants" / "authors_code" / "AUTHORS_CSHARP.md").read_text()
+    table = stored.split("\n## test3\n")[1]
+    not_shown = [r for r in rows(table) if r[-1] == "not shown equivalent"]
+    assert len(not_shown) == 1
+    learner, method, metric, _, _, difference, margin, p, holm, _ = not_shown[0]
+    assert (learner, method, metric) == ("model_based", "no_transfer", "step of the minimum")
+    text = " ".join(section((ROOT / "README.md").read_text(), "The authors' own program").split())
+    assert (f"{round(float(difference))} steps later than theirs, inside the margin of {margin}, "
+            f"but 10 seeds cannot show it (TOST p {p}; no difference detected)") in text
+    assert float(holm) >= 0.01
