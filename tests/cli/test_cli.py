@@ -222,7 +222,7 @@ def test_cli_bad_input_is_one_line_and_touches_nothing(tmp_path):
 
 
 @pytest.mark.parametrize("args, expected", [
-    (["figure=fig99"], "Could not find 'figure/fig99' (available: fig2"),
+    (["figure=fig99"], "Could not find 'figure/fig99' (available: authors_csharp, fig2"),
     (["run.stepz=5"], "run.stepz: no such key (did you mean run.steps"),
     (["-m", "learner.alpha=0.1,7"], "learner.alpha: must be <= 1, got 7 (in sweep point"),
 ])
