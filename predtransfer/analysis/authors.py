@@ -23,9 +23,7 @@ family-wise 1%, must not reject. The equivalence margin alone lets through a cha
 small against a large transfer effect but far outside the seeds' spread (Q-learning's
 exploration 0.1 -> 0.05 moves its final reward by 1,487, 45 standard deviations, inside a
 margin of 2,162); the no-difference test alone lets through anything where seeds spread
-widely. (This second test was added after that planted change passed the margin alone; its
-level, 1%, is the issue's.) Holm keeps the chance that a faithful variant fails the check at
-most 1%.
+widely. Holm keeps the chance that a faithful variant fails this test at most 1%.
 
 A comparison is *equivalent* when its TOST rejects and its no-difference test does not;
 *different* when the no-difference test rejects; else *not shown equivalent*. The check
