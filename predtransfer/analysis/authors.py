@@ -38,7 +38,6 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 from scipy.stats import ttest_ind
-from statsmodels.stats.multitest import multipletests
 from statsmodels.stats.weightstats import ttost_ind
 
 from ..envs.grid import env as grid
@@ -46,6 +45,7 @@ from ..errors import InputError, exit_status
 from ..run import store
 from ..run.conditions import conditions
 from ..run.store import SHOWCASE
+from .statistics import holm
 
 REFERENCE_DIR = SHOWCASE / "reference"
 FIGURE = "authors_csharp"           # conf/figure/authors_csharp.yaml
@@ -170,7 +170,7 @@ def compare(reference: pd.DataFrame, ours: pd.DataFrame) -> pd.DataFrame:
                              p_value=tost(x, y, margin[(learner, metric)]),
                              p_difference=no_difference(x, y)))
     out = pd.DataFrame(rows)
-    out["p_difference_holm"] = multipletests(out.p_difference, method="holm")[1]
+    out["p_difference_holm"] = holm(out.p_difference)
     out["verdict"] = [DIFFERENT if ph < ALPHA_DIFFERENCE else EQUIVALENT if p < ALPHA
                       else NOT_SHOWN for p, ph in zip(out.p_value, out.p_difference_holm)]
     return out
@@ -194,8 +194,8 @@ def project_runs(results_dir, figure):
                              f"authors' runs {v}")
     if shipped_map(config["env"]["train_map"]) != TRAIN_MAP:
         raise InputError("env.train_map", f"the authors' runs trained in the shipped {TRAIN_MAP}")
-    test_map = shipped_map(config["env"]["test_map"])
-    if test_map is None or not reference_path(test_map).exists():
+    test_map = reference_map(config["env"]["test_map"])
+    if test_map is None:
         raise InputError("env.test_map", f"no run of the authors' program in "
                          f"{config['env']['test_map']} ({REFERENCE_DIR} has "
                          f"{sorted(p.stem for p in REFERENCE_DIR.glob('authors_csharp_*.csv'))})")
@@ -211,6 +211,13 @@ def shipped_map(name: str):
     return path.stem if path.parent == grid.MAPS_DIR.resolve() else None
 
 
+def reference_map(name: str):
+    """The shipped test map ``name`` resolves to if the authors' program was run on it (it
+    has a reference table), else None."""
+    test_map = shipped_map(name)
+    return test_map if test_map is not None and reference_path(test_map).exists() else None
+
+
 def comparison(results_dir, figure) -> tuple:
     """(the comparison's rows, the test map) for the stored runs of a figure."""
     ours, params, test_map = project_runs(results_dir, figure)
@@ -224,8 +231,8 @@ def comparisons(results_dir) -> dict:
     figures = [f for f in store.figures_stored(results_dir) if f.startswith(FIGURE)]
     if not figures:
         raise InputError(str(results_dir), "no stored runs of the authors' conditions: make "
-                         "figures runs them (python -m predtransfer "
-                         f"{' '.join(run_overrides(load_reference(reference_path('test1')), 'test1'))})")
+                         f"figures runs them (python -m predtransfer figure={FIGURE} "
+                         f"variant={VARIANT} run.results_dir=...)")
     out = {}
     for figure in figures:
         rows, test_map = comparison(results_dir, figure)

@@ -186,6 +186,15 @@ def _zoom_end(mean_curves, T) -> tuple:
     return float(min(T, max(1.25 * max(turned), T / 100))), len(minima) - len(turned)
 
 
+def _band(ax, table, n_boot, colour, x_scale=1.0, **line) -> None:
+    """A seed x step table's mean over seeds as a line (``line``: its style and label) with its
+    95% bootstrap band."""
+    mean, lo, hi = bootstrap_mean_ci(table.to_numpy(), n_boot, BOOTSTRAP_SEED)
+    x = table.columns.to_numpy() * x_scale
+    ax.plot(x, mean, color=colour, **line)
+    ax.fill_between(x, lo, hi, color=colour, alpha=0.2, lw=0)
+
+
 def draw_figure(results_dir, figure: str) -> None:
     directory = store.runs_dir(results_dir, figure)
     summary = store.load_summary(directory)
@@ -237,13 +246,10 @@ def draw_figure(results_dir, figure: str) -> None:
             for ax, steps, column in panels:
                 sel = c[c.step.isin(steps)].pivot_table(index="seed", columns="step",
                                                         values=column)
-                mean, lo, hi = bootstrap_mean_ci(sel.to_numpy(), config["run"]["bootstrap"],
-                                                 BOOTSTRAP_SEED)
-                x = sel.columns.to_numpy() * x_per_step
                 dashed = method == "no_transfer"  # drawn on top, so a method equal to it shows
-                ax.plot(x, mean, color=colour, lw=1.4, label=labels[(method, variant)],
-                        ls="--" if dashed else "-", zorder=3 if dashed else 2)
-                ax.fill_between(x, lo, hi, color=colour, alpha=0.2, lw=0)
+                _band(ax, sel, config["run"]["bootstrap"], colour, x_per_step, lw=1.4,
+                      label=labels[(method, variant)], ls="--" if dashed else "-",
+                      zorder=3 if dashed else 2)
         if not gap:
             ax_early.set_xlim(0, zoom_end * x_per_step)
             in_zoom = [m[m.index <= zoom_end] for m in means.values()]
@@ -304,14 +310,9 @@ def draw_policy_gap(results_dir, figure: str) -> None:
             c = curves[(curves.learner == learner) & (curves.method == method)
                        & (curves.variant == variant) & curves.policy_gap.notna()]
             sel = c.pivot_table(index="seed", columns="step", values="policy_gap")
-            mean, lo, hi = bootstrap_mean_ci(sel.to_numpy(), config["run"]["bootstrap"],
-                                             BOOTSTRAP_SEED)
-            colour = _colour(method, variant, noisy)
-            x = sel.columns.to_numpy()
-            ax.plot(x, mean, color=colour, lw=1.4, label=condition_label(method, variant,
-                                                                         compared),
-                    ls="--" if method == "no_transfer" else "-")
-            ax.fill_between(x, lo, hi, color=colour, alpha=0.2, lw=0)
+            _band(ax, sel, config["run"]["bootstrap"], _colour(method, variant, noisy), lw=1.4,
+                  label=condition_label(method, variant, compared),
+                  ls="--" if method == "no_transfer" else "-")
         epsilon = float(summary[summary.learner == learner].epsilon_tolerance.mean())
         ax.axhline(epsilon, color="black", lw=0.8, ls=":",
                    label=f"epsilon ({config['run']['epsilon_optimal']:.0%} of optimal - random)")
@@ -339,13 +340,13 @@ def draw_authors_csharp(results_dir, figure: str) -> None:
     config = store.manifest_config(directory)
     if config["variant"]["name"] != authors.VARIANT:
         return  # the authors' runs are the reference of their variant alone
-    test_map = authors.shipped_map(config["env"]["test_map"])
-    if test_map is None or not authors.reference_path(test_map).exists():
+    test_map = authors.reference_map(config["env"]["test_map"])
+    if test_map is None:
         print(f"[{figure}] no run of the authors' program in {config['env']['test_map']} to "
               "draw beside it", file=sys.stderr)
         return
     reference = authors.load_reference(authors.reference_path(test_map))
-    summary, curves = store.load_summary(directory), store.load_curves(directory)
+    curves = store.load_curves(directory)
     T = int(config["run"]["steps"])
     learners = list(dict.fromkeys(reference.learner))
     fig, axes = plt.subplots(1, len(learners), figsize=(6.5 * len(learners), 4.6),
@@ -358,19 +359,17 @@ def draw_authors_csharp(results_dir, figure: str) -> None:
                 continue
             sel = c.pivot_table(index="seed", columns="step", values="cumulative_reward")
             sel = sel.loc[:, sel.notna().all()]  # the steps every run stored
-            mean, lo, hi = bootstrap_mean_ci(sel.to_numpy(), config["run"]["bootstrap"],
-                                             BOOTSTRAP_SEED)
-            n_ours = int(summary[(summary.learner == learner)
-                                 & (summary.method == method)].seed.nunique())
-            ax.plot(sel.columns, mean, color=colour, lw=1.4,
-                    label=f"{name}: project authors_code ({n_ours} seeds)")
-            ax.fill_between(sel.columns, lo, hi, color=colour, alpha=0.2, lw=0)
+            _band(ax, sel, config["run"]["bootstrap"], colour, lw=1.4,
+                  label=f"{name}: project authors_code ({len(sel)} seeds)")
             theirs = reference[(reference.learner == learner) & (reference.method == method)]
-            points = [(theirs.step_of_minimum, theirs.cost_of_learning),
-                      (theirs.zero_crossing_step.dropna(), 0.0 * theirs.cost_of_learning),
-                      (T + 0.0 * theirs.seed, theirs.final_cumulative_reward)]
-            for i, (x, y) in enumerate(points):
-                ax.errorbar(x.mean(), y.mean(), xerr=x.std(ddof=1), yerr=y.std(ddof=1),
+            zero = theirs.zero_crossing_step.dropna()
+            points = [(theirs.step_of_minimum.mean(), theirs.step_of_minimum.std(),
+                       theirs.cost_of_learning.mean(), theirs.cost_of_learning.std()),
+                      (zero.mean(), zero.std(), 0.0, 0.0),
+                      (T, 0.0, theirs.final_cumulative_reward.mean(),
+                       theirs.final_cumulative_reward.std())]
+            for i, (x, x_sd, y, y_sd) in enumerate(points):
+                ax.errorbar(x, y, xerr=x_sd, yerr=y_sd,
                             fmt="D", ms=6, mfc="white", mec=colour, ecolor="black",
                             elinewidth=1, capsize=3, zorder=5,
                             label=f"{name}: authors' C# ({len(theirs)} "
