@@ -1,5 +1,6 @@
 """The seeded map generator (predtransfer/envs/grid/generate.py): its promises, checked by a
 breadth-first search written here, not by the generator's networkx."""
+import subprocess
 from collections import deque
 
 import pytest
@@ -66,3 +67,59 @@ def test_bad_arguments_stop_in_one_line(tmp_path, capsys):
     assert len(err) == 2 and all(line.startswith("predtransfer.envs.grid.generate: error:")
                                  for line in err)
     assert not (tmp_path / "x").exists()
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--pairs", "0"], "--pairs: must be >= 1"),
+    (["--pairs", "-3"], "--pairs: must be >= 1"),
+    (["--lava-pools", "100"], "cannot fit"),
+    (["--pool-size", "0"], "--pool-size: must be >= 1"),
+    (["--size", "5000x5000"], f"at most {gen.MAX_SIDE}x{gen.MAX_SIDE}"),
+])
+def test_each_argument_out_of_range_stops_in_one_line_naming_it(tmp_path, capsys, args, says):
+    assert gen.main(["--seed", "1", *args, "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and says in err[0], err
+    assert not (tmp_path / "x").exists()
+
+
+def test_the_most_lava_that_fits_is_drawn():
+    """The fit check refuses only what cannot fit: the largest amount it accepts is drawn."""
+    room = int(gen.MAX_LAVA_SHARE * 64)
+    full = gen.MapSpec(10, 10, 0.0, room, 1)
+    full.check()
+    assert gen.generate_pair(3, full)[0].count("~") == room
+    with pytest.raises(gen.InputError, match="cannot fit"):
+        gen.MapSpec(10, 10, 0.0, room + 1, 1).check()
+
+
+def test_the_generator_never_replaces_a_map(tmp_path, capsys):
+    """An existing map is kept (one line, nothing written) unless --force; a file as --out and
+    a folder inside the package (the paper's own maps) are refused."""
+    out = tmp_path / "maps"
+    assert gen.main(["--seed", "1", "--out", str(out)]) == 0
+    before = (out / "train.txt").read_text()
+    assert gen.main(["--seed", "2", "--out", str(out)]) == 2
+    assert "exists: it is kept" in capsys.readouterr().err
+    assert (out / "train.txt").read_text() == before
+    assert gen.main(["--seed", "2", "--out", str(out), "--force"]) == 0
+    assert (out / "train.txt").read_text() != before
+    assert gen.main(["--seed", "1", "--out", str(out / "train.txt")]) == 2
+    assert "is a file" in capsys.readouterr().err
+    shipped = gen.PACKAGE / "envs" / "grid" / "maps"
+    text = (shipped / "train.txt").read_text()
+    for target in (shipped, gen.PACKAGE):
+        assert gen.main(["--seed", "7", "--out", str(target), "--force"]) == 2
+        assert "inside the package" in capsys.readouterr().err
+    assert (shipped / "train.txt").read_text() == text
+
+
+def test_a_file_git_tracks_is_never_replaced(tmp_path, capsys):
+    """Outside the package too: --force does not replace a tracked map."""
+    subprocess.run(["git", "init", "-q", str(tmp_path)], check=True)
+    assert gen.main(["--seed", "1", "--out", str(tmp_path)]) == 0
+    subprocess.run(["git", "-C", str(tmp_path), "add", "train.txt"], check=True)
+    before = (tmp_path / "train.txt").read_text()
+    assert gen.main(["--seed", "2", "--out", str(tmp_path), "--force"]) == 2
+    assert "git tracks" in capsys.readouterr().err
+    assert (tmp_path / "train.txt").read_text() == before

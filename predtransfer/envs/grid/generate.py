@@ -3,7 +3,8 @@
     python -m predtransfer.envs.grid.generate --seed 7 --size 30x12 --out DIR
 
 writes DIR/train.txt and DIR/test.txt (and, with --pairs N, DIR/pair-<seed>/... for N seeds
-from --seed on). Each map: a wall border; interior walls as straight segments until about
+from --seed on); never inside the package, never over a file git tracks, and over an existing
+map only with --force, every target checked before the first map is written. Each map: a wall border; interior walls as straight segments until about
 ``wall_density`` of the interior is wall; ``lava_pools`` pools grown cell by cell to
 ``pool_size`` cells from random seeds; start and goal on open cells at least half the map's
 width apart. The goal is always reachable from the start (networkx, over non-wall cells); with
@@ -15,6 +16,7 @@ same parameters: the same kind of world, a different layout. Every map passes th
 a user's map passes (env.parse_map).
 """
 import argparse
+import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,6 +28,14 @@ from ...errors import InputError, exit_status
 from . import env as grid
 
 MAX_TRIES = 1000
+# The largest map side: a 300x300 map has 90,000 cells, a tabular task of 90,000 states whose
+# runs take minutes and whose model-based tables take gigabytes; beyond that, a map is not a
+# quick draw of this generator's. (A hand-written map may be larger: env.parse_map's limit.)
+MAX_SIDE = 300
+PACKAGE = Path(__file__).resolve().parents[2]  # predtransfer/: the generator never writes there
+# The most lava a map may ask for, as a share of the open interior: more cannot leave room for
+# the start, the goal and a way between them.
+MAX_LAVA_SHARE = 0.5
 
 
 @dataclass(frozen=True)
@@ -40,10 +50,20 @@ class MapSpec:
     def check(self) -> None:
         if self.width < 5 or self.height < 5:
             raise InputError("--size", f"must be at least 5x5, got {self.width}x{self.height}")
+        if self.width > MAX_SIDE or self.height > MAX_SIDE:
+            raise InputError("--size", f"at most {MAX_SIDE}x{MAX_SIDE} (a larger map is a task "
+                             f"too large to learn here), got {self.width}x{self.height}")
         if not 0 <= self.wall_density < 0.6:
             raise InputError("--wall-density", f"must be in [0, 0.6), got {self.wall_density}")
-        if self.lava_pools < 0 or self.pool_size < 1:
-            raise InputError("--lava-pools", "pools must be >= 0 and their size >= 1")
+        if self.lava_pools < 0:
+            raise InputError("--lava-pools", f"must be >= 0, got {self.lava_pools}")
+        if self.pool_size < 1:
+            raise InputError("--pool-size", f"must be >= 1, got {self.pool_size}")
+        room = int(MAX_LAVA_SHARE * (1 - self.wall_density) * (self.width - 2) * (self.height - 2))
+        if self.lava_pools * self.pool_size > room:
+            raise InputError("--lava-pools", f"{self.lava_pools} pools of {self.pool_size} cells "
+                             f"cannot fit: a {self.width}x{self.height} map at wall density "
+                             f"{self.wall_density:g} has room for {room} lava cells")
 
 
 def _graph(cells, avoid_lava):
@@ -78,6 +98,8 @@ def _draw(rng, spec: MapSpec):
                 cells[cy, cx] = grid.WALL
     for _ in range(spec.lava_pools):
         open_cells = np.argwhere(cells == grid.OPEN)
+        if len(open_cells) == 0:
+            return None  # walls and lava took every cell: redraw
         y, x = open_cells[int(rng.integers(len(open_cells)))]
         pool = [(int(x), int(y))]
         cells[y, x] = grid.LAVA
@@ -142,6 +164,34 @@ def write_pair(seed: int, spec: MapSpec, out: Path) -> tuple:
     return paths
 
 
+def _tracked(path: Path) -> bool:
+    """Whether git tracks ``path`` (False outside a checkout or without git)."""
+    try:
+        return subprocess.run(["git", "-C", str(path.parent), "ls-files", "--error-unmatch",
+                               path.name], capture_output=True).returncode == 0
+    except OSError:
+        return False
+
+
+def check_target(out: Path, force: bool) -> None:
+    """InputError unless a pair may be written into the folder ``out``: not a file, not inside
+    the package, and its train.txt and test.txt new (or, with ``force``, untracked)."""
+    where = f"--out {out}"
+    if out.exists() and not out.is_dir():
+        raise InputError(where, "is a file: give a folder (the maps are FOLDER/train.txt and "
+                         "FOLDER/test.txt)")
+    resolved = out.resolve()
+    if resolved == PACKAGE or PACKAGE in resolved.parents:
+        raise InputError(where, f"lies inside the package ({PACKAGE}), whose maps are the "
+                         "paper's: write generated maps elsewhere")
+    for name in ("train.txt", "test.txt"):
+        path = resolved / name
+        if path.exists() and _tracked(path):
+            raise InputError(where, f"{path} is a file git tracks: it is never replaced")
+        if path.exists() and not force:
+            raise InputError(where, f"{path} exists: it is kept (--force replaces it)")
+
+
 def _size(text: str) -> tuple:
     try:
         w, h = (int(v) for v in text.lower().split("x"))
@@ -162,17 +212,26 @@ def main(argv=None) -> int:
                     help="require a path from start to goal that avoids lava")
     ap.add_argument("--pairs", type=int, default=1,
                     help="N pairs, seeds --seed .. --seed+N-1, into OUT/pair-<seed>/")
-    ap.add_argument("--out", required=True)
+    ap.add_argument("--out", required=True, help="the folder the maps go in (not inside the "
+                    "package; an existing map is kept unless --force)")
+    ap.add_argument("--force", action="store_true",
+                    help="replace maps already there (never a file git tracks)")
     args = ap.parse_args(argv)
 
     def body():
         if args.seed < 0:
             raise InputError("--seed", f"must be >= 0, got {args.seed}")
+        if args.pairs < 1:
+            raise InputError("--pairs", f"must be >= 1, got {args.pairs}")
         w, h = _size(args.size)
         spec = MapSpec(w, h, args.wall_density, args.lava_pools, args.pool_size, args.lava_free)
         spec.check()
-        for seed in range(args.seed, args.seed + args.pairs):
-            out = Path(args.out) / f"pair-{seed}" if args.pairs > 1 else Path(args.out)
+        seeds = range(args.seed, args.seed + args.pairs)
+        outs = [Path(args.out) / f"pair-{seed}" if args.pairs > 1 else Path(args.out)
+                for seed in seeds]
+        for out in outs:  # every target checked before the first map is written
+            check_target(out, args.force)
+        for seed, out in zip(seeds, outs):
             paths = write_pair(seed, spec, out)
             print(f"seed {seed}: {paths[0]}, {paths[1]}")
 
