@@ -44,13 +44,15 @@ figures: $(STAMP)
 	$(PY) -m predtransfer.analysis.claims results && \
 	echo "make figures: $$(( $$(date +%s) - start )) s"
 
-# Every study of experiments/ (beyond the paper's figures): its runs into results/experiments/,
-# its report (results/READINGS.md, ...) and results/EXPERIMENTS.md.
+# Every study of experiments/ (beyond the paper's figures): its runs and report into
+# results/experiments/NAME/ (results/experiments/readings/READINGS.md, ...), then their index,
+# results/experiments/EXPERIMENTS.md.
 experiments: $(STAMP)
 	@start=$$(date +%s); \
 	for f in experiments/*.yaml; do \
 	    $(PY) -m predtransfer experiment=$$(basename $$f .yaml) run.results_dir=results/experiments || exit 1; \
 	done; \
+	$(PY) -m predtransfer.studies.report --index results/experiments && \
 	echo "make experiments: $$(( $$(date +%s) - start )) s"
 
 # Redraw every figure and the summary table from stored results, without running anything.

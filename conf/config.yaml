@@ -9,6 +9,10 @@ defaults:
   - figure: fig3         # which paper figure: picks test map, methods, learners, plot
   - variant: paper       # paper (default) or the authors' code's readings (authors_code)
   - experiment: null     # a study of experiments/ (experiment=readings, ...): last, so it may override the rest
+  # Hydra writes nothing into the current folder: no job log file (the runs print their
+  # progress), no .hydra/ copy of the config (each figure's manifest.json keeps the resolved
+  # config its runs were made with); a multirun's multirun.yaml goes under the results folder.
+  - override hydra/job_logging: stdout
 
 run:
   seeds: 20              # seeds per condition (the paper showed single runs)
@@ -27,6 +31,7 @@ run:
   policy_checkpoints: 100
   epsilon_optimal: 0.01
   bootstrap: 2000        # bootstrap resamples for the 95% bands and intervals
+  min_seeds: 5           # a verdict on fewer seeds is "too few seeds": at 5 the sign-flip test's smallest p is 6%
   recompute: false       # true: rerun this figure's runs even if stored (e.g. after a code change)
   # Other results folders (globs, from the current directory) whose stored runs this one may
   # copy instead of computing: the same run id (the hash of everything that shapes a run, its
@@ -40,8 +45,9 @@ hydra:
   callbacks:
     check_sweep:         # every sweep point composed and checked before the first one runs
       _target_: predtransfer.cli.CheckSweep
+  output_subdir: null
   run:
-    dir: outputs/${now:%Y-%m-%d_%H-%M-%S}
+    dir: .
   sweep:
-    dir: multirun/${now:%Y-%m-%d_%H-%M-%S}
-    subdir: ${hydra.job.num}
+    dir: ${run.results_dir}/multirun/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: .

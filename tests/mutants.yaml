@@ -60,8 +60,8 @@
   tests: [tests/unit/test_statistics.py]
 - id: e1-comparison-reversed
   file: predtransfer/analysis/claims.py
-  find: 'paired(s, lo, hi, "final_cumulative_reward")'
-  replace: 'paired(s, hi, lo, "final_cumulative_reward")'
+  find: 'pair(s, lo, hi, "final_cumulative_reward")'
+  replace: 'pair(s, hi, lo, "final_cumulative_reward")'
   tests: [tests/unit/test_claims.py]
 - id: e1-argmin
   file: predtransfer/analysis/claims.py
@@ -70,13 +70,13 @@
   tests: [tests/unit/test_claims.py]
 - id: e2-comparison-reversed
   file: predtransfer/analysis/claims.py
-  find: 'paired(s, n, none, "convergence_step")'
-  replace: 'paired(s, none, n, "convergence_step")'
+  find: 'pair(s, n, none, "convergence_step")'
+  replace: 'pair(s, none, n, "convergence_step")'
   tests: [tests/unit/test_claims.py]
 - id: e3-comparison-reversed
   file: predtransfer/analysis/claims.py
-  find: 'paired(s, n, none, "cost_of_learning")'
-  replace: 'paired(s, none, n, "cost_of_learning")'
+  find: 'pair(s, n, none, "cost_of_learning")'
+  replace: 'pair(s, none, n, "cost_of_learning")'
   tests: [tests/unit/test_claims.py]
 - id: e2-from-10-percent
   file: predtransfer/analysis/claims.py
@@ -95,8 +95,8 @@
   tests: [tests/unit/test_claims.py]
 - id: g3-benefit-all
   file: predtransfer/analysis/claims.py
-  find: 'return NOT_REPRODUCED if REPRODUCED in verdicts else REPRODUCED'
-  replace: 'return NOT_REPRODUCED if all(v == REPRODUCED for v in verdicts) else REPRODUCED'
+  find: 'return (NOT_REPRODUCED if REPRODUCED in verdicts'
+  replace: 'return (NOT_REPRODUCED if all(v == REPRODUCED for v in verdicts)'
   tests: [tests/unit/test_claims.py]
 - id: holm-not-applied
   file: predtransfer/analysis/statistics.py
@@ -110,13 +110,13 @@
   tests: [tests/unit/test_claims.py, -k, halves]
 - id: r1-one-sided
   file: predtransfer/analysis/claims.py
-  find: "REPRODUCED if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED"
-  replace: "REPRODUCED if lo <= PAPER_ACCURACY else NOT_REPRODUCED"
+  find: "if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED"
+  replace: "if lo <= PAPER_ACCURACY else NOT_REPRODUCED"
   tests: [tests/unit/test_claims.py]
 - id: pairs-misaligned
   file: predtransfer/analysis/statistics.py
-  find: "d = x[seeds].to_numpy() - y[seeds].to_numpy()"
-  replace: "d = x[seeds].to_numpy() - y[seeds[::-1]].to_numpy()"
+  find: "xs, ys = x[seeds].to_numpy(), y[seeds].to_numpy()"
+  replace: "xs, ys = x[seeds].to_numpy(), y[seeds[::-1]].to_numpy()"
   tests: [tests/unit/test_claims.py]
 - id: best-tau-lowest
   file: predtransfer/analysis/labels.py
@@ -540,3 +540,18 @@
   find: "abs(means.loc[(learner, METHODS[1]), metric]"
   replace: "abs(0 * means.loc[(learner, METHODS[1]), metric]"
   tests: [tests/unit/test_authors.py]
+- id: too-few-seeds-ignored
+  file: predtransfer/analysis/statistics.py
+  find: "if len(x) < min_seeds:"
+  replace: "if len(x) < 2:"
+  tests: [tests/unit/test_statistics.py, tests/unit/test_claims.py]
+- id: no-evidence-one-side
+  file: predtransfer/analysis/statistics.py
+  find: "if np.all(x == x[0]) and np.all(y == x[0]):"
+  replace: "if np.all(x == x[0]):"
+  tests: [tests/unit/test_statistics.py, tests/unit/test_claims.py]
+- id: generator-overwrites
+  file: predtransfer/envs/grid/generate.py
+  find: "if path.exists() and not force:"
+  replace: "if False:"
+  tests: [tests/unit/test_generate.py]

@@ -11,7 +11,11 @@ interval. The verdict rule, stated once:
 - a claim of "no significant benefit of A over B" is *reproduced* unless the interval lies
   above 0 in the cost of learning or in the final cumulative reward (then *not reproduced*);
 - a claim made of several comparisons is reproduced when all of them are, not reproduced when
-  any is not, and inconclusive otherwise.
+  any is not, and inconclusive otherwise;
+- no verdict without evidence: a claim any of whose comparisons rests on fewer than
+  ``--min-seeds`` seeds (default statistics.MIN_SEEDS) is *too few seeds*; else one that is not
+  already not reproduced, with a comparison whose two sides are constant and equal, is *no
+  evidence* (statistics.evidence_verdict).
 
 Beside each verdict (``rule`` gives all of them from the comparisons'): the verdict after the
 Holm-Bonferroni correction within the claim's family (``correct``), the verdict on each half of
@@ -40,6 +44,7 @@ every error rate) and N3-opt (prediction ends nearest the optimum, gap_to_optima
 import argparse
 import json
 import sys
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -51,17 +56,21 @@ from ..run.store import check_results_dir, locked
 from .labels import best_variants
 from .tables import markdown_table
 from .statistics import (BOOTSTRAP_METHOD, DIFFERENT, EQUIVALENCE_MARGIN, EQUIVALENT,
-                         INCONCLUSIVE, N_BOOT, NOT_REPRODUCED, REPRODUCED, SEED, UNDECIDED,
-                         bootstrap_mean_ci, holm_verdicts, paired)
-
+                         INCONCLUSIVE, MIN_SEEDS, N_BOOT, NO_EVIDENCE, NOT_REPRODUCED,
+                         REPRODUCED, SEED, TOO_FEW_SEEDS, UNDECIDED, bootstrap_mean_ci,
+                         holm_verdicts, paired)
 
 
 def combine(verdicts) -> str:
     verdicts = list(verdicts)
+    if TOO_FEW_SEEDS in verdicts:
+        return TOO_FEW_SEEDS
     if all(v == REPRODUCED for v in verdicts):
         return REPRODUCED
     if any(v == NOT_REPRODUCED for v in verdicts):
         return NOT_REPRODUCED
+    if NO_EVIDENCE in verdicts:
+        return NO_EVIDENCE
     return INCONCLUSIVE
 
 
@@ -88,7 +97,10 @@ NO_BENEFIT = ("G3",)  # read from the intervals: reproduced unless an interval s
 def rule(claim: dict, verdicts: list) -> str:
     """A claim cell's verdict from its comparisons' verdicts (raw, corrected or one half's)."""
     if claim["claim"] in NO_BENEFIT:
-        return NOT_REPRODUCED if REPRODUCED in verdicts else REPRODUCED
+        if TOO_FEW_SEEDS in verdicts:
+            return TOO_FEW_SEEDS
+        return (NOT_REPRODUCED if REPRODUCED in verdicts
+                else NO_EVIDENCE if NO_EVIDENCE in verdicts else REPRODUCED)
     if "first_drop_is_largest" in claim:
         verdicts = [*verdicts, REPRODUCED if claim["first_drop_is_largest"] else NOT_REPRODUCED]
     return combine(verdicts)
@@ -98,7 +110,9 @@ def _claim(name, where, comparisons, **extra) -> dict:
     """A claim's record: its verdict by ``rule``, the same rule on each half of the seeds
     (seed-unstable when the halves disagree) and, where its comparisons carry one, the
     equivalence tests' joint outcome (equivalent when all are, different when any is)."""
-    out = {"claim": name, **where, "comparisons": comparisons, **extra}
+    out = {"claim": name, **where, "comparisons": comparisons, **extra,
+           "n_seeds": min((c["n_seeds"] for c in comparisons), default=0),
+           "steps": next((c["steps"] for c in comparisons if c.get("steps")), None)}
     out["verdict"] = rule(out, [c["verdict"] for c in comparisons])
     if all(c.get("halves") for c in comparisons):
         out["halves"] = [rule(out, [c["halves"][i] for c in comparisons]) for i in (0, 1)]
@@ -128,10 +142,11 @@ def correct(claims: list) -> list:
 OTHER_METHODS = ("no_transfer", "shared_features", "abstract_policy")
 
 
-def _prediction_first(s, m, metric) -> list:
+def _prediction_first(pair, s, m, metric) -> list:
     """Each other method of a figure against prediction on ``metric`` (other - prediction:
-    above 0 is prediction's lower value, sooner or nearer the optimum)."""
-    return [paired(s, m[other], m["prediction"], metric) for other in OTHER_METHODS]
+    above 0 is prediction's lower value, sooner or nearer the optimum); ``pair``: paired, with
+    the claims' fewest seeds."""
+    return [pair(s, m[other], m["prediction"], metric) for other in OTHER_METHODS]
 
 
 def _margin(s, condition, metric) -> float:
@@ -140,14 +155,14 @@ def _margin(s, condition, metric) -> float:
     return EQUIVALENCE_MARGIN * abs(float(rows[metric].astype(float).mean()))
 
 
-def grid_claims(summary: pd.DataFrame) -> list:
-    out = []
+def grid_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
+    pair, out = partial(paired, min_seeds=min_seeds), []
     for figure in ("fig3", "fig4", "fig5"):
         for s, where, m in _by_learner(summary, figure):
             none, pred, sf = m["no_transfer"], m["prediction"], m["shared_features"]
-            out.append(_claim("G1", where, [paired(s, pred, none, "cost_of_learning")]))
-            out.append(_claim("G2", where, _prediction_first(s, m, "convergence_step")))
-            out.append(_claim("G3", where, [paired(s, sf, none, k, _margin(s, none, k))
+            out.append(_claim("G1", where, [pair(s, pred, none, "cost_of_learning")]))
+            out.append(_claim("G2", where, _prediction_first(pair, s, m, "convergence_step")))
+            out.append(_claim("G3", where, [pair(s, sf, none, k, _margin(s, none, k))
                                             for k in ("cost_of_learning",
                                                       "final_cumulative_reward")]))
     return out
@@ -160,18 +175,18 @@ def _error_rates(s) -> tuple:
     return noisy, [n for n in noisy if error_rate_of(n["variant"]) > 10]
 
 
-def error_claims(summary: pd.DataFrame) -> list:
-    out = []
+def error_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
+    pair, out = partial(paired, min_seeds=min_seeds), []
     for s, where, m in _by_learner(summary, "fig6"):
         none = m["no_transfer"]
         noisy, above = _error_rates(s)
         # E1: each step up in the error rate lowers the final reward; the 0 -> 1% drop is largest
-        falls = [paired(s, lo, hi, "final_cumulative_reward") for lo, hi in zip(noisy, noisy[1:])]
+        falls = [pair(s, lo, hi, "final_cumulative_reward") for lo, hi in zip(noisy, noisy[1:])]
         drops = [c["difference"] for c in falls]
         largest = bool(drops) and int(np.argmax(drops)) == 0
         out.append(_claim("E1", where, falls, first_drop_is_largest=largest))
-        out.append(_claim("E2", where, [paired(s, n, none, "convergence_step") for n in above]))
-        out.append(_claim("E3", where, [paired(s, n, none, "cost_of_learning") for n in noisy]))
+        out.append(_claim("E2", where, [pair(s, n, none, "convergence_step") for n in above]))
+        out.append(_claim("E3", where, [pair(s, n, none, "cost_of_learning") for n in noisy]))
     return out
 
 
@@ -186,11 +201,11 @@ ACCURACY_CLAIMS = {"R1": "accuracy_trusted_pose", "R1-used": "prediction_accurac
                    "R1-trusted": "accuracy_trusted", "R1-near": "accuracy_trusted_near"}
 
 
-def robot_claims(summary: pd.DataFrame) -> list:
+def robot_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
     """R1-R4 (Fig. 8, model-based learner). R1 (under each definition of ACCURACY_CLAIMS) is
     reproduced when the 95% bootstrap interval of the mean accuracy over seeds contains the
     paper's 74%."""
-    out = []
+    pair, out = partial(paired, min_seeds=min_seeds), []
     for s, where, m in _by_learner(summary, "fig8"):
         none, pred = m["no_transfer"], m["prediction"]
         sf, ap = m["shared_features"], m["abstract_policy"]
@@ -203,31 +218,32 @@ def robot_claims(summary: pd.DataFrame) -> list:
                   "b": "the paper's 74%", "n_seeds": int(len(acc)), "mean_a": float(mean),
                   "mean_b": PAPER_ACCURACY, "difference": float(mean - PAPER_ACCURACY),
                   "ci_low": float(lo), "ci_high": float(hi),
-                  "verdict": REPRODUCED if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED}
+                  "verdict": (TOO_FEW_SEEDS if len(acc) < min_seeds else REPRODUCED
+                              if lo <= PAPER_ACCURACY <= hi else NOT_REPRODUCED)}
             out.append(_claim(name, where, [r1]))
-        out.append(_claim("R2", where, [paired(s, none, pred, "convergence_step")]))
-        out.append(_claim("R3", where, [paired(s, pred, ap, "convergence_step"),
-                                        paired(s, pred, ap, "asymptotic_slope")]))
-        out.append(_claim("R4", where, [paired(s, none, sf, k, _margin(s, none, k)) for k in
+        out.append(_claim("R2", where, [pair(s, none, pred, "convergence_step")]))
+        out.append(_claim("R3", where, [pair(s, pred, ap, "convergence_step"),
+                                        pair(s, pred, ap, "asymptotic_slope")]))
+        out.append(_claim("R4", where, [pair(s, none, sf, k, _margin(s, none, k)) for k in
                                         ("cost_of_learning", "final_cumulative_reward")]))
     return out
 
 
-def network_claims(summary: pd.DataFrame) -> list:
+def network_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
     """N1-N3 (Fig. 9, Q-learning): "improves" is read as a higher final cumulative reward."""
-    out = []
+    pair, out = partial(paired, min_seeds=min_seeds), []
     for s, where, m in _by_learner(summary, "fig9"):
         none, sf, ap = m["no_transfer"], m["shared_features"], m["abstract_policy"]
-        out.append(_claim("N1", where, [paired(s, sf, none, "final_cumulative_reward")]))
-        out.append(_claim("N2", where, [paired(s, ap, sf, "final_cumulative_reward")]))
-        out.append(_claim("N3", where, _prediction_first(s, m, "convergence_step")))
+        out.append(_claim("N1", where, [pair(s, sf, none, "final_cumulative_reward")]))
+        out.append(_claim("N2", where, [pair(s, ap, sf, "final_cumulative_reward")]))
+        out.append(_claim("N3", where, _prediction_first(pair, s, m, "convergence_step")))
     return out
 
 
 EPSILON_OPTIMAL_MAJORITY = 0.5  # E3b: "reaches" = most seeds end epsilon-optimal
 
 
-def _share_reached(s, cond) -> dict:
+def _share_reached(s, cond, min_seeds: int) -> dict:
     """E3b's comparison: the share of seeds whose final greedy policy is epsilon-optimal, its
     95% bootstrap interval, against a majority: reproduced when the interval lies above
     one half, not reproduced when below, else inconclusive (an interval of a share, not a test
@@ -239,7 +255,8 @@ def _share_reached(s, cond) -> dict:
             "b": "a majority of seeds", "n_seeds": int(len(ends)), "mean_a": float(mean),
             "mean_b": EPSILON_OPTIMAL_MAJORITY, "difference": float(mean - EPSILON_OPTIMAL_MAJORITY),
             "ci_low": float(lo), "ci_high": float(hi),
-            "verdict": (REPRODUCED if lo > EPSILON_OPTIMAL_MAJORITY else NOT_REPRODUCED
+            "verdict": (TOO_FEW_SEEDS if len(ends) < min_seeds else REPRODUCED
+                        if lo > EPSILON_OPTIMAL_MAJORITY else NOT_REPRODUCED
                         if hi < EPSILON_OPTIMAL_MAJORITY else INCONCLUSIVE)}
 
 
@@ -247,28 +264,28 @@ def _has(s, column) -> bool:
     return column in s and s[column].notna().all()
 
 
-def optimality_claims(summary: pd.DataFrame) -> list:
+def optimality_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
     """The claims about converging read against the optimum (runs with policy checkpoints:
     envs/grid/domain.py; the network's exact evaluation): G2-opt and E2-opt, the time to an
     epsilon-optimal policy beside G2's and E2's curve reading; E3b, the learner still reaches
     an epsilon-optimal policy at every error rate (E3 is the cost half); N3-opt, prediction
     ends nearest the optimum."""
-    out = []
+    pair, out = partial(paired, min_seeds=min_seeds), []
     for figure in ("fig3", "fig4", "fig5"):
         for s, where, m in _by_learner(summary, figure):
             if _has(s, "epsilon_optimal_step"):
                 out.append(_claim("G2-opt", where,
-                                  _prediction_first(s, m, "epsilon_optimal_step")))
+                                  _prediction_first(pair, s, m, "epsilon_optimal_step")))
     for s, where, m in _by_learner(summary, "fig6"):
         if not _has(s, "epsilon_optimal_step"):
             continue
         noisy, above = _error_rates(s)
-        out.append(_claim("E2-opt", where, [paired(s, n, m["no_transfer"], "epsilon_optimal_step")
+        out.append(_claim("E2-opt", where, [pair(s, n, m["no_transfer"], "epsilon_optimal_step")
                                             for n in above]))
-        out.append(_claim("E3b", where, [_share_reached(s, n) for n in noisy]))
+        out.append(_claim("E3b", where, [_share_reached(s, n, min_seeds) for n in noisy]))
     for s, where, m in _by_learner(summary, "fig9"):
         if _has(s, "gap_to_optimal"):
-            out.append(_claim("N3-opt", where, _prediction_first(s, m, "gap_to_optimal")))
+            out.append(_claim("N3-opt", where, _prediction_first(pair, s, m, "gap_to_optimal")))
     return out
 
 
@@ -317,14 +334,18 @@ VARIANTS_DIR = Path("variants")  # <results>/variants/<name>/: the grid figures 
 OTHER_VARIANT = "authors_code"
 
 
-def all_claims(summary: pd.DataFrame) -> list:
-    return correct(grid_claims(summary) + error_claims(summary) + robot_claims(summary)
-                   + network_claims(summary) + optimality_claims(summary))
+def all_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
+    return correct([c for family in (grid_claims, error_claims, robot_claims, network_claims,
+                                     optimality_claims) for c in family(summary, min_seeds)])
 
 
 def _outcome(c) -> str:
     """What one comparison's interval shows (its claim's verdict is on the claim's line: for a
     no-benefit claim such as G3, an interval above 0 is evidence against it)."""
+    if c["verdict"] == TOO_FEW_SEEDS:
+        return f"too few seeds ({c['n_seeds']})"
+    if c["verdict"] == NO_EVIDENCE:
+        return "no evidence (both sides constant and equal)"
     if c["metric"] == "prediction_accuracy":
         return "contains 74%" if c["verdict"] == REPRODUCED else "excludes 74%"
     if c["metric"] == "ends_epsilon_optimal":
@@ -370,19 +391,45 @@ def _read_summary(path: Path) -> pd.DataFrame:
                          "the stored runs") from None
 
 
-def write(results_dir) -> list:
+def _evidence(c) -> str:
+    """The seeds (the fewest of a cell's comparisons) and test steps a verdict rests on."""
+    steps = c.get("steps")
+    shown = (f"{steps:,}" if isinstance(steps, int) else
+             "/".join(f"{x:,}" for x in steps) if steps else "?")
+    return f"{c['n_seeds']} × {shown}"
+
+
+def found(summary: pd.DataFrame) -> str:
+    """The seeds per condition and the run lengths a results folder's runs have, per figure."""
+    parts = []
+    for figure, s in summary.groupby("figure", sort=True):
+        n = s.groupby(["method", "variant", "learner"]).seed.nunique()
+        seeds = f"{n.min()}" if n.min() == n.max() else f"{n.min()}-{n.max()}"
+        lengths = ""
+        if "steps" in s:
+            pairs = sorted({(int(t), int(x)) for t, x in zip(s.train_steps, s.steps)})
+            lengths = ", " + " or ".join(f"{t:,} + {x:,} steps" for t, x in pairs)
+        parts.append(f"{figure} {seeds} seeds{lengths}")
+    return "; ".join(parts)
+
+
+def write(results_dir, min_seeds: int = MIN_SEEDS) -> list:
     """CLAIMS.md and claims.json from <results>/summary.parquet (the paper variant) and, where
     `make figures` stored them, the grid figures under the authors' code's variant."""
-    claims = [{**c, "config_variant": "paper"}
-              for c in all_claims(_read_summary(Path(results_dir) / "summary.parquet"))]
+    summary = _read_summary(Path(results_dir) / "summary.parquet")
+    claims = [{**c, "config_variant": "paper"} for c in all_claims(summary, min_seeds)]
     other_path = Path(results_dir) / VARIANTS_DIR / OTHER_VARIANT / "summary.parquet"
     other = ([{**c, "config_variant": OTHER_VARIANT}
-              for c in all_claims(_read_summary(other_path))] if other_path.exists() else [])
+              for c in all_claims(_read_summary(other_path), min_seeds)]
+             if other_path.exists() else [])
     Path(results_dir, "claims.json").write_text(json.dumps(claims + other, indent=1))
     other_of = {(c["claim"], c["figure"], c["learner"]): c for c in other}
     lines = ["# The paper's claims, checked", "",
-             "Written by `make claims` from results/summary.parquet only (20 seeds per condition "
-             "unless the stored runs say otherwise). Rule (predtransfer/analysis/claims.py): paired by "
+             f"Written by `make claims` from {Path(results_dir) / 'summary.parquet'} only. "
+             f"The runs found (seeds per condition, training + test steps): {found(summary)}. "
+             f"A verdict needs at least {min_seeds} seeds (`--min-seeds`; fewer: *too few "
+             "seeds*) and two sides that are not one and the same constant (else *no "
+             "evidence*). Rule (predtransfer/analysis/claims.py): paired by "
              f"seed, {N_BOOT:,}-resample {BOOTSTRAP_METHOD} bootstrap (scipy.stats.bootstrap's resamples) "
              "of the mean difference (first - second condition, ordered so that above 0 is the "
              "claim's direction), 95% interval; a better-than claim is reproduced when the "
@@ -417,10 +464,10 @@ def write(results_dir) -> list:
         return "" if c is None else f"**{c['verdict']}** (Holm: {c['verdict_holm']})"
 
     lines += markdown_table(
-        ["claim", "figure", "map", "learner", "verdict (paper)", "Holm (paper)",
-         "halves (paper)", "TOST (paper)", f"verdict and Holm ({OTHER_VARIANT})"],
+        ["claim", "figure", "map", "learner", "seeds × steps", "verdict (paper)",
+         "Holm (paper)", "halves (paper)", "TOST (paper)", f"verdict and Holm ({OTHER_VARIANT})"],
         [[f"{c['claim']}: {CLAIM_TEXT[c['claim']]}", c["figure"], c["env"], c["learner"],
-          f"**{c['verdict']}**", c["verdict_holm"], halves(c), c.get("tost", ""),
+          _evidence(c), f"**{c['verdict']}**", c["verdict_holm"], halves(c), c.get("tost", ""),
           both(other_of.get((c["claim"], c["figure"], c["learner"])))]
          for c in claims])
     lines += ["", "## The numbers (paper variant)", "", *_numbers(claims)]
@@ -438,15 +485,21 @@ def main(argv=None) -> int:
                                              "folder's stored runs: CLAIMS.md, claims.json.")
     ap.add_argument("results_dir", nargs="?", default="work",
                     help="the results folder (default: work; make claims checks results/)")
+    ap.add_argument("--min-seeds", type=int, default=MIN_SEEDS,
+                    help=f"the fewest seeds a verdict rests on (default {MIN_SEEDS}); below "
+                         "it a claim is 'too few seeds'")
     args = ap.parse_args(argv)
 
     def body():
         check_results_dir(args.results_dir, "results folder")
+        if args.min_seeds < 2:
+            raise InputError("--min-seeds", f"must be >= 2 (one seed has no spread), got "
+                             f"{args.min_seeds}")
         if not (Path(args.results_dir) / "summary.parquet").is_file():
             raise InputError(args.results_dir, "no stored runs (summary.parquet) to check the "
                              "claims against: run the figures first (make figures)")
         with locked(args.results_dir, "claims"):
-            write(args.results_dir)
+            write(args.results_dir, args.min_seeds)
 
     return exit_status("predtransfer.analysis.claims", body)
 

@@ -13,6 +13,12 @@ Beside it, for a skeptical reader:
 - its verdict on each of two disjoint halves of the seeds (the first and the second half in
   seed order), so that a verdict the halves disagree on is marked seed-unstable;
 - for a claim of no benefit, an equivalence test: statsmodels' paired TOST (``equivalence``).
+
+No verdict without evidence: a comparison over fewer than ``MIN_SEEDS`` common seeds (settable:
+``run.min_seeds``, ``--min-seeds``) is *too few seeds*, and one whose two sides are each the same
+for every seed and equal to each other (all-zero curves of a one-step run, say) is *no
+evidence*; neither has a p-value, a verdict on halves or an equivalence test, and neither
+enters a Holm family.
 """
 import numpy as np
 from scipy.stats import permutation_test
@@ -23,6 +29,11 @@ N_BOOT = 10_000  # the claims' resamples
 SEED = 2018
 BOOTSTRAP_SEED = 12345  # the figures' bands and the tables' intervals
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
+TOO_FEW_SEEDS, NO_EVIDENCE = "too few seeds", "no evidence"
+EVIDENCELESS = (TOO_FEW_SEEDS, NO_EVIDENCE)
+# The fewest seeds a verdict rests on: at 5 the sign-flip test's smallest two-sided p-value is
+# 2/2^5 = 6%, so fewer seeds can never reject at 5%; one seed has no spread at all.
+MIN_SEEDS = 5
 
 BOOTSTRAP_METHOD = "percentile"  # robust where every seed gives the same value (BCa is not)
 CONFIDENCE = 0.95
@@ -89,7 +100,12 @@ def holm(p_values) -> np.ndarray:
 def holm_verdicts(family: list) -> None:
     """Holm-Bonferroni over one family of comparisons (``paired``'s records): each gets its
     adjusted p-value (``p_holm``) and keeps its verdict when that is below 5%, else is
-    inconclusive (``verdict_holm``)."""
+    inconclusive (``verdict_holm``). A comparison without a p-value (without the evidence
+    for a verdict) is left out of the family and keeps its verdict."""
+    for x in family:
+        if "p_value" not in x:
+            x["verdict_holm"] = x["verdict"]
+    family = [x for x in family if "p_value" in x]
     for x, p in zip(family, holm([x["p_value"] for x in family])):
         x["p_holm"] = float(p)
         x["verdict_holm"] = x["verdict"] if p < ALPHA else INCONCLUSIVE
@@ -116,11 +132,23 @@ def equivalence(x: np.ndarray, y: np.ndarray, margin: float, lo: float, hi: floa
     return {"margin": float(margin), "p_value": p, "outcome": outcome}
 
 
-def paired(summary, a: dict, b: dict, metric: str, margin=None) -> dict:
+def evidence_verdict(x: np.ndarray, y: np.ndarray, min_seeds: int):
+    """TOO_FEW_SEEDS or NO_EVIDENCE when two conditions' values over their common seeds cannot
+    support a verdict (see the module's docstring), else None."""
+    if len(x) < min_seeds:
+        return TOO_FEW_SEEDS
+    if np.all(x == x[0]) and np.all(y == x[0]):
+        return NO_EVIDENCE
+    return None
+
+
+def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SEEDS) -> dict:
     """Mean of ``metric`` under conditions a and b, and the bootstrap interval of the mean paired
     difference a - b over seeds (the callers order a and b so that positive is the claim's
     direction: a lower cost or later convergence of b, say), its p-value, its verdict on each
-    half of the seeds (from 4 seeds) and, given an equivalence margin, the equivalence test."""
+    half of the seeds (from 4 seeds) and, given an equivalence margin, the equivalence test;
+    or, without the evidence for a verdict, ``evidence_verdict``'s, and none of the tests.
+    The record carries the seeds and the test steps it rests on."""
     def pick(cond):
         rows = summary
         for k, v in cond.items():
@@ -130,18 +158,40 @@ def paired(summary, a: dict, b: dict, metric: str, margin=None) -> dict:
     seeds = x.index.intersection(y.index)
     if len(seeds) == 0:
         raise ValueError(f"no common seeds for {a} and {b}")
-    d = x[seeds].to_numpy() - y[seeds].to_numpy()
+    xs, ys = x[seeds].to_numpy(), y[seeds].to_numpy()
+    d = xs - ys
     mean, lo, hi = bootstrap_mean_ci(d, N_BOOT, SEED)
     out = {"metric": metric, "a": _label(a), "b": _label(b), "n_seeds": int(len(seeds)),
-           "mean_a": float(x[seeds].mean()), "mean_b": float(y[seeds].mean()),
-           "difference": float(mean), "ci_low": float(lo), "ci_high": float(hi),
-           "verdict": verdict_of(lo, hi), "p_value": sign_flip_p(d, N_PERMUTATIONS, SEED),
-           "halves": [verdict_of(*bootstrap_mean_ci(h, N_BOOT, SEED)[1:])
-                      for h in np.array_split(d[np.argsort(seeds.to_numpy())], 2)]
-                     if len(d) >= 4 else None}
+           "steps": _steps(summary, a, b),
+           "mean_a": float(xs.mean()), "mean_b": float(ys.mean()),
+           "difference": float(mean), "ci_low": float(lo), "ci_high": float(hi)}
+    missing = evidence_verdict(xs, ys, min_seeds)
+    if missing is not None:
+        return {**out, "verdict": missing, "halves": None}
+    out.update(verdict=verdict_of(lo, hi), p_value=sign_flip_p(d, N_PERMUTATIONS, SEED),
+               halves=[verdict_of(*bootstrap_mean_ci(h, N_BOOT, SEED)[1:])
+                       for h in np.array_split(d[np.argsort(seeds.to_numpy())], 2)]
+               if len(d) >= 4 else None)
     if margin is not None:
-        out["tost"] = equivalence(x[seeds].to_numpy(), y[seeds].to_numpy(), margin, lo, hi)
+        out["tost"] = equivalence(xs, ys, margin, lo, hi)
     return out
+
+
+def _steps(summary, *conds):
+    """The test steps the conditions' runs lasted (their ``steps`` column), or None where the
+    rows do not say."""
+    if "steps" not in summary:
+        return None
+    rows = summary[np.logical_or.reduce([_rows_of(summary, c) for c in conds])]
+    steps = sorted({int(v) for v in rows.steps.dropna()})
+    return steps[0] if len(steps) == 1 else steps or None
+
+
+def _rows_of(summary, cond):
+    mask = np.ones(len(summary), dtype=bool)
+    for k, v in cond.items():
+        mask &= (summary[k] == v).to_numpy()
+    return mask
 
 
 def _label(cond: dict) -> str:

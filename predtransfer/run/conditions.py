@@ -20,6 +20,12 @@ from ..learners import LEARNERS
 # whose agent-centric sensing errs in training (the confident predicate study).
 FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "prediction",
                   "noisy_prediction", "prediction_scratch", "sensing_prediction")
+def train_steps_of(method: str, train_steps: int) -> int:
+    """A condition's steps in the training task: none for prediction from scratch (its
+    predictor learns in the test task alone), else run.train_steps."""
+    return 0 if method == "prediction_scratch" else train_steps
+
+
 PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch",
                       "sensing_prediction")
 # Part of every run's hash: bump it when what a stored run holds changes meaning (a metric's
@@ -176,7 +182,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         # the model-based learner's capacities (new_env_knowledge), in every condition's hash
         "max_successors": int(mb.max_successors), "max_predecessors": int(mb.max_predecessors),
         "mlp": {k: int(me.prediction.mlp[k]) for k in ("hidden", "history")},
-        "train_steps": 0 if method == "prediction_scratch" else int(cfg.run.train_steps),
+        "train_steps": train_steps_of(method, int(cfg.run.train_steps)),
         "steps": int(cfg.run.steps),
         "root_seed": int(cfg.run.root_seed), "n_seeds": int(cfg.run.seeds),
         "curve_points": int(cfg.run.curve_points),

@@ -59,6 +59,8 @@ class RunConfig:
                                  "optimal over the random policy's reward per step", lo=0,
                                  hi=1, lo_open=True)
     bootstrap: int = key("bootstrap resamples of the figures' bands", lo=1)
+    min_seeds: int = key("the fewest seeds a study's verdict rests on (fewer: 'too few seeds')",
+                         lo=2)
     recompute: bool = key("rerun runs already stored")
     reuse_from: List[str] = key("other results folders whose runs of this commit are copied")
 

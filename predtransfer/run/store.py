@@ -28,6 +28,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ..errors import InputError
+from .conditions import train_steps_of
 
 CONDITION_COLUMNS = ["figure", "env", "method", "learner", "variant", "config_variant"]
 # Every run's summary row: its condition, the curve's metrics (core/metrics.py), Algorithm 1's
@@ -76,12 +77,21 @@ def is_showcase(results_dir) -> bool:
 
 def check_results_dir(results_dir, key="run.results_dir") -> None:
     """Raise InputError (one line, before any work) unless results_dir can be written: not the
-    committed showcase (unless this command's job is to write it), not a file, writable."""
+    committed showcase (unless this command's job is to write it), not the root, the home folder
+    or the repository's root, not a file, writable."""
     if is_showcase(results_dir) and os.environ.get(SHOWCASE_ENV) != "1":
         raise InputError(f"{key}={results_dir}", "holds the committed showcase of the full "
                          "runs, which only make figures (and make plots, claims, reference) "
                          "write; use another folder (the default is work/)")
     path = Path(results_dir).expanduser()
+    resolved = path.resolve()
+    for shared, what in ((Path(resolved.anchor), "the file system's root"),
+                         (Path.home().resolve(), "the home folder"),
+                         (CHECKOUT, "the repository's root")):
+        if resolved == shared:
+            raise InputError(f"{key}={results_dir}", f"is {what}, where runs/, figures/ and "
+                             "summary.parquet would mix with everything else: give a folder "
+                             "of its own (the default is work/)")
     existing = next((p for p in (path, *path.parents) if p.exists()), None)
     if existing is not None and not existing.is_dir():
         raise InputError(f"{key}={results_dir}", f"{existing} is a file, not a folder")
@@ -371,9 +381,20 @@ def figures_stored(results_dir) -> list:
     return sorted(p.parent.name for p in root.glob("*/manifest.json"))
 
 
+def with_lengths(rows: pd.DataFrame, run: dict) -> pd.DataFrame:
+    """A figure's summary rows with the run lengths they rest on (``train_steps``, ``steps``,
+    from the config ``run`` block they were made with), so that a verdict can say them."""
+    rows = rows.copy()
+    rows["train_steps"] = [train_steps_of(m, int(run["train_steps"])) for m in rows.method]
+    rows["steps"] = int(run["steps"])
+    return rows
+
+
 def write_summary(results_dir) -> pd.DataFrame:
-    """results/summary.parquet: the summary rows of every figure's manifest."""
-    frames = [load_summary(runs_dir(results_dir, f)) for f in figures_stored(results_dir)]
+    """results/summary.parquet: the summary rows of every figure's manifest, each with its
+    run lengths (with_lengths)."""
+    frames = [with_lengths(load_summary(d), manifest_config(d)["run"]) for d in
+              (runs_dir(results_dir, f) for f in figures_stored(results_dir))]
     frames = [f for f in frames if len(f)]
     df = (pd.concat(frames, ignore_index=True) if frames
           else pd.DataFrame(columns=summary_columns()))

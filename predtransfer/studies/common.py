@@ -8,6 +8,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
 
 from .. import EXPERIMENTS_DIR  # noqa: E402
@@ -53,6 +54,19 @@ def plain(node):
     return OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
 
 
+def lengths(cfg) -> dict:
+    """A study part's run lengths as its record keeps them (``run``), for ``with_lengths``."""
+    return {"train_steps": int(cfg.run.train_steps), "steps": int(cfg.run.steps)}
+
+
+def with_lengths(records: list, part: dict) -> list:
+    """A part's summary rows with the run lengths its record keeps (store.with_lengths), so
+    that each verdict says the steps it rests on; as they are, for a record without them."""
+    if not records or "run" not in part:
+        return records
+    return store.with_lengths(pd.DataFrame(records), part["run"]).to_dict("records")
+
+
 def write_record(folder, record: dict) -> None:
     """The study's record: its name, kind, spec, root, and what it ran (kind-specific)."""
     store.atomic_write(Path(folder) / RECORD,
@@ -71,35 +85,40 @@ def load_record(folder) -> dict:
         raise InputError(str(path), "damaged: run the study again to rewrite it") from None
 
 
-def report_path(root, name: str) -> Path:
-    """Where a study's Markdown report goes: beside <root>, named after the study in capitals
-    (results/READINGS.md for the readings study under results/experiments)."""
-    return Path(root).parent / f"{name.upper()}.md"
+def report_path(folder, name: str) -> Path:
+    """Where a study's Markdown report goes: inside the study's own folder, named after the
+    study in capitals (results/experiments/readings/READINGS.md)."""
+    return Path(folder) / f"{name.upper()}.md"
 
 
-def write_index(root) -> None:
-    """EXPERIMENTS.md beside <root>: every study stored under it (its index.json), with its
-    question, setup, report, figure and verdict."""
+INDEX = "EXPERIMENTS.md"
+
+
+def write_index(root) -> Path:
+    """<root>/EXPERIMENTS.md: every study stored under <root> (its index.json), with its
+    question, setup, report, figure and verdict. Only ``python -m predtransfer.studies.report
+    --index ROOT`` writes it (make experiments, for the showcase): a study writes inside its
+    own folder alone, so two studies never write one file."""
     root = Path(root)
     lines = ["# Studies beyond the paper", "",
-             "Written by `make experiments` (`python -m predtransfer experiment=NAME`); each "
-             "study is a file in experiments/ and stores its runs under "
-             f"{root}/<name>/.", ""]
+             "Written by `make experiments` (`python -m predtransfer experiment=NAME`, then "
+             "`python -m predtransfer.studies.report --index ROOT`); each study is a file in "
+             f"experiments/ and stores its runs and report under {root}/<name>/.", ""]
     for path in sorted(root.glob("*/index.json")):
         name = path.parent.name
         index = json.loads(path.read_text())
         lines += [f"## {name}", "", f"**Question.** {index['question']}", "",
                   f"**Setup.** {index['setup']}.", "",
-                  f"**Table.** [{name.upper()}.md]({name.upper()}.md)", "",
-                  f"![{name}]({path.parent.relative_to(root.parent)}/{index['figure']})", "",
+                  f"**Table.** [{name.upper()}.md]({name}/{name.upper()}.md)", "",
+                  f"![{name}]({name}/{index['figure']})", "",
                   f"**Verdict.** {index['verdict']}", ""]
-    (root.parent / "EXPERIMENTS.md").write_text("\n".join(lines))
+    (root / INDEX).write_text("\n".join(lines))
+    return root / INDEX
 
 
-def write_index_entry(folder, index: dict, root) -> None:
-    """A study's index.json (its line in EXPERIMENTS.md), and EXPERIMENTS.md again."""
+def write_index_entry(folder, index: dict) -> None:
+    """A study's index.json, in its folder: its entry in <root>/EXPERIMENTS.md."""
     (Path(folder) / "index.json").write_text(json.dumps(index, indent=1))
-    write_index(root)
 
 
 def save_figure(fig, path_stem) -> None:

@@ -15,17 +15,20 @@ training and test environments, under each reading, and checks its claims pair b
 Every pair's runs share one folder, <study>/runs/<pair>/, across readings: a run a reading does
 not change has one id and is run once. Outputs: <study>/summary.parquet (every run, with its
 pair and reading), comparisons.json, differences.png/.pdf (each pair's paired difference and
-interval, per learner and reading), and the report (the study's name in capitals, .md) beside the study's root.
+interval, per learner and reading), and the report (the study's name in capitals, .md), all in
+the study's folder.
 
 From the command line, overrides of a pair's keys (those the study's pairs set, e.g.
-env.train_id ... env.test_seed) make one pair of the user's: it is run alone, into
-run.results_dir itself (DIR/summary.parquet, DIR/comparisons.json, DIR/differences.png).
+env.train_id ... env.test_seed) make one pair of the user's: it is run alone, into a folder of
+its own named by the overrides' values (DIR/pair_<values>/summary.parquet, comparisons.json,
+differences.png: ``user_pair_folder``).
 
 Where a claim fails, ``diagnose`` says what the predictor got wrong in that pair's test task:
 the trained agent's predictions for every (s, a) of the test task, at the first visit
 (where the knowledge transfer predicate would use them), against the true consequence.
 """
 import json
+import re
 from pathlib import Path
 
 import matplotlib
@@ -47,8 +50,9 @@ from ..errors import InputError  # noqa: E402
 from ..run import runner, store  # noqa: E402
 from ..run.conditions import conditions  # noqa: E402
 from ..run.config import composing  # noqa: E402
-from .common import (SHORT, compose_checked, load_record, need_keys, plain,  # noqa: E402
-                     report_path, save_figure, spec_file, write_index_entry, write_record)
+from .common import (SHORT, compose_checked, lengths, load_record, need_keys,  # noqa: E402
+                     plain, report_path, save_figure, spec_file, with_lengths,
+                     write_index_entry, write_record)
 
 RARE = 5  # a pair training met at most this often: a gamma = 0 learner at rate 0.1 is still
           # under 0.41 of the way to its target (1 - 0.9 ** 5), which rounds to no move
@@ -103,8 +107,8 @@ def run(spec, root, extra) -> Path:
     keys = ({"env.train_map", "env.test_map"} if spec.get("generate") is not None
             else _pair_keys(spec.pairs))
     user = [o for o in extra if o.split("=", 1)[0] in keys]
-    if user:  # the user's own pair: run alone, into run.results_dir itself
-        out_dir, pairs = Path(root), {"command_line": user}
+    if user:  # the user's own pair: run alone, into a folder of its own under the root
+        out_dir, pairs = Path(root) / user_pair_folder(user), {"command_line": user}
         extra = [o for o in extra if o not in user]
     else:
         pairs = _pairs(spec, out_dir)
@@ -122,7 +126,8 @@ def run(spec, root, extra) -> Path:
     with store.locked(out_dir, f"experiment={name}"):
         for k, ((pair, reading), cfg) in enumerate(cfgs.items(), start=1):
             print(f"[{name} {k}/{len(cfgs)}] pair {pair}, reading {reading}", flush=True)
-            parts.append({"pair": pair, "reading": reading, "run_ids": runner.run_figure(cfg)})
+            parts.append({"pair": pair, "reading": reading, "run_ids": runner.run_figure(cfg),
+                          "run": lengths(cfg)})
         if spec.get("curves") and not user:  # each pair's curves, under the first reading
             first = next(iter(readings))
             for part in parts:
@@ -139,9 +144,18 @@ def run(spec, root, extra) -> Path:
                                       **found})
         write_record(out_dir, {"name": name, "kind": "pairs", "spec": plain(spec),
                                "root": str(root), "user": bool(user), "pairs": list(pairs),
+                               "min_seeds": int(next(iter(cfgs.values())).run.min_seeds),
                                "readings": list(readings), "parts": parts,
                                "diagnoses": diagnoses})
     return out_dir
+
+
+def user_pair_folder(overrides) -> str:
+    """The folder (under run.results_dir) of a pair given on the command line, named by its
+    overrides' values (ids and seeds), so that a second pair into the same root gets its own
+    folder and never replaces the first one's summary and comparisons."""
+    values = [str(o).split("=", 1)[1] for o in overrides]
+    return "pair_" + "_".join(re.sub(r"[^A-Za-z0-9.@-]+", "-", v) for v in values)
 
 
 def _stored_diagnoses(out_dir, parts) -> dict:
@@ -152,8 +166,9 @@ def _stored_diagnoses(out_dir, parts) -> dict:
         record = load_record(out_dir)
     except InputError:
         return {}
+    ran = [(p["pair"], p["reading"], p["run_ids"]) for p in parts]
     same = {(p["pair"], p["reading"]) for p in record.get("parts", [])
-            if {"pair": p["pair"], "reading": p["reading"], "run_ids": p["run_ids"]} in parts}
+            if (p["pair"], p["reading"], p["run_ids"]) in ran}
     return {(d["pair"], d["reading"], d["learner"]): {k: v for k, v in d.items()
                                                        if k not in ("pair", "reading", "learner")}
             for d in record.get("diagnoses", []) if (d["pair"], d["reading"]) in same}
@@ -164,8 +179,8 @@ def summary_of(record, out_dir) -> pd.DataFrame:
     rows = []
     for part in record["parts"]:
         rows += [{**row, "pair": part["pair"], "reading": part["reading"]}
-                 for row in store.summary_records(store.runs_dir(out_dir, part["pair"]),
-                                                  part["run_ids"])]
+                 for row in with_lengths(store.summary_records(
+                     store.runs_dir(out_dir, part["pair"]), part["run_ids"]), part)]
     return pd.DataFrame(rows)
 
 
@@ -174,7 +189,7 @@ def judge(record, out_dir) -> dict:
     is not reproduced, and of a few where all are (for contrast)."""
     spec = OmegaConf.create(record["spec"])
     summary = summary_of(record, out_dir)
-    comparisons = compare(summary, spec.claims)
+    comparisons = compare(summary, spec.claims, record.get("min_seeds", statistics.MIN_SEEDS))
     for group in _groups(comparisons):  # a claim's family: its pairs, one reading and learner
         statistics.holm_verdicts([c for c in comparisons if _group(c) == group])
     stored = {(d["pair"], d["reading"], d["learner"]): d for d in record["diagnoses"]}
@@ -193,7 +208,7 @@ def report(record, out_dir) -> dict:
     """The pairs' comparisons (comparisons.json, summary.parquet), their figure, each pair's
     curves, the report and the index entry, from the study's record and stored runs; returns
     the comparisons and diagnoses."""
-    spec, name, root = OmegaConf.create(record["spec"]), record["name"], record["root"]
+    spec, name = OmegaConf.create(record["spec"]), record["name"]
     judged = judge(record, out_dir)
     summary = judged.pop("summary")
     store.atomic_write(out_dir / "summary.parquet",
@@ -206,18 +221,18 @@ def report(record, out_dir) -> dict:
     if spec.get("curves"):
         for pair in record["pairs"]:
             figures.draw_figure(out_dir, pair)
-    path = report_path(root, name)
+    path = report_path(out_dir, name)
     path.write_text(markdown(name, spec, summary, judged, out_dir, path.parent))
     write_index_entry(out_dir, {"question": spec.question,
                                 "setup": setup_line(spec, record["pairs"], record["readings"]),
                                 "figure": "differences.png",
-                                "verdict": verdict_line(judged["comparisons"], spec)}, root)
+                                "verdict": verdict_line(judged["comparisons"], spec)})
     print(f"[{name}] -> {path}, {out_dir / 'differences.png'}")
     return judged
 
 
 # ------------------------------------------------------------------------------ verdicts
-def compare(summary: pd.DataFrame, spec_claims) -> list:
+def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_SEEDS) -> list:
     out = []
     for (pair, reading, learner), s in summary.groupby(["pair", "reading", "learner"],
                                                       sort=False):
@@ -226,7 +241,7 @@ def compare(summary: pd.DataFrame, spec_claims) -> list:
                 continue
             better = {"method": c.better, "variant": s[s.method == c.better].variant.iloc[0]}
             than = {"method": c.than, "variant": s[s.method == c.than].variant.iloc[0]}
-            r = statistics.paired(s, better, than, c.metric)
+            r = statistics.paired(s, better, than, c.metric, min_seeds=min_seeds)
             out.append({"claim": claim, "pair": pair, "reading": reading, "learner": learner,
                         "env": s.env.iloc[0], **r})
     return out
@@ -408,9 +423,9 @@ PER_PAIR, MEANS = "per_pair.csv", "means.csv"  # beside comparisons.json, in the
 def write_tables(summary, comparisons, out_dir) -> None:
     """The per-pair tables a report links to, as CSV: each claim's comparison on each pair,
     and each condition's means of the followed metrics."""
-    keep = ["pair", "reading", "learner", "claim", "metric", "n_seeds", "mean_a", "mean_b",
+    keep = ["pair", "reading", "learner", "claim", "metric", "n_seeds", "steps", "mean_a", "mean_b",
             "difference", "ci_low", "ci_high", "verdict", "p_value", "p_holm", "verdict_holm"]
-    pd.DataFrame([{k: c[k] for k in keep} for c in comparisons], columns=keep).to_csv(
+    pd.DataFrame([{k: c.get(k) for k in keep} for c in comparisons], columns=keep).to_csv(
         Path(out_dir) / PER_PAIR, index=False)
     cols = [c for c in FOLLOWED if c in summary and summary[c].notna().any()]
     summary.groupby(["pair", "reading", "learner", "method"], sort=False)[cols].mean() \

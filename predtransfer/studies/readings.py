@@ -11,7 +11,7 @@ that a reading does not change (no transfer under a predicate reading) has the s
 (run/conditions.py hashes only the parameters that shape a run) and is run once. For each
 reading the grid claims (analysis/claims.py: G1-G3 on Figs. 3-5, E1-E3 on Fig. 6) are
 checked; the study writes <root>/<study>/verdicts.json, its verdict-matrix figure (PNG and
-PDF), and a Markdown report (READINGS.md beside <root>: results/READINGS.md for
+PDF), and a Markdown report, <root>/<study>/READINGS.md (results/experiments/readings/ for
 ``make experiments``).
 """
 import json
@@ -31,8 +31,9 @@ from ..analysis.tables import markdown_table  # noqa: E402
 from ..run import runner, store  # noqa: E402
 from ..run.conditions import PREDICTION_METHODS  # noqa: E402
 from ..run.config import composing  # noqa: E402
-from .common import (SHORT, compose_checked, need_keys, plain, report_path,  # noqa: E402
-                     save_figure, spec_file, write_index_entry, write_record)
+from .common import (SHORT, compose_checked, lengths, need_keys, plain,  # noqa: E402
+                     report_path, save_figure, spec_file, with_lengths, write_index_entry,
+                     write_record)
 
 
 def check_spec(spec) -> None:
@@ -57,9 +58,10 @@ def run(spec, root, extra) -> Path:
         for k, ((reading, figure), cfg) in enumerate(cfgs.items(), start=1):
             print(f"[{spec.name} {k}/{len(cfgs)}] reading {reading}, {figure}", flush=True)
             parts.append({"reading": reading, "figure": figure,
-                          "run_ids": runner.run_figure(cfg)})
+                          "run_ids": runner.run_figure(cfg), "run": lengths(cfg)})
         write_record(out_dir, {"name": spec.name, "kind": "readings", "spec": plain(spec),
                                "root": str(root), "n_seeds": int(next(iter(cfgs.values())).run.seeds),
+                               "min_seeds": int(next(iter(cfgs.values())).run.min_seeds),
                                "parts": parts})
     return out_dir
 
@@ -67,18 +69,19 @@ def run(spec, root, extra) -> Path:
 def report(record, out_dir) -> dict:
     """The verdicts of every reading, their matrix figure, the report and the index entry,
     from the study's record and stored runs; returns the verdicts."""
-    spec, name, root = OmegaConf.create(record["spec"]), record["name"], record["root"]
+    spec, name = OmegaConf.create(record["spec"]), record["name"]
     rows = {reading: [] for reading in spec.readings}
     for part in record["parts"]:
-        rows[part["reading"]] += store.summary_records(store.runs_dir(out_dir, part["figure"]),
-                                                       part["run_ids"])
-    verdicts = {reading: claims.grid_claims(pd.DataFrame(r)) + claims.error_claims(
-        pd.DataFrame(r)) for reading, r in rows.items()}
+        rows[part["reading"]] += with_lengths(store.summary_records(
+            store.runs_dir(out_dir, part["figure"]), part["run_ids"]), part)
+    least = record.get("min_seeds", statistics.MIN_SEEDS)
+    verdicts = {reading: claims.grid_claims(pd.DataFrame(r), least) + claims.error_claims(
+        pd.DataFrame(r), least) for reading, r in rows.items()}
     (out_dir / "verdicts.json").write_text(json.dumps(verdicts, indent=1))
     n_seeds = record["n_seeds"]
     draw_matrix(verdicts, spec, out_dir / "verdicts", n_seeds)
     idle = degenerate(rows)
-    path = report_path(root, name)
+    path = report_path(out_dir, name)
     path.write_text(markdown(name, spec, verdicts, n_seeds, out_dir / "verdicts.png",
                              path.parent, idle))
     counts = robustness(verdicts, idle)
@@ -93,7 +96,7 @@ def report(record, out_dir) -> dict:
                    "prediction runs made no prediction, left out where it is one); "
                    f"{counts['unstable']} of the other cells are seed-unstable under "
                    f"{next(iter(verdicts))}. The cells and the readings that move them are "
-                   f"in {name.upper()}.md."}, root)
+                   f"in {name.upper()}.md."})
     print(f"[{name}] -> {path}, {out_dir / 'verdicts.png'}")
     return verdicts
 
@@ -222,14 +225,20 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base, idle=frozenset())
 def draw_matrix(verdicts, spec, path_stem, n_seeds) -> None:
     table = _lookup(verdicts)
     readings, keys = list(verdicts), cells(verdicts)
-    code = {statistics.REPRODUCED: 2, statistics.INCONCLUSIVE: 1, statistics.NOT_REPRODUCED: 0}
-    m = np.array([[code[table[r][k]["verdict"]] for r in readings] for k in keys])
+    # grey for a cell without a verdict either way (inconclusive, or lacking the evidence)
+    code = {statistics.REPRODUCED: 2, statistics.INCONCLUSIVE: 1, statistics.NOT_REPRODUCED: 0,
+            statistics.TOO_FEW_SEEDS: 1, statistics.NO_EVIDENCE: 1}
+    text = {statistics.REPRODUCED: "yes", statistics.INCONCLUSIVE: "?",
+            statistics.NOT_REPRODUCED: "no", statistics.TOO_FEW_SEEDS: "n<min",
+            statistics.NO_EVIDENCE: "–"}
+    shown = [[table[r][k]["verdict"] for r in readings] for k in keys]
+    m = np.array([[code[v] for v in row] for row in shown])
     fig, ax = plt.subplots(figsize=(1.0 + 0.75 * len(readings), 0.9 + 0.3 * len(keys)))
     ax.imshow(m, cmap=ListedColormap(["#d7301f", "#bdbdbd", "#31a354"]), vmin=0, vmax=2,
               aspect="auto")
     for i in range(len(keys)):
         for j in range(len(readings)):
-            ax.text(j, i, {2: "yes", 1: "?", 0: "no"}[m[i, j]], ha="center", va="center",
+            ax.text(j, i, text[shown[i][j]], ha="center", va="center",
                     fontsize=7, color="white" if m[i, j] != 1 else "black")
     ax.set_xticks(range(len(readings)), readings, rotation=40, ha="right", fontsize=8)
     ax.set_yticks(range(len(keys)), [f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in keys], fontsize=8)

@@ -1,21 +1,32 @@
 """``python -m predtransfer.studies.report FOLDER``: a stored study's verdicts, figures and
-report, redrawn from its record and stored runs only (nothing runs)."""
+report, redrawn from its record and stored runs only (nothing runs). ``--index ROOT``: the
+index of every study stored under ROOT, ROOT/EXPERIMENTS.md (make experiments' last step)."""
 import argparse
 import sys
 
-from ..errors import exit_status
+from ..errors import InputError, exit_status
 from ..run import store
-from . import report
+from . import common, report
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m predtransfer.studies.report",
                                  description="Redraw a stored study's report, verdicts and "
                                              "figures without running anything.")
-    ap.add_argument("folder", help="the study's folder, e.g. work/experiments/readings")
+    ap.add_argument("folder", nargs="?",
+                    help="the study's folder, e.g. work/experiments/readings")
+    ap.add_argument("--index", metavar="ROOT",
+                    help="instead: write ROOT/EXPERIMENTS.md, the index of the studies under ROOT")
     args = ap.parse_args(argv)
 
     def body():
+        if args.index is not None:
+            store.check_results_dir(args.index, "--index")
+            with store.locked(args.index, "index"):
+                print(f"index -> {common.write_index(args.index)}")
+            return
+        if args.folder is None:
+            raise InputError("folder", "give a study's folder (or --index ROOT)")
         store.check_results_dir(args.folder, "study folder")
         with store.locked(args.folder, "report"):
             report(args.folder)

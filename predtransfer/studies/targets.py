@@ -38,8 +38,9 @@ from ..run import runner, store  # noqa: E402
 from ..run.conditions import error_rate_of  # noqa: E402
 from ..run.config import composing  # noqa: E402
 from . import pairs  # noqa: E402
-from .common import (SHORT, compose_checked, load_record, need_keys, plain,  # noqa: E402
-                     report_path, save_figure, spec_file, write_index_entry, write_record)
+from .common import (SHORT, compose_checked, lengths, load_record, need_keys,  # noqa: E402
+                     plain, report_path, save_figure, spec_file, with_lengths,
+                     write_index_entry, write_record)
 
 METRICS = {  # metric -> positive means better for transfer: (transfer - none) or (none - transfer)
     "cost_of_learning": +1, "convergence_step": -1, "final_cumulative_reward": +1}
@@ -98,9 +99,10 @@ def run(spec, root, extra) -> Path:
         for k, ((part, predicate), cfg) in enumerate(cfgs.items(), start=1):
             print(f"[{name} {k}/{len(cfgs)}] part {part}, predicate {predicate}", flush=True)
             parts.append({"part": part, "predicate": predicate, "figure": cfg.figure.name,
-                          "run_ids": runner.run_figure(cfg)})
+                          "run_ids": runner.run_figure(cfg), "run": lengths(cfg)})
         write_record(out_dir, {"name": name, "kind": "targets", "spec": plain(spec),
                                "root": str(root), "parts": parts,
+                               "min_seeds": int(next(iter(cfgs.values())).run.min_seeds),
                                "pairs_studies": list(studies)})
     return out_dir
 
@@ -118,19 +120,20 @@ def report(record, out_dir) -> dict:
     rows = []
     for part in record["parts"]:
         rows += [{**row, "part": part["part"], "predicate": part["predicate"]}
-                 for row in store.summary_records(store.runs_dir(out_dir, part["figure"]),
-                                                  part["run_ids"])]
+                 for row in with_lengths(store.summary_records(
+                     store.runs_dir(out_dir, part["figure"]), part["run_ids"]), part)]
     summary = pd.DataFrame(rows)
+    least = record.get("min_seeds", statistics.MIN_SEEDS)
     store.atomic_write(out_dir / "summary.parquet",
                        lambda tmp: summary.to_parquet(tmp, index=False))
-    comparisons = compare(summary)
-    targets = [check_target(t, c, comparisons, summary, pairs_records)
+    comparisons = compare(summary, least)
+    targets = [check_target(t, c, comparisons, summary, pairs_records, least)
                for t, c in spec.targets.items()]
     judged = {"comparisons": comparisons, "targets": targets}
     (out_dir / "comparisons.json").write_text(json.dumps(judged, indent=1))
     for part in spec.parts:
         draw_part(comparisons, part, spec.parts[part], spec.predicates, out_dir / part)
-    path = report_path(root, name)
+    path = report_path(out_dir, name)
     path.write_text(markdown(name, spec, summary, judged, out_dir, path.parent))
     met = sum(t["met"] for t in targets)
     write_index_entry(out_dir, {
@@ -140,7 +143,7 @@ def report(record, out_dir) -> dict:
         "figure": f"{next(iter(spec.parts))}.png",
         "verdict": f"{met} of {len(targets)} targets met: " + "; ".join(
             f"{t['target']} {'met' if t['met'] else 'NOT met'}" for t in targets)
-        + f" (the numbers in {name.upper()}.md)."}, root)
+        + f" (the numbers in {name.upper()}.md)."})
     print(f"[{name}] -> {path}")
     return judged
 
@@ -151,7 +154,7 @@ def _x(variant: str) -> float:
     return error_rate_of(variant) if str(variant).startswith("p=") else 0.0
 
 
-def compare(summary: pd.DataFrame) -> list:
+def compare(summary: pd.DataFrame, min_seeds: int = statistics.MIN_SEEDS) -> list:
     """For each part, predicate, learner and transfer variant: each metric's paired
     difference with no transfer (positive: better), and the used predictions' accuracy."""
     out = []
@@ -165,7 +168,7 @@ def compare(summary: pd.DataFrame) -> list:
                    "variant": variant, "x": _x(variant), "env": s.env.iloc[0]}
             for metric, sign in METRICS.items():
                 a, b = (cond, none) if sign > 0 else (none, cond)
-                row[metric] = statistics.paired(s, a, b, metric)
+                row[metric] = statistics.paired(s, a, b, metric, min_seeds=min_seeds)
             acc = t.prediction_accuracy.dropna().to_numpy(float)
             if len(acc):
                 mean, lo, hi = bootstrap_mean_ci(acc, statistics.N_BOOT, statistics.SEED)
@@ -181,7 +184,7 @@ def _rows(comparisons, target):
             and c["part"] in target.parts]
 
 
-def _against(summary, c, other, metric) -> dict:
+def _against(summary, c, other, metric, min_seeds) -> dict:
     """statistics.paired of comparison c's transfer runs against the same runs under predicate
     ``other`` (a prediction run's variant is its predicate's name), positive: better."""
     s = summary[(summary.part == c["part"]) & (summary.learner == c["learner"])
@@ -190,10 +193,11 @@ def _against(summary, c, other, metric) -> dict:
     mine = s[(s.predicate == c["predicate"]) & (s.variant == c["variant"])].assign(side="a")
     theirs = s[(s.predicate == other) & (s.variant == other_variant)].assign(side="b")
     a, b = ({"side": "a"}, {"side": "b"}) if METRICS[metric] > 0 else ({"side": "b"}, {"side": "a"})
-    return statistics.paired(pd.concat([mine, theirs]), a, b, metric)
+    return statistics.paired(pd.concat([mine, theirs]), a, b, metric, min_seeds=min_seeds)
 
 
-def check_target(name, t, comparisons, summary, pairs_records) -> dict:
+def check_target(name, t, comparisons, summary, pairs_records,
+                 min_seeds: int = statistics.MIN_SEEDS) -> dict:
     """A target's verdict (met or not) and the numbers it rests on."""
     out = {"target": name, "text": t.text, "kind": t.kind}
     if t.kind == "pairs_share":
@@ -205,17 +209,18 @@ def check_target(name, t, comparisons, summary, pairs_records) -> dict:
             n = sum(c["verdict"] == statistics.REPRODUCED for c in mine)
             out["per_learner"][learner] = {"reproduced": n, "pairs": len(mine),
                                            "share": n / len(mine)}
-        out["met"] = bool(out["per_learner"]) and all(
-            v["share"] >= t.share for v in out["per_learner"].values())
-        return out
+        return _met(out, [c["verdict"] for c in cs], bool(out["per_learner"]) and all(
+            v["share"] >= t.share for v in out["per_learner"].values()))
     rows = _rows(comparisons, t)
     checks = []
     for c in rows:
         where = {k: c[k] for k in ("part", "learner", "variant")}
         if t.kind == "not_worse":  # the interval of (predicate - other) does not lie below 0
             than = t.get("than", BASELINE)
-            r = c[t.metric] if than == BASELINE else _against(summary, c, than, t.metric)
-            checks.append({**where, **r, "ok": r["ci_high"] >= 0})
+            r = (c[t.metric] if than == BASELINE
+                 else _against(summary, c, than, t.metric, min_seeds))
+            checks.append({**where, **r, "ok": r["ci_high"] >= 0,
+                           "rests_on": _lacking([r["verdict"]])})
         elif t.kind == "keeps":  # share of another predicate's gain over the baseline kept
             if c["variant"] != t.get("variant", c["variant"]):
                 continue
@@ -224,12 +229,29 @@ def check_target(name, t, comparisons, summary, pairs_records) -> dict:
             gain, base = c[t.metric]["difference"], theirs[0][t.metric]["difference"]
             kept = gain / base if base > 0 else float("nan")
             checks.append({**where, "gain": gain, "gain_of": base, "kept": kept,
-                           "ok": bool(base > 0 and kept >= t.share)})
+                           "ok": bool(base > 0 and kept >= t.share),
+                           "rests_on": _lacking([c[t.metric]["verdict"],
+                                                 theirs[0][t.metric]["verdict"]])})
         elif t.kind == "at_least":  # the mean over seeds of a per-run share
             acc = c.get("accuracy")
-            checks.append({**where, **(acc or {}), "ok": bool(acc and acc["mean"] >= t.value)})
+            checks.append({**where, **(acc or {}), "ok": bool(acc and acc["mean"] >= t.value),
+                           "rests_on": (statistics.TOO_FEW_SEEDS if not acc or acc["n_seeds"]
+                                        < min_seeds else None)})
     out["checks"] = checks
-    out["met"] = bool(checks) and all(x["ok"] for x in checks)
+    return _met(out, [x["rests_on"] for x in checks], bool(checks) and
+                all(x["ok"] for x in checks))
+
+
+def _lacking(verdicts):
+    """The first of ``verdicts`` that says the evidence is missing, else None."""
+    return next((v for v in verdicts if v in statistics.EVIDENCELESS), None)
+
+
+def _met(out, verdicts, met: bool) -> dict:
+    """A target's record with its outcome: met or not, unless one of the verdicts it rests on
+    lacks the evidence (too few seeds, no evidence): then that, and not met."""
+    out["evidence"] = _lacking(verdicts)
+    out["met"] = met and out["evidence"] is None
     return out
 
 
@@ -316,7 +338,8 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
             numbers = (f"{len(bad)} of {len(t['checks'])} checks fail: " if bad else
                        f"all {len(t['checks'])} checks pass, e.g. ") + "; ".join(
                 _check_line(x) for x in shown[:6]) + (" ..." if len(shown) > 6 else "")
-        rows.append([t["target"], t["text"], "yes" if t["met"] else "**no**", numbers])
+        rows.append([t["target"], t["text"], t.get("evidence") or ("yes" if t["met"]
+                                                                   else "**no**"), numbers])
     lines += markdown_table(["target", "what", "met", "the deciding numbers"], rows)
     for part, p in spec.parts.items():
         cs = [c for c in record["comparisons"] if c["part"] == part]
@@ -332,7 +355,7 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
              for c in sorted(cs, key=lambda c: (c["learner"], c["x"], c["predicate"]))])
     for study in spec.get("pairs_studies") or []:
         lines += ["", f"## {study}", "", f"The pairs study `{study}` "
-                  f"([{study.upper()}.md]({study.upper()}.md)), run first; its "
+                  f"([{study.upper()}.md](../{study}/{study.upper()}.md)), run first; its "
                   "per-pair verdicts under each reading are there."]
     lines.append("")
     return "\n".join(lines)

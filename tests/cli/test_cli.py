@@ -15,6 +15,7 @@ import yaml
 from predtransfer.cli import main
 from predtransfer.envs.robot import env as rb
 from predtransfer.run import store
+from predtransfer.studies import pairs
 from tests.helpers import ROOT, cli, make_cfg, one_line_error, snapshot, tiny, truncate
 
 
@@ -274,12 +275,16 @@ MINIGRID_PAIR = ["env.train_id=MiniGrid-DistShift1-v0", "env.train_seed=0",
 
 
 def test_any_minigrid_pair_from_the_command_line(tmp_path):
-    """The documented command, at a tiny size: DIR/summary.parquet with the usual
-    columns and the MiniGrid ones."""
-    out = tmp_path / "DIR"
+    """The documented command, at a tiny size: DIR/pair_<ids and seeds>/summary.parquet with
+    the usual columns and the MiniGrid ones, and nothing else in DIR (a second pair gets a
+    folder of its own)."""
+    root = tmp_path / "DIR"
+    out = root / "pair_MiniGrid-DistShift1-v0_0_MiniGrid-DistShift2-v0_0"
+    assert pairs.user_pair_folder(MINIGRID_PAIR) == out.name
+    assert pairs.user_pair_folder([*MINIGRID_PAIR[:3], "env.test_seed=1"]) != out.name
     r = cli("-m", "predtransfer", "experiment=minigrid", *MINIGRID_PAIR, "run.seeds=2", "run.train_steps=2000",
              "run.steps=2000", "run.curve_points=20", "run.bootstrap=50",
-             f"run.results_dir={out}")
+             f"run.results_dir={root}")
     assert r.returncode == 0, r.stderr[-2000:]
     s = pd.read_parquet(out / "summary.parquet")
     for col in ("method", "learner", "seed", "cost_of_learning", "lava_deaths",
@@ -290,6 +295,7 @@ def test_any_minigrid_pair_from_the_command_line(tmp_path):
     assert set(s.seed) == {0, 1} and (s.env == "MiniGrid-DistShift2-v0@0").all()
     assert (s.lava_deaths >= s.lava_deaths_before_success).all()
     assert json.loads((out / "comparisons.json").read_text())["comparisons"]
+    assert [p.name for p in root.iterdir() if not p.name.startswith(".")] == [out.name]
 
 
 @pytest.mark.parametrize("bad,expected", [

@@ -40,14 +40,18 @@ def test_a_study_runs_each_reading_and_shares_the_runs_it_does_not_change(readin
     # the literal reading changes only the 2 x 2 prediction runs
     runs = list((root / "tiny" / "runs" / "fig3").glob("*.sha256"))
     assert len(runs) == 2 * 7 * 2 + 2 * 2
-    assert common.report_path(root, "tiny").parent == readings_study / "out"  # beside the root
-    report = common.report_path(root, "tiny").read_text()
+    # the report inside the study's folder, nothing beside the root (no EXPERIMENTS.md: the
+    # index is its own command's)
+    assert sorted(p.name for p in root.parent.iterdir()) == ["experiments"]
+    report = common.report_path(root / "tiny", "tiny").read_text()
     assert "Does the predicate reading move G1?" in report and "| literal |" in report
     assert (root / "tiny" / "verdicts.png").is_file() and (root / "tiny" / "verdicts.pdf").is_file()
     # no creation date: redrawn from the same runs, the committed PDF stays the same file
     assert b"/CreationDate" not in (root / "tiny" / "verdicts.pdf").read_bytes()
     assert json.loads((root / "tiny" / "verdicts.json").read_text()).keys() == {"paper", "literal"}
-    assert "## tiny" in (readings_study / "out" / "EXPERIMENTS.md").read_text()
+    assert not (root / "EXPERIMENTS.md").exists()
+    assert "## tiny" in common.write_index(root).read_text()
+    assert "(tiny/TINY" in (root / "EXPERIMENTS.md").read_text()
 
 
 def test_bad_studies_stop_before_any_run(readings_study):
@@ -93,14 +97,14 @@ def test_a_generated_pairs_study_runs_end_to_end(generated_study, monkeypatch):
     # no transfer's runs are shared by the readings: one id, run once
     runs = list((root / "gen" / "runs" / "seed5").glob("*.sha256"))
     assert len(runs) == 2 * 2 * 1 + 2 * 2 * 2     # learners x seeds x (none; 2 predictors)
-    report = common.report_path(root, "gen").read_text()
+    report = common.report_path(root / "gen", "gen").read_text()
     assert "## Pooled" in report and "seed6" in report
     for c in cs:  # every pair that fails is explained in the report
         if c["verdict"] != "reproduced":
             assert f"- {c['pair']} {c['reading']}" in report
     assert (root / "gen" / "differences.png").stat().st_size > 0
     assert b"/CreationDate" not in (root / "gen" / "differences.pdf").read_bytes()
-    index = (generated_study / "out" / "EXPERIMENTS.md").read_text()
+    index = common.write_index(root).read_text()
     assert "## gen" in index and "pairs reproduced" in index
     assert (root / "gen" / "maps" / "seed5" / "train.txt").read_text() == \
         generate_pair(5, MapSpec(width=12, height=8, lava_pools=2, pool_size=3))[0]
@@ -183,7 +187,7 @@ def test_a_targets_study_runs_end_to_end(tmp_path):
     assert b"/CreationDate" not in (root / "sw" / "query_errors.pdf").read_bytes()
     index = json.loads((root / "sw" / "index.json").read_text())
     assert "targets met" in index["verdict"]
-    report = common.report_path(root, "sw").read_text()
+    report = common.report_path(root / "sw", "sw").read_text()
     assert "| T1 |" in report and "## query_errors" in report
     # no transfer reads no predicate: its runs are made once for both predicates
     summary = pd.read_parquet(root / "sw" / "summary.parquet")

@@ -8,6 +8,8 @@ is symmetric about 0 and smaller than 2 in size: means 3 or more apart give a di
 that sign at every seed (every bootstrap resample agrees: the verdict is certain), equal means
 give a symmetric sample of mean exactly 0 (the interval contains 0: inconclusive).
 """
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -313,3 +315,57 @@ def test_n3_against_the_optimum_compares_the_final_gaps(pred_gap, expected):
     s = synthetic("fig9", "network", "q_learning", means, metrics=OPTIMALITY_METRICS).drop(
         columns="epsilon_optimal_step")
     assert verdicts(claims.optimality_claims(s)) == {"N3-opt": expected}
+
+
+def test_a_verdict_on_fewer_seeds_than_the_minimum_is_too_few_seeds():
+    """One seed's "difference 19 [19, 19]" has no spread: whatever its sign, no claim is
+    reproduced or not from it. The claims of a summary cut to the first seeds are all "too
+    few seeds" below the minimum, and judged again at it."""
+    full = grid({"prediction": 10}, {"prediction": -10})
+    for n, expected in ((1, claims.TOO_FEW_SEEDS), (4, claims.TOO_FEW_SEEDS), (5, None)):
+        found = claims.all_claims(full[full.seed < n], min_seeds=5)
+        if expected is None:
+            assert claims.TOO_FEW_SEEDS not in {c["verdict"] for c in found}
+        else:
+            assert {c["verdict"] for c in found} == {expected}
+            assert {c["verdict_holm"] for c in found} == {expected}
+        assert all(c["n_seeds"] == n for c in found)
+    # the minimum is the caller's: 4 seeds suffice when it is 4
+    assert verdicts(claims.grid_claims(full[full.seed < 4], min_seeds=4))["G1"] == R
+
+
+def test_constant_and_equal_sides_are_no_evidence():
+    """A one-step run's curves are all zero: equal constants on both sides are no evidence for
+    "no benefit" (G3) nor for anything else; equal constants on one side only are evidence."""
+    zero = grid()
+    for metric in ("cost_of_learning", "convergence_step", "final_cumulative_reward"):
+        zero[metric] = 0.0
+    found = verdicts(claims.grid_claims(zero))
+    assert found == {"G1": claims.NO_EVIDENCE, "G2": claims.NO_EVIDENCE, "G3": claims.NO_EVIDENCE}
+    shifted = zero.copy()
+    shifted.loc[shifted.method == "prediction", "cost_of_learning"] = 7.0  # constant, not equal
+    assert verdicts(claims.grid_claims(shifted))["G1"] == R
+
+
+def test_a_claim_not_reproduced_stays_so_beside_a_comparison_without_evidence():
+    """G2 compares prediction with three methods: converging later than one of them is not
+    reproduced even where another comparison has no evidence."""
+    s = grid()
+    s["convergence_step"] = 0.0
+    s.loc[s.method == "abstract_policy", "convergence_step"] = -5.0  # always 5 steps sooner
+    assert verdicts(claims.grid_claims(s))["G2"] == NR
+
+
+def test_claims_md_states_the_seeds_and_steps_found(tmp_path):
+    """CLAIMS.md's header and every row name the seeds and steps the verdicts rest on, from
+    the stored summary: none of them a constant of the code."""
+    s = grid({"prediction": 10}, {"prediction": -10})
+    s = s[s.seed < 7].assign(train_steps=1234, steps=567)
+    s.to_parquet(tmp_path / "summary.parquet")
+    claims.write(tmp_path)
+    text = (tmp_path / "CLAIMS.md").read_text()
+    assert "fig3 7 seeds, 1,234 + 567 steps" in text
+    assert "| 7 × 567 |" in text
+    assert "20 seeds" not in text
+    cells = json.loads((tmp_path / "claims.json").read_text())
+    assert {(c["n_seeds"], c["steps"]) for c in cells} == {(7, 567)}

@@ -3,9 +3,11 @@ multiplicity correction and the equivalence test against values computed by hand
 import gc
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy import stats
 
+from predtransfer.analysis import statistics
 from predtransfer.analysis.statistics import (DIFFERENT, EQUIVALENT, UNDECIDED, bootstrap_mean_ci,
                                               equivalence, holm, holm_verdicts, sign_flip_p)
 
@@ -153,3 +155,23 @@ def test_a_pairs_study_counts_its_verdicts_after_holm_within_a_claims_pairs():
                            (-1.0, "not reproduced", "not reproduced")]]
     p = pairs.pooled(cs, "G1", "r", "q_learning")
     assert (p["reproduced"], p["reproduced_holm"], p["not_reproduced_holm"]) == (2, 1, 1)
+
+
+def _two(x, y):
+    return pd.DataFrame([{"method": m, "seed": i, "v": float(v)}
+                         for m, vs in (("a", x), ("b", y)) for i, v in enumerate(vs)])
+
+
+def test_paired_needs_the_minimum_of_seeds_and_some_variation():
+    """Below min_seeds, or with both sides one and the same constant, a comparison has no
+    verdict: no p-value (so it enters no Holm family), no halves, no equivalence test."""
+    a, b = {"method": "a"}, {"method": "b"}
+    few = statistics.paired(_two([5, 6, 7], [1, 2, 3]), a, b, "v", margin=1.0, min_seeds=4)
+    assert few["verdict"] == statistics.TOO_FEW_SEEDS and few["n_seeds"] == 3
+    assert "p_value" not in few and "tost" not in few and few["halves"] is None
+    same = statistics.paired(_two([0] * 6, [0] * 6), a, b, "v", margin=1.0)
+    assert same["verdict"] == statistics.NO_EVIDENCE and "tost" not in same
+    apart = statistics.paired(_two([2] * 6, [0] * 6), a, b, "v")  # constant, not equal
+    assert apart["verdict"] == statistics.REPRODUCED and apart["p_value"] < 0.05
+    assert statistics.paired(_two([5, 6, 7, 8, 9], [1, 2, 3, 4, 5]), a, b, "v",
+                             min_seeds=5)["verdict"] == statistics.REPRODUCED

@@ -5,11 +5,14 @@ import re
 import subprocess
 import sys
 import threading
+from pathlib import Path
 
 import numpy as np
+import pytest
 from numba.core import caching
 
 from predtransfer.core.seeding import phase_seeds
+from predtransfer.errors import InputError
 from predtransfer.run import runner, store
 from predtransfer.run.conditions import conditions
 from predtransfer.run.runner import expected_seconds
@@ -122,3 +125,14 @@ def test_two_savers_of_one_index_take_turns_and_keep_both_kernels(tmp_path, monk
     second.join(10)
     loaded = caching.IndexDataCacheFile(str(tmp_path), "kernel", ("stamp", 1))
     assert loaded.load("key-1") == b"first" and loaded.load("key-2") == b"second"
+
+
+def test_the_root_the_home_folder_and_the_checkout_are_no_results_folders(tmp_path):
+    """runs/, figures/, summary.parquet and .lock would land among everything else there; a
+    folder inside any of them is fine."""
+    for bad, what in (("/", "root"), (str(Path.home()), "home folder"),
+                      (str(store.CHECKOUT), "repository's root"), ("~", "home folder")):
+        with pytest.raises(InputError, match=what):
+            store.check_results_dir(bad)
+    store.check_results_dir(str(tmp_path / "mine"))
+    store.check_results_dir(str(store.CHECKOUT / "work"))
