@@ -301,6 +301,8 @@ def test_any_minigrid_pair_from_the_command_line(tmp_path):
 @pytest.mark.parametrize("bad,expected", [
     ("env.test_id=MiniGrid-DistShift3-v0", "unknown Gymnasium id 'MiniGrid-DistShift3-v0' (close:"),
     ("env.test_id=MiniGrid-Dynamic-Obstacles-6x6-v0", "is not a fixed layout"),
+    ("env.test_id=MiniGrid-MultiRoom-N2-S4-v0", "behind a door, and the agent's actions are "
+                                                 "left, right, forward"),
     ("env.test_seed=-1", "env.test_seed"),
     ("env.reading=behind", "env.reading"),
 ])

@@ -11,6 +11,7 @@ import pytest
 from predtransfer import jit
 from predtransfer.core import algorithm as alg
 from predtransfer.core.algorithm import EVENT_GOAL, EVENT_LAVA
+from predtransfer.envs.grid import env as grid
 from predtransfer.envs.minigrid import env as mg
 from predtransfer.errors import InputError
 from predtransfer.learners import predictor as pred
@@ -129,3 +130,31 @@ def test_bad_ids_stop_with_one_line():
     with pytest.raises(InputError, match="not a fixed layout"):
         mg.check_id("MiniGrid-Dynamic-Obstacles-5x5-v0", "env.train_id")
     mg.check_id("MiniGrid-LavaCrossingS9N2-v0", "env.test_id")  # a fixed layout passes
+
+
+def _layout(rows, blockers=None):
+    """A hand-made layout: '.' open, '#' wall, '~' lava, 'G' goal, 'S' the start (east)."""
+    codes = {".": grid.OPEN, "#": grid.WALL, "~": grid.LAVA, "G": grid.GOAL, "S": grid.OPEN}
+    cells = np.array([[codes[c] for c in r] for r in rows], dtype=np.int64)
+    (y,), (x,) = np.nonzero(np.array([list(r) for r in rows]) == "S")
+    return mg.Layout("hand", 0, cells, (int(x), int(y), 0), 100, blockers)
+
+
+def test_a_layout_is_solvable_only_when_the_three_actions_reach_the_goal():
+    """Open cells and goals pass; lava only where it does not end the episode (nodeath); a
+    door (or any blocking object but a wall) never, as left, right and forward cannot open it."""
+    mg.check_solvable(_layout(["#####", "#S.G#", "#####"]), "native", "x")
+    lava = _layout(["#####", "#S~G#", "#####"])
+    mg.check_solvable(lava, "nodeath", "x")
+    with pytest.raises(InputError, match="without stepping into lava"):
+        mg.check_solvable(lava, "native", "x")
+    door = _layout(["#####", "#S#G#", "#####"], {(2, 1): "door"})
+    with pytest.raises(InputError, match="behind a door, and the agent's actions are left"):
+        mg.check_solvable(door, "nodeath", "x")
+    with pytest.raises(InputError, match="cannot be reached from the start"):
+        mg.check_solvable(_layout(["#####", "#S#G#", "#####"]), "nodeath", "x")
+    # the real layouts: DoorKey's goal is behind its locked door (and its key may stand in the
+    # corridor); DistShift's is open
+    with pytest.raises(InputError, match=r"behind objects in the way \(door, key\)"):
+        mg.check_solvable(mg.load_layout("MiniGrid-DoorKey-5x5-v0", 0), "nodeath", "x")
+    mg.check_solvable(mg.load_layout("MiniGrid-DistShift2-v0", 0), "native", "x")

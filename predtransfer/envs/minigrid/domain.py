@@ -53,6 +53,9 @@ def validate(cfg) -> None:
         env_id = cfg.env[f"{task}_id"]
         need(env_id != "", f"env.{task}_id", "must be a Gymnasium id, e.g. MiniGrid-DistShift1-v0")
         mg.check_id(env_id, f"env.{task}_id={env_id}")
+        seed = int(cfg.env[f"{task}_seed"])
+        mg.check_solvable(mg.load_layout(env_id, seed), str(cfg.env.rewards_kind),
+                          f"env.{task}_id={env_id} (seed {seed})")
 
 
 def task_names(env_cfg) -> tuple:

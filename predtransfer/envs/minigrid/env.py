@@ -99,9 +99,12 @@ def element_of(obj) -> int:
 class Layout:
     """A fixed MiniGrid layout: ``cells[y, x]`` element codes, start pose, time limit."""
 
-    def __init__(self, env_id, seed, cells, start, max_steps):
+    def __init__(self, env_id, seed, cells, start, max_steps, blockers=None):
         self.env_id, self.seed, self.cells = env_id, seed, cells
         self.start, self.max_steps = start, max_steps  # start: (x, y, heading)
+        # (x, y) -> MiniGrid's type of each blocking object that is not a wall (a closed door,
+        # a key, a ball, a box): what a richer action set could open or move
+        self.blockers = blockers or {}
 
     @property
     def name(self) -> str:
@@ -125,9 +128,60 @@ def load_layout(env_id: str, seed: int) -> Layout:
         cells = np.array([[element_of(u.grid.get(x, y)) for x in range(u.width)]
                           for y in range(u.height)], dtype=np.int64)
         start = (int(u.agent_pos[0]), int(u.agent_pos[1]), int(u.agent_dir))
-        return Layout(env_id, int(seed), cells, start, int(u.max_steps))
+        blockers = {(x, y): u.grid.get(x, y).type for y in range(u.height)
+                    for x in range(u.width) if cells[y, x] == WALL
+                    and u.grid.get(x, y) is not None and u.grid.get(x, y).type != "wall"}
+        return Layout(env_id, int(seed), cells, start, int(u.max_steps), blockers)
     finally:
         env.close()
+
+
+def _reaches_goal(cells, start, passable) -> bool:
+    """Whether a path of passable cells (4-neighbours: turning and moving forward reach each
+    of them) leads from the start cell to a goal."""
+    h, w = cells.shape
+    seen, todo = {start}, [start]
+    while todo:
+        x, y = todo.pop()
+        if cells[y, x] == GOAL:
+            return True
+        for dx, dy in HEADINGS:
+            nxt = (int(x + dx), int(y + dy))
+            if 0 <= nxt[0] < w and 0 <= nxt[1] < h and nxt not in seen and \
+                    passable(nxt, int(cells[nxt[1], nxt[0]])):
+                seen.add(nxt)
+                todo.append(nxt)
+    return False
+
+
+def check_solvable(layout: Layout, rewards_kind: str, where: str) -> None:
+    """InputError, naming why, unless the agent's three actions (left, right, forward) can take
+    it from the start to a goal: over open cells and goals, and lava where it is passable
+    (``nodeath``); a closed door, a key, a ball or a box blocks for good, as these actions can
+    neither open nor move it."""
+    lava_passes = rewards_kind == "nodeath"
+
+    def passable(cell, element):
+        return element in (OPEN, GOAL) or (element == LAVA and lava_passes)
+    start = layout.start[:2]
+    if _reaches_goal(layout.cells, start, passable):
+        return
+    actions = "the agent's actions are left, right, forward"
+    kinds = sorted(set(layout.blockers.values()))
+
+    def opened(kinds_opened):  # passable, with the blockers of these kinds out of the way
+        return lambda n, e: passable(n, e) or layout.blockers.get(n) in kinds_opened
+    if _reaches_goal(layout.cells, start, opened(kinds)):
+        alone = [k for k in kinds if _reaches_goal(layout.cells, start, opened({k}))]
+        behind = (f"a {' or a '.join(alone)}" if alone else
+                  f"objects in the way ({', '.join(kinds)})")
+        raise InputError(where, f"the goal cannot be reached: it is behind {behind}, and "
+                         f"{actions} (no pickup, toggle or drop)")
+    if not lava_passes and _reaches_goal(layout.cells, start,
+                                         lambda n, e: passable(n, e) or e == LAVA):
+        raise InputError(where, "the goal cannot be reached without stepping into lava, which "
+                         "ends the episode under env.rewards_kind=native")
+    raise InputError(where, "the goal cannot be reached from the start")
 
 
 def _cell(cells, x, y) -> int:
