@@ -399,7 +399,9 @@ def draw_curves(results_dir, figure: str) -> None:
 
 
 def draw_all(results_dir, table_only=False) -> None:
-    """Every stored figure (unless ``table_only``) and results/summary.md."""
+    """summary.parquet again from the stored runs (store.write_summary: what the claims read),
+    every stored figure (unless ``table_only``) and results/summary.md."""
+    store.write_summary(results_dir)
     if not table_only:
         for figure in store.figures_stored(results_dir):
             draw_curves(results_dir, figure)
@@ -412,7 +414,8 @@ def draw_all(results_dir, table_only=False) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m predtransfer.analysis.figures",
                                  description="Redraw every stored figure of a results folder "
-                                             "and its summary.md, without running anything.")
+                                             "and its summary.parquet and summary.md, without "
+                                             "running anything.")
     ap.add_argument("results_dir", nargs="?", default="work",
                     help="the results folder (default: work; results/ is the showcase, which "
                          "make plots redraws)")
