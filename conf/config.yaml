@@ -33,6 +33,7 @@ run:
   bootstrap: 2000        # bootstrap resamples for the 95% bands and intervals
   min_seeds: 5           # a verdict on fewer seeds is "too few seeds": at 5 the sign-flip test's smallest p is 6%
   recompute: false       # true: rerun this figure's runs even if stored (e.g. after a code change)
+  allow_large: false     # true: past the limits on seeds, steps, map and network sizes (run/config.py LIMITS)
   # Other results folders (globs, from the current directory) whose stored runs this one may
   # copy instead of computing: the same run id (the hash of everything that shapes a run, its
   # labels included), made by this very commit of a clean checkout, checked against its

@@ -16,6 +16,7 @@ OmegaConf's errors into one InputError line naming the key (``describe``).
 import contextlib
 import functools
 import itertools
+import os
 import re
 from dataclasses import dataclass, field, make_dataclass
 from pathlib import Path
@@ -59,6 +60,7 @@ class RunConfig:
                                  "optimal over the random policy's reward per step", lo=0,
                                  hi=1, lo_open=True)
     bootstrap: int = key("bootstrap resamples of the figures' bands", lo=1)
+    allow_large: bool = key("lift the limits on seeds, steps, map and network sizes (LIMITS)")
     min_seeds: int = key("the fewest seeds a study's verdict rests on (fewer: 'too few seeds')",
                          lo=2)
     recompute: bool = key("rerun runs already stored")
@@ -254,6 +256,51 @@ def _confident(c):
     return c.method.prediction.predicate == "confident"
 
 
+# Bounded work: what a command would take is estimated before anything is allocated, and beyond
+# these limits it stops in one line naming the limit and run.allow_large=true, which lifts them.
+# Each is far above what the paper's figures use (20 seeds, 800,000 steps, 71 x 12 cells, a
+# 20-node network) and below what fails or runs for days on a 2-core, 24 GB machine.
+GIB = 2 ** 30
+LIMITS = {
+    # a run keeps its reward per step (8 bytes a step) while it runs, on each of run.jobs cores
+    "memory": 8 * GIB,
+    # seeds x conditions x steps: at about a million agent-steps a second, some 30 hours
+    "agent_steps": 10 ** 11,
+    "seeds": 10_000,
+    # the network's states are (source, destination) pairs: nodes^2 of them
+    "network_nodes": 1_000,
+}
+STEP_BYTES = 8
+
+
+def _budget(c) -> list:
+    """(key, problem) for each limit the config goes past (none with run.allow_large)."""
+    if c.run.allow_large:
+        return []
+    out = []
+    lift = "; run.allow_large=true lifts the limit"
+    if c.run.seeds > LIMITS["seeds"]:
+        out.append(("run.seeds", f"{c.run.seeds:,} seeds per condition is beyond the limit of "
+                    f"{LIMITS['seeds']:,}{lift}"))
+    jobs = (os.cpu_count() or 1) if c.run.jobs == -1 else c.run.jobs
+    memory = STEP_BYTES * max(c.run.steps, c.run.train_steps) * max(1, jobs)
+    if memory > LIMITS["memory"]:
+        out.append(("run.steps", f"{max(c.run.steps, c.run.train_steps):,} steps would hold "
+                    f"about {memory / GIB:,.0f} GiB of rewards per step at once ({jobs} jobs), "
+                    f"beyond the limit of {LIMITS['memory'] / GIB:.0f} GiB{lift}"))
+    runs = c.run.seeds * max(1, len(c.figure.methods)) * max(1, len(c.figure.learners))
+    total = runs * (c.run.steps + c.run.train_steps)
+    if total > LIMITS["agent_steps"]:
+        out.append(("run.steps", f"about {runs:,} runs of {c.run.steps + c.run.train_steps:,} "
+                    f"steps, {total:.1e} agent-steps in all (days of work), beyond the limit "
+                    f"of {LIMITS['agent_steps']:.0e}{lift}"))
+    nodes = c.env.get("network", {}).get("nodes") if c.env.get("family") == "network" else None
+    if nodes is not None and nodes > LIMITS["network_nodes"]:
+        out.append(("env.network.nodes", f"{nodes:,} nodes ({nodes ** 2:,} source-destination "
+                    f"states) is beyond the limit of {LIMITS['network_nodes']:,}{lift}"))
+    return out
+
+
 # Rules that tie keys together: (key, holds(cfg), problem).
 RULES = (
     _rule("run.jobs", lambda c: c.run.jobs != 0, "must be >= 1 or -1 (all cores), got 0"),
@@ -291,6 +338,9 @@ def validate(cfg) -> None:
     check(cfg, Config)
     for where, holds, problem in RULES:
         need(holds(cfg), where, problem)
+    beyond = _budget(cfg)
+    if beyond:
+        raise InputError(*beyond[0])
     store.check_results_dir(cfg.run.results_dir)
     envs.load(cfg.env).validate(cfg)
 

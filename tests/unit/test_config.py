@@ -87,3 +87,28 @@ def test_every_key_is_checked_by_its_one_declaration(overrides, where, problem):
     with pytest.raises(InputError) as e:
         validate(cfg)
     assert e.value.where == where and problem in e.value.problem
+
+
+@pytest.mark.parametrize("overrides, where, says", [
+    (["run.seeds=100000000"], "run.seeds", "beyond the limit of 10,000"),
+    # 10^12 steps: 8 bytes of reward a step on each of two cores, some 14,901 GiB
+    (["run.steps=1000000000000"], "run.steps", "about 14,901 GiB"),
+    # Fig. 3's 4 methods x 2 learners x 20 seeds of 7 x 10^8 steps: 1.1 x 10^11 agent-steps
+    # (and 5.2 GiB of rewards on one core: within the memory limit)
+    (["run.steps=700000000", "run.jobs=1"], "run.steps", "1.1e+11 agent-steps in all"),
+    (["figure=fig9", "env=network", "env.network.nodes=100000"], "env.network.nodes",
+     "10,000,000,000 source-destination states"),
+])
+def test_work_beyond_a_limit_stops_before_anything_is_allocated(overrides, where, says):
+    """Each limit, named in one line with how to go past it, and lifted by run.allow_large."""
+    with pytest.raises(InputError) as e:
+        validate(make_cfg(["figure=fig3", *overrides]))
+    assert e.value.where == where and says in e.value.problem
+    assert "run.allow_large=true" in e.value.problem
+    if where != "env.network.nodes":  # (a 100,000-node network is then built to be checked)
+        validate(make_cfg(["figure=fig3", *overrides, "run.allow_large=true"]))
+
+
+def test_every_paper_figure_is_within_the_limits():
+    for figure in sorted(p.stem for p in (Path(CONF) / "figure").glob("*.yaml")):
+        validate(make_cfg([f"figure={figure}"]))

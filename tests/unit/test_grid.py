@@ -152,3 +152,17 @@ def test_a_prediction_rounds_the_change_or_as_the_authors_the_position():
         for round_position, (y, x) in ((False, ours), (True, theirs)):
             s_hat, _ = predictor.predict(env, ak, s, d, a, round_position)
             assert s_hat == y * width + x, (change, round_position)
+
+
+def test_a_map_beyond_the_limit_is_refused_before_it_is_parsed():
+    """The limit counts cells, width x height: one cell more than it is refused (naming the
+    size and run.allow_large), the limit itself is read, and max_cells=None reads any size."""
+    side = 20
+    rows = ["#" * side] + ["#" + "." * (side - 2) + "#" for _ in range(side - 2)] + ["#" * side]
+    rows[1] = "#S" + "." * (side - 4) + "G#"
+    text = "\n".join(rows) + "\n"
+    grid.parse_map(text, "m", max_cells=side * side)
+    grid.parse_map(text, "m", max_cells=None)
+    with pytest.raises(InputError, match=r"20 x 20 = 400 cells is beyond the limit of 399; "
+                                         r"run.allow_large=true"):
+        grid.parse_map(text, "m", max_cells=side * side - 1)

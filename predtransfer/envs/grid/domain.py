@@ -46,13 +46,14 @@ METRICS = {
 
 def validate(cfg) -> None:
     check(cfg.env, GridEnvConfig, "env")
+    most = None if cfg.run.allow_large else grid.MAX_MAP_CELLS
     for name in ("train_map", "test_map"):
         try:
-            grid.load_map(str(cfg.env[name]))
+            grid.load_map(str(cfg.env[name]), most)
         except InputError as e:
             raise InputError(f"env.{name}={e.where}", e.problem) from None
     for name in cfg.figure.maps:
-        grid.load_map(str(name))
+        grid.load_map(str(name), most)
 
 
 def env_texts(cond) -> list:
@@ -69,7 +70,8 @@ def _compile(cond, name):
 def _compiled(name, text, rewards, goal):
     """A worker parses and compiles each map once, not twice per run (that takes longer than a
     Q-learning run's kernel); the grid kernels never write an env's tables."""
-    return grid.compile_grid(grid.parse_map(text, str(name)), dict(rewards), goal)
+    return grid.compile_grid(grid.parse_map(text, str(name), max_cells=None),  # validated
+                             dict(rewards), goal)
 
 
 def train(cond, p, seed):

@@ -45,14 +45,28 @@ def resolve_map_path(name_or_path: str) -> Path:
     return resolve_file(name_or_path, MAPS_DIR, ".txt", "map")
 
 
-def parse_map(text: str, where: str) -> GridMap:
-    """Parse and validate map text; any problem raises InputError naming ``where``."""
+# The largest map read without run.allow_large=true: 250,000 cells (500 x 500) is a tabular task
+# of a million (cell, action) pairs; a 1000 x 1000 map took 5.6 GB, and a 5000 x 5000 one five
+# minutes to parse alone. A map above ANNOUNCE_CELLS says it is being read.
+MAX_MAP_CELLS = 250_000
+ANNOUNCE_CELLS = 100_000
+
+
+def parse_map(text: str, where: str, max_cells=MAX_MAP_CELLS) -> GridMap:
+    """Parse and validate map text; any problem raises InputError naming ``where``. A map of
+    more than ``max_cells`` cells (None: no limit) is refused before it is parsed."""
     rows = [line.rstrip("\r") for line in text.split("\n")]
     while rows and rows[-1].strip() == "":
         rows.pop()
     if not rows:
         raise InputError(where, "map is empty")
     width = len(rows[0])
+    cells = width * len(rows)
+    if max_cells is not None and cells > max_cells:
+        raise InputError(where, f"map of {width} x {len(rows)} = {cells:,} cells is beyond the "
+                         f"limit of {max_cells:,}; run.allow_large=true lifts the limit")
+    if cells > ANNOUNCE_CELLS:
+        print(f"[map] reading {where}: {width} x {len(rows)} = {cells:,} cells ...", flush=True)
     for i, row in enumerate(rows, start=1):
         if len(row) != width:
             raise InputError(where, f"ragged rows: line {i} has {len(row)} cells, line 1 has {width}")
@@ -76,9 +90,9 @@ def parse_map(text: str, where: str) -> GridMap:
     return grid
 
 
-def load_map(name_or_path: str) -> GridMap:
+def load_map(name_or_path: str, max_cells=MAX_MAP_CELLS) -> GridMap:
     path = resolve_map_path(name_or_path)
-    grid = parse_map(read_text(path, str(name_or_path)), str(name_or_path))
+    grid = parse_map(read_text(path, str(name_or_path)), str(name_or_path), max_cells)
     grid.name = path.stem
     return grid
 
