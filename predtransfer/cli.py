@@ -152,6 +152,7 @@ def entry() -> None:
         if full:
             raise
         _error(f"error: {describe(e)}")
-    except KeyboardInterrupt:
-        _error("interrupted; the runs stored so far are kept: run the same command again to "
-               "resume", 130)
+    except KeyboardInterrupt as e:
+        stored = (f"{e.stored} of {e.figure}'s {e.total} runs stored"
+                  if isinstance(e, runner.Interrupted) else "the runs stored so far are kept")
+        _error(f"interrupted; {stored}: run the same command again to resume", 130)

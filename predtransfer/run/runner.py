@@ -12,8 +12,11 @@ import glob
 import hashlib
 import io
 import json
+import ctypes
 import os
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -128,10 +131,43 @@ def run_one(cond: dict, seed: int, cache_dir=None):
     return rewards, summary
 
 
-def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> str:
+# A worker never outlives the process that started it (a kill -9 of the main process would
+# otherwise leave its workers computing, some 300 MB each): on Linux the kernel kills it when
+# its parent dies (prctl's PR_SET_PDEATHSIG); elsewhere a thread polls the parent every
+# WATCH_EVERY_S (a numba kernel holds the GIL, so the thread is only as prompt as the kernel's
+# return).
+PR_SET_PDEATHSIG = 1
+WATCH_EVERY_S = 1.0
+_watched = None  # the main process this worker process watches
+
+
+def _watch_parent(main_pid: int) -> None:
+    global _watched
+    if os.getpid() == main_pid or _watched == main_pid:
+        return  # the main process itself (run.jobs=1), or already watching
+    _watched = main_pid
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+
+    def watch():
+        while os.getppid() == main_pid:
+            time.sleep(WATCH_EVERY_S)
+        os._exit(1)
+    threading.Thread(target=watch, daemon=True, name="parent-watchdog").start()
+
+
+def in_worker(main_pid: int, fn, *args):
+    """``fn(*args)`` in a joblib worker that ends when the main process ``main_pid`` does."""
+    _watch_parent(main_pid)
+    return fn(*args)
+
+
+def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> tuple:
+    """Run and store one run unless it is stored; (its run id, the seconds it took here)."""
+    t0 = time.perf_counter()
     rid = conditions.run_id(cond, seed)
     if store.is_stored(directory, rid):
-        return rid
+        return rid, time.perf_counter() - t0
     rewards, summary = run_one(cond, seed, cache_dir)
     series = summary.pop("_series", {})
     extra_steps = [at for at, _ in series.values()]
@@ -141,13 +177,12 @@ def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> 
     summary.update(git_commit=commit, run_id=rid)
     store.write_run(directory, rid, steps, cumulative, summary, series,
                     list(envs.of(cond).METRICS))
-    return rid
+    return rid, time.perf_counter() - t0
 
 
 # Rough speeds (steps per second on one core of this project's 2-core machine, from make bench)
 # by (family, learner, kind of method): they order the runs, longest first, and weigh the
-# progress so that the ETA is not thrown off by the slow runs going first. They change no
-# result.
+# runs left in the ETA (Progress measures each kind's real speed). They change no result.
 SPEEDS = {("grid", "q_learning", "plain"): 25e6, ("grid", "q_learning", "prediction"): 10e6,
           ("grid", "model_based", "plain"): 5e6, ("grid", "model_based", "prediction"): 3e6,
           ("grid", "model_based", "noisy"): 0.2e6, ("network", "q_learning", "plain"): 5e6,
@@ -156,12 +191,17 @@ ROBOT_SPEED = 3500.0
 DEFAULT_SPEED = 5e6
 
 
-def expected_seconds(cond: dict) -> float:
-    """A run's rough cost in seconds (see SPEEDS)."""
+def cost_kind(cond: dict) -> tuple:
+    """The kind of run whose speed SPEEDS states: (family, learner, plain|prediction|noisy)."""
     p = cond["params"]
     kind = ("noisy" if p["error_rate"] > 0 and cond["learner"] == "model_based" else
             "prediction" if p["method"] == PREDICTION else "plain")
-    family = cond["env_family"]
+    return cond["env_family"], cond["learner"], kind
+
+
+def expected_seconds(cond: dict) -> float:
+    """A run's rough cost in seconds (see SPEEDS)."""
+    family, _, kind = cost_kind(cond)
     speed = ROBOT_SPEED if family == "robot" else SPEEDS.get(
         (family, cond["learner"], kind), SPEEDS.get((family, cond["learner"], "plain"),
                                                     DEFAULT_SPEED))
@@ -188,7 +228,7 @@ def _warm_up(conds: list, label: str, jobs: int) -> None:
               "up to a minute or two) ...", file=sys.stderr, flush=True)
     tiny = [{**cond, "train_steps": 5, "steps": 5} for cond in seen.values()]
     if not marker.exists() and jobs != 1 and len(tiny) > 1:
-        Parallel(n_jobs=jobs)(delayed(run_one)(cond, 0) for cond in tiny)
+        Parallel(n_jobs=jobs)(delayed(in_worker)(os.getpid(), run_one, cond, 0) for cond in tiny)
     else:
         for cond in tiny:
             run_one(cond, 0)
@@ -199,19 +239,36 @@ def _warm_up(conds: list, label: str, jobs: int) -> None:
             marker.touch()
 
 
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C during a figure's runs: how many of its runs are stored (each run is stored
+    whole as it ends, so a rerun resumes from them)."""
+
+    def __init__(self, figure: str, stored: int, total: int):
+        super().__init__(figure, stored, total)
+        self.figure, self.stored, self.total = figure, stored, total
+
+
 class Progress:
-    """Runs done of total, elapsed time and an ETA weighed by each run's expected cost, by
-    tqdm: a bar on a terminal; when stderr is a file or a pipe, tqdm's line (no carriage
-    returns) every PLAIN_EVERY_S seconds and at the end."""
+    """Runs done of total, elapsed time and an ETA from the runs measured so far in this
+    command, by tqdm: a bar on a terminal; when stderr is a file or a pipe, tqdm's line (no
+    carriage returns) every PLAIN_EVERY_S seconds and at the end.
+
+    The ETA: each run left is costed at its expected seconds (expected_seconds) times what runs
+    of its kind (family, learner, kind of method) have taken here against their expected
+    seconds (before any of its kind ends: all the runs' ratio), and the sum is scaled by the
+    elapsed time per second of measured run (so the workers' parallelism is measured too)."""
 
     PLAIN_EVERY_S = 15.0
     BAR = "{desc} {bar} {n_fmt}/{total_fmt} runs [{elapsed}{postfix}]"
     LINE = "{desc} {n_fmt}/{total_fmt} runs, {elapsed} elapsed{postfix}"
 
-    def __init__(self, label, total, done, costs):
+    def __init__(self, label, total, done, tasks):
+        """``tasks``: (kind, expected seconds) of each run to do."""
         self.label, self.total, self.done = label, total, done
-        self.costs, self.cost_done, self.t0 = costs, 0.0, time.perf_counter()
-        self.last_plain = self.t0
+        self.left, self.expected, self.measured = {}, {}, {}
+        for kind, expected in tasks:
+            self.left[kind] = self.left.get(kind, 0.0) + expected
+        self.t0 = self.last_plain = time.perf_counter()
         self.bar = None
         if sys.stderr.isatty():
             self.bar = tqdm(total=total, initial=done, desc=f"[{label}]", unit="run",
@@ -221,12 +278,15 @@ class Progress:
 
     def eta(self) -> str:
         elapsed = time.perf_counter() - self.t0
-        left = sum(self.costs) - self.cost_done
+        measured = sum(self.measured.values())
         if self.done >= self.total:
             return "0 s"
-        if self.cost_done <= 0 or elapsed < 1.0:
+        if measured <= 0 or elapsed < 1.0:
             return "estimating"
-        return f"{elapsed / self.cost_done * left:,.0f} s"
+        overall = measured / sum(self.expected.values())
+        left = sum(cost * (self.measured[k] / self.expected[k] if self.expected.get(k)
+                           else overall) for k, cost in self.left.items())
+        return f"{elapsed / measured * left:,.0f} s"
 
     def _plain(self):
         print(tqdm.format_meter(self.done, self.total, time.perf_counter() - self.t0,
@@ -234,9 +294,12 @@ class Progress:
                                 postfix=f"ETA {self.eta()}"), file=sys.stderr, flush=True)
         self.last_plain = time.perf_counter()
 
-    def update(self, cost):
+    def update(self, kind, expected: float, seconds: float):
+        """One run of ``kind`` ended, expected to take ``expected`` s, measured ``seconds``."""
         self.done += 1
-        self.cost_done += cost
+        self.left[kind] -= expected
+        self.expected[kind] = self.expected.get(kind, 0.0) + expected
+        self.measured[kind] = self.measured.get(kind, 0.0) + seconds
         if self.bar is not None:
             self.bar.set_postfix_str(f"ETA {self.eta()}", refresh=False)
             self.bar.update(1)
@@ -314,12 +377,18 @@ def run_figure(cfg) -> list:
         t0 = time.perf_counter()  # the ETA counts runs, not the one-off compilation
         # Longest runs first, so the two workers finish together (the order changes no result).
         todo.sort(key=lambda task: expected_seconds(task[0]), reverse=True)
-        cost = {conditions.run_id(c, s): expected_seconds(c) for c, s in todo}
+        cost = {conditions.run_id(c, s): (cost_kind(c), expected_seconds(c)) for c, s in todo}
         progress = Progress(label, len(tasks), len(stored), list(cost.values()))
         results = Parallel(n_jobs=cfg.run.jobs, return_as="generator_unordered")(
-            delayed(_run_and_store)(c, s, directory, cache_dir, commit) for c, s in todo)
-        for rid in results:
-            progress.update(cost[rid])
+            delayed(in_worker)(os.getpid(), _run_and_store, c, s, directory, cache_dir, commit)
+            for c, s in todo)
+        finished = 0
+        try:
+            for rid, seconds in results:
+                progress.update(*cost[rid], seconds)
+                finished += 1
+        except KeyboardInterrupt:
+            raise Interrupted(label, len(tasks) - len(todo) + finished, len(tasks)) from None
         progress.close()
     store.write_manifest(directory, ids, OmegaConf.to_container(cfg, resolve=True))
     print(f"[{label}] {len(tasks)} runs ({len(tasks) - len(todo)} already stored, "

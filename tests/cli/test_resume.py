@@ -1,10 +1,12 @@
 """Killing a real sweep at a random moment and running it again gives the uninterrupted
 results."""
 import os
+import re
 import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pandas as pd
 
@@ -50,3 +52,68 @@ def test_killed_sweep_resumes_to_exactly_the_uninterrupted_results(tmp_path):
     got_summary, got_curves = stored_results(killed)
     pd.testing.assert_frame_equal(ref_summary, got_summary)
     pd.testing.assert_frame_equal(ref_curves, got_curves)
+
+
+def _children(pid) -> set:
+    """The processes whose parent is ``pid`` (Linux's /proc)."""
+    out = set()
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.add(int(stat.parent.name))
+    return out
+
+
+def _alive(pids) -> set:
+    return {p for p in pids if Path(f"/proc/{p}").exists()
+            and Path(f"/proc/{p}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"}
+
+
+def _start_and_wait_for_runs(results, tmp_path, n):
+    """The sweep started with Ctrl-C's default action (a shell's background job ignores it),
+    once ``n`` of its runs are stored."""
+    proc = subprocess.Popen(_cmd(results, tmp_path), start_new_session=True, text=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    runs, deadline = store.runs_dir(results, "fig3"), time.monotonic() + 180
+    while _stored_whole(runs) < n and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the sweep ended before it could be stopped"
+    return proc
+
+
+def test_ctrl_c_stops_in_one_line_and_leaves_no_worker(tmp_path):
+    proc = _start_and_wait_for_runs(tmp_path / "r", tmp_path, 2)
+    workers = _children(proc.pid)
+    os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C sends: the whole foreground group
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    lines = err.strip().splitlines()
+    assert "Traceback" not in err and lines[-1].startswith("predtransfer: interrupted; ")
+    # the runs the main process saw end, of Fig. 3's 3 seeds x 2 learners x 7 conditions; a
+    # worker may have stored one more before it stopped
+    said = re.search(r"interrupted; (\d+) of fig3's 42 runs stored: run the same command "
+                     r"again to resume", lines[-1])
+    assert said, lines[-1]
+    assert int(said.group(1)) <= _stored_whole(store.runs_dir(tmp_path / "r", "fig3"))
+    deadline = time.monotonic() + 10
+    while _alive(workers) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _alive(workers)
+
+
+def test_a_killed_main_process_takes_its_workers_with_it(tmp_path):
+    """kill -9 of the main process alone (not its group): its joblib workers end within
+    seconds instead of computing on (runner.in_worker)."""
+    proc = _start_and_wait_for_runs(tmp_path / "r", tmp_path, 1)
+    workers = _children(proc.pid)
+    assert workers
+    proc.kill()
+    proc.wait()
+    deadline = time.monotonic() + 10
+    while _alive(workers) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _alive(workers)

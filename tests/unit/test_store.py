@@ -60,15 +60,25 @@ def test_temporary_files_of_live_writers_are_kept(tmp_path):
     assert live.exists() and not dead.exists()
 
 
-def test_the_eta_weighs_runs_by_their_expected_cost(monkeypatch):
-    """The slow run first (9 units of 12), done after 9 s: 3 units are left, so 3 s, not the
-    27 s that counting runs (1 of 4 done) would say."""
-    clock = iter([0.0, 9.0, 9.0, 9.0, 9.0])
-    monkeypatch.setattr(runner.time, "perf_counter", lambda: next(clock))
+def test_the_eta_is_measured_by_kind_of_run(monkeypatch):
+    """Two kinds of run, A expected 9 s and B 1 s each; one A is done after 6 s of work and 3 s
+    of wall time (two workers): A runs take 2/3 of their expected time, so the A left costs 6
+    s of work and, before any B ends, the three B runs 3 x 2/3 = 2 s: 8 s of work at 3 s of
+    wall per 6 s of work, 4 s. Once a B has taken 3 s (3 x its expected), the two B left cost
+    6 s: (6 + 6) s of work at 4 s of wall per 9 s of work, 5.3 s. Counting runs alone (1 of
+    5 done in 3 s) would say 12 s; the expected costs alone (9 of 21 units in 3 s) 4 s."""
+    now = [0.0]
+    monkeypatch.setattr(runner.time, "perf_counter", lambda: now[0])
     monkeypatch.setattr(sys.stderr, "isatty", lambda: False)
-    progress = runner.Progress("x", 4, 0, [9.0, 1.0, 1.0, 1.0])
-    progress.cost_done, progress.done = 9.0, 1
-    assert progress.eta() == "3 s"
+    monkeypatch.setattr(runner.Progress, "_plain", lambda self: None)
+    progress = runner.Progress("x", 5, 0, [("A", 9.0), ("A", 9.0), ("B", 1.0), ("B", 1.0),
+                                           ("B", 1.0)])
+    now[0] = 3.0
+    progress.update("A", 9.0, 6.0)
+    assert progress.eta() == "4 s"
+    now[0] = 4.0
+    progress.update("B", 1.0, 3.0)
+    assert progress.eta() == "5 s"
 
 
 def test_runs_are_ordered_longest_first_by_family_and_method():
