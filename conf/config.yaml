@@ -43,6 +43,30 @@ run:
   reuse_from: [results, "results/*/*", work, "work/*/*"]
 
 hydra:
+  # --help: the config groups, every key with its one line from the schema (run/config.py's
+  # dataclasses, through the resolver predtransfer_keys), the other entry points
+  help:
+    app_name: predtransfer
+    template: |
+      python -m predtransfer figure=NAME [key=value ...]     one paper figure's runs and plot
+      python -m predtransfer experiment=NAME [key=value ...] a study of experiments/
+      python -m predtransfer -m KEY=A,B ...                  a sweep (Hydra multirun)
+
+      == Config groups (group=option) ==
+      $APP_CONFIG_GROUPS
+
+      == Keys (key=value; the values are conf/config.yaml's and the groups') ==
+      ${predtransfer_keys:}
+        env.*: the environment family's own keys, conf/env/NAME.yaml (--cfg job shows them)
+
+      == Other commands ==
+        python -m predtransfer.analysis.figures DIR             redraw DIR's figures and tables from its stored runs
+        python -m predtransfer.analysis.claims DIR [--min-seeds N]  check the paper's claims against DIR's runs
+        python -m predtransfer.studies.report FOLDER            redraw a stored study's report
+        python -m predtransfer.envs.grid.generate --seed N --out DIR  a seeded train/test map pair
+        make figures | plots | claims | experiments | test      (README.md)
+
+      --cfg job: the composed config; --hydra-help: Hydra's own flags.
   callbacks:
     check_sweep:         # every sweep point composed and checked before the first one runs
       _target_: predtransfer.cli.CheckSweep

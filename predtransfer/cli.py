@@ -139,6 +139,14 @@ def _error(message: str, code: int = 2) -> None:
     sys.exit(code)
 
 
+def _raised_by_hydra(error: BaseException) -> bool:
+    """Whether ``error`` was raised inside Hydra's own code (not the application's)."""
+    tb = error.__traceback__
+    while tb.tb_next is not None:
+        tb = tb.tb_next
+    return Path(hydra.__file__).parent in Path(tb.tb_frame.f_code.co_filename).parents
+
+
 def entry() -> None:
     """``python -m predtransfer``: Hydra's application, every error in one line (unless the
     user asked Hydra for full tracebacks with HYDRA_FULL_ERROR=1)."""
@@ -152,6 +160,10 @@ def entry() -> None:
         if full:
             raise
         _error(f"error: {describe(e)}")
+    except ValueError as e:  # Hydra's own usage errors (-m with --cfg, say): one line too
+        if full or not _raised_by_hydra(e):
+            raise
+        _error(f"error: command line: {e}")
     except KeyboardInterrupt as e:
         stored = (f"{e.stored} of {e.figure}'s {e.total} runs stored"
                   if isinstance(e, runner.Interrupted) else "the runs stored so far are kept")

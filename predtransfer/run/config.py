@@ -352,6 +352,10 @@ def help_text() -> str:
     return "\n".join(f"  {k:<{width}}  {h}" for k, h in lines)
 
 
+# ``--help`` (conf/config.yaml's hydra.help.template) lists the keys through this resolver.
+OmegaConf.register_new_resolver("predtransfer_keys", help_text, replace=True)
+
+
 # ------------------------------------------------------------------------------ composing
 def _all_keys(node, prefix="") -> list:
     keys = []
@@ -393,6 +397,9 @@ def describe(error: Exception, keys=None) -> InputError:
             or "no viable alternative" in message:
         return InputError("command line", f"{message} (a value with spaces or other special "
                           "characters must be quoted, e.g. 'run.results_dir=\"my runs\"')")
+    if re.match(r"Error parsing override '[^'=]*'$", message):  # a word without key=: a space
+        return InputError("command line", f"{message}: an override is key=value, so a value "
+                          "with spaces must be quoted, e.g. 'run.results_dir=\"my runs\"'")
     return InputError("command line", message)
 
 

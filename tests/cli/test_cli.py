@@ -3,6 +3,7 @@ committed showcase written only by the commands whose job it is, progress, an in
 package."""
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -15,6 +16,8 @@ import yaml
 from predtransfer.cli import main
 from predtransfer.envs.robot import env as rb
 from predtransfer.run import store
+from predtransfer.run.config import Config
+from predtransfer.schema import help_lines
 from predtransfer.studies import pairs
 from tests.helpers import ROOT, cli, make_cfg, one_line_error, snapshot, tiny, truncate
 
@@ -77,13 +80,36 @@ def test_bad_run_values_are_one_line_before_any_run(tmp_path, override, expected
     (["-cn", "config", "--cfg", "job"], "root_seed: 2018"),
     (["--config-name=config", "-c", "job"], "root_seed: 2018"),
     (["--info"], "Hydra"),
-    (["--help"], "Configuration groups"),
+    (["--help"], "Config groups"),
+    (["experiment=readings", "--help"], "Config groups"),
+    (["experiment=readings", "--cfg", "job"], "readings:"),
 ])
 def test_hydras_flags_work(tmp_path, args, expected):
     proc = cli("-m", "predtransfer", *args, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert expected in proc.stdout
-    assert not (tmp_path / "work").exists()   # shown, not run
+    assert list(tmp_path.iterdir()) == []   # shown, not run: no work/, no outputs/
+
+
+def test_help_describes_every_key_and_the_other_commands(tmp_path):
+    """Every key the schema declares, with its one line, and every other entry point."""
+    out = cli("-m", "predtransfer", "--help", cwd=tmp_path).stdout
+    for name, text in help_lines(Config):
+        assert re.search(rf"^  {re.escape(name)} +{re.escape(text)}$", out, re.M), name
+    for command in ("experiment=NAME", "predtransfer.analysis.figures",
+                    "predtransfer.analysis.claims", "predtransfer.studies.report",
+                    "predtransfer.envs.grid.generate"):
+        assert command in out, command
+
+
+@pytest.mark.parametrize("args, expected", [
+    (["-m", "figure=fig2", "--cfg", "job"], "Only one of --run, --multirun, --cfg"),
+    (["figure=fig2", "run.results_dir=my", "runs"], "a value with spaces must be quoted"),
+    (["figure=fig2", "run.results_dir=é"], "must be quoted"),
+])
+def test_a_malformed_command_line_is_one_line(tmp_path, args, expected):
+    one_line_error(cli("-m", "predtransfer", *args, cwd=tmp_path), expected)
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_a_mistyped_key_names_the_keys_near_it(tmp_path):
