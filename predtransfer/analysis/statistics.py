@@ -150,10 +150,7 @@ def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SE
     or, without the evidence for a verdict, ``evidence_verdict``'s, and none of the tests.
     The record carries the seeds and the test steps it rests on."""
     def pick(cond):
-        rows = summary
-        for k, v in cond.items():
-            rows = rows[rows[k] == v]
-        return rows.set_index("seed")[metric].astype(float)
+        return summary[_rows_of(summary, cond)].set_index("seed")[metric].astype(float)
     x, y = pick(a), pick(b)
     seeds = x.index.intersection(y.index)
     if len(seeds) == 0:
@@ -188,6 +185,7 @@ def _steps(summary, *conds):
 
 
 def _rows_of(summary, cond):
+    """The rows of ``summary`` under the condition {column: value}, as a mask."""
     mask = np.ones(len(summary), dtype=bool)
     for k, v in cond.items():
         mask &= (summary[k] == v).to_numpy()
