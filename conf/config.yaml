@@ -31,7 +31,7 @@ run:
   policy_checkpoints: 100
   epsilon_optimal: 0.01
   bootstrap: 2000        # bootstrap resamples for the 95% bands and intervals
-  min_seeds: 5           # a verdict on fewer seeds is "too few seeds": at 5 the sign-flip test's smallest p is 6%
+  min_seeds: 5           # a study's verdict on fewer seeds is "too few seeds" (statistics.MIN_SEEDS says why 5)
   recompute: false       # true: rerun this figure's runs even if stored (e.g. after a code change)
   allow_large: false     # true: past the limits on seeds, steps, map and network sizes (run/config.py LIMITS)
   # Other results folders (globs, from the current directory) whose stored runs this one may

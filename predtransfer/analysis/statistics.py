@@ -31,8 +31,9 @@ BOOTSTRAP_SEED = 12345  # the figures' bands and the tables' intervals
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
 TOO_FEW_SEEDS, NO_EVIDENCE = "too few seeds", "no evidence"
 EVIDENCELESS = (TOO_FEW_SEEDS, NO_EVIDENCE)
-# The fewest seeds a verdict rests on: at 5 the sign-flip test's smallest two-sided p-value is
-# 2/2^5 = 6%, so fewer seeds can never reject at 5%; one seed has no spread at all.
+# The fewest seeds a verdict rests on. One seed has no spread, and at 4 the bootstrap has 35
+# distinct resamples. Even at 5 the sign-flip p-value behind the Holm verdicts is at least
+# 2/2^5 = 6%, so a Holm verdict needs 6 seeds or more: the two columns say so side by side.
 MIN_SEEDS = 5
 
 BOOTSTRAP_METHOD = "percentile"  # robust where every seed gives the same value (BCa is not)

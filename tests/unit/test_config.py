@@ -4,6 +4,7 @@ from pathlib import Path
 
 import pytest
 
+from predtransfer.analysis.statistics import MIN_SEEDS
 from predtransfer.errors import InputError
 from predtransfer.run import store
 from predtransfer.run.config import validate
@@ -112,3 +113,8 @@ def test_work_beyond_a_limit_stops_before_anything_is_allocated(overrides, where
 def test_every_paper_figure_is_within_the_limits():
     for figure in sorted(p.stem for p in (Path(CONF) / "figure").glob("*.yaml")):
         validate(make_cfg([f"figure={figure}"]))
+
+
+def test_the_studies_and_the_claims_share_one_fewest_seeds():
+    """run.min_seeds (the studies') and --min-seeds's default (the claims') are one value."""
+    assert make_cfg([]).run.min_seeds == MIN_SEEDS
