@@ -258,8 +258,8 @@ def _confident(c):
 
 # Bounded work: what a command would take is estimated before anything is allocated, and beyond
 # these limits it stops in one line naming the limit and run.allow_large=true, which lifts them.
-# Each is far above what the paper's figures use (20 seeds, 800,000 steps, 71 x 12 cells, a
-# 20-node network) and below what fails or runs for days on a 2-core, 24 GB machine.
+# Each is far above what the paper's figures use (20 seeds, 800,000 steps, 48 x 16 cells, a
+# 64-node network) and below what fails or runs for days on a 2-core, 24 GB machine.
 GIB = 2 ** 30
 LIMITS = {
     # a run keeps its reward per step (8 bytes a step) while it runs, on each of run.jobs cores
