@@ -53,6 +53,7 @@ import pandas as pd
 from ..errors import InputError, exit_status
 from ..run.conditions import error_rate_of
 from ..run.store import check_results_dir, locked
+from ..schema import number
 from .labels import best_variants
 from .tables import markdown_table
 from .statistics import (BOOTSTRAP_METHOD, DIFFERENT, EQUIVALENCE_MARGIN, EQUIVALENT,
@@ -492,9 +493,7 @@ def main(argv=None) -> int:
 
     def body():
         check_results_dir(args.results_dir, "results folder")
-        if args.min_seeds < 2:
-            raise InputError("--min-seeds", f"must be >= 2 (one seed has no spread), got "
-                             f"{args.min_seeds}")
+        number(args.min_seeds, "--min-seeds", lo=2, integer=True)  # one seed has no spread
         if not (Path(args.results_dir) / "summary.parquet").is_file():
             raise InputError(args.results_dir, "no stored runs (summary.parquet) to check the "
                              "claims against: run the figures first (make figures)")

@@ -20,6 +20,8 @@ from ..learners import LEARNERS
 # whose agent-centric sensing errs in training (the confident predicate study).
 FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "prediction",
                   "noisy_prediction", "prediction_scratch", "sensing_prediction")
+
+
 def train_steps_of(method: str, train_steps: int) -> int:
     """A condition's steps in the training task: none for prediction from scratch (its
     predictor learns in the test task alone), else run.train_steps."""

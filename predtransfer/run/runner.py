@@ -8,11 +8,11 @@ on-disk cache before the runs start, so no run compiles; the first time, the job
 compile the kernels side by side (jit.py makes numba's cache safe for that).
 """
 import contextlib
+import ctypes
 import glob
 import hashlib
 import io
 import json
-import ctypes
 import os
 import signal
 import sys

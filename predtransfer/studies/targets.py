@@ -235,7 +235,7 @@ def check_target(name, t, comparisons, summary, pairs_records,
         elif t.kind == "at_least":  # the mean over seeds of a per-run share
             acc = c.get("accuracy")
             checks.append({**where, **(acc or {}), "ok": bool(acc and acc["mean"] >= t.value),
-                           "rests_on": (statistics.TOO_FEW_SEEDS if not acc or acc["n_seeds"]
+                           "rests_on": (statistics.TOO_FEW_SEEDS if acc and acc["n_seeds"]
                                         < min_seeds else None)})
     out["checks"] = checks
     return _met(out, [x["rests_on"] for x in checks], bool(checks) and

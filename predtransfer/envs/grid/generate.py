@@ -4,7 +4,8 @@
 
 writes DIR/train.txt and DIR/test.txt (and, with --pairs N, DIR/pair-<seed>/... for N seeds
 from --seed on); never inside the package, never over a file git tracks, and over an existing
-map only with --force, every target checked before the first map is written. Each map: a wall border; interior walls as straight segments until about
+map only with --force, every target checked before the first map is written. Each map: a wall
+border; interior walls as straight segments until about
 ``wall_density`` of the interior is wall; ``lava_pools`` pools grown cell by cell to
 ``pool_size`` cells from random seeds; start and goal on open cells at least half the map's
 width apart. The goal is always reachable from the start (networkx, over non-wall cells); with

@@ -128,9 +128,11 @@ def load_layout(env_id: str, seed: int) -> Layout:
         cells = np.array([[element_of(u.grid.get(x, y)) for x in range(u.width)]
                           for y in range(u.height)], dtype=np.int64)
         start = (int(u.agent_pos[0]), int(u.agent_pos[1]), int(u.agent_dir))
-        blockers = {(x, y): u.grid.get(x, y).type for y in range(u.height)
-                    for x in range(u.width) if cells[y, x] == WALL
-                    and u.grid.get(x, y) is not None and u.grid.get(x, y).type != "wall"}
+        blockers = {}
+        for (y, x) in zip(*np.nonzero(cells == WALL)):
+            obj = u.grid.get(int(x), int(y))
+            if obj is not None and obj.type != "wall":
+                blockers[int(x), int(y)] = obj.type
         return Layout(env_id, int(seed), cells, start, int(u.max_steps), blockers)
     finally:
         env.close()
