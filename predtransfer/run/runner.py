@@ -135,17 +135,18 @@ def run_one(cond: dict, seed: int, cache_dir=None):
 # otherwise leave its workers computing, some 300 MB each): on Linux the kernel kills it when
 # its parent dies (prctl's PR_SET_PDEATHSIG); elsewhere a thread polls the parent every
 # WATCH_EVERY_S (a numba kernel holds the GIL, so the thread is only as prompt as the kernel's
-# return).
+# return). And a worker ignores Ctrl-C: the terminal sends it to the whole process group, and
+# a worker interrupted mid-task or mid-wait would print its own traceback; the main process
+# stops in one line and joblib then ends the workers.
 PR_SET_PDEATHSIG = 1
 WATCH_EVERY_S = 1.0
-_watched = None  # the main process this worker process watches
 
 
-def _watch_parent(main_pid: int) -> None:
-    global _watched
-    if os.getpid() == main_pid or _watched == main_pid:
-        return  # the main process itself (run.jobs=1), or already watching
-    _watched = main_pid
+def _start_worker(main_pid: int) -> None:
+    """joblib's initializer of each worker process of the main process ``main_pid``."""
+    if os.getpid() == main_pid:
+        return  # not a worker: joblib ran the tasks in the main process
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     with contextlib.suppress(OSError, AttributeError):
         ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
 
@@ -156,10 +157,10 @@ def _watch_parent(main_pid: int) -> None:
     threading.Thread(target=watch, daemon=True, name="parent-watchdog").start()
 
 
-def in_worker(main_pid: int, fn, *args):
-    """``fn(*args)`` in a joblib worker that ends when the main process ``main_pid`` does."""
-    _watch_parent(main_pid)
-    return fn(*args)
+def workers(jobs: int, **kwargs) -> Parallel:
+    """joblib's Parallel over ``jobs`` worker processes, each started by _start_worker (the
+    same initializer every time, so joblib reuses its workers from one call to the next)."""
+    return Parallel(n_jobs=jobs, initializer=_start_worker, initargs=(os.getpid(),), **kwargs)
 
 
 def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> tuple:
@@ -228,7 +229,7 @@ def _warm_up(conds: list, label: str, jobs: int) -> None:
               "up to a minute or two) ...", file=sys.stderr, flush=True)
     tiny = [{**cond, "train_steps": 5, "steps": 5} for cond in seen.values()]
     if not marker.exists() and jobs != 1 and len(tiny) > 1:
-        Parallel(n_jobs=jobs)(delayed(in_worker)(os.getpid(), run_one, cond, 0) for cond in tiny)
+        workers(jobs)(delayed(run_one)(cond, 0) for cond in tiny)
     else:
         for cond in tiny:
             run_one(cond, 0)
@@ -379,8 +380,8 @@ def run_figure(cfg) -> list:
         todo.sort(key=lambda task: expected_seconds(task[0]), reverse=True)
         cost = {conditions.run_id(c, s): (cost_kind(c), expected_seconds(c)) for c, s in todo}
         progress = Progress(label, len(tasks), len(stored), list(cost.values()))
-        results = Parallel(n_jobs=cfg.run.jobs, return_as="generator_unordered")(
-            delayed(in_worker)(os.getpid(), _run_and_store, c, s, directory, cache_dir, commit)
+        results = workers(cfg.run.jobs, return_as="generator_unordered")(
+            delayed(_run_and_store)(c, s, directory, cache_dir, commit)
             for c, s in todo)
         finished = 0
         try:

@@ -107,7 +107,7 @@ def test_ctrl_c_stops_in_one_line_and_leaves_no_worker(tmp_path):
 
 def test_a_killed_main_process_takes_its_workers_with_it(tmp_path):
     """kill -9 of the main process alone (not its group): its joblib workers end within
-    seconds instead of computing on (runner.in_worker)."""
+    seconds instead of computing on (runner._start_worker)."""
     proc = _start_and_wait_for_runs(tmp_path / "r", tmp_path, 1)
     workers = _children(proc.pid)
     assert workers
