@@ -1,5 +1,9 @@
 """What the tests share: configs composed from the checkout's conf/, tiny runs, results read
 back in a fixed order, and the command line run as a user runs it."""
+import contextlib
+import importlib
+import importlib.util
+import io
 import os
 import subprocess
 import sys
@@ -69,6 +73,46 @@ def cli(*args, cwd=None):
     env = {k: v for k, v in os.environ.items() if k != store.SHOWCASE_ENV}
     return subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=cwd,
                           env=env)
+
+
+# The entry point behind each ``python -m MODULE`` (its ``if __name__ == "__main__"`` block).
+ENTRY_POINTS = {"predtransfer": ("predtransfer.cli", "entry")}
+
+
+def command(*args, cwd=None):
+    """``python -m MODULE ARGS`` run in this process: the same entry point with the same
+    sys.argv, its exit code and what it writes to stdout and stderr, as ``cli`` returns them,
+    without an interpreter's start (about 5 s). For tests whose subject is what a command
+    says and writes; a test of the process itself (signals, a second process, an installed
+    copy, a fresh numba cache) uses ``cli``. The environment and the current folder are
+    restored afterwards (the entry point sets HYDRA_FULL_ERROR)."""
+    assert args[0] == "-m", args
+    module, argv = args[1], list(args[2:])
+    name, function = ENTRY_POINTS.get(module, (module, "main"))
+    entry = getattr(importlib.import_module(name), function)
+    saved_argv, saved_env, saved_cwd = sys.argv, dict(os.environ), os.getcwd()
+    out, err = io.StringIO(), io.StringIO()
+    os.environ.pop(store.SHOWCASE_ENV, None)
+    spec = importlib.util.find_spec(module)
+    main_file = (Path(spec.origin).with_name("__main__.py") if spec.submodule_search_locations
+                 else Path(spec.origin))
+    sys.argv = [str(main_file), *argv]
+    code = 0
+    try:
+        if cwd is not None:
+            os.chdir(cwd)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            returned = entry()
+        code = returned or 0
+    except SystemExit as e:
+        code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+    finally:
+        sys.argv = saved_argv
+        os.chdir(saved_cwd)
+        os.environ.clear()
+        os.environ.update(saved_env)
+    return subprocess.CompletedProcess([sys.executable, *args], code, out.getvalue(),
+                                       err.getvalue())
 
 
 def one_line_error(proc, *expected):

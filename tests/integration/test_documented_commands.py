@@ -1,10 +1,9 @@
 """docs/running.md's table of what each command writes, against what each command writes when
-run (at a small size) in an empty folder: every file or folder it makes is named in its row."""
+run (at a small size, in this process: tests.helpers.command) in an empty folder: every file or
+folder it makes is named in its row."""
 import re
-import subprocess
-import sys
 
-from tests.helpers import ROOT
+from tests.helpers import ROOT, command
 
 TINY = ["run.seeds=2", "run.steps=300", "run.train_steps=300", "run.curve_points=10",
         "run.bootstrap=20", "run.jobs=1", "figure.learners=[q_learning]"]
@@ -32,8 +31,7 @@ def _named(row: str) -> set:
 
 
 def _run(cwd, *args):
-    proc = subprocess.run([sys.executable, "-m", *args], cwd=cwd, capture_output=True,
-                          text=True)
+    proc = command("-m", *args, cwd=cwd)
     assert proc.returncode == 0, proc.stderr[-2000:]
 
 
