@@ -38,7 +38,7 @@ def test_results_are_identical_with_one_or_two_jobs(tmp_path):
     for jobs in (1, 2):
         cfg = make_cfg(["figure=fig3", *tiny(tmp_path / f"j{jobs}"), f"run.jobs={jobs}",
                         "run.steps=3000"])
-        main(cfg)
+        runner.run_figure(cfg)  # what main runs and stores; drawing is tested above
         out.append(stored_results(tmp_path / f"j{jobs}", "fig3"))
     pd.testing.assert_frame_equal(out[0][0], out[1][0])
     pd.testing.assert_frame_equal(out[0][1], out[1][1])
@@ -46,10 +46,10 @@ def test_results_are_identical_with_one_or_two_jobs(tmp_path):
 
 def test_rerun_skips_stored_runs_and_a_changed_value_reruns(tmp_path, capsys):
     cfg = make_cfg(["figure=fig3", *tiny(tmp_path)])
-    main(cfg)
-    main(cfg)
+    runner.run_figure(cfg)
+    runner.run_figure(cfg)
     assert "already stored, 0 run" in capsys.readouterr().out
-    main(make_cfg(["figure=fig3", *tiny(tmp_path), "learner.alpha=0.1"]))
+    runner.run_figure(make_cfg(["figure=fig3", *tiny(tmp_path), "learner.alpha=0.1"]))
     assert "(0 already stored" in capsys.readouterr().out
 
 
@@ -82,8 +82,9 @@ def test_fig6_agents_are_trained_as_the_prediction_method_is(tmp_path):
 
 def test_authors_code_variant_runs_and_differs(tmp_path):
     for variant in ("paper", "authors_code"):
-        main(make_cfg(["figure=fig3", *tiny(tmp_path / variant), f"variant={variant}",
-                       "run.steps=3000", "run.train_steps=3000"]))
+        runner.run_figure(make_cfg(["figure=fig3", *tiny(tmp_path / variant),
+                                    f"variant={variant}", "run.steps=3000",
+                                    "run.train_steps=3000"]))
     paper, authors = (stored_results(tmp_path / v)[0].sort_values(
         ["method", "learner", "seed", "variant"]).reset_index(drop=True)
         for v in ("paper", "authors_code"))

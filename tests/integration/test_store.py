@@ -1,5 +1,7 @@
 """Stored files verified on read: damaged runs, the rows cache, the trained-agent cache;
-runs copied from another results folder only when copying equals computing them."""
+runs copied from another results folder only when copying equals computing them. A figure's
+runs are stored by runner.run_figure, the part of cli.main that runs and stores (its drawing,
+three quarters of a tiny figure's time, is tests/integration/test_pipeline.py's)."""
 import json
 from pathlib import Path
 
@@ -8,7 +10,6 @@ import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 
-from predtransfer.cli import main
 from predtransfer.run import runner, store
 from predtransfer.run.conditions import conditions
 from tests.helpers import make_cfg, stored_results, tiny, truncate
@@ -17,13 +18,13 @@ from tests.helpers import make_cfg, stored_results, tiny, truncate
 @pytest.mark.parametrize("kind", ["curve.parquet", "summary.parquet", "sha256"])
 def test_a_damaged_stored_run_is_named_and_recomputed(tmp_path, capsys, kind):
     cfg = make_cfg(["figure=fig3", *tiny(tmp_path)])
-    main(cfg)
+    runner.run_figure(cfg)
     reference = stored_results(tmp_path)
     runs = store.runs_dir(tmp_path, "fig3")
     victim = sorted(runs.glob(f"*.{kind}"))[3]
     truncate(victim)
     capsys.readouterr()
-    main(cfg)
+    runner.run_figure(cfg)
     out = capsys.readouterr()
     damaged = [ln for ln in out.err.splitlines() if "damaged" in ln]
     assert len(damaged) == 1 and victim.stem.split(".")[0] in damaged[0], out.err
@@ -40,7 +41,7 @@ def _each_run(directory, kind):
 
 
 def test_the_rows_cache_gives_the_runs_own_rows_and_follows_them(tmp_path):
-    main(make_cfg(["figure=fig3", *tiny(tmp_path)]))
+    runner.run_figure(make_cfg(["figure=fig3", *tiny(tmp_path)]))
     runs = store.runs_dir(tmp_path, "fig3")
     for kind, load in (("summary", store.load_summary), ("curve", store.load_curves)):
         want = _each_run(runs, kind)
@@ -62,7 +63,7 @@ def test_the_rows_cache_keeps_an_entry_per_set_of_runs(tmp_path, monkeypatch):
     """A study's readings read one runs folder for different sets of runs: each set's rows
     come from its own cache entry (no run file read again), equal to the runs' own rows; the
     entries used last are kept, up to ROWS_CACHE_ENTRIES."""
-    main(make_cfg(["figure=fig3", *tiny(tmp_path)]))
+    runner.run_figure(make_cfg(["figure=fig3", *tiny(tmp_path)]))
     runs = store.runs_dir(tmp_path, "fig3")
     ids = store.manifest_run_ids(runs)
     sets = [ids[:4], ids, ids[4:9]]
@@ -90,7 +91,7 @@ def test_the_rows_cache_keeps_an_entry_per_set_of_runs(tmp_path, monkeypatch):
 
 
 def test_a_damaged_or_altered_rows_cache_is_rebuilt_not_read(tmp_path):
-    main(make_cfg(["figure=fig3", *tiny(tmp_path)]))
+    runner.run_figure(make_cfg(["figure=fig3", *tiny(tmp_path)]))
     runs = store.runs_dir(tmp_path, "fig3")
     want = _each_run(runs, "summary")
     store.load_summary(runs)
@@ -122,7 +123,7 @@ def test_a_damaged_training_cache_is_named_and_retrained(tmp_path, capsys):
 
 def test_runs_from_another_code_version_are_flagged_and_recompute_reruns(tmp_path, capsys):
     cfg = make_cfg(["figure=fig3", *tiny(tmp_path)])
-    main(cfg)
+    runner.run_figure(cfg)
     d = store.runs_dir(tmp_path, "fig3")
     first = sorted(d.glob("*.summary.parquet"))[0]
     row = pd.read_parquet(first)
@@ -132,10 +133,10 @@ def test_runs_from_another_code_version_are_flagged_and_recompute_reruns(tmp_pat
     store.checksum_file(d, rid).write_text(json.dumps(
         {p.name: store._digest(p) for p in store.run_files(d, rid)}))
     capsys.readouterr()
-    main(cfg)
+    runner.run_figure(cfg)
     out = capsys.readouterr().out
     assert "other code versions (0123456789ab)" in out and "0 run)" in out
-    main(make_cfg(["figure=fig3", *tiny(tmp_path), "run.recompute=true"]))
+    runner.run_figure(make_cfg(["figure=fig3", *tiny(tmp_path), "run.recompute=true"]))
     out = capsys.readouterr().out
     assert "(0 already stored" in out
     assert pd.read_parquet(first)["git_commit"].iloc[0] != "0123456789abcdef-old"
@@ -154,7 +155,7 @@ def _run_counting(monkeypatch, overrides):
         return real(cond, seed, cache_dir)
 
     monkeypatch.setattr(runner, "run_one", run_one)
-    main(make_cfg(["figure=fig3", *overrides]))
+    runner.run_figure(make_cfg(["figure=fig3", *overrides]))
     return computed
 
 
