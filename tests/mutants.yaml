@@ -115,8 +115,8 @@
   tests: [tests/unit/test_claims.py]
 - id: pairs-misaligned
   file: predtransfer/analysis/statistics.py
-  find: "xs, ys = x[seeds].to_numpy(), y[seeds].to_numpy()"
-  replace: "xs, ys = x[seeds].to_numpy(), y[seeds[::-1]].to_numpy()"
+  find: "return seeds, x[seeds].to_numpy(), y[seeds].to_numpy()"
+  replace: "return seeds, x[seeds].to_numpy(), y[seeds[::-1]].to_numpy()"
   tests: [tests/unit/test_claims.py]
 - id: best-tau-lowest
   file: predtransfer/analysis/labels.py
@@ -555,3 +555,13 @@
   find: "if path.exists() and not force:"
   replace: "if False:"
   tests: [tests/unit/test_generate.py]
+- id: improvement-ties-win
+  file: predtransfer/analysis/statistics.py
+  find: "    return gt + eq / 2"
+  replace: "    return gt + eq"
+  tests: [tests/unit/test_statistics.py]
+- id: pooled-unstratified
+  file: predtransfer/analysis/statistics.py
+  find: "    return [t[rng.integers(0, len(t), (n_boot, len(t)))] for t in tasks]"
+  replace: "    every = np.concatenate(tasks)\n    return [every[rng.integers(0, len(every), (n_boot, len(t)))] for t in tasks]"
+  tests: [tests/unit/test_statistics.py]

@@ -21,7 +21,7 @@ evidence*; neither has a p-value, a verdict on halves or an equivalence test, an
 enters a Holm family.
 """
 import numpy as np
-from scipy.stats import permutation_test
+from scipy.stats import permutation_test, trim_mean
 from statsmodels.stats.multitest import multipletests
 from statsmodels.stats.weightstats import ttost_paired
 
@@ -150,13 +150,7 @@ def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SE
     half of the seeds (from 4 seeds) and, given an equivalence margin, the equivalence test;
     or, without the evidence for a verdict, ``evidence_verdict``'s, and none of the tests.
     The record carries the seeds and the test steps it rests on."""
-    def pick(cond):
-        return summary[_rows_of(summary, cond)].set_index("seed")[metric].astype(float)
-    x, y = pick(a), pick(b)
-    seeds = x.index.intersection(y.index)
-    if len(seeds) == 0:
-        raise ValueError(f"no common seeds for {a} and {b}")
-    xs, ys = x[seeds].to_numpy(), y[seeds].to_numpy()
+    seeds, xs, ys = paired_values(summary, a, b, metric)
     d = xs - ys
     mean, lo, hi = bootstrap_mean_ci(d, N_BOOT, SEED)
     out = {"metric": metric, "a": _label(a), "b": _label(b), "n_seeds": int(len(seeds)),
@@ -173,6 +167,91 @@ def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SE
     if margin is not None:
         out["tost"] = equivalence(xs, ys, margin, lo, hi)
     return out
+
+
+def paired_values(summary, a: dict, b: dict, metric: str):
+    """The seeds common to conditions a and b, and ``metric`` under each, in that order."""
+    def pick(cond):
+        return summary[_rows_of(summary, cond)].set_index("seed")[metric].astype(float)
+    x, y = pick(a), pick(b)
+    seeds = x.index.intersection(y.index)
+    if len(seeds) == 0:
+        raise ValueError(f"no common seeds for {a} and {b}")
+    return seeds, x[seeds].to_numpy(), y[seeds].to_numpy()
+
+
+# ------------------------------------------------------------ pooled over tasks (rliable's)
+# Scores pooled over many tasks (a study's pairs), as Agarwal et al. (2021, "Deep RL at the
+# edge of the statistical precipice") recommend and their rliable library computes: the
+# interquartile mean, the probability of improvement and the performance profile, each with a
+# stratified bootstrap interval (runs resampled within each task, the tasks kept). rliable
+# itself cannot be installed beside this project's pandas (its arch pin), so its three
+# estimators are written here on numpy and scipy, each checked against a hand computation in
+# tests/unit/test_statistics.py.
+POOLED_BOOT = 2_000  # resamples of the pooled intervals (rliable's examples use 2,000)
+
+
+def normalised_improvement(better: np.ndarray, than: np.ndarray) -> np.ndarray:
+    """Per seed of one task, better's value minus than's, over |than's mean| in that task:
+    for a cost of learning (<= 0), 1 is "no cost left", 0 "as costly as than", -1 "twice
+    as costly". None where than's mean is 0 (nothing to scale by)."""
+    scale = abs(float(np.mean(than)))
+    if scale == 0:
+        return None
+    return (np.asarray(better, float) - np.asarray(than, float)) / scale
+
+
+def iqm(scores) -> float:
+    """The interquartile mean: the mean of the middle 50% of all scores (scipy's trim_mean with
+    a quarter cut at each end, rliable's ``aggregate_iqm``)."""
+    return float(trim_mean(np.concatenate([np.ravel(s) for s in scores]), 0.25))
+
+
+def _stratified(tasks: list, n_boot: int, seed: int) -> list:
+    """Each task's rows resampled with replacement, n_boot times: one (n_boot, n, ...) array
+    per task."""
+    rng = np.random.default_rng(seed)
+    return [t[rng.integers(0, len(t), (n_boot, len(t)))] for t in tasks]
+
+
+def iqm_ci(tasks: list, n_boot: int = POOLED_BOOT, seed: int = SEED):
+    """The IQM of every task's scores, and its 95% stratified bootstrap interval."""
+    draws = np.concatenate(_stratified([np.asarray(t, float) for t in tasks], n_boot, seed),
+                           axis=1)
+    lo, hi = np.quantile(trim_mean(draws, 0.25, axis=1), [ALPHA / 2, 1 - ALPHA / 2])
+    return iqm(tasks), float(lo), float(hi)
+
+
+def _p_improvement(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """P(X > Y) + P(X = Y) / 2 over every run of x against every run of y (the last axis)."""
+    gt = (x[..., :, None] > y[..., None, :]).mean(axis=(-2, -1))
+    eq = (x[..., :, None] == y[..., None, :]).mean(axis=(-2, -1))
+    return gt + eq / 2
+
+
+def probability_of_improvement(tasks: list, n_boot: int = POOLED_BOOT, seed: int = SEED):
+    """rliable's probability of improvement of X over Y: per task, the Mann-Whitney
+    P(X > Y) + P(X = Y) / 2 over its runs; averaged over tasks; with its 95% stratified
+    bootstrap interval. ``tasks``: one (n, 2) array per task, columns X and Y (a seed's two
+    runs resampled together)."""
+    tasks = [np.asarray(t, float) for t in tasks]
+    point = float(np.mean([_p_improvement(t[:, 0], t[:, 1]) for t in tasks]))
+    per_task = [_p_improvement(d[..., 0], d[..., 1]) for d in _stratified(tasks, n_boot, seed)]
+    lo, hi = np.quantile(np.mean(per_task, axis=0), [ALPHA / 2, 1 - ALPHA / 2])
+    return point, float(lo), float(hi)
+
+
+def performance_profile(tasks: list, taus: np.ndarray, n_boot: int = POOLED_BOOT,
+                        seed: int = SEED):
+    """The share of all runs whose score exceeds each tau, with its 95% stratified bootstrap
+    band (rliable's ``create_performance_profile``): three arrays over taus."""
+    tasks = [np.asarray(t, float) for t in tasks]
+    every = np.concatenate(tasks)
+    point = (every[:, None] > taus).mean(axis=0)
+    draws = np.concatenate(_stratified(tasks, n_boot, seed), axis=1)  # n_boot x runs
+    shares = (draws[:, :, None] > taus).mean(axis=1)
+    lo, hi = np.quantile(shares, [ALPHA / 2, 1 - ALPHA / 2], axis=0)
+    return point, lo, hi
 
 
 def _steps(summary, *conds):

@@ -30,10 +30,11 @@ def run(cfg, overrides=()) -> dict:
     extra = [o for o in overrides if not o.startswith(NOT_PASSED_ON)]
     module = KIND_MODULES[cfg.study.kind]
     folder = module.run(cfg.study, cfg.run.results_dir, extra)
-    return report(folder)
+    return write_report(folder)
 
 
-def report(folder) -> dict:
-    """A stored study's verdicts, figures and report, from its record and runs only."""
+def write_report(folder) -> dict:
+    """A stored study's verdicts, figures and report, from its record and runs only. (Not
+    named ``report``: importing the submodule report.py would rebind that name to it.)"""
     record = common.load_record(folder)
     return KIND_MODULES[record["kind"]].report(record, Path(folder))

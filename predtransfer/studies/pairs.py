@@ -215,6 +215,7 @@ def report(record, out_dir) -> dict:
                        lambda tmp: summary.to_parquet(tmp, index=False))
     (out_dir / "comparisons.json").write_text(json.dumps(judged, indent=1))
     draw_differences(judged["comparisons"], spec, out_dir / "differences")
+    draw_profiles(judged["comparisons"], spec, out_dir / "profiles")
     write_tables(summary, judged["comparisons"], out_dir)
     if record["user"]:
         return judged
@@ -242,27 +243,83 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
             better = {"method": c.better, "variant": s[s.method == c.better].variant.iloc[0]}
             than = {"method": c.than, "variant": s[s.method == c.than].variant.iloc[0]}
             r = statistics.paired(s, better, than, c.metric, min_seeds=min_seeds)
+            _, xs, ys = statistics.paired_values(s, better, than, c.metric)
             out.append({"claim": claim, "pair": pair, "reading": reading, "learner": learner,
-                        "env": s.env.iloc[0], **r})
+                        "env": s.env.iloc[0], **r,
+                        "values": np.column_stack([xs, ys]).tolist()})  # seed by seed
     return out
 
 
 def pooled(comparisons, claim, reading, learner) -> dict:
-    """Over pairs: the share reproduced, and the mean of the per-pair mean differences with
-    its 95% bootstrap interval over pairs (each pair one unit: the question is about worlds)."""
+    """Over pairs (each pair a task, its seeds the runs; the question is about worlds):
+    - the interquartile mean of the per-seed normalised improvement of better over than
+      (statistics.normalised_improvement: the difference over |than's mean| in the same
+      pair, so that pairs of very different costs weigh alike) with its stratified bootstrap
+      interval, and the pairs left out for a than of mean 0;
+    - the probability of improvement P(better > than) with its interval;
+    - the share of pairs reproduced, before and after Holm;
+    - the mean of the per-pair mean differences with its bootstrap interval over pairs (in
+      the metric's own units: dominated by the pairs of largest cost)."""
     cs = [c for c in comparisons if _group(c) == (claim, reading, learner)]
     if not cs:
         return {}
     d = np.array([c["difference"] for c in cs])
     mean, lo, hi = bootstrap_mean_ci(d, statistics.N_BOOT, statistics.SEED)
     n_rep = sum(c["verdict"] == statistics.REPRODUCED for c in cs)
+    values = [np.asarray(c["values"], float) for c in cs]
+    scores = [statistics.normalised_improvement(v[:, 0], v[:, 1]) for v in values]
+    scores = [x for x in scores if x is not None]
+    iqm = statistics.iqm_ci(scores) if scores else (np.nan,) * 3
+    pi = statistics.probability_of_improvement(values)
     return {"pairs": len(cs), "reproduced": n_rep, "not_reproduced":
             sum(c["verdict"] == statistics.NOT_REPRODUCED for c in cs),
             "reproduced_holm": sum(c["verdict_holm"] == statistics.REPRODUCED for c in cs),
             "not_reproduced_holm": sum(c["verdict_holm"] == statistics.NOT_REPRODUCED
                                        for c in cs),
             "share": n_rep / len(cs), "mean": float(mean), "ci_low": float(lo),
-            "ci_high": float(hi)}
+            "ci_high": float(hi), "iqm": iqm[0], "iqm_low": iqm[1], "iqm_high": iqm[2],
+            "unscaled_pairs": len(cs) - len(scores), "p_improvement": pi[0],
+            "p_improvement_low": pi[1], "p_improvement_high": pi[2]}
+
+
+PROFILE_TAUS = np.linspace(-1, 1, 81)  # normalised improvement: -1 twice than's cost, 1 none
+
+
+def draw_profiles(comparisons, spec, path_stem) -> None:
+    """The performance profile of each claim and learner, a curve per reading: the share of
+    all (pair, seed) runs whose normalised improvement exceeds tau, with its 95% stratified
+    bootstrap band (statistics.performance_profile)."""
+    groups = _groups(comparisons)
+    claims_ = list(dict.fromkeys(g[0] for g in groups))
+    learners = list(dict.fromkeys(g[2] for g in groups))
+    readings = list(dict.fromkeys(g[1] for g in groups))
+    fig, axes = plt.subplots(len(claims_), len(learners), squeeze=False,
+                             figsize=(3.4 * len(learners), 2.6 * len(claims_) + 0.6))
+    colours = plt.cm.tab10.colors
+    for i, claim in enumerate(claims_):
+        for j, learner in enumerate(learners):
+            ax = axes[i, j]
+            for k, reading in enumerate(readings):
+                values = [np.asarray(c["values"], float) for c in comparisons
+                          if _group(c) == (claim, reading, learner)]
+                scores = [x for x in (statistics.normalised_improvement(v[:, 0], v[:, 1])
+                                      for v in values) if x is not None]
+                if not scores:
+                    continue
+                share, lo, hi = statistics.performance_profile(scores, PROFILE_TAUS)
+                ax.plot(PROFILE_TAUS, share, color=colours[k % 10], lw=1.2, label=reading)
+                ax.fill_between(PROFILE_TAUS, lo, hi, color=colours[k % 10], alpha=0.2, lw=0)
+            ax.axvline(0, color="black", lw=0.7)
+            c0 = spec.claims[claim]
+            ax.set_title(f"{claim}, {SHORT[learner]}: {c0.better} vs {c0.than}", fontsize=8)
+            ax.set_xlabel(f"normalised improvement tau ({c0.metric})", fontsize=7)
+            ax.set_ylabel("share of runs > tau", fontsize=7)
+            ax.set_ylim(0, 1)
+            ax.legend(fontsize=6)
+    fig.suptitle("Performance profiles over pairs x seeds (right of 0: better than the "
+                 "control; bands: 95% stratified bootstrap)", fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path_stem)
 
 
 def _group(c) -> tuple:
@@ -441,27 +498,43 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
     lines += [f"- **{k}**: {c.text} ({c.better} vs {c.than}, {c.metric})"
               for k, c in spec.claims.items()]
     n_seeds = int(summary.seed.nunique())
-    lines += ["", f"{n_seeds} seeds per condition. Pooled: the share of pairs where the claim is "
-              "reproduced, the same after the Holm-Bonferroni correction over the pairs of "
-              "the claim, reading and learner (sign-flip p-values: a pair's verdict whose "
-              "adjusted p-value is not below 5% becomes inconclusive"
+    lines += ["", f"{n_seeds} seeds per condition. Pooled over pairs (each pair a task, its "
+              "seeds the runs), as rliable computes it (statistics.py): the **interquartile "
+              "mean** of the normalised improvement (per seed, the claim's better method's "
+              "value minus the control's, over |the control's mean| in the same pair: for the "
+              "cost of learning 1 is no cost left, 0 the control's cost, -1 twice it) and the "
+              "**probability of improvement** P(better > control) (per pair over its runs, "
+              "averaged over pairs), each with its 95% stratified bootstrap interval (seeds "
+              "resampled within each pair); the performance profile below shows the whole "
+              "distribution. Beside them: the share of pairs where the claim is reproduced, "
+              "the same after the Holm-Bonferroni correction over the pairs of the claim, "
+              "reading and learner (sign-flip p-values: a pair's verdict whose adjusted "
+              "p-value is not below 5% becomes inconclusive"
               + (f"; with {n_seeds} seeds the test is exact and its smallest p-value is "
                  f"2/2^{n_seeds} = {2 / 2 ** n_seeds:.4f}, against Holm's first threshold of "
                  "5% / the number of pairs" if 2 ** n_seeds <= statistics.N_PERMUTATIONS else "")
-              + "), and the mean over pairs of the per-pair mean difference with its 95% "
-              "bootstrap interval over pairs.", "",
-              f"![per-pair differences]({(Path(out_dir) / 'differences.png').relative_to(base)})",
-              "", "## Pooled", ""]
+              + "), and the mean over pairs of the per-pair mean difference in the metric's "
+              "units, with its 95% bootstrap interval over pairs (dominated by the costliest "
+              "pairs).", "", "## Pooled", ""]
     rows = []
     for claim, reading, learner in _groups(comparisons):
         p = pooled(comparisons, claim, reading, learner)
-        rows.append([claim, reading, SHORT[learner], f"{p['reproduced']} of {p['pairs']}",
-                     p["not_reproduced"],
+        unscaled = (f" ({p['unscaled_pairs']} pairs unscaled: control's mean 0)"
+                    if p["unscaled_pairs"] else "")
+        rows.append([claim, reading, SHORT[learner],
+                     f"{_fmt(p['iqm'], '.2f')} [{_fmt(p['iqm_low'], '.2f')}, "
+                     f"{_fmt(p['iqm_high'], '.2f')}]{unscaled}",
+                     f"{p['p_improvement']:.2f} [{p['p_improvement_low']:.2f}, "
+                     f"{p['p_improvement_high']:.2f}]",
+                     f"{p['reproduced']} of {p['pairs']}", p["not_reproduced"],
                      f"{p['reproduced_holm']} / {p['not_reproduced_holm']}",
                      f"{_fmt(p['mean'])} [{_fmt(p['ci_low'])}, {_fmt(p['ci_high'])}]"])
-    lines += markdown_table(["claim", "reading", "learner", "pairs reproduced",
+    lines += markdown_table(["claim", "reading", "learner", "IQM of normalised improvement "
+                             "[95% CI]", "P(better > control) [95% CI]", "pairs reproduced",
                              "not reproduced", "after Holm: reproduced / not",
                              "mean difference [95% CI over pairs]"], rows)
+    lines += ["", f"![performance profiles]({(Path(out_dir) / 'profiles.png').relative_to(base)})",
+              "", f"![per-pair differences]({(Path(out_dir) / 'differences.png').relative_to(base)})"]
     lines += ["", "## Per pair", "",
               f"Every pair's verdicts: [{PER_PAIR}]({(Path(out_dir) / PER_PAIR).relative_to(base)})"
               " (each claim's means, paired difference, its 95% interval and verdict); every "

@@ -6,7 +6,7 @@ import sys
 
 from ..errors import InputError, exit_status
 from ..run import store
-from . import common, report
+from . import common, write_report
 
 
 def main(argv=None) -> int:
@@ -29,7 +29,7 @@ def main(argv=None) -> int:
             raise InputError("folder", "give a study's folder (or --index ROOT)")
         store.check_results_dir(args.folder, "study folder")
         with store.locked(args.folder, "report"):
-            report(args.folder)
+            write_report(args.folder)
 
     return exit_status("predtransfer.studies.report", body)
 

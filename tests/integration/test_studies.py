@@ -11,6 +11,9 @@ from predtransfer.envs.grid.generate import MapSpec, generate_pair
 from predtransfer.errors import InputError
 from predtransfer.run.config import compose
 from predtransfer.studies import common, pairs
+# The command's module loaded too, as `python -m predtransfer.studies.report` in this process
+# loads it: importing a submodule binds its name in the package, which must shadow nothing.
+from predtransfer.studies import report as _report_command  # noqa: F401
 from tests.helpers import run_study, study_folder
 
 STUDY = """\

@@ -147,14 +147,21 @@ def test_holm_verdicts_of_one_family_by_hand():
     assert [x["verdict_holm"] for x in family] == ["reproduced", "inconclusive", "inconclusive"]
 
 
-def test_a_pairs_study_counts_its_verdicts_after_holm_within_a_claims_pairs():
+def test_a_pairs_study_pools_its_pairs_by_hand():
+    """Three pairs whose two seeds each score better = 1 + d against a control of 1: counts
+    of verdicts before and after Holm as given; normalised improvements d / 1, so the six
+    scores are 1, 1, 2, 2, -1, -1, whose IQM (one cut at each end of six) is
+    (-1 + 1 + 1 + 2) / 4 = 0.75; better wins both runs of two pairs and none of the third:
+    probability of improvement 2/3."""
     from predtransfer.studies import pairs
     cs = [{"claim": "G1", "reading": "r", "learner": "q_learning", "difference": d,
-           "verdict": v, "verdict_holm": vh}
+           "verdict": v, "verdict_holm": vh, "values": [[1 + d, 1.0], [1 + d, 1.0]]}
           for d, v, vh in [(1.0, "reproduced", "reproduced"), (2.0, "reproduced", "inconclusive"),
                            (-1.0, "not reproduced", "not reproduced")]]
     p = pairs.pooled(cs, "G1", "r", "q_learning")
     assert (p["reproduced"], p["reproduced_holm"], p["not_reproduced_holm"]) == (2, 1, 1)
+    assert p["iqm"] == 0.75 and p["unscaled_pairs"] == 0
+    assert p["p_improvement"] == pytest.approx(2 / 3)
 
 
 def _two(x, y):
@@ -175,3 +182,43 @@ def test_paired_needs_the_minimum_of_seeds_and_some_variation():
     assert apart["verdict"] == statistics.REPRODUCED and apart["p_value"] < 0.05
     assert statistics.paired(_two([5, 6, 7, 8, 9], [1, 2, 3, 4, 5]), a, b, "v",
                              min_seeds=5)["verdict"] == statistics.REPRODUCED
+
+
+# ------------------------------------------------------------------ pooled over tasks
+def test_the_interquartile_mean_is_the_mean_of_the_middle_half_by_hand():
+    # 8 scores over two tasks: the lowest two (1, 2) and highest two (7, 8) cut: (3+4+5+6)/4
+    assert statistics.iqm([np.array([8.0, 1.0, 5.0, 4.0]), np.array([2.0, 7.0, 3.0, 6.0])]) \
+        == 4.5
+
+
+def test_the_normalised_improvement_scales_by_the_controls_mean_in_the_task():
+    # seed by seed over the control's mean |-100|: (-10 - -90) / 100, (-20 - -110) / 100
+    got = statistics.normalised_improvement(np.array([-10.0, -20.0]), np.array([-90.0, -110.0]))
+    assert np.allclose(got, [0.8, 0.9])
+    assert statistics.normalised_improvement(np.array([1.0]), np.array([0.0])) is None
+
+
+def test_the_probability_of_improvement_by_hand():
+    """Task 1: x (1, 3) against y (2, 2): 3 beats both 2s, 1 neither: 2/4. Task 2: x (2, 2)
+    against y (2, 1): each x beats the 1 and ties the 2: 2/4 + (2/4)/2 = 3/4. Mean 5/8."""
+    tasks = [np.array([[1.0, 2.0], [3.0, 2.0]]), np.array([[2.0, 2.0], [2.0, 1.0]])]
+    point, lo, hi = statistics.probability_of_improvement(tasks, n_boot=500)
+    assert point == 0.625 and lo <= point <= hi
+
+
+def test_the_stratified_bootstrap_resamples_runs_within_each_task_only():
+    """Task A's runs all 0, task B's all 1: every resample within the tasks keeps ten of each,
+    so the IQM (five of each in the middle) is 0.5 in every resample; a bootstrap over all
+    twenty runs at once would move it."""
+    tasks = [np.zeros(10), np.ones(10)]
+    assert statistics.iqm_ci(tasks, n_boot=500) == (0.5, 0.5, 0.5)
+    point, lo, hi = statistics.iqm_ci([np.arange(10.0), np.arange(10.0) + 5], n_boot=500)
+    assert lo < point < hi
+
+
+def test_the_performance_profile_is_the_share_of_runs_above_each_tau_by_hand():
+    tasks = [np.array([-0.5, 0.5]), np.array([1.0, 0.0])]
+    share, lo, hi = statistics.performance_profile(tasks, np.array([-1.0, 0.0, 0.5, 1.0]),
+                                                   n_boot=500)
+    assert list(share) == [1.0, 0.5, 0.25, 0.0]
+    assert (lo <= share).all() and (share <= hi).all()
