@@ -207,10 +207,16 @@ def check_target(name, t, comparisons, summary, pairs_records,
         for learner in dict.fromkeys(c["learner"] for c in cs):
             mine = [c for c in cs if c["learner"] == learner]
             n = sum(c["verdict"] == statistics.REPRODUCED for c in mine)
+            n_holm = sum(c.get("verdict_holm") == statistics.REPRODUCED for c in mine)
             out["per_learner"][learner] = {"reproduced": n, "pairs": len(mine),
-                                           "share": n / len(mine)}
-        return _met(out, [c["verdict"] for c in cs], bool(out["per_learner"]) and all(
+                                           "share": n / len(mine), "reproduced_holm": n_holm,
+                                           "share_holm": n_holm / len(mine)}
+        out = _met(out, [c["verdict"] for c in cs], bool(out["per_learner"]) and all(
             v["share"] >= t.share for v in out["per_learner"].values()))
+        out["met_holm"] = (out["evidence"] is None and bool(out["per_learner"]) and all(
+            v["share_holm"] >= t.share for v in out["per_learner"].values())
+            if all("verdict_holm" in c for c in cs) else None)
+        return out
     rows = _rows(comparisons, t)
     checks = []
     for c in rows:
@@ -238,8 +244,19 @@ def check_target(name, t, comparisons, summary, pairs_records,
                            "rests_on": (statistics.TOO_FEW_SEEDS if acc and acc["n_seeds"]
                                         < min_seeds else None)})
     out["checks"] = checks
-    return _met(out, [x["rests_on"] for x in checks], bool(checks) and
-                all(x["ok"] for x in checks))
+    out = _met(out, [x["rests_on"] for x in checks], bool(checks) and
+               all(x["ok"] for x in checks))
+    # Holm-Bonferroni over the target's cells, where each is a test (not_worse): a cell fails
+    # after the correction only when it is worse at Holm's adjusted 5%; keeps and at_least
+    # compare estimates with a stated share, with no test to correct.
+    out["met_holm"] = None
+    if t.kind == "not_worse":
+        statistics.holm_verdicts(checks)
+        for x in checks:
+            x["ok_holm"] = x["verdict_holm"] != statistics.NOT_REPRODUCED
+        out["met_holm"] = (out["evidence"] is None and bool(checks)
+                           and all(x["ok_holm"] for x in checks))
+    return out
 
 
 def _lacking(verdicts):
@@ -338,9 +355,19 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
             numbers = (f"{len(bad)} of {len(t['checks'])} checks fail: " if bad else
                        f"all {len(t['checks'])} checks pass, e.g. ") + "; ".join(
                 _check_line(x) for x in shown[:6]) + (" ..." if len(shown) > 6 else "")
+        holm = t.get("met_holm")
         rows.append([t["target"], t["text"], t.get("evidence") or ("yes" if t["met"]
-                                                                   else "**no**"), numbers])
-    lines += markdown_table(["target", "what", "met", "the deciding numbers"], rows)
+                                                                   else "**no**"),
+                     "–" if holm is None else "yes" if holm else "**no**", numbers])
+    lines += markdown_table(["target", "what", "met", "met after Holm", "the deciding numbers"],
+                            rows)
+    lines += ["", "After Holm: the target's cells corrected as one family (Holm-Bonferroni "
+              "over their sign-flip p-values): a not-worse target fails only where a cell is "
+              "worse at the adjusted 5%, a share of pairs counts the pairs reproduced after "
+              "their study's correction; a kept share or an accuracy is an estimate against a "
+              "stated value, with no test to correct (–)."
+              + (f" With {n_seeds} seeds the smallest sign-flip p-value is 2/2^{n_seeds} = "
+                 f"{2 / 2 ** n_seeds:.4f}." if 2 ** n_seeds <= statistics.N_PERMUTATIONS else "")]
     for part, p in spec.parts.items():
         cs = [c for c in record["comparisons"] if c["part"] == part]
         lines += ["", f"## {part}", "", f"Figure {p.figure}, {p.get('axis', '')}; overrides "

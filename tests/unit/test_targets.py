@@ -97,3 +97,33 @@ def test_pairs_share_counts_pairs_per_learner():
     assert out["met"] and out["per_learner"]["q_learning"]["share"] == 0.95
     assert not targets.check_target("T5", _target(**{**t, "share": 0.96}), [], None,
                                    {"gen": record})["met"]
+
+
+def test_not_worse_after_holm_fails_only_where_a_cell_is_worse_at_the_corrected_level(made_up):
+    """At 10% errors the confident predicate costs 20 more on each of 5 seeds: its interval
+    lies below 0 (not met), but the exact sign-flip p-value of 5 seeds is 2/2^5 = 0.0625, not
+    below 5% even before the correction; Holm over the family's two cells (both 0.0625)
+    adjusts it to 2 x 0.0625 = 0.125: met after Holm. The keeps target has no test."""
+    summary, cs = made_up
+    t = targets.check_target("T1", _target(kind="not_worse", predicate="confident",
+                                          metric="cost_of_learning", parts=["errors"]),
+                            cs, summary, {})
+    worse = t["checks"][1]
+    assert worse["p_value"] == pytest.approx(0.0625) and worse["p_holm"] == pytest.approx(0.125)
+    assert not t["met"] and t["met_holm"] and worse["ok_holm"]
+    kept = targets.check_target("T2", _target(kind="keeps", predicate="confident", of="novel",
+                                             variant="p=0%", metric="cost_of_learning",
+                                             parts=["errors"], share=0.8), cs, summary, {})
+    assert kept["met_holm"] is None
+
+
+def test_pairs_share_after_holm_counts_the_pairs_reproduced_after_their_correction():
+    record = {"comparisons": [
+        {"claim": "G1", "reading": "confident", "learner": "q_learning", "verdict": "reproduced",
+         "verdict_holm": vh} for vh in ["reproduced"] * 18 + ["inconclusive"] * 2]}
+    t = _target(kind="pairs_share", study="gen", reading="confident", claim="G1", share=0.9)
+    out = targets.check_target("T5", t, [], None, {"gen": record})
+    assert out["met"] and out["met_holm"]
+    assert out["per_learner"]["q_learning"]["share_holm"] == 0.9
+    strict = targets.check_target("T5", _target(**{**t, "share": 0.95}), [], None, {"gen": record})
+    assert strict["met"] and not strict["met_holm"]
