@@ -75,8 +75,9 @@ def report(record, out_dir) -> dict:
         rows[part["reading"]] += with_lengths(store.summary_records(
             store.runs_dir(out_dir, part["figure"]), part["run_ids"]), part)
     least = record.get("min_seeds", statistics.MIN_SEEDS)
-    verdicts = {reading: claims.grid_claims(pd.DataFrame(r), least) + claims.error_claims(
-        pd.DataFrame(r), least) for reading, r in rows.items()}
+    verdicts = {reading: claims.correct(  # Holm within each claim's family, as CLAIMS.md
+        claims.grid_claims(pd.DataFrame(r), least) + claims.error_claims(pd.DataFrame(r), least))
+        for reading, r in rows.items()}
     (out_dir / "verdicts.json").write_text(json.dumps(verdicts, indent=1))
     n_seeds = record["n_seeds"]
     draw_matrix(verdicts, spec, out_dir / "verdicts", n_seeds)
@@ -153,6 +154,14 @@ def deciding(c: dict) -> dict:
     return pick(c["comparisons"], key=lambda x: x["ci_low"])
 
 
+def _cell(c: dict) -> str:
+    """A cell's verdict, the interval it turns on, and its Holm verdict where that differs."""
+    d = deciding(c)
+    holm = c.get("verdict_holm", c["verdict"])
+    return (f"{c['verdict']} [{d['ci_low']:,.0f}, {d['ci_high']:,.0f}]"
+            + (f" (Holm: {holm})" if holm != c["verdict"] else ""))
+
+
 def markdown(name, spec, verdicts, n_seeds, figure_path, base, idle=frozenset()) -> str:
     table = _lookup(verdicts)
     readings = list(verdicts)
@@ -163,7 +172,9 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base, idle=frozenset())
              "(predtransfer/analysis/claims.py): paired by seed, 95% bootstrap interval of the mean "
              "difference. Each cell: the verdict and the interval of the comparison it turns on "
              "(for a claim of several comparisons the one with the lowest interval; for G3, "
-             "which any benefit refutes, the highest).", ""]
+             "which any benefit refutes, the highest), and, where it differs, the verdict after "
+             "the Holm-Bonferroni correction within the claim's family under that reading "
+             "(CLAIMS.md's rule: claims.correct).", ""]
     lines += markdown_table(["reading", "overrides"],
                             [[r, " ".join(spec.readings[r]) or "(the paper variant)"]
                              for r in readings])
@@ -173,9 +184,7 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base, idle=frozenset())
         lines += [f"## {claim}: {claims.CLAIM_TEXT[claim]}", ""]
         lines += markdown_table(
             ["reading", *(f"{k[2]} {SHORT[k[3]]}" for k in keys)],
-            [[r, *(f"{table[r][k]['verdict']} [{deciding(table[r][k])['ci_low']:,.0f}, "
-                   f"{deciding(table[r][k])['ci_high']:,.0f}]" for k in keys)]
-             for r in readings])
+            [[r, *(_cell(table[r][k]) for k in keys)] for r in readings])
         lines.append("")
     counts = robustness(verdicts, idle)
     robust = counts["robust_keys"]

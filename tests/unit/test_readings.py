@@ -48,3 +48,10 @@ def test_robustness_leaves_out_degenerate_readings_and_names_unstable_cells():
 def _spec():
     from omegaconf import OmegaConf
     return OmegaConf.create({"question": "?", "readings": {"paper": [], "literal": ["x=1"]}})
+
+
+def test_a_cell_shows_its_holm_verdict_only_where_it_differs():
+    plain = _cell("G1", "test1", "q_learning", R)
+    assert readings._cell({**plain, "verdict_holm": R}) == "reproduced [1, 2]"
+    assert readings._cell({**plain, "verdict_holm": INC}) == \
+        "reproduced [1, 2] (Holm: inconclusive)"
