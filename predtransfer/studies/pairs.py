@@ -250,36 +250,49 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
     return out
 
 
+def counted(comparisons, claim, reading, learner) -> dict:
+    """Over the pairs of a claim, reading and learner: how many reproduced and not, before and
+    after Holm (what the index line and the per-pair figure's legend say)."""
+    cs = [c for c in comparisons if _group(c) == (claim, reading, learner)]
+    return {"pairs": len(cs),
+            "reproduced": sum(c["verdict"] == statistics.REPRODUCED for c in cs),
+            "not_reproduced": sum(c["verdict"] == statistics.NOT_REPRODUCED for c in cs),
+            "reproduced_holm": sum(c["verdict_holm"] == statistics.REPRODUCED for c in cs),
+            "not_reproduced_holm": sum(c["verdict_holm"] == statistics.NOT_REPRODUCED
+                                       for c in cs)}
+
+
+def _scores(cs) -> list:
+    """Each pair's per-seed normalised improvement (statistics.normalised_improvement), the
+    pairs whose control has mean 0 left out."""
+    values = (np.asarray(c["values"], float) for c in cs)
+    return [x for x in (statistics.normalised_improvement(v[:, 0], v[:, 1]) for v in values)
+            if x is not None]
+
+
 def pooled(comparisons, claim, reading, learner) -> dict:
     """Over pairs (each pair a task, its seeds the runs; the question is about worlds):
     - the interquartile mean of the per-seed normalised improvement of better over than
-      (statistics.normalised_improvement: the difference over |than's mean| in the same
-      pair, so that pairs of very different costs weigh alike) with its stratified bootstrap
-      interval, and the pairs left out for a than of mean 0;
+      (``_scores``: the difference over |than's mean| in the same pair, so that pairs of very
+      different costs weigh alike) with its stratified bootstrap interval, and the pairs left
+      out for a than of mean 0;
     - the probability of improvement P(better > than) with its interval;
-    - the share of pairs reproduced, before and after Holm;
+    - the share of pairs reproduced, before and after Holm (``counted``);
     - the mean of the per-pair mean differences with its bootstrap interval over pairs (in
       the metric's own units: dominated by the pairs of largest cost)."""
     cs = [c for c in comparisons if _group(c) == (claim, reading, learner)]
     if not cs:
         return {}
-    d = np.array([c["difference"] for c in cs])
-    mean, lo, hi = bootstrap_mean_ci(d, statistics.N_BOOT, statistics.SEED)
-    n_rep = sum(c["verdict"] == statistics.REPRODUCED for c in cs)
-    values = [np.asarray(c["values"], float) for c in cs]
-    scores = [statistics.normalised_improvement(v[:, 0], v[:, 1]) for v in values]
-    scores = [x for x in scores if x is not None]
+    counts = counted(comparisons, claim, reading, learner)
+    mean, lo, hi = bootstrap_mean_ci(np.array([c["difference"] for c in cs]),
+                                     statistics.N_BOOT, statistics.SEED)
+    scores = _scores(cs)
     iqm = statistics.iqm_ci(scores) if scores else (np.nan,) * 3
-    pi = statistics.probability_of_improvement(values)
-    return {"pairs": len(cs), "reproduced": n_rep, "not_reproduced":
-            sum(c["verdict"] == statistics.NOT_REPRODUCED for c in cs),
-            "reproduced_holm": sum(c["verdict_holm"] == statistics.REPRODUCED for c in cs),
-            "not_reproduced_holm": sum(c["verdict_holm"] == statistics.NOT_REPRODUCED
-                                       for c in cs),
-            "share": n_rep / len(cs), "mean": float(mean), "ci_low": float(lo),
-            "ci_high": float(hi), "iqm": iqm[0], "iqm_low": iqm[1], "iqm_high": iqm[2],
-            "unscaled_pairs": len(cs) - len(scores), "p_improvement": pi[0],
-            "p_improvement_low": pi[1], "p_improvement_high": pi[2]}
+    pi = statistics.probability_of_improvement([np.asarray(c["values"], float) for c in cs])
+    return {**counts, "share": counts["reproduced"] / len(cs), "mean": float(mean),
+            "ci_low": float(lo), "ci_high": float(hi), "iqm": iqm[0], "iqm_low": iqm[1],
+            "iqm_high": iqm[2], "unscaled_pairs": len(cs) - len(scores),
+            "p_improvement": pi[0], "p_improvement_low": pi[1], "p_improvement_high": pi[2]}
 
 
 PROFILE_TAUS = np.linspace(-1, 1, 81)  # normalised improvement: -1 twice than's cost, 1 none
@@ -300,10 +313,8 @@ def draw_profiles(comparisons, spec, path_stem) -> None:
         for j, learner in enumerate(learners):
             ax = axes[i, j]
             for k, reading in enumerate(readings):
-                values = [np.asarray(c["values"], float) for c in comparisons
-                          if _group(c) == (claim, reading, learner)]
-                scores = [x for x in (statistics.normalised_improvement(v[:, 0], v[:, 1])
-                                      for v in values) if x is not None]
+                scores = _scores([c for c in comparisons
+                                  if _group(c) == (claim, reading, learner)])
                 if not scores:
                     continue
                 share, lo, hi = statistics.performance_profile(scores, PROFILE_TAUS)
@@ -333,7 +344,7 @@ def _groups(comparisons):
 def verdict_line(comparisons, spec) -> str:
     parts = []
     for claim, reading, learner in _groups(comparisons):
-        p = pooled(comparisons, claim, reading, learner)
+        p = counted(comparisons, claim, reading, learner)
         parts.append(f"{claim} ({reading}, {SHORT[learner]}): {p['reproduced']} of "
                      f"{p['pairs']} pairs reproduced, {p['not_reproduced']} not")
     return "; ".join(parts) + "."
@@ -453,7 +464,7 @@ def draw_differences(comparisons, spec, path_stem) -> None:
                 y = np.array([c["difference"] for c in cs.values()])
                 lo = np.array([c["ci_low"] for c in cs.values()])
                 hi = np.array([c["ci_high"] for c in cs.values()])
-                p = pooled(comparisons, claim, reading, learner)
+                p = counted(comparisons, claim, reading, learner)
                 ax.errorbar(x, y, yerr=[y - lo, hi - y], fmt="o", ms=3, lw=1,
                             color=colours[k % 10],
                             label=f"{reading}: {p['reproduced']}/{p['pairs']} reproduced")
