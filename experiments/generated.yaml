@@ -2,14 +2,17 @@
 # Question: does transfer by prediction lower the cost of learning on grid worlds nobody chose?
 # 20 train/test pairs drawn by the seeded generator (predtransfer/envs/grid/generate.py: the
 # generator's defaults, 30 x 12 cells, set before any run), the paper's protocol (400,000
-# steps each), both learners, the four methods, under both predictor readings.
+# steps each), both learners, the four methods and prediction's two controls (the predictor
+# learned in the test task alone; no transfer on prediction's compute), under each reading.
 study:
   question: >-
     Does transfer by prediction lower the cost of learning (G1) on generated grid worlds, and
     where it does not, what in the map makes the prediction wrong?
   kind: pairs
   figure: transfer
-  overrides: [run.seeds=10]
+  overrides:
+    - run.seeds=10
+    - figure.controls=[prediction_scratch,compute_matched]
   generate: {pairs: 20, seed: 1000, width: 30, height: 12, wall_density: 0.15, lava_pools: 4,
              pool_size: 5, lava_free: false}
   readings:
@@ -21,5 +24,9 @@ study:
          text: "prediction lowers the cost of learning below no transfer's (the paper's G1)"}
     final: {better: prediction, than: no_transfer, metric: final_cumulative_reward,
             text: "prediction ends with more cumulative reward than no transfer (not a worse final policy)"}
+    beats_scratch: {better: prediction, than: prediction_scratch, metric: cost_of_learning,
+                    text: "the trained predictor lowers it below the same predictor learned in the test task alone (the gain is transfer)"}
+    beats_matched: {better: prediction, than: compute_matched, metric: cost_of_learning,
+                    text: "prediction lowers it below no transfer given prediction's value updates a step (the gain is not the computation)"}
 run:
   results_dir: work/experiments   # the study's folder is <results_dir>/generated; make experiments: results/experiments

@@ -11,7 +11,8 @@ study:
   figures: [fig3, fig4, fig5, fig6]
   # half the figures' 20, for time (11 readings x 4 figures); the paper reading's runs are
   # make figures' seeds 0-9 (copied, not run again, when make figures has stored them)
-  overrides: [run.seeds=10]
+  # The paper's claims alone: prediction's controls (Figs. 3-5's figure.controls) are left out
+  overrides: [run.seeds=10, "figure.controls=[]"]
   readings:                   # each: the choice changed from the paper variant (conf/, README "Two variants")
     paper: []
     q_init_0: [learner.q_init=0]                        # paper silent; authors' code 10

@@ -120,9 +120,24 @@
   tests: [tests/unit/test_claims.py]
 - id: best-tau-lowest
   file: predtransfer/analysis/labels.py
-  find: 'best = g.groupby("variant")["final_cumulative_reward"].mean().idxmax()'
-  replace: 'best = g.groupby("variant")["final_cumulative_reward"].mean().idxmin()'
+  find: 'best = means[means.index.isin(g["variant"])].idxmax()'
+  replace: 'best = means[means.index.isin(g["variant"])].idxmin()'
   tests: [tests/unit/test_claims.py]
+- id: tau-on-scored-runs
+  file: predtransfer/analysis/labels.py
+  find: 'judged = g[tuning].assign(variant=g["variant"].str[len(TUNING):]) if tuning.any() else g'
+  replace: 'judged = g'
+  tests: [tests/unit/test_claims.py]
+- id: matched-budget-without-the-real-move
+  file: predtransfer/learners/model_based.py
+  find: "budget = p.max_backups * (1 + ek.Q.shape[1]) if p.matched_budget else p.max_backups"
+  replace: "budget = p.max_backups * ek.Q.shape[1] if p.matched_budget else p.max_backups"
+  tests: [tests/unit/test_sweeping.py]
+- id: transfer-share-over-scratch
+  file: predtransfer/analysis/statistics.py
+  find: "gains = np.column_stack([p[seeds] - s[seeds], p[seeds] - n[seeds]])"
+  replace: "gains = np.column_stack([p[seeds] - s[seeds], s[seeds] - n[seeds]])"
+  tests: [tests/unit/test_statistics.py]
 - id: zero-crossing-strict
   file: predtransfer/core/metrics.py
   find: "after = np.nonzero(C[step_min:] >= 0)[0]"

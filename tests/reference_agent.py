@@ -400,7 +400,8 @@ class ReferenceAgent:
         p, queue = self.p, self.queue
         queue_raise(queue, s, math.inf)
         n = 0
-        while n < p.max_backups and queue.size[0] > 0:
+        budget = p.max_backups * (1 + self.n_actions) if p.matched_budget else p.max_backups
+        while n < budget and queue.size[0] > 0:
             u = queue_pop(queue)
             before = self.value(u)
             for b in range(self.n_actions):

@@ -8,6 +8,7 @@ figure:
   kind: curves
   title: "Simulated robot"
   methods: [no_transfer, shared_features, abstract_policy, prediction]
+  controls: [prediction_scratch, compute_matched]  # beyond the paper, as Figs. 3-5
   learners: [model_based]    # Section III-B1: model-based RL with prioritized sweeping
   x_label: "simulated seconds in the test enclosure"
   x_per_step: ${env.robot.action_seconds}

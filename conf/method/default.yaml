@@ -34,7 +34,11 @@ shared_features:            # Konidaris et al. 2012
   visits: 1                 # Q_env[s,:] = Q_agent[d,:] on the first visits of s: "novel states" (paper); code: first t_e
   q_init: ${learner.q_init} # agent-centric Q start: paper silent, same optimism as L_e
 abstract_policy:            # Freire & Costa 2015
-  taus: [100, 1000, 10000, 100000]  # paper; figures show the best (highest mean final reward)
+  taus: [100, 1000, 10000, 100000]  # paper; figures show the best (highest mean final reward) on the tuning seeds
+  # ours: the paper chose tau by the runs it scored, which favours abstract policy by the best
+  # of four noisy means; each tau again on seeds of its own, as many as this share of
+  # run.seeds (rounded up: 10 of 20), half again abstract policy's runs (0: the paper's way)
+  tuning_share: 0.5
   q_init: 0.0               # the learner's Q start under this method: paper silent; authors' code 0 (FreireValue.cs:34)
 noisy_prediction:           # Section III-A3: a perfect predictor with simulated errors (Fig. 6)
   error_rates: [0.0, 0.01, 0.05, 0.1, 0.2, 0.3]

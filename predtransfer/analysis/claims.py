@@ -37,6 +37,13 @@ of learning and in final cumulative reward. Network (Fig. 9, Q-learning): N1 sha
 improves on no transfer and N2 abstract policy improves on shared features (final cumulative
 reward); N3 prediction converges sooner than each of the other three.
 
+Against prediction's two controls (control_claims, where a figure ran them: Figs. 3-5 and 8):
+G1-scratch, prediction's cost of learning is lower than the same predictor's learned in the
+test task alone, with the share of the gain that is transfer; G1-matched, lower than no
+transfer's given prediction's value updates a step; R-scratch and R-matched the same in the
+robot. Abstract policy's tau is the one of the highest mean final reward on its tuning runs,
+seeds of their own (labels.best_variants), where they were run.
+
 Read against the optimum (optimality_claims), where the runs valued the greedy policy exactly:
 G2-opt, E2-opt (the time to an epsilon-optimal policy), E3b (most seeds end epsilon-optimal at
 every error rate) and N3-opt (prediction ends nearest the optimum, gap_to_optimal).
@@ -51,7 +58,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError, exit_status
-from ..run.conditions import error_rate_of
+from ..run.conditions import TUNING, error_rate_of
 from ..run.store import check_results_dir, locked
 from ..schema import number
 from .labels import best_variants
@@ -59,7 +66,7 @@ from .tables import markdown_table
 from .statistics import (BOOTSTRAP_METHOD, DIFFERENT, EQUIVALENCE_MARGIN, EQUIVALENT,
                          INCONCLUSIVE, MIN_SEEDS, N_BOOT, NO_EVIDENCE, NOT_REPRODUCED,
                          REPRODUCED, SEED, TOO_FEW_SEEDS, UNDECIDED, bootstrap_mean_ci,
-                         holm_verdicts, paired)
+                         holm_verdicts, paired, transfer_share)
 
 
 def combine(verdicts) -> str:
@@ -241,6 +248,34 @@ def network_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
     return out
 
 
+# The figures that run the two controls, and the name their control claims go by: G1's
+# comparison again (Figs. 3-5), the robot's own (Fig. 8, which has no cost claim of the paper)
+CONTROL_CLAIMS = {"fig3": "G1", "fig4": "G1", "fig5": "G1", "fig8": "R"}
+SCRATCH, MATCHED = "-scratch", "-matched"
+
+
+def control_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
+    """Prediction against its two controls, on G1's metric, where a figure ran them:
+    *-scratch, a lower cost of learning than the same predictor learned in the test task
+    alone (so the gain is transfer), with the share of the gain that is transfer
+    (statistics.transfer_share); *-matched, lower than no transfer given the value updates a
+    step that prediction may spend (Dyna-Q for Q-learning, (1 + |A|) x the sweep budget for
+    the model-based learner: learners/, COMPUTE_MATCHED), so the gain is not the computation."""
+    pair, out = partial(paired, min_seeds=min_seeds), []
+    for figure, name in CONTROL_CLAIMS.items():
+        for s, where, m in _by_learner(summary, figure):
+            pred, metric = m["prediction"], "cost_of_learning"
+            if "prediction_scratch" in m:
+                share = transfer_share(s, pred, m["prediction_scratch"], m["no_transfer"], metric)
+                out.append(_claim(name + SCRATCH, where,
+                                  [pair(s, pred, m["prediction_scratch"], metric)],
+                                  transfer_share=share))
+            if "compute_matched" in m:
+                out.append(_claim(name + MATCHED, where,
+                                  [pair(s, pred, m["compute_matched"], metric)]))
+    return out
+
+
 EPSILON_OPTIMAL_MAJORITY = 0.5  # E3b: "reaches" = most seeds end epsilon-optimal
 
 
@@ -310,6 +345,13 @@ CLAIM_TEXT = {
     "N1": "shared features improves on no transfer (final cumulative reward)",
     "N2": "abstract policy improves further, on shared features (final cumulative reward)",
     "N3": "transfer by prediction converges fastest",
+    "G1-scratch": "G1 against the same predictor learned in the test task alone: its gain is "
+                  "transfer",
+    "G1-matched": "G1 against no transfer given prediction's value updates a step: its gain is "
+                  "not the extra computation",
+    "R-scratch": "the robot's cost of learning with prediction is lower than with the same "
+                 "predictor learned in the test enclosure alone",
+    "R-matched": "the same, against no transfer given prediction's value updates a step",
     "G2-opt": "G2 against the optimum: prediction's greedy policy is epsilon-optimal sooner",
     "E2-opt": "E2 against the optimum: above 10% errors, an epsilon-optimal policy comes later "
               "than with no transfer",
@@ -337,7 +379,8 @@ OTHER_VARIANT = "authors_code"
 
 def all_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
     return correct([c for family in (grid_claims, error_claims, robot_claims, network_claims,
-                                     optimality_claims) for c in family(summary, min_seeds)])
+                                     optimality_claims, control_claims)
+                    for c in family(summary, min_seeds)])
 
 
 def _outcome(c) -> str:
@@ -381,7 +424,50 @@ def _numbers(claims) -> list:
         lines += [f"  - {_fmt(x)}: {_outcome(x)}{_tests(x)}" for x in c["comparisons"]]
         if "first_drop_is_largest" in c:
             lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
+        if "transfer_share" in c:
+            lines.append(f"  - the share of the gain that is transfer: {_share(c['transfer_share'])}")
     return lines
+
+
+def _controls_table(claims) -> list:
+    """Per cell with controls (paper variant): the four costs of learning, the share of the gain
+    that is transfer and the two control claims' verdicts."""
+    cells = {}
+    for c in claims:
+        for kind in (SCRATCH, MATCHED):
+            if c["claim"].endswith(kind):
+                cells.setdefault((c["figure"], c["env"], c["learner"]), {})[kind] = c
+    if not cells:
+        return []
+    rows = []
+    for (figure, env, learner), cs in cells.items():
+        scratch, matched = cs.get(SCRATCH), cs.get(MATCHED)
+        first = (scratch or matched)["comparisons"][0]
+        rows.append([figure, env, learner, f"{first['mean_a']:,.0f}",
+                     f"{scratch['comparisons'][0]['mean_b']:,.0f}" if scratch else "–",
+                     f"{matched['comparisons'][0]['mean_b']:,.0f}" if matched else "–",
+                     _share(scratch["transfer_share"]) if scratch else "–",
+                     f"{scratch['verdict']} ({scratch['verdict_holm']})" if scratch else "–",
+                     f"{matched['verdict']} ({matched['verdict_holm']})" if matched else "–"])
+    return ["", "## Prediction against its controls (paper variant)", "",
+            "Cost of learning (mean over seeds; 0 is no cost) of transfer by prediction, of the "
+            "same predictor learned in the test task alone (scratch) and of no transfer given "
+            "prediction's value updates a step (compute-matched: Dyna-Q with |A| planning "
+            "updates for Q-learning, (1 + |A|) x the sweep budget for the model-based learner); "
+            "the share of prediction's gain over no transfer that is transfer, (prediction - "
+            "scratch) / (prediction - no transfer), with its 95% bootstrap interval over seeds; "
+            "the verdicts of the claims that prediction beats each (G1-scratch and G1-matched; "
+            "the robot's R-scratch and R-matched), Holm's in brackets.", "",
+            *markdown_table(["figure", "map", "learner", "prediction", "scratch",
+                             "compute-matched", "transfer share", "beats scratch",
+                             "beats compute-matched"],
+                            rows)]
+
+
+def _share(x) -> str:
+    if x["share"] is None:
+        return f"none (prediction's mean gain over no transfer, {x['gain']:,.0f}, is not above 0)"
+    return f"{x['share']:.0%} [{x['ci_low']:.0%}, {x['ci_high']:.0%}]"
 
 
 def _read_summary(path: Path) -> pd.DataFrame:
@@ -404,13 +490,17 @@ def found(summary: pd.DataFrame) -> str:
     """The seeds per condition and the run lengths a results folder's runs have, per figure."""
     parts = []
     for figure, s in summary.groupby("figure", sort=True):
+        tuning = s.variant.str.startswith(TUNING)
+        s, tuned = s[~tuning], s[tuning]
         n = s.groupby(["method", "variant", "learner"]).seed.nunique()
         seeds = f"{n.min()}" if n.min() == n.max() else f"{n.min()}-{n.max()}"
+        tau = (f" (abstract policy's tau picked on {tuned.seed.nunique()} tuning seeds)"
+               if len(tuned) else "")
         lengths = ""
         if "steps" in s:
             pairs = sorted({(int(t), int(x)) for t, x in zip(s.train_steps, s.steps)})
             lengths = ", " + " or ".join(f"{t:,} + {x:,} steps" for t, x in pairs)
-        parts.append(f"{figure} {seeds} seeds{lengths}")
+        parts.append(f"{figure} {seeds} seeds{tau}{lengths}")
     return "; ".join(parts)
 
 
@@ -471,6 +561,7 @@ def write(results_dir, min_seeds: int = MIN_SEEDS) -> list:
           _evidence(c), f"**{c['verdict']}**", c["verdict_holm"], halves(c), c.get("tost", ""),
           both(other_of.get((c["claim"], c["figure"], c["learner"])))]
          for c in claims])
+    lines += _controls_table(claims)
     lines += ["", "## The numbers (paper variant)", "", *_numbers(claims)]
     if other:
         lines += ["", f"## The numbers ({OTHER_VARIANT} variant)", "", *_numbers(other)]

@@ -22,7 +22,7 @@ from ..envs.grid import env as grid  # noqa: E402
 from ..envs.robot import domain as robot  # noqa: E402
 from ..errors import InputError, exit_status  # noqa: E402
 from ..run import store  # noqa: E402
-from ..run.conditions import conditions, error_rate_of  # noqa: E402
+from ..run.conditions import CONTROLS, conditions, error_rate_of  # noqa: E402
 from . import authors, tables  # noqa: E402
 from .labels import (LEARNER_NAMES, METHOD_STYLE, RATE_METHODS, best_variants,  # noqa: E402
                      condition_label, predicates_compared)
@@ -124,6 +124,11 @@ def _colour(method, variant, noisy_variants):
         i = noisy_variants.index(variant)
         return plt.cm.viridis(i / max(len(noisy_variants) - 1, 1) * 0.85)
     return METHOD_STYLE[method][1]
+
+
+def _line(method) -> str:
+    """No transfer dashed, prediction's controls dash-dotted, the methods solid."""
+    return "--" if method == "no_transfer" else "-." if method in CONTROLS else "-"
 
 
 FEW_SEEDS = 10            # fewer seeds than this: the figure says its bands are rough
@@ -248,7 +253,7 @@ def draw_figure(results_dir, figure: str) -> None:
                                                         values=column)
                 dashed = method == "no_transfer"  # drawn on top, so a method equal to it shows
                 _band(ax, sel, config["run"]["bootstrap"], colour, x_per_step, lw=1.4,
-                      label=labels[(method, variant)], ls="--" if dashed else "-",
+                      label=labels[(method, variant)], ls=_line(method),
                       zorder=3 if dashed else 2)
         if not gap:
             ax_early.set_xlim(0, zoom_end * x_per_step)
@@ -277,7 +282,7 @@ def draw_figure(results_dir, figure: str) -> None:
         if gap:
             ax_early.set_ylabel("optimal - greedy policy's\nexpected reward per transmission")
         ax_full.legend(fontsize=7.5, loc="upper left")
-    seeds = int(summary.groupby(["learner", "method", "variant"]).size().min())
+    seeds = int(best_variants(summary).groupby(["learner", "method", "variant"]).size().min())
     fig.suptitle(f"{figure_title(config)} — mean and 95% bootstrap band over {seeds} "
                  f"seeds ({config['variant']['name']} variant)")
     fig.tight_layout()
@@ -311,8 +316,7 @@ def draw_policy_gap(results_dir, figure: str) -> None:
                        & (curves.variant == variant) & curves.policy_gap.notna()]
             sel = c.pivot_table(index="seed", columns="step", values="policy_gap")
             _band(ax, sel, config["run"]["bootstrap"], _colour(method, variant, noisy), lw=1.4,
-                  label=condition_label(method, variant, compared),
-                  ls="--" if method == "no_transfer" else "-")
+                  label=condition_label(method, variant, compared), ls=_line(method))
         epsilon = float(summary[summary.learner == learner].epsilon_tolerance.mean())
         ax.axhline(epsilon, color="black", lw=0.8, ls=":",
                    label=f"epsilon ({config['run']['epsilon_optimal']:.0%} of optimal - random)")
@@ -324,7 +328,7 @@ def draw_policy_gap(results_dir, figure: str) -> None:
         ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x / 1000:g}k" if x else "0"))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7.5, loc="lower left")
-    seeds = int(summary.groupby(["learner", "method", "variant"]).size().min())
+    seeds = int(best_variants(summary).groupby(["learner", "method", "variant"]).size().min())
     fig.suptitle(f"{figure_title(config)} — the greedy policy's gap to the optimum, mean and "
                  f"95% bootstrap band over {seeds} seeds", fontsize=10)
     fig.tight_layout()

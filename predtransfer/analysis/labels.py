@@ -3,6 +3,7 @@ the tables and the claims."""
 import pandas as pd
 
 from ..learners import LEARNERS
+from ..run.conditions import TUNING
 
 METHOD_STYLE = {
     "no_transfer": ("no transfer", "black"),
@@ -10,21 +11,29 @@ METHOD_STYLE = {
     "abstract_policy": ("transfer by abstract policy", "tab:green"),
     "prediction": ("transfer by prediction", "tab:blue"),
     "prediction_scratch": ("prediction learned in the test task only", "tab:cyan"),
+    "compute_matched": ("no transfer, compute-matched", "tab:gray"),
 }
 RATE_METHODS = {"noisy_prediction": "errors", "sensing_prediction": "sensing errors in training"}
 LEARNER_NAMES = {name: m.TITLE for name, m in LEARNERS.items()}
 
 
 def best_variants(summary: pd.DataFrame) -> pd.DataFrame:
-    """Keep one variant of abstract policy per learner: the highest mean final reward (the
-    paper reports the best tau); other methods keep all their variants."""
+    """Keep one variant of abstract policy per learner, the tau of the highest mean final
+    reward (the paper reports the best tau): on its tuning runs (run/conditions.py, TUNING)
+    where they were run, else on the scored runs themselves; the tuning runs are never shown.
+    Other methods keep all their variants."""
     keep = []
     for (learner, method), g in summary.groupby(["learner", "method"], sort=False):
         if method == "abstract_policy":
-            best = g.groupby("variant")["final_cumulative_reward"].mean().idxmax()
+            tuning = g["variant"].str.startswith(TUNING)
+            judged = g[tuning].assign(variant=g["variant"].str[len(TUNING):]) if tuning.any() else g
+            g = g[~tuning]
+            means = judged.groupby("variant")["final_cumulative_reward"].mean()
+            best = means[means.index.isin(g["variant"])].idxmax()
             g = g[g["variant"] == best]
         keep.append(g)
     return pd.concat(keep, ignore_index=True)
+
 
 
 def condition_label(method: str, variant: str, predicates_compared: bool = False) -> str:

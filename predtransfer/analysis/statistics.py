@@ -180,6 +180,33 @@ def paired_values(summary, a: dict, b: dict, metric: str):
     return seeds, x[seeds].to_numpy(), y[seeds].to_numpy()
 
 
+def transfer_share(summary, prediction: dict, scratch: dict, none: dict, metric: str,
+                   n_boot: int = N_BOOT, seed: int = SEED) -> dict:
+    """The share of prediction's gain over no transfer that is transfer, on ``metric`` (higher
+    is better): (mean prediction - mean scratch) / (mean prediction - mean no transfer), with
+    scratch the same predictor learned in the test task alone. 1: all of the gain comes from
+    the training task; 0: scratch gains as much; below 0: scratch gains more. A ratio of means
+    over the seeds the three conditions share, with the 95% percentile bootstrap interval of
+    the seeds resampled together (bootstrap_means: the claims' resamples). None where
+    prediction gains nothing (its mean gain <= 0: no gain to share); resamples whose gain is
+    <= 0 are left out of the interval, and their share is reported."""
+    def pick(cond):
+        return summary[_rows_of(summary, cond)].set_index("seed")[metric].astype(float)
+    p, s, n = pick(prediction), pick(scratch), pick(none)
+    seeds = p.index.intersection(s.index).intersection(n.index)
+    gains = np.column_stack([p[seeds] - s[seeds], p[seeds] - n[seeds]])  # transfer, whole gain
+    whole = float(gains[:, 1].mean())
+    out = {"metric": metric, "n_seeds": int(len(seeds)), "share": None, "ci_low": None,
+           "ci_high": None, "gain": whole, "transfer_gain": float(gains[:, 0].mean())}
+    if len(seeds) == 0 or whole <= 0:
+        return out
+    draws = bootstrap_means(gains, n_boot, seed) if len(seeds) > 1 else gains[:1]
+    kept = draws[:, 1] > 0
+    lo, hi = np.quantile(draws[kept, 0] / draws[kept, 1], [ALPHA / 2, 1 - ALPHA / 2])
+    return {**out, "share": out["transfer_gain"] / whole, "ci_low": float(lo),
+            "ci_high": float(hi), "resamples_without_gain": float(1 - kept.mean())}
+
+
 # ------------------------------------------------------------ pooled over tasks (rliable's)
 # Scores pooled over many tasks (a study's pairs), as Agarwal et al. (2021, "Deep RL at the
 # edge of the statistical precipice") recommend and their rliable library computes: the

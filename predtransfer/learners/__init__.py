@@ -11,6 +11,9 @@ module declares its face, which the rest of the package reads from LEARNERS:
   holds them neutral, so they do not enter its id), and ``params(cfg)``: their values;
 - ``KNOWLEDGE``: its fields of the environment-centric knowledge beyond Q, T_e and visits, and
   ``knowledge(n_states, n_actions, capacities, used)``: their arrays (empty unless used);
+- ``COMPUTE_MATCHED``: (the learner, its Params overrides) that runs no transfer with the
+  value updates a step its transfer by prediction may spend (the method ``compute_matched``),
+  or None;
 - the kernels ``update(env, ek, p, s, a, s2, r, real) -> backups`` (L_e updated with one
   transition, real or predicted) and ``forget(ek, s, a)`` (what predicted transitions put
   into its knowledge of (s, a) dropped: the confident predicate's retraction).

@@ -34,6 +34,7 @@ class Config:
 
 
 PARAMS = ("planning_steps",)
+COMPUTE_MATCHED = None  # it is Q-learning's control; prediction with it is not the paper's
 # The model: each pair's latest successor and reward, whether it was tried, and the tried pairs
 # in the order first tried (drawn from by index).
 KNOWLEDGE = ("dyna_next", "dyna_reward", "dyna_tried", "dyna_pairs", "dyna_n")

@@ -51,8 +51,13 @@ class Config:
     max_predecessors: int = key("the predecessor list's capacity per state", lo=1)
 
 
-# predicted_sweep: how a predicted transition updates it (method.prediction.predicted_update)
-PARAMS = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep")
+# predicted_sweep: how a predicted transition updates it (method.prediction.predicted_update);
+# matched_budget: (1 + |A|) x max_backups a sweep, the budget transfer by prediction may spend a
+# step (a sweep for the real transition and one for each action's predicted one): the
+# compute-matched control of its transfer by prediction (COMPUTE_MATCHED)
+PARAMS = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep",
+          "matched_budget")
+COMPUTE_MATCHED = (NAME, {"matched_budget": True})
 
 
 def params(cfg) -> dict:
@@ -60,7 +65,8 @@ def params(cfg) -> dict:
     return dict(max_backups=int(mb.max_backups), theta=float(mb.theta),
                 ps_weight=PRIORITY_WEIGHTS[mb.priority_weight],
                 model_latest=mb.model == "latest",
-                predicted_sweep=cfg.method.prediction.predicted_update == "sweep")
+                predicted_sweep=cfg.method.prediction.predicted_update == "sweep",
+                matched_budget=False)
 
 
 # The model (successors, counts, reward sums, predecessors) and the sweep's priority queue.
@@ -251,7 +257,8 @@ def update(env, ek, p, s, a, s2, r, real):
     up Q[s, a] alone. Returns the state backups done."""
     model_add(ek, s, a, s2, r, p.model_latest)
     if real or p.predicted_sweep:
-        return prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta, p.ps_weight)
+        budget = p.max_backups * (1 + ek.Q.shape[1]) if p.matched_budget else p.max_backups
+        return prioritized_sweep(env, ek, s, p.gamma, budget, p.theta, p.ps_weight)
     backup(env, ek, s, a, p.gamma)
     return 0
 

@@ -14,6 +14,9 @@ NAME, ID = "q_learning", 0
 TITLE, SHORT = "Q-learning", "Q"
 Config = None  # its rate, discount and exploration are the learner block's common keys
 PARAMS = ()    # Params' alpha, gamma, epsilon and random_ties are every learner's
+# The compute-matched control of its transfer by prediction (up to 1 + |A| updates a step):
+# Dyna-Q, |A| planning updates after each real one (learners/dyna_q.py)
+COMPUTE_MATCHED = ("dyna_q", {})
 KNOWLEDGE = ()
 
 

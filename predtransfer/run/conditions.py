@@ -5,6 +5,7 @@ condition and a seed index. Conditions are plain dicts, so they pickle into jobl
 """
 import hashlib
 import json
+import math
 
 from omegaconf import OmegaConf
 
@@ -14,18 +15,27 @@ from ..core.methods import METHODS
 from ..core.predicates import PREDICATES
 from ..learners import LEARNERS
 
-# Methods a figure may name: the four of the paper, Fig. 6's perfect-but-noisy predictor, and
-# prediction learned from scratch in the test task (no training task: how much of prediction's
-# gain is transfer rather than the predictor's generalisation within the task), and prediction
-# whose agent-centric sensing errs in training (the confident predicate study).
+# Methods a figure may name: the four of the paper, Fig. 6's perfect-but-noisy predictor,
+# prediction whose agent-centric sensing errs in training (the confident predicate study), and
+# two controls: prediction learned from scratch in the test task (no training task: how much of
+# prediction's gain is transfer rather than the predictor's generalisation within the task),
+# and no transfer given the value updates a step that prediction may spend (compute_matched:
+# how much of the gain is the knowledge rather than the extra computation).
+CONTROLS = ("prediction_scratch", "compute_matched")
 FIGURE_METHODS = ("no_transfer", "shared_features", "abstract_policy", "prediction",
-                  "noisy_prediction", "prediction_scratch", "sensing_prediction")
+                  "noisy_prediction", "sensing_prediction", *CONTROLS)
+
+
+def figure_methods(cfg) -> list:
+    """The methods a figure runs: figure.methods, then figure.controls not among them."""
+    return [*cfg.figure.methods, *(c for c in cfg.figure.controls if c not in cfg.figure.methods)]
 
 
 def train_steps_of(method: str, train_steps: int) -> int:
     """A condition's steps in the training task: none for prediction from scratch (its
-    predictor learns in the test task alone), else run.train_steps."""
-    return 0 if method == "prediction_scratch" else train_steps
+    predictor learns in the test task alone) and for the compute-matched control (no transfer
+    reads nothing its training left: its test has seeds of its own), else run.train_steps."""
+    return 0 if method in ("prediction_scratch", "compute_matched") else train_steps
 
 
 PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch",
@@ -54,7 +64,9 @@ def conditions(cfg) -> list:
     cfg = _Plain(OmegaConf.to_container(cfg, resolve=True))
     out = []
     for learner in cfg.figure.learners:
-        for method in cfg.figure.methods:
+        for method in figure_methods(cfg):
+            if method == "compute_matched" and LEARNERS[learner].COMPUTE_MATCHED is None:
+                continue  # the learner is a control itself
             for variant, params in _method_variants(cfg, method, learner):
                 out.append(_condition(cfg, method, learner, variant, params))
     return out
@@ -70,13 +82,34 @@ def error_rate_of(label: str) -> float:
     return float(label[len("p="):-len("%")])
 
 
+def tau_label(tau) -> str:
+    return f"tau={int(tau) if float(tau).is_integer() else tau}"
+
+
+# Abstract policy's tau is picked on tuning runs, never on the runs that are scored: each tau
+# again on seeds of their own (tuning_seeds), spawned from the root seed + TUNING_ROOT
+# (streams independent of every scored seed's); their variant is the tau's label after
+# TUNING. analysis/labels.best_variants picks by them and shows the scored runs.
+TUNING, TUNING_ROOT = "tuning ", 1
+
+
+def tuning_seeds(share: float, seeds: int) -> int:
+    """The tuning seeds of each tau: method.abstract_policy.tuning_share of run.seeds, rounded
+    up (0.5 of 20: 10; of 2: 1)."""
+    return math.ceil(share * seeds - 1e-9)
+
+
 def _method_variants(cfg, method, learner):
     """(variant label, Params overrides) for each variant of a method."""
     me = cfg.method
-    if method == "abstract_policy":
-        return [(f"tau={int(tau) if float(tau).is_integer() else tau}",
-                 {"tau": float(tau), "q_init": float(me.abstract_policy.q_init)})
-                for tau in me.abstract_policy.taus]
+    if method == "abstract_policy":  # each tau, and each again on the tuning seeds
+        ap = me.abstract_policy
+        taus = [(tau_label(tau), {"tau": float(tau), "q_init": float(ap.q_init)})
+                for tau in ap.taus]
+        tuning = tuning_seeds(ap.tuning_share, cfg.run.seeds)
+        return taus + [(TUNING + label, {**kw, "seeds": tuning,
+                                         "root_seed": int(cfg.run.root_seed) + TUNING_ROOT})
+                       for label, kw in taus if tuning > 0]
     if method == "noisy_prediction":
         return [(error_rate_label(p), {"oracle": True, "error_rate": float(p)})
                 for p in me.noisy_prediction.error_rates]
@@ -102,7 +135,7 @@ NEUTRAL = {bool: False, int: 0, float: 0.0}
 # Params added after results were stored: left out of a run's hash while neutral, so the runs
 # that never read them keep their ids.
 ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error", "planning_steps",
-               "quiet_from_agent", "count_arrivals", "round_position")
+               "quiet_from_agent", "count_arrivals", "round_position", "matched_budget")
 
 
 def hashed_params(params: dict) -> dict:
@@ -131,18 +164,31 @@ def shaping_params(params: dict) -> dict:
     return {k: NEUTRAL[type(v)] if k in unread else v for k, v in params.items()}
 
 
+def compute_matched(learner: str) -> tuple:
+    """The compute-matched control of ``learner``'s transfer by prediction: (the learner that
+    runs it, its Params overrides), no transfer under the budget its learner declares
+    (learners/: COMPUTE_MATCHED)."""
+    runs, overrides = LEARNERS[learner].COMPUTE_MATCHED
+    return runs, dict(overrides)
+
+
 def _condition(cfg, method, learner, variant, overrides) -> dict:
     lr, mb, me = cfg.learner, cfg.learner.model_based, cfg.method
     epsilon = lr.get(learner, {}).get("epsilon", lr.epsilon)  # the learner's own, if it has one
     if method in PREDICTION_METHODS and me.prediction.epsilon is not None:
         epsilon = me.prediction.epsilon  # the prediction agent's own (authors' code: greedy)
+    runs = learner  # the learner that runs the condition: its own, but for compute_matched
+    if method == "compute_matched":
+        runs, matched = compute_matched(learner)
+        overrides = {**overrides, **matched}
     params = dict(
-        learner=LEARNERS[learner].ID,
+        learner=LEARNERS[runs].ID,
         alpha=float(lr.alpha), gamma=float(lr.gamma),
         epsilon=float(epsilon),
         random_ties=bool(lr.random_ties),
         **{k: v for m in LEARNERS.values() for k, v in m.params(cfg).items()},
-        method=METHODS["prediction" if method in PREDICTION_METHODS else method],
+        method=METHODS["prediction" if method in PREDICTION_METHODS else
+                       "no_transfer" if method == "compute_matched" else method],
         predicate=PREDICATES[me.prediction.predicate],
         t_a=int(me.prediction.t_a), t_e=int(me.prediction.t_e[learner]),
         predictor_alpha=float(me.prediction.predictor_alpha),
@@ -165,6 +211,8 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         sensing_error=0.0,  # the sensing_prediction method's variants set it
     )
     q_init = float(overrides.pop("q_init", lr.q_init))
+    n_seeds = int(overrides.pop("seeds", cfg.run.seeds))
+    root_seed = int(overrides.pop("root_seed", cfg.run.root_seed))
     params.update(overrides)
     params = shaping_params(params)
     domain = envs.load(cfg.env)
@@ -186,7 +234,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         "mlp": {k: int(me.prediction.mlp[k]) for k in ("hidden", "history")},
         "train_steps": train_steps_of(method, int(cfg.run.train_steps)),
         "steps": int(cfg.run.steps),
-        "root_seed": int(cfg.run.root_seed), "n_seeds": int(cfg.run.seeds),
+        "root_seed": root_seed, "n_seeds": n_seeds,
         "curve_points": int(cfg.run.curve_points),
         "policy_checkpoints": int(cfg.run.policy_checkpoints),
         "epsilon_optimal": float(cfg.run.epsilon_optimal),

@@ -37,7 +37,7 @@ from ..errors import InputError
 from ..learners import LEARNERS, PREDICTORS
 from ..schema import check, help_lines, key, need, unknown_key
 from . import store
-from .conditions import FIGURE_METHODS
+from .conditions import CONTROLS, FIGURE_METHODS, figure_methods
 
 SCHEMA = "predtransfer_schema"
 STUDY_KINDS = ("readings", "pairs", "targets")  # one module each in predtransfer/studies/
@@ -133,8 +133,11 @@ class SharedFeaturesConfig:
 
 @dataclass
 class AbstractPolicyConfig:
-    taus: List[float] = key("the decay lengths tried (the figures show the best)",
-                            each={"lo": 0, "lo_open": True}, min_items=1)
+    taus: List[float] = key("the decay lengths tried (the figures show the best on the "
+                            "tuning seeds)", each={"lo": 0, "lo_open": True}, min_items=1)
+    tuning_share: float = key("each tau's tuning runs, on seeds apart from the scored ones, "
+                              "that pick the tau shown: their number as a share of run.seeds "
+                              "(0: picked on the scored runs)", lo=0, hi=1)
     q_init: float = key("the learner's Q start under this method")
 
 
@@ -168,6 +171,10 @@ class FigureConfig:
     kind: str = key("what it draws", choices=("curves", "maps", "enclosures"))
     title: str = key("its title")
     methods: List[str] = key("the transfer methods compared", choices=FIGURE_METHODS)
+    controls: List[str] = key("transfer by prediction's controls, run beside the methods "
+                              "(figure.controls=[] leaves them out; a learner that is itself "
+                              "a control, Dyna-Q, has no compute_matched)", choices=CONTROLS,
+                              default_factory=list)
     learners: List[str] = key("the environment-centric learners", choices=tuple(LEARNERS))
     predicates: Optional[List[str]] = key("readings of the predicate compared (null: "
                                           "method.prediction.predicate's)",
@@ -288,7 +295,7 @@ def _budget(c) -> list:
         out.append(("run.steps", f"{max(c.run.steps, c.run.train_steps):,} steps would hold "
                     f"about {memory / GIB:,.0f} GiB of rewards per step at once ({jobs} jobs), "
                     f"beyond the limit of {LIMITS['memory'] / GIB:.0f} GiB{lift}"))
-    runs = c.run.seeds * max(1, len(c.figure.methods)) * max(1, len(c.figure.learners))
+    runs = c.run.seeds * max(1, len(figure_methods(c))) * max(1, len(c.figure.learners))
     total = runs * (c.run.steps + c.run.train_steps)
     if total > LIMITS["agent_steps"]:
         out.append(("run.steps", f"about {runs:,} runs of {c.run.steps + c.run.train_steps:,} "

@@ -348,7 +348,7 @@ def run_figure(cfg) -> list:
     conds = conditions.conditions(cfg)
     directory = store.runs_dir(cfg.run.results_dir, cfg.figure.name)
     cache_dir = store.training_cache_dir(cfg.run.results_dir)
-    tasks = [(c, s) for c in conds for s in range(cfg.run.seeds)]
+    tasks = [(c, s) for c in conds for s in range(c["n_seeds"])]
     ids = [conditions.run_id(c, s) for c, s in tasks]
     store.remove_partial_files(directory)  # left by a run killed while writing
     if cfg.run.recompute:

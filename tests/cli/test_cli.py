@@ -40,7 +40,7 @@ def test_a_second_start_says_who_holds_the_folder_and_waits(tmp_path):
         holder.join()
     out, err = proc.communicate(timeout=300)
     assert proc.returncode == 0, err
-    assert "(0 already stored, 28 run)" in out
+    assert "(0 already stored, 44 run)" in out  # fig3, tiny (tests/integration/test_store.py)
 
 
 # ----------------------------------------------------------------------------- progress
@@ -51,7 +51,8 @@ def test_progress_in_a_log_is_plain_lines_and_compiling_is_announced(tmp_path):
     env = {**os.environ, "PREDTRANSFER_NUMBA_CACHE_ROOT": str(tmp_path / "cache")}
     env.pop("NUMBA_CACHE_DIR", None)
     args = [sys.executable, "-m", "predtransfer", "-m", "figure=fig3",
-            "figure.learners=[q_learning]", "figure.methods=[no_transfer]", "run.seed=0",
+            "figure.learners=[q_learning]", "figure.methods=[no_transfer]",
+            "figure.controls=[]", "run.seed=0",
             "run.seeds=2", "run.steps=500", "run.train_steps=500", "run.jobs=1",
             "learner.alpha=0.1,0.2",
             f"run.results_dir={tmp_path}/a${{learner.alpha}}"]

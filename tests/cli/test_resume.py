@@ -13,8 +13,10 @@ import pandas as pd
 from predtransfer.run import store
 from tests.helpers import stored_results
 
+# Fig. 3's four methods on 3 seeds each (no controls, no tuning runs: the subject is the process)
 ARGS = ["figure=fig3", "run.seeds=3", "run.steps=100000", "run.train_steps=20000", "run.jobs=2",
-        "run.curve_points=50", "run.bootstrap=50"]
+        "run.curve_points=50", "run.bootstrap=50", "figure.controls=[]",
+        "method.abstract_policy.tuning_share=0"]
 
 
 def _cmd(results, tmp_path):

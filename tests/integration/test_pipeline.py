@@ -26,7 +26,7 @@ def test_every_figure_config_runs_tiny(tmp_path, figure):
     assert (tmp_path / "figures" / f"{figure}.pdf").exists()
     if cfg.figure.kind == "curves":
         summary = pd.read_parquet(tmp_path / "summary.parquet")
-        assert len(summary) == len(conditions(cfg)) * cfg.run.seeds
+        assert len(summary) == sum(c["n_seeds"] for c in conditions(cfg))
         assert set(store.summary_columns(envs.load(cfg.env).METRICS)) <= set(summary.columns)
         curve = store.load_curves(store.runs_dir(tmp_path, figure))
         runs = curve.groupby(["method", "learner", "variant", "seed"])
@@ -73,7 +73,8 @@ def test_fig6_agents_are_trained_as_the_prediction_method_is(tmp_path):
                     "run.steps=500"])
     noisy = next(c for c in conditions(cfg) if c["variant"] == "p=30%")
     cfg3 = make_cfg(["figure=fig3", "figure.learners=[model_based]",
-                     "figure.methods=[prediction]", "run.train_steps=3000", "run.steps=500"])
+                     "figure.methods=[prediction]", "figure.controls=[]", "run.train_steps=3000",
+                     "run.steps=500"])
     (prediction,) = conditions(cfg3)
     runner.run_one(prediction, 2, cache_dir=tmp_path)
     runner.run_one(noisy, 2, cache_dir=tmp_path)

@@ -156,6 +156,20 @@ def test_dyna_q_equals_the_reference_agent(maps, case, planning):
     assert ek.dyna_n[0] == len(ref.tried) == ek.dyna_tried.sum()
 
 
+def test_the_matched_sweep_budget_equals_the_reference_agent(maps):
+    """The model-based learner's compute-matched control (no transfer on (1 + |A|) x the sweep
+    budget), bit for bit, on a budget of 2 backups small enough to bind: more backups than
+    the same learner on its own budget, at most 2 x (1 + 4) a step."""
+    _, _, ref, out = _both(maps, "model_based", "no_transfer", matched_budget=True,
+                           max_backups=2)
+    for name, (rewards, ek, counters, ref_rewards, _) in out.items():
+        assert np.array_equal(rewards, ref_rewards), f"{name}: trajectories differ"
+    rewards, ek, counters, _, _ = out["test"]
+    assert np.array_equal(ek.Q, np.array(ref.Q)) and counters.tolist() == ref.counters
+    plain = _both(maps, "model_based", "no_transfer", max_backups=2)[3]["test"][2]
+    assert plain[alg.BACKUPS] < counters[alg.BACKUPS] <= 2 * 5 * TEST_STEPS
+
+
 def test_the_cases_exercise_what_they_name(maps):
     """The readings differ where they should: literal predictions only once T_e > t_e,
     abstract policy and shared features leave agent-centric traces."""

@@ -28,7 +28,8 @@ def test_a_damaged_stored_run_is_named_and_recomputed(tmp_path, capsys, kind):
     out = capsys.readouterr()
     damaged = [ln for ln in out.err.splitlines() if "damaged" in ln]
     assert len(damaged) == 1 and victim.stem.split(".")[0] in damaged[0], out.err
-    assert "(27 already stored, 1 run)" in out.out
+    # fig3, tiny: 2 learners x (9 conditions x 2 seeds + 4 taus' tuning runs x 1 seed)
+    assert "(43 already stored, 1 run)" in out.out
     for got, want in zip(stored_results(tmp_path), reference):
         assert got.equals(want)
 
@@ -105,7 +106,7 @@ def test_a_damaged_or_altered_rows_cache_is_rebuilt_not_read(tmp_path):
 
 def test_a_damaged_training_cache_is_named_and_retrained(tmp_path, capsys):
     cfg = make_cfg(["figure=fig3", "figure.learners=[model_based]", "figure.methods=[prediction]",
-                    "run.train_steps=3000", "run.steps=500"])
+                    "figure.controls=[]", "run.train_steps=3000", "run.steps=500"])
     (cond,) = conditions(cfg)
     fresh, _ = runner.run_one(cond, 1, cache_dir=tmp_path)
     (npz,) = tmp_path.glob("*.npz")
@@ -163,9 +164,10 @@ def test_runs_stored_elsewhere_by_this_commit_are_copied_and_equal_computing_the
         tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(store, "git_commit", lambda root=None: CLEAN)
     a, b, fresh = tmp_path / "a", tmp_path / "b", tmp_path / "fresh"
-    _run_counting(monkeypatch, tiny(a))                       # seeds 0 and 1
+    same = "method.abstract_policy.tuning_share=0"  # every condition on run.seeds' seeds
+    _run_counting(monkeypatch, tiny(a, same))                       # seeds 0 and 1
     capsys.readouterr()
-    computed = _run_counting(monkeypatch, tiny(b, "run.seeds=3", f"run.reuse_from=[{a}]"))
+    computed = _run_counting(monkeypatch, tiny(b, same, "run.seeds=3", f"run.reuse_from=[{a}]"))
     out = capsys.readouterr().out
     n_conds = len(list(store.runs_dir(a, "fig3").glob("*.sha256"))) // 2
     assert sorted(computed) == [2] * n_conds                  # only the new seed is run
@@ -175,7 +177,7 @@ def test_runs_stored_elsewhere_by_this_commit_are_copied_and_equal_computing_the
                              store.run_files(store.runs_dir(a, "fig3"), rid)):
             assert got.read_bytes() == want.read_bytes()
     # the oracle: a folder whose runs were all computed holds the same results
-    assert len(_run_counting(monkeypatch, tiny(fresh, "run.seeds=3", "run.reuse_from=[]"))) \
+    assert len(_run_counting(monkeypatch, tiny(fresh, same, "run.seeds=3", "run.reuse_from=[]"))) \
         == 3 * n_conds
     for got, want in zip(stored_results(b), stored_results(fresh)):
         pd.testing.assert_frame_equal(got, want)

@@ -39,10 +39,11 @@ def test_a_study_runs_each_reading_and_shares_the_runs_it_does_not_change(readin
     assert list(verdicts) == ["paper", "literal"]
     assert {c["claim"] for c in verdicts["paper"]} == {"G1", "G2", "G3"}
     assert len(verdicts["paper"]) == 6  # 3 claims x 2 learners of fig3
-    # 2 learners x (no transfer, shared features, 4 taus, prediction) x 2 seeds under paper;
-    # the literal reading changes only the 2 x 2 prediction runs
+    # 2 learners x (no transfer, shared features, 4 taus, prediction, its 2 controls) x 2 seeds
+    # and the 4 taus' tuning runs x 1 seed, under paper; the literal reading changes only the
+    # 2 x 2 runs of prediction and the 2 x 2 of prediction from scratch
     runs = list((root / "tiny" / "runs" / "fig3").glob("*.sha256"))
-    assert len(runs) == 2 * 7 * 2 + 2 * 2
+    assert len(runs) == 2 * (9 * 2 + 4) + 2 * 2 * 2
     # the report inside the study's folder, nothing beside the root (no EXPERIMENTS.md: the
     # index is its own command's)
     assert sorted(p.name for p in root.parent.iterdir()) == ["experiments"]

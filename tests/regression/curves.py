@@ -28,7 +28,10 @@ from predtransfer.run.config import compose, validate
 # The reduced size: fewer seeds everywhere, shorter test tasks (training is kept whole, so the
 # transferred knowledge is the real one). One list per environment family.
 REDUCED = {
-    "common": ["run.seeds=5", "run.curve_points=200", "run.bootstrap=200", "run.jobs=2"],
+    # (abstract policy's tuning runs only pick the tau a figure shows: none here, so each
+    # tau's runs are checked, as before tuning existed)
+    "common": ["run.seeds=5", "run.curve_points=200", "run.bootstrap=200", "run.jobs=2",
+               "method.abstract_policy.tuning_share=0"],
     "grid": ["run.steps=50000"],
     "robot": ["run.steps=1800"],        # 15 simulated minutes
     "network": ["run.steps=100000"],

@@ -206,6 +206,47 @@ def test_best_tau_is_the_highest_mean_final_reward():
     assert g2["verdict"] == NR
 
 
+def test_the_tuning_runs_pick_the_tau_and_are_never_scored():
+    """tau=100 has the higher final reward on the scored runs, tau=1000 on the tuning runs
+    (seeds of their own): tau=1000 is compared (its scored runs), and no tuning run is."""
+    s = grid({}, {"prediction": -10})
+    ap = s[s.method == "abstract_policy"]
+    other = ap.assign(variant="tau=1000", final_cumulative_reward=ap.final_cumulative_reward - 50,
+                      convergence_step=ap.convergence_step - 30)
+    tuning = pd.concat([ap.assign(variant="tuning tau=100"),
+                        ap.assign(variant="tuning tau=1000",
+                                  final_cumulative_reward=ap.final_cumulative_reward + 50)])
+    found = claims.grid_claims(pd.concat([s, other, tuning], ignore_index=True))
+    g2 = next(c for c in found if c["claim"] == "G2")
+    assert g2["comparisons"][2]["a"] == "abstract_policy tau=1000"
+    shown = claims.best_variants(pd.concat([s, other, tuning], ignore_index=True))
+    assert set(shown[shown.method == "abstract_policy"].variant) == {"tau=1000"}
+    # without tuning runs, the scored runs pick (the paper's way): tau=100
+    assert set(claims.best_variants(pd.concat([s, other])).query(
+        "method == 'abstract_policy'").variant) == {"tau=100"}
+
+
+def test_the_controls_claims_and_the_transfer_share():
+    """Costs (higher is better): prediction 0, scratch -30, compute-matched -100, no transfer
+    -100: G1-scratch and G1-matched reproduced, the share of the gain that is transfer 30 / 100
+    exactly (each condition's own noise sums to 0 over the seeds); a compute-matched control
+    as good as prediction: G1-matched inconclusive."""
+    names = {("no_transfer", ""): -100.0, ("prediction", "novel"): 0.0,
+             ("prediction_scratch", "novel"): -30.0, ("compute_matched", ""): -100.0,
+             ("shared_features", ""): -100.0, ("abstract_policy", "tau=100"): -100.0}
+    s = synthetic("fig4", "test2", "q_learning",
+                  {k: {"cost_of_learning": v} for k, v in names.items()})
+    found = {c["claim"]: c for c in claims.control_claims(s)}
+    assert found["G1-scratch"]["verdict"] == R and found["G1-matched"]["verdict"] == R
+    share = found["G1-scratch"]["transfer_share"]
+    assert share["share"] == pytest.approx(0.3, rel=1e-9)
+    assert share["ci_low"] < 0.3 < share["ci_high"]
+    names[("compute_matched", "")] = 0.0
+    s = synthetic("fig4", "test2", "q_learning",
+                  {k: {"cost_of_learning": v} for k, v in names.items()})
+    assert verdicts(claims.control_claims(s))["G1-matched"] == INC
+
+
 def _cell(name, verdicts_and_p, **extra):
     """A claim cell with hand-set comparisons (verdict, p-value)."""
     comparisons = [{"verdict": v, "p_value": p} for v, p in verdicts_and_p]

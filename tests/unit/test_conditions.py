@@ -5,11 +5,12 @@ import pytest
 
 from predtransfer import learners
 from predtransfer.core import algorithm as alg
-from predtransfer.run.conditions import conditions, run_id
+from predtransfer.core.methods import METHODS
+from predtransfer.run.conditions import PREDICTION_METHODS, conditions, hashed_params, run_id
 from tests.helpers import make_cfg
 
 FACE = ("NAME", "ID", "TITLE", "SHORT", "Config", "PARAMS", "params", "KNOWLEDGE", "knowledge",
-        "update", "forget")
+        "COMPUTE_MATCHED", "update", "forget")
 
 
 def ids(*overrides):
@@ -37,7 +38,7 @@ def test_a_learners_own_value_changes_only_its_runs(override):
 def test_a_shared_value_changes_every_run_and_a_methods_only_its_own():
     assert changed(["learner.gamma=0.8"]) == set(ids())
     moved = changed(["method.prediction.t_a=7"])
-    assert moved and all(method == "prediction" for _, method, _ in moved)
+    assert moved and all(method in PREDICTION_METHODS for _, method, _ in moved)
 
 
 def test_the_authors_counts_move_only_the_runs_of_their_predicate():
@@ -50,9 +51,9 @@ def test_the_authors_counts_move_only_the_runs_of_their_predicate():
     before = ids(*predicate)
     after = ids(*predicate, *counts)
     assert {k for k in before if before[k] != after[k]} == {k for k in before
-                                                          if k[1] == "prediction"}
+                                                          if k[1] in PREDICTION_METHODS}
     assert changed(["method.prediction.rounding=position"]) == {k for k in ids()
-                                                                if k[1] == "prediction"}
+                                                                if k[1] in PREDICTION_METHODS}
 
 
 def test_every_learner_declares_its_face():
@@ -78,3 +79,52 @@ def test_the_knowledge_of_a_run_is_sized_for_its_learner_alone():
     assert q.succ.size == 0 and q.heap.size == 0
     assert mb.succ.shape == (6, 4, 3) and mb.preds.shape == (6, 5)
     assert np.all(mb.pos == -1) and np.all(q.Q == 10.0)
+
+
+def _of(cfg_overrides, method, learner):
+    return next(c for c in conditions(make_cfg(["figure=fig3", *cfg_overrides]))
+                if c["method"] == method and c["learner"] == learner)
+
+
+def test_the_compute_matched_control_is_no_transfer_on_prediction_s_budget():
+    """Beside Q-learning it is Dyna-Q without transfer, |A| planning updates a step; beside the
+    model-based learner, that learner without transfer on the matched sweep budget. Each is
+    no transfer otherwise: the same exploration and rates, and a run id of its own, while no
+    transfer's ids stay what they were before the control existed (the matched budget is
+    left out of a hash while off)."""
+    dyna = _of([], "compute_matched", "q_learning")["params"]
+    q = _of([], "no_transfer", "q_learning")["params"]
+    assert dyna["learner"] == learners.LEARNERS["dyna_q"].ID and dyna["method"] == METHODS["no_transfer"]
+    assert dyna["planning_steps"] == 0  # 0: |A|
+    assert {k: v for k, v in dyna.items() if k not in ("learner", "planning_steps")} == \
+        {k: v for k, v in q.items() if k not in ("learner", "planning_steps")}
+    matched = _of([], "compute_matched", "model_based")
+    plain = _of([], "no_transfer", "model_based")
+    assert matched["params"] == {**plain["params"], "matched_budget": True}
+    assert matched["config_hash"] != plain["config_hash"]
+    assert "matched_budget" not in hashed_params(plain["params"])
+    # Dyna-Q, a control itself, has none: its figure runs the rest
+    beside = conditions(make_cfg(["figure=fig3", "figure.learners=[q_learning,dyna_q]"]))
+    assert {c["method"] for c in beside if c["learner"] == "dyna_q"} == {
+        "no_transfer", "shared_features", "abstract_policy", "prediction", "prediction_scratch"}
+    before = ids("figure.methods=[no_transfer,prediction]")
+    assert {k: v for k, v in ids().items() if k in before} == before
+
+
+def test_each_tau_runs_again_on_tuning_seeds_of_its_own():
+    """Each tau gets a tuning condition: method.abstract_policy.tuning_share of run.seeds,
+    rounded up (0.1 of 20: 2; 0.12 of 20: 3), spawned from another root (streams no scored seed
+    has); the scored conditions keep their ids and seeds."""
+    assert len([c for c in conditions(make_cfg(["method.abstract_policy.tuning_share=0.1"]))
+                if c["variant"].startswith("tuning ") and c["n_seeds"] == 2]) == 2 * 4
+    conds = conditions(make_cfg(["figure=fig3", "method.abstract_policy.tuning_share=0.12"]))
+    ap = [c for c in conds if c["method"] == "abstract_policy" and c["learner"] == "q_learning"]
+    scored = {c["variant"]: c for c in ap if not c["variant"].startswith("tuning ")}
+    tuning = {c["variant"][len("tuning "):]: c for c in ap if c["variant"].startswith("tuning ")}
+    assert set(scored) == set(tuning) == {"tau=100", "tau=1000", "tau=10000", "tau=100000"}
+    for tau, c in tuning.items():
+        assert c["params"] == scored[tau]["params"] and c["n_seeds"] == 3
+        assert c["root_seed"] == scored[tau]["root_seed"] + 1 and scored[tau]["n_seeds"] == 20
+    none = ids("method.abstract_policy.tuning_share=0")
+    assert {k: v for k, v in ids().items() if k in none} == none
+    assert len(ids()) == len(none) + 2 * 4

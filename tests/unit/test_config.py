@@ -94,9 +94,9 @@ def test_every_key_is_checked_by_its_one_declaration(overrides, where, problem):
     (["run.seeds=100000000"], "run.seeds", "beyond the limit of 10,000"),
     # 10^12 steps: 8 bytes of reward a step on each of two cores, some 14,901 GiB
     (["run.steps=1000000000000"], "run.steps", "about 14,901 GiB"),
-    # Fig. 3's 4 methods x 2 learners x 20 seeds of 7 x 10^8 steps: 1.1 x 10^11 agent-steps
-    # (and 5.2 GiB of rewards on one core: within the memory limit)
-    (["run.steps=700000000", "run.jobs=1"], "run.steps", "1.1e+11 agent-steps in all"),
+    # Fig. 3's 6 methods x 2 learners x 20 seeds of 7 x 10^8 (+ 400,000) steps: 1.7 x 10^11
+    # agent-steps (and 5.2 GiB of rewards on one core: within the memory limit)
+    (["run.steps=700000000", "run.jobs=1"], "run.steps", "1.7e+11 agent-steps in all"),
     (["figure=fig9", "env=network", "env.network.nodes=100000"], "env.network.nodes",
      "10,000,000,000 source-destination states"),
 ])

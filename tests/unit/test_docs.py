@@ -92,6 +92,10 @@ def test_every_link_and_picture_exists(path):
         assert (path.parent / target).exists(), f"{path.name} links {target}"
 
 
+FOUR = ("no transfer", "transfer by shared features", "transfer by abstract policy",
+        "transfer by prediction")  # the paper's methods (the tables add prediction's controls)
+
+
 def test_the_cheapest_method_is_where_the_docs_say():
     """docs/results.md: in Figs. 3-5 prediction's cost of learning is below no transfer's in
     all six map and learner cells and the lowest of the four methods in all but test map 2
@@ -100,8 +104,10 @@ def test_the_cheapest_method_is_where_the_docs_say():
     costs = {}
     for line in (ROOT / "results" / "summary.md").read_text().splitlines():
         cells = [c.strip() for c in line.split("|")[1:-1]]
-        if len(cells) == 7 and cells[0] in ("fig3", "fig4", "fig5"):  # the cost-of-learning table
-            costs.setdefault((cells[1], cells[2]), {})[cells[3].split(" (")[0]] = float(
+        if len(cells) == 7 and cells[0] in ("fig3", "fig4", "fig5") and \
+                cells[3].split(" (")[0] in FOUR:  # the cost-of-learning table, the paper's methods
+            method = cells[3].split(" (")[0]
+            costs.setdefault((cells[1], cells[2]), {})[method] = float(
                 cells[4].split(" [")[0].replace(",", ""))
     assert len(costs) == 6
     for cell, by_method in costs.items():

@@ -57,6 +57,28 @@ def test_the_bootstrap_is_scipys_percentile_bootstrap(shape):
     assert np.allclose(mean, values.mean(axis=0), rtol=1e-15)
 
 
+def _costs(**by_method):
+    return pd.DataFrame([{"method": m, "variant": "", "seed": seed, "cost_of_learning": v}
+                         for m, values in by_method.items() for seed, v in enumerate(values)])
+
+
+def test_the_transfer_share_is_the_ratio_of_mean_gains_by_hand():
+    """Prediction 0, -10, -20; scratch -20, -40, -30; no transfer -100, -90, -110 (seeds 0-2;
+    prediction's seed 3 has no partner and is left out). Transfer's gain over scratch 20, 30,
+    10 (mean 20), the whole gain 100, 80, 90 (mean 90): share 20 / 90. A ratio of resampled
+    sums lies between the seeds' own ratios (0.2, 0.375, 0.111), so the interval does too.
+    Where prediction gains nothing over no transfer there is no share."""
+    s = _costs(prediction=[0, -10, -20, 99], scratch=[-20, -40, -30], none=[-100, -90, -110])
+    conds = [{"method": m, "variant": ""} for m in ("prediction", "scratch", "none")]
+    x = statistics.transfer_share(s, *conds, "cost_of_learning")
+    assert x["n_seeds"] == 3 and x["gain"] == 90 and x["transfer_gain"] == 20
+    assert x["share"] == pytest.approx(20 / 90, rel=1e-12)
+    assert 10 / 90 <= x["ci_low"] < x["share"] < x["ci_high"] <= 0.375
+    assert x["resamples_without_gain"] == 0
+    flat = _costs(prediction=[-100, -90, -110], scratch=[-20, -40, -30], none=[0, -10, -20])
+    assert statistics.transfer_share(flat, *conds, "cost_of_learning")["share"] is None
+
+
 def test_holm_adjusts_as_by_hand():
     """Holm by hand for p = (0.01, 0.04, 0.03, 0.2): sorted 0.01, 0.03, 0.04, 0.2 times 4, 3, 2,
     1 gives 0.04, 0.09, 0.08, 0.2; made monotone: 0.04, 0.09, 0.09, 0.2; back in the given order."""

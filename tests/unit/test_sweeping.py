@@ -97,6 +97,23 @@ def test_the_sweep_stops_at_its_budget_and_keeps_the_rest_queued():
     assert (ek.Q[80:300, 0] > 0).all() and (ek.Q[:80, 0] == 0).all()
 
 
+@pytest.mark.parametrize("matched, expected", [(False, 3), (True, 3 * (1 + 4))])
+def test_the_matched_budget_is_one_sweep_budget_per_action_and_the_real_move(matched, expected):
+    """The model-based learner's update with the last move of the chain of 60 above (45
+    backups to settle) and a budget of 3 backups: 3 alone, 3 x (1 + |A|) = 15 with the
+    compute-matched budget (|A| = 4: the real transition's sweep and one per predicted
+    action's, transfer by prediction's most)."""
+    n = 60
+    env = _bare_env(n + 1, n)
+    ek = alg.new_env_knowledge(n + 1, 4, 0.0, alg.MODEL_BASED)
+    for s in range(n - 1):
+        mb.model_add(ek, s, 0, s + 1, 0.0, False)
+    p = params("model_based", max_backups=3, matched_budget=matched, gamma=GAMMA, theta=THETA,
+               ps_weight=mb.WEIGHT_PROBABILITY)
+    assert mb.update(env, ek, p, n - 1, 0, n, 1e-3, True) == expected
+    assert (ek.Q[n - expected:n, 0] > 0).all() and (ek.Q[:n - expected, 0] == 0).all()
+
+
 @pytest.mark.parametrize("dv, weight, to_u, elsewhere, expected", [
     (1e-4, mb.WEIGHT_PROBABILITY, 1, 3, 2),   # 1e-4 * 1/4 = 2.5e-5 > theta: p backed up
     (3e-5, mb.WEIGHT_PROBABILITY, 1, 3, 1),   # 3e-5 * 1/4 = 7.5e-6 < theta: p not queued
