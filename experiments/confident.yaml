@@ -18,7 +18,7 @@ study:
     query_errors: {figure: fig6, axis: "random answers at query time, Fig. 6"}
     sensing_errors: {figure: sensing, axis: "random consequences recorded in training"}
     robot: {figure: fig8, axis: "the robot's own errors",
-            overrides: ["figure.methods=[no_transfer,prediction]"]}
+            overrides: ["figure.methods=[no_transfer,prediction]", "figure.controls=[]"]}
   pairs_studies: [generated, minigrid]  # pairs studies (their own reports) with a confident reading
   targets:
     T1:
