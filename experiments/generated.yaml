@@ -24,7 +24,7 @@ study:
          text: "prediction lowers the cost of learning below no transfer's (the paper's G1)"}
     final: {better: prediction, than: no_transfer, metric: final_cumulative_reward,
             text: "prediction ends with more cumulative reward than no transfer (not a worse final policy)"}
-    beats_scratch: {better: prediction, than: prediction_scratch, metric: cost_of_learning,
+    beats_scratch: {better: prediction, than: prediction_scratch, metric: cost_of_learning, share_over: no_transfer,
                     text: "the trained predictor lowers it below the same predictor learned in the test task alone (the gain is transfer)"}
     beats_matched: {better: prediction, than: compute_matched, metric: cost_of_learning,
                     text: "prediction lowers it below no transfer given prediction's value updates a step (the gain is not the computation)"}

@@ -35,7 +35,7 @@ study:
     # (under native every reward is >= 0, so the cost of learning is 0 in every run: skipped)
     beats_none: {better: prediction, than: no_transfer, metric: cost_of_learning, skip_readings: [native],
                  text: "prediction lowers the cost of learning below no transfer's"}
-    beats_scratch: {better: prediction, than: prediction_scratch, metric: cost_of_learning, skip_readings: [native],
+    beats_scratch: {better: prediction, than: prediction_scratch, metric: cost_of_learning, skip_readings: [native], share_over: no_transfer,
                     text: "the trained predictor lowers it below the same predictor learned in the test task alone"}
     final_none: {better: prediction, than: no_transfer, metric: final_cumulative_reward,
                  text: "prediction ends with more cumulative reward than no transfer"}

@@ -9,7 +9,10 @@ training and test environments, under each reading, and checks its claims pair b
 - ``claims``: name -> {better: method, than: method, metric: column, text: sentence}: "better
   has a higher ``metric`` than ``than``" (cost of learning: less negative is lower cost),
   paired by seed, 95% bootstrap interval of the mean difference (statistics.paired); optional
-  ``skip_readings``: readings where the metric means nothing (stated in the study file);
+  ``skip_readings``: readings where the metric means nothing (stated in the study file), and
+  ``share_over``: a method that makes ``than`` better's control, as no transfer makes
+  prediction from scratch prediction's: each pair's share of better's gain over it that
+  better keeps over ``than`` (statistics.transfer_share), pooled by ``transfer_shares``;
 - ``curves``: draw each pair's cumulative-reward figure (for few pairs).
 
 Every pair's runs share one folder, <study>/runs/<pair>/, across readings: a run a reading does
@@ -38,6 +41,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
+from scipy import stats  # noqa: E402
 
 from .. import envs  # noqa: E402
 from ..analysis import figures, statistics  # noqa: E402
@@ -48,7 +52,7 @@ from ..core.seeding import phase_seeds  # noqa: E402
 from ..envs.grid.generate import MapSpec, write_pair  # noqa: E402
 from ..errors import InputError  # noqa: E402
 from ..run import runner, store  # noqa: E402
-from ..run.conditions import conditions  # noqa: E402
+from ..run.conditions import FIGURE_METHODS, conditions  # noqa: E402
 from ..run.config import composing  # noqa: E402
 from .common import (SHORT, compose_checked, lengths, load_record, need_keys,  # noqa: E402
                      plain, report_path, save_figure, spec_file, with_lengths,
@@ -93,6 +97,9 @@ def check_spec(spec) -> None:
         for k in ("better", "than", "metric", "text"):
             if k not in c:
                 raise InputError(path, f"claim {claim} lacks {k!r}")
+        if c.get("share_over") is not None and c.share_over not in FIGURE_METHODS:
+            raise InputError(path, f"claim {claim}: share_over {c.share_over!r} is not a "
+                             f"method ({', '.join(FIGURE_METHODS)})")
 
 
 # ------------------------------------------------------------------------------- running
@@ -244,6 +251,10 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
             than = {"method": c.than, "variant": s[s.method == c.than].variant.iloc[0]}
             r = statistics.paired(s, better, than, c.metric, min_seeds=min_seeds)
             _, xs, ys = statistics.paired_values(s, better, than, c.metric)
+            if c.get("share_over") in set(s.method):  # than is better's control: the share
+                over = {"method": c.share_over,
+                        "variant": s[s.method == c.share_over].variant.iloc[0]}
+                r["transfer_share"] = statistics.transfer_share(s, better, than, over, c.metric)
             out.append({"claim": claim, "pair": pair, "reading": reading, "learner": learner,
                         "env": s.env.iloc[0], **r,
                         "values": np.column_stack([xs, ys]).tolist()})  # seed by seed
@@ -488,13 +499,47 @@ def _fmt(x, f=",.0f"):
 PER_PAIR, MEANS = "per_pair.csv", "means.csv"  # beside comparisons.json, in the study's folder
 
 
+def _share_of(c) -> tuple:
+    """A comparison's transfer share and its interval (None where it has none)."""
+    x = c.get("transfer_share") or {}
+    return x.get("share"), x.get("ci_low"), x.get("ci_high")
+
+
+def transfer_shares(comparisons) -> list:
+    """Per claim with a transfer share, reading and learner, over its pairs: the median share
+    with its 95% percentile bootstrap interval over pairs (scipy.stats.bootstrap; a median,
+    since a pair whose gain is small has a share far from the rest), the quartiles, and the
+    pairs where prediction gains nothing over no transfer (no share)."""
+    out = []
+    for claim, reading, learner in _groups(comparisons):
+        cs = [c for c in comparisons if _group(c) == (claim, reading, learner)
+              and "transfer_share" in c]
+        if not cs:
+            continue
+        shares = np.array([c["transfer_share"]["share"] for c in cs
+                           if c["transfer_share"]["share"] is not None])
+        row = {"claim": claim, "reading": reading, "learner": learner, "pairs": len(cs),
+               "without_gain": len(cs) - len(shares), "median": None, "low": None,
+               "high": None, "q1": None, "q3": None}
+        if len(shares) > 1:
+            ci = stats.bootstrap((shares,), np.median, n_resamples=statistics.POOLED_BOOT,
+                                 method=statistics.BOOTSTRAP_METHOD,
+                                 rng=np.random.default_rng(statistics.SEED)).confidence_interval
+            row.update(median=float(np.median(shares)), low=float(ci.low), high=float(ci.high),
+                       q1=float(np.quantile(shares, 0.25)), q3=float(np.quantile(shares, 0.75)))
+        out.append(row)
+    return out
+
+
 def write_tables(summary, comparisons, out_dir) -> None:
     """The per-pair tables a report links to, as CSV: each claim's comparison on each pair,
     and each condition's means of the followed metrics."""
     keep = ["pair", "reading", "learner", "claim", "metric", "n_seeds", "steps", "mean_a", "mean_b",
             "difference", "ci_low", "ci_high", "verdict", "p_value", "p_holm", "verdict_holm"]
-    pd.DataFrame([{k: c.get(k) for k in keep} for c in comparisons], columns=keep).to_csv(
-        Path(out_dir) / PER_PAIR, index=False)
+    shares = ["transfer_share", "transfer_share_low", "transfer_share_high"]
+    pd.DataFrame([{**{k: c.get(k) for k in keep},
+                   **dict(zip(shares, _share_of(c)))} for c in comparisons],
+                 columns=keep + shares).to_csv(Path(out_dir) / PER_PAIR, index=False)
     cols = [c for c in FOLLOWED if c in summary and summary[c].notna().any()]
     summary.groupby(["pair", "reading", "learner", "method"], sort=False)[cols].mean() \
         .reset_index().to_csv(Path(out_dir) / MEANS, index=False)
@@ -544,6 +589,20 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
                              "[95% CI]", "P(better > control) [95% CI]", "pairs reproduced",
                              "not reproduced", "after Holm: reproduced / not",
                              "mean difference [95% CI over pairs]"], rows)
+    shares = transfer_shares(comparisons)
+    if shares:
+        lines += ["", "The share of prediction's gain over no transfer that is transfer, per pair "
+                  "(prediction - scratch) / (prediction - no transfer) in the claim's metric "
+                  "(statistics.transfer_share), over the pairs: the median with its 95% "
+                  "bootstrap interval over pairs, the quartiles, and the pairs where prediction "
+                  "gains nothing over no transfer (no share to take).", ""]
+        lines += markdown_table(
+            ["claim", "reading", "learner", "median share [95% CI]", "quartiles",
+             "pairs without gain"],
+            [[r["claim"], r["reading"], SHORT[r["learner"]],
+              f"{_fmt(r['median'], '.0%')} [{_fmt(r['low'], '.0%')}, {_fmt(r['high'], '.0%')}]",
+              f"{_fmt(r['q1'], '.0%')}, {_fmt(r['q3'], '.0%')}",
+              f"{r['without_gain']} of {r['pairs']}"] for r in shares])
     lines += ["", f"![performance profiles]({(Path(out_dir) / 'profiles.png').relative_to(base)})",
               "", f"![per-pair differences]({(Path(out_dir) / 'differences.png').relative_to(base)})"]
     lines += ["", "## Per pair", "",

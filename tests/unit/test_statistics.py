@@ -186,6 +186,21 @@ def test_a_pairs_study_pools_its_pairs_by_hand():
     assert p["p_improvement"] == pytest.approx(2 / 3)
 
 
+def test_a_pairs_study_pools_its_transfer_shares_by_hand():
+    """Five pairs: shares 0.1, 0.2, 0.3 and 0.9, and one where prediction gains nothing (no
+    share): median (0.2 + 0.3) / 2 = 0.25, quartiles (numpy's linear) 0.175 and 0.45, 1 of 5
+    without gain; the median's interval lies within the shares' range."""
+    from predtransfer.studies import pairs
+    cs = [{"claim": "S", "reading": "r", "learner": "q_learning",
+           "transfer_share": {"share": x}} for x in (0.1, 0.9, None, 0.3, 0.2)]
+    cs.append({"claim": "G1", "reading": "r", "learner": "q_learning"})  # a claim without
+    (row,) = pairs.transfer_shares(cs)
+    assert (row["claim"], row["pairs"], row["without_gain"]) == ("S", 5, 1)
+    assert row["median"] == pytest.approx(0.25) and (row["q1"], row["q3"]) == pytest.approx(
+        (0.175, 0.45))
+    assert 0.1 <= row["low"] <= 0.25 <= row["high"] <= 0.9
+
+
 def _two(x, y):
     return pd.DataFrame([{"method": m, "seed": i, "v": float(v)}
                          for m, vs in (("a", x), ("b", y)) for i, v in enumerate(vs)])
