@@ -33,12 +33,15 @@ def test_every_summary_row_is_the_stored_one(path):
     """A row that looks like results/summary.md's (figure, map, learner, method, three measures)
     must be one of its lines, verbatim: a rerun that moves a number makes the copy fail."""
     stored = set((ROOT / "results" / "summary.md").read_text().splitlines())
+    controls = set(section((ROOT / "results" / "CLAIMS.md").read_text(),
+                           "Prediction against its controls (paper variant)").splitlines())
     copied = [line for line in path.read_text().splitlines()
               if re.match(r"\| (fig\d|predicate) \| \w+ \| (q_learning|model_based) \|", line)]
     for line in copied:
-        assert line in stored, f"{path.name}: {line}"
-    if path.name == "README.md":
-        assert len(copied) == 24  # Figs. 3-5: 3 maps x 2 learners x 4 methods
+        assert line in stored | controls, f"{path.name}: {line}"
+    if path.name == "README.md":  # Figs. 3-5: 3 maps x 2 learners x 4 methods; their controls
+        assert sum(line in stored for line in copied) == 24
+        assert sum(line in controls for line in copied) == 6
 
 
 def described(c) -> str:
@@ -57,7 +60,7 @@ def test_the_readme_verdicts_are_the_stored_ones():
                for c in json.loads((ROOT / "results" / "claims.json").read_text())}
     verdicts = {k: described(c) if k[3] == "paper" else c["verdict"] for k, c in records.items()}
     text = section((ROOT / "README.md").read_text(), "The paper's claims, checked")
-    tables = [t for t in re.split(r"\n\s*\n", text) if t.startswith("|")]
+    tables = [t for t in re.split(r"\n\s*\n", text) if t.startswith("| claim |")]
     assert len(tables) == 2
     grid, rest = rows(tables[0]), rows(tables[1])
     places = [tuple(h.split()) for h in grid[0][1:]]
@@ -148,3 +151,24 @@ def test_the_readmes_sentence_on_test_map_3_is_the_stored_comparison():
     assert (f"{round(float(difference))} steps later than theirs, inside the margin of {margin}, "
             f"but 10 seeds cannot show it (TOST p {p}; no difference detected)") in text
     assert float(holm) >= 0.01
+
+
+def test_the_readmes_sentence_on_the_controls_is_the_stored_one():
+    """The README's ranges of the share of prediction's gain that is transfer, per learner over
+    Figs. 3-5 (G1-scratch in claims.json), and the cells where the compute-matched control wins
+    (G1-matched not reproduced) and where scratch is not beaten (R-scratch)."""
+    records = [c for c in json.loads((ROOT / "results" / "claims.json").read_text())
+               if c["config_variant"] == "paper"]
+    text = " ".join(section((ROOT / "README.md").read_text(), "The paper's claims, checked").split())
+    for learner, words in (("q_learning", "With Q-learning almost none of the gain is transfer"),
+                           ("model_based", "With the model-based learner")):
+        shares = [c["transfer_share"]["share"] for c in records
+                  if c["claim"] == "G1-scratch" and c["learner"] == learner]
+        assert len(shares) == 3
+        span = f"{min(shares):.0%}-{max(shares):.0%}".replace("%-", "-")
+        assert f"{words} ({span})" in text or f"{words} {span}" in text, span
+    lost = [(c["env"], c["learner"]) for c in records
+            if c["claim"] == "G1-matched" and c["verdict"] == "not reproduced"]
+    assert lost == [("test2", "q_learning")] and "Dyna-Q beats prediction in test map 2" in text
+    (robot,) = [c for c in records if c["claim"] == "R-scratch"]
+    assert robot["verdict"] == "inconclusive" and "in the robot none is shown" in text
