@@ -16,7 +16,9 @@ from tests.helpers import ROOT, make_cfg, tiny
 # ------------------------------------------------------------ one writer per results folder
 def test_a_second_start_says_who_holds_the_folder_and_waits(tmp_path):
     results = tmp_path / "r"
-    args = ["-m", "predtransfer", "figure=fig3", *tiny(results)]
+    # Fig. 3's four methods alone (the subject is the lock, not what runs)
+    args = ["-m", "predtransfer", "figure=fig3", *tiny(results), "figure.controls=[]",
+            "method.abstract_policy.tuning_share=0"]
     held, release = threading.Event(), threading.Event()
 
     def hold():
@@ -40,7 +42,7 @@ def test_a_second_start_says_who_holds_the_folder_and_waits(tmp_path):
         holder.join()
     out, err = proc.communicate(timeout=300)
     assert proc.returncode == 0, err
-    assert "(0 already stored, 44 run)" in out  # fig3, tiny (tests/integration/test_store.py)
+    assert "(0 already stored, 28 run)" in out  # 2 learners x 7 conditions x 2 seeds
 
 
 # ----------------------------------------------------------------------------- progress

@@ -9,7 +9,7 @@ import pytest
 from tests.helpers import stored_results
 
 SWEEP = ["figure=fig3", "figure.learners=[q_learning]", "figure.methods=[no_transfer,prediction]",
-         "learner.alpha=0.1,0.2", "run.seeds=2", "run.steps=3000", "run.train_steps=3000",
+         "figure.controls=[]", "learner.alpha=0.1,0.2", "run.seeds=2", "run.steps=3000", "run.train_steps=3000",
          "run.jobs=1", "run.curve_points=20", "run.bootstrap=50"]
 
 
