@@ -35,7 +35,6 @@ def best_variants(summary: pd.DataFrame) -> pd.DataFrame:
     return pd.concat(keep, ignore_index=True)
 
 
-
 def condition_label(method: str, variant: str, predicates_compared: bool = False) -> str:
     """A condition's legend and table label; ``predicates_compared``: the figure shows several
     readings of the predicate, so every prediction curve names its own."""

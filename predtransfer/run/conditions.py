@@ -35,7 +35,7 @@ def train_steps_of(method: str, train_steps: int) -> int:
     """A condition's steps in the training task: none for prediction from scratch (its
     predictor learns in the test task alone) and for the compute-matched control (no transfer
     reads nothing its training left: its test has seeds of its own), else run.train_steps."""
-    return 0 if method in ("prediction_scratch", "compute_matched") else train_steps
+    return 0 if method in CONTROLS else train_steps
 
 
 PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch",
