@@ -115,8 +115,8 @@
   tests: [tests/unit/test_claims.py]
 - id: pairs-misaligned
   file: predtransfer/analysis/statistics.py
-  find: "return seeds, x[seeds].to_numpy(), y[seeds].to_numpy()"
-  replace: "return seeds, x[seeds].to_numpy(), y[seeds[::-1]].to_numpy()"
+  find: "return seeds, [x[seeds].to_numpy() for x in by_seed]"
+  replace: "return seeds, [by_seed[0][seeds].to_numpy()] + [x[seeds[::-1]].to_numpy() for x in by_seed[1:]]"
   tests: [tests/unit/test_claims.py]
 - id: best-tau-lowest
   file: predtransfer/analysis/labels.py
@@ -135,8 +135,8 @@
   tests: [tests/unit/test_sweeping.py]
 - id: transfer-share-over-scratch
   file: predtransfer/analysis/statistics.py
-  find: "gains = np.column_stack([p[seeds] - s[seeds], p[seeds] - n[seeds]])"
-  replace: "gains = np.column_stack([p[seeds] - s[seeds], s[seeds] - n[seeds]])"
+  find: "gains = np.column_stack([p - s, p - n])"
+  replace: "gains = np.column_stack([p - s, s - n])"
   tests: [tests/unit/test_statistics.py]
 - id: zero-crossing-strict
   file: predtransfer/core/metrics.py

@@ -169,15 +169,22 @@ def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SE
     return out
 
 
+def seed_values(summary, conds, metric: str):
+    """The seeds common to every condition of ``conds``, and ``metric`` under each on them."""
+    by_seed = [summary[_rows_of(summary, c)].set_index("seed")[metric].astype(float)
+               for c in conds]
+    seeds = by_seed[0].index
+    for x in by_seed[1:]:
+        seeds = seeds.intersection(x.index)
+    return seeds, [x[seeds].to_numpy() for x in by_seed]
+
+
 def paired_values(summary, a: dict, b: dict, metric: str):
     """The seeds common to conditions a and b, and ``metric`` under each, in that order."""
-    def pick(cond):
-        return summary[_rows_of(summary, cond)].set_index("seed")[metric].astype(float)
-    x, y = pick(a), pick(b)
-    seeds = x.index.intersection(y.index)
+    seeds, (x, y) = seed_values(summary, (a, b), metric)
     if len(seeds) == 0:
         raise ValueError(f"no common seeds for {a} and {b}")
-    return seeds, x[seeds].to_numpy(), y[seeds].to_numpy()
+    return seeds, x, y
 
 
 def transfer_share(summary, prediction: dict, scratch: dict, none: dict, metric: str,
@@ -190,11 +197,8 @@ def transfer_share(summary, prediction: dict, scratch: dict, none: dict, metric:
     the seeds resampled together (bootstrap_means: the claims' resamples). None where
     prediction gains nothing (its mean gain <= 0: no gain to share); resamples whose gain is
     <= 0 are left out of the interval, and their share is reported."""
-    def pick(cond):
-        return summary[_rows_of(summary, cond)].set_index("seed")[metric].astype(float)
-    p, s, n = pick(prediction), pick(scratch), pick(none)
-    seeds = p.index.intersection(s.index).intersection(n.index)
-    gains = np.column_stack([p[seeds] - s[seeds], p[seeds] - n[seeds]])  # transfer, whole gain
+    seeds, (p, s, n) = seed_values(summary, (prediction, scratch, none), metric)
+    gains = np.column_stack([p - s, p - n])  # transfer's gain, the whole gain
     whole = float(gains[:, 1].mean())
     out = {"metric": metric, "n_seeds": int(len(seeds)), "share": None, "ci_low": None,
            "ci_high": None, "gain": whole, "transfer_gain": float(gains[:, 0].mean())}
