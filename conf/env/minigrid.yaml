@@ -11,10 +11,16 @@ test_seed: 0
 # rewards | native: MiniGrid's own (1 - 0.9 t / max_steps on success, lava ends the episode).
 # Both truncate at the environment's max_steps.
 rewards_kind: nodeath
-rewards:            # nodeath only; the grid world's values (conf/env/grid.yaml)
+rewards:            # nodeath only; the grid world's values (conf/env/grid.yaml) but lava's
   open: -0.01       # a turn, or a step onto open floor
   wall: -0.1        # a forward move into something that blocks (no movement)
-  lava: -1.0        # a step into lava (the agent lives on)
+  # a step into lava (the agent lives on). At the grid's -1 a lava shortcut is optimal under
+  # gamma 0.9 (the optimal policy of P1 walks through lava), so "avoids lava" could not be
+  # what transfer teaches. -10 makes a lava step suboptimal in every layout, whatever its
+  # shape: it is worth at most lava + gamma x goal = -10 + 9 = -1, below turning in place for
+  # ever (open / (1 - gamma) = -0.1), which any state can do (tests/unit/test_minigrid.py
+  # checks that the optimal policy of every study layout steps into no lava).
+  lava: -10.0
   goal: 10.0        # reaching the goal; the episode ends
 # The agent-centric state, from the agent's egocentric view: front | front_left_right |
 # front_compass (the front cell and the heading: closest to the paper's agent)

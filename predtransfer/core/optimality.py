@@ -10,14 +10,17 @@ worth 0, as the learners value them).
 - ``policy_evaluation`` -> V of a (stochastic) policy, by sweeps to a tolerance;
 - ``greedy_gain`` / ``gains``: the reward per step of a greedy policy from the start, the
   slope of the cumulative-reward curve it would draw (exact: a deterministic policy's path
-  ends in a cycle); ``random_policy_gain`` the uniform random policy's. A run's policy gap
+  ends in a cycle; in an episodic task, one with a time limit, every episode walks the same
+  path, so the gain is one episode's reward over its length); ``random_policy_gain`` the
+  uniform random policy's. A run's policy gap
   (envs/grid/domain.py) is read on this scale: under the paper's gamma 0.9 a goal 100 steps
   away is worth 0.9^100 x 10 ~ 3e-4 at the start, so the discounted value there hardly tells
   a policy that reaches the goal from one that never does;
 - ``policy_gap(env, Q, gamma, random_ties)``: V*(start) - V^greedy(Q)(start), 0 for a learner
   whose greedy policy is optimal from the start state;
-- ``optimal_episode(env, gamma, max_steps)``: the optimal policy's own episode from the start
-  (what it steps through: MiniGrid's lava).
+- ``greedy_episode(env, Q, max_steps)`` / ``optimal_episode(env, gamma, max_steps)``: a greedy
+  policy's own episode from the start, and the optimal policy's (what it steps through:
+  MiniGrid's lava).
 
 Sweeps stop when no value moves by more than ``tol``; with gamma < 1 the error left is below
 tol gamma / (1 - gamma).
@@ -25,6 +28,7 @@ tol gamma / (1 - gamma).
 import numpy as np
 
 from ..jit import kernel
+from .algorithm import EVENT_GOAL
 
 TOL = 1e-10
 
@@ -115,11 +119,38 @@ def greedy_gain(next_state, reward, terminal, start, Q):
 
 
 @kernel
-def greedy_gains(next_state, reward, terminal, start, snapshots):
-    """greedy_gain of each Q of ``snapshots`` [checkpoint, state, action]."""
+def episodic_greedy_gain(next_state, reward, terminal, events, start, Q, time_limit,
+                         success_decay):
+    """greedy_gain in an episodic task (time_limit > 0): the deterministic greedy policy walks
+    the same episode from the start every time, until a terminal state or ``time_limit``
+    steps, a success paying its reward less success_decay x (episode step / time_limit) as in
+    the runs (algorithm.task_kernel); the gain is that episode's reward over its length."""
+    s, total, k = start, 0.0, 0
+    while True:
+        a = np.argmax(Q[s])
+        k += 1
+        r = reward[s, a]
+        if events[s, a] & EVENT_GOAL:
+            r = r - success_decay * (k / time_limit)
+        total += r
+        s2 = next_state[s, a]
+        if terminal[s2] or k == time_limit:
+            return total / k
+        s = s2
+
+
+@kernel
+def greedy_gains(next_state, reward, terminal, events, start, snapshots, time_limit,
+                 success_decay):
+    """The greedy gain of each Q of ``snapshots`` [checkpoint, state, action]: greedy_gain,
+    or episodic_greedy_gain where the task has a time limit."""
     out = np.zeros(snapshots.shape[0])
     for c in range(snapshots.shape[0]):
-        out[c] = greedy_gain(next_state, reward, terminal, start, snapshots[c])
+        if time_limit > 0:
+            out[c] = episodic_greedy_gain(next_state, reward, terminal, events, start,
+                                          snapshots[c], time_limit, success_decay)
+        else:
+            out[c] = greedy_gain(next_state, reward, terminal, start, snapshots[c])
     return out
 
 
@@ -149,6 +180,36 @@ def random_gain(next_state, reward, terminal, start, steps):
     return total / steps
 
 
+@kernel
+def episodic_random_gain(next_state, reward, terminal, events, start, time_limit,
+                         success_decay):
+    """The uniform random policy's reward per step in an episodic task: episodes renew at the
+    start, so the gain is E[an episode's reward] / E[its length] (renewal-reward), both
+    summed exactly over the distribution of the states still in the episode at each of its
+    ``time_limit`` steps."""
+    n_states, n_actions = next_state.shape
+    x = np.zeros(n_states)
+    x[start] = 1.0
+    total, length = 0.0, 0.0
+    for k in range(1, time_limit + 1):
+        y = np.zeros(n_states)
+        for s in range(n_states):
+            if x[s] == 0.0:
+                continue
+            length += x[s]
+            w = x[s] / n_actions
+            for a in range(n_actions):
+                r = reward[s, a]
+                if events[s, a] & EVENT_GOAL:
+                    r = r - success_decay * (k / time_limit)
+                total += w * r
+                s2 = next_state[s, a]
+                if not terminal[s2]:
+                    y[s2] += w
+        x = y
+    return total / length
+
+
 def _check(env, gamma):
     if not 0.0 <= gamma < 1.0:
         raise ValueError(f"gamma must be in [0, 1) for a discounted optimum, got {gamma}")
@@ -158,9 +219,7 @@ def _check(env, gamma):
 
 def optimal_values(env, gamma) -> np.ndarray:
     """V*(s) of every state of a TabularEnv."""
-    _check(env, gamma)
-    Q = value_iteration(env.next_state, env.reward, env.terminal, gamma, TOL)
-    return np.where(env.terminal, 0.0, Q.max(axis=1))
+    return np.where(env.terminal, 0.0, optimal_q(env, gamma).max(axis=1))
 
 
 def greedy_value(env, Q, gamma, random_ties=True) -> float:
@@ -178,31 +237,39 @@ def policy_gap(env, Q, gamma, random_ties=True) -> float:
 
 
 def gain(env, Q) -> float:
-    """greedy_gain of Q in a TabularEnv."""
-    return float(greedy_gain(env.next_state, env.reward, env.terminal, int(env.start),
-                             np.ascontiguousarray(Q, dtype=np.float64)))
+    """The greedy gain of Q in a TabularEnv (gains)."""
+    return float(gains(env, np.asarray(Q, dtype=np.float64)[None])[0])
+
+
+def _events(env):
+    """The event table the episodic kernels read (a task without events: none of them)."""
+    return env.events if env.events.shape == env.next_state.shape else \
+        np.zeros(env.next_state.shape, np.int8)
 
 
 def gains(env, snapshots) -> np.ndarray:
-    """greedy_gain of each Q of ``snapshots`` (algorithm.run_task's snapshot_at)."""
-    return greedy_gains(env.next_state, env.reward, env.terminal, int(env.start),
-                        np.ascontiguousarray(snapshots, dtype=np.float64))
+    """The greedy gain of each Q of ``snapshots`` (algorithm.run_task's snapshot_at)."""
+    return greedy_gains(env.next_state, env.reward, env.terminal, _events(env),
+                        int(env.start), np.ascontiguousarray(snapshots, dtype=np.float64),
+                        int(env.time_limit), float(env.success_decay))
 
 
 RANDOM_GAIN_STEPS = 20_000
 
 
 def random_policy_gain(env) -> float:
-    """random_gain over RANDOM_GAIN_STEPS steps."""
+    """random_gain over RANDOM_GAIN_STEPS steps; episodic_random_gain in an episodic task."""
+    if env.time_limit > 0:
+        return float(episodic_random_gain(env.next_state, env.reward, env.terminal,
+                                          _events(env), int(env.start), int(env.time_limit),
+                                          float(env.success_decay)))
     return float(random_gain(env.next_state, env.reward, env.terminal, int(env.start),
                              RANDOM_GAIN_STEPS))
 
 
-def optimal_episode(env, gamma, max_steps) -> tuple:
-    """The optimal policy's episode from the start state (the first of tied actions), until a
-    terminal state or ``max_steps``: its states and actions, as two arrays."""
-    _check(env, gamma)
-    Q = value_iteration(env.next_state, env.reward, env.terminal, gamma, TOL)
+def greedy_episode(env, Q, max_steps) -> tuple:
+    """The episode from the start state of the greedy policy of Q (the first of tied
+    actions), until a terminal state or ``max_steps``: its states and actions, as two arrays."""
     states, actions = [], []
     s = int(env.start)
     while not env.terminal[s] and len(states) < max_steps:
@@ -211,3 +278,14 @@ def optimal_episode(env, gamma, max_steps) -> tuple:
         actions.append(a)
         s = int(env.next_state[s, a])
     return np.array(states, np.int64), np.array(actions, np.int64)
+
+
+def optimal_q(env, gamma) -> np.ndarray:
+    """Q* of a TabularEnv under ``gamma`` (value_iteration to TOL)."""
+    _check(env, gamma)
+    return value_iteration(env.next_state, env.reward, env.terminal, gamma, TOL)
+
+
+def optimal_episode(env, gamma, max_steps) -> tuple:
+    """greedy_episode of the optimal policy."""
+    return greedy_episode(env, optimal_q(env, gamma), max_steps)

@@ -17,13 +17,21 @@ face, which the run layer calls:
 - ``test(cond, ak, p, seed) -> (rewards, counters, extra summary)``: the test task;
 - ``METRICS``: {name: what it is} of the values its ``train`` and ``test`` report beyond the
   common ones; each is a column of the run's summary row (a value not declared here stops
-  the run, so none is dropped unseen).
+  the run, so none is dropped unseen);
+- optionally ``RESULTS_VERSION``: an int hashed into the family's run ids when it is not 0;
+  bumped when what the family's stored runs hold changes meaning (a new metric), so that
+  they are recomputed while other families' stored runs stay valid.
+
+A tabular family's ``test`` reads the optimum as its yardstick with ``yardstick_facts``
+(its metrics: ``YARDSTICK_METRICS``).
 """
+import functools
 import importlib
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..core import algorithm
+from ..core import algorithm, optimality
+from ..core.metrics import checkpoint_steps, epsilon_optimal_step
 from ..errors import InputError
 from ..schema import key
 
@@ -72,6 +80,63 @@ def used_accuracy(counters) -> float:
     kernel's counters; NaN when none was used)."""
     n = counters[algorithm.PREDICTIONS]
     return counters[algorithm.PREDICTIONS_RIGHT] / n if n else float("nan")
+
+
+YARDSTICK_METRICS = {
+    "optimal_reward_per_step": "reward per step of the optimal policy (value iteration, the "
+                               "run's gamma) from the start",
+    "final_policy_gap": "that less the final greedy policy's (0: as good as optimal)",
+    "epsilon_optimal_step": "the first checkpoint from which the greedy policy stays "
+                            "epsilon-optimal; the run's length + 1 if it is not at the end "
+                            "(censored: 'never' sorts last)",
+    "ends_epsilon_optimal": "1 if the final greedy policy is epsilon-optimal, else 0",
+    "epsilon_tolerance": "epsilon: run.epsilon_optimal x (the optimal reward per step - the "
+                         "random policy's)",
+}
+
+
+def run_test_task(cond, env, ak, p, seed, with_events=False):
+    """The test task from fresh environment-centric knowledge, with a snapshot of Q at each
+    of run.policy_checkpoints evenly spaced steps: (rewards, counters[, events], (the
+    checkpoints, the snapshots))."""
+    ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
+    at = checkpoint_steps(cond["steps"], cond["policy_checkpoints"])
+    *out, snaps = algorithm.run_task(env, ek, ak, p, cond["steps"], seed,
+                                     with_events=with_events, snapshot_at=at)
+    return (*out, (at, snaps))
+
+
+def optimal_q(env, gamma):
+    """Q* of a compiled task under gamma, once per task (_yardstick)."""
+    return _yardstick(env, float(gamma))[0]
+
+
+@functools.lru_cache(maxsize=64)
+def _yardstick(env, gamma):
+    """(Q*, the optimal policy's reward per step, the random policy's), once per compiled
+    task (a worker's compiled tasks are cached, so the same object comes back)."""
+    q_star = optimality.optimal_q(env, gamma)
+    return q_star, optimality.gain(env, q_star), optimality.random_policy_gain(env)
+
+
+def yardstick_facts(cond, env, p, checkpoints) -> dict:
+    """The optimum as yardstick (YARDSTICK_METRICS): at each checkpoint the reward per step
+    of the greedy policy of Q against the optimal policy's (optimality.py; ties to the first
+    action, which makes the policy's gain exact: with ties at random it is a Markov chain's),
+    as a curve (``_series`` policy_gap), its final value and the time to an epsilon-optimal
+    policy. Nothing without checkpoints (run.policy_checkpoints=0)."""
+    at, snaps = checkpoints
+    if not len(at):
+        return {}
+    _, best, random = _yardstick(env, float(p.gamma))
+    gaps = best - optimality.gains(env, snaps)
+    epsilon = cond["epsilon_optimal"] * (best - random)
+    step = epsilon_optimal_step(at, gaps, epsilon)
+    return {"optimal_reward_per_step": best, "final_policy_gap": float(gaps[-1]),
+            "epsilon_tolerance": float(epsilon),
+            "epsilon_optimal_step": cond["steps"] + 1 if step is None else step,
+            "ends_epsilon_optimal": float(step is not None),
+            "_series": {"policy_gap": (at, gaps)}}
 
 
 def file_task_names(env_cfg) -> tuple:

@@ -245,6 +245,8 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
     hashed["params"] = hashed_params(cond["params"])
     hashed["results_version"] = RESULTS_VERSION
     hashed["env_texts"] = domain.env_texts(cond)
+    if getattr(domain, "RESULTS_VERSION", 0):  # the family's own (envs/__init__.py)
+        hashed["family_results_version"] = domain.RESULTS_VERSION
     cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]
     return cond
 

@@ -9,6 +9,7 @@ training and test environments, under each reading, and checks its claims pair b
 - ``claims``: name -> {better: method, than: method, metric: column, text: sentence}: "better
   has a higher ``metric`` than ``than``" (cost of learning: less negative is lower cost),
   paired by seed, 95% bootstrap interval of the mean difference (statistics.paired); optional
+  ``lower: true``: better has the lower ``metric`` (a policy gap, a time to the optimum),
   ``skip_readings``: readings where the metric means nothing (stated in the study file), and
   ``share_over``: a method that makes ``than`` better's control, as no transfer makes
   prediction from scratch prediction's: each pair's share of better's gain over it that
@@ -61,8 +62,9 @@ from .common import (SHORT, compose_checked, lengths, load_record, need_keys,  #
 RARE = 5  # a pair training met at most this often: a gamma = 0 learner at rate 0.1 is still
           # under 0.41 of the way to its target (1 - 0.9 ** 5), which rounds to no move
 FOLLOWED = ["cost_of_learning", "final_cumulative_reward", "convergence_step",
-            "lava_deaths", "lava_deaths_before_success", "episodes_to_first_success",
-            "prediction_accuracy"]
+            "final_policy_gap", "epsilon_optimal_step", "lava_deaths",
+            "lava_deaths_before_success", "episodes_to_first_success", "final_policy_lava_steps",
+            "optimal_lava_steps", "prediction_accuracy"]
 
 
 # ---------------------------------------------------------------------------- the spec
@@ -247,6 +249,8 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
         for claim, c in spec_claims.items():
             if not {c.better, c.than} <= set(s.method) or reading in c.get("skip_readings", []):
                 continue
+            if c.get("lower"):  # the claim's direction made positive (see _oriented)
+                s = _oriented(s, c.metric)
             better = {"method": c.better, "variant": s[s.method == c.better].variant.iloc[0]}
             than = {"method": c.than, "variant": s[s.method == c.than].variant.iloc[0]}
             r = statistics.paired(s, better, than, c.metric, min_seeds=min_seeds)
@@ -255,10 +259,20 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
                 over = {"method": c.share_over,
                         "variant": s[s.method == c.share_over].variant.iloc[0]}
                 r["transfer_share"] = statistics.transfer_share(s, better, than, over, c.metric)
+            if c.get("lower"):  # the means in the metric's own sign
+                r.update(mean_a=-r["mean_a"], mean_b=-r["mean_b"])
             out.append({"claim": claim, "pair": pair, "reading": reading, "learner": learner,
                         "env": s.env.iloc[0], **r,
                         "values": np.column_stack([xs, ys]).tolist()})  # seed by seed
     return out
+
+
+def _oriented(summary, metric) -> pd.DataFrame:
+    """The summary with ``metric`` negated, for a claim whose better method has the lower
+    value: the paired difference, the seed-by-seed values (the normalised improvement over
+    |the control's mean|, the probability of improvement) then read in the claim's
+    direction, positive when better is lower, as for every other claim."""
+    return summary.assign(**{metric: -summary[metric].astype(float)})
 
 
 def counted(comparisons, claim, reading, learner) -> dict:
@@ -531,6 +545,48 @@ def transfer_shares(comparisons) -> list:
     return out
 
 
+LAVA = ["lava_deaths", "episodes", "final_policy_lava_steps", "optimal_lava_steps"]
+
+
+def optimum_lines(summary) -> list:
+    """Where the runs valued their greedy policy against the optimum (envs.yardstick_facts):
+    per reading, learner and method, over all pairs and seeds, the mean final policy gap, the
+    runs ending epsilon-optimal, the median time to an epsilon-optimal policy and, where the
+    runs count lava, the lava steps per episode while learning, of the final greedy policy
+    and of the optimal one."""
+    if "final_policy_gap" not in summary or summary.final_policy_gap.isna().all():
+        return []
+    lava = all(c in summary and summary[c].notna().any() for c in LAVA)
+    rows = []
+    for (reading, learner, method), g in summary.groupby(["reading", "learner", "method"],
+                                                         sort=False):
+        ends = g.ends_epsilon_optimal.astype(float)
+        row = [reading, SHORT[learner], method, f"{g.final_policy_gap.astype(float).mean():.4f}",
+               f"{int(ends.sum())} of {len(g)}",
+               _fmt(float(np.median(g.epsilon_optimal_step.astype(float))))]
+        if lava:
+            row += [f"{(g.lava_deaths / g.episodes).mean():.2f}",
+                    f"{g.final_policy_lava_steps.astype(float).mean():.2f}",
+                    f"{g.optimal_lava_steps.astype(float).mean():.2f}"]
+        rows.append(row)
+    header = ["reading", "learner", "method", "final policy gap (mean)",
+              "runs ending epsilon-optimal", "epsilon-optimal from step (median)"]
+    if lava:
+        header += ["lava steps per episode, learning", "final greedy policy's",
+                   "optimal policy's"]
+    steps = int(summary.steps.iloc[0]) if "steps" in summary else None
+    return ["", "## Against the optimum", "",
+            "Each run's greedy policy against the optimal one (value iteration on the test "
+            "task's true tables, the learner's gamma; envs.yardstick_facts), over every pair "
+            "and seed: the final gap in reward per step from the start (optimal less greedy), "
+            "the runs whose final policy is epsilon-optimal, and the median first checkpoint "
+            "from which the policy stays epsilon-optimal (a run that does not end so counts "
+            f"as its length + 1{f', {steps + 1:,}' if steps else ''})"
+            + ("; and the steps into lava per episode: while learning (all of the test "
+               "task's), in one episode of the final greedy policy, and of the optimal "
+               "policy." if lava else "."), "", *markdown_table(header, rows)]
+
+
 def write_tables(summary, comparisons, out_dir) -> None:
     """The per-pair tables a report links to, as CSV: each claim's comparison on each pair,
     and each condition's means of the followed metrics."""
@@ -551,8 +607,8 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
              f"Written by `python -m predtransfer experiment={name}` (`make experiments`), "
              f"from experiments/{name}.yaml. Claims, each paired by seed with the 95% bootstrap "
              "interval of the mean difference (CLAIMS.md's rule):", ""]
-    lines += [f"- **{k}**: {c.text} ({c.better} vs {c.than}, {c.metric})"
-              for k, c in spec.claims.items()]
+    lines += [f"- **{k}**: {c.text} ({c.better} vs {c.than}, {c.metric}"
+              f"{', lower is better' if c.get('lower') else ''})" for k, c in spec.claims.items()]
     n_seeds = int(summary.seed.nunique())
     lines += ["", f"{n_seeds} seeds per condition. Pooled over pairs (each pair a task, its "
               "seeds the runs), as rliable computes it (statistics.py): the **interquartile "
@@ -603,6 +659,7 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
               f"{_fmt(r['median'], '.0%')} [{_fmt(r['low'], '.0%')}, {_fmt(r['high'], '.0%')}]",
               f"{_fmt(r['q1'], '.0%')}, {_fmt(r['q3'], '.0%')}",
               f"{r['without_gain']} of {r['pairs']}"] for r in shares])
+    lines += optimum_lines(summary)
     lines += ["", f"![performance profiles]({(Path(out_dir) / 'profiles.png').relative_to(base)})",
               "", f"![per-pair differences]({(Path(out_dir) / 'differences.png').relative_to(base)})"]
     lines += ["", "## Per pair", "",

@@ -5,11 +5,15 @@ the same actions. The compiled tables must give the same pose, reward, terminate
 truncated at every step, and the agent-centric state read from the agent's own egocentric
 image must equal the tables' direct lookup in the grid.
 """
+from pathlib import Path
+
 import numpy as np
 import pytest
+from omegaconf import OmegaConf
 
 from predtransfer import jit
 from predtransfer.core import algorithm as alg
+from predtransfer.core import optimality as opt
 from predtransfer.core.algorithm import EVENT_GOAL, EVENT_LAVA
 from predtransfer.envs.grid import env as grid
 from predtransfer.envs.minigrid import env as mg
@@ -17,6 +21,7 @@ from predtransfer.errors import InputError
 from predtransfer.learners import predictor as pred
 from tests.helpers import REWARDS
 
+ROOT = Path(__file__).resolve().parents[2]
 # One layout of each family the studies use, the largest LavaCrossing among them.
 LAYOUTS = [("MiniGrid-DistShift1-v0", 0), ("MiniGrid-DistShift2-v0", 0),
            ("MiniGrid-LavaCrossingS9N1-v0", 3), ("MiniGrid-LavaCrossingS11N5-v0", 0)]
@@ -158,3 +163,58 @@ def test_a_layout_is_solvable_only_when_the_three_actions_reach_the_goal():
     with pytest.raises(InputError, match=r"behind objects in the way \(door, key\)"):
         mg.check_solvable(mg.load_layout("MiniGrid-DoorKey-5x5-v0", 0), "nodeath", "x")
     mg.check_solvable(mg.load_layout("MiniGrid-DistShift2-v0", 0), "native", "x")
+
+
+def _study_layouts() -> set:
+    """Every layout (Gymnasium id, seed) of experiments/minigrid.yaml's pairs."""
+    spec = OmegaConf.load(ROOT / "experiments" / "minigrid.yaml").study
+    layouts = set()
+    for overrides in spec.pairs.values():
+        keys = dict(str(o).split("=", 1) for o in overrides)
+        for task in ("train", "test"):
+            layouts.add((keys[f"env.{task}_id"], int(keys[f"env.{task}_seed"])))
+    return layouts
+
+
+def _config_rewards_and_gamma():
+    env_cfg = OmegaConf.load(ROOT / "conf" / "env" / "minigrid.yaml")
+    gamma = float(OmegaConf.load(ROOT / "conf" / "learner" / "tabular.yaml").gamma)
+    return dict(env_cfg.rewards), gamma
+
+
+def _lava_steps_of_the_optimum(env, gamma) -> int:
+    states, actions = opt.optimal_episode(env, gamma, int(env.time_limit))
+    assert env.events[states[-1], actions[-1]] & EVENT_GOAL  # it reaches the goal
+    return int(np.count_nonzero(env.events[states, actions] & EVENT_LAVA))
+
+
+@pytest.mark.parametrize("kind", mg.REWARD_KINDS)
+def test_the_optimal_policy_steps_into_no_lava_in_any_study_layout(kind):
+    """Under the configured rewards and gamma; and at the grid's lava reward (-1) the optimum
+    of DistShift walks through lava, which is why MiniGrid's lava costs more."""
+    rewards, gamma = _config_rewards_and_gamma()
+    for env_id, seed in sorted(_study_layouts()):
+        env = mg.compile_layout(mg.load_layout(env_id, seed), kind, rewards, "front", "ego")
+        assert _lava_steps_of_the_optimum(env, gamma) == 0, (env_id, seed)
+    grid_lava = {**rewards, "lava": REWARDS["lava"]}
+    env = mg.compile_layout(mg.load_layout("MiniGrid-DistShift1-v0", 0), "nodeath", grid_lava,
+                            "front", "ego")
+    assert _lava_steps_of_the_optimum(env, gamma) > 0
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_under_the_configured_rewards_no_step_into_lava_is_optimal_anywhere(seed):
+    """The bound the config states: in any layout (random ones, lava everywhere), from every
+    state with lava ahead, forward is worth less than the best action."""
+    rng = np.random.default_rng(seed)
+    rewards, gamma = _config_rewards_and_gamma()
+    cells = rng.choice([grid.OPEN, grid.LAVA, grid.WALL], size=(7, 7), p=[0.5, 0.4, 0.1])
+    cells[[0, -1], :] = cells[:, [0, -1]] = grid.WALL
+    cells[1, 1], cells[5, 5] = grid.OPEN, grid.GOAL
+    env = mg.compile_layout(mg.Layout("random", seed, cells, (1, 1, 0), 100), "nodeath",
+                            rewards, "front", "ego")
+    Q = opt.optimal_q(env, gamma)
+    into_lava = np.argwhere(env.events & EVENT_LAVA)
+    assert len(into_lava) > 0
+    for s, a in into_lava:
+        assert Q[s, a] < Q[s].max() - 0.5, (s, a)  # below by at least -0.1 - (-1), less slack

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from predtransfer.core import optimality as opt
+from predtransfer.core.algorithm import EVENT_GOAL
 from predtransfer.envs.tabular import NO_FEATURES, TabularEnv, pairs_of
 
 
@@ -180,3 +181,56 @@ def test_the_random_policys_gain_is_a_long_random_walks_mean_reward():
     # at 0) has the stationary distribution of (0 -> 1 -> 2 -> 0 w.p. 1/2, else stay),
     # uniform over the three: mean reward (-1.5 -1.5 + 4) / 3
     assert opt.random_policy_gain(_ring()) == pytest.approx(1 / 3, abs=1e-3)
+
+
+def _episodic(env, time_limit, goal_events, success_decay=0.0):
+    """``env`` with a time limit and EVENT_GOAL on the (state, action) pairs ``goal_events``."""
+    events = np.zeros(env.next_state.shape, np.int8)
+    for s, a in goal_events:
+        events[s, a] = EVENT_GOAL
+    fields = {f: getattr(env, f) for f in TabularEnv.FIELDS
+              if f not in ("time_limit", "events", "success_decay")}
+    return TabularEnv(**fields, time_limit=np.int64(time_limit), events=events,
+                      success_decay=float(success_decay))
+
+
+def test_the_episodic_gain_of_the_corridor_by_hand():
+    """Forward reaches the goal in 3 steps (-1, -1, +10); a time limit of 2 cuts every
+    episode before it; a decaying success pays 10 - decay x 3 / time_limit."""
+    forward = np.array([[1.0, 0.0]] * 4)
+    corridor = _corridor()
+    assert opt.gain(_episodic(corridor, 5, [(2, 0)]), forward) == pytest.approx(8 / 3)
+    assert opt.gain(_episodic(corridor, 2, [(2, 0)]), forward) == pytest.approx(-1.0)
+    assert opt.gain(_episodic(corridor, 5, [(2, 0)], 0.9), forward) == \
+        pytest.approx((-2 + 10 - 0.9 * 3 / 5) / 3)
+    stay = forward.copy()
+    stay[1] = [0.0, 1.0]  # stays in 1 until the time limit: -1 a step
+    assert opt.gain(_episodic(corridor, 5, [(2, 0)]), stay) == pytest.approx(-1.0)
+
+
+def _episodic_walk(env, steps, draw):
+    """Mean reward per step of the uniform random policy over ``steps`` plain-Python steps,
+    episodes ending at a terminal state or the time limit, a success's reward decaying."""
+    s, k, total = int(env.start), 0, 0.0
+    n_actions = env.next_state.shape[1]
+    for _ in range(steps):
+        a = draw.randrange(n_actions)
+        k += 1
+        r = float(env.reward[s, a])
+        if env.events[s, a] & EVENT_GOAL:
+            r -= env.success_decay * k / env.time_limit
+        total += r
+        s2 = int(env.next_state[s, a])
+        if env.terminal[s2] or k == env.time_limit:
+            s, k = int(env.start), 0
+        else:
+            s = s2
+    return total / steps
+
+
+def test_the_random_policys_episodic_gain_is_a_long_random_walks_mean_reward():
+    env = _episodic(_corridor(), 4, [(2, 0)], 0.9)
+    walk = _episodic_walk(env, 400_000, random.Random(8))
+    assert opt.random_policy_gain(env) == pytest.approx(walk, abs=0.01)
+    # by hand, a time limit of 1: one step an episode, -1 whatever the action
+    assert opt.random_policy_gain(_episodic(_corridor(), 1, [(2, 0)])) == pytest.approx(-1.0)

@@ -201,6 +201,29 @@ def test_a_pairs_study_pools_its_transfer_shares_by_hand():
     assert 0.1 <= row["low"] <= 0.25 <= row["high"] <= 0.9
 
 
+def test_a_lower_is_better_claim_reads_in_its_direction_by_hand():
+    """One pair, 6 seeds: prediction reaches the optimum at step 100 + seed, no transfer at
+    300 + 2 seed. Claimed lower: the mean paired difference is no transfer's less
+    prediction's, the mean of 200 + seed = 202.5, reproduced; the means keep the
+    metric's sign; each seed's normalised improvement (300 + 2k - 100 - k) / 305 is positive;
+    the same claim without ``lower`` is not reproduced."""
+    from omegaconf import OmegaConf
+
+    from predtransfer.studies import pairs
+    rows = [{"pair": "p", "reading": "r", "learner": "q_learning", "env": "e", "method": m,
+             "variant": "", "seed": k, "steps": 1000, "epsilon_optimal_step": float(v)}
+            for k in range(6) for m, v in (("prediction", 100 + k), ("no_transfer", 300 + 2 * k))]
+    claim = {"better": "prediction", "than": "no_transfer", "metric": "epsilon_optimal_step",
+             "text": "x"}
+    (c,) = pairs.compare(pd.DataFrame(rows), OmegaConf.create({"S": {**claim, "lower": True}}))
+    assert c["difference"] == pytest.approx(202.5) and c["verdict"] == "reproduced"
+    assert (c["mean_a"], c["mean_b"]) == pytest.approx((102.5, 305.0))
+    scores = pairs._scores([c])[0]
+    assert scores == pytest.approx([(200 + k) / 305 for k in range(6)])
+    (c,) = pairs.compare(pd.DataFrame(rows), OmegaConf.create({"S": claim}))
+    assert c["verdict"] == "not reproduced"
+
+
 def _two(x, y):
     return pd.DataFrame([{"method": m, "seed": i, "v": float(v)}
                          for m, vs in (("a", x), ("b", y)) for i, v in enumerate(vs)])

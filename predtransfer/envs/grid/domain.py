@@ -4,11 +4,9 @@ import functools
 from dataclasses import dataclass, field
 
 from ...core import algorithm as alg
-from ...core import optimality
-from ...core.metrics import checkpoint_steps, epsilon_optimal_step
 from ...errors import InputError
 from ...schema import check, key
-from .. import EnvFamilyConfig
+from .. import YARDSTICK_METRICS, EnvFamilyConfig, run_test_task, yardstick_facts
 from .. import file_task_names as task_names, new_env_knowledge, used_accuracy  # noqa: F401
 from . import env as grid
 
@@ -31,18 +29,9 @@ class GridEnvConfig(EnvFamilyConfig):
 
 
 TASK_WORD = "map"  # how a figure's title names a task
-METRICS = {
-    "prediction_accuracy": "share of the predictions used whose s'^ was the real next state",
-    "optimal_reward_per_step": "reward per step of the optimal policy (value iteration, the "
-                               "run's gamma) from the start",
-    "final_policy_gap": "that less the final greedy policy's (0: as good as optimal)",
-    "epsilon_optimal_step": "the first checkpoint from which the greedy policy stays "
-                            "epsilon-optimal; the run's length + 1 if it is not at the end "
-                            "(censored: 'never' sorts last)",
-    "ends_epsilon_optimal": "1 if the final greedy policy is epsilon-optimal, else 0",
-    "epsilon_tolerance": "epsilon: run.epsilon_optimal x (the optimal reward per step - the "
-                         "random policy's)",
-}
+METRICS = {"prediction_accuracy": "share of the predictions used whose s'^ was the real next state",
+           **YARDSTICK_METRICS}
+
 
 def validate(cfg) -> None:
     check(cfg.env, GridEnvConfig, "env")
@@ -83,36 +72,12 @@ def train(cond, p, seed):
     return ak, {}
 
 
-@functools.lru_cache(maxsize=64)
-def _yardstick(env, gamma):
-    """(the optimal policy's reward per step, the random policy's), once per compiled task."""
-    q_star = optimality.value_iteration(env.next_state, env.reward, env.terminal, gamma,
-                                        optimality.TOL)
-    return optimality.gain(env, q_star), optimality.random_policy_gain(env)
-
-
 def test(cond, ak, p, seed):
-    """The test task, and the optimum as yardstick: at run.policy_checkpoints evenly spaced
-    steps, the reward per step of the greedy policy of Q against the optimal policy's
-    (optimality.py; ties to the first action, which makes the policy's gain exact: with ties
-    at random it is a Markov chain's), as a curve, its final value and the time to an
-    epsilon-optimal policy."""
+    """The test task, and the optimum as yardstick (envs.yardstick_facts)."""
     env = _compile(cond, cond["test_map"])
-    ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
-    at = checkpoint_steps(cond["steps"], cond["policy_checkpoints"])
-    rewards, counters, snaps = alg.run_task(env, ek, ak, p, cond["steps"], seed, snapshot_at=at)
-    extra = {"prediction_accuracy": used_accuracy(counters)}
-    if len(at):
-        best, random = _yardstick(env, float(p.gamma))
-        gaps = best - optimality.gains(env, snaps)
-        epsilon = cond["epsilon_optimal"] * (best - random)
-        step = epsilon_optimal_step(at, gaps, epsilon)
-        extra.update(optimal_reward_per_step=best, final_policy_gap=float(gaps[-1]),
-                     epsilon_tolerance=float(epsilon),
-                     epsilon_optimal_step=cond["steps"] + 1 if step is None else step,
-                     ends_epsilon_optimal=float(step is not None),
-                     _series={"policy_gap": (at, gaps)})
-    return rewards, counters, extra
+    rewards, counters, checkpoints = run_test_task(cond, env, ak, p, seed)
+    return rewards, counters, {"prediction_accuracy": used_accuracy(counters),
+                               **yardstick_facts(cond, env, p, checkpoints)}
 
 
 def test_env(cond):

@@ -7,9 +7,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...core import algorithm as alg
+from ...core import optimality
 from ...core.algorithm import EVENT_END, EVENT_GOAL, EVENT_LAVA
 from ...schema import check, key, need
-from .. import EnvFamilyConfig, new_env_knowledge, used_accuracy
+from .. import (YARDSTICK_METRICS, EnvFamilyConfig, new_env_knowledge, optimal_q,
+                run_test_task, used_accuracy, yardstick_facts)
 from . import env as mg
 
 
@@ -45,7 +47,13 @@ METRICS = {
     "episodes_to_first_success": "the episode (1-based) of the first success",
     "train_successes": "successes in training",
     "prediction_accuracy": "share of the predictions used whose s'^ was the real next state",
+    **YARDSTICK_METRICS,
+    "optimal_lava_steps": "steps into lava in one episode of the optimal policy",
+    "final_policy_lava_steps": "steps into lava in one episode of the final greedy policy",
 }
+# The yardstick's metrics (an episode's optimum, policy gap, lava steps) joined the stored
+# runs: runs stored without them are recomputed.
+RESULTS_VERSION = 1
 
 def validate(cfg) -> None:
     check(cfg.env, MiniGridEnvConfig, "env")
@@ -113,11 +121,24 @@ def train(cond, p, seed):
     return ak, {"train_successes": int((events & EVENT_GOAL != 0).sum())}
 
 
+def lava_steps(env, Q) -> int:
+    """Steps into lava in one episode (to the time limit) of the greedy policy of Q."""
+    states, actions = optimality.greedy_episode(env, Q, int(env.time_limit))
+    return int(np.count_nonzero(env.events[states, actions] & EVENT_LAVA))
+
+
 def test(cond, ak, p, seed):
+    """The test task, its episodes' facts, and the optimum as yardstick (envs.yardstick_facts)
+    with the lava steps of one episode of the optimal and of the final greedy policy."""
     env = _compile(cond, "test")
-    rewards, counters, events = _run(cond, p, env, ak, cond["steps"], seed)
-    extra = episode_facts(events)
-    extra["prediction_accuracy"] = used_accuracy(counters)
+    rewards, counters, events, checkpoints = run_test_task(cond, env, ak, p, seed,
+                                                           with_events=True)
+    extra = {**episode_facts(events), "prediction_accuracy": used_accuracy(counters),
+             **yardstick_facts(cond, env, p, checkpoints)}
+    at, snaps = checkpoints
+    if len(at):
+        extra.update(optimal_lava_steps=lava_steps(env, optimal_q(env, p.gamma)),
+                     final_policy_lava_steps=lava_steps(env, snaps[-1]))
     return rewards, counters, extra
 
 
