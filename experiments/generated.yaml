@@ -28,10 +28,10 @@ study:
                     text: "the trained predictor lowers it below the same predictor learned in the test task alone (the gain is transfer)"}
     beats_matched: {better: prediction, than: compute_matched, metric: cost_of_learning,
                     text: "prediction lowers it below no transfer given prediction's value updates a step (the gain is not the computation)"}
-    # against the optimum (envs.yardstick_facts): lower is better
+    # against the optimum (envs.yardstick_facts), lower is better; the final policy gap is in
+    # the report's table, not a claim: where both methods end optimal (a gap of 0 in every
+    # run) a better-than claim has no evidence either way
     optimal_sooner: {better: prediction, than: no_transfer, metric: epsilon_optimal_step, lower: true,
                      text: "prediction reaches an epsilon-optimal policy sooner than no transfer (the optimum's reading of converging sooner)"}
-    final_gap: {better: prediction, than: no_transfer, metric: final_policy_gap, lower: true,
-                text: "prediction's final greedy policy is closer to the optimal one than no transfer's"}
 run:
   results_dir: work/experiments   # the study's folder is <results_dir>/generated; make experiments: results/experiments

@@ -39,11 +39,11 @@ study:
                     text: "the trained predictor lowers it below the same predictor learned in the test task alone"}
     final_none: {better: prediction, than: no_transfer, metric: final_cumulative_reward,
                  text: "prediction ends with more cumulative reward than no transfer"}
-    # against the optimum (envs.yardstick_facts): lower is better
+    # against the optimum (envs.yardstick_facts), lower is better; the final policy gap is in
+    # the report's table, not a claim: where both methods end optimal (a gap of 0 in every
+    # run) a better-than claim has no evidence either way
     optimal_sooner: {better: prediction, than: no_transfer, metric: epsilon_optimal_step, lower: true,
                      text: "prediction reaches an epsilon-optimal policy sooner than no transfer (the optimum's reading of converging sooner)"}
-    final_gap: {better: prediction, than: no_transfer, metric: final_policy_gap, lower: true,
-                text: "prediction's final greedy policy is closer to the optimal one than no transfer's"}
   curves: true
 run:
   results_dir: work/experiments   # the study's folder is <results_dir>/minigrid; make experiments: results/experiments

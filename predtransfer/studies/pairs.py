@@ -351,7 +351,8 @@ def draw_profiles(comparisons, spec, path_stem) -> None:
             ax.set_xlabel(f"normalised improvement tau ({c0.metric})", fontsize=7)
             ax.set_ylabel("share of runs > tau", fontsize=7)
             ax.set_ylim(0, 1)
-            ax.legend(fontsize=6)
+            if ax.get_legend_handles_labels()[0]:  # none where every pair's control has mean 0
+                ax.legend(fontsize=6)
     fig.suptitle("Performance profiles over pairs x seeds (right of 0: better than the "
                  "control; bands: 95% stratified bootstrap)", fontsize=8)
     fig.tight_layout()
