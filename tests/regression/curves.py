@@ -6,7 +6,8 @@ reduced size below (the size CI can afford) and writes results/reference/<case>.
 condition, the mean and seed-to-seed standard deviation of each summary metric, and the mean cumulative-reward curve with its 95% bootstrap band and its
 standard deviation at REFERENCE_POINTS steps, with the command and git commit that made it.
 
-``python -m tests.regression.curves check`` (and tests/regression/test_curves.py) reruns them at the
+Case names after the folder write or check those cases alone (``write results/reference
+minigrid_P1``). ``python -m tests.regression.curves check`` (and tests/regression/test_curves.py) reruns them at the
 same size and seeds and compares. The rule: a value passes when it is within TOLERANCE_SE
 standard errors of the reference mean, the standard error being the reference's seed-to-seed
 standard deviation / sqrt(number of seeds), plus a floor of FLOOR_REL * (1 + |reference|) for
@@ -149,10 +150,10 @@ def reference_path(reference_dir, case) -> Path:
     return Path(reference_dir) / f"{case}.json"
 
 
-def write(reference_dir="results/reference") -> None:
+def write(reference_dir="results/reference", cases=tuple(CASES)) -> None:
     Path(reference_dir).mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
-        for case in CASES:
+        for case in cases:
             record = run(case, tmp)
             store.atomic_write(reference_path(reference_dir, case),
                                lambda p: p.write_text(json.dumps(record, indent=0)))
@@ -171,9 +172,14 @@ def check(reference_dir="results/reference", cases=tuple(CASES)) -> list:
 if __name__ == "__main__":
     action = sys.argv[1] if len(sys.argv) > 1 else "check"
     where = sys.argv[2] if len(sys.argv) > 2 else "results/reference"
+    chosen = tuple(sys.argv[3:]) or tuple(CASES)  # some cases only: their names after the folder
+    unknown = [c for c in chosen if c not in CASES]
+    if action not in ("write", "check") or unknown:
+        known = f" (unknown case: {unknown[0]}; cases: {', '.join(CASES)})" if unknown else ""
+        sys.exit(f"usage: python -m tests.regression.curves write|check [folder [case ...]]{known}")
     if action == "write":
-        write(where)
+        write(where, chosen)
     else:
-        problems = check(where)
+        problems = check(where, chosen)
         print("\n".join(problems) or "regression check: every figure matches its reference")
         sys.exit(1 if problems else 0)
