@@ -46,6 +46,7 @@ from scipy import stats  # noqa: E402
 
 from .. import envs  # noqa: E402
 from ..analysis import figures, statistics  # noqa: E402
+from ..analysis.labels import best_variants  # noqa: E402
 from ..analysis.statistics import bootstrap_mean_ci  # noqa: E402
 from ..analysis.tables import markdown_table  # noqa: E402
 from ..core import algorithm as alg  # noqa: E402
@@ -551,13 +552,16 @@ LAVA = ["lava_deaths", "episodes", "final_policy_lava_steps", "optimal_lava_step
 
 def optimum_lines(summary) -> list:
     """Where the runs valued their greedy policy against the optimum (envs.yardstick_facts):
-    per reading, learner and method, over all pairs and seeds, the mean final policy gap, the
+    per reading, learner and method (abstract policy at each pair's chosen tau,
+    labels.best_variants), over all pairs and seeds, the mean final policy gap, the
     runs ending epsilon-optimal, the median time to an epsilon-optimal policy and, where the
     runs count lava, the lava steps per episode while learning, of the final greedy policy
     and of the optimal one."""
     if "final_policy_gap" not in summary or summary.final_policy_gap.isna().all():
         return []
     lava = all(c in summary and summary[c].notna().any() for c in LAVA)
+    summary = pd.concat([best_variants(g) for _, g in  # abstract policy: each pair's tau
+                         summary.groupby(["pair", "reading"], sort=False)], ignore_index=True)
     rows = []
     for (reading, learner, method), g in summary.groupby(["reading", "learner", "method"],
                                                          sort=False):

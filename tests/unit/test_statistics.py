@@ -224,6 +224,32 @@ def test_a_lower_is_better_claim_reads_in_its_direction_by_hand():
     assert c["verdict"] == "not reproduced"
 
 
+def test_the_optimum_table_counts_each_pairs_chosen_tau_alone_by_hand():
+    """Two pairs; abstract policy at tau 1 and 2 (4 scored seeds each) and their tuning
+    runs, which pick tau 2 in pair a and tau 1 in pair b. The row counts those 8 runs alone:
+    the final gaps 0.1 (a, tau 2) and 0.3 (b, tau 1) give a mean of 0.2, ending
+    epsilon-optimal where the gap is 0 (none of them); lava per episode 2 / 4 = 0.5."""
+    from predtransfer.run.conditions import TUNING
+    from predtransfer.studies import pairs
+    rows = []
+    for pair, chosen in (("a", "tau=2"), ("b", "tau=1")):
+        for variant, gap in (("tau=1", 0.3 if pair == "b" else 0.9),
+                             ("tau=2", 0.1 if pair == "a" else 0.9)):
+            for tuning in (False, True):
+                for seed in range(4):
+                    rows.append({"pair": pair, "reading": "r", "learner": "q_learning",
+                                 "method": "abstract_policy", "seed": seed, "steps": 100,
+                                 "variant": (TUNING if tuning else "") + variant,
+                                 "final_cumulative_reward": 1.0 if variant == chosen else 0.0,
+                                 "final_policy_gap": gap, "ends_epsilon_optimal": 0.0,
+                                 "epsilon_optimal_step": 101.0, "lava_deaths": 2.0,
+                                 "episodes": 4.0, "final_policy_lava_steps": 0.0,
+                                 "optimal_lava_steps": 0.0})
+    lines = pairs.optimum_lines(pd.DataFrame(rows))
+    (row,) = [line for line in lines if line.startswith("| r |")]
+    assert row.split(" | ")[3:8] == ["0.2000", "0 of 8", "101", "0.50", "0.00"]
+
+
 def _two(x, y):
     return pd.DataFrame([{"method": m, "seed": i, "v": float(v)}
                          for m, vs in (("a", x), ("b", y)) for i, v in enumerate(vs)])
