@@ -56,7 +56,7 @@ CASES = {**{f: (f, ()) for f in CURVE_FIGURES},
 FAMILY = {"fig8": "robot", "fig9": "network", "minigrid_P1": "minigrid"}
 METRICS = ("cost_of_learning", "step_of_minimum", "convergence_step", "asymptotic_slope",
            "final_cumulative_reward", "prediction_accuracy", "gap_to_optimal", "lava_deaths",
-           "episodes_to_first_success")
+           "episodes_to_first_success", "final_policy_gap", "epsilon_optimal_step")
 REFERENCE_POINTS = 200
 TOLERANCE_SE = 3.0
 FLOOR_REL = 1e-9
