@@ -172,3 +172,20 @@ def test_the_readmes_sentence_on_the_controls_is_the_stored_one():
     assert lost == [("test2", "q_learning")] and "Dyna-Q beats prediction in test map 2" in text
     (robot,) = [c for c in records if c["claim"] == "R-scratch"]
     assert robot["verdict"] == "inconclusive" and "in the robot none is shown" in text
+
+
+INTERVAL = re.compile(r"-?[\d,.]+%? \[-?[\d,.]+%?, -?[\d,.]+%?\]")
+
+
+def test_the_minigrid_numbers_of_docs_studies_are_the_reports():
+    """Every interval ("0.96 [0.95, 0.98]", "7% [4%, 16%]") and count of runs ("92 of its
+    120") that docs/studies.md quotes from the MiniGrid study stands in MINIGRID.md."""
+    doc = section((ROOT / "docs" / "studies.md").read_text(), "MiniGrid through Gymnasium")
+    doc = " ".join(doc.split())
+    report = (ROOT / "results" / "experiments" / "minigrid" / "MINIGRID.md").read_text()
+    quoted = INTERVAL.findall(doc)
+    assert len(quoted) >= 8
+    for interval in quoted:
+        assert interval in report, interval
+    for ended, runs in re.findall(r"(\d+) of its (\d+) runs end epsilon-optimal", doc):
+        assert f"| {ended} of {runs} |" in report
