@@ -672,10 +672,20 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
               " (each claim's means, paired difference, its 95% interval and verdict); every "
               f"condition's means: [{MEANS}]({(Path(out_dir) / MEANS).relative_to(base)})."]
     diag = {(d["pair"], d["reading"], d["learner"]): d for d in record["diagnoses"]}
-    fails = [c for c in comparisons if c["verdict"] != statistics.REPRODUCED]
+    fails = [c for c in comparisons if c["verdict"] in (statistics.NOT_REPRODUCED,
+                                                          statistics.INCONCLUSIVE)]
     lines += ["", "## Where a claim is not reproduced, and why", ""]
     if not fails:
-        lines.append("Every claim is reproduced on every pair.")
+        lines.append("No claim is not reproduced or inconclusive on any pair.")
+    silent = [c for c in comparisons if c["verdict"] not in (
+        statistics.REPRODUCED, statistics.NOT_REPRODUCED, statistics.INCONCLUSIVE)]
+    if silent:  # both sides one constant (e.g. the first checkpoint in every run), few seeds
+        lines += [f"{len(silent)} claim cells have no verdict ("
+                  + ", ".join(f"{n} {v}" for v, n in pd.Series(
+                      [c["verdict"] for c in silent]).value_counts().items())
+                  + f"; the same value on both sides in every seed, or too few seeds): "
+                  f"[{PER_PAIR}]({(Path(out_dir) / PER_PAIR).relative_to(base)}) lists "
+                  "them.", ""]
     failing_keys = {(c["pair"], c["reading"], c["learner"]) for c in fails}
     ok = [d for k, d in diag.items() if k not in failing_keys]
     typical = {k: float(np.median([d[k] for d in ok])) if ok else float("nan")
