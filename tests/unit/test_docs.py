@@ -177,15 +177,17 @@ def test_the_readmes_sentence_on_the_controls_is_the_stored_one():
 INTERVAL = re.compile(r"-?[\d,.]+%? \[-?[\d,.]+%?, -?[\d,.]+%?\]")
 
 
-def test_the_minigrid_numbers_of_docs_studies_are_the_reports():
+@pytest.mark.parametrize("heading,report", [
+    ("MiniGrid through Gymnasium", "minigrid/MINIGRID.md"),
+    ("Beyond our own maps: generated grid worlds", "generated/GENERATED.md")])
+def test_the_pooled_studies_numbers_of_docs_studies_are_the_reports(heading, report):
     """Every interval ("0.96 [0.95, 0.98]", "7% [4%, 16%]") and count of runs ("92 of its
-    120") that docs/studies.md quotes from the MiniGrid study stands in MINIGRID.md."""
-    doc = section((ROOT / "docs" / "studies.md").read_text(), "MiniGrid through Gymnasium")
-    doc = " ".join(doc.split())
-    report = (ROOT / "results" / "experiments" / "minigrid" / "MINIGRID.md").read_text()
+    120") that docs/studies.md quotes from a pooled study stands in its report."""
+    doc = " ".join(section((ROOT / "docs" / "studies.md").read_text(), heading).split())
+    stored = (ROOT / "results" / "experiments" / report).read_text()
     quoted = INTERVAL.findall(doc)
     assert len(quoted) >= 8
     for interval in quoted:
-        assert interval in report, interval
+        assert interval in stored, interval
     for ended, runs in re.findall(r"(\d+) of its (\d+) runs end epsilon-optimal", doc):
-        assert f"| {ended} of {runs} |" in report
+        assert f"| {ended} of {runs} |" in stored
