@@ -115,6 +115,8 @@ class ReferenceAgent:
         self.used_prediction = {}  # (s, a) -> the s'^ the confident predicate last used
         # the model: successors of (s, a) in the order first seen, each [count, reward sum]
         self.model = [[{} for _ in range(self.n_actions)] for _ in range(n_states)]
+        # the part of it predicted transitions put there: (s, a) -> {s': [count, reward sum]}
+        self.predicted = {}
         self.predecessors = [[] for _ in range(n_states)]   # (s, a) that led to s'
         self.queue = new_env_knowledge(n_states, self.n_actions, 0.0, MODEL_BASED, 1, 1)
         # Dyna-Q's model: (s, a) -> (s', r) of its latest real try, and the pairs tried, in
@@ -281,6 +283,7 @@ class ReferenceAgent:
             if p.learner == MODEL_BASED:
                 for outcome in self.model[s][a].values():
                     outcome[0] = outcome[1] = 0.0
+                self.predicted.pop((s, a), None)
         self.update(s, a, s2, r, real=True)
         self.T_e[s][a] += 1
         self.visits[s] += 1
@@ -357,6 +360,14 @@ class ReferenceAgent:
                 self.plan(s, a, s2, r)
             return
         outcomes = self.model[s][a]
+        keep = p.predicted_once or p.retract_predicted  # the predicted counts, apart
+        if keep and p.model_latest:  # every earlier count goes, the predicted ones too
+            self.predicted.pop((s, a), None)
+        elif (p.predicted_once and not real) or (p.retract_predicted and real):
+            # the predicted counts come out: before a new prediction (once), or at a real try
+            for s_hat, (count, reward_sum) in self.predicted.pop((s, a), {}).items():
+                outcomes[s_hat][0] -= count
+                outcomes[s_hat][1] -= reward_sum
         if s2 not in outcomes:
             outcomes[s2] = [0.0, 0.0]
             self.predecessors[s2].append((s, a))
@@ -365,6 +376,10 @@ class ReferenceAgent:
                 outcome[0] = outcome[1] = 0.0
         outcomes[s2][0] += 1.0
         outcomes[s2][1] += r
+        if keep and not real:
+            part = self.predicted.setdefault((s, a), {}).setdefault(s2, [0.0, 0.0])
+            part[0] += 1.0
+            part[1] += r
         if real or p.predicted_sweep:
             self.counters[BACKUPS] += self.sweep(s)
         else:

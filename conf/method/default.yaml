@@ -20,6 +20,11 @@ prediction:                 # Algorithm 1, transfer by prediction
   steps_counted: task       # task | agent: the 10 steps without transfer, from each task's start or the agent's creation
   visits_counted: departures  # departures | arrivals: on arrival, the start's initial placement is no visit
   rounding: change          # change: s + round(change) (ours) | position: round(s + change) (LinearEgoAlloValue.cs:212)
+  # model-based: how predicted transitions stay in the counts model. every_visit (paper,
+  # authors' code: each visit before the first real try adds one, so k visits leave k
+  # predicted counts beside the first real one) | once (one per (s, a): each replaces the last)
+  predicted_counts: every_visit
+  retract: false            # model-based: a real try of (s, a) takes its predicted counts out of the model (true: real experience alone stays)
   predicted_update: sweep   # model-based: a predicted transition gets the update a real one gets, a prioritized sweep (paper: "as if the predicted transition had actually happened"; authors' code the same) | backup: Q[s,a] alone
   epsilon: null             # the prediction agent's exploration: null = the learner's (paper: one epsilon); authors' code: 0, greedy
   mlp:                      # predictor: mlp, the network domain's L_a (Section III-C)

@@ -51,12 +51,15 @@ class Config:
     max_predecessors: int = key("the predecessor list's capacity per state", lo=1)
 
 
+# predicted_once / retract_predicted (method.prediction.predicted_counts / retract): how
+# predicted transitions stay in the model (the predicted counts below);
 # predicted_sweep: how a predicted transition updates it (method.prediction.predicted_update);
 # matched_budget: (1 + |A|) x max_backups a sweep, the budget transfer by prediction may spend a
 # step (a sweep for the real transition and one for each action's predicted one): the
 # compute-matched control of its transfer by prediction (COMPUTE_MATCHED)
 PARAMS = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep",
-          "matched_budget")
+          "matched_budget", "predicted_once", "retract_predicted")
+PREDICTED_COUNTS = ("every_visit", "once")  # method.prediction.predicted_counts
 COMPUTE_MATCHED = (NAME, {"matched_budget": True})
 
 
@@ -66,12 +69,18 @@ def params(cfg) -> dict:
                 ps_weight=PRIORITY_WEIGHTS[mb.priority_weight],
                 model_latest=mb.model == "latest",
                 predicted_sweep=cfg.method.prediction.predicted_update == "sweep",
-                matched_budget=False)
+                matched_budget=False,
+                predicted_once=cfg.method.prediction.predicted_counts == "once",
+                retract_predicted=bool(cfg.method.prediction.retract))
 
 
-# The model (successors, counts, reward sums, predecessors) and the sweep's priority queue.
+
+# The model (successors, counts, reward sums, predecessors), the sweep's priority queue, and
+# the part of each count and reward sum that predicted transitions put there (pred_count,
+# pred_reward_sum: read only under predicted_once or retract_predicted, allocated with the
+# model whatever the run, so no Params can make a kernel read past an array).
 KNOWLEDGE = ("succ", "count", "reward_sum", "n_succ", "total", "preds", "n_preds",
-             "heap", "pos", "prio", "size")
+             "heap", "pos", "prio", "size", "pred_count", "pred_reward_sum")
 
 
 def knowledge(n_states, n_actions, capacities, used) -> dict:
@@ -80,6 +89,8 @@ def knowledge(n_states, n_actions, capacities, used) -> dict:
     ms, k, m = ((n_states, capacities["max_successors"], capacities["max_predecessors"])
                 if used else (0, 0, 0))
     return dict(
+        pred_count=np.zeros((ms, n_actions, k)),
+        pred_reward_sum=np.zeros((ms, n_actions, k)),
         succ=np.zeros((ms, n_actions, k), np.int64),
         count=np.zeros((ms, n_actions, k)),
         reward_sum=np.zeros((ms, n_actions, k)),
@@ -193,6 +204,21 @@ def model_add(ek, s, a, s2, r, latest):
     ek.count[s, a, k] += 1.0
     ek.reward_sum[s, a, k] += r
     ek.total[s, a] += 1.0
+    return k
+
+
+@inline_kernel
+def retract_predicted(ek, s, a):
+    """Take out of the model of (s, a) what predicted transitions put there: its real
+    transitions alone remain (the counts are whole numbers, so the subtraction is exact)."""
+    for j in range(ek.n_succ[s, a]):
+        c = ek.pred_count[s, a, j]
+        if c > 0.0:
+            ek.count[s, a, j] -= c
+            ek.reward_sum[s, a, j] -= ek.pred_reward_sum[s, a, j]
+            ek.total[s, a] -= c
+            ek.pred_count[s, a, j] = 0.0
+            ek.pred_reward_sum[s, a, j] = 0.0
 
 
 @inline_kernel
@@ -203,6 +229,8 @@ def model_forget(ek, s, a):
     for j in range(ek.n_succ[s, a]):
         ek.count[s, a, j] = 0.0
         ek.reward_sum[s, a, j] = 0.0
+        ek.pred_count[s, a, j] = 0.0
+        ek.pred_reward_sum[s, a, j] = 0.0
     ek.total[s, a] = 0.0
 
 
@@ -254,8 +282,27 @@ def update(env, ek, p, s, a, s2, r, real):
     """The transition enters the model (counts, or the latest transition alone) as if it had
     happened (Section II); a real one then starts a prioritized sweep, and so does a predicted
     one with ``p.predicted_sweep`` (the same update, as the authors' code does), else it backs
-    up Q[s, a] alone. Returns the state backups done."""
-    model_add(ek, s, a, s2, r, p.model_latest)
+    up Q[s, a] alone. Returns the state backups done.
+
+    Predicted counts (ek.pred_count): with ``p.predicted_once`` a predicted transition first
+    takes out the ones before it, so the model holds one predicted count per (s, a), not one
+    per visit; with ``p.retract_predicted`` a real try of (s, a) takes them all out, so real
+    experience alone stays (t_e = 1: predictions stop at the first real try, the one that
+    retracts them). The latest model keeps no count of an earlier transition, predicted or
+    not."""
+    keep = p.predicted_once or p.retract_predicted
+    if keep and (p.model_latest or (p.predicted_once and not real)
+                 or (p.retract_predicted and real)):
+        if p.model_latest:  # (the latest model drops every count: the predicted ones go too)
+            for j in range(ek.n_succ[s, a]):
+                ek.pred_count[s, a, j] = 0.0
+                ek.pred_reward_sum[s, a, j] = 0.0
+        else:
+            retract_predicted(ek, s, a)
+    k = model_add(ek, s, a, s2, r, p.model_latest)
+    if keep and not real:
+        ek.pred_count[s, a, k] += 1.0
+        ek.pred_reward_sum[s, a, k] += r
     if real or p.predicted_sweep:
         budget = p.max_backups * (1 + ek.Q.shape[1]) if p.matched_budget else p.max_backups
         return prioritized_sweep(env, ek, s, p.gamma, budget, p.theta, p.ps_weight)

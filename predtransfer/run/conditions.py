@@ -128,14 +128,16 @@ def _method_variants(cfg, method, learner):
 PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
                    "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
                    "predicted_sweep", "conf_delta", "val_epsilon", "sensing_error",
-                   "quiet_from_agent", "count_arrivals", "round_position")
+                   "quiet_from_agent", "count_arrivals", "round_position",
+                   "predicted_once", "retract_predicted")
 ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
 SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
 NEUTRAL = {bool: False, int: 0, float: 0.0}
 # Params added after results were stored: left out of a run's hash while neutral, so the runs
 # that never read them keep their ids.
 ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error", "planning_steps",
-               "quiet_from_agent", "count_arrivals", "round_position", "matched_budget")
+               "quiet_from_agent", "count_arrivals", "round_position", "matched_budget",
+               "predicted_once", "retract_predicted")
 
 
 def hashed_params(params: dict) -> dict:

@@ -35,6 +35,7 @@ from ..core.methods import PREDICTED_UPDATES
 from ..core.predicates import PREDICATES
 from ..errors import InputError
 from ..learners import LEARNERS, PREDICTORS
+from ..learners.model_based import PREDICTED_COUNTS
 from ..schema import check, help_lines, key, need, unknown_key
 from . import store
 from .conditions import CONTROLS, FIGURE_METHODS, figure_methods
@@ -118,6 +119,10 @@ class PredictionConfig:
                         choices=("change", "position"))
     predicted_update: str = key("model-based: what a predicted transition updates",
                                 choices=PREDICTED_UPDATES)
+    predicted_counts: str = key("model-based: a predicted transition counted at every visit "
+                                "or once per (s, a)", choices=PREDICTED_COUNTS)
+    retract: bool = key("model-based: a real try of (s, a) takes its predicted counts out "
+                        "of the model")
     epsilon: Optional[float] = key("the prediction agent's exploration (null: the learner's)",
                                    **UNIT)
     mlp: MLPConfig = field(default_factory=MLPConfig)

@@ -2,9 +2,9 @@
 
 A pairs study runs one figure config (``figure``: its methods and learners) on each pair of
 training and test environments, under each reading, and checks its claims pair by pair:
-- ``pairs``: name -> the overrides that make the pair (env.train_id=..., env.test_map=...), or
-  ``generate``: MapSpec fields plus ``pairs`` (how many) and ``seed`` (the first seed): grid
-  map pairs drawn by maps/generate.py, written to <study>/maps/;
+- ``pairs``: name -> the overrides that make the pair (env.train_id=..., env.test_map=...),
+  and/or ``generate``: MapSpec fields plus ``pairs`` (how many) and ``seed`` (the first seed):
+  grid map pairs drawn by maps/generate.py, written to <study>/maps/, after the named ones;
 - ``readings``: name -> overrides (e.g. the predictor), ``{default: []}`` if absent;
 - ``claims``: name -> {better: method, than: method, metric: column, text: sentence}: "better
   has a higher ``metric`` than ``than``" (cost of learning: less negative is lower cost),
@@ -70,7 +70,8 @@ FOLLOWED = ["cost_of_learning", "final_cumulative_reward", "convergence_step",
 
 # ---------------------------------------------------------------------------- the spec
 def _pairs(spec, out_dir) -> dict:
-    """{pair: overrides}: the spec's own, or the generated maps (written to out_dir/maps)."""
+    """{pair: overrides}: the spec's own, then the generated maps (written to out_dir/maps)."""
+    out = {k: list(v) for k, v in (spec.get("pairs") or {}).items()}
     if spec.get("generate") is not None:
         g = OmegaConf.to_container(spec.generate)
         n, first = int(g.pop("pairs")), int(g.pop("seed"))
@@ -78,12 +79,10 @@ def _pairs(spec, out_dir) -> dict:
             map_spec = MapSpec(**g)
         except TypeError as e:
             raise InputError(f"{spec_file(spec.name)}: generate", str(e)) from None
-        out = {}
         for seed in range(first, first + n):
             train, test = write_pair(seed, map_spec, Path(out_dir) / "maps" / f"seed{seed}")
             out[f"seed{seed}"] = [f"env.train_map={train}", f"env.test_map={test}"]
-        return out
-    return {k: list(v) for k, v in spec.pairs.items()}
+    return out
 
 
 def _pair_keys(pairs) -> set:
@@ -94,8 +93,8 @@ def _pair_keys(pairs) -> set:
 def check_spec(spec) -> None:
     path = spec_file(spec.name)
     need_keys(spec, ("question", "figure", "claims"), path)
-    if (spec.get("pairs") is None) == (spec.get("generate") is None):
-        raise InputError(path, "give exactly one of 'pairs' and 'generate'")
+    if spec.get("pairs") is None and spec.get("generate") is None:
+        raise InputError(path, "give 'pairs', 'generate' or both")
     for claim, c in spec.claims.items():
         for k in ("better", "than", "metric", "text"):
             if k not in c:
@@ -114,8 +113,8 @@ def run(spec, root, extra) -> Path:
     name = spec.name
     readings = dict(spec.get("readings") or {"default": []})
     out_dir = Path(root) / name
-    keys = ({"env.train_map", "env.test_map"} if spec.get("generate") is not None
-            else _pair_keys(spec.pairs))
+    keys = _pair_keys(spec.get("pairs") or {}) | (
+        {"env.train_map", "env.test_map"} if spec.get("generate") is not None else set())
     user = [o for o in extra if o.split("=", 1)[0] in keys]
     if user:  # the user's own pair: run alone, into a folder of its own under the root
         out_dir, pairs = Path(root) / user_pair_folder(user), {"command_line": user}

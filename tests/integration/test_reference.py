@@ -70,6 +70,16 @@ CASES = {
                                                       "model_latest": True,
                                                       "predicted_sweep": False}),
     "prediction_probability_weight": ("prediction", {"ps_weight": 0}),
+    # how predicted transitions stay in the counts model (method.prediction.predicted_counts,
+    # retract), alone, together, with wrong predictions and under the latest model
+    "prediction_counted_once": ("prediction", {"predicted_once": True}),
+    "prediction_retracted": ("prediction", {"retract_predicted": True}),
+    "noisy_prediction_once_retracted": ("prediction", {**NOISE, "error_rate": 0.1,
+                                                       "predicted_once": True,
+                                                       "retract_predicted": True}),
+    "prediction_once_retracted_latest": ("prediction", {"predicted_once": True,
+                                                        "retract_predicted": True,
+                                                        "model_latest": True}),
     # the goal as an absorbing cell rather than a jump back to the start
     "no_transfer_absorbing_goal": ("no_transfer", {"goal": "absorbing"}),
     "prediction_absorbing_goal": ("prediction", {"goal": "absorbing"}),
@@ -178,3 +188,11 @@ def test_the_cases_exercise_what_they_name(maps):
     assert out["test"][2][alg.PREDICTIONS] != out_novel["test"][2][alg.PREDICTIONS]
     _, ak, _, _ = _both(maps, "q_learning", "abstract_policy")
     assert ak.abstract_greedy.sum() > 0
+
+
+def test_the_predicted_count_options_change_the_model_based_run(maps):
+    """Counted once, or retracted at the first real try, the predictions weigh less in the
+    model than the paper's one count per visit: each option changes the test run's Q."""
+    paper = _both(maps, "model_based", "prediction_novel")[3]["test"][1].Q
+    for case in ("prediction_counted_once", "prediction_retracted"):
+        assert not np.array_equal(_both(maps, "model_based", case)[3]["test"][1].Q, paper), case
