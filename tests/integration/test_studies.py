@@ -102,10 +102,14 @@ def test_a_generated_pairs_study_runs_end_to_end(generated_study, monkeypatch):
     runs = list((root / "gen" / "runs" / "seed5").glob("*.sha256"))
     assert len(runs) == 2 * 2 * 1 + 2 * 2 * 2     # learners x seeds x (none; 2 predictors)
     report = common.report_path(root / "gen", "gen").read_text()
-    assert "## Pooled" in report and "seed6" in report
+    assert "## Pooled" in report
+    assert set(pd.read_csv(root / "gen" / "per_pair.csv").pair) == {"seed5", "seed6"}
+    verdicts = ("reproduced", "not reproduced", "inconclusive")
     for c in cs:  # every pair that fails is explained in the report
-        if c["verdict"] != "reproduced":
+        if c["verdict"] in verdicts[1:]:
             assert f"- {c['pair']} {c['reading']}" in report
+    silent = [c for c in cs if c["verdict"] not in verdicts]  # (2 seeds: too few), counted
+    assert not silent or f"{len(silent)} claim cells have no verdict" in report
     assert (root / "gen" / "differences.png").stat().st_size > 0
     assert b"/CreationDate" not in (root / "gen" / "differences.pdf").read_bytes()
     index = common.write_index(root).read_text()
