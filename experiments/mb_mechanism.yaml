@@ -34,9 +34,16 @@ study:
     retract_explore: [method.prediction.retract=true, method.prediction.epsilon=0.05]
     all: [method.prediction.predicted_counts=once, method.prediction.retract=true,
           method.prediction.epsilon=0.05, learner.model_based.model=latest]
+    # a control added after the first run: both methods explore, so that exploration's own
+    # effect on the final policy is not read as the removal of prediction's harm
+    explore_both: [learner.model_based.epsilon=0.05]
   claims:
     final: {better: prediction, than: no_transfer, metric: final_cumulative_reward,
             text: "prediction ends with more cumulative reward than no transfer (no final-policy harm)"}
+    # the final policy against the optimum (envs.yardstick_facts; lower is better), the harm
+    # itself: the final cumulative reward above also pays for each reading's exploration
+    final_gap: {better: prediction, than: no_transfer, metric: final_policy_gap, lower: true,
+                text: "prediction's final greedy policy is closer to the optimal one than no transfer's"}
     optimal_sooner: {better: prediction, than: no_transfer, metric: epsilon_optimal_step, lower: true,
                      text: "prediction reaches an epsilon-optimal policy sooner than no transfer"}
     G1: {better: prediction, than: no_transfer, metric: cost_of_learning,
