@@ -511,6 +511,14 @@ def _fmt(x, f=",.0f"):
     return "–" if x is None or (isinstance(x, float) and np.isnan(x)) else format(x, f)
 
 
+def _interval(mean, low, high) -> str:
+    """'mean [low, high]' in the metric's own units: whole numbers from 10 on (costs, steps),
+    three decimals below (a policy gap in reward per step)."""
+    values = [abs(v) for v in (mean, low, high) if v is not None and not np.isnan(v)]
+    f = ",.0f" if not values or max(values) >= 10 else ".3f"
+    return f"{_fmt(mean, f)} [{_fmt(low, f)}, {_fmt(high, f)}]"
+
+
 PER_PAIR, MEANS = "per_pair.csv", "means.csv"  # beside comparisons.json, in the study's folder
 
 
@@ -644,7 +652,7 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
                      f"{p['p_improvement_high']:.2f}]",
                      f"{p['reproduced']} of {p['pairs']}", p["not_reproduced"],
                      f"{p['reproduced_holm']} / {p['not_reproduced_holm']}",
-                     f"{_fmt(p['mean'])} [{_fmt(p['ci_low'])}, {_fmt(p['ci_high'])}]"])
+                     _interval(p["mean"], p["ci_low"], p["ci_high"])])
     lines += markdown_table(["claim", "reading", "learner", "IQM of normalised improvement "
                              "[95% CI]", "P(better > control) [95% CI]", "pairs reproduced",
                              "not reproduced", "after Holm: reproduced / not",
@@ -696,8 +704,8 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
     for c in fails:
         d = diag.get((c["pair"], c["reading"], c["learner"]), {})
         lines.append(f"- {c['pair']} {c['reading']} {SHORT[c['learner']]}, {c['claim']} "
-                     f"{c['verdict']} ({_fmt(c['difference'])} [{_fmt(c['ci_low'])}, "
-                     f"{_fmt(c['ci_high'])}]): {explain(d, typical)}.")
+                     f"{c['verdict']} ({_interval(c['difference'], c['ci_low'], c['ci_high'])}): "
+                     f"{explain(d, typical)}.")
     lines.append("")
     return "\n".join(lines)
 

@@ -177,17 +177,21 @@ def test_the_readmes_sentence_on_the_controls_is_the_stored_one():
 INTERVAL = re.compile(r"-?[\d,.]+%? \[-?[\d,.]+%?, -?[\d,.]+%?\]")
 
 
-@pytest.mark.parametrize("heading,report", [
-    ("MiniGrid through Gymnasium", "minigrid/MINIGRID.md"),
-    ("Beyond our own maps: generated grid worlds", "generated/GENERATED.md")])
-def test_the_pooled_studies_numbers_of_docs_studies_are_the_reports(heading, report):
+@pytest.mark.parametrize("heading,report,least", [
+    ("MiniGrid through Gymnasium", "minigrid/MINIGRID.md", 8),
+    ("Beyond our own maps: generated grid worlds", "generated/GENERATED.md", 8),
+    ("Why prediction harms the model-based learner's final policy: the mechanism study",
+     "mb_mechanism/MB_MECHANISM.md", 3)])
+def test_the_pooled_studies_numbers_of_docs_studies_are_the_reports(heading, report, least):
     """Every interval ("0.96 [0.95, 0.98]", "7% [4%, 16%]") and count of runs ("92 of its
     120") that docs/studies.md quotes from a pooled study stands in its report."""
     doc = " ".join(section((ROOT / "docs" / "studies.md").read_text(), heading).split())
     stored = (ROOT / "results" / "experiments" / report).read_text()
     quoted = INTERVAL.findall(doc)
-    assert len(quoted) >= 8
+    assert len(quoted) >= least
     for interval in quoted:
         assert interval in stored, interval
     for ended, runs in re.findall(r"(\d+) of its (\d+) runs end epsilon-optimal", doc):
         assert f"| {ended} of {runs} |" in stored
+    for worse, pairs in re.findall(r"worse on (\d+) of (\d+) pairs", doc):
+        assert f"| {worse} |" in stored  # a claim's count of pairs not reproduced
