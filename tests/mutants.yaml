@@ -133,6 +133,26 @@
   find: "budget = p.max_backups * (1 + ek.Q.shape[1]) if p.matched_budget else p.max_backups"
   replace: "budget = p.max_backups * ek.Q.shape[1] if p.matched_budget else p.max_backups"
   tests: [tests/unit/test_sweeping.py]
+- id: retraction-leaves-the-reward-sums
+  file: predtransfer/learners/model_based.py
+  find: "            ek.reward_sum[s, a, j] -= ek.pred_reward_sum[s, a, j]\n"
+  replace: ""
+  tests: [tests/integration/test_reference.py, -k, "retracted and model_based"]
+- id: counted-once-keeps-every-visit
+  file: predtransfer/learners/model_based.py
+  find: "(p.predicted_once and not real)"
+  replace: "(p.predicted_once and real)"
+  tests: [tests/integration/test_predicted_counts.py]
+- id: lower-is-better-claim-unoriented
+  file: predtransfer/studies/pairs.py
+  find: "    return summary.assign(**{metric: -summary[metric].astype(float)})"
+  replace: "    return summary"
+  tests: [tests/unit/test_statistics.py, -k, lower]
+- id: episodic-gain-ignores-the-time-limit
+  file: predtransfer/core/optimality.py
+  find: "        if terminal[s2] or k == time_limit:\n            return total / k"
+  replace: "        if terminal[s2]:\n            return total / k"
+  tests: [tests/unit/test_optimality.py, -k, episodic]
 - id: transfer-share-over-scratch
   file: predtransfer/analysis/statistics.py
   find: "gains = np.column_stack([p - s, p - n])"

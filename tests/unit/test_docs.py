@@ -195,3 +195,21 @@ def test_the_pooled_studies_numbers_of_docs_studies_are_the_reports(heading, rep
         assert f"| {ended} of {runs} |" in stored
     for worse, pairs in re.findall(r"worse on (\d+) of (\d+) pairs", doc):
         assert f"| {worse} |" in stored  # a claim's count of pairs not reproduced
+
+
+def test_the_readmes_sentence_on_the_mechanism_is_the_stored_one():
+    """The README's reading of MB_MECHANISM.md: under the paper's way, counting once,
+    retracting and the latest model, prediction's final greedy policy is worse than no
+    transfer's on most pairs; exploring, it is worse on at most one."""
+    text = " ".join(section((ROOT / "README.md").read_text(), "Beyond the paper").split())
+    assert ("counting it once or retracting it does not help and exploring "
+            "(`method.prediction.epsilon=0.05`) does") in text
+    stored = json.loads((ROOT / "results" / "experiments" / "mb_mechanism"
+                         / "comparisons.json").read_text())["comparisons"]
+    worse = {}
+    for c in stored:
+        if c["claim"] == "final_gap":
+            worse.setdefault(c["reading"], []).append(c["verdict"] == "not reproduced")
+    for reading in ("paper", "once", "retract", "latest"):
+        assert sum(worse[reading]) > len(worse[reading]) / 2, reading
+    assert sum(worse["explore"]) <= 1
