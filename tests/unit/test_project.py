@@ -13,9 +13,9 @@ def test_comments_name_no_file_outside_the_repository():
     """Docstrings and comments say the fact in place: no pointer to notes outside this
     repository (a .md that is not one of ours). The authors' C# files may be named: as the
     source of a value stated beside them (conf/variant/authors_code.yaml gives the commit)."""
-    ours = {"README.md", "CLAIMS.md", "summary.md", "BENCH.md", "READINGS.md", "EXPERIMENTS.md",
-            "GENERATED.md", "MINIGRID.md", "CONFIDENT.md", "CHANGELOG.md", "AUTHORS_CSHARP.md",
-            *(p.name for p in (ROOT / "docs").glob("*.md"))}
+    ours = {"README.md", "CLAIMS.md", "summary.md", "BENCH.md", "EXPERIMENTS.md",
+            "CHANGELOG.md", "AUTHORS_CSHARP.md", *(p.name for p in (ROOT / "docs").glob("*.md")),
+            *(f"{p.stem.upper()}.md" for p in (ROOT / "experiments").glob("*.yaml"))}  # reports
     for folder in ("predtransfer", "conf", "tests", "experiments", "benchmarks"):
         for path in (ROOT / folder).rglob("*"):
             if path.suffix not in (".py", ".yaml") or "__pycache__" in path.parts:
