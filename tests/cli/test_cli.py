@@ -16,9 +16,10 @@ from tests.helpers import ROOT, make_cfg, tiny
 # ------------------------------------------------------------ one writer per results folder
 def test_a_second_start_says_who_holds_the_folder_and_waits(tmp_path):
     results = tmp_path / "r"
-    # Fig. 3's four methods alone (the subject is the lock, not what runs)
+    # one method and learner of Fig. 3 (the subject is the lock, not what runs: a run of one
+    # kernel, which compiles in seconds where Fig. 3's set takes a minute in a fresh cache)
     args = ["-m", "predtransfer", "figure=fig3", *tiny(results), "figure.controls=[]",
-            "method.abstract_policy.tuning_share=0"]
+            "figure.methods=[no_transfer]", "figure.learners=[q_learning]"]
     held, release = threading.Event(), threading.Event()
 
     def hold():
@@ -42,7 +43,7 @@ def test_a_second_start_says_who_holds_the_folder_and_waits(tmp_path):
         holder.join()
     out, err = proc.communicate(timeout=300)
     assert proc.returncode == 0, err
-    assert "(0 already stored, 28 run)" in out  # 2 learners x 7 conditions x 2 seeds
+    assert "(0 already stored, 2 run)" in out  # 1 learner x 1 condition x 2 seeds
 
 
 # ----------------------------------------------------------------------------- progress
