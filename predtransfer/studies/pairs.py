@@ -481,6 +481,7 @@ def draw_differences(comparisons, spec, path_stem) -> None:
     for i, claim in enumerate(claims_):
         for j, learner in enumerate(learners):
             ax = axes[i, j]
+            extent = 0.0  # the panel's largest |interval end|: a log scale only for large ones
             for k, reading in enumerate(readings):
                 cs = {c["pair"]: c for c in comparisons
                       if _group(c) == (claim, reading, learner)}
@@ -491,11 +492,13 @@ def draw_differences(comparisons, spec, path_stem) -> None:
                 lo = np.array([c["ci_low"] for c in cs.values()])
                 hi = np.array([c["ci_high"] for c in cs.values()])
                 p = counted(comparisons, claim, reading, learner)
+                extent = max(extent, float(np.nanmax(np.abs(np.r_[lo, hi, 0.0]))))
                 ax.errorbar(x, y, yerr=[y - lo, hi - y], fmt="o", ms=3, lw=1,
                             color=colours[k % 10],
                             label=f"{reading}: {p['reproduced']}/{p['pairs']} reproduced")
             ax.axhline(0, color="black", lw=0.7)
-            ax.set_yscale("symlog", linthresh=10)
+            if extent >= 100:  # costs and steps span decades; a policy gap is below 1
+                ax.set_yscale("symlog", linthresh=10)
             ax.set_xticks(range(len(pairs)), pairs, rotation=60, fontsize=6)
             c0 = spec.claims[claim]
             ax.set_title(f"{claim}, {SHORT[learner]}: {c0.better} - {c0.than}", fontsize=8)
