@@ -181,7 +181,8 @@ INTERVAL = re.compile(r"-?[\d,.]+%? \[-?[\d,.]+%?, -?[\d,.]+%?\]")
     ("MiniGrid through Gymnasium", "minigrid/MINIGRID.md", 8),
     ("Beyond our own maps: generated grid worlds", "generated/GENERATED.md", 8),
     ("Why prediction harms the model-based learner's final policy: the mechanism study",
-     "mb_mechanism/MB_MECHANISM.md", 3)])
+     "mb_mechanism/MB_MECHANISM.md", 3),
+    ("The mechanism study on MiniGrid", "mb_mechanism_minigrid/MB_MECHANISM_MINIGRID.md", 2)])
 def test_the_pooled_studies_numbers_of_docs_studies_are_the_reports(heading, report, least):
     """Every interval ("0.96 [0.95, 0.98]", "7% [4%, 16%]") and count of runs ("92 of its
     120") that docs/studies.md quotes from a pooled study stands in its report."""
