@@ -222,6 +222,14 @@ def retract_predicted(ek, s, a):
 
 
 @inline_kernel
+def clear_predicted(ek, s, a):
+    """Forget which part of the model of (s, a) predictions put there (the counts stay)."""
+    for j in range(ek.n_succ[s, a]):
+        ek.pred_count[s, a, j] = 0.0
+        ek.pred_reward_sum[s, a, j] = 0.0
+
+
+@inline_kernel
 def model_forget(ek, s, a):
     """Drop what the model holds for (s, a) (its successors stay listed, with weight 0, as the
     latest model leaves them): the confident predicate's retraction of predicted transitions
@@ -229,9 +237,8 @@ def model_forget(ek, s, a):
     for j in range(ek.n_succ[s, a]):
         ek.count[s, a, j] = 0.0
         ek.reward_sum[s, a, j] = 0.0
-        ek.pred_count[s, a, j] = 0.0
-        ek.pred_reward_sum[s, a, j] = 0.0
     ek.total[s, a] = 0.0
+    clear_predicted(ek, s, a)
 
 
 @inline_kernel
@@ -291,14 +298,10 @@ def update(env, ek, p, s, a, s2, r, real):
     retracts them). The latest model keeps no count of an earlier transition, predicted or
     not."""
     keep = p.predicted_once or p.retract_predicted
-    if keep and (p.model_latest or (p.predicted_once and not real)
-                 or (p.retract_predicted and real)):
-        if p.model_latest:  # (the latest model drops every count: the predicted ones go too)
-            for j in range(ek.n_succ[s, a]):
-                ek.pred_count[s, a, j] = 0.0
-                ek.pred_reward_sum[s, a, j] = 0.0
-        else:
-            retract_predicted(ek, s, a)
+    if keep and p.model_latest:  # the latest model drops every count, the predicted ones too
+        clear_predicted(ek, s, a)
+    elif (p.predicted_once and not real) or (p.retract_predicted and real):
+        retract_predicted(ek, s, a)
     k = model_add(ek, s, a, s2, r, p.model_latest)
     if keep and not real:
         ek.pred_count[s, a, k] += 1.0
