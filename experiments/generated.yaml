@@ -19,6 +19,7 @@ study:
     q_gamma0: []                                       # the paper's predictor (gamma = 0 Q-learners)
     sample_mean: [method.prediction.predictor=sample_mean]  # the authors' code's per-pair means
     confident: [method.prediction.predicate=confident]  # the confident predicate (its study: experiments/confident.yaml)
+    prior: [method.prediction.prior=pseudo_counts]       # the prediction as a prior that real experience overrides (experiments/confident.yaml)
   claims:
     G1: {better: prediction, than: no_transfer, metric: cost_of_learning,
          text: "prediction lowers the cost of learning below no transfer's (the paper's G1)"}
@@ -28,9 +29,11 @@ study:
                     text: "the trained predictor lowers it below the same predictor learned in the test task alone (the gain is transfer)"}
     beats_matched: {better: prediction, than: compute_matched, metric: cost_of_learning,
                     text: "prediction lowers it below no transfer given prediction's value updates a step (the gain is not the computation)"}
-    # against the optimum (envs.yardstick_facts), lower is better; the final policy gap is in
-    # the report's table, not a claim: where both methods end optimal (a gap of 0 in every
-    # run) a better-than claim has no evidence either way
+    # against the optimum (envs.yardstick_facts), lower is better; where both methods end
+    # optimal (a gap of 0 in every run) final_policy has no evidence either way (and is then
+    # no worse: what the confident study's T6 reads from it)
+    final_policy: {better: prediction, than: no_transfer, metric: final_policy_gap, lower: true,
+                   text: "prediction ends with a final policy closer to the optimum than no transfer's (where it is not reproduced, the confident study's T6 asks it be no worse)"}
     optimal_sooner: {better: prediction, than: no_transfer, metric: epsilon_optimal_step, lower: true,
                      text: "prediction reaches an epsilon-optimal policy sooner than no transfer (the optimum's reading of converging sooner)"}
 run:

@@ -37,6 +37,10 @@ study:
     # a control added after the first run: both methods explore, so that exploration's own
     # effect on the final policy is not read as the removal of prediction's harm
     explore_both: [learner.model_based.epsilon=0.05]
+    # prediction as a prior (method.prediction.prior=pseudo_counts, added after the first run): the
+    # outcome distribution, not the shrunk mean, as pseudo-counts of total 0.1 that the first
+    # real try outweighs, greedy as the paper's learner
+    prior: [method.prediction.prior=pseudo_counts]
   claims:
     final: {better: prediction, than: no_transfer, metric: final_cumulative_reward,
             text: "prediction ends with more cumulative reward than no transfer (no final-policy harm)"}

@@ -35,6 +35,10 @@ study:
     all: [method.prediction.predicted_counts=once, method.prediction.retract=true,
           method.prediction.epsilon=0.05, learner.model_based.model=latest]
     explore_both: [learner.model_based.epsilon=0.05]
+    # prediction as a prior (method.prediction.prior=pseudo_counts, added after the first run): the
+    # outcome distribution, not the shrunk mean, as pseudo-counts of total 0.1 that the first
+    # real try outweighs, greedy as the paper's learner
+    prior: [method.prediction.prior=pseudo_counts]
   claims:
     final: {better: prediction, than: no_transfer, metric: final_cumulative_reward,
             text: "prediction ends with more cumulative reward than no transfer (no final-policy harm)"}

@@ -31,6 +31,7 @@ study:
     compass_map: [env.reading=front_compass, env.frame=map]  # the paper's reading: heading known, map-frame moves
     native: [env.rewards_kind=native]                # MiniGrid's own rewards (all >= 0: the cost of learning is 0 by construction)
     confident: [method.prediction.predicate=confident]  # the confident predicate, under the default reading (its study: experiments/confident.yaml)
+    prior: [method.prediction.prior=pseudo_counts]       # the prediction as a prior that real experience overrides (experiments/confident.yaml)
   claims:
     # (under native every reward is >= 0, so the cost of learning is 0 in every run: skipped)
     beats_none: {better: prediction, than: no_transfer, metric: cost_of_learning, skip_readings: [native],
@@ -39,9 +40,11 @@ study:
                     text: "the trained predictor lowers it below the same predictor learned in the test task alone"}
     final_none: {better: prediction, than: no_transfer, metric: final_cumulative_reward,
                  text: "prediction ends with more cumulative reward than no transfer"}
-    # against the optimum (envs.yardstick_facts), lower is better; the final policy gap is in
-    # the report's table, not a claim: where both methods end optimal (a gap of 0 in every
-    # run) a better-than claim has no evidence either way
+    # against the optimum (envs.yardstick_facts), lower is better; where both methods end
+    # optimal (a gap of 0 in every run) final_policy has no evidence either way (and is then
+    # no worse: what the confident study's T6 reads from it)
+    final_policy: {better: prediction, than: no_transfer, metric: final_policy_gap, lower: true,
+                   text: "prediction ends with a final policy closer to the optimum than no transfer's (where it is not reproduced, the confident study's T6 asks it be no worse)"}
     optimal_sooner: {better: prediction, than: no_transfer, metric: epsilon_optimal_step, lower: true,
                      text: "prediction reaches an epsilon-optimal policy sooner than no transfer (the optimum's reading of converging sooner)"}
   curves: true

@@ -600,3 +600,35 @@
   find: "    return [t[rng.integers(0, len(t), (n_boot, len(t)))] for t in tasks]"
   replace: "    every = np.concatenate(tasks)\n    return [every[rng.integers(0, len(every), (n_boot, len(t)))] for t in tasks]"
   tests: [tests/unit/test_statistics.py]
+
+# ------------------------------------------------------------------ prediction as a prior
+- id: prior-added-not-replaced
+  file: predtransfer/learners/model_based.py
+  find: "        retract_predicted(ek, s, a)\n    counted = 0.0"
+  replace: "        pass\n    counted = 0.0"
+  tests: [tests/integration/test_prior.py]
+- id: prior-weights-uniform
+  file: predtransfer/learners/model_based.py
+  find: "w = p.prior_kappa * counts[k] / counted"
+  replace: "w = p.prior_kappa / n"
+  tests: [tests/integration/test_prior.py]
+- id: prior-median-upper
+  file: predtransfer/learners/predictor.py
+  find: "if 2.0 * below >= total and"
+  replace: "if 2.0 * below > total and"
+  tests: [tests/integration/test_prior.py, -k, median]
+- id: prior-mode-last-of-ties
+  file: predtransfer/learners/predictor.py
+  find: "if ak.prior_c[k] > ak.prior_c[mode]:"
+  replace: "if ak.prior_c[k] >= ak.prior_c[mode]:"
+  tests: [tests/integration/test_prior.py, -k, median]
+- id: prior-outcomes-not-counted
+  file: predtransfer/core/algorithm.py
+  find: "confident or prior)  # (both read the outcome counts)"
+  replace: "confident)  # (both read the outcome counts)"
+  tests: [tests/integration/test_reference.py, -k, prediction_prior and not latest]
+- id: prior-t_e-as-configured
+  file: predtransfer/run/conditions.py
+  find: "t_e=1 if me.prediction.prior == \"pseudo_counts\" else int(me.prediction.t_e[learner]),"
+  replace: "t_e=int(me.prediction.t_e[learner]),"
+  tests: [tests/integration/test_prior.py, -k, config]

@@ -3,7 +3,7 @@
 One agent with every environment-centric learner (Q-learning, eq. 2; model-based RL with
 prioritized sweeping, eq. 4; Dyna-Q, Q-learning planning on its own model), the four transfer methods (none, shared features, abstract
 policy, prediction), every reading of the knowledge transfer predicate (novel, literal,
-authors_code), both tabular predictors (gamma = 0 Q-learners, per-pair sample means) and
+authors_code), prediction as a prior (pseudo-counts), both tabular predictors (gamma = 0 Q-learners, per-pair sample means) and
 Fig. 6's perfect predictor with random errors. It takes the kernels' parameters (a Params) and
 counts the same work (algorithm.N_COUNTERS), written from the paper's and the config's words,
 not from the kernels: plain lists and dicts, one method per part.
@@ -145,7 +145,9 @@ class ReferenceAgent:
                         self.used_prediction[s, a] = s_hat
                         self.update(s, a, s_hat, r_hat, real=False)
                     continue
-                if self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], s, t):
+                if self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], s, t) and p.prior:
+                    self.take_prior(s, a, self.prior_outcomes(s, d, a))
+                elif self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], s, t):
                     s_hat, r_hat = self.predict(s, d, a)
                     self.counters[PREDICTIONS] += 1
                     self.counters[PREDICTIONS_RIGHT] += s_hat == self.next_state[s][a]
@@ -176,6 +178,56 @@ class ReferenceAgent:
             return 1 <= self.arrivals[s] <= p.t_e
         # our count of visits leaves out this one: visits + 1 <= t_e
         return self.visits[s] + 1 <= p.t_e
+
+    def prior_outcomes(self, s, d, a):
+        """Prediction as a prior: [next state, mean reward, count] of each outcome the pair has
+        seen, in the order first seen; another predictor's prediction as one outcome."""
+        if self.p.oracle:
+            return [[*self.predict(s, d, a), 1]]
+        return [[self.state_moved(s, self.to_map_frame(s, list(change))), r_sum / m, m]
+                for change, (m, r_sum) in self.outcomes[self.pair[d][a]].items()]
+
+    def take_prior(self, s, a, outcomes):
+        """The prior enters L_e: Q-learning's one update with its most frequent outcome's state
+        and the lower weighted median of the outcomes' rewards; the model-based learner's
+        model of (s, a) holds the outcomes as pseudo-counts summing to kappa, instead of the
+        prior before (the latest model: instead of everything)."""
+        p = self.p
+        s_hat = max(outcomes, key=lambda o: o[2])[0]  # the first of equal counts
+        counted, below = sum(o[2] for o in outcomes), 0
+        for _, r, count in sorted(outcomes, key=lambda o: o[1]):
+            below += count
+            if 2 * below >= counted:
+                r_hat = r
+                break
+        self.counters[PREDICTIONS] += 1
+        self.counters[PREDICTIONS_RIGHT] += s_hat == self.next_state[s][a]
+        if p.learner != MODEL_BASED:
+            self.update(s, a, s_hat, r_hat, real=False)
+            return
+        self.counters[ENV_UPDATES] += 1
+        model = self.model[s][a]
+        if p.model_latest:
+            for outcome in model.values():
+                outcome[0] = outcome[1] = 0.0
+        for s2, (count, reward_sum) in self.predicted.pop((s, a), {}).items():
+            if not p.model_latest:
+                model[s2][0] -= count
+                model[s2][1] -= reward_sum
+        for s2, r, count in outcomes:
+            w = p.prior_kappa * count / counted
+            if s2 not in model:
+                model[s2] = [0.0, 0.0]
+                self.predecessors[s2].append((s, a))
+            model[s2][0] += w
+            model[s2][1] += w * r
+            part = self.predicted.setdefault((s, a), {}).setdefault(s2, [0.0, 0.0])
+            part[0] += w
+            part[1] += w * r
+        if p.predicted_sweep:
+            self.counters[BACKUPS] += self.sweep(s)
+        else:
+            self.backup(s, a)
 
     def known_outcome(self, s, d, a):
         """The confident predicate: (change, mean reward) of the pair's most frequent outcome
@@ -320,7 +372,7 @@ class ReferenceAgent:
             self.delta[i][j] += rate * (change - self.delta[i][j])
         self.r_hat[i] += rate * (r - self.r_hat[i])
         key = tuple(changes)
-        if self.p.predicate != CONFIDENT:  # only the confident predicate counts outcomes
+        if self.p.predicate != CONFIDENT and not self.p.prior:  # only they count outcomes
             return
         if key in self.outcomes[i]:
             self.outcomes[i][key][0] += 1

@@ -25,6 +25,18 @@ prediction:                 # Algorithm 1, transfer by prediction
   # predicted counts beside the first real one) | once (one per (s, a): each replaces the last)
   predicted_counts: every_visit
   retract: false            # model-based: a real try of (s, a) takes its predicted counts out of the model (true: real experience alone stays)
+  # Prediction as a prior that real experience overrides. none: a prediction is one transition
+  # (paper). pseudo_counts (novel predicate only): it stands for an untried (s, a) alone (t_e is
+  # 1 for every learner: the first real try ends it) and is re-set, not added, at each visit;
+  # the tabular predictor gives the pair's whole outcome distribution (its outcome counts;
+  # another predictor, its prediction as one outcome). Model-based: the distribution enters the
+  # model as pseudo-counts of total kappa; Q-learning: one update with the most frequent
+  # outcome's state and the outcomes' weighted median reward (a rare outcome cannot move it).
+  prior: none
+  # ours, before any run: below 1, so one real transition outweighs the whole prior (it keeps
+  # 1 / (1 + kappa) = 91% of the weight); before any real try the strength does not matter
+  # (eq. 4 normalises), so kappa sets only how fast real experience overrides the prior
+  kappa: 0.1
   predicted_update: sweep   # model-based: a predicted transition gets the update a real one gets, a prioritized sweep (paper: "as if the predicted transition had actually happened"; authors' code the same) | backup: Q[s,a] alone
   epsilon: null             # the prediction agent's exploration: null = the learner's (paper: one epsilon); authors' code: 0, greedy
   mlp:                      # predictor: mlp, the network domain's L_a (Section III-C)

@@ -109,6 +109,11 @@ class AgentKnowledge(State):
         # kept up to date where the counts change, so that a query reads two flags:
         "known",            # int64[nP] the slot of the pair's mode if it knows it, else -1
         "distrusted",       # int64[nP] 1 once the checks' Wilson lower bound exceeds epsilon
+        # prediction as a prior (method.prediction.prior): the outcome distribution of the
+        # pair queried last, as the learner reads it (learners/: prior)
+        "prior_s",          # int64[OUTCOMES] each outcome's next state
+        "prior_r",          # float64[OUTCOMES] its mean reward
+        "prior_c",          # float64[OUTCOMES] its count
         # the feed-forward predictor (learners/mlp.py; zero-size unless it is used)
         "mlp_w1", "mlp_b1", "mlp_w2", "mlp_b2", "mlp_x", "mlp_y", "mlp_count",
     )
@@ -126,7 +131,7 @@ Params = namedtuple("Params", [
     "oracle", "error_rate", "error_low", "error_high", "error_r_low", "error_r_high",
     "quiet_from_agent", "count_arrivals", "round_position",
     "sf_alpha", "sf_gamma", "sf_visits", "tau",
-    "conf_delta", "val_epsilon", "sensing_error",
+    "conf_delta", "val_epsilon", "sensing_error", "prior",
 ])
 
 
@@ -152,6 +157,26 @@ def agent_centric_predict(env, ak, p, predictor, s, d, a):
 
 
 @inline_kernel
+def learned_prior(env, ek, ak, p, learner, predictor, s, d, a, counters):
+    """The prediction of a's consequence as a prior: the tabular predictor's outcome
+    distribution for (d, a) (any other predictor's prediction as one outcome), taken by the
+    learner (one update of L_e); returns its point prediction."""
+    if predictor == PREDICT_TABLE:
+        n = pred.prior_outcomes(env, ak, s, env.pair[d, a])
+    else:
+        s_one, r_one = agent_centric_predict(env, ak, p, predictor, s, d, a)
+        n = pred.point_prior(ak, s_one, r_one)
+    s_hat, r_hat = pred.prior_point(ak, n)
+    counters[PREDICTIONS] += 1
+    if s_hat == env.next_state[s, a]:
+        counters[PREDICTIONS_RIGHT] += 1
+    counters[ENV_UPDATES] += 1
+    counters[BACKUPS] += learners.prior(env, ek, p, learner, s, a, ak.prior_s, ak.prior_r,
+                                        ak.prior_c, n, s_hat, r_hat)
+    return s_hat, r_hat
+
+
+@inline_kernel
 def predicate_counts(ek, ak, p, s, t):
     """The visits of s before this one and the steps taken, as the authors_code predicate
     reads them: counted by departures and from the task's start (ours), or as the authors'
@@ -172,8 +197,11 @@ def agent_centric_experience(env, ak, predictor, d, a):
 
 # ----------------------------------------------------------------------------- Algorithm 1
 @inline_kernel
-def choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, counters):
-    """In the observed states s and d, transfer knowledge and select the action a' to execute."""
+def choose(env, ek, ak, p, learner, method, predictor, confident, prior, s, d, t, counters):
+    """In the observed states s and d, transfer knowledge and select the action a' to execute.
+
+    With ``prior`` (method.prediction.prior=pseudo_counts) a prediction is the pair's outcome
+    distribution (learned_prior), which the learner takes as a prior (learners/: prior)."""
     n_actions = ek.Q.shape[1]
     if method == PREDICTION:
         visits, steps = predicate_counts(ek, ak, p, s, t)
@@ -187,7 +215,10 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, count
                 fire = knowledge_transfer_predicate(
                     p.predicate, agent_centric_experience(env, ak, predictor, d, a),
                     ek.T_e[s, a], visits, steps, p.t_a, p.t_e)
-            if fire:
+            if fire and prior:
+                s_hat, r_hat = learned_prior(env, ek, ak, p, learner, predictor, s, d, a,
+                                             counters)
+            elif fire:
                 if k >= 0 and predictor == PREDICT_TABLE:  # the known mode itself
                     s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
                 else:  # (under confident, Fig. 6's oracle: its errors drawn at query time)
@@ -209,8 +240,8 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, count
 
 
 @inline_kernel
-def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, union, s, d, a, s2,
-          s2_seen, d2, r, counters):
+def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior, union, s, d, a,
+          s2, s2_seen, d2, r, counters):
     """Update L_e with the real transition <s, a, s2, r> and train the agent-centric system.
 
     ``s2_seen`` is the state the agent observed after acting, what L_a learns to predict: s2
@@ -252,7 +283,7 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, union,
                 s2_rec, r_rec = pred.random_consequence(env, ak, s, p.error_low, p.error_high,
                                                         p.error_r_low, p.error_r_high)
             pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha, p.sample_mean,
-                       confident)
+                       confident or prior)  # (both read the outcome counts)
             if confident:  # the outcome counts changed: does the pair know its mode now?
                 predicates.update_known(ak, env.pair[d, a], union)
     elif method == SHARED_FEATURES:
@@ -276,11 +307,12 @@ def end_task(env, ek, ak, method):
 
 
 @functools.lru_cache(maxsize=None)
-def task_kernel(learner, method, predictor, confident, sensing):
+def task_kernel(learner, method, predictor, confident, sensing, prior):
     """Algorithm 1's loop over one task (a TabularEnv), compiled for one combination of parts.
 
     ``learner``, ``method``, ``predictor``, ``confident`` (the predicate is the confident
-    one) and ``sensing`` (sensing errors are drawn: kernel_key) are closure constants, so
+    one), ``sensing`` (sensing errors are drawn) and ``prior`` (predictions are priors:
+    kernel_key) are closure constants, so
     each combination gets machine code with the other parts' branches folded away: code left
     in a branch that is never taken slows the loop several times over. numba caches each
     closure on disk by its constants.
@@ -297,14 +329,15 @@ def task_kernel(learner, method, predictor, confident, sensing):
         union = predicates.union_log(ak.T_a.shape[0], p.conf_delta) if confident else 0.0
         for t in range(n_steps):
             d = env.agent_state[s]
-            a = choose(env, ek, ak, p, learner, method, predictor, confident, s, d, t, counters)
+            a = choose(env, ek, ak, p, learner, method, predictor, confident, prior, s, d, t,
+                       counters)
             s2 = env.next_state[s, a]
             r = env.reward[s, a]
             k += 1
             if episodic and env.events[s, a] & EVENT_GOAL:
                 r = r - env.success_decay * (k / env.time_limit)  # MiniGrid's own expression
-            learn(env, ek, ak, p, learner, method, predictor, confident, sensing, union, s, d, a,
-                  s2, s2, env.agent_state[s2], r, counters)
+            learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior, union, s,
+                  d, a, s2, s2, env.agent_state[s2], r, counters)
             rewards[t] = r
             truncated = k == env.time_limit  # never when time_limit is 0
             if episodic and events.shape[0] > 0:
@@ -324,7 +357,7 @@ def task_kernel(learner, method, predictor, confident, sensing):
 
 
 @functools.lru_cache(maxsize=None)
-def step_kernels(learner, method, confident, sensing):
+def step_kernels(learner, method, confident, sensing, prior):
     """Algorithm 1 one step at a time, for an environment that steps outside numba.
 
     Returns (act, observe, prediction_for):
@@ -340,14 +373,14 @@ def step_kernels(learner, method, confident, sensing):
     @kernel
     def act(env, ek, ak, p, s, d, t, counters):
         env.agent_state[s] = d
-        return choose(env, ek, ak, p, learner, method, PREDICT_TABLE, confident, s, d, t,
+        return choose(env, ek, ak, p, learner, method, PREDICT_TABLE, confident, prior, s, d, t,
                       counters)
 
     @kernel
     def observe(env, ek, ak, p, s, d, a, s2, s2_seen, d2, r, counters):
         union = predicates.union_log(ak.T_a.shape[0], p.conf_delta) if confident else 0.0
-        learn(env, ek, ak, p, learner, method, PREDICT_TABLE, confident, sensing, union, s, d, a,
-              s2, s2_seen, d2, r, counters)
+        learn(env, ek, ak, p, learner, method, PREDICT_TABLE, confident, sensing, prior, union,
+              s, d, a, s2, s2_seen, d2, r, counters)
 
     @kernel
     def prediction_for(env, ek, ak, p, s, d, a, t):
@@ -361,7 +394,10 @@ def step_kernels(learner, method, confident, sensing):
         fired = knowledge_transfer_predicate(
             p.predicate, agent_centric_experience(env, ak, PREDICT_TABLE, d, a), ek.T_e[s, a],
             visits, steps, p.t_a, p.t_e)
-        s_hat, r_hat = pred.predict(env, ak, s, d, a, p.round_position)
+        if prior:  # the point of its outcome distribution (the scratch arrays alone change)
+            s_hat, r_hat = pred.prior_point(ak, pred.prior_outcomes(env, ak, s, env.pair[d, a]))
+        else:
+            s_hat, r_hat = pred.predict(env, ak, s, d, a, p.round_position)
         return fired, s_hat, r_hat
 
     return act, observe, prediction_for
@@ -405,6 +441,9 @@ def new_agent_knowledge(n_pairs, n_state_vars, sf_q_init, mlp_weights=None, hist
         val_err=np.zeros(n_pairs, np.int64),
         known=np.full(n_pairs, -1, np.int64),
         distrusted=np.zeros(n_pairs, np.int64),
+        prior_s=np.zeros(pred.OUTCOMES, np.int64),
+        prior_r=np.zeros(pred.OUTCOMES),
+        prior_c=np.zeros(pred.OUTCOMES),
         **mlp_weights,
         mlp_x=np.zeros((history, n_features)),
         mlp_y=np.zeros(history),
@@ -419,15 +458,15 @@ def kernel_predictor(p) -> int:
 
 def kernel_key(p) -> tuple:
     """task_kernel's constants for a run's Params: (learner, method, predictor, confident,
-    sensing)."""
+    sensing, prior)."""
     return (int(p.learner), int(p.method), kernel_predictor(p), bool(p.predicate == CONFIDENT),
-            bool(p.sensing_error > 0.0))
+            bool(p.sensing_error > 0.0), bool(p.prior))
 
 
 def step_kernels_for(p):
     """step_kernels for a run's Params."""
-    learner, method, _, confident, sensing = kernel_key(p)
-    return step_kernels(learner, method, confident, sensing)
+    learner, method, _, confident, sensing, prior = kernel_key(p)
+    return step_kernels(learner, method, confident, sensing, prior)
 
 
 def run_task(env, ek, ak, p, n_steps, seed, with_events=False, snapshot_at=None):

@@ -15,10 +15,13 @@ module declares its face, which the rest of the package reads from LEARNERS:
   value updates a step its transfer by prediction may spend (the method ``compute_matched``),
   or None;
 - the kernels ``update(env, ek, p, s, a, s2, r, real) -> backups`` (L_e updated with one
-  transition, real or predicted) and ``forget(ek, s, a)`` (what predicted transitions put
-  into its knowledge of (s, a) dropped: the confident predicate's retraction).
+  transition, real or predicted), ``forget(ek, s, a)`` (what predicted transitions put
+  into its knowledge of (s, a) dropped: the confident predicate's retraction) and
+  ``prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat) -> backups`` (the
+  prediction as a prior: the outcome distribution ``states[:n]``, ``rewards[:n]`` seen
+  ``counts[:n]`` times, and its point prediction; method.prediction.prior=pseudo_counts).
 
-A new learner is a module here, its line in LEARNERS and its branch in the two dispatchers
+A new learner is a module here, its line in LEARNERS and its branch in the three dispatchers
 below, and its block in conf/learner/tabular.yaml. In a kernel the learner is a constant of
 the kernel (a literal type), and the dispatchers compile to its own update alone: no other
 learner's code is typed or inlined into the kernel (tests/integration/test_kernels.py checks
@@ -42,6 +45,9 @@ _Q_LEARNING, _DYNA_Q = q_learning.ID, dyna_q.ID
 # method.prediction.predictor: gamma = 0 Q-learners (the paper) | per-pair sample means (the
 # authors' code) | the feed-forward network (the network domain)
 PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
+# method.prediction.prior: a prediction is a transition (the paper) | its outcome distribution
+# is a prior until the first real try (each learner's ``prior``)
+PRIORS = ("none", "pseudo_counts")
 
 
 def update(env, ek, p, learner, s, a, s2, r, real):
@@ -52,6 +58,11 @@ def update(env, ek, p, learner, s, a, s2, r, real):
 def forget(ek, learner, s, a):
     """The learner drops what predicted transitions put into its knowledge of (s, a)."""
     _BY_ID[learner].forget(ek, s, a)
+
+
+def prior(env, ek, p, learner, s, a, states, rewards, counts, n, s_hat, r_hat):
+    """The learner takes the prediction of (s, a) as a prior; returns the state backups."""
+    return _BY_ID[learner].prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat)
 
 
 # The learner a constant: its own update. Known only at run time (a part of Algorithm 1
@@ -91,6 +102,24 @@ def _forget(ek, learner, s, a):
             dyna_q.forget(ek, s, a)
         else:
             model_based.forget(ek, s, a)
+    return branched
+
+
+@overload(prior, inline="always", prefer_literal=True)
+def _prior(env, ek, p, learner, s, a, states, rewards, counts, n, s_hat, r_hat):
+    if isinstance(learner, types.IntegerLiteral):
+        own = _BY_ID[learner.literal_value].prior
+
+        def impl(env, ek, p, learner, s, a, states, rewards, counts, n, s_hat, r_hat):
+            return own(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat)
+        return impl
+
+    def branched(env, ek, p, learner, s, a, states, rewards, counts, n, s_hat, r_hat):
+        if learner == _Q_LEARNING:
+            return q_learning.prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat)
+        if learner == _DYNA_Q:
+            return dyna_q.prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat)
+        return model_based.prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat)
     return branched
 
 

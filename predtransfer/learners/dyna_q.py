@@ -80,3 +80,11 @@ def update(env, ek, p, s, a, s2, r, real):
 def forget(ek, s, a):
     """Nothing to drop: the model holds real transitions only, and a predicted one left only
     its update of Q."""
+
+
+@inline_kernel
+def prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat):
+    """Prediction as a prior: one predicted update with the point prediction (s_hat, r_hat)
+    (Algorithm 1 stops it at the first real try of (s, a)); the distribution is the
+    model-based learner's."""
+    return update(env, ek, p, s, a, s_hat, r_hat, False)

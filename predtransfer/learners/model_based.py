@@ -57,8 +57,9 @@ class Config:
 # matched_budget: (1 + |A|) x max_backups a sweep, the budget transfer by prediction may spend a
 # step (a sweep for the real transition and one for each action's predicted one): the
 # compute-matched control of its transfer by prediction (COMPUTE_MATCHED)
+# prior_kappa: a prior's total pseudo-count (method.prediction.kappa; 0 without the prior)
 PARAMS = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep",
-          "matched_budget", "predicted_once", "retract_predicted")
+          "matched_budget", "predicted_once", "retract_predicted", "prior_kappa")
 PREDICTED_COUNTS = ("every_visit", "once")  # method.prediction.predicted_counts
 COMPUTE_MATCHED = (NAME, {"matched_budget": True})
 
@@ -71,7 +72,9 @@ def params(cfg) -> dict:
                 predicted_sweep=cfg.method.prediction.predicted_update == "sweep",
                 matched_budget=False,
                 predicted_once=cfg.method.prediction.predicted_counts == "once",
-                retract_predicted=bool(cfg.method.prediction.retract))
+                retract_predicted=bool(cfg.method.prediction.retract),
+                prior_kappa=(float(cfg.method.prediction.kappa)
+                             if cfg.method.prediction.prior == "pseudo_counts" else 0.0))
 
 
 
@@ -181,7 +184,15 @@ def queue_pop(ek):
 @inline_kernel
 def model_add(ek, s, a, s2, r, latest):
     """Record one transition <s, a, s', r> in the counts T and reward sums R; with ``latest``
-    it replaces what the model held for (s, a)."""
+    it replaces what the model held for (s, a). Returns the successor's slot."""
+    return model_add_weight(ek, s, a, s2, 1.0, r, latest)
+
+
+@inline_kernel
+def model_add_weight(ek, s, a, s2, weight, reward_part, latest):
+    """Add ``weight`` to the count T[s,a,s'] and ``reward_part`` to its reward sum (a
+    transition: 1 and r; a prior's outcome: its pseudo-count and that times its reward); with
+    ``latest`` it first drops what the model held for (s, a). Returns the successor's slot."""
     n_actions = ek.succ.shape[1]
     k = 0
     while k < ek.n_succ[s, a] and ek.succ[s, a, k] != s2:
@@ -200,25 +211,35 @@ def model_add(ek, s, a, s2, r, latest):
         for j in range(ek.n_succ[s, a]):
             ek.count[s, a, j] = 0.0
             ek.reward_sum[s, a, j] = 0.0
-        ek.total[s, a] = 0.0
-    ek.count[s, a, k] += 1.0
-    ek.reward_sum[s, a, k] += r
-    ek.total[s, a] += 1.0
+    ek.count[s, a, k] += weight
+    ek.reward_sum[s, a, k] += reward_part
+    recount(ek, s, a)
     return k
+
+
+@inline_kernel
+def recount(ek, s, a):
+    """T[s, a] = the sum of the counts, in the successors' order (so that fractional
+    pseudo-counts sum alike wherever they are summed; whole counts sum exactly in any order)."""
+    total = 0.0
+    for j in range(ek.n_succ[s, a]):
+        total += ek.count[s, a, j]
+    ek.total[s, a] = total
 
 
 @inline_kernel
 def retract_predicted(ek, s, a):
     """Take out of the model of (s, a) what predicted transitions put there: its real
-    transitions alone remain (the counts are whole numbers, so the subtraction is exact)."""
+    transitions alone remain (exact where the counts are whole numbers, and for a pair whose
+    counts are all predicted, as a prior's untried pair: x - x is 0)."""
     for j in range(ek.n_succ[s, a]):
         c = ek.pred_count[s, a, j]
         if c > 0.0:
             ek.count[s, a, j] -= c
             ek.reward_sum[s, a, j] -= ek.pred_reward_sum[s, a, j]
-            ek.total[s, a] -= c
             ek.pred_count[s, a, j] = 0.0
             ek.pred_reward_sum[s, a, j] = 0.0
+    recount(ek, s, a)
 
 
 @inline_kernel
@@ -309,6 +330,34 @@ def update(env, ek, p, s, a, s2, r, real):
     if real or p.predicted_sweep:
         budget = p.max_backups * (1 + ek.Q.shape[1]) if p.matched_budget else p.max_backups
         return prioritized_sweep(env, ek, s, p.gamma, budget, p.theta, p.ps_weight)
+    backup(env, ek, s, a, p.gamma)
+    return 0
+
+
+@inline_kernel
+def prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat):
+    """Prediction as a prior (method.prediction.prior=pseudo_counts): the predicted outcome
+    distribution, outcome k (state states[k], mean reward rewards[k]) seen counts[k] of
+    sum(counts) times, enters the model of (s, a) as pseudo-counts of total strength kappa
+    (p.prior_kappa), kappa counts[k] / sum(counts) each, in place of the prior set before; the
+    latest model drops everything else first, as it does for a transition. Eq. 4 then reads
+    it as it reads counts, so with kappa < 1 the first real transition (count 1) outweighs the
+    whole prior. Updated as a predicted transition is (a sweep, or Q[s, a] alone), returns the
+    state backups done. (s_hat, r_hat), the point prediction, is Q-learning's."""
+    if p.model_latest:
+        model_forget(ek, s, a)
+    else:
+        retract_predicted(ek, s, a)
+    counted = 0.0
+    for k in range(n):
+        counted += counts[k]
+    for k in range(n):
+        w = p.prior_kappa * counts[k] / counted
+        j = model_add_weight(ek, s, a, states[k], w, w * rewards[k], False)
+        ek.pred_count[s, a, j] += w
+        ek.pred_reward_sum[s, a, j] += w * rewards[k]
+    if p.predicted_sweep:
+        return prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta, p.ps_weight)
     backup(env, ek, s, a, p.gamma)
     return 0
 

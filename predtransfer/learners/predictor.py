@@ -148,6 +148,49 @@ def predict_outcome(env, ak, s, i, k):
 
 
 @inline_kernel
+def prior_outcomes(env, ak, s, i):
+    """Prediction as a prior: pair i's outcome distribution from s, written into ak.prior_s
+    (the outcome's state), ak.prior_r (its mean reward) and ak.prior_c (its count), in the
+    order the outcomes were first seen; returns their number."""
+    n = ak.out_n[i]
+    for k in range(n):
+        ak.prior_s[k], ak.prior_r[k] = predict_outcome(env, ak, s, i, k)
+        ak.prior_c[k] = ak.out_count[i, k]
+    return n
+
+
+@inline_kernel
+def point_prior(ak, s_hat, r_hat):
+    """A prediction without an outcome distribution (Fig. 6's perfect predictor, the network's)
+    as a prior of one outcome; returns 1."""
+    ak.prior_s[0], ak.prior_r[0], ak.prior_c[0] = s_hat, r_hat, 1.0
+    return 1
+
+
+@inline_kernel
+def prior_point(ak, n):
+    """The prior's point prediction <s'^, r^>: the state of its most frequent outcome (the
+    first seen on ties), and the lower weighted median of its outcomes' mean rewards (the
+    smallest whose outcomes of no greater reward hold at least half the counts), a reward
+    estimate that rare outcomes, such as a sensing error's random reward, cannot move."""
+    mode, total = 0, 0.0
+    for k in range(n):
+        total += ak.prior_c[k]
+        if ak.prior_c[k] > ak.prior_c[mode]:
+            mode = k
+    median = ak.prior_r[0]
+    found = False
+    for k in range(n):
+        below = 0.0  # the counts of the outcomes of reward <= this one's
+        for j in range(n):
+            if ak.prior_r[j] <= ak.prior_r[k]:
+                below += ak.prior_c[j]
+        if 2.0 * below >= total and (not found or ak.prior_r[k] < median):
+            median, found = ak.prior_r[k], True
+    return ak.prior_s[mode], median
+
+
+@inline_kernel
 def oracle_predict(env, ak, s, a, error_rate, low, high, r_low, r_high):
     """The true <s', r> with probability 1 - error_rate, a random one otherwise."""
     if error_rate > 0.0 and np.random.random() < error_rate:

@@ -129,7 +129,7 @@ PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
                    "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
                    "predicted_sweep", "conf_delta", "val_epsilon", "sensing_error",
                    "quiet_from_agent", "count_arrivals", "round_position",
-                   "predicted_once", "retract_predicted")
+                   "predicted_once", "retract_predicted", "prior", "prior_kappa")
 ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
 SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
 NEUTRAL = {bool: False, int: 0, float: 0.0}
@@ -137,7 +137,7 @@ NEUTRAL = {bool: False, int: 0, float: 0.0}
 # that never read them keep their ids.
 ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error", "planning_steps",
                "quiet_from_agent", "count_arrivals", "round_position", "matched_budget",
-               "predicted_once", "retract_predicted")
+               "predicted_once", "retract_predicted", "prior", "prior_kappa")
 
 
 def hashed_params(params: dict) -> dict:
@@ -159,6 +159,8 @@ def shaping_params(params: dict) -> dict:
         unread.update(SHARED_FEATURES_ONLY)
     if params["method"] != METHODS["abstract_policy"]:
         unread.add("tau")
+    if not params["prior"]:
+        unread.add("prior_kappa")
     if params["predicate"] != PREDICATES["confident"]:
         unread.update(("conf_delta", "val_epsilon"))
     if params["predicate"] != PREDICATES["authors_code"]:  # how only that reading counts
@@ -192,7 +194,10 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         method=METHODS["prediction" if method in PREDICTION_METHODS else
                        "no_transfer" if method == "compute_matched" else method],
         predicate=PREDICATES[me.prediction.predicate],
-        t_a=int(me.prediction.t_a), t_e=int(me.prediction.t_e[learner]),
+        t_a=int(me.prediction.t_a),
+        # a prior stands until the first real try of <s, a> (method.prediction.prior)
+        t_e=1 if me.prediction.prior == "pseudo_counts" else int(me.prediction.t_e[learner]),
+        prior=me.prediction.prior == "pseudo_counts",
         predictor_alpha=float(me.prediction.predictor_alpha),
         sample_mean=me.prediction.predictor == "sample_mean",
         quiet_from_agent=me.prediction.steps_counted == "agent",

@@ -34,7 +34,7 @@ from .. import CONF_DIR, EXPERIMENTS_DIR, envs
 from ..core.methods import PREDICTED_UPDATES
 from ..core.predicates import PREDICATES
 from ..errors import InputError
-from ..learners import LEARNERS, PREDICTORS
+from ..learners import LEARNERS, PREDICTORS, PRIORS
 from ..learners.model_based import PREDICTED_COUNTS
 from ..schema import check, help_lines, key, need, unknown_key
 from . import store
@@ -123,6 +123,10 @@ class PredictionConfig:
                                 "or once per (s, a)", choices=PREDICTED_COUNTS)
     retract: bool = key("model-based: a real try of (s, a) takes its predicted counts out "
                         "of the model")
+    prior: str = key("none: a prediction is a transition | pseudo_counts: its outcome "
+                     "distribution is a prior until the first real try", choices=PRIORS)
+    kappa: float = key("pseudo_counts, model-based: the prior's total pseudo-count", lo=0,
+                       lo_open=True)
     epsilon: Optional[float] = key("the prediction agent's exploration (null: the learner's)",
                                    **UNIT)
     mlp: MLPConfig = field(default_factory=MLPConfig)
@@ -205,7 +209,8 @@ class StudyConfig:
     overrides: List[str] = key("overrides every run of it shares", default_factory=list)
     figures: Optional[List[str]] = key("readings: the paper figures it checks", default=None)
     figure: Optional[str] = key("pairs: the figure run on every pair", default=None)
-    readings: Optional[Dict[str, List[str]]] = key("name -> the overrides of each reading",
+    readings: Optional[Dict[str, List[str]]] = key("name -> the overrides of each reading "
+                                                   "(targets: beside the predicates)",
                                                    default=None)
     pairs: Optional[Dict[str, List[str]]] = key("pairs: name -> the overrides of each pair",
                                                 default=None)
@@ -218,8 +223,12 @@ class StudyConfig:
                                           choices=tuple(PREDICATES), default=None)
     parts: Optional[Dict[str, Any]] = key("targets: name -> a figure run under each predicate",
                                           default=None)
+    judged: Optional[List[str]] = key("targets: the readings each target is checked for",
+                                      default=None)
     pairs_studies: Optional[List[str]] = key("targets: pairs studies run first",
                                              default=None)
+    pairs_readings: Optional[Dict[str, Dict[str, str]]] = key(
+        "targets: study -> {reading: the pairs study's name for it}", default=None)
     targets: Optional[Dict[str, Any]] = key("targets: the stated targets", default=None)
 
 
@@ -328,6 +337,10 @@ RULES = (
           lambda c: not (_confident(c) and c.method.prediction.t_e.model_based > 1),
           "must be at most 1 under the confident predicate (its predicted transitions are "
           "dropped at the first real try)"),
+    _rule("method.prediction.prior",
+          lambda c: c.method.prediction.prior == "none"
+          or set(c.figure.predicates or [c.method.prediction.predicate]) <= {"novel"},
+          "pseudo_counts is a prior on untried pairs, read by the novel predicate alone"),
     _rule("method.noisy_prediction.offsets",
           lambda c: len(c.method.noisy_prediction.offsets) == 2
           and c.method.noisy_prediction.offsets[0] <= c.method.noisy_prediction.offsets[1],

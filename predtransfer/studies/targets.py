@@ -3,14 +3,19 @@ transfer, part by part, at every variant of each part's transfer method (an erro
 
 The spec (experiments/NAME.yaml):
 - ``question``, ``overrides`` as in every study (study.py);
-- ``predicates``: the readings of the predicate compared (methods.PREDICATES);
+- ``predicates``: the readings of the predicate compared (methods.PREDICATES), each run with
+  ``method.prediction.predicate=P``; ``readings`` (optional): further readings by name, each
+  its overrides (``prior: [method.prediction.prior=pseudo_counts]``). Below, "reading" is
+  either (the summary's ``predicate`` column names it);
 - ``parts``: name -> {figure, overrides, axis}: a figure whose runs are made under each
-  predicate (``method.prediction.predicate=P``); its no-transfer runs read no predicate, so
-  they have one id and run once. ``axis`` names what the variants sweep (the x axis);
-- ``pairs`` (optional): name -> a pairs study (pairs.py) run first, whose comparisons the
-  targets may read;
+  reading; its no-transfer runs read no predicate, so they have one id and run once.
+  ``axis`` names what the variants sweep (the x axis);
+- ``pairs_studies`` (optional): pairs studies (pairs.py) run first, whose comparisons the
+  targets may read, and ``pairs_readings``: study -> {reading: that study's name for it};
 - ``targets``: name -> a stated target, each of one kind (``TARGET_KINDS``), checked and
-  reported met or not, with its numbers.
+  reported met or not, with its numbers: for its ``predicate`` alone, or, without one, for
+  each reading of ``judged`` (every reading, if not given) other than the reading it is
+  measured against (``of``, ``than``).
 
 Every comparison is paired by seed with the 95% bootstrap interval of the mean difference
 (statistics.paired), signed so that a positive difference is better for the transfer method: a
@@ -33,6 +38,7 @@ from ..analysis.labels import METHOD_STYLE  # noqa: E402
 from ..analysis.figures import PREDICATE_COLOURS  # noqa: E402
 from ..analysis.statistics import bootstrap_mean_ci  # noqa: E402
 from ..analysis.tables import markdown_table  # noqa: E402
+from ..core.predicates import PREDICATES  # noqa: E402
 from ..errors import InputError  # noqa: E402
 from ..run import runner, store  # noqa: E402
 from ..run.conditions import error_rate_of  # noqa: E402
@@ -46,27 +52,49 @@ METRICS = {  # metric -> positive means better for transfer: (transfer - none) o
     "cost_of_learning": +1, "convergence_step": -1, "final_cumulative_reward": +1}
 METRIC_TEXT = {"cost_of_learning": "cost of learning", "convergence_step": "convergence (steps sooner)",
                "final_cumulative_reward": "final cumulative reward"}
-TARGET_KINDS = ("not_worse", "keeps", "at_least", "pairs_share")
+TARGET_KINDS = ("not_worse", "keeps", "at_least", "pairs_share", "pairs_not_worse")
+PAIRS_KINDS = ("pairs_share", "pairs_not_worse")
+NOT_RUN = "not run"  # a target's reading without runs in a pairs study it reads
 BASELINE = "no_transfer"
 
 
 # ---------------------------------------------------------------------------- the spec
+def readings(spec) -> dict:
+    """Every reading of the study, by name: its overrides."""
+    return {**{p: [f"method.prediction.predicate={p}"] for p in spec.predicates},
+            **{name: list(o) for name, o in (spec.get("readings") or {}).items()}}
+
+
+def judged(spec, t) -> list:
+    """The readings target t is checked for."""
+    if t.get("predicate"):
+        return [t.predicate]
+    against = {t.get("of"), t.get("than")}
+    return [r for r in (spec.get("judged") or readings(spec)) if r not in against]
+
+
 def check_spec(spec) -> None:
     path = spec_file(spec.name)
     need_keys(spec, ("question", "predicates", "parts", "targets"), path)
     studies = spec.get("pairs_studies") or []
+    for r in spec.get("judged") or []:
+        if r not in readings(spec):
+            raise InputError(path, f"judged: {r!r} is not one of the study's readings")
     for part, p in spec.parts.items():
         if "figure" not in p:
             raise InputError(path, f"part {part} lacks 'figure'")
     for t, c in spec.targets.items():
         if c.get("kind") not in TARGET_KINDS:
             raise InputError(path, f"target {t}: kind must be one of {', '.join(TARGET_KINDS)}")
-        for k in ("text",) + (("study", "claim", "reading", "share") if c.kind == "pairs_share"
-                              else ("predicate", "metric", "parts")):
+        need = {"pairs_share": ("study", "claim", "share"),
+                "pairs_not_worse": ("studies", "claim")}.get(c.kind, ("metric", "parts"))
+        for k in ("text",) + need:
             if k not in c:
                 raise InputError(path, f"target {t} lacks {k!r}")
-        if c.kind == "pairs_share" and c.study not in studies:
-            raise InputError(path, f"target {t}: study {c.study!r} is not among 'pairs_studies'")
+        for study in [c.study] if c.kind == "pairs_share" else c.get("studies", []):
+            if study not in studies:
+                raise InputError(path, f"target {t}: study {study!r} is not among "
+                                 "'pairs_studies'")
         for part in c.get("parts", []):
             if part not in spec.parts:
                 raise InputError(path, f"target {t}: unknown part {part!r}")
@@ -83,12 +111,11 @@ def run(spec, root, extra) -> Path:
     cfgs, studies = {}, {}
     with composing() as compose:
         for part, p in spec.parts.items():
-            for predicate in spec.predicates:
+            for reading, changes in readings(spec).items():
                 overrides = [f"figure={p.figure}", *spec.overrides, *p.get("overrides", []),
-                             f"method.prediction.predicate={predicate}", *extra,
-                             f"run.results_dir={out_dir}"]
-                cfgs[part, predicate] = compose_checked(
-                    compose, overrides, f"study {name}, part {part}, predicate {predicate}")
+                             *changes, *extra, f"run.results_dir={out_dir}"]
+                cfgs[part, reading] = compose_checked(
+                    compose, overrides, f"study {name}, part {part}, reading {reading}")
         for study in spec.get("pairs_studies") or []:
             studies[study] = compose_checked(compose, [f"experiment={study}", *extra],
                                              f"study {name}, its pairs study {study}").study
@@ -97,7 +124,7 @@ def run(spec, root, extra) -> Path:
     parts = []
     with store.locked(out_dir, f"experiment={name}"):
         for k, ((part, predicate), cfg) in enumerate(cfgs.items(), start=1):
-            print(f"[{name} {k}/{len(cfgs)}] part {part}, predicate {predicate}", flush=True)
+            print(f"[{name} {k}/{len(cfgs)}] part {part}, reading {predicate}", flush=True)
             parts.append({"part": part, "predicate": predicate, "figure": cfg.figure.name,
                           "run_ids": runner.run_figure(cfg), "run": lengths(cfg)})
         write_record(out_dir, {"name": name, "kind": "targets", "spec": plain(spec),
@@ -127,23 +154,22 @@ def report(record, out_dir) -> dict:
     store.atomic_write(out_dir / "summary.parquet",
                        lambda tmp: summary.to_parquet(tmp, index=False))
     comparisons = compare(summary, least)
-    targets = [check_target(t, c, comparisons, summary, pairs_records, least)
-               for t, c in spec.targets.items()]
+    targets = check_targets(spec, comparisons, summary, pairs_records, least)
     judged = {"comparisons": comparisons, "targets": targets}
     (out_dir / "comparisons.json").write_text(json.dumps(judged, indent=1))
     for part in spec.parts:
-        draw_part(comparisons, part, spec.parts[part], spec.predicates, out_dir / part)
+        draw_part(comparisons, part, spec.parts[part], list(readings(spec)), out_dir / part)
     path = report_path(out_dir, name)
     path.write_text(markdown(name, spec, summary, judged, out_dir, path.parent))
     met = sum(t["met"] for t in targets)
     write_index_entry(out_dir, {
         "question": spec.question,
-        "setup": f"parts {', '.join(spec.parts)}; predicates {', '.join(spec.predicates)}; "
+        "setup": f"parts {', '.join(spec.parts)}; readings {', '.join(readings(spec))}; "
                  f"overrides {' '.join(spec.overrides)}",
         "figure": f"{next(iter(spec.parts))}.png",
-        "verdict": f"{met} of {len(targets)} targets met: " + "; ".join(
-            f"{t['target']} {'met' if t['met'] else 'NOT met'}" for t in targets)
-        + f" (the numbers in {name.upper()}.md)."})
+        "verdict": f"{met} of {len(targets)} target checks met: " + "; ".join(
+            f"{t['target']} {t['reading']} {'met' if t['met'] else 'NOT met'}"
+            for t in targets) + f" (the numbers in {name.upper()}.md)."})
     print(f"[{name}] -> {path}")
     return judged
 
@@ -189,11 +215,43 @@ def _against(summary, c, other, metric, min_seeds) -> dict:
     ``other`` (a prediction run's variant is its predicate's name), positive: better."""
     s = summary[(summary.part == c["part"]) & (summary.learner == c["learner"])
                 & (summary.method == c["method"])]
-    other_variant = other if c["variant"] == c["predicate"] else c["variant"]
     mine = s[(s.predicate == c["predicate"]) & (s.variant == c["variant"])].assign(side="a")
-    theirs = s[(s.predicate == other) & (s.variant == other_variant)].assign(side="b")
+    theirs = s[(s.predicate == other) & ((s.variant == c["variant"]) | _named_variant(
+        s.variant, c["variant"]))].assign(side="b")
     a, b = ({"side": "a"}, {"side": "b"}) if METRICS[metric] > 0 else ({"side": "b"}, {"side": "a"})
     return statistics.paired(pd.concat([mine, theirs]), a, b, metric, min_seeds=min_seeds)
+
+
+def _named_variant(variants, variant):
+    """Where a prediction run's variant names its predicate (one variant per reading), the
+    other reading's run of the same method, whatever its predicate."""
+    return variants.isin(list(PREDICATES)) & (variant in PREDICATES)
+
+
+def check_targets(spec, comparisons, summary, pairs_records,
+                  min_seeds: int = statistics.MIN_SEEDS) -> list:
+    """Every target for each reading it is checked for (judged), each with its ``reading``:
+    a pairs study's target reads the study's runs under that reading (pairs_readings), and is
+    not run where the study has none."""
+    out = []
+    for name, t in spec.targets.items():
+        for reading in judged(spec, t):
+            tr = OmegaConf.merge(t, {"predicate": reading})
+            if t.kind in PAIRS_KINDS:
+                studies = [t.study] if t.kind == "pairs_share" else list(t.studies)
+                names = {st: (spec.get("pairs_readings") or {}).get(st, {}).get(reading)
+                         for st in studies}
+                if t.get("reading") and t.get("predicate"):  # the target names it itself
+                    names = {st: t.reading for st in studies}
+                if any(v is None for v in names.values()):
+                    out.append({"target": name, "text": t.text, "kind": t.kind,
+                                "reading": reading, "met": False, "met_holm": None,
+                                "evidence": NOT_RUN})
+                    continue
+                tr = OmegaConf.merge(tr, {"reading": names[studies[0]], "readings": names})
+            out.append({**check_target(name, tr, comparisons, summary, pairs_records,
+                                       min_seeds), "reading": reading})
+    return out
 
 
 def check_target(name, t, comparisons, summary, pairs_records,
@@ -216,6 +274,27 @@ def check_target(name, t, comparisons, summary, pairs_records,
         out["met_holm"] = (out["evidence"] is None and bool(out["per_learner"]) and all(
             v["share_holm"] >= t.share for v in out["per_learner"].values())
             if all("verdict_holm" in c for c in cs) else None)
+        return out
+    if t.kind == "pairs_not_worse":  # no pair significantly worse, in any study or learner
+        out["per_learner"], verdicts = {}, []
+        for study in t.studies:
+            reading = (t.get("readings") or {}).get(study, t.get("reading"))
+            cs = [c for c in pairs_records[study]["comparisons"]
+                  if (c["claim"], c["reading"]) == (t.claim, reading)]
+            for learner in dict.fromkeys(c["learner"] for c in cs):
+                mine = [c for c in cs if c["learner"] == learner]
+                worse = sum(c["verdict"] == statistics.NOT_REPRODUCED for c in mine)
+                worse_holm = sum(c.get("verdict_holm") == statistics.NOT_REPRODUCED
+                                 for c in mine)
+                out["per_learner"][f"{study} {learner}"] = {
+                    "worse": worse, "pairs": len(mine), "worse_holm": worse_holm}
+            # identical runs (no evidence) are not worse; too few seeds decide nothing
+            verdicts += [c["verdict"] for c in cs if c["verdict"] != statistics.NO_EVIDENCE]
+        counts = out["per_learner"].values()
+        out = _met(out, verdicts, bool(out["per_learner"]) and all(
+            v["worse"] == 0 for v in counts))
+        out["met_holm"] = (out["evidence"] is None and bool(out["per_learner"])
+                           and all(v["worse_holm"] == 0 for v in counts))
         return out
     rows = _rows(comparisons, t)
     checks = []
@@ -340,15 +419,22 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
     lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
              f"Written by `python -m predtransfer experiment={name}` (`make experiments`), from "
              f"experiments/{name}.yaml; {n_seeds} seeds per condition. Each difference is the "
-             "mean paired difference with no transfer (or the named predicate) over seeds, with "
+             "mean paired difference with no transfer (or the named reading) over seeds, with "
              "its 95% bootstrap interval (CLAIMS.md's rule), signed so that above 0 is better "
-             "for the predicate's transfer. Targets were set in the issue before any run.", "",
+             "for the reading's transfer. Targets were set in the issue before any run; each "
+             "is checked for every reading but the one it is measured against.", "",
              "## Targets", ""]
     rows = []
     for t in record["targets"]:
-        if t["kind"] == "pairs_share":
+        if t.get("evidence") == NOT_RUN:
+            numbers = "the pairs study has no runs under this reading"
+        elif t["kind"] == "pairs_share":
             numbers = "; ".join(f"{SHORT[k]} {v['reproduced']} of {v['pairs']}"
                                 for k, v in t["per_learner"].items())
+        elif t["kind"] == "pairs_not_worse":
+            numbers = "; ".join(
+                f"{k.split()[0]} {SHORT[k.split()[1]]} {v['worse']} of {v['pairs']} worse"
+                for k, v in t["per_learner"].items())
         else:
             bad = [x for x in t["checks"] if not x["ok"]]
             shown = bad or t["checks"][:1]
@@ -356,11 +442,11 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
                        f"all {len(t['checks'])} checks pass, e.g. ") + "; ".join(
                 _check_line(x) for x in shown[:6]) + (" ..." if len(shown) > 6 else "")
         holm = t.get("met_holm")
-        rows.append([t["target"], t["text"], t.get("evidence") or ("yes" if t["met"]
-                                                                   else "**no**"),
+        rows.append([t["target"], t["reading"], t["text"],
+                     t.get("evidence") or ("yes" if t["met"] else "**no**"),
                      "–" if holm is None else "yes" if holm else "**no**", numbers])
-    lines += markdown_table(["target", "what", "met", "met after Holm", "the deciding numbers"],
-                            rows)
+    lines += markdown_table(["target", "reading", "what", "met", "met after Holm",
+                             "the deciding numbers"], rows)
     lines += ["", "After Holm: the target's cells corrected as one family (Holm-Bonferroni "
               "over their sign-flip p-values): a not-worse target fails only where a cell is "
               "worse at the adjusted 5%, a share of pairs counts the pairs reproduced after "
@@ -374,7 +460,7 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
                   f"{' '.join(p.get('overrides', [])) or '(none)'}.", "",
                   f"![{part}]({(Path(out_dir) / f'{part}.png').relative_to(base)})", ""]
         lines += markdown_table(
-            ["learner", "variant", "predicate", *(METRIC_TEXT[m] for m in METRICS),
+            ["learner", "variant", "reading", *(METRIC_TEXT[m] for m in METRICS),
              "used predictions right", "predictions per step"],
             [[SHORT[c["learner"]], c["variant"], c["predicate"], *(_ci(c[m]) for m in METRICS),
               _ci(c["accuracy"], ".3f") if "accuracy" in c else "–",

@@ -80,6 +80,19 @@ CASES = {
     "prediction_once_retracted_latest": ("prediction", {"predicted_once": True,
                                                         "retract_predicted": True,
                                                         "model_latest": True}),
+    # prediction as a prior (method.prediction.prior=pseudo_counts: t_e 1), from the outcome
+    # counts, with sensing errors (rewards of rare outcomes the median must pass over), from
+    # Fig. 6's noisy perfect predictor (one outcome), and under the latest model, retracted at
+    # the first real try and backed up alone
+    "prediction_prior": ("prediction", {"prior": True, "prior_kappa": 0.1, "t_e": 1}),
+    "sensing_errors_prior": ("prediction", {**NOISE, "oracle": False, "sensing_error": 0.2,
+                                            "prior": True, "prior_kappa": 0.1, "t_e": 1}),
+    "noisy_prediction_prior": ("prediction", {**NOISE, "error_rate": 0.1, "prior": True,
+                                              "prior_kappa": 0.5, "t_e": 1}),
+    "prediction_prior_latest_retracted": ("prediction", {"prior": True, "prior_kappa": 0.1,
+                                                         "t_e": 1, "model_latest": True,
+                                                         "retract_predicted": True,
+                                                         "predicted_sweep": False}),
     # the goal as an absorbing cell rather than a jump back to the start
     "no_transfer_absorbing_goal": ("no_transfer", {"goal": "absorbing"}),
     "prediction_absorbing_goal": ("prediction", {"goal": "absorbing"}),

@@ -194,7 +194,7 @@ def test_a_targets_study_runs_end_to_end(tmp_path):
     assert (root / "sw" / "query_errors.png").is_file()
     assert b"/CreationDate" not in (root / "sw" / "query_errors.pdf").read_bytes()
     index = json.loads((root / "sw" / "index.json").read_text())
-    assert "targets met" in index["verdict"]
+    assert "target checks met" in index["verdict"] and "T1 confident" in index["verdict"]
     report = common.report_path(root / "sw", "sw").read_text()
     assert "| T1 |" in report and "## query_errors" in report
     # no transfer reads no predicate: its runs are made once for both predicates
@@ -205,6 +205,7 @@ def test_a_targets_study_runs_end_to_end(tmp_path):
 
 @pytest.mark.parametrize("change,where,expected", [
     ({"predicates": ["novel", "wise"]}, "study.predicates", "unknown value 'wise'"),
+    ({"judged": ["novel", "wise"]}, "experiments/sw.yaml", "'wise' is not one of"),
     ({"targets": {"T1": {"kind": "best", "text": "x"}}}, "experiments/sw.yaml",
      "kind must be one of"),
     ({"targets": {"T1": {"kind": "at_least", "text": "x", "predicate": "confident",

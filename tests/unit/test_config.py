@@ -54,6 +54,21 @@ def test_the_confident_predicate_refuses_what_it_cannot_do(overrides, where):
     assert where in str(e.value)
 
 
+@pytest.mark.parametrize("overrides, where", [
+    (["method.prediction.predicate=confident"], "method.prediction.prior"),
+    (["figure.predicates=[novel,literal]"], "method.prediction.prior"),
+    (["method.prediction.kappa=0"], "method.prediction.kappa"),
+    (["method.prediction.prior=beta"], "method.prediction.prior"),
+])
+def test_the_prior_refuses_what_it_cannot_do(overrides, where):
+    """A prior stands for untried pairs, which the novel predicate alone reads it for; its
+    strength must be positive."""
+    with pytest.raises(InputError) as e:
+        validate(make_cfg(["method.prediction.prior=pseudo_counts", *overrides]))
+    assert where in str(e.value)
+    validate(make_cfg(["method.prediction.prior=pseudo_counts"]))  # alone it is fine
+
+
 def test_a_read_only_results_folder_is_refused(tmp_path, monkeypatch):
     """(Run as root, as CI is, no folder is read-only: the permission check is stubbed.)"""
     target = tmp_path / "ro"

@@ -127,3 +127,77 @@ def test_pairs_share_after_holm_counts_the_pairs_reproduced_after_their_correcti
     assert out["per_learner"]["q_learning"]["share_holm"] == 0.9
     strict = targets.check_target("T5", _target(**{**t, "share": 0.95}), [], None, {"gen": record})
     assert strict["met"] and not strict["met_holm"]
+
+
+def _pairs_record(claim, reading, verdicts_by_learner):
+    return {"comparisons": [
+        {"claim": claim, "reading": reading, "learner": learner, "verdict": v,
+         "verdict_holm": vh}
+        for learner, verdicts in verdicts_by_learner.items() for v, vh in verdicts]}
+
+
+def test_pairs_not_worse_fails_on_one_worse_pair_and_passes_identical_runs():
+    """One pair of 3 significantly worse (not reproduced) fails the target; identical runs
+    (no evidence: both policies optimal in every run) are no worse; after Holm that pair is
+    inconclusive, so the target is met after the correction."""
+    worse = ("not reproduced", "inconclusive")
+    gen = _pairs_record("final_policy", "prior", {
+        "q_learning": [("no evidence", "no evidence")] * 3,
+        "model_based": [("reproduced", "reproduced"), ("inconclusive", "inconclusive"), worse]})
+    mg = _pairs_record("final_policy", "prior2", {"q_learning": [("inconclusive",) * 2]})
+    t = _target(kind="pairs_not_worse", studies=["gen", "mg"], claim="final_policy",
+                readings={"gen": "prior", "mg": "prior2"})
+    out = targets.check_target("T6", t, [], None, {"gen": gen, "mg": mg})
+    assert not out["met"] and out["met_holm"] and out["evidence"] is None
+    assert out["per_learner"]["gen model_based"] == {"worse": 1, "pairs": 3, "worse_holm": 0}
+    assert out["per_learner"]["mg q_learning"]["pairs"] == 1
+    fine = _pairs_record("final_policy", "prior", {"q_learning": [("no evidence",) * 2] * 3})
+    assert targets.check_target("T6", t, [], None, {"gen": fine, "mg": mg})["met"]
+    few = _pairs_record("final_policy", "prior", {"q_learning": [("too few seeds",) * 2]})
+    short = targets.check_target("T6", t, [], None, {"gen": few, "mg": mg})
+    assert not short["met"] and short["evidence"] == "too few seeds"
+
+
+def test_each_target_is_checked_for_every_judged_reading_but_its_own_yardstick(made_up):
+    """Without a predicate of its own a target is checked for each reading (the keeps target
+    not for novel, whose gain it measures against); a pairs target reads each reading under
+    the pairs study's name for it, and where the study has none it is not run."""
+    summary, cs = made_up
+    spec = OmegaConf.create({
+        "predicates": ["novel", "confident"], "judged": ["novel", "confident"],
+        "pairs_readings": {"gen": {"confident": "conf"}},
+        "targets": {
+            "T1": {"kind": "not_worse", "text": "t", "metric": "cost_of_learning",
+                   "parts": ["errors"]},
+            "T2": {"kind": "keeps", "text": "t", "of": "novel", "share": 0.8,
+                   "variant": "p=0%", "metric": "cost_of_learning", "parts": ["errors"]},
+            "T5": {"kind": "pairs_share", "text": "t", "study": "gen", "claim": "G1",
+                   "share": 0.9}}})
+    record = _pairs_record("G1", "conf", {"q_learning": [("reproduced",) * 2] * 10})
+    out = targets.check_targets(spec, cs, summary, {"gen": record})
+    got = {(t["target"], t["reading"]): t for t in out}
+    assert list(got) == [("T1", "novel"), ("T1", "confident"), ("T2", "confident"),
+                         ("T5", "novel"), ("T5", "confident")]
+    assert got["T1", "novel"]["met"] and not got["T1", "confident"]["met"]
+    assert got["T5", "novel"]["evidence"] == targets.NOT_RUN and not got["T5", "novel"]["met"]
+    assert got["T5", "confident"]["met"]
+    assert targets.judged(spec, OmegaConf.create({"predicate": "novel"})) == ["novel"]
+    assert list(targets.readings(OmegaConf.create(
+        {"predicates": ["novel"], "readings": {"prior": ["method.prediction.prior=x"]}}))) == [
+        "novel", "prior"]
+
+
+def test_against_another_reading_pairs_prediction_runs_whatever_their_variant():
+    """A reading that is not a predicate (a prior) labels its prediction run with its
+    predicate's name ("novel"): against the novel predicate it pairs with novel's run."""
+    rows = []
+    for reading, cost in (("novel", -30.0), ("prior", -40.0)):
+        rows += _rows("robot", reading, "model_based", "no_transfer", "", [-50.0] * 5)
+        rows += _rows("robot", reading, "model_based", "prediction", "novel",
+                      [cost + k for k in (-1, 0, 1, 0, 0)], 0.9)
+    summary = pd.DataFrame(rows)
+    cs = targets.compare(summary)
+    t = targets.check_target("T4", _target(kind="not_worse", predicate="prior", than="novel",
+                                          metric="cost_of_learning", parts=["robot"]),
+                            cs, summary, {})
+    assert t["checks"][0]["difference"] == pytest.approx(-10.0) and not t["met"]

@@ -124,7 +124,7 @@ def test(cond, ak, p, seed):
     greedy = np.zeros(len(checkpoints))
     rewards = np.zeros(steps)
     counters = np.zeros(alg.N_COUNTERS, np.int64)
-    run = network_kernel(int(p.learner), int(p.method), alg.kernel_predictor(p))
+    run = network_kernel(int(p.learner), int(p.method), alg.kernel_predictor(p), bool(p.prior))
     run(env, net.beta, float(nc["arrival_reward"]), ek, ak, p, np.int64(steps), np.int64(seed),
         np.int64(nc["max_hops"]), np.int64(nc["abstract_rebuild_every"]), checkpoints, greedy,
         rewards, counters)
@@ -192,9 +192,9 @@ def optimal_reward_per_step(env, gamma, max_hops) -> float:
 
 
 @functools.lru_cache(maxsize=None)
-def network_kernel(learner, method, predictor):
+def network_kernel(learner, method, predictor, prior=False):
     """The network's run loop around Algorithm 1's choose and learn (constants folded as in
-    algorithm.task_kernel)."""
+    algorithm.task_kernel; no confident predicate, no sensing errors)."""
 
     @kernel
     def run(env, beta, arrival, ek, ak, p, n_steps, seed, max_hops, rebuild_every, checkpoints,
@@ -214,13 +214,14 @@ def network_kernel(learner, method, predictor):
                 abstract_policy_learn(ak.abstract_greedy, env.pair, ek.Q, ek.visits,
                                       env.terminal, env.agent_state)
             d = s  # the agent-centric features are a function of s (envs/network.py)
-            a = alg.choose(env, ek, ak, p, learner, method, predictor, False, s, d, t, counters)
+            a = alg.choose(env, ek, ak, p, learner, method, predictor, False, prior, s, d, t,
+                           counters)
             s2 = env.next_state[s, a]
             r = -nw.hop_cost(beta[s // n, a])
             if env.terminal[s2]:
                 r += arrival
-            alg.learn(env, ek, ak, p, learner, method, predictor, False, False, 0.0, s, d, a, s2,
-                      s2, s2, r, counters)
+            alg.learn(env, ek, ak, p, learner, method, predictor, False, False, prior, 0.0, s, d,
+                      a, s2, s2, s2, r, counters)
             rewards[t] = r
             hops += 1
             if env.terminal[s2] or hops >= max_hops:
