@@ -614,14 +614,24 @@
   tests: [tests/integration/test_prior.py]
 - id: prior-median-upper
   file: predtransfer/learners/predictor.py
-  find: "if 2.0 * below >= total and"
-  replace: "if 2.0 * below > total and"
+  find: "return x[(n - 1) // 2]"
+  replace: "return x[n // 2]"
+  tests: [tests/integration/test_prior.py, -k, median]
+- id: prior-median-of-every-sample
+  file: predtransfer/learners/predictor.py
+  find: "n = min(ak.rew_n[i], REWARD_SAMPLES)"
+  replace: "n = min(ak.rew_n[i], REWARD_SAMPLES)\n    n = REWARD_SAMPLES if n > 0 else 0"
   tests: [tests/integration/test_prior.py, -k, median]
 - id: prior-mode-last-of-ties
   file: predtransfer/learners/predictor.py
   find: "if ak.prior_c[k] > ak.prior_c[mode]:"
   replace: "if ak.prior_c[k] >= ak.prior_c[mode]:"
-  tests: [tests/integration/test_prior.py, -k, median]
+  tests: [tests/integration/test_prior.py, -k, most_frequent]
+- id: prior-reward-the-outcome-mean
+  file: predtransfer/core/algorithm.py
+  find: "        r_hat = pred.reward_median(ak, i)\n    else:"
+  replace: "        r_hat = ak.r_hat[i]\n    else:"
+  tests: [tests/integration/test_prior.py, -k, mis_sensed]
 - id: prior-outcomes-not-counted
   file: predtransfer/core/algorithm.py
   find: "confident or prior)  # (both read the outcome counts)"

@@ -44,7 +44,7 @@ from predtransfer.core.predicates import (
 )
 from predtransfer.learners import dyna_q
 from predtransfer.learners.model_based import WEIGHT_PROBABILITY, queue_pop, queue_raise
-from predtransfer.learners.predictor import OUTCOMES
+from predtransfer.learners.predictor import OUTCOMES, REWARD_SAMPLES
 
 
 class ReferenceAgent:
@@ -60,6 +60,7 @@ class ReferenceAgent:
         # the confident predicate: each pair's distinct outcomes (whole-cell changes) in the
         # order first seen, each [count, reward sum]; at most OUTCOMES of them
         self.outcomes = [{} for _ in range(n_pairs)]
+        self.recent_rewards = [[] for _ in range(n_pairs)]  # the prior's: each pair's last rewards
         # its validation: used predictions checked at the next real try, and the wrong ones
         self.val_n = [0] * n_pairs
         self.val_err = [0] * n_pairs
@@ -146,7 +147,7 @@ class ReferenceAgent:
                         self.update(s, a, s_hat, r_hat, real=False)
                     continue
                 if self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], s, t) and p.prior:
-                    self.take_prior(s, a, self.prior_outcomes(s, d, a))
+                    self.take_prior(s, d, a, self.prior_outcomes(s, d, a))
                 elif self.predicate(self.T_a[self.pair[d][a]], self.T_e[s][a], s, t):
                     s_hat, r_hat = self.predict(s, d, a)
                     self.counters[PREDICTIONS] += 1
@@ -187,19 +188,19 @@ class ReferenceAgent:
         return [[self.state_moved(s, self.to_map_frame(s, list(change))), r_sum / m, m]
                 for change, (m, r_sum) in self.outcomes[self.pair[d][a]].items()]
 
-    def take_prior(self, s, a, outcomes):
+    def take_prior(self, s, d, a, outcomes):
         """The prior enters L_e: Q-learning's one update with its most frequent outcome's state
-        and the lower weighted median of the outcomes' rewards; the model-based learner's
+        and the lower median of the pair's last REWARD_SAMPLES rewards; the model-based learner's
         model of (s, a) holds the outcomes as pseudo-counts summing to kappa, instead of the
         prior before (the latest model: instead of everything)."""
         p = self.p
         s_hat = max(outcomes, key=lambda o: o[2])[0]  # the first of equal counts
-        counted, below = sum(o[2] for o in outcomes), 0
-        for _, r, count in sorted(outcomes, key=lambda o: o[1]):
-            below += count
-            if 2 * below >= counted:
-                r_hat = r
-                break
+        if p.oracle:  # a prediction without samples: its own reward
+            r_hat = outcomes[0][1]
+        else:
+            window = sorted(self.recent_rewards[self.pair[d][a]])
+            r_hat = window[(len(window) - 1) // 2]
+        counted = sum(o[2] for o in outcomes)
         self.counters[PREDICTIONS] += 1
         self.counters[PREDICTIONS_RIGHT] += s_hat == self.next_state[s][a]
         if p.learner != MODEL_BASED:
@@ -374,6 +375,7 @@ class ReferenceAgent:
         key = tuple(changes)
         if self.p.predicate != CONFIDENT and not self.p.prior:  # only they count outcomes
             return
+        self.recent_rewards[i] = (self.recent_rewards[i] + [r])[-REWARD_SAMPLES:]
         if key in self.outcomes[i]:
             self.outcomes[i][key][0] += 1
             self.outcomes[i][key][1] += r

@@ -31,7 +31,7 @@ prediction:                 # Algorithm 1, transfer by prediction
   # the tabular predictor gives the pair's whole outcome distribution (its outcome counts;
   # another predictor, its prediction as one outcome). Model-based: the distribution enters the
   # model as pseudo-counts of total kappa; Q-learning: one update with the most frequent
-  # outcome's state and the outcomes' weighted median reward (a rare outcome cannot move it).
+  # outcome's state and the median of the pair's last 15 rewards (mis-sensed ones cannot move it).
   prior: none
   # ours, before any run: below 1, so one real transition outweighs the whole prior (it keeps
   # 1 / (1 + kappa) = 91% of the weight); before any real try the strength does not matter

@@ -114,6 +114,9 @@ class AgentKnowledge(State):
         "prior_s",          # int64[OUTCOMES] each outcome's next state
         "prior_r",          # float64[OUTCOMES] its mean reward
         "prior_c",          # float64[OUTCOMES] its count
+        "rew_samples",      # float64[nP, REWARD_SAMPLES] each pair's last rewards, in a ring
+        "rew_n",            # int64[nP] rewards recorded (the ring's next slot: rew_n % size)
+        "rew_sorted",       # float64[REWARD_SAMPLES] work space of their median
         # the feed-forward predictor (learners/mlp.py; zero-size unless it is used)
         "mlp_w1", "mlp_b1", "mlp_w2", "mlp_b2", "mlp_x", "mlp_y", "mlp_count",
     )
@@ -160,13 +163,16 @@ def agent_centric_predict(env, ak, p, predictor, s, d, a):
 def learned_prior(env, ek, ak, p, learner, predictor, s, d, a, counters):
     """The prediction of a's consequence as a prior: the tabular predictor's outcome
     distribution for (d, a) (any other predictor's prediction as one outcome), taken by the
-    learner (one update of L_e); returns its point prediction."""
+    learner (one update of L_e); returns its point prediction: the most frequent outcome's
+    state and the median of the pair's recent rewards (predictor.reward_median)."""
     if predictor == PREDICT_TABLE:
-        n = pred.prior_outcomes(env, ak, s, env.pair[d, a])
+        i = env.pair[d, a]
+        n = pred.prior_outcomes(env, ak, s, i)
+        r_hat = pred.reward_median(ak, i)
     else:
-        s_one, r_one = agent_centric_predict(env, ak, p, predictor, s, d, a)
-        n = pred.point_prior(ak, s_one, r_one)
-    s_hat, r_hat = pred.prior_point(ak, n)
+        s_one, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
+        n = pred.point_prior(ak, s_one, r_hat)
+    s_hat = pred.prior_mode(ak, n)
     counters[PREDICTIONS] += 1
     if s_hat == env.next_state[s, a]:
         counters[PREDICTIONS_RIGHT] += 1
@@ -394,8 +400,10 @@ def step_kernels(learner, method, confident, sensing, prior):
         fired = knowledge_transfer_predicate(
             p.predicate, agent_centric_experience(env, ak, PREDICT_TABLE, d, a), ek.T_e[s, a],
             visits, steps, p.t_a, p.t_e)
-        if prior:  # the point of its outcome distribution (the scratch arrays alone change)
-            s_hat, r_hat = pred.prior_point(ak, pred.prior_outcomes(env, ak, s, env.pair[d, a]))
+        if prior:  # the prior's point prediction (the work spaces alone change)
+            i = env.pair[d, a]
+            s_hat = pred.prior_mode(ak, pred.prior_outcomes(env, ak, s, i))
+            r_hat = pred.reward_median(ak, i)
         else:
             s_hat, r_hat = pred.predict(env, ak, s, d, a, p.round_position)
         return fired, s_hat, r_hat
@@ -444,6 +452,9 @@ def new_agent_knowledge(n_pairs, n_state_vars, sf_q_init, mlp_weights=None, hist
         prior_s=np.zeros(pred.OUTCOMES, np.int64),
         prior_r=np.zeros(pred.OUTCOMES),
         prior_c=np.zeros(pred.OUTCOMES),
+        rew_samples=np.zeros((n_pairs, pred.REWARD_SAMPLES)),
+        rew_n=np.zeros(n_pairs, np.int64),
+        rew_sorted=np.zeros(pred.REWARD_SAMPLES),
         **mlp_weights,
         mlp_x=np.zeros((history, n_features)),
         mlp_y=np.zeros(history),

@@ -23,6 +23,10 @@ from ..jit import inline_kernel
 
 OUTCOMES = 8  # distinct outcomes counted per pair; further ones count in T_a only (so a pair
               # of many outcomes is less sure of its mode, never more)
+# Prediction as a prior: each pair's last REWARD_SAMPLES rewards, whose median is Q-learning's
+# predicted reward. Ours: odd, so that a full window's median is one of its samples, and so
+# many that at 30% mis-sensed samples fewer than 1 window in 10 has a majority of them.
+REWARD_SAMPLES = 15
 
 
 @inline_kernel
@@ -78,7 +82,8 @@ def _index_from_frame(env, s, scratch):
 @inline_kernel
 def train(env, ak, s, d, a, s2, r, alpha, sample_mean, outcomes):
     """One training observation <d, a> -> <s' - s, r>; counts T_a of the pair, and with
-    ``outcomes`` (the confident predicate) the outcome itself."""
+    ``outcomes`` (the confident predicate, the prior) the outcome itself and the reward among
+    the pair's last REWARD_SAMPLES."""
     i = env.pair[d, a]
     ak.T_a[i] += 1
     rate = 1.0 / ak.T_a[i] if sample_mean else alpha
@@ -101,6 +106,8 @@ def train(env, ak, s, d, a, s2, r, alpha, sample_mean, outcomes):
     ak.r_hat[i] += rate * (r - ak.r_hat[i])
     if outcomes:
         record_outcome(ak, i, r)
+        ak.rew_samples[i, ak.rew_n[i] % REWARD_SAMPLES] = r
+        ak.rew_n[i] += 1
 
 
 @inline_kernel
@@ -168,26 +175,32 @@ def point_prior(ak, s_hat, r_hat):
 
 
 @inline_kernel
-def prior_point(ak, n):
-    """The prior's point prediction <s'^, r^>: the state of its most frequent outcome (the
-    first seen on ties), and the lower weighted median of its outcomes' mean rewards (the
-    smallest whose outcomes of no greater reward hold at least half the counts), a reward
-    estimate that rare outcomes, such as a sensing error's random reward, cannot move."""
-    mode, total = 0, 0.0
+def prior_mode(ak, n):
+    """The state of the prior's most frequent outcome (the first seen on ties)."""
+    mode = 0
     for k in range(n):
-        total += ak.prior_c[k]
         if ak.prior_c[k] > ak.prior_c[mode]:
             mode = k
-    median = ak.prior_r[0]
-    found = False
-    for k in range(n):
-        below = 0.0  # the counts of the outcomes of reward <= this one's
-        for j in range(n):
-            if ak.prior_r[j] <= ak.prior_r[k]:
-                below += ak.prior_c[j]
-        if 2.0 * below >= total and (not found or ak.prior_r[k] < median):
-            median, found = ak.prior_r[k], True
-    return ak.prior_s[mode], median
+    return ak.prior_s[mode]
+
+
+@inline_kernel
+def reward_median(ak, i):
+    """The lower median of pair i's last REWARD_SAMPLES rewards (all, if fewer; the predictor's
+    estimate, if none): a reward estimate that a minority of mis-sensed samples cannot move,
+    not even those counted with the true outcome, as they are in its mean."""
+    n = min(ak.rew_n[i], REWARD_SAMPLES)
+    if n == 0:
+        return ak.r_hat[i]
+    x = ak.rew_sorted
+    for k in range(n):  # insertion sort of the window into the work space
+        v = ak.rew_samples[i, k]
+        j = k
+        while j > 0 and x[j - 1] > v:
+            x[j] = x[j - 1]
+            j -= 1
+        x[j] = v
+    return x[(n - 1) // 2]
 
 
 @inline_kernel

@@ -107,24 +107,57 @@ def test_q_learning_takes_the_most_frequent_outcome_and_the_median_reward_once()
     assert ek.Q[S, RIGHT] == q and counters[alg.PREDICTIONS] == 1
 
 
+def test_q_learning_s_median_reward_passes_over_mis_sensed_rewards_of_the_true_outcome():
+    """A mis-sensed reward recorded with the true outcome (the move right, -0.7 once beside
+    -0.01 three times) shifts that outcome's mean to -0.1825, not the median: Q-learning's
+    update reads -0.01."""
+    env = grid.compile_grid(grid.parse_map(CORRIDOR, "corridor"), REWARDS)
+    p = params("q_learning", "prediction", epsilon=0.0, prior=True, prior_kappa=KAPPA, t_e=1)
+    d = int(env.agent_state[S])
+    ak = alg.new_agent_knowledge(env.pair.size, 2, Q0)
+    for r in (-0.01, -0.7, -0.01, -0.01):
+        _record(env, ak, S, d, RIGHT, MOVED, r, p.predictor_alpha, 1)
+    ek = alg.new_env_knowledge(env.next_state.shape[0], 4, Q0, p.learner)
+    act, _, prediction_for = alg.step_kernels_for(p)
+    assert prediction_for(env, ek, ak, p, S, d, RIGHT, 0) == (True, MOVED, -0.01)
+    act(env, ek, ak, p, S, d, 0, np.zeros(alg.N_COUNTERS, np.int64))
+    assert ek.Q[S, RIGHT] == pytest.approx(Q0 + 0.2 * (-0.01 + GAMMA * Q0 - Q0))
+
+
 @jit.kernel
-def _point(ak, rewards, counts):
-    for k in range(rewards.shape[0]):
-        ak.prior_s[k], ak.prior_r[k], ak.prior_c[k] = 100 + k, rewards[k], counts[k]
-    return pred.prior_point(ak, rewards.shape[0])
+def _median(ak, rewards):
+    for r in rewards:
+        ak.rew_samples[0, ak.rew_n[0] % pred.REWARD_SAMPLES] = r
+        ak.rew_n[0] += 1
+    return pred.reward_median(ak, 0)
 
 
-@pytest.mark.parametrize("rewards, counts, mode, median", [
-    ([-0.5, -0.01], [1, 3], 101, -0.01),         # the rare reward passed over
-    ([-0.5, -0.01], [3, 1], 100, -0.5),
-    ([-0.01, -0.5], [2, 2], 100, -0.5),          # an even split: the lower of the two
-    ([0.3, -1.0, 0.1], [2, 2, 1], 100, 0.1),     # sorted -1 (2), 0.1 (1), 0.3 (2): 3 of 5
-    ([5.0], [1], 100, 5.0),                      # one outcome (a point prediction)
+@pytest.mark.parametrize("rewards, median", [
+    ([-0.5, -0.01, -0.01, -0.01], -0.01),
+    ([-0.01, -0.5], -0.5),                                  # an even count: the lower one
+    ([3.0, 1.0, 2.0], 2.0),
+    # 20 rewards: the window holds the last 15, 0..14 (the first five, 100s, are gone)
+    ([100.0] * 5 + [float(k) for k in range(15)], 7.0),
+    ([], 0.0),                                              # none: the predictor's estimate
 ])
-def test_the_point_prediction_is_the_mode_and_the_lower_weighted_median(rewards, counts, mode,
-                                                                        median):
+def test_the_reward_median_is_the_lower_median_of_the_last_samples(rewards, median):
     ak = alg.new_agent_knowledge(1, 2, 0.0)
-    assert _point(ak, np.array(rewards), np.array(counts, float)) == (mode, median)
+    assert pred.REWARD_SAMPLES == 15
+    assert _median(ak, np.array(rewards, float)) == median
+
+
+@jit.kernel
+def _mode(ak, counts):
+    for k in range(counts.shape[0]):
+        ak.prior_s[k], ak.prior_c[k] = 100 + k, counts[k]
+    return pred.prior_mode(ak, counts.shape[0])
+
+
+@pytest.mark.parametrize("counts, mode", [([1, 3], 101), ([3, 1], 100), ([2, 2], 100),
+                                          ([1, 2, 2], 101), ([5], 100)])
+def test_the_prior_s_point_state_is_its_most_frequent_outcome_the_first_of_ties(counts, mode):
+    ak = alg.new_agent_knowledge(1, 2, 0.0)
+    assert _mode(ak, np.array(counts, float)) == mode
 
 
 def test_the_config_sets_t_e_to_one_and_kappa_for_every_learner():
