@@ -214,3 +214,55 @@ def test_the_readmes_sentence_on_the_mechanism_is_the_stored_one():
     for reading in ("paper", "once", "retract", "latest"):
         assert sum(worse[reading]) > len(worse[reading]) / 2, reading
     assert sum(worse["explore"]) <= 1
+
+
+def _confident_targets():
+    return json.loads((ROOT / "results" / "experiments" / "confident"
+                       / "comparisons.json").read_text())["targets"]
+
+
+def test_the_targets_table_of_docs_studies_is_the_stored_one():
+    """Each cell of docs/studies.md's table of the confident study's targets, one column per
+    reading, says what CONFIDENT.md's record does: met (yes), not met (no), not run, or not
+    checked for that reading (–)."""
+    text = section((ROOT / "docs" / "studies.md").read_text(),
+                   "Knowing what it knows: the confident predicate")
+    table = [r for r in rows(text) if r[0] == "target"][0], \
+        [r for r in rows(text) if re.match(r"T\d:", r[0])]
+    header, body = table
+    stored = {(t["target"], t["reading"]): t for t in _confident_targets()}
+    assert len(body) == len({t for t, _ in stored}) == 6
+    for row in body:
+        target = row[0].split(":")[0]
+        for reading, cell in zip(header[1:], row[1:]):
+            t = stored.get((target, reading))
+            expected = ("–" if t is None else "not run" if t.get("evidence") == "not run"
+                        else "yes" if t["met"] else "**no**")
+            assert cell.startswith(expected), (target, reading, cell)
+
+
+def test_the_readmes_advice_on_the_prior_is_the_stored_one():
+    """The README's advice: under the prior no generated or MiniGrid pair ends with a worse
+    final policy (T6 met), where the paper's way had the model-based learner worse on the
+    counts it names; the prior fails T1 only for the model-based learner under query-time
+    errors; for Q-learning it alone of the four readings passes every T1 check, and keeps the
+    share of the novel predicate's gain it names."""
+    text = " ".join(section((ROOT / "README.md").read_text(), "Beyond the paper").split())
+    targets = {(t["target"], t["reading"]): t for t in _confident_targets()}
+    assert targets["T6", "prior"]["met"] and targets["T6", "prior"]["met_holm"]
+    novel = targets["T6", "novel"]["per_learner"]
+    worse = re.search(r"the paper's way: (\d+) of (\d+) and (\d+) of (\d+)", text).groups()
+    assert [int(x) for x in worse] == [novel["generated model_based"]["worse"],
+                                       novel["generated model_based"]["pairs"],
+                                       novel["minigrid model_based"]["worse"],
+                                       novel["minigrid model_based"]["pairs"]]
+    failing = [c for c in targets["T1", "prior"]["checks"] if not c["ok"]]
+    assert failing and all((c["learner"], c["part"]) == ("model_based", "query_errors")
+                           for c in failing)
+    for reading in ("novel", "authors_code", "confident", "prior"):
+        q_ok = all(c["ok"] for c in targets["T1", reading]["checks"]
+                   if c["learner"] == "q_learning")
+        assert q_ok == (reading == "prior"), reading
+    kept = re.search(r"at (\d+)% of the novel predicate's gain", text).group(1)
+    shares = [c["kept"] for c in targets["T2", "prior"]["checks"] if c["learner"] == "q_learning"]
+    assert all(round(100 * k) == int(kept) for k in shares)
