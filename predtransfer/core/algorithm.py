@@ -30,7 +30,9 @@ import functools
 from collections import namedtuple  # Params: scalars only, no reference counts
 
 import numpy as np
+from numba.core import types
 from numba.experimental import structref
+from numba.extending import overload
 
 from .. import learners
 from ..jit import State, StateType, define_state, inline_kernel, kernel
@@ -163,8 +165,8 @@ def agent_centric_predict(env, ak, p, predictor, s, d, a):
 def learned_prior(env, ek, ak, p, learner, predictor, s, d, a, counters):
     """The prediction of a's consequence as a prior: the tabular predictor's outcome
     distribution for (d, a) (any other predictor's prediction as one outcome), taken by the
-    learner (one update of L_e); returns its point prediction: the most frequent outcome's
-    state and the median of the pair's recent rewards (predictor.reward_median)."""
+    learner (one update of L_e) with its point prediction: the most frequent outcome's state
+    and the median of the pair's recent rewards (predictor.reward_median)."""
     if predictor == PREDICT_TABLE:
         i = env.pair[d, a]
         n = pred.prior_outcomes(env, ak, s, i)
@@ -179,7 +181,30 @@ def learned_prior(env, ek, ak, p, learner, predictor, s, d, a, counters):
     counters[ENV_UPDATES] += 1
     counters[BACKUPS] += learners.prior(env, ek, p, learner, s, a, ak.prior_s, ak.prior_r,
                                         ak.prior_c, n, s_hat, r_hat)
-    return s_hat, r_hat
+
+
+def take_prior(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
+    """With ``prior``, learned_prior for a, and True; without, nothing, and False."""
+    if prior:
+        learned_prior(env, ek, ak, p, learner, predictor, s, d, a, counters)
+    return prior
+
+
+# The prior a constant of the kernel (a literal): without it take_prior compiles to False, so
+# no kernel that does not take priors types or lowers their code (a branch on the constant
+# would still be compiled, and cost every prediction kernel a third more compile time).
+@overload(take_prior, inline="always", prefer_literal=True)
+def _take_prior(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
+    if isinstance(prior, (types.BooleanLiteral, types.IntegerLiteral)) and not prior.literal_value:
+        def nothing(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
+            return False
+        return nothing
+
+    def impl(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
+        if prior:
+            learned_prior(env, ek, ak, p, learner, predictor, s, d, a, counters)
+        return prior
+    return impl
 
 
 @inline_kernel
@@ -221,10 +246,9 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, prior, s, d, t
                 fire = knowledge_transfer_predicate(
                     p.predicate, agent_centric_experience(env, ak, predictor, d, a),
                     ek.T_e[s, a], visits, steps, p.t_a, p.t_e)
-            if fire and prior:
-                s_hat, r_hat = learned_prior(env, ek, ak, p, learner, predictor, s, d, a,
-                                             counters)
-            elif fire:
+            if fire:
+                if take_prior(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
+                    continue
                 if k >= 0 and predictor == PREDICT_TABLE:  # the known mode itself
                     s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
                 else:  # (under confident, Fig. 6's oracle: its errors drawn at query time)
@@ -289,7 +313,9 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior,
                 s2_rec, r_rec = pred.random_consequence(env, ak, s, p.error_low, p.error_high,
                                                         p.error_r_low, p.error_r_high)
             pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha, p.sample_mean,
-                       confident or prior)  # (both read the outcome counts)
+                       confident)
+            if prior:  # it reads the outcome counts too (a constant: folded away without it)
+                pred.record_outcome(ak, env.pair[d, a], r_rec)
             if confident:  # the outcome counts changed: does the pair know its mode now?
                 predicates.update_known(ak, env.pair[d, a], union)
     elif method == SHARED_FEATURES:

@@ -82,8 +82,7 @@ def _index_from_frame(env, s, scratch):
 @inline_kernel
 def train(env, ak, s, d, a, s2, r, alpha, sample_mean, outcomes):
     """One training observation <d, a> -> <s' - s, r>; counts T_a of the pair, and with
-    ``outcomes`` (the confident predicate, the prior) the outcome itself and the reward among
-    the pair's last REWARD_SAMPLES."""
+    ``outcomes`` (the confident predicate) the outcome itself (record_outcome)."""
     i = env.pair[d, a]
     ak.T_a[i] += 1
     rate = 1.0 / ak.T_a[i] if sample_mean else alpha
@@ -106,14 +105,15 @@ def train(env, ak, s, d, a, s2, r, alpha, sample_mean, outcomes):
     ak.r_hat[i] += rate * (r - ak.r_hat[i])
     if outcomes:
         record_outcome(ak, i, r)
-        ak.rew_samples[i, ak.rew_n[i] % REWARD_SAMPLES] = r
-        ak.rew_n[i] += 1
 
 
 @inline_kernel
 def record_outcome(ak, i, r):
-    """Count the outcome in ak.scratch (the whole-cell change just observed) for pair i
-    (whether the pair then knows its mode is the confident predicate's: core/predicates.py)."""
+    """Count the outcome in ak.scratch (the whole-cell change train has just observed) for
+    pair i (whether the pair then knows its mode is the confident predicate's:
+    core/predicates.py), and its reward among the pair's last REWARD_SAMPLES (the prior's)."""
+    ak.rew_samples[i, ak.rew_n[i] % REWARD_SAMPLES] = r
+    ak.rew_n[i] += 1
     n = ak.out_n[i]
     k = 0
     while k < n:

@@ -123,9 +123,9 @@ def run(spec, root, extra) -> Path:
         pairs.run(study_spec, root, extra)
     parts = []
     with store.locked(out_dir, f"experiment={name}"):
-        for k, ((part, predicate), cfg) in enumerate(cfgs.items(), start=1):
-            print(f"[{name} {k}/{len(cfgs)}] part {part}, reading {predicate}", flush=True)
-            parts.append({"part": part, "predicate": predicate, "figure": cfg.figure.name,
+        for k, ((part, reading), cfg) in enumerate(cfgs.items(), start=1):
+            print(f"[{name} {k}/{len(cfgs)}] part {part}, reading {reading}", flush=True)
+            parts.append({"part": part, "predicate": reading, "figure": cfg.figure.name,
                           "run_ids": runner.run_figure(cfg), "run": lengths(cfg)})
         write_record(out_dir, {"name": name, "kind": "targets", "spec": plain(spec),
                                "root": str(root), "parts": parts,

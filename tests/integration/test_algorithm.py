@@ -30,11 +30,11 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
         # the predicate's verdicts, from the counts before the step, vectorised over actions
         fires = (ak.T_a[test1.pair[d]] > p.t_a) & (ek.T_e[s] < p.t_e)
         T_e_before, T_a_before = ek.T_e[s].copy(), ak.T_a[test1.pair[d]].copy()
-        a = alg.choose(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), False, s,
-                       d, t, counters)
+        a = alg.choose(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), False,
+                       False, s, d, t, counters)
         s2, r = test1.next_state[s, a], test1.reward[s, a]
-        alg.learn(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), False, False, 0.0, s, d, a, s2, s2, test1.agent_state[s2],
-                  r, counters)
+        alg.learn(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), False, False,
+                  False, 0.0, s, d, a, s2, s2, test1.agent_state[s2], r, counters)
         step = counters - before
         assert 1 <= step[alg.ENV_UPDATES] <= 1 + n_actions
         assert step[alg.PREDICATE_EVALS] == n_actions
