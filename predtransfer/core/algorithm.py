@@ -191,8 +191,8 @@ def take_prior(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
 
 
 # The prior a constant of the kernel (a literal): without it take_prior compiles to False, so
-# no kernel that does not take priors types or lowers their code (a branch on the constant
-# would still be compiled, and cost every prediction kernel a third more compile time).
+# no kernel that does not take priors types or lowers their code, as the learners'
+# dispatchers keep other learners' code out (learners/__init__.py).
 @overload(take_prior, inline="always", prefer_literal=True)
 def _take_prior(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
     if isinstance(prior, (types.BooleanLiteral, types.IntegerLiteral)) and not prior.literal_value:
@@ -314,7 +314,7 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior,
                                                         p.error_r_low, p.error_r_high)
             pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha, p.sample_mean,
                        confident)
-            if prior:  # it reads the outcome counts too (a constant: folded away without it)
+            if prior:  # it reads the outcome counts too
                 pred.record_outcome(ak, env.pair[d, a], r_rec)
             if confident:  # the outcome counts changed: does the pair know its mode now?
                 predicates.update_known(ak, env.pair[d, a], union)
