@@ -634,8 +634,8 @@
   tests: [tests/integration/test_prior.py, -k, mis_sensed]
 - id: prior-outcomes-not-counted
   file: predtransfer/core/algorithm.py
-  find: "confident or prior)  # (both read the outcome counts)"
-  replace: "confident)  # (both read the outcome counts)"
+  find: "pred.record_outcome(ak, env.pair[d, a], r_rec)"
+  replace: "pass"
   tests: [tests/integration/test_reference.py, -k, prediction_prior and not latest]
 - id: prior-t_e-as-configured
   file: predtransfer/run/conditions.py
