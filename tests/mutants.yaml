@@ -267,13 +267,13 @@
   tests: [tests/unit/test_dyna_q.py]
 - id: predicted-transition-never-sweeps
   file: predtransfer/learners/model_based.py
-  find: "    if real or p.predicted_sweep:"
-  replace: "    if real:"
+  find: "    return refresh(env, ek, p, s, a, real or p.predicted_sweep)"
+  replace: "    return refresh(env, ek, p, s, a, real)"
   tests: [tests/unit/test_sweeping.py, -k, predicted_sweep]
 - id: predicted-transition-always-sweeps
   file: predtransfer/learners/model_based.py
-  find: "    if real or p.predicted_sweep:"
-  replace: "    if True:"
+  find: "    return refresh(env, ek, p, s, a, real or p.predicted_sweep)"
+  replace: "    return refresh(env, ek, p, s, a, True)"
   tests: [tests/integration/test_reference.py, -k, "model_based and backup_only"]
 - id: latest-model-keeps-old-counts
   file: predtransfer/learners/model_based.py
@@ -628,9 +628,9 @@
   replace: "if ak.prior_c[k] >= ak.prior_c[mode]:"
   tests: [tests/integration/test_prior.py, -k, most_frequent]
 - id: prior-reward-the-outcome-mean
-  file: predtransfer/core/algorithm.py
-  find: "        r_hat = pred.reward_median(ak, i)\n    else:"
-  replace: "        r_hat = ak.r_hat[i]\n    else:"
+  file: predtransfer/learners/predictor.py
+  find: "    return n, prior_mode(ak, n), reward_median(ak, i)"
+  replace: "    return n, prior_mode(ak, n), ak.r_hat[i]"
   tests: [tests/integration/test_prior.py, -k, mis_sensed]
 - id: prior-outcomes-not-counted
   file: predtransfer/core/algorithm.py

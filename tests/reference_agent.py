@@ -375,7 +375,8 @@ class ReferenceAgent:
         key = tuple(changes)
         if self.p.predicate != CONFIDENT and not self.p.prior:  # only they count outcomes
             return
-        self.recent_rewards[i] = (self.recent_rewards[i] + [r])[-REWARD_SAMPLES:]
+        if self.p.prior:
+            self.recent_rewards[i] = (self.recent_rewards[i] + [r])[-REWARD_SAMPLES:]
         if key in self.outcomes[i]:
             self.outcomes[i][key][0] += 1
             self.outcomes[i][key][1] += r

@@ -168,13 +168,10 @@ def learned_prior(env, ek, ak, p, learner, predictor, s, d, a, counters):
     learner (one update of L_e) with its point prediction: the most frequent outcome's state
     and the median of the pair's recent rewards (predictor.reward_median)."""
     if predictor == PREDICT_TABLE:
-        i = env.pair[d, a]
-        n = pred.prior_outcomes(env, ak, s, i)
-        r_hat = pred.reward_median(ak, i)
+        n, s_hat, r_hat = pred.table_prior(env, ak, s, env.pair[d, a])
     else:
-        s_one, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
-        n = pred.point_prior(ak, s_one, r_hat)
-    s_hat = pred.prior_mode(ak, n)
+        s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
+        n = pred.point_prior(ak, s_hat, r_hat)
     counters[PREDICTIONS] += 1
     if s_hat == env.next_state[s, a]:
         counters[PREDICTIONS_RIGHT] += 1
@@ -314,8 +311,9 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior,
                                                         p.error_r_low, p.error_r_high)
             pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha, p.sample_mean,
                        confident)
-            if prior:  # it reads the outcome counts too
+            if prior:  # it reads the outcome counts too, and the recent rewards
                 pred.record_outcome(ak, env.pair[d, a], r_rec)
+                pred.record_reward(ak, env.pair[d, a], r_rec)
             if confident:  # the outcome counts changed: does the pair know its mode now?
                 predicates.update_known(ak, env.pair[d, a], union)
     elif method == SHARED_FEATURES:
@@ -427,9 +425,7 @@ def step_kernels(learner, method, confident, sensing, prior):
             p.predicate, agent_centric_experience(env, ak, PREDICT_TABLE, d, a), ek.T_e[s, a],
             visits, steps, p.t_a, p.t_e)
         if prior:  # the prior's point prediction (the work spaces alone change)
-            i = env.pair[d, a]
-            s_hat = pred.prior_mode(ak, pred.prior_outcomes(env, ak, s, i))
-            r_hat = pred.reward_median(ak, i)
+            _, s_hat, r_hat = pred.table_prior(env, ak, s, env.pair[d, a])
         else:
             s_hat, r_hat = pred.predict(env, ak, s, d, a, p.round_position)
         return fired, s_hat, r_hat

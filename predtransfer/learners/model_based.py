@@ -327,7 +327,14 @@ def update(env, ek, p, s, a, s2, r, real):
     if keep and not real:
         ek.pred_count[s, a, k] += 1.0
         ek.pred_reward_sum[s, a, k] += r
-    if real or p.predicted_sweep:
+    return refresh(env, ek, p, s, a, real or p.predicted_sweep)
+
+
+@inline_kernel
+def refresh(env, ek, p, s, a, sweep):
+    """Q after the model of (s, a) changed: a prioritized sweep from s (on the compute-matched
+    budget where it is one), or Q[s, a] alone backed up; returns the state backups done."""
+    if sweep:
         budget = p.max_backups * (1 + ek.Q.shape[1]) if p.matched_budget else p.max_backups
         return prioritized_sweep(env, ek, s, p.gamma, budget, p.theta, p.ps_weight)
     backup(env, ek, s, a, p.gamma)
@@ -353,13 +360,11 @@ def prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat):
         counted += counts[k]
     for k in range(n):
         w = p.prior_kappa * counts[k] / counted
-        j = model_add_weight(ek, s, a, states[k], w, w * rewards[k], False)
+        part = w * rewards[k]
+        j = model_add_weight(ek, s, a, states[k], w, part, False)
         ek.pred_count[s, a, j] += w
-        ek.pred_reward_sum[s, a, j] += w * rewards[k]
-    if p.predicted_sweep:
-        return prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta, p.ps_weight)
-    backup(env, ek, s, a, p.gamma)
-    return 0
+        ek.pred_reward_sum[s, a, j] += part
+    return refresh(env, ek, p, s, a, p.predicted_sweep)
 
 
 @inline_kernel

@@ -111,9 +111,7 @@ def train(env, ak, s, d, a, s2, r, alpha, sample_mean, outcomes):
 def record_outcome(ak, i, r):
     """Count the outcome in ak.scratch (the whole-cell change train has just observed) for
     pair i (whether the pair then knows its mode is the confident predicate's:
-    core/predicates.py), and its reward among the pair's last REWARD_SAMPLES (the prior's)."""
-    ak.rew_samples[i, ak.rew_n[i] % REWARD_SAMPLES] = r
-    ak.rew_n[i] += 1
+    core/predicates.py)."""
     n = ak.out_n[i]
     k = 0
     while k < n:
@@ -132,6 +130,21 @@ def record_outcome(ak, i, r):
     if k < ak.out_n[i]:  # (no room: counted in T_a alone)
         ak.out_count[i, k] += 1
         ak.out_rsum[i, k] += r
+
+
+@inline_kernel
+def record_reward(ak, i, r):
+    """Keep r among pair i's last REWARD_SAMPLES rewards (the prior's reward_median)."""
+    ak.rew_samples[i, ak.rew_n[i] % REWARD_SAMPLES] = r
+    ak.rew_n[i] += 1
+
+
+@inline_kernel
+def table_prior(env, ak, s, i):
+    """Pair i's prior from s (prior_outcomes) and its point prediction: (outcomes, the most
+    frequent outcome's state, the median of the pair's recent rewards)."""
+    n = prior_outcomes(env, ak, s, i)
+    return n, prior_mode(ak, n), reward_median(ak, i)
 
 
 @inline_kernel

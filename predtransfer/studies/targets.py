@@ -241,8 +241,6 @@ def check_targets(spec, comparisons, summary, pairs_records,
                 studies = [t.study] if t.kind == "pairs_share" else list(t.studies)
                 names = {st: (spec.get("pairs_readings") or {}).get(st, {}).get(reading)
                          for st in studies}
-                if t.get("reading") and t.get("predicate"):  # the target names it itself
-                    names = {st: t.reading for st in studies}
                 if any(v is None for v in names.values()):
                     out.append({"target": name, "text": t.text, "kind": t.kind,
                                 "reading": reading, "met": False, "met_holm": None,

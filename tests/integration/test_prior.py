@@ -23,8 +23,11 @@ SEEN = ((MOVED, -0.01, 3), (S, -0.5, 1))
 
 @jit.kernel
 def _record(env, ak, s, d, a, s2, r, alpha, n):
+    """Training under the prior, as Algorithm 1's learn records it."""
     for _ in range(n):
-        pred.train(env, ak, s, d, a, s2, r, alpha, False, True)
+        pred.train(env, ak, s, d, a, s2, r, alpha, False, False)
+        pred.record_outcome(ak, env.pair[d, a], r)
+        pred.record_reward(ak, env.pair[d, a], r)
 
 
 def _agent(learner="model_based", **options):
