@@ -1,7 +1,8 @@
 # @package _global_
 # Question: does the confident predicate (method.prediction.predicate=confident: a pair is
 # trusted when a stated bound says its most frequent outcome is its true most likely one, and
-# no longer once its checked predictions err too often), or prediction as a prior that real
+# no longer once its checked predictions err too often; with method.prediction.knownness=kwik,
+# after one consistent outcome, by an exact bound once contradicted), or prediction as a prior that real
 # experience overrides (method.prediction.prior=pseudo_counts), make transfer by prediction
 # safe: never worse than no transfer, while keeping most of what prediction gains?
 # The targets were set before any run; every part under the three predicates and the prior,
@@ -16,9 +17,10 @@ study:
   kind: targets                      # a comparison of predicates part by part, with stated targets (predtransfer/studies/targets.py)
   overrides: []                      # the figures' own 20 seeds
   predicates: [novel, authors_code, confident]
-  readings:                          # beside the predicates: the novel predicate's prediction as a prior
+  readings:                          # beside the predicates: the novel predicate's prediction as a prior, and the confident predicate with kwik known-ness
     prior: [method.prediction.prior=pseudo_counts]
-  judged: [novel, authors_code, confident, prior]  # each target checked for each (but the one it is measured against)
+    kwik: [method.prediction.predicate=confident, method.prediction.knownness=kwik]
+  judged: [novel, authors_code, confident, prior, kwik]  # each target checked for each (but the one it is measured against)
   parts:
     query_errors: {figure: fig6, axis: "random answers at query time, Fig. 6"}
     sensing_errors: {figure: sensing, axis: "random consequences recorded in training"}
@@ -26,8 +28,8 @@ study:
             overrides: ["figure.methods=[no_transfer,prediction]", "figure.controls=[]"]}
   pairs_studies: [generated, minigrid]  # pairs studies (their own reports), read under their names for the readings
   pairs_readings:
-    generated: {novel: q_gamma0, confident: confident, prior: prior}
-    minigrid: {novel: front_ego, confident: confident, prior: prior}
+    generated: {novel: q_gamma0, confident: confident, prior: prior, kwik: kwik}
+    minigrid: {novel: front_ego, confident: confident, prior: prior, kwik: kwik}
   targets:
     T1:
       kind: not_worse

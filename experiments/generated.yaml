@@ -20,6 +20,7 @@ study:
     sample_mean: [method.prediction.predictor=sample_mean]  # the authors' code's per-pair means
     confident: [method.prediction.predicate=confident]  # the confident predicate (its study: experiments/confident.yaml)
     prior: [method.prediction.prior=pseudo_counts]       # the prediction as a prior that real experience overrides (experiments/confident.yaml)
+    kwik: [method.prediction.predicate=confident, method.prediction.knownness=kwik]  # the confident predicate with KWIK-style known-ness (experiments/confident.yaml)
   claims:
     G1: {better: prediction, than: no_transfer, metric: cost_of_learning,
          text: "prediction lowers the cost of learning below no transfer's (the paper's G1)"}

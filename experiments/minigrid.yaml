@@ -32,6 +32,7 @@ study:
     native: [env.rewards_kind=native]                # MiniGrid's own rewards (all >= 0: the cost of learning is 0 by construction)
     confident: [method.prediction.predicate=confident]  # the confident predicate, under the default reading (its study: experiments/confident.yaml)
     prior: [method.prediction.prior=pseudo_counts]       # the prediction as a prior that real experience overrides (experiments/confident.yaml)
+    kwik: [method.prediction.predicate=confident, method.prediction.knownness=kwik]  # the confident predicate with KWIK-style known-ness (experiments/confident.yaml)
   claims:
     # (under native every reward is >= 0, so the cost of learning is 0 in every run: skipped)
     beats_none: {better: prediction, than: no_transfer, metric: cost_of_learning, skip_readings: [native],

@@ -51,9 +51,10 @@ def run_study(name, *overrides):
     return studies.run(cfg, overrides)
 
 
-def params(learner="q_learning", method="no_transfer", **kw):
-    """Params of one condition, taken from the default config (so tests use real values)."""
-    cfg = make_cfg([f"figure.methods=[{method}]", f"figure.learners=[{learner}]"])
+def params(learner="q_learning", method="no_transfer", _overrides=(), **kw):
+    """Params of one condition, taken from the default config (so tests use real values),
+    with the config ``_overrides`` and then the Params ``kw``."""
+    cfg = make_cfg([f"figure.methods=[{method}]", f"figure.learners=[{learner}]", *_overrides])
     p = dict(conditions(cfg)[0]["params"])
     p.update(kw)
     return alg.Params(**p)

@@ -634,7 +634,7 @@
   tests: [tests/integration/test_prior.py, -k, mis_sensed]
 - id: prior-outcomes-not-counted
   file: predtransfer/core/algorithm.py
-  find: "pred.record_outcome(ak, env.pair[d, a], r_rec)"
+  find: "pred.record_outcome(ak, i, r_rec)"
   replace: "pass"
   tests: [tests/integration/test_reference.py, -k, prediction_prior and not latest]
 - id: prior-t_e-as-configured
@@ -642,3 +642,40 @@
   find: "t_e=1 if me.prediction.prior == \"pseudo_counts\" else int(me.prediction.t_e[learner]),"
   replace: "t_e=int(me.prediction.t_e[learner]),"
   tests: [tests/integration/test_prior.py, -k, config]
+# the kwik known-ness (core/predicates.py): contradictions, n_known, the exact bound, its
+# validation, and the config that selects it
+- id: kwik-contradiction-not-counted
+  file: predtransfer/core/predicates.py
+  find: "            ak.contradictions[i] += 1"
+  replace: "            pass"
+  tests: [tests/integration/test_confident_predicate.py, -k, kwik]
+- id: kwik-known-after-one-outcome
+  file: predtransfer/core/predicates.py
+  find: "sure = ak.T_a[i] >= p.n_known"
+  replace: "sure = ak.T_a[i] >= 1"
+  tests: [tests/integration/test_confident_predicate.py, -k, kwik_known]
+- id: kwik-union-bound-after-contradiction
+  file: predtransfer/core/predicates.py
+  find: "sure = mode >= 0 and majority_shown(ak.out_count[i, mode], ak.T_a[i], p.conf_delta)"
+  replace: "sure = mode >= 0 and knows(ak.out_count[i, mode], ak.T_a[i], union)"
+  tests: [tests/integration/test_confident_predicate.py, -k, kwik_known]
+- id: majority-one-tail-at-delta
+  file: predtransfer/core/predicates.py
+  find: "    half = 0.5 * delta"
+  replace: "    half = delta"
+  tests: [tests/unit/test_predicates.py, -k, majority]
+- id: majority-stops-on-the-next-term-alone
+  file: predtransfer/core/predicates.py
+  find: "if total + term * ratio / (1.0 - ratio) < half:"
+  replace: "if total + term * ratio < half:"
+  tests: [tests/unit/test_predicates.py, -k, majority]
+- id: kwik-validation-by-wilson
+  file: predtransfer/core/predicates.py
+  find: "        return not majority_shown(checks - errors, checks, p.conf_delta)"
+  replace: "        return wilson_lower(errors, checks, Z95) > p.val_epsilon"
+  tests: [tests/integration/test_confident_predicate.py, -k, kwik_validation]
+- id: kwik-not-selected-by-the-config
+  file: predtransfer/run/conditions.py
+  find: "knownness=KNOWNNESS[me.prediction.knownness],"
+  replace: "knownness=0,"
+  tests: [tests/unit/test_config.py, -k, kwik]

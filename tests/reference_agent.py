@@ -3,7 +3,7 @@
 One agent with every environment-centric learner (Q-learning, eq. 2; model-based RL with
 prioritized sweeping, eq. 4; Dyna-Q, Q-learning planning on its own model), the four transfer methods (none, shared features, abstract
 policy, prediction), every reading of the knowledge transfer predicate (novel, literal,
-authors_code), prediction as a prior (pseudo-counts), both tabular predictors (gamma = 0 Q-learners, per-pair sample means) and
+authors_code, confident under either known-ness), prediction as a prior (pseudo-counts), both tabular predictors (gamma = 0 Q-learners, per-pair sample means) and
 Fig. 6's perfect predictor with random errors. It takes the kernels' parameters (a Params) and
 counts the same work (algorithm.N_COUNTERS), written from the paper's and the config's words,
 not from the kernels: plain lists and dicts, one method per part.
@@ -18,6 +18,7 @@ verified on its own against sorting), so both break ties between equal prioritie
 ``make bench`` times it as the plain-Python speed baseline.
 """
 import math
+from fractions import Fraction
 
 import numpy as np
 
@@ -39,6 +40,7 @@ from predtransfer.core.predicates import (
     AUTHORS_CODE,
     AUTHORS_CODE_QUIET_STEPS,
     CONFIDENT,
+    KWIK,
     LITERAL,
     NOVEL,
 )
@@ -65,6 +67,7 @@ class ReferenceAgent:
         self.val_n = [0] * n_pairs
         self.val_err = [0] * n_pairs
         self.distrusted = [False] * n_pairs  # for good, once an error took the bound past epsilon
+        self.contradictions = [0] * n_pairs  # kwik: outcomes that were not the pair's mode
         self.steps = 0  # real steps since the agent was made (the authors' `steps`, never reset)
 
     # ------------------------------------------------------------------ one task
@@ -239,10 +242,22 @@ class ReferenceAgent:
         if not outcomes or self.T_e[s][a] >= self.p.t_e:
             return None
         change, (m, r_sum) = max(outcomes.items(), key=lambda kv: kv[1][0])  # first of ties
-        margin = math.sqrt(math.log(2 * len(self.T_a) / self.p.conf_delta) / (2 * n))
-        if m / n - margin <= 0.5 or self.distrusted[i]:
+        if self.p.knownness == KWIK:  # n_known consistent outcomes; after a contradiction,
+            # the Clopper-Pearson interval of the mode's share above 1/2
+            sure = (n >= self.p.n_known if self.contradictions[i] == 0
+                    else self.majority_shown(m, n))
+        else:
+            margin = math.sqrt(math.log(2 * len(self.T_a) / self.p.conf_delta) / (2 * n))
+            sure = m / n - margin > 0.5
+        if not sure or self.distrusted[i]:
             return None
         return change, r_sum / m
+
+    def majority_shown(self, m, n):
+        """P(X >= m) < delta / 2 for X ~ Bin(n, 1/2), in exact fractions: the lower end of
+        the Clopper-Pearson (1 - delta) interval of m / n lies above one half."""
+        tail = Fraction(sum(math.comb(n, j) for j in range(m, n + 1)), 2 ** n)
+        return n > 0 and tail < Fraction(self.p.conf_delta) / 2
 
     def wilson_lower(self, i):
         """The 95% Wilson score interval's lower end of pair i's validation error rate."""
@@ -332,7 +347,11 @@ class ReferenceAgent:
             self.val_n[i] += 1
             if self.used_prediction.pop((s, a)) != s2:
                 self.val_err[i] += 1
-                self.distrusted[i] |= self.wilson_lower(i) > p.val_epsilon
+                if p.knownness == KWIK:  # distrusted unless its right checks show a majority
+                        self.distrusted[i] |= not self.majority_shown(self.val_n[i] - self.val_err[i],
+                                                                  self.val_n[i])
+                else:
+                    self.distrusted[i] |= self.wilson_lower(i) > p.val_epsilon
             if p.learner == MODEL_BASED:
                 for outcome in self.model[s][a].values():
                     outcome[0] = outcome[1] = 0.0
@@ -377,11 +396,16 @@ class ReferenceAgent:
             return
         if self.p.prior:
             self.recent_rewards[i] = (self.recent_rewards[i] + [r])[-REWARD_SAMPLES:]
-        if key in self.outcomes[i]:
-            self.outcomes[i][key][0] += 1
-            self.outcomes[i][key][1] += r
-        elif len(self.outcomes[i]) < OUTCOMES:
-            self.outcomes[i][key] = [1, r]
+        outcomes = self.outcomes[i]
+        if self.p.predicate == CONFIDENT and self.p.knownness == KWIK and outcomes:
+            mode = max(outcomes, key=lambda k: outcomes[k][0])  # the first of ties
+            # another outcome, or one with no room left to count it, contradicts the mode
+            self.contradictions[i] += key != mode
+        if key in outcomes:
+            outcomes[key][0] += 1
+            outcomes[key][1] += r
+        elif len(outcomes) < OUTCOMES:
+            outcomes[key] = [1, r]
 
     def train_shared_features(self, d, a, s2, r):
         p = self.p

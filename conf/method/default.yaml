@@ -6,6 +6,13 @@ prediction:                 # Algorithm 1, transfer by prediction
     q_learning: 0.05        # our choice, before any run: from 5% wrong predictions on, Fig. 6's Q-learning costs more than no transfer
     model_based: 0.05       # our choice, the same
     dyna_q: 0.05            # as Q-learning's, whose updates it makes
+  # confident: when a pair knows its mode. bound: the mode bound above (Hoeffding, union over
+  # all pairs) | kwik: after n_known consistent outcomes; a contradiction (another outcome)
+  # makes it unknown, and it then knows by an exact per-pair bound (Clopper-Pearson at
+  # 1 - delta), and a wrong check distrusts it unless its right checks show a majority by the
+  # same test (validation_epsilon unread) (predtransfer/core/predicates.py)
+  knownness: bound
+  n_known: 1                # ours: in a deterministic world one outcome is the whole truth
   t_a: 1                    # eq. 3 threshold on T_a[d,a] (paper)
   t_e:                      # eq. 3 threshold on T_e[s,a] (paper, per learner)
     q_learning: 1000

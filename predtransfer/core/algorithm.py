@@ -110,7 +110,8 @@ class AgentKnowledge(State):
         "val_err",          # int64[nP] of them wrong (another next state)
         # kept up to date where the counts change, so that a query reads two flags:
         "known",            # int64[nP] the slot of the pair's mode if it knows it, else -1
-        "distrusted",       # int64[nP] 1 once the checks' Wilson lower bound exceeds epsilon
+        "distrusted",       # int64[nP] 1 once its checks distrust it (predicates.distrusts)
+        "contradictions",   # int64[nP] kwik known-ness: outcomes that were not the pair's mode
         # prediction as a prior (method.prediction.prior): the outcome distribution of the
         # pair queried last, as the learner reads it (learners/: prior)
         "prior_s",          # int64[OUTCOMES] each outcome's next state
@@ -136,7 +137,7 @@ Params = namedtuple("Params", [
     "oracle", "error_rate", "error_low", "error_high", "error_r_low", "error_r_high",
     "quiet_from_agent", "count_arrivals", "round_position",
     "sf_alpha", "sf_gamma", "sf_visits", "tau",
-    "conf_delta", "val_epsilon", "sensing_error", "prior",
+    "conf_delta", "val_epsilon", "knownness", "n_known", "sensing_error", "prior",
 ])
 
 
@@ -279,8 +280,8 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior,
     The confident predicate: at each real try of <s, a> that follows a used prediction for
     it, the last prediction used is checked against the real outcome (its pair's validation
     counts): Q-learning keeps predicting until t_e real tries, so each of its predictions
-    gets its check; an error that takes the checks' Wilson lower bound past epsilon distrusts
-    the pair for good (it predicts no more, so it is checked no more). The learner then
+    gets its check; an error after which the checks distrust the pair (predicates.distrusts)
+    does so for good (it predicts no more, so it is checked no more). The learner then
     drops what predictions put into its knowledge of the pair (learners.forget: the
     model-based learner, which predicts only before the first real try, validate() holding
     its t_e at 1, drops them from its model).
@@ -290,7 +291,7 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior,
         ak.val_n[i] += 1
         if ek.pred_s[s, a] != s2_seen:
             ak.val_err[i] += 1
-            if predicates.wilson_lower(ak.val_err[i], ak.val_n[i], predicates.Z95) > p.val_epsilon:
+            if predicates.distrusts(p, ak.val_n[i], ak.val_err[i]):
                 ak.distrusted[i] = 1
         ek.pred_s[s, a] = -1
         learners.forget(ek, learner, s, a)
@@ -309,13 +310,16 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior,
             if sensing and np.random.random() < p.sensing_error:  # (sensing: it is > 0)
                 s2_rec, r_rec = pred.random_consequence(env, ak, s, p.error_low, p.error_high,
                                                         p.error_r_low, p.error_r_high)
-            pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha, p.sample_mean,
-                       confident)
+            i = env.pair[d, a]
+            kwik = confident and p.knownness == predicates.KWIK
+            before = pred.mode_outcome(ak, i) if kwik else -1  # the mode until now
+            slot = pred.train(env, ak, s, d, a, s2_rec, r_rec, p.predictor_alpha,
+                              p.sample_mean, confident)
             if prior:  # it reads the outcome counts too, and the recent rewards
-                pred.record_outcome(ak, env.pair[d, a], r_rec)
-                pred.record_reward(ak, env.pair[d, a], r_rec)
+                pred.record_outcome(ak, i, r_rec)
+                pred.record_reward(ak, i, r_rec)
             if confident:  # the outcome counts changed: does the pair know its mode now?
-                predicates.update_known(ak, env.pair[d, a], union)
+                predicates.update_known(ak, p, i, before, slot, union)
     elif method == SHARED_FEATURES:
         counters[AGENT_TRAINING] += 1
         shared_features_train(ak.Q_agent, env.pair, env.terminal, d, a, s2, d2, r, p.sf_alpha,
@@ -471,6 +475,7 @@ def new_agent_knowledge(n_pairs, n_state_vars, sf_q_init, mlp_weights=None, hist
         val_err=np.zeros(n_pairs, np.int64),
         known=np.full(n_pairs, -1, np.int64),
         distrusted=np.zeros(n_pairs, np.int64),
+        contradictions=np.zeros(n_pairs, np.int64),
         prior_s=np.zeros(pred.OUTCOMES, np.int64),
         prior_r=np.zeros(pred.OUTCOMES),
         prior_c=np.zeros(pred.OUTCOMES),

@@ -35,6 +35,25 @@ probability above one half has no rival): the pair "knows" and its prediction ma
 A unanimous pair (m = n) knows once 1 - eps(n) > 1/2, that is n > 2 ln(2 N / delta): for N =
 12 and delta = 0.05, n > 2 ln 480 = 12.35, so 13 samples.
 
+Known-ness (``method.prediction.knownness``). ``bound`` (BOUND): the pair knows its mode by
+the mode bound above. ``kwik`` (KWIK, after the KWIK framework's "know what it knows"): a pair
+knows after n_known consistent outcomes (all its outcomes the same; ``n_known`` 1 fits a
+deterministic world, where one outcome is the whole truth); an outcome other than the pair's
+most frequent one so far is a contradiction (counted in ak.contradictions) and makes the pair
+unknown, and from then on it knows only by the exact per-pair bound: the mode's m of n
+outcomes show its share above one half, the Clopper-Pearson interval at confidence 1 - delta
+having its lower end above 1/2. That interval's lower end p_L solves
+P(X >= m | n, p_L) = delta / 2 and the tail grows with p, so p_L > 1/2 exactly when
+
+    P(X >= m | Bin(n, 1/2)) = sum_{j >= m} C(n, j) / 2^n < delta / 2        (majority_shown),
+
+a one-sided binomial test at 1/2, with no union over the pairs (each pair's own error
+probability is delta / 2; the union bound's n > 2 ln(2 N / delta) needs 13 unanimous samples
+for N = 12 and 22 for the grid's 1,024 pairs). Its validation is by the real outcome as soon as
+it is seen, with a threshold that is not the error rate: a pair is distrusted once a check of
+its used predictions is wrong while its right checks do not show, by the same exact test, that
+its predictions are right more often than not (validation_epsilon is not read).
+
 The validation bound. A pair whose used predictions were checked n times against the real
 outcome (each at the next real try of its (s, a)) and found wrong e times stops being trusted
 when the 95% Wilson score interval's lower end for its error rate exceeds epsilon:
@@ -52,6 +71,9 @@ from ..learners.predictor import mode_outcome
 NOVEL, LITERAL, AUTHORS_CODE, CONFIDENT = 0, 1, 2, 3
 PREDICATES = {"novel": NOVEL, "literal": LITERAL, "authors_code": AUTHORS_CODE,
               "confident": CONFIDENT}
+BOUND, KWIK = 0, 1  # the confident predicate's known-ness (method.prediction.knownness)
+KNOWNNESS = {"bound": BOUND, "kwik": KWIK}
+LN2 = math.log(2.0)
 AUTHORS_CODE_QUIET_STEPS = 10  # their code transfers from its 10th step (LinearEgoAlloValue.cs:207)
 
 
@@ -120,11 +142,58 @@ def samples_to_know(share: float, n_pairs: int, delta: float) -> int:
 
 
 @inline_kernel
-def update_known(ak, i, union):
+def majority_shown(m, n, delta):
+    """True when m successes of n show a share above one half: P(X >= m | Bin(n, 1/2)) <
+    delta / 2, the Clopper-Pearson (1 - delta) interval's lower end above 1/2 (module
+    docstring). The tail's terms C(n, j) / 2^n, j = m..n, fall by (n - j) / (j + 1) < 1 (for
+    m > n / 2), so the sum stops once it reaches delta / 2 or once the terms left, at most a
+    geometric series, cannot take it there: O(sqrt(n)) terms, not n - m."""
+    if n <= 0 or 2 * m <= n:
+        return False
+    half = 0.5 * delta
+    term = math.exp(math.lgamma(n + 1.0) - math.lgamma(m + 1.0) - math.lgamma(n - m + 1.0)
+                    - n * LN2)
+    total = term
+    j = m
+    while j < n:
+        if total >= half:
+            return False
+        ratio = (n - j) / (j + 1.0)
+        if total + term * ratio / (1.0 - ratio) < half:
+            return True
+        term *= ratio
+        total += term
+        j += 1
+    return total < half
+
+
+@inline_kernel
+def update_known(ak, p, i, before, slot, union):
     """Say whether pair i now knows its mode (ak.known: the mode's slot, or -1), after its
-    outcome counts changed; ``union`` = union_log(N, delta)."""
+    outcome counts changed: the outcome just recorded in ``slot`` (-1: no room), the pair's
+    most frequent outcome having been ``before`` (-1: none). ``union`` = union_log(N, delta)
+    for BOUND; under KWIK an outcome other than ``before`` is a contradiction."""
     mode = mode_outcome(ak, i)
-    ak.known[i] = mode if mode >= 0 and knows(ak.out_count[i, mode], ak.T_a[i], union) else -1
+    if p.knownness == KWIK:
+        if before >= 0 and slot != before:
+            ak.contradictions[i] += 1
+        if ak.contradictions[i] == 0:
+            sure = ak.T_a[i] >= p.n_known
+        else:
+            sure = mode >= 0 and majority_shown(ak.out_count[i, mode], ak.T_a[i], p.conf_delta)
+    else:
+        sure = mode >= 0 and knows(ak.out_count[i, mode], ak.T_a[i], union)
+    ak.known[i] = mode if mode >= 0 and sure else -1
+
+
+@inline_kernel
+def distrusts(p, checks, errors):
+    """Whether a pair whose used predictions were checked ``checks`` times, ``errors`` of
+    them wrong (the last check among them), is no longer trusted: BOUND, the checks' Wilson
+    lower bound above epsilon; KWIK, its right checks not shown a majority (majority_shown)."""
+    if p.knownness == KWIK:
+        return not majority_shown(checks - errors, checks, p.conf_delta)
+    return wilson_lower(errors, checks, Z95) > p.val_epsilon
 
 
 @inline_kernel

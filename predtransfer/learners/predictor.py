@@ -82,7 +82,8 @@ def _index_from_frame(env, s, scratch):
 @inline_kernel
 def train(env, ak, s, d, a, s2, r, alpha, sample_mean, outcomes):
     """One training observation <d, a> -> <s' - s, r>; counts T_a of the pair, and with
-    ``outcomes`` (the confident predicate) the outcome itself (record_outcome)."""
+    ``outcomes`` (the confident predicate) the outcome itself (record_outcome). Returns the
+    outcome's slot (record_outcome's; -1 without ``outcomes``)."""
     i = env.pair[d, a]
     ak.T_a[i] += 1
     rate = 1.0 / ak.T_a[i] if sample_mean else alpha
@@ -104,14 +105,15 @@ def train(env, ak, s, d, a, s2, r, alpha, sample_mean, outcomes):
         ak.scratch[j] = change
     ak.r_hat[i] += rate * (r - ak.r_hat[i])
     if outcomes:
-        record_outcome(ak, i, r)
+        return record_outcome(ak, i, r)
+    return -1
 
 
 @inline_kernel
 def record_outcome(ak, i, r):
     """Count the outcome in ak.scratch (the whole-cell change train has just observed) for
     pair i (whether the pair then knows its mode is the confident predicate's:
-    core/predicates.py)."""
+    core/predicates.py); returns its slot, or -1 if it has none (no room)."""
     n = ak.out_n[i]
     k = 0
     while k < n:
@@ -130,6 +132,8 @@ def record_outcome(ak, i, r):
     if k < ak.out_n[i]:  # (no room: counted in T_a alone)
         ak.out_count[i, k] += 1
         ak.out_rsum[i, k] += r
+        return k
+    return -1
 
 
 @inline_kernel

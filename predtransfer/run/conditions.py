@@ -12,7 +12,7 @@ from omegaconf import OmegaConf
 from .. import envs
 from ..core import algorithm as alg
 from ..core.methods import METHODS
-from ..core.predicates import PREDICATES
+from ..core.predicates import KNOWNNESS, PREDICATES
 from ..learners import LEARNERS
 
 # Methods a figure may name: the four of the paper, Fig. 6's perfect-but-noisy predictor,
@@ -127,7 +127,8 @@ def _method_variants(cfg, method, learner):
 # prediction runs alone (no transfer's runs keep their id).
 PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
                    "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
-                   "predicted_sweep", "conf_delta", "val_epsilon", "sensing_error",
+                   "predicted_sweep", "conf_delta", "val_epsilon", "knownness", "n_known",
+                   "sensing_error",
                    "quiet_from_agent", "count_arrivals", "round_position",
                    "predicted_once", "retract_predicted", "prior", "prior_kappa")
 ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
@@ -137,7 +138,8 @@ NEUTRAL = {bool: False, int: 0, float: 0.0}
 # that never read them keep their ids.
 ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error", "planning_steps",
                "quiet_from_agent", "count_arrivals", "round_position", "matched_budget",
-               "predicted_once", "retract_predicted", "prior", "prior_kappa")
+               "predicted_once", "retract_predicted", "prior", "prior_kappa", "knownness",
+               "n_known")
 
 
 def hashed_params(params: dict) -> dict:
@@ -162,7 +164,11 @@ def shaping_params(params: dict) -> dict:
     if not params["prior"]:
         unread.add("prior_kappa")
     if params["predicate"] != PREDICATES["confident"]:
-        unread.update(("conf_delta", "val_epsilon"))
+        unread.update(("conf_delta", "val_epsilon", "knownness", "n_known"))
+    elif params["knownness"] == KNOWNNESS["kwik"]:
+        unread.add("val_epsilon")  # its validation is an exact test (core/predicates.py)
+    else:
+        unread.add("n_known")
     if params["predicate"] != PREDICATES["authors_code"]:  # how only that reading counts
         unread.update(("quiet_from_agent", "count_arrivals"))
     return {k: NEUTRAL[type(v)] if k in unread else v for k, v in params.items()}
@@ -215,6 +221,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         sf_visits=int(me.shared_features.visits), tau=1.0,
         conf_delta=float(me.prediction.delta),
         val_epsilon=float(me.prediction.validation_epsilon[learner]),
+        knownness=KNOWNNESS[me.prediction.knownness], n_known=int(me.prediction.n_known),
         sensing_error=0.0,  # the sensing_prediction method's variants set it
     )
     q_init = float(overrides.pop("q_init", lr.q_init))

@@ -32,7 +32,7 @@ from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBase
 
 from .. import CONF_DIR, EXPERIMENTS_DIR, envs
 from ..core.methods import PREDICTED_UPDATES
-from ..core.predicates import PREDICATES
+from ..core.predicates import KNOWNNESS, PREDICATES
 from ..errors import InputError
 from ..learners import LEARNERS, PREDICTORS, PRIORS
 from ..learners.model_based import PREDICTED_COUNTS
@@ -107,6 +107,10 @@ class PredictionConfig:
     delta: float = key("confident: the mode bound fails with probability at most delta",
                        lo=0, hi=1, lo_open=True)
     validation_epsilon: PerLearnerShare = field(default_factory=PerLearnerShare)
+    knownness: str = key("confident: when a pair knows its mode (bound: the union bound | "
+                         "kwik: n_known consistent outcomes, then an exact bound)",
+                         choices=tuple(KNOWNNESS))
+    n_known: int = key("confident, kwik: consistent outcomes after which a pair knows", lo=1)
     t_a: int = key("eq. 3's threshold on T_a[d, a]", lo=0)
     t_e: PerLearnerCount = field(default_factory=PerLearnerCount)
     predictor: str = key("the agent-centric predictor", choices=PREDICTORS)
@@ -341,6 +345,10 @@ RULES = (
           lambda c: c.method.prediction.prior == "none"
           or set(c.figure.predicates or [c.method.prediction.predicate]) <= {"novel"},
           "pseudo_counts is a prior on untried pairs, read by the novel predicate alone"),
+    _rule("method.prediction.knownness",
+          lambda c: c.method.prediction.knownness == "bound" or _confident(c),
+          "kwik is the confident predicate's known-ness: set method.prediction.predicate="
+          "confident"),
     _rule("method.noisy_prediction.offsets",
           lambda c: len(c.method.noisy_prediction.offsets) == 2
           and c.method.noisy_prediction.offsets[0] <= c.method.noisy_prediction.offsets[1],

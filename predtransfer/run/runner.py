@@ -29,6 +29,7 @@ from .. import envs
 from ..core import algorithm as alg
 from ..core.methods import PREDICTION
 from ..core.metrics import curve_metrics, thin_curve
+from ..core.predicates import CONFIDENT, KWIK
 from ..core.seeding import phase_seeds
 from . import conditions, store
 
@@ -119,6 +120,9 @@ def run_one(cond: dict, seed: int, cache_dir=None):
         "updates_per_step": counters[alg.ENV_UPDATES] / max(counters[alg.STEPS], 1),
         "predictions_per_step": counters[alg.PREDICTIONS] / max(counters[alg.STEPS], 1),
         "backups_per_step": counters[alg.BACKUPS] / max(counters[alg.STEPS], 1),
+        # the kwik known-ness's contradictions over the agent's life, training and test
+        "contradictions": (float(ak.contradictions.sum()) if p.predicate == CONFIDENT
+                           and p.knownness == KWIK else float("nan")),
         **info, **extra,
     }
     undeclared = (set(info) | set(extra)) - {"_series"} - set(domain.METRICS)

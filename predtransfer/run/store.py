@@ -37,7 +37,7 @@ CONDITION_COLUMNS = ["figure", "env", "method", "learner", "variant", "config_va
 COMMON_METRICS = [
     "seed", "cost_of_learning", "step_of_minimum", "zero_crossing_step", "convergence_step",
     "asymptotic_slope", "final_cumulative_reward", "updates_per_step", "predictions_per_step",
-    "backups_per_step"]
+    "backups_per_step", "contradictions"]
 PROVENANCE = ["wall_seconds", "config_hash", "git_commit", "run_id"]
 
 

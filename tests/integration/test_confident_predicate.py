@@ -9,7 +9,7 @@ import pytest
 from predtransfer import jit
 from predtransfer.core import algorithm as alg
 from predtransfer.core import predicates as cf
-from predtransfer.core.predicates import CONFIDENT, NOVEL
+from predtransfer.core.predicates import CONFIDENT, KWIK, NOVEL
 from predtransfer.envs.grid import env as grid
 from predtransfer.envs.minigrid import env as mg
 from predtransfer.learners import predictor as pred
@@ -29,9 +29,9 @@ def test_the_kernel_predicate_fires_from_the_13th_unanimous_sample():
     _, _, prediction_for = alg.step_kernels_for(p)
 
     @jit.kernel
-    def observe(env, ak, s, d, a, s2, r):
-        pred.train(env, ak, s, d, a, s2, r, 0.1, False, True)
-        cf.update_known(ak, env.pair[d, a], cf.union_log(12, 0.05))
+    def observe(env, ak, p, s, d, a, s2, r):
+        slot = pred.train(env, ak, s, d, a, s2, r, 0.1, False, True)
+        cf.update_known(ak, p, env.pair[d, a], -1, slot, cf.union_log(12, 0.05))
 
     s = mg.state_index(env.dims, 0, 1, 1, 0)
     d, a = int(env.agent_state[s]), mg.FORWARD
@@ -41,7 +41,7 @@ def test_the_kernel_predicate_fires_from_the_13th_unanimous_sample():
         ak = alg.new_agent_knowledge(env.pair.size, 4, 0.0)
         for n in range(1, 14):
             last = n == 13 and not agree
-            observe(env, ak, s, d, a, s if last else s2, -0.01)
+            observe(env, ak, p, s, d, a, s if last else s2, -0.01)
             fired, s_hat, r_hat = prediction_for(env, ek, ak, p, s, d, a, 0)
             assert fired == (agree and n >= 13), (agree, n)
         if agree:
@@ -81,7 +81,7 @@ CORRIDOR = "######\n#S..G#\n######\n"  # s = y * 6 + x: the start is 7, right of
 RIGHT = 3  # grid.ACTIONS[3] = (1, 0)
 
 
-def _corridor_agent(learner):
+def _corridor_agent(learner, **kw):
     """A corridor whose start's move right is known to its pair (200 unanimous samples: far
     past the bound), with the step kernels bound to it: ``c.choose()`` is Algorithm 1's choice
     in s (which uses the predictions), ``c.real(s2)`` a real try of (s, a) that went to s2,
@@ -91,16 +91,17 @@ def _corridor_agent(learner):
     d = int(env.agent_state[s])
     assert int(env.next_state[s, a]) == 8
     p = params(learner, "prediction", predicate=CONFIDENT, conf_delta=0.05, val_epsilon=0.05,
-               epsilon=0.0)
+               epsilon=0.0, **kw)
 
     @jit.kernel
-    def record(env, ak, s, d, a, s2, r, n):
+    def record(env, ak, p, s, d, a, s2, r, n):
         for _ in range(n):
-            pred.train(env, ak, s, d, a, s2, r, 0.2, False, True)
-            cf.update_known(ak, env.pair[d, a], cf.union_log(ak.T_a.shape[0], 0.05))
+            slot = pred.train(env, ak, s, d, a, s2, r, 0.2, False, True)
+            cf.update_known(ak, p, env.pair[d, a], -1, slot,
+                            cf.union_log(ak.T_a.shape[0], 0.05))
 
     ak = alg.new_agent_knowledge(env.pair.size, 2, 10.0)
-    record(env, ak, s, d, a, 8, -0.01, 200)
+    record(env, ak, p, s, d, a, 8, -0.01, 200)
     ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
     act, observe, prediction_for = alg.step_kernels_for(p)
     counters = np.zeros(alg.N_COUNTERS, np.int64)
@@ -157,3 +158,53 @@ def test_the_model_based_learner_drops_the_predicted_transition_at_the_first_rea
     assert weights() == {8: 0.0, 9: 1.0} and ek.total[s, a] == 1.0
     assert (c.ak.val_n[c.i], c.ak.val_err[c.i]) == (1, 1)
     assert not c.fires()
+
+
+# ------------------------------------------------------------------- the kwik known-ness
+def test_kwik_known_ness_through_a_scripted_sequence_with_contradictions():
+    """n_known = 2, delta = 0.05, outcomes of the corridor's <start, right> fed to Algorithm
+    1's learn: A (moved to 8) or B (stayed, 7). By hand, P(X >= m | Bin(n, 1/2)) < 0.025 after
+    a contradiction: (m, n) = (7, 8): 9/256 = 0.035, no; (8, 9): 10/512 = 0.0195, yes;
+    (8, 10): 56/1024 = 0.055, no; (9, 11): 67/2048 = 0.033, no; (10, 12): 79/4096 = 0.019, yes.
+    The sequence A A B A A A A A A B A A: known after 2 A; unknown at the first B (a
+    contradiction); known again at outcome 9 (8 A of 9); unknown at the second B; known at 12."""
+    env = grid.compile_grid(grid.parse_map(CORRIDOR, "corridor"), REWARDS)
+    s, a = 7, RIGHT
+    d = int(env.agent_state[s])
+    p = params("q_learning", "prediction", predicate=CONFIDENT, conf_delta=0.05,
+               knownness=KWIK, n_known=2)
+    _, observe, prediction_for = alg.step_kernels_for(p)
+    ak = alg.new_agent_knowledge(env.pair.size, 2, 10.0)
+    ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
+    counters = np.zeros(alg.N_COUNTERS, np.int64)
+    i = int(env.pair[d, a])
+    known, contradicted = [], []
+    for s2 in (8, 8, 7, 8, 8, 8, 8, 8, 8, 7, 8, 8):
+        observe(env, ek, ak, p, s, d, a, s2, s2, int(env.agent_state[s2]), -0.01, counters)
+        known.append(bool(prediction_for(env, ek, ak, p, s, d, a, 0)[0]))
+        contradicted.append(int(ak.contradictions[i]))
+    T, F = True, False
+    assert known == [F, T, F, F, F, F, F, F, T, F, F, T]
+    assert contradicted == [0, 0, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2]
+    assert ak.known[i] == 0  # the mode is A, the first outcome's slot
+    assert ak.contradictions.sum() == 2  # no other pair
+
+
+@pytest.mark.parametrize("right_before, trusted", [(0, False), (7, False), (8, True)])
+def test_kwik_validation_distrusts_a_wrong_check_unless_the_right_ones_are_a_majority(
+        right_before, trusted):
+    """By hand: a wrong check after r right ones leaves r right of r + 1, trusted only if
+    P(X >= r | Bin(r + 1, 1/2)) = (r + 2) / 2^(r + 1) < delta / 2 = 0.025: r = 7, 9/256 = 0.035
+    (distrusted); r = 8, 10/512 = 0.0195 (trusted). validation_epsilon (0.05 here) is not read:
+    by the Wilson bound 1 wrong of 8 would keep the pair (0.022 < 0.05). The wrong outcome
+    itself does not make the pair unknown: 200 of 201 show its mode."""
+    assert cf.wilson_lower(1, 8, cf.Z95) < 0.05
+    c = _corridor_agent("q_learning", knownness=KWIK, n_known=1)
+    for _ in range(right_before):
+        c.choose()
+        c.real(8)
+    c.choose()
+    c.real(c.s)  # wrong: the agent stayed
+    assert (c.ak.val_n[c.i], c.ak.val_err[c.i]) == (right_before + 1, 1)
+    assert c.ak.contradictions[c.i] == 1 and c.ak.known[c.i] == 0
+    assert c.fires() == trusted

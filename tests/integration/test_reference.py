@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from predtransfer.core import algorithm as alg
-from predtransfer.core.predicates import AUTHORS_CODE, CONFIDENT, LITERAL, NOVEL
+from predtransfer.core.predicates import AUTHORS_CODE, CONFIDENT, KWIK, LITERAL, NOVEL
 from predtransfer.envs.grid import env as grid
 from tests.helpers import REWARDS, params
 from tests.reference_agent import ReferenceAgent
@@ -58,6 +58,17 @@ CASES = {
     "sensing_errors_confident": ("prediction", {**NOISE, "oracle": False, "sensing_error": 0.2,
                                                 "predicate": CONFIDENT, "conf_delta": 0.05,
                                                 "val_epsilon": 0.05}),
+    # the kwik known-ness: a deterministic world's pairs known after n_known outcomes; with
+    # sensing errors, contradicted pairs known by the exact bound; with Fig. 6's query errors,
+    # its validation by the exact test (val_epsilon unread: an absurd one must not matter)
+    "prediction_kwik": ("prediction", {"predicate": CONFIDENT, "knownness": KWIK,
+                                       "n_known": 1, "conf_delta": 0.05}),
+    "sensing_errors_kwik": ("prediction", {**NOISE, "oracle": False, "sensing_error": 0.2,
+                                           "predicate": CONFIDENT, "knownness": KWIK,
+                                           "n_known": 2, "conf_delta": 0.05}),
+    "noisy_prediction_kwik": ("prediction", {**NOISE, "error_rate": 0.1, "predicate": CONFIDENT,
+                                             "knownness": KWIK, "n_known": 1,
+                                             "conf_delta": 0.05, "val_epsilon": 0.99}),
     "prediction_sample_mean": ("prediction", {"sample_mean": True}),
     "prediction_t_a_50": ("prediction", {"t_a": 50}),
     "noisy_prediction": ("prediction", {**NOISE, "error_rate": 0.1}),
@@ -151,6 +162,12 @@ def test_kernel_equals_the_reference_agent(maps, learner, case):
         for i in range(len(ref.outcomes)):
             assert _outcome_table(ak, i) == ref.outcomes[i], i
         assert ak.val_n.tolist() == ref.val_n and ak.val_err.tolist() == ref.val_err
+        assert ak.contradictions.tolist() == ref.contradictions
+        assert ak.distrusted.tolist() == [int(x) for x in ref.distrusted]
+    if case == "sensing_errors_kwik":  # what the kwik cases name happened
+        assert sum(ref.contradictions) > 0
+    if case == "noisy_prediction_kwik" and learner == "q_learning":  # (many checks a pair)
+        assert 0 < sum(ref.distrusted) < sum(e > 0 for e in ref.val_err)  # some erring trusted
     if learner == "q_learning":
         assert ek.T_e.max() > 1000  # the threshold t_e = 1000 was crossed
     if p.method == alg.PREDICTION or case.startswith("shared"):

@@ -5,10 +5,11 @@ from pathlib import Path
 import pytest
 
 from predtransfer.analysis.statistics import MIN_SEEDS
+from predtransfer.core.predicates import BOUND, KWIK
 from predtransfer.errors import InputError
 from predtransfer.run import store
 from predtransfer.run.config import validate
-from tests.helpers import CONF, ROOT, make_cfg
+from tests.helpers import CONF, ROOT, make_cfg, params
 
 
 def test_the_default_results_folder_is_not_the_showcase():
@@ -45,13 +46,32 @@ def test_bad_config_values_are_named(override, key):
     (["method.prediction.delta=0"], "method.prediction.delta"),
     (["method.prediction.validation_epsilon.q_learning=1.5"],
      "method.prediction.validation_epsilon"),
+    (["method.prediction.knownness=maybe"], "method.prediction.knownness"),
+    (["method.prediction.knownness=kwik", "method.prediction.n_known=0"],
+     "method.prediction.n_known"),
 ])
 def test_the_confident_predicate_refuses_what_it_cannot_do(overrides, where):
     """The network's MLP has no outcomes to count; a model-based t_e above 1 would mix
-    predicted and real transitions; delta and epsilon must be probabilities."""
+    predicted and real transitions; delta and epsilon must be probabilities; known-ness is
+    one of two, and kwik needs a consistent outcome at least."""
     with pytest.raises(InputError) as e:
         validate(make_cfg(["method.prediction.predicate=confident", *overrides]))
     assert where in str(e.value)
+
+
+def test_kwik_known_ness_is_the_confident_predicate_s_and_sets_its_params():
+    """kwik without the confident predicate would be read by nothing: refused. With it, the
+    run's Params carry KWIK and n_known, and not validation_epsilon (its validation is the
+    exact test)."""
+    with pytest.raises(InputError, match=r"method\.prediction\.knownness"):
+        validate(make_cfg(["method.prediction.knownness=kwik"]))
+    overrides = ["method.prediction.predicate=confident", "method.prediction.knownness=kwik",
+                 "method.prediction.n_known=3"]
+    validate(make_cfg(overrides))
+    p = params("q_learning", "prediction", _overrides=overrides)
+    assert (p.knownness, p.n_known, p.val_epsilon) == (KWIK, 3, 0.0)
+    bound = params("q_learning", "prediction", _overrides=overrides[:1])
+    assert (bound.knownness, bound.n_known, bound.val_epsilon) == (BOUND, 0, 0.05)
 
 
 @pytest.mark.parametrize("overrides, where", [

@@ -6,7 +6,12 @@ import pytest
 from scipy.stats import binomtest
 
 from predtransfer.core import predicates as cf
-from predtransfer.core.predicates import AUTHORS_CODE, LITERAL, NOVEL, knowledge_transfer_predicate
+from predtransfer.core.predicates import (
+    AUTHORS_CODE,
+    LITERAL,
+    NOVEL,
+    knowledge_transfer_predicate,
+)
 
 # The knowledge transfer predicate at its exact boundaries, for t_a = 5, t_e = 10. Expected
 # values written out by hand from each reading's rule (methods.py):
@@ -112,3 +117,26 @@ def test_one_wrong_check_distrusts_a_pair_and_one_in_twenty_does_not():
     assert cf.wilson_lower(1, 1, cf.Z95) > 0.05
     assert cf.wilson_lower(1, 20, cf.Z95) < 0.05
     assert cf.wilson_lower(3, 20, cf.Z95) > 0.05
+
+
+# ------------------------------------------------------- the kwik known-ness's exact bound
+@pytest.mark.parametrize("delta", [0.05, 0.01, 0.2])
+def test_majority_shown_is_clopper_pearson_above_one_half_as_scipy_computes_it(delta):
+    """scipy's binomtest(m, n).proportion_ci(1 - delta, method='exact') is the independent
+    oracle: the kernel's decision is its lower end above 1/2, for every m of n <= 120 and
+    around the boundary at large n (where the kernel stops summing early)."""
+    cases = [(m, n) for n in range(121) for m in range(n + 1)]
+    for n in (500, 2_000, 20_000):
+        centre = int(n / 2 + 1.96 * math.sqrt(n) / 2)
+        cases += [(m, n) for m in range(centre - 40, centre + 40)] + [(n, n), (n - 1, n)]
+    for m, n in cases:
+        expected = n > 0 and binomtest(m, n).proportion_ci(1 - delta, method="exact").low > 0.5
+        assert cf.majority_shown(m, n, delta) == expected, (m, n)
+
+
+def test_majority_shown_by_hand():
+    """Unanimous: 2^-n < 0.025 from n = 6 (2^-5 = 0.031); one dissent: (n + 1) / 2^n < 0.025
+    from n = 9 (10/512; 9/256 = 0.035 at n = 8); a tie or less never."""
+    assert not cf.majority_shown(5, 5, 0.05) and cf.majority_shown(6, 6, 0.05)
+    assert not cf.majority_shown(7, 8, 0.05) and cf.majority_shown(8, 9, 0.05)
+    assert not cf.majority_shown(5, 10, 0.05) and not cf.majority_shown(0, 0, 0.05)
