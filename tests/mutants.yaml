@@ -639,7 +639,7 @@
   tests: [tests/integration/test_reference.py, -k, prediction_prior and not latest]
 - id: prior-t_e-as-configured
   file: predtransfer/run/conditions.py
-  find: "t_e=1 if me.prediction.prior == \"pseudo_counts\" else int(me.prediction.t_e[learner]),"
+  find: "t_e=1 if prior else int(me.prediction.t_e[learner]),"
   replace: "t_e=int(me.prediction.t_e[learner]),"
   tests: [tests/integration/test_prior.py, -k, config]
 # the kwik known-ness (core/predicates.py): contradictions, n_known, the exact bound, its

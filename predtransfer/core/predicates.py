@@ -147,7 +147,8 @@ def majority_shown(m, n, delta):
     delta / 2, the Clopper-Pearson (1 - delta) interval's lower end above 1/2 (module
     docstring). The tail's terms C(n, j) / 2^n, j = m..n, fall by (n - j) / (j + 1) < 1 (for
     m > n / 2), so the sum stops once it reaches delta / 2 or once the terms left, at most a
-    geometric series, cannot take it there: O(sqrt(n)) terms, not n - m."""
+    geometric series of that ratio, cannot take it there: far fewer than n - m + 1 terms
+    where m is far from the boundary."""
     if n <= 0 or 2 * m <= n:
         return False
     half = 0.5 * delta

@@ -187,6 +187,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
     epsilon = lr.get(learner, {}).get("epsilon", lr.epsilon)  # the learner's own, if it has one
     if method in PREDICTION_METHODS and me.prediction.epsilon is not None:
         epsilon = me.prediction.epsilon  # the prediction agent's own (authors' code: greedy)
+    prior = me.prediction.prior == "pseudo_counts"
     runs = learner  # the learner that runs the condition: its own, but for compute_matched
     if method == "compute_matched":
         runs, matched = compute_matched(learner)
@@ -202,8 +203,8 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         predicate=PREDICATES[me.prediction.predicate],
         t_a=int(me.prediction.t_a),
         # a prior stands until the first real try of <s, a> (method.prediction.prior)
-        t_e=1 if me.prediction.prior == "pseudo_counts" else int(me.prediction.t_e[learner]),
-        prior=me.prediction.prior == "pseudo_counts",
+        t_e=1 if prior else int(me.prediction.t_e[learner]),
+        prior=prior,
         predictor_alpha=float(me.prediction.predictor_alpha),
         sample_mean=me.prediction.predictor == "sample_mean",
         quiet_from_agent=me.prediction.steps_counted == "agent",

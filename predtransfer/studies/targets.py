@@ -201,6 +201,8 @@ def compare(summary: pd.DataFrame, min_seeds: int = statistics.MIN_SEEDS) -> lis
                 row["accuracy"] = {"mean": float(mean), "ci_low": float(lo), "ci_high": float(hi),
                                    "n_seeds": int(len(acc))}
             row["predictions_per_step"] = float(t.predictions_per_step.mean())
+            if "contradictions" in t and t.contradictions.notna().any():  # (kwik known-ness)
+                row["contradictions"] = float(t.contradictions.mean())
             out.append(row)
     return out
 
@@ -451,7 +453,10 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
               "their study's correction; a kept share or an accuracy is an estimate against a "
               "stated value, with no test to correct (–)."
               + (f" With {n_seeds} seeds the smallest sign-flip p-value is 2/2^{n_seeds} = "
-                 f"{2 / 2 ** n_seeds:.4f}." if 2 ** n_seeds <= statistics.N_PERMUTATIONS else "")]
+                 f"{2 / 2 ** n_seeds:.4f}." if 2 ** n_seeds <= statistics.N_PERMUTATIONS else ""),
+              "", "In the parts' tables, contradictions per run (kwik known-ness alone): the "
+              "recorded outcomes that were not their pair's most frequent one, over the agent's "
+              "training and test, the mean over seeds."]
     for part, p in spec.parts.items():
         cs = [c for c in record["comparisons"] if c["part"] == part]
         lines += ["", f"## {part}", "", f"Figure {p.figure}, {p.get('axis', '')}; overrides "
@@ -459,10 +464,11 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
                   f"![{part}]({(Path(out_dir) / f'{part}.png').relative_to(base)})", ""]
         lines += markdown_table(
             ["learner", "variant", "reading", *(METRIC_TEXT[m] for m in METRICS),
-             "used predictions right", "predictions per step"],
+             "used predictions right", "predictions per step", "contradictions per run"],
             [[SHORT[c["learner"]], c["variant"], c["predicate"], *(_ci(c[m]) for m in METRICS),
               _ci(c["accuracy"], ".3f") if "accuracy" in c else "–",
-              f"{c['predictions_per_step']:.2f}"]
+              f"{c['predictions_per_step']:.2f}",
+              f"{c['contradictions']:,.0f}" if "contradictions" in c else "–"]
              for c in sorted(cs, key=lambda c: (c["learner"], c["x"], c["predicate"]))])
     for study in spec.get("pairs_studies") or []:
         lines += ["", f"## {study}", "", f"The pairs study `{study}` "
