@@ -241,15 +241,29 @@ def test_the_targets_table_of_docs_studies_is_the_stored_one():
             assert cell.startswith(expected), (target, reading, cell)
 
 
-def test_the_readmes_advice_on_the_prior_is_the_stored_one():
-    """The README's advice: under the prior no generated or MiniGrid pair ends with a worse
-    final policy (T6 met), where the paper's way had the model-based learner worse on the
-    counts it names; the prior fails T1 only for the model-based learner under query-time
-    errors; for Q-learning it alone of the four readings passes every T1 check, and keeps the
-    share of the novel predicate's gain it names."""
+def test_the_readmes_advice_on_prediction_is_the_stored_one():
+    """The README's advice. Model-based: kwik alone of the five readings passes every T1
+    check of that learner and keeps at least 80% of the novel predicate's gain (T2), and under
+    it no generated or MiniGrid pair ends with a worse final policy (T6 met), where the paper's
+    way had the model-based learner worse on the counts it names. Q-learning: the prior fails
+    T1 only for the model-based learner under query-time errors; for Q-learning it alone of the
+    five readings passes every T1 check, and keeps the share of the novel predicate's gain it
+    names."""
     text = " ".join(section((ROOT / "README.md").read_text(), "Beyond the paper").split())
     targets = {(t["target"], t["reading"]): t for t in _confident_targets()}
-    assert targets["T6", "prior"]["met"] and targets["T6", "prior"]["met_holm"]
+    readings = ("novel", "authors_code", "confident", "prior", "kwik")
+    assert {r for _, r in targets} == set(readings) and "five readings" in text
+
+    def learner_ok(target, reading, learner):  # (T2 has no row for novel, its yardstick)
+        t = targets.get((target, reading))
+        checks = [c for c in t["checks"] if c["learner"] == learner] if t else []
+        return bool(checks) and all(c["ok"] for c in checks)
+    for reading in readings:
+        mb_ok = learner_ok("T1", reading, "model_based") and learner_ok("T2", reading,
+                                                                      "model_based")
+        assert mb_ok == (reading == "kwik"), reading
+    assert "method.prediction.knownness=kwik" in text
+    assert targets["T6", "kwik"]["met"] and targets["T6", "kwik"]["met_holm"]
     novel = targets["T6", "novel"]["per_learner"]
     worse = re.search(r"the paper's way: (\d+) of (\d+) and (\d+) of (\d+)", text).groups()
     assert [int(x) for x in worse] == [novel["generated model_based"]["worse"],
@@ -259,7 +273,7 @@ def test_the_readmes_advice_on_the_prior_is_the_stored_one():
     failing = [c for c in targets["T1", "prior"]["checks"] if not c["ok"]]
     assert failing and all((c["learner"], c["part"]) == ("model_based", "query_errors")
                            for c in failing)
-    for reading in ("novel", "authors_code", "confident", "prior"):
+    for reading in readings:
         q_ok = all(c["ok"] for c in targets["T1", reading]["checks"]
                    if c["learner"] == "q_learning")
         assert q_ok == (reading == "prior"), reading
