@@ -120,18 +120,37 @@ def test_one_wrong_check_distrusts_a_pair_and_one_in_twenty_does_not():
 
 
 # ------------------------------------------------------- the kwik known-ness's exact bound
+def _scipy_shows_majority(m, n, delta):
+    return n > 0 and binomtest(m, n).proportion_ci(1 - delta, method="exact").low > 0.5
+
+
+def _scipy_boundary(n, delta, low=0):
+    """The least m whose Clopper-Pearson lower end (scipy's) lies above 1/2, n + 1 if none: by
+    bisection on m >= low, the lower end rising with m (a property of the interval)."""
+    lo, hi = low, n + 1  # the boundary is in [lo, hi]
+    while lo < hi:
+        mid = (lo + hi) // 2
+        lo, hi = (lo, mid) if _scipy_shows_majority(mid, n, delta) else (mid + 1, hi)
+    return lo
+
+
 @pytest.mark.parametrize("delta", [0.05, 0.01, 0.2])
 def test_majority_shown_is_clopper_pearson_above_one_half_as_scipy_computes_it(delta):
     """scipy's binomtest(m, n).proportion_ci(1 - delta, method='exact') is the independent
-    oracle: the kernel's decision is its lower end above 1/2, for every m of n <= 120 and
-    around the boundary at large n (where the kernel stops summing early)."""
-    cases = [(m, n) for n in range(121) for m in range(n + 1)]
+    oracle: the kernel's decision is its lower end above 1/2, for every m of n <= 120 (against
+    scipy's boundary, found by bisection, checked on both of its sides) and around the
+    boundary at large n (where the kernel stops summing early)."""
+    for n in range(121):
+        boundary = _scipy_boundary(n, delta)
+        for m in range(n + 1):
+            assert cf.majority_shown(m, n, delta) == (m >= boundary), (m, n, boundary)
+        for m in (boundary - 1, boundary):  # the bisection's answer, tested directly
+            if 0 <= m <= n:
+                assert cf.majority_shown(m, n, delta) == _scipy_shows_majority(m, n, delta)
     for n in (500, 2_000, 20_000):
         centre = int(n / 2 + 1.96 * math.sqrt(n) / 2)
-        cases += [(m, n) for m in range(centre - 40, centre + 40)] + [(n, n), (n - 1, n)]
-    for m, n in cases:
-        expected = n > 0 and binomtest(m, n).proportion_ci(1 - delta, method="exact").low > 0.5
-        assert cf.majority_shown(m, n, delta) == expected, (m, n)
+        for m in [*range(centre - 40, centre + 40), n - 1, n]:
+            assert cf.majority_shown(m, n, delta) == _scipy_shows_majority(m, n, delta), (m, n)
 
 
 def test_majority_shown_by_hand():
