@@ -11,8 +11,11 @@ updates per call, which makes the per-step loop six times slower; a StructRef co
 """
 import fcntl
 import functools
+import hashlib
 import itertools
+import os
 
+import numba
 import numpy as np
 from numba import njit
 from numba.core import caching, types
@@ -52,6 +55,59 @@ def _save_under_lock(self, key, data):
 if not hasattr(caching.IndexDataCacheFile, "unlocked_save"):  # once, even if reloaded
     caching.IndexDataCacheFile.unlocked_save = caching.IndexDataCacheFile.save
     caching.IndexDataCacheFile.save = _save_under_lock
+
+def compile_lock_path(dispatcher, sig):
+    """The lock file under which ``call`` compiles ``dispatcher`` for the argument types
+    ``sig``, named by the kernel, its closure constants and sig; None without an on-disk
+    cache (nothing to share then)."""
+    cache = numba.config.CACHE_DIR
+    if not cache or not os.path.isdir(cache):
+        return None
+    fn = dispatcher.py_func
+    constants = [c.cell_contents for c in fn.__closure__ or ()]
+    name = hashlib.sha1(repr((fn.__module__, fn.__qualname__, constants, sig)).encode())
+    return os.path.join(cache, f"compile-{name.hexdigest()[:16]}.lock")
+
+
+def call(dispatcher, *args):
+    """``dispatcher(*args)``, its machine code for these argument types compiled by one process
+    at a time.
+
+    numba does not coordinate processes: two of them (pytest-xdist's or joblib's workers, a
+    Hydra launcher's jobs) that need one kernel at once would each compile it, tens of seconds
+    of work done twice. Here a process compiles under an exclusive lock (compile_lock_path); a
+    second one waits, then loads the first's machine code from numba's on-disk cache. Only the
+    compile holds the lock, never the run.
+    """
+    sig = tuple(numba.typeof(a) for a in args)
+    path = None if sig in dispatcher.overloads else compile_lock_path(dispatcher, sig)
+    if path is not None:
+        try:
+            handle = open(path, "a")
+        except OSError:  # a read-only cache: compile unlocked, as numba would
+            handle = None
+        if handle is not None:
+            with handle:
+                fcntl.flock(handle, fcntl.LOCK_EX)
+                dispatcher.compile(sig)  # loads from the cache if another process saved it
+    return dispatcher(*args)
+
+
+def first_call_shared(dispatcher):
+    """``dispatcher`` for a Python loop that calls it many times: the first call goes through
+    ``call`` (compiled by one process at a time), the others straight to numba (``call``'s
+    look at the argument types costs microseconds a call)."""
+    first = True
+
+    def run(*args):
+        nonlocal first
+        if first:
+            first = False
+            return call(dispatcher, *args)
+        return dispatcher(*args)
+
+    return run
+
 
 kernel = functools.partial(njit, cache=True, error_model="numpy")
 # Small kernels called in the inner loop are inlined into it at numba's IR level.
@@ -95,4 +151,4 @@ def define_state(proxy, typ):
     return proxy
 
 
-__all__ = ["kernel", "inline_kernel", "StateType", "State", "define_state", "np"]
+__all__ = ["call", "first_call_shared", "kernel", "inline_kernel", "StateType", "State", "define_state", "np"]

@@ -679,3 +679,10 @@
   find: "knownness=KNOWNNESS[me.prediction.knownness],"
   replace: "knownness=0,"
   tests: [tests/unit/test_config.py, -k, kwik]
+
+# ------------------------------------------------------------------ numba's cache, shared
+- id: compile-outside-the-lock
+  file: predtransfer/jit.py
+  find: "dispatcher.compile(sig)  # loads from the cache if another process saved it"
+  replace: "pass"
+  tests: [tests/cli/test_cache.py, -k, two_processes]

@@ -34,7 +34,7 @@ from numba.core import types
 from numba.experimental import structref
 from numba.extending import overload
 
-from .. import learners
+from .. import jit, learners
 from ..jit import State, StateType, define_state, inline_kernel, kernel
 from ..learners import mlp
 from ..learners import predictor as pred
@@ -502,9 +502,11 @@ def kernel_key(p) -> tuple:
 
 
 def step_kernels_for(p):
-    """step_kernels for a run's Params."""
+    """step_kernels for a run's Params, each compiled by one process at a time
+    (jit.first_call_shared)."""
     learner, method, _, confident, sensing, prior = kernel_key(p)
-    return step_kernels(learner, method, confident, sensing, prior)
+    return tuple(map(jit.first_call_shared, step_kernels(learner, method, confident, sensing,
+                                                         prior)))
 
 
 def run_task(env, ek, ak, p, n_steps, seed, with_events=False, snapshot_at=None):
@@ -527,8 +529,7 @@ def run_task(env, ek, ak, p, n_steps, seed, with_events=False, snapshot_at=None)
     counters = np.zeros(N_COUNTERS, np.int64)
     events = np.zeros(n_steps if with_events else 0, np.int8)
     snaps = np.zeros((len(snap_at), *ek.Q.shape))
-    kernel = task_kernel(*kernel_key(p))
-    kernel(env, ek, ak, p, np.int64(n_steps), np.int64(seed), rewards, counters, events, snap_at,
-           snaps)
+    jit.call(task_kernel(*kernel_key(p)), env, ek, ak, p, np.int64(n_steps), np.int64(seed),
+             rewards, counters, events, snap_at, snaps)
     out = (rewards, counters, events) if with_events else (rewards, counters)
     return (*out, snaps) if snapshot_at is not None else out

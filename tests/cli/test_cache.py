@@ -1,14 +1,22 @@
-"""numba's cache cannot serve stale code: its folder is keyed by a hash of the sources.
+"""numba's cache cannot serve stale code (its folder is keyed by a hash of the sources), and
+processes share it: a kernel two of them need at once is compiled once.
 
 numba keys a cached kernel by its own file only, so a kernel that inlines a function from
 another file would keep its old machine code after only that file is edited. The test edits
 such a function in a copy of the package and requires the kernel's answer to follow the edit.
 """
+import fcntl
 import os
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
+from unittest import mock
+
+import numba
+
+from predtransfer import jit
 
 PACKAGE = Path(__file__).resolve().parents[2] / "predtransfer"
 
@@ -52,3 +60,44 @@ def test_editing_an_inlined_function_in_another_file_recompiles(tmp_path):
     q_learning.write_text(text.replace(old, "    if terminal[s]:\n        return 4.0\n"))
     assert _run(root, cache) == (12.0, 0)          # r + 0.5 * 4: the edit is compiled in
     assert len(list(cache.glob("src-*"))) == 2
+
+
+# Two processes that need one kernel at once: each says "waiting" and calls jit.call, then
+# prints how often the kernel was compiled (a cache miss) and loaded (a hit) in it.
+LOCK_SCRIPT = """
+import sys
+from predtransfer import jit
+from predtransfer.core import predicates
+print("waiting", flush=True)
+jit.call(predicates.majority_shown, 8, 9, 0.05)
+stats = predicates.majority_shown.stats
+print(sum(stats.cache_misses.values()), sum(stats.cache_hits.values()))
+"""
+
+
+def test_two_processes_needing_one_kernel_compile_it_once(tmp_path):
+    """The test holds the kernel's compile lock until both processes wait on it, then lets
+    them go: one compiles (one miss), the other loads its machine code (one hit). Without the
+    lock both would compile."""
+    env = {**os.environ, "PREDTRANSFER_NUMBA_CACHE_ROOT": str(tmp_path)}
+    env.pop("NUMBA_CACHE_DIR", None)
+    folder = subprocess.run([sys.executable, "-c", "from numba.core import config as c; "
+                             "import predtransfer; print(c.CACHE_DIR)"], env=env, check=True,
+                            capture_output=True, text=True, cwd=PACKAGE.parent).stdout.strip()
+    env["NUMBA_CACHE_DIR"] = folder  # what predtransfer's import chose, for this process too
+    with mock.patch.object(numba.config, "CACHE_DIR", folder):
+        from predtransfer.core import predicates
+        sig = (numba.typeof(8), numba.typeof(9), numba.typeof(0.05))
+        path = jit.compile_lock_path(predicates.majority_shown, sig)
+    assert path is not None and path.startswith(folder)
+    with open(path, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        procs = [subprocess.Popen([sys.executable, "-c", LOCK_SCRIPT], env=env, text=True,
+                                  stdout=subprocess.PIPE, cwd=PACKAGE.parent) for _ in range(2)]
+        for proc in procs:
+            assert proc.stdout.readline().strip() == "waiting"
+        time.sleep(1.0)  # both are past "waiting": in jit.call, on the lock
+        assert all(proc.poll() is None for proc in procs)
+        fcntl.flock(handle, fcntl.LOCK_UN)
+    counts = sorted(tuple(map(int, proc.communicate(timeout=120)[0].split())) for proc in procs)
+    assert counts == [(0, 1), (1, 0)]

@@ -27,6 +27,7 @@ import numpy as np
 from ...core import algorithm as alg
 from ...core import optimality
 from ...core.methods import ABSTRACT_POLICY, abstract_policy_learn
+from ... import jit
 from ...jit import kernel
 from ...learners import mlp
 from ...schema import check, key
@@ -125,9 +126,9 @@ def test(cond, ak, p, seed):
     rewards = np.zeros(steps)
     counters = np.zeros(alg.N_COUNTERS, np.int64)
     run = network_kernel(int(p.learner), int(p.method), alg.kernel_predictor(p), bool(p.prior))
-    run(env, net.beta, float(nc["arrival_reward"]), ek, ak, p, np.int64(steps), np.int64(seed),
-        np.int64(nc["max_hops"]), np.int64(nc["abstract_rebuild_every"]), checkpoints, greedy,
-        rewards, counters)
+    jit.call(run, env, net.beta, float(nc["arrival_reward"]), ek, ak, p, np.int64(steps),
+             np.int64(seed), np.int64(nc["max_hops"]), np.int64(nc["abstract_rebuild_every"]),
+             checkpoints, greedy, rewards, counters)
     optimal = _optimum(_items(cond), float(p.gamma))
     extra = {"optimal_reward_per_step": optimal,
              "greedy_reward_per_step": float(greedy[-1]),
