@@ -17,10 +17,12 @@ def _trained_agent(train_env, p, steps=20000):
 @pytest.mark.parametrize("learner", ["q_learning", "model_based"])
 def test_per_step_update_and_predicate_counts(train_env, test1, learner):
     """At most 1 + |A| L_e updates, exactly |A| predicate evaluations, at most |A| predictions
-    and one L_a training per step (the Python loop drives the same two kernels)."""
+    and one L_a training per step (the Python loop drives choose and learn through the step
+    kernels, as the robot does: compiled for the learner, as the task kernel is)."""
     p = params(learner, "prediction")
     ak = _trained_agent(train_env, p)
     ek = alg.new_env_knowledge(test1.next_state.shape[0], 4, 10.0, p.learner)
+    act, observe, _ = alg.step_kernels_for(p)
     counters = np.zeros(alg.N_COUNTERS, np.int64)
     np.random.seed(0)
     s, n_actions, transferred = int(test1.start), 4, 0
@@ -30,11 +32,9 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
         # the predicate's verdicts, from the counts before the step, vectorised over actions
         fires = (ak.T_a[test1.pair[d]] > p.t_a) & (ek.T_e[s] < p.t_e)
         T_e_before, T_a_before = ek.T_e[s].copy(), ak.T_a[test1.pair[d]].copy()
-        a = alg.choose(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), False,
-                       False, s, d, t, counters)
-        s2, r = test1.next_state[s, a], test1.reward[s, a]
-        alg.learn(test1, ek, ak, p, p.learner, p.method, alg.kernel_predictor(p), False, False,
-                  False, 0.0, s, d, a, s2, s2, test1.agent_state[s2], r, counters)
+        a = act(test1, ek, ak, p, s, d, t, counters)
+        s2, r = int(test1.next_state[s, a]), test1.reward[s, a]
+        observe(test1, ek, ak, p, s, d, a, s2, s2, test1.agent_state[s2], r, counters)
         step = counters - before
         assert 1 <= step[alg.ENV_UPDATES] <= 1 + n_actions
         assert step[alg.PREDICATE_EVALS] == n_actions
