@@ -56,6 +56,7 @@ if not hasattr(caching.IndexDataCacheFile, "unlocked_save"):  # once, even if re
     caching.IndexDataCacheFile.unlocked_save = caching.IndexDataCacheFile.save
     caching.IndexDataCacheFile.save = _save_under_lock
 
+
 def compile_lock_path(dispatcher, sig):
     """The lock file under which ``call`` compiles ``dispatcher`` for the argument types
     ``sig``, named by the kernel, its closure constants and sig; None without an on-disk
@@ -84,9 +85,9 @@ def call(dispatcher, *args):
     if path is not None:
         try:
             handle = open(path, "a")
-        except OSError:  # a read-only cache: compile unlocked, as numba would
-            handle = None
-        if handle is not None:
+        except OSError:
+            pass  # a read-only cache: numba compiles in memory, unlocked
+        else:
             with handle:
                 fcntl.flock(handle, fcntl.LOCK_EX)
                 dispatcher.compile(sig)  # loads from the cache if another process saved it
@@ -151,4 +152,5 @@ def define_state(proxy, typ):
     return proxy
 
 
-__all__ = ["call", "first_call_shared", "kernel", "inline_kernel", "StateType", "State", "define_state", "np"]
+__all__ = ["call", "first_call_shared", "kernel", "inline_kernel", "StateType", "State",
+           "define_state", "np"]

@@ -17,6 +17,7 @@ from unittest import mock
 import numba
 
 from predtransfer import jit
+from predtransfer.core import predicates
 
 PACKAGE = Path(__file__).resolve().parents[2] / "predtransfer"
 
@@ -65,7 +66,6 @@ def test_editing_an_inlined_function_in_another_file_recompiles(tmp_path):
 # Two processes that need one kernel at once: each says "waiting" and calls jit.call, then
 # prints how often the kernel was compiled (a cache miss) and loaded (a hit) in it.
 LOCK_SCRIPT = """
-import sys
 from predtransfer import jit
 from predtransfer.core import predicates
 print("waiting", flush=True)
@@ -86,7 +86,6 @@ def test_two_processes_needing_one_kernel_compile_it_once(tmp_path):
                             capture_output=True, text=True, cwd=PACKAGE.parent).stdout.strip()
     env["NUMBA_CACHE_DIR"] = folder  # what predtransfer's import chose, for this process too
     with mock.patch.object(numba.config, "CACHE_DIR", folder):
-        from predtransfer.core import predicates
         sig = (numba.typeof(8), numba.typeof(9), numba.typeof(0.05))
         path = jit.compile_lock_path(predicates.majority_shown, sig)
     assert path is not None and path.startswith(folder)

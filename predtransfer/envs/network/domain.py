@@ -24,10 +24,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ... import jit
 from ...core import algorithm as alg
 from ...core import optimality
 from ...core.methods import ABSTRACT_POLICY, abstract_policy_learn
-from ... import jit
 from ...jit import kernel
 from ...learners import mlp
 from ...schema import check, key
