@@ -96,8 +96,8 @@ def call(dispatcher, *args):
 
 def first_call_shared(dispatcher):
     """``dispatcher`` for a Python loop that calls it many times: the first call goes through
-    ``call`` (compiled by one process at a time), the others straight to numba (``call``'s
-    look at the argument types costs microseconds a call)."""
+    ``call`` (compiled by one process at a time), the others straight to numba, sparing the
+    loop ``call``'s typing of every argument at every step."""
     first = True
 
     def run(*args):

@@ -124,10 +124,10 @@ def _scipy_shows_majority(m, n, delta):
     return n > 0 and binomtest(m, n).proportion_ci(1 - delta, method="exact").low > 0.5
 
 
-def _scipy_boundary(n, delta, low=0):
+def _scipy_boundary(n, delta):
     """The least m whose Clopper-Pearson lower end (scipy's) lies above 1/2, n + 1 if none: by
-    bisection on m >= low, the lower end rising with m (a property of the interval)."""
-    lo, hi = low, n + 1  # the boundary is in [lo, hi]
+    bisection, the lower end rising with m (a property of the interval)."""
+    lo, hi = 0, n + 1  # the boundary is in [lo, hi]
     while lo < hi:
         mid = (lo + hi) // 2
         lo, hi = (lo, mid) if _scipy_shows_majority(mid, n, delta) else (mid + 1, hi)
