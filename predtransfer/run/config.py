@@ -216,6 +216,9 @@ class StudyConfig:
     readings: Optional[Dict[str, List[str]]] = key("name -> the overrides of each reading "
                                                    "(targets: beside the predicates)",
                                                    default=None)
+    only_readings: Optional[List[str]] = key("readings, pairs: run and judge these of its "
+                                             "readings alone (default: every one)",
+                                             default=None)
     pairs: Optional[Dict[str, List[str]]] = key("pairs: name -> the overrides of each pair",
                                                 default=None)
     generate: Optional[Dict[str, Any]] = key("pairs: generated grid pairs instead",

@@ -16,6 +16,9 @@ apply to every run; ``run.results_dir=DIR`` sets the root (the study's folder is
 """
 from pathlib import Path
 
+from omegaconf import OmegaConf
+
+from ..errors import InputError
 from . import common, pairs, readings, targets
 
 KIND_MODULES = {"readings": readings, "pairs": pairs, "targets": targets}
@@ -29,8 +32,30 @@ def run(cfg, overrides=()) -> dict:
     returns the report's record (verdicts, comparisons)."""
     extra = [o for o in overrides if not o.startswith(NOT_PASSED_ON)]
     module = KIND_MODULES[cfg.study.kind]
-    folder = module.run(cfg.study, cfg.run.results_dir, extra)
+    folder = module.run(narrowed(cfg.study), cfg.run.results_dir, extra)
     return write_report(folder)
+
+
+def narrowed(spec):
+    """The study with ``only_readings`` applied: its readings cut to those named (a study of
+    fewer readings, so its record and report say what was run). A targets study compares its
+    readings target by target, so it takes every one."""
+    only = spec.get("only_readings")
+    if only is None:
+        return spec
+    where = "study.only_readings"
+    if spec.kind not in ("readings", "pairs"):
+        raise InputError(where, f"a {spec.kind} study runs every reading")
+    named = spec.get("readings") or {}
+    unknown = [r for r in only if r not in named]
+    if unknown or not only:
+        raise InputError(where, f"{', '.join(unknown) or 'none given'}: name one or more of "
+                         f"the study's readings ({', '.join(named) or 'none'})")
+    spec = OmegaConf.to_container(spec, resolve=True)
+    # in the study's own order: its first reading stays the one the others are read against
+    spec.update(readings={r: o for r, o in spec["readings"].items() if r in only},
+                only_readings=None)
+    return OmegaConf.create(spec)
 
 
 def write_report(folder) -> dict:

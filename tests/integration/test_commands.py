@@ -182,16 +182,16 @@ MINIGRID_PAIR = ["env.train_id=MiniGrid-DistShift1-v0", "env.train_seed=0",
 
 
 def test_any_minigrid_pair_from_the_command_line(tmp_path):
-    """The documented command, at a tiny size: DIR/pair_<ids and seeds>/summary.parquet with
-    the usual columns and the MiniGrid ones, and nothing else in DIR (a second pair gets a
-    folder of its own)."""
+    """The documented command, at a tiny size and under one reading (study.only_readings):
+    DIR/pair_<ids and seeds>/summary.parquet with the usual columns and the MiniGrid ones, and
+    nothing else in DIR (a second pair gets a folder of its own)."""
     root = tmp_path / "DIR"
     out = root / "pair_MiniGrid-DistShift1-v0_0_MiniGrid-DistShift2-v0_0"
     assert pairs.user_pair_folder(MINIGRID_PAIR) == out.name
     assert pairs.user_pair_folder([*MINIGRID_PAIR[:3], "env.test_seed=1"]) != out.name
-    r = command("-m", "predtransfer", "experiment=minigrid", *MINIGRID_PAIR, "run.seeds=2", "run.train_steps=2000",
-             "run.steps=2000", "run.curve_points=20", "run.bootstrap=50",
-             f"run.results_dir={root}")
+    r = command("-m", "predtransfer", "experiment=minigrid", *MINIGRID_PAIR, "run.seeds=2",
+                "run.train_steps=2000", "run.steps=2000", "run.curve_points=20",
+                "run.bootstrap=50", "study.only_readings=[compass_map]", f"run.results_dir={root}")
     assert r.returncode == 0, r.stderr[-2000:]
     s = pd.read_parquet(out / "summary.parquet")
     for col in ("method", "learner", "seed", "cost_of_learning", "lava_deaths",
@@ -200,9 +200,22 @@ def test_any_minigrid_pair_from_the_command_line(tmp_path):
     assert set(s.method) == {"no_transfer", "shared_features", "abstract_policy", "prediction",
                              "prediction_scratch"}
     assert set(s.seed) == {0, 1} and (s.env == "MiniGrid-DistShift2-v0@0").all()
+    assert set(s.reading) == {"compass_map"}  # study.only_readings: that reading alone
     assert (s.lava_deaths >= s.lava_deaths_before_success).all()
     assert json.loads((out / "comparisons.json").read_text())["comparisons"]
     assert [p.name for p in root.iterdir() if not p.name.startswith(".")] == [out.name]
+
+
+def test_a_study_that_compares_every_reading_refuses_to_be_narrowed(tmp_path):
+    """A targets study judges its readings target by target: study.only_readings stops it in
+    one line before anything is stored."""
+    r = command("-m", "predtransfer", "experiment=confident", "study.only_readings=[kwik]",
+                f"run.results_dir={tmp_path / 'DIR'}")
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert lines == ["predtransfer: error: study.only_readings: a targets study runs every "
+                     "reading"], r.stderr
+    assert not (tmp_path / "DIR").exists()
 
 
 @pytest.mark.parametrize("bad,expected", [
@@ -212,6 +225,8 @@ def test_any_minigrid_pair_from_the_command_line(tmp_path):
                                                  "left, right, forward"),
     ("env.test_seed=-1", "env.test_seed"),
     ("env.reading=behind", "env.reading"),
+    ("study.only_readings=[front_ego,behind]", "study.only_readings: behind: name one or more "
+                                               "of the study's readings (front_ego, "),
 ])
 def test_a_bad_pair_stops_with_one_line_and_stores_nothing(tmp_path, bad, expected):
     out = tmp_path / "DIR"
