@@ -637,6 +637,16 @@
   find: "pred.record_outcome(ak, i, r_rec)"
   replace: "pass"
   tests: [tests/integration/test_reference.py, -k, prediction_prior and not latest]
+- id: point-prior-left-unset
+  file: predtransfer/core/algorithm.py
+  find: "n = pred.point_prior(ak, s_hat, r_hat)"
+  replace: "n = 0"
+  tests: [tests/integration/test_reference.py, -k, noisy_prediction_prior]
+- id: prior-also-a-predicted-transition
+  file: predtransfer/core/algorithm.py
+  find: "            else:\n                if confident:\n                    ek.pred_s[s, a] = s_hat"
+  replace: "            if True:\n                if confident:\n                    ek.pred_s[s, a] = s_hat"
+  tests: [tests/integration/test_reference.py, -k, prior]
 - id: prior-t_e-as-configured
   file: predtransfer/run/conditions.py
   find: "t_e=1 if prior else int(me.prediction.t_e[learner]),"

@@ -30,9 +30,7 @@ import functools
 from collections import namedtuple  # Params: scalars only, no reference counts
 
 import numpy as np
-from numba.core import types
 from numba.experimental import structref
-from numba.extending import overload
 
 from .. import jit, learners
 from ..jit import State, StateType, define_state, inline_kernel, kernel
@@ -163,49 +161,6 @@ def agent_centric_predict(env, ak, p, predictor, s, d, a):
 
 
 @inline_kernel
-def learned_prior(env, ek, ak, p, learner, predictor, s, d, a, counters):
-    """The prediction of a's consequence as a prior: the tabular predictor's outcome
-    distribution for (d, a) (any other predictor's prediction as one outcome), taken by the
-    learner (one update of L_e) with its point prediction: the most frequent outcome's state
-    and the median of the pair's recent rewards (predictor.reward_median)."""
-    if predictor == PREDICT_TABLE:
-        n, s_hat, r_hat = pred.table_prior(env, ak, s, env.pair[d, a])
-    else:
-        s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
-        n = pred.point_prior(ak, s_hat, r_hat)
-    counters[PREDICTIONS] += 1
-    if s_hat == env.next_state[s, a]:
-        counters[PREDICTIONS_RIGHT] += 1
-    counters[ENV_UPDATES] += 1
-    counters[BACKUPS] += learners.prior(env, ek, p, learner, s, a, ak.prior_s, ak.prior_r,
-                                        ak.prior_c, n, s_hat, r_hat)
-
-
-def take_prior(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
-    """With ``prior``, learned_prior for a, and True; without, nothing, and False."""
-    if prior:
-        learned_prior(env, ek, ak, p, learner, predictor, s, d, a, counters)
-    return prior
-
-
-# The prior a constant of the kernel (a literal): without it take_prior compiles to False, so
-# no kernel that does not take priors types or lowers their code, as the learners'
-# dispatchers keep other learners' code out (learners/__init__.py).
-@overload(take_prior, inline="always", prefer_literal=True)
-def _take_prior(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
-    if isinstance(prior, (types.BooleanLiteral, types.IntegerLiteral)) and not prior.literal_value:
-        def nothing(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
-            return False
-        return nothing
-
-    def impl(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
-        if prior:
-            learned_prior(env, ek, ak, p, learner, predictor, s, d, a, counters)
-        return prior
-    return impl
-
-
-@inline_kernel
 def predicate_counts(ek, ak, p, s, t):
     """The visits of s before this one and the steps taken, as the authors_code predicate
     reads them: counted by departures and from the task's start (ours), or as the authors'
@@ -230,7 +185,11 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, prior, s, d, t
     """In the observed states s and d, transfer knowledge and select the action a' to execute.
 
     With ``prior`` (method.prediction.prior=pseudo_counts) a prediction is the pair's outcome
-    distribution (learned_prior), which the learner takes as a prior (learners/: prior)."""
+    distribution (predictor.table_prior; any other predictor's prediction as one outcome),
+    which the learner takes as a prior (learners/: prior), with its point prediction: the most
+    frequent outcome's state and the median of the pair's recent rewards. ``prior`` and
+    ``predictor`` are constants of the kernel, so numba prunes the branches a kernel does not
+    take before it types it: a kernel without priors types none of their code."""
     n_actions = ek.Q.shape[1]
     if method == PREDICTION:
         visits, steps = predicate_counts(ek, ak, p, s, t)
@@ -244,18 +203,27 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, prior, s, d, t
                 fire = knowledge_transfer_predicate(
                     p.predicate, agent_centric_experience(env, ak, predictor, d, a),
                     ek.T_e[s, a], visits, steps, p.t_a, p.t_e)
-            if fire:
-                if take_prior(env, ek, ak, p, learner, predictor, prior, s, d, a, counters):
-                    continue
-                if k >= 0 and predictor == PREDICT_TABLE:  # the known mode itself
-                    s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
-                else:  # (under confident, Fig. 6's oracle: its errors drawn at query time)
-                    s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
+            if not fire:
+                continue
+            n = 0  # the prior's outcomes (ak.prior_s, prior_r, prior_c)
+            if prior and predictor == PREDICT_TABLE:  # the pair's outcome distribution
+                n, s_hat, r_hat = pred.table_prior(env, ak, s, env.pair[d, a])
+            elif k >= 0 and predictor == PREDICT_TABLE:  # the known mode itself
+                s_hat, r_hat = pred.predict_outcome(env, ak, s, env.pair[d, a], k)
+            else:  # (under confident, Fig. 6's oracle: its errors drawn at query time)
+                s_hat, r_hat = agent_centric_predict(env, ak, p, predictor, s, d, a)
+                if prior:  # any other predictor's prediction: a prior of one outcome
+                    n = pred.point_prior(ak, s_hat, r_hat)
+            counters[PREDICTIONS] += 1
+            if s_hat == env.next_state[s, a]:
+                counters[PREDICTIONS_RIGHT] += 1
+            if prior:  # taken by the learner as a prior: one update of L_e
+                counters[ENV_UPDATES] += 1
+                counters[BACKUPS] += learners.prior(env, ek, p, learner, s, a, ak.prior_s,
+                                                    ak.prior_r, ak.prior_c, n, s_hat, r_hat)
+            else:
                 if confident:
                     ek.pred_s[s, a] = s_hat  # what its validation checks
-                counters[PREDICTIONS] += 1
-                if s_hat == env.next_state[s, a]:
-                    counters[PREDICTIONS_RIGHT] += 1
                 update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)
     elif method == SHARED_FEATURES:
         if ek.visits[s] < p.sf_visits:
