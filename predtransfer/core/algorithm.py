@@ -325,8 +325,8 @@ def task_kernel(learner, method, predictor, confident, sensing, prior):
                         snaps):
         np.random.seed(seed)
         s = env.start
-        k = 0  # steps into the episode (an episodic task ends one at env.time_limit)
-        c = 0  # the next snapshot of Q to take (after step snap_at[c])
+        k = np.int64(0)  # steps into the episode (an episodic task ends one at env.time_limit)
+        c = np.int64(0)  # the next snapshot of Q to take (after step snap_at[c])
         episodic = env.time_limit > 0
         union = predicates.union_log(ak.T_a.shape[0], p.conf_delta) if confident else 0.0
         for t in range(n_steps):

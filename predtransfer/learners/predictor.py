@@ -32,7 +32,7 @@ REWARD_SAMPLES = 15
 @inline_kernel
 def _index(coords, dims, wrap, s, delta_rounded):
     """Mixed-radix index of coords[s] + delta, clipped (or wrapped) into the state space."""
-    idx = 0
+    idx = np.int64(0)  # typed int64 at once (jit.py)
     for j in range(dims.shape[0]):
         c = coords[s, j] + delta_rounded[j]
         n = dims[j]
@@ -115,7 +115,7 @@ def record_outcome(ak, i, r):
     pair i (whether the pair then knows its mode is the confident predicate's:
     core/predicates.py); returns its slot, or -1 if it has none (no room)."""
     n = ak.out_n[i]
-    k = 0
+    k = np.int64(0)  # typed int64 at once (jit.py)
     while k < n:
         same = True
         for j in range(ak.scratch.shape[0]):
@@ -154,7 +154,7 @@ def table_prior(env, ak, s, i):
 @inline_kernel
 def mode_outcome(ak, i):
     """The slot of pair i's most frequent outcome (the first on ties), or -1 if none."""
-    best, best_k = 0, -1
+    best, best_k = np.int64(0), np.int64(-1)  # typed int64 at once (jit.py)
     for k in range(ak.out_n[i]):
         if ak.out_count[i, k] > best:
             best, best_k = ak.out_count[i, k], k
@@ -194,7 +194,7 @@ def point_prior(ak, s_hat, r_hat):
 @inline_kernel
 def prior_mode(ak, n):
     """The state of the prior's most frequent outcome (the first seen on ties)."""
-    mode = 0
+    mode = np.int64(0)  # typed int64 at once (jit.py)
     for k in range(n):
         if ak.prior_c[k] > ak.prior_c[mode]:
             mode = k

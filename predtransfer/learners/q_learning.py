@@ -51,7 +51,7 @@ def greedy_action(Q, s, random_ties):
     """argmax_a Q[s, a]; ties broken uniformly at random, or to the first, by ``random_ties``."""
     n_actions = Q.shape[1]
     best = Q[s, 0]
-    n_ties = 1
+    n_ties = np.int64(1)  # typed int64 at once (jit.py)
     for a in range(1, n_actions):
         q = Q[s, a]
         if q > best:
