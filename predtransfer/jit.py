@@ -9,8 +9,8 @@ A few integers that a loop reassigns start as ``np.int64(...)``, not as a bare l
 (``k = 0``): numba types a literal start as a literal type, and where it widens to int64 only
 in a later round of type inference, that round retypes every inlined overload of the kernel
 (the learner dispatch, learners/__init__.py) with the learner's update: Fig. 3's model-based
-prediction kernel compiled 15% slower for it (docs/performance.md). With them, every figure's
-kernels are typed in two rounds (one to type, one to confirm).
+prediction kernel compiled 15% slower for it (docs/performance.md). With them, Algorithm 1's
+kernels (core/algorithm.py) are typed in two rounds (one to type, one to confirm).
 
 State (an environment's tables, a learner's knowledge) lives in numba StructRefs, not
 namedtuples: passing a namedtuple of n arrays into a kernel costs n atomic reference-count
