@@ -67,12 +67,14 @@ claims: $(STAMP)
 	$(PY) -m predtransfer.analysis.claims results
 
 # Every tier (tests/unit, integration, cli, regression) on every core (pytest-xdist): what CI runs.
+# worksteal: a worker that runs out of tests takes queued ones from the other (with the default
+# `load` one worker sat idle for the last 150 s of an 800 s fresh suite: docs/testing.md).
 test: $(STAMP)
-	$(PY) -m pytest -n auto
+	$(PY) -m pytest -n auto --dist worksteal
 
 # The unit tier alone, for the edit-test loop (docs/testing.md).
 test-fast: $(STAMP)
-	$(PY) -m pytest -n auto tests/unit
+	$(PY) -m pytest -n auto --dist worksteal tests/unit
 
 bench: $(STAMP)
 	$(PY) -m benchmarks.bench
