@@ -28,8 +28,8 @@ study:
             overrides: ["figure.methods=[no_transfer,prediction]", "figure.controls=[]"]}
   pairs_studies: [generated, minigrid]  # pairs studies (their own reports), read under their names for the readings
   pairs_readings:
-    generated: {novel: q_gamma0, confident: confident, prior: prior, kwik: kwik}
-    minigrid: {novel: front_ego, confident: confident, prior: prior, kwik: kwik}
+    generated: {novel: q_gamma0, authors_code: authors_code, confident: confident, prior: prior, kwik: kwik}
+    minigrid: {novel: front_ego, authors_code: authors_code, confident: confident, prior: prior, kwik: kwik}
   targets:
     T1:
       kind: not_worse

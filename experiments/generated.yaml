@@ -18,6 +18,7 @@ study:
   readings:
     q_gamma0: []                                       # the paper's predictor (gamma = 0 Q-learners)
     sample_mean: [method.prediction.predictor=sample_mean]  # the authors' code's per-pair means
+    authors_code: [method.prediction.predicate=authors_code]  # the authors' code's predicate (their first t_e visits): the confident study's T5 and T6 for it
     confident: [method.prediction.predicate=confident]  # the confident predicate (its study: experiments/confident.yaml)
     prior: [method.prediction.prior=pseudo_counts]       # the prediction as a prior that real experience overrides (experiments/confident.yaml)
     kwik: [method.prediction.predicate=confident, method.prediction.knownness=kwik]  # the confident predicate with KWIK-style known-ness (experiments/confident.yaml)

@@ -30,6 +30,7 @@ study:
     front_ego: []                                    # the default: the cell ahead, moves in the agent's frame
     compass_map: [env.reading=front_compass, env.frame=map]  # the paper's reading: heading known, map-frame moves
     native: [env.rewards_kind=native]                # MiniGrid's own rewards (all >= 0: the cost of learning is 0 by construction)
+    authors_code: [method.prediction.predicate=authors_code]  # the authors' code's predicate, under the default reading: the confident study's T6 for it
     confident: [method.prediction.predicate=confident]  # the confident predicate, under the default reading (its study: experiments/confident.yaml)
     prior: [method.prediction.prior=pseudo_counts]       # the prediction as a prior that real experience overrides (experiments/confident.yaml)
     kwik: [method.prediction.predicate=confident, method.prediction.knownness=kwik]  # the confident predicate with KWIK-style known-ness (experiments/confident.yaml)
