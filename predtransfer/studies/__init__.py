@@ -46,14 +46,14 @@ def narrowed(spec):
     where = "study.only_readings"
     if spec.kind not in ("readings", "pairs"):
         raise InputError(where, f"a {spec.kind} study runs every reading")
-    named = spec.get("readings") or {}
+    spec = OmegaConf.to_container(spec, resolve=True)
+    named = spec.get("readings") or (pairs.IMPLICIT_READINGS if spec["kind"] == "pairs" else {})
     unknown = [r for r in only if r not in named]
     if unknown or not only:
         raise InputError(where, f"{', '.join(unknown) or 'none given'}: name one or more of "
                          f"the study's readings ({', '.join(named) or 'none'})")
-    spec = OmegaConf.to_container(spec, resolve=True)
     # in the study's own order: its first reading stays the one the others are read against
-    spec.update(readings={r: o for r, o in spec["readings"].items() if r in only},
+    spec.update(readings={r: o for r, o in named.items() if r in only},
                 only_readings=None)
     return OmegaConf.create(spec)
 

@@ -105,13 +105,17 @@ def check_spec(spec) -> None:
 
 
 # ------------------------------------------------------------------------------- running
+# A pairs study without a readings block runs one reading of no overrides, named so.
+IMPLICIT_READINGS = {"default": []}
+
+
 def run(spec, root, extra) -> Path:
     """Run a pairs study (what is not stored yet) and write its record, the diagnosis of every
     pair's prediction runs included; returns its folder. Overrides of a pair's keys on the
     command line make one pair of the user's, run alone into ``root`` itself."""
     check_spec(spec)
     name = spec.name
-    readings = dict(spec.get("readings") or {"default": []})
+    readings = dict(spec.get("readings") or IMPLICIT_READINGS)
     out_dir = Path(root) / name
     keys = _pair_keys(spec.get("pairs") or {}) | (
         {"env.train_map", "env.test_map"} if spec.get("generate") is not None else set())

@@ -1,7 +1,11 @@
 """The readings study's robustness counts on hand-made verdicts: a degenerate reading (its
 prediction runs made no prediction) is left out where it is one, and a seed-unstable cell's
 changes are not the reading's."""
-from predtransfer.studies import readings
+import pytest
+from omegaconf import OmegaConf
+
+from predtransfer.errors import InputError
+from predtransfer.studies import narrowed, readings
 
 R, NR, INC = "reproduced", "not reproduced", "inconclusive"
 
@@ -55,3 +59,17 @@ def test_a_cell_shows_its_holm_verdict_only_where_it_differs():
     assert readings._cell({**plain, "verdict_holm": R}) == "reproduced [1, 2]"
     assert readings._cell({**plain, "verdict_holm": INC}) == \
         "reproduced [1, 2] (Holm: inconclusive)"
+
+
+def test_only_readings_narrows_a_pairs_study_without_a_readings_block_to_its_default():
+    """A pairs study without a readings block runs one reading, ``default``: naming it keeps
+    it (with no overrides); naming another stops in one line that offers ``default``."""
+    spec = OmegaConf.create({"name": "p", "kind": "pairs", "only_readings": ["default"]})
+    assert OmegaConf.to_container(narrowed(spec).readings) == {"default": []}
+    spec.only_readings = ["paper"]
+    with pytest.raises(InputError, match=r"paper: name one or more of the study's readings "
+                                         r"\(default\)"):
+        narrowed(spec)
+    listed = OmegaConf.create({"name": "p", "kind": "pairs", "only_readings": ["b"],
+                               "readings": {"a": [], "b": ["x=1"], "c": []}})
+    assert OmegaConf.to_container(narrowed(listed).readings) == {"b": ["x=1"]}
