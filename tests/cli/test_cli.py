@@ -105,8 +105,12 @@ def test_cli_bad_input_is_one_line_and_touches_nothing(tmp_path):
     bad = tmp_path / "bad.txt"
     bad.write_text("#####\n#S.G#\n###\n")
     results = tmp_path / "results"
-    main(make_cfg(["figure=fig3", *tiny(results)]))
+    # something stored to keep: runs, a trained agent and a figure (two of Fig. 3's kernels, not
+    # its whole set: the subject is that nothing stored changes, not what is stored)
+    main(make_cfg(["figure=fig3", *tiny(results), "figure.learners=[q_learning]",
+                   "figure.methods=[no_transfer,prediction]", "figure.controls=[]"]))
     before = {p: p.read_bytes() for p in results.rglob("*") if p.is_file()}
+    assert {p.suffix for p in before} >= {".parquet", ".png"}  # runs and a figure to keep
     proc = subprocess.run(
         [sys.executable, "-m", "predtransfer", "figure=fig3", f"env.test_map={bad}",
          f"run.results_dir={results}", f"hydra.run.dir={tmp_path / 'hydra'}"],
