@@ -16,16 +16,19 @@ State (an environment's tables, a learner's knowledge) lives in numba StructRefs
 namedtuples: passing a namedtuple of n arrays into a kernel costs n atomic reference-count
 updates per call, which makes the per-step loop six times slower; a StructRef costs one.
 """
+import contextlib
+import copy
 import fcntl
 import functools
 import hashlib
 import itertools
 import os
+import threading
 
 import numba
 import numpy as np
 from numba import njit
-from numba.core import caching, types
+from numba.core import caching, inline_closurecall, ir, types
 from numba.experimental import structref
 
 
@@ -62,6 +65,59 @@ def _save_under_lock(self, key, data):
 if not hasattr(caching.IndexDataCacheFile, "unlocked_save"):  # once, even if reloaded
     caching.IndexDataCacheFile.unlocked_save = caching.IndexDataCacheFile.save
     caching.IndexDataCacheFile.save = _save_under_lock
+
+
+# Inlining without the copies nobody reads. numba's inliner (inline="always": inline_kernel
+# below) builds the callee's IR afresh for each call site (InlineWorker.inline_function), then
+# InlineWorker.inline_ir copies it twice before splicing it in: one copy to mutate, one kept
+# "unmutated" that inline_function's caller drops. Each copy deep-copies the IR block by block,
+# and each block's copy copies the function's whole variable scope again, so the cost grows
+# as blocks x variables of a callee that holds its own inlined callees: a third of a task
+# kernel's compile (numba issues 8989 and 9204; docs/performance.md). Under the numba version
+# this was read against (INLINE_COPIES_READ_FOR, the pinned one), inline_function's IR is
+# spliced in uncopied; the machine code is the same (tests/unit/test_jit.py compares the
+# LLVM IR). Any other numba version is left alone: it compiles as it does, only slower.
+INLINE_COPIES_READ_FOR = "0.68.1"
+
+
+class _CopyOfFreshIR:
+    """inline_closurecall's ``copy`` module, whose deepcopy hands an IR block back uncopied
+    inside ``fresh()`` (inline_ir's copy_ir is that module's one deepcopy)."""
+
+    def __init__(self):
+        self._local = threading.local()
+
+    def __getattr__(self, name):
+        return getattr(copy, name)
+
+    @contextlib.contextmanager
+    def fresh(self):
+        previous = getattr(self._local, "fresh", False)
+        self._local.fresh = True
+        try:
+            yield
+        finally:
+            self._local.fresh = previous
+
+    def deepcopy(self, x, memo=None):
+        if memo is None and isinstance(x, ir.Block) and getattr(self._local, "fresh", False):
+            return x
+        return copy.deepcopy(x, memo)
+
+
+def _inline_function(self, caller_ir, block, i, function, arg_typs=None):
+    """numba's InlineWorker.inline_function (the same three steps), its callee IR, built here
+    for this call site alone, spliced in uncopied."""
+    callee_ir = self.run_untyped_passes(function)
+    freevars = function.__code__.co_freevars
+    with _COPY_OF_FRESH_IR.fresh():
+        return self.inline_ir(caller_ir, block, i, callee_ir, freevars, arg_typs=arg_typs)
+
+
+_COPY_OF_FRESH_IR = _CopyOfFreshIR()
+if numba.__version__ == INLINE_COPIES_READ_FOR:
+    inline_closurecall.copy = _COPY_OF_FRESH_IR
+    inline_closurecall.InlineWorker.inline_function = _inline_function
 
 
 def compile_lock_path(dispatcher, sig):
