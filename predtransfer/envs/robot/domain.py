@@ -114,7 +114,9 @@ class RobotTask:
                                       int(st["n_headings"]),
                                       tuple(float(b) for b in st["range_bins"]))
         self.env = self.disc.tabular_env()
-        self.rewards = env_cfg["rewards"]
+        # _near's tables as Python ints: read at every trusted step
+        self._coords = (self.env.coords.tolist(), self.env.dims.tolist(), self.env.wrap.tolist())
+        self.rewards = {k: float(v) for k, v in env_cfg["rewards"].items()}  # read every step
         self.tolerance = float(env_cfg["reward_tolerance"])
         self.restart = env_cfg["goal"] == "restart"
 
@@ -193,11 +195,11 @@ class RobotTask:
 
     def _near(self, s_a, s_b) -> bool:
         """Every state variable within one bin (headings the shorter way round)."""
-        env = self.env
-        for j in range(len(env.dims)):
-            diff = abs(int(env.coords[s_a, j]) - int(env.coords[s_b, j]))
-            if env.wrap[j]:
-                diff = min(diff, int(env.dims[j]) - diff)
+        coords, dims, wrap = self._coords
+        for j, (a, b) in enumerate(zip(coords[s_a], coords[s_b])):
+            diff = abs(a - b)
+            if wrap[j]:
+                diff = min(diff, dims[j] - diff)
             if diff > 1:
                 return False
         return True

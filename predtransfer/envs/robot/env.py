@@ -16,13 +16,14 @@ grid world's goal cell); after touching the beacon the robot is put back at its 
 Agent-centric state d: the four ranges, each put into len(range_bins) + 1 bins, and the
 beacon-in-view flag.
 """
+import bisect
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pymunk
-from pymunk._chipmunk import lib as chipmunk
+from pymunk._chipmunk import ffi, lib as chipmunk
 import yaml
 
 from ...errors import InputError
@@ -220,6 +221,7 @@ class Simulator:
         (bx0, bx1), (by0, by1) = (sorted(enclosure.beacon[[0, 2]]),
                                   sorted(enclosure.beacon[[1, 3]]))
         self._touch_box = (bx0 - grow, by0 - grow, bx1 + grow, by1 + grow)
+        self._query = ffi.new("cpSegmentQueryInfo *")  # a sensor ray's result, reused
         space.on_collision(ROBOT_TYPE, WALL_TYPE, pre_solve=self._contact)
         self.reset()
 
@@ -242,8 +244,9 @@ class Simulator:
 
     @property
     def pose(self) -> tuple:
-        p = self.body.position
-        return p.x, p.y, self.body.angle
+        body_ptr = self.body._body
+        p = chipmunk.cpBodyGetPosition(body_ptr)
+        return p.x, p.y, chipmunk.cpBodyGetAngle(body_ptr)
 
     def act(self, action: int) -> tuple:
         """Run one action; returns (collided, touched_beacon). Stops early on a touch."""
@@ -258,11 +261,14 @@ class Simulator:
         body.velocity = (v * math.cos(angle), v * math.sin(angle))
         body.angular_velocity = omega
         control.angular_velocity = omega  # a kinematic body keeps its velocity: set once
-        # The physics steps call Chipmunk through pymunk's own cffi binding: pymunk's Python
-        # wrappers (Space.step's bookkeeping for bodies added or removed during a step, which
-        # never happens here, and the setters' type-checking mixin) take 30% of act's time.
-        # pymunk is pinned (requirements.lock); test_robot pins the motion and the contacts.
+        # The physics steps, the pose and the sensors call Chipmunk through pymunk's own cffi
+        # binding: pymunk's Python wrappers (Space.step's bookkeeping for bodies added or
+        # removed during a step, which never happens here, the setters' type-checking mixin, a
+        # Vec2d per position read, a result object per sensor ray) took a third of a run's
+        # time. pymunk is pinned (requirements.lock); test_robot pins the motion, the contacts
+        # and the sensors.
         space_ptr, body_ptr, control_ptr = self.space._space, body._body, control._body
+        x0, y0, x1, y1 = self._touch_box  # a cheap test before the distance to the beacon
         for _ in range(self._substeps):
             angle = chipmunk.cpBodyGetAngle(body_ptr)
             self._command = command = (v * math.cos(angle), v * math.sin(angle))
@@ -270,30 +276,33 @@ class Simulator:
             self._pushing = False
             chipmunk.cpSpaceStep(space_ptr, spec.dt)
             collided |= self._pushing
-            if self.touching_beacon():
+            p = chipmunk.cpBodyGetPosition(body_ptr)
+            if x0 <= p.x <= x1 and y0 <= p.y <= y1 and self._within_reach(p.x, p.y):
                 return collided, True
         body.velocity, body.angular_velocity = (0.0, 0.0), 0.0  # wheels stop
         return collided, False
 
-    def touching_beacon(self) -> bool:
-        p = self.body.position
-        x, y = p.x, p.y
-        x0, y0, x1, y1 = self._touch_box  # a cheap test first: 40% of act's time went here
-        if not (x0 <= x <= x1 and y0 <= y <= y1):
-            return False
+    def _within_reach(self, x: float, y: float) -> bool:
         return _point_segment_distance(x, y, self.enclosure.beacon) <= self._touch_reach
+
+    def touching_beacon(self) -> bool:
+        x, y, _ = self.pose
+        x0, y0, x1, y1 = self._touch_box
+        return x0 <= x <= x1 and y0 <= y <= y1 and self._within_reach(x, y)
 
     def ranges(self) -> list:
         """Distances from the body's edge to the nearest wall at 0, 90, 180, 270 degrees from
         the heading, capped at range_max."""
         x, y, heading = self.pose
         r, reach = self.spec.radius, self.spec.radius + self.spec.range_max
+        space_ptr, info, start = self.space._space, self._query, (x, y)
         out = []
         for offset in SENSOR_ANGLES:
             angle = heading + offset
             end = (x + reach * math.cos(angle), y + reach * math.sin(angle))
-            hit = self.space.segment_query_first((x, y), end, 0.0, WALLS_ONLY)
-            out.append(self.spec.range_max if hit is None else max(hit.alpha * reach - r, 0.0))
+            hit = chipmunk.cpSpaceSegmentQueryFirst(space_ptr, start, end, 0.0, WALLS_ONLY, info)
+            out.append(self.spec.range_max if hit == ffi.NULL
+                       else max(info.alpha * reach - r, 0.0))
         return out
 
     def beacon_in_view(self) -> bool:
@@ -310,8 +319,9 @@ class Simulator:
             return False
         # Stop the sight line 1 mm short of the beacon, so the wall it hangs on does not count.
         u = max(0.0, 1.0 - 1e-3 / distance)
-        hit = self.space.segment_query_first((x, y), (x + u * dx, y + u * dy), 0.0, WALLS_ONLY)
-        return hit is None
+        return chipmunk.cpSpaceSegmentQueryFirst(self.space._space, (x, y),
+                                                 (x + u * dx, y + u * dy), 0.0, WALLS_ONLY,
+                                                 self._query) == ffi.NULL
 
 
 # ------------------------------------------------------------------------ discretisation
@@ -357,7 +367,7 @@ class Discretisation:
         d = 0
         n_bins = len(self.range_bins) + 1
         for value in ranges:
-            d = d * n_bins + int(np.searchsorted(self.range_bins, value, side="right"))
+            d = d * n_bins + bisect.bisect_right(self.range_bins, value)  # edges sorted (validated)
         return d * 2 + int(in_view)
 
     def tabular_env(self) -> TabularEnv:
