@@ -71,12 +71,12 @@ if not hasattr(caching.IndexDataCacheFile, "unlocked_save"):  # once, even if re
 # below) builds the callee's IR afresh for each call site (InlineWorker.inline_function), then
 # InlineWorker.inline_ir copies it twice before splicing it in: one copy to mutate, one kept
 # "unmutated" that inline_function's caller drops. Each copy deep-copies the IR block by block,
-# and each block's copy copies the function's whole variable scope again, so the cost grows
-# as blocks x variables of a callee that holds its own inlined callees: a third of a task
-# kernel's compile (numba issues 8989 and 9204; docs/performance.md). Under the numba version
-# this was read against (INLINE_COPIES_READ_FOR, the pinned one), inline_function's IR is
-# spliced in uncopied; the machine code is the same (tests/unit/test_jit.py compares the
-# LLVM IR). Any other numba version is left alone: it compiles as it does, only slower.
+# and each block's copy copies the function's whole variable scope again, so the cost grows as
+# blocks x variables of a callee that holds its own inlined callees: more than half of the
+# compile of Fig. 3's kernels (numba issues 8989 and 9204; docs/performance.md). Under the numba
+# version this was read against (INLINE_COPIES_READ_FOR, the pinned one), inline_function's IR
+# is spliced in uncopied; the machine code is the same (tests/unit/test_jit.py compares the LLVM
+# IR). Any other numba version is left alone: it compiles as it does, only slower.
 INLINE_COPIES_READ_FOR = "0.68.1"
 
 
