@@ -388,8 +388,8 @@
   tests: [tests/integration/test_robot.py, -k, accuracy]
 - id: ranges-from-the-centre
   file: predtransfer/envs/robot/env.py
-  find: "max(info.alpha * reach - r, 0.0)"
-  replace: "max(info.alpha * reach, 0.0)"
+  find: "max(alpha * reach - r, 0.0)"
+  replace: "max(alpha * reach, 0.0)"
   tests: [tests/unit/test_robot.py, -k, hand_computed]
 - id: mlp-never-retrains
   file: predtransfer/learners/mlp.py

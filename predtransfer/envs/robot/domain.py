@@ -115,7 +115,8 @@ class RobotTask:
                                       tuple(float(b) for b in st["range_bins"]))
         self.env = self.disc.tabular_env()
         # _near's tables as Python ints: read at every trusted step
-        self._coords = (self.env.coords.tolist(), self.env.dims.tolist(), self.env.wrap.tolist())
+        self._near_tables = (self.env.coords.tolist(), self.env.dims.tolist(),
+                             self.env.wrap.tolist())
         self.rewards = {k: float(v) for k, v in env_cfg["rewards"].items()}  # read every step
         self.tolerance = float(env_cfg["reward_tolerance"])
         self.restart = env_cfg["goal"] == "restart"
@@ -195,7 +196,7 @@ class RobotTask:
 
     def _near(self, s_a, s_b) -> bool:
         """Every state variable within one bin (headings the shorter way round)."""
-        coords, dims, wrap = self._coords
+        coords, dims, wrap = self._near_tables
         for j, (a, b) in enumerate(zip(coords[s_a], coords[s_b])):
             diff = abs(a - b)
             if wrap[j]:

@@ -268,7 +268,7 @@ class Simulator:
         # time. pymunk is pinned (requirements.lock); test_robot pins the motion, the contacts
         # and the sensors.
         space_ptr, body_ptr, control_ptr = self.space._space, body._body, control._body
-        x0, y0, x1, y1 = self._touch_box  # a cheap test before the distance to the beacon
+        touches = self._touches
         for _ in range(self._substeps):
             angle = chipmunk.cpBodyGetAngle(body_ptr)
             self._command = command = (v * math.cos(angle), v * math.sin(angle))
@@ -277,32 +277,39 @@ class Simulator:
             chipmunk.cpSpaceStep(space_ptr, spec.dt)
             collided |= self._pushing
             p = chipmunk.cpBodyGetPosition(body_ptr)
-            if x0 <= p.x <= x1 and y0 <= p.y <= y1 and self._within_reach(p.x, p.y):
+            if touches(p.x, p.y):
                 return collided, True
         body.velocity, body.angular_velocity = (0.0, 0.0), 0.0  # wheels stop
         return collided, False
 
-    def _within_reach(self, x: float, y: float) -> bool:
-        return _point_segment_distance(x, y, self.enclosure.beacon) <= self._touch_reach
+    def _touches(self, x: float, y: float) -> bool:
+        """The robot at (x, y) touches the beacon (the bounding box first: it is cheaper)."""
+        x0, y0, x1, y1 = self._touch_box
+        return (x0 <= x <= x1 and y0 <= y <= y1
+                and _point_segment_distance(x, y, self.enclosure.beacon) <= self._touch_reach)
 
     def touching_beacon(self) -> bool:
         x, y, _ = self.pose
-        x0, y0, x1, y1 = self._touch_box
-        return x0 <= x <= x1 and y0 <= y <= y1 and self._within_reach(x, y)
+        return self._touches(x, y)
+
+    def _wall_hit(self, start, end):
+        """The fraction of the way from start to end at which the segment first meets a wall,
+        or None if it meets none."""
+        hit = chipmunk.cpSpaceSegmentQueryFirst(self.space._space, start, end, 0.0, WALLS_ONLY,
+                                                self._query)
+        return None if hit == ffi.NULL else self._query.alpha
 
     def ranges(self) -> list:
         """Distances from the body's edge to the nearest wall at 0, 90, 180, 270 degrees from
         the heading, capped at range_max."""
         x, y, heading = self.pose
         r, reach = self.spec.radius, self.spec.radius + self.spec.range_max
-        space_ptr, info, start = self.space._space, self._query, (x, y)
         out = []
         for offset in SENSOR_ANGLES:
             angle = heading + offset
-            end = (x + reach * math.cos(angle), y + reach * math.sin(angle))
-            hit = chipmunk.cpSpaceSegmentQueryFirst(space_ptr, start, end, 0.0, WALLS_ONLY, info)
-            out.append(self.spec.range_max if hit == ffi.NULL
-                       else max(info.alpha * reach - r, 0.0))
+            alpha = self._wall_hit((x, y), (x + reach * math.cos(angle),
+                                            y + reach * math.sin(angle)))
+            out.append(self.spec.range_max if alpha is None else max(alpha * reach - r, 0.0))
         return out
 
     def beacon_in_view(self) -> bool:
@@ -319,9 +326,7 @@ class Simulator:
             return False
         # Stop the sight line 1 mm short of the beacon, so the wall it hangs on does not count.
         u = max(0.0, 1.0 - 1e-3 / distance)
-        return chipmunk.cpSpaceSegmentQueryFirst(self.space._space, (x, y),
-                                                 (x + u * dx, y + u * dy), 0.0, WALLS_ONLY,
-                                                 self._query) == ffi.NULL
+        return self._wall_hit((x, y), (x + u * dx, y + u * dy)) is None
 
 
 # ------------------------------------------------------------------------ discretisation
