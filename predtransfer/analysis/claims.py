@@ -66,7 +66,7 @@ from .tables import markdown_table
 from .statistics import (BOOTSTRAP_METHOD, DIFFERENT, EQUIVALENCE_MARGIN, EQUIVALENT,
                          INCONCLUSIVE, MIN_SEEDS, N_BOOT, NO_EVIDENCE, NOT_REPRODUCED,
                          REPRODUCED, SEED, TOO_FEW_SEEDS, UNDECIDED, bootstrap_mean_ci,
-                         holm_verdicts, paired, transfer_share)
+                         holm_verdicts, paired, run_steps, transfer_share)
 
 
 def combine(verdicts) -> str:
@@ -288,7 +288,9 @@ def _share_reached(s, cond, min_seeds: int) -> dict:
     ends = rows.ends_epsilon_optimal.astype(float).dropna().to_numpy()
     mean, lo, hi = bootstrap_mean_ci(ends, N_BOOT, SEED)
     return {"metric": "ends_epsilon_optimal", "a": f"{cond['method']} {cond['variant']}",
-            "b": "a majority of seeds", "n_seeds": int(len(ends)), "mean_a": float(mean),
+            "b": "a majority of seeds", "n_seeds": int(len(ends)),
+            "steps": run_steps(s, {"method": cond["method"], "variant": cond["variant"]}),
+            "mean_a": float(mean),
             "mean_b": EPSILON_OPTIMAL_MAJORITY, "difference": float(mean - EPSILON_OPTIMAL_MAJORITY),
             "ci_low": float(lo), "ci_high": float(hi),
             "verdict": (TOO_FEW_SEEDS if len(ends) < min_seeds else REPRODUCED

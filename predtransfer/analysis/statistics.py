@@ -154,7 +154,7 @@ def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SE
     d = xs - ys
     mean, lo, hi = bootstrap_mean_ci(d, N_BOOT, SEED)
     out = {"metric": metric, "a": _label(a), "b": _label(b), "n_seeds": int(len(seeds)),
-           "steps": _steps(summary, a, b),
+           "steps": run_steps(summary, a, b),
            "mean_a": float(xs.mean()), "mean_b": float(ys.mean()),
            "difference": float(mean), "ci_low": float(lo), "ci_high": float(hi)}
     missing = evidence_verdict(xs, ys, min_seeds)
@@ -285,7 +285,7 @@ def performance_profile(tasks: list, taus: np.ndarray, n_boot: int = POOLED_BOOT
     return point, lo, hi
 
 
-def _steps(summary, *conds):
+def run_steps(summary, *conds):
     """The test steps the conditions' runs lasted (their ``steps`` column), or None where the
     rows do not say."""
     if "steps" not in summary:

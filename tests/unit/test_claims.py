@@ -330,7 +330,7 @@ def _ends(shares):
         for seed in range(N_SEEDS):
             rows.append(dict(figure="fig6", env="test1", learner="model_based", method=method,
                              variant=variant, seed=seed, epsilon_optimal_step=float(seed),
-                             ends_epsilon_optimal=float(seed < k)))
+                             ends_epsilon_optimal=float(seed < k), steps=400_000))
     return pd.DataFrame(rows)
 
 
@@ -345,6 +345,7 @@ def test_e3b_asks_that_most_seeds_end_epsilon_optimal_at_every_error_rate(k30, e
     assert last["mean_a"] == pytest.approx(k30 / N_SEEDS)
     assert len(found["E3b"]["comparisons"]) == 6
     assert "p_value" not in last  # an interval of a share: not in a Holm family
+    assert found["E3b"]["steps"] == 400_000  # CLAIMS.md's "seeds x steps" for its cell
 
 
 @pytest.mark.parametrize("pred_gap, expected", [(-10, R), (10, NR)])
