@@ -38,12 +38,12 @@
   tests: [tests/unit/test_predicates.py, -k, boundaries]
 - id: authors-counts-visits-by-departures
   file: predtransfer/core/algorithm.py
-  find: "visits = ek.arrivals[s] - 1 if p.count_arrivals else ek.visits[s]"
-  replace: "visits = ek.visits[s]"
+  find: "visits = by_arrivals if p.count_arrivals else by_departures"
+  replace: "visits = by_departures"
   tests: [tests/integration/test_reference.py, -k, authors_counts]
 - id: authors-counts-steps-per-task
   file: predtransfer/core/algorithm.py
-  find: "return visits, ak.steps[0] if p.quiet_from_agent else t"
+  find: "return visits, agent_steps if p.quiet_from_agent else t"
   replace: "return visits, t"
   tests: [tests/integration/test_reference.py, -k, authors_counts]
 - id: authors-rounding-of-the-change

@@ -165,9 +165,14 @@ def predicate_counts(ek, ak, p, s, t):
     """The visits of s before this one and the steps taken, as the authors_code predicate
     reads them: counted by departures and from the task's start (ours), or as the authors'
     code counts them (``p.count_arrivals``: by arrivals, so the start's initial placement is no
-    visit and leaves -1 earlier ones; ``p.quiet_from_agent``: from the agent's creation)."""
-    visits = ek.arrivals[s] - 1 if p.count_arrivals else ek.visits[s]
-    return visits, ak.steps[0] if p.quiet_from_agent else t
+    visit and leaves -1 earlier ones; ``p.quiet_from_agent``: from the agent's creation).
+
+    Every count is read, then one chosen: read behind a condition, numba keeps an atomic
+    reference count on ``ek`` and ``ak`` around the read, at every query (the Q-learning
+    prediction kernel ran 28% slower)."""
+    by_arrivals, by_departures, agent_steps = ek.arrivals[s] - 1, ek.visits[s], ak.steps[0]
+    visits = by_arrivals if p.count_arrivals else by_departures
+    return visits, agent_steps if p.quiet_from_agent else t
 
 
 @inline_kernel

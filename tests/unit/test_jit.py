@@ -48,9 +48,11 @@ def _compiled_tree():
 def _llvm(dispatcher) -> str:
     """The LLVM IR of its one signature, without what differs between two compiles of one
     function in one process: the functions' numbers in mangled and inlined names
-    (``outerB2v1B``, ``mid_v9_s``), block numbers (a process-wide counter) and the padding of
-    the comments after block labels."""
+    (``outerB2v1B``, ``mid_v9_s``) and so the lengths of the string constants that hold those
+    names (``[141 x i8]`` for a number of one digit, ``[142 x i8]`` for two), block numbers (a
+    process-wide counter) and the padding of the comments after block labels."""
     text = next(iter(dispatcher.inspect_llvm().values()))
+    text = re.sub(r"\[\d+ x i8\]", "[n x i8]", text)
     text = re.sub(r"B\dv\d+B", "BvB", text)
     text = re.sub(r"_v\d+_", "_v_", text)
     names = {}
