@@ -93,10 +93,25 @@
   find: "if any(v == NOT_REPRODUCED for v in verdicts):"
   replace: "if all(v == NOT_REPRODUCED for v in verdicts):"
   tests: [tests/unit/test_claims.py]
-- id: g3-benefit-all
+- id: no-benefit-by-the-lower-bound
+  file: predtransfer/analysis/statistics.py
+  find: 'verdict = REPRODUCED if hi < margin else'
+  replace: 'verdict = REPRODUCED if lo < margin else'
+  tests: [tests/unit/test_claims.py]
+- id: no-benefit-holm-eases-a-benefit
   file: predtransfer/analysis/claims.py
-  find: 'return (NOT_REPRODUCED if REPRODUCED in verdicts'
-  replace: 'return (NOT_REPRODUCED if all(v == REPRODUCED for v in verdicts)'
+  find: 't["verdict_holm"] = (INCONCLUSIVE if t["verdict"] == REPRODUCED and p >= ALPHA'
+  replace: 't["verdict_holm"] = (INCONCLUSIVE if p >= ALPHA'
+  tests: [tests/unit/test_claims.py]
+- id: transfer-share-against-zero
+  file: predtransfer/analysis/statistics.py
+  find: 'if share["ci_low"] > minimum:'
+  replace: 'if share["ci_low"] > 0:'
+  tests: [tests/unit/test_claims.py]
+- id: unbound-control-judged
+  file: predtransfer/analysis/claims.py
+  find: '"binds": bool(ratio >= EFFECT_SIZES["binding_minimum"])'
+  replace: '"binds": True'
   tests: [tests/unit/test_claims.py]
 - id: holm-not-applied
   file: predtransfer/analysis/statistics.py
@@ -128,10 +143,15 @@
   find: 'judged = g[tuning].assign(variant=g["variant"].str[len(TUNING):]) if tuning.any() else g'
   replace: 'judged = g'
   tests: [tests/unit/test_claims.py]
-- id: matched-budget-without-the-real-move
+- id: matched-budget-not-less-the-sweep
   file: predtransfer/learners/model_based.py
-  find: "budget = p.max_backups * (1 + ek.Q.shape[1]) if p.matched_budget else p.max_backups"
-  replace: "budget = p.max_backups * ek.Q.shape[1] if p.matched_budget else p.max_backups"
+  find: "ek.mb_credit[0] += p.matched_backups - spent"
+  replace: "ek.mb_credit[0] += p.matched_backups"
+  tests: [tests/unit/test_sweeping.py]
+- id: matched-budget-draws-from-the-queue-alone
+  file: predtransfer/learners/model_based.py
+  find: "        if ek.size[0] == 0:\n            u = ek.mb_states"
+  replace: "        if ek.size[0] == 0:\n            break\n            u = ek.mb_states"
   tests: [tests/unit/test_sweeping.py]
 - id: retraction-leaves-the-reward-sums
   file: predtransfer/learners/model_based.py
@@ -267,12 +287,12 @@
   tests: [tests/unit/test_dyna_q.py]
 - id: predicted-transition-never-sweeps
   file: predtransfer/learners/model_based.py
-  find: "    return refresh(env, ek, p, s, a, real or p.predicted_sweep)"
-  replace: "    return refresh(env, ek, p, s, a, real)"
+  find: "    n = refresh(env, ek, p, s, a, real or p.predicted_sweep)"
+  replace: "    n = refresh(env, ek, p, s, a, real)"
   tests: [tests/unit/test_sweeping.py, -k, predicted_sweep]
 - id: predicted-transition-always-sweeps
   file: predtransfer/learners/model_based.py
-  find: "    return refresh(env, ek, p, s, a, real or p.predicted_sweep)"
+  find: "    n = refresh(env, ek, p, s, a, real or p.predicted_sweep)"
   replace: "    return refresh(env, ek, p, s, a, True)"
   tests: [tests/integration/test_reference.py, -k, "model_based and backup_only"]
 - id: latest-model-keeps-old-counts
@@ -528,8 +548,8 @@
   tests: [tests/integration/test_store.py, -k, rows_cache]
 - id: rows-cache-forgets-use
   file: predtransfer/run/store.py
-  find: "                os.utime(key_path)  # used last"
-  replace: "                pass"
+  find: "            _mark_used(directory, kind, key_path)\n            return pd.read_parquet"
+  replace: "            return pd.read_parquet"
   tests: [tests/integration/test_store.py, -k, rows_cache]
 - id: schema-open-bound-closed
   file: predtransfer/schema.py

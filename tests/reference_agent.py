@@ -126,6 +126,9 @@ class ReferenceAgent:
         # Dyna-Q's model: (s, a) -> (s', r) of its latest real try, and the pairs tried, in
         # the order first tried
         self.last_outcome, self.tried = {}, []
+        # the model-based compute-matched control: backups it may still spend, and the states
+        # with a tried action in the order first tried
+        self.credit, self.tried_states = 0.0, []
 
     def rand(self):
         return self.rng.random_sample()
@@ -439,6 +442,8 @@ class ReferenceAgent:
                 self.plan(s, a, s2, r)
             return
         outcomes = self.model[s][a]
+        if p.matched_backups > 0 and real and not any(self.model[s]):
+            self.tried_states.append(s)
         keep = p.predicted_once or p.retract_predicted  # the predicted counts, apart
         if keep and p.model_latest:  # every earlier count goes, the predicted ones too
             self.predicted.pop((s, a), None)
@@ -460,9 +465,26 @@ class ReferenceAgent:
             part[0] += 1.0
             part[1] += r
         if real or p.predicted_sweep:
-            self.counters[BACKUPS] += self.sweep(s)
+            n = self.sweep(s)
+            if p.matched_backups > 0 and real:
+                n += self.spend_matched(n)
+            self.counters[BACKUPS] += n
         else:
             self.backup(s, a)
+
+    def spend_matched(self, spent):
+        """The compute-matched control: matched_backups more in the account, less the sweep's;
+        each whole backup in it spent on the queue's top state, or while the queue is empty
+        on a state drawn uniformly among those tried, backed up as a sweep backs up."""
+        self.credit += self.p.matched_backups - spent
+        extra = 0
+        while self.credit >= 1.0:
+            if self.queue.size[0] == 0:
+                queue_raise(self.queue, self.tried_states[int(self.rand() * len(
+                    self.tried_states))], math.inf)
+            extra += self.sweep(None, 1)
+            self.credit -= 1.0
+        return extra
 
     def q_learning(self, s, a, s2, r):
         self.Q[s][a] += self.p.alpha * (r + self.p.gamma * self.value(s2) - self.Q[s][a])
@@ -489,12 +511,14 @@ class ReferenceAgent:
                 q += count * (reward_sum / count + self.p.gamma * self.value(s2))
         self.Q[s][a] = q / total
 
-    def sweep(self, s):
-        """Prioritized sweeping from s (Moore & Atkeson 1993); returns the state backups."""
+    def sweep(self, s, budget=None):
+        """Prioritized sweeping from s (Moore & Atkeson 1993), or with s None the queue as it
+        stands, up to ``budget`` (max_backups) backups; returns the state backups."""
         p, queue = self.p, self.queue
-        queue_raise(queue, s, math.inf)
+        if s is not None:
+            queue_raise(queue, s, math.inf)
         n = 0
-        budget = p.max_backups * (1 + self.n_actions) if p.matched_budget else p.max_backups
+        budget = p.max_backups if budget is None else budget
         while n < budget and queue.size[0] > 0:
             u = queue_pop(queue)
             before = self.value(u)

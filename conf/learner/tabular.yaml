@@ -12,5 +12,9 @@ model_based:
   priority_weight: count    # predecessor priority |dV| * T[p,b,u]: paper silent; authors' code (ModelBasedValue.cs:246) | probability: |dV| * P(u|p,b) (Moore & Atkeson)
   max_successors: 16        # capacity of the model per (s, a); a run stops with an error if exceeded
   max_predecessors: 64      # capacity of the predecessor list per state
+  # ours: the compute-matched control's budget, transfer by prediction's mean backups a step,
+  # is measured on this many prediction runs on seeds of their own (root_seed + 2), before the
+  # scored runs: 5 is the fewest seeds a verdict rests on (run.min_seeds)
+  matched_pilot_seeds: 5
 dyna_q:
   planning_steps: 0         # planning updates a real step; 0: |A|, transfer by prediction's budget with Q-learning (learners/dyna_q.py)

@@ -57,16 +57,23 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from omegaconf import OmegaConf
+
+from .. import CONF_DIR, learners
 from ..errors import InputError, exit_status
 from ..run.conditions import TUNING, error_rate_of
 from ..run.store import check_results_dir, locked
 from ..schema import number
 from .labels import best_variants
 from .tables import markdown_table
-from .statistics import (BOOTSTRAP_METHOD, DIFFERENT, EQUIVALENCE_MARGIN, EQUIVALENT,
-                         INCONCLUSIVE, MIN_SEEDS, N_BOOT, NO_EVIDENCE, NOT_REPRODUCED,
-                         REPRODUCED, SEED, TOO_FEW_SEEDS, UNDECIDED, bootstrap_mean_ci,
-                         holm_verdicts, paired, run_steps, transfer_share)
+from .statistics import (ALPHA, BOOTSTRAP_METHOD, INCONCLUSIVE, MIN_SEEDS, N_BOOT,
+                         NEGLIGIBLE_TRANSFER, NO_EVIDENCE, NOT_REPRODUCED, REPRODUCED, SEED,
+                         TOO_FEW_SEEDS, TRANSFER, UNBOUND, UNDECIDED, bootstrap_mean_ci, holm,
+                         holm_verdicts, paired, run_steps, transfer_share, transfer_verdict)
+
+# The effect sizes the verdicts are judged by, fixed before the runs: conf/verdicts.yaml says
+# each one's reason.
+EFFECT_SIZES = OmegaConf.to_container(OmegaConf.load(Path(CONF_DIR) / "verdicts.yaml"))
 
 
 def combine(verdicts) -> str:
@@ -77,8 +84,9 @@ def combine(verdicts) -> str:
         return REPRODUCED
     if any(v == NOT_REPRODUCED for v in verdicts):
         return NOT_REPRODUCED
-    if NO_EVIDENCE in verdicts:
-        return NO_EVIDENCE
+    for missing in (UNBOUND, NO_EVIDENCE):
+        if missing in verdicts:
+            return missing
     return INCONCLUSIVE
 
 
@@ -99,36 +107,50 @@ def _by_learner(summary, figure):
             m: _best(s, m) for m in s.method.unique()}
 
 
-NO_BENEFIT = ("G3",)  # read from the intervals: reproduced unless an interval shows a benefit
+# The claims of no benefit (G3) and R4's reading of it: judged one-sided against a margin
+# (statistics.no_benefit; conf/verdicts.yaml); R4's own verdict is its "does worse" comparison.
+NO_BENEFIT = ("G3",)
+NO_BENEFIT_READ = ("G3", "R4")
+SHARE_CLAIMS = ("G1-scratch", "R-scratch")  # judged by the transfer share (transfer_verdict)
+DEFAULT = "default"  # the no-benefit test at the default margin (EFFECT_SIZES)
 
 
 def rule(claim: dict, verdicts: list) -> str:
     """A claim cell's verdict from its comparisons' verdicts (raw, corrected or one half's)."""
-    if claim["claim"] in NO_BENEFIT:
-        if TOO_FEW_SEEDS in verdicts:
-            return TOO_FEW_SEEDS
-        return (NOT_REPRODUCED if REPRODUCED in verdicts
-                else NO_EVIDENCE if NO_EVIDENCE in verdicts else REPRODUCED)
     if "first_drop_is_largest" in claim:
         verdicts = [*verdicts, REPRODUCED if claim["first_drop_is_largest"] else NOT_REPRODUCED]
     return combine(verdicts)
 
 
+def no_benefit_verdict(claim: dict, label: str = DEFAULT) -> str:
+    """A no-benefit reading's verdict at one margin: its comparisons' one-sided tests."""
+    tests = [c.get("no_benefit", {}).get(label) for c in claim["comparisons"]]
+    return combine([c["verdict"] if t is None else t["verdict"]
+                    for c, t in zip(claim["comparisons"], tests)])
+
+
 def _claim(name, where, comparisons, **extra) -> dict:
-    """A claim's record: its verdict by ``rule``, the same rule on each half of the seeds
-    (seed-unstable when the halves disagree) and, where its comparisons carry one, the
-    equivalence tests' joint outcome (equivalent when all are, different when any is)."""
+    """A claim's record: its verdict by ``rule`` (a no-benefit claim: by its one-sided tests at
+    the default margin; a share claim: by its transfer share), the same rule on each half of
+    the seeds (seed-unstable when the halves disagree) and, for a no-benefit reading, its
+    verdict at every margin of the sensitivity table (``no_benefit``)."""
     out = {"claim": name, **where, "comparisons": comparisons, **extra,
            "n_seeds": min((c["n_seeds"] for c in comparisons), default=0),
            "steps": next((c["steps"] for c in comparisons if c.get("steps")), None)}
     out["verdict"] = rule(out, [c["verdict"] for c in comparisons])
-    if all(c.get("halves") for c in comparisons):
+    if name in NO_BENEFIT_READ and all("no_benefit" in c for c in comparisons):
+        out["no_benefit"] = {label: no_benefit_verdict(out, label)
+                             for label in comparisons[0]["no_benefit"]}
+        if name in NO_BENEFIT:
+            out["verdict"] = out["no_benefit"][DEFAULT]
+    elif name in NO_BENEFIT and out["verdict"] not in (TOO_FEW_SEEDS, NO_EVIDENCE):
+        out["verdict"] = INCONCLUSIVE  # no margin to judge it by
+    if name in SHARE_CLAIMS and out["verdict"] not in (TOO_FEW_SEEDS, NO_EVIDENCE):
+        out["verdict"] = transfer_verdict(extra["transfer_share"],
+                                          EFFECT_SIZES["transfer_share_minimum"])
+    elif name not in NO_BENEFIT and all(c.get("halves") for c in comparisons):
         out["halves"] = [rule(out, [c["halves"][i] for c in comparisons]) for i in (0, 1)]
         out["seed_unstable"] = out["halves"][0] != out["halves"][1]
-    tosts = [c["tost"]["outcome"] for c in comparisons if "tost" in c]
-    if tosts:
-        out["tost"] = (EQUIVALENT if all(t == EQUIVALENT for t in tosts)
-                       else DIFFERENT if DIFFERENT in tosts else UNDECIDED)
     return out
 
 
@@ -136,14 +158,37 @@ def correct(claims: list) -> list:
     """Holm-Bonferroni within each claim's family (its comparisons over all its cells, one
     config variant): a comparison keeps its verdict when its adjusted p-value is below 5% and
     is inconclusive otherwise; the cell's corrected verdict is its rule over those. R1's
-    comparisons (an interval containing 74%, not a test against 0) are not corrected."""
-    families = {}
+    comparisons (an interval containing 74%, not a test against 0) are not corrected, nor are
+    the share claims (an interval of a share against its minimum). A no-benefit claim's
+    correction can only make it harder: over its one-sided tests at the default margin, a
+    test that shows no benefit keeps that when its adjusted p-value is below 5% and is
+    inconclusive otherwise; one that shows a benefit keeps it."""
+    families, no_benefit = {}, {}
     for c in claims:
-        families.setdefault(c["claim"], []).extend(x for x in c["comparisons"] if "p_value" in x)
+        if c["claim"] in NO_BENEFIT:
+            no_benefit.setdefault(c["claim"], []).extend(
+                x["no_benefit"][DEFAULT] for x in c["comparisons"] if "no_benefit" in x)
+        elif c["claim"] not in SHARE_CLAIMS:
+            families.setdefault(c["claim"], []).extend(
+                x for x in c["comparisons"] if "p_value" in x)
     for family in families.values():
         holm_verdicts(family)
+    for family in no_benefit.values():
+        for t, p in zip(family, holm([t["p_value"] for t in family])):
+            t["p_holm"] = float(p)
+            t["verdict_holm"] = (INCONCLUSIVE if t["verdict"] == REPRODUCED and p >= ALPHA
+                                 else t["verdict"])
     for c in claims:
-        c["verdict_holm"] = rule(c, [x.get("verdict_holm", x["verdict"]) for x in c["comparisons"]])
+        if c.get("verdict") in (UNBOUND, TOO_FEW_SEEDS, NO_EVIDENCE):
+            c["verdict_holm"] = c["verdict"]
+        elif c["claim"] in NO_BENEFIT and all("no_benefit" in x for x in c["comparisons"]):
+            c["verdict_holm"] = combine(x["no_benefit"][DEFAULT]["verdict_holm"]
+                                        for x in c["comparisons"])
+        elif c["claim"] in NO_BENEFIT or c["claim"] in SHARE_CLAIMS:
+            c["verdict_holm"] = c["verdict"]
+        else:
+            c["verdict_holm"] = rule(c, [x.get("verdict_holm", x["verdict"])
+                                         for x in c["comparisons"]])
     return claims
 
 
@@ -157,10 +202,26 @@ def _prediction_first(pair, s, m, metric) -> list:
     return [pair(s, m[other], m["prediction"], metric) for other in OTHER_METHODS]
 
 
-def _margin(s, condition, metric) -> float:
-    """The equivalence margin: EQUIVALENCE_MARGIN of the condition's mean |metric|."""
+def _mean(s, condition, metric) -> float:
     rows = s[(s.method == condition["method"]) & (s.variant == condition["variant"])]
-    return EQUIVALENCE_MARGIN * abs(float(rows[metric].astype(float).mean()))
+    return float(rows[metric].astype(float).mean())
+
+
+def _margins(s, m, metric) -> dict:
+    """A no-benefit test's margins on ``metric``: each share of the sensitivity table (and the
+    default, DEFAULT) of transfer by prediction's effect in the cell, |mean prediction - mean
+    no transfer| (conf/verdicts.yaml)."""
+    effect = abs(_mean(s, m["prediction"], metric) - _mean(s, m["no_transfer"], metric))
+    shares = {DEFAULT: EFFECT_SIZES["no_benefit_margin"],
+              **{f"{x:.0%}": x for x in EFFECT_SIZES["no_benefit_sensitivity"]}}
+    return {label: share * effect for label, share in shares.items()}
+
+
+def _no_benefit(pair, s, m, better, than) -> list:
+    """``better`` against ``than`` on the cost of learning and the final reward, each with the
+    no-benefit tests of "better improves on than by less than the margin"."""
+    return [pair(s, m[better], m[than], k, no_benefit_margins=_margins(s, m, k))
+            for k in ("cost_of_learning", "final_cumulative_reward")]
 
 
 def grid_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
@@ -170,9 +231,8 @@ def grid_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
             none, pred, sf = m["no_transfer"], m["prediction"], m["shared_features"]
             out.append(_claim("G1", where, [pair(s, pred, none, "cost_of_learning")]))
             out.append(_claim("G2", where, _prediction_first(pair, s, m, "convergence_step")))
-            out.append(_claim("G3", where, [pair(s, sf, none, k, _margin(s, none, k))
-                                            for k in ("cost_of_learning",
-                                                      "final_cumulative_reward")]))
+            out.append(_claim("G3", where, _no_benefit(pair, s, m, "shared_features",
+                                                       "no_transfer")))
     return out
 
 
@@ -232,8 +292,11 @@ def robot_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
         out.append(_claim("R2", where, [pair(s, none, pred, "convergence_step")]))
         out.append(_claim("R3", where, [pair(s, pred, ap, "convergence_step"),
                                         pair(s, pred, ap, "asymptotic_slope")]))
-        out.append(_claim("R4", where, [pair(s, none, sf, k, _margin(s, none, k)) for k in
-                                        ("cost_of_learning", "final_cumulative_reward")]))
+        r4 = [pair(s, none, sf, k) for k in ("cost_of_learning", "final_cumulative_reward")]
+        for c, reading in zip(r4, _no_benefit(pair, s, m, "shared_features", "no_transfer")):
+            if "no_benefit" in reading:  # R4's reading as no benefit: shared features' tests
+                c["no_benefit"] = reading["no_benefit"]
+        out.append(_claim("R4", where, r4))
     return out
 
 
@@ -254,25 +317,54 @@ CONTROL_CLAIMS = {"fig3": "G1", "fig4": "G1", "fig5": "G1", "fig8": "R"}
 SCRATCH, MATCHED = "-scratch", "-matched"
 
 
+def binding(s, prediction: dict, control: dict, learner: str) -> dict:
+    """How much of prediction's work a step a compute-matched control spends: both in the kind
+    of work the learner's control matches (learners/: COMPUTE), means over seeds, their ratio,
+    and whether it reaches the binding minimum (conf/verdicts.yaml)."""
+    kind = learners.LEARNERS[learner].COMPUTE
+    work = learners.work_per_step(s)
+    column = f"{kind}_per_step"
+    mean = {name: _mean(work, cond, column) for name, cond in
+            (("prediction", prediction), ("control", control))}
+    ratio = mean["control"] / mean["prediction"] if mean["prediction"] > 0 else float("inf")
+    return {"kind": kind, **mean, "ratio": ratio,
+            "binds": bool(ratio >= EFFECT_SIZES["binding_minimum"])}
+
+
+def _has_work(s) -> bool:
+    return all(_has(s, c) for c in ("updates_per_step", "predictions_per_step",
+                                    "backups_per_step"))
+
+
 def control_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
     """Prediction against its two controls, on G1's metric, where a figure ran them:
     *-scratch, a lower cost of learning than the same predictor learned in the test task
-    alone (so the gain is transfer), with the share of the gain that is transfer
-    (statistics.transfer_share); *-matched, lower than no transfer given the value updates a
-    step that prediction may spend (Dyna-Q for Q-learning, (1 + |A|) x the sweep budget for
-    the model-based learner: learners/, COMPUTE_MATCHED), so the gain is not the computation."""
+    alone, judged by the share of the gain that is transfer (statistics.transfer_share)
+    against its minimum: *transfer*, *negligible transfer* or *undecided*; *-matched, lower
+    than no transfer given prediction's work a step (Dyna-Q for Q-learning, the budget measured
+    on prediction's pilot runs for the model-based learner: learners/, COMPUTE_MATCHED), so
+    the gain is not the computation: a control that spends less than the binding minimum of
+    prediction's work is *no evidence (the control does not bind)*, whatever its interval."""
     pair, out = partial(paired, min_seeds=min_seeds), []
     for figure, name in CONTROL_CLAIMS.items():
         for s, where, m in _by_learner(summary, figure):
             pred, metric = m["prediction"], "cost_of_learning"
-            if "prediction_scratch" in m:
+            if "prediction_scratch" in m and "no_transfer" in m:
                 share = transfer_share(s, pred, m["prediction_scratch"], m["no_transfer"], metric)
                 out.append(_claim(name + SCRATCH, where,
                                   [pair(s, pred, m["prediction_scratch"], metric)],
                                   transfer_share=share))
             if "compute_matched" in m:
-                out.append(_claim(name + MATCHED, where,
-                                  [pair(s, pred, m["compute_matched"], metric)]))
+                extra = ({"binding": binding(s, pred, m["compute_matched"], where["learner"])}
+                         if _has_work(s) else {})
+                claim = _claim(name + MATCHED, where,
+                               [pair(s, pred, m["compute_matched"], metric)], **extra)
+                if extra and not extra["binding"]["binds"] and claim["verdict"] not in (
+                        TOO_FEW_SEEDS, NO_EVIDENCE):
+                    claim["verdict"] = UNBOUND
+                    claim.pop("halves", None)
+                    claim.pop("seed_unstable", None)
+                out.append(claim)
     return out
 
 
@@ -347,13 +439,15 @@ CLAIM_TEXT = {
     "N1": "shared features improves on no transfer (final cumulative reward)",
     "N2": "abstract policy improves further, on shared features (final cumulative reward)",
     "N3": "transfer by prediction converges fastest",
-    "G1-scratch": "G1 against the same predictor learned in the test task alone: its gain is "
-                  "transfer",
-    "G1-matched": "G1 against no transfer given prediction's value updates a step: its gain is "
+    "G1-scratch": "G1 against the same predictor learned in the test task alone: the share of "
+                  "prediction's gain that comes from the training task (transfer: above the "
+                  "stated minimum; negligible transfer: below it)",
+    "G1-matched": "G1 against no transfer given prediction's work a step: its gain is "
                   "not the extra computation",
     "R-scratch": "the robot's cost of learning with prediction is lower than with the same "
-                 "predictor learned in the test enclosure alone",
-    "R-matched": "the same, against no transfer given prediction's value updates a step",
+                 "predictor learned in the test enclosure alone: the share of the gain that is "
+                 "transfer, as G1-scratch",
+    "R-matched": "the same, against no transfer given prediction's backups a step",
     "G2-opt": "G2 against the optimum: prediction's greedy policy is epsilon-optimal sooner",
     "E2-opt": "E2 against the optimum: above 10% errors, an epsilon-optimal policy comes later "
               "than with no transfer",
@@ -408,12 +502,14 @@ def _tests(x) -> str:
     """A comparison's p-values, its halves' verdicts and its equivalence test, in words."""
     if "p_value" not in x:
         return ""
-    out = f"; p {x['p_value']:.4f}, Holm {x['p_holm']:.4f}"
+    out = f"; p {x['p_value']:.4f}" + (f", Holm {x['p_holm']:.4f}" if "p_holm" in x else "")
     if x.get("halves"):
         out += f"; halves: {' / '.join(x['halves'])}"
-    if "tost" in x:
-        t = x["tost"]
-        out += f"; TOST, margin {t['margin']:,.0f}: {t['outcome']} (p {t['p_value']:.4f})"
+    if DEFAULT in x.get("no_benefit", {}):
+        t = x["no_benefit"][DEFAULT]
+        out += (f"; no benefit beyond {t['margin']:,.1f} (one-sided 95% bounds "
+                f"[{t['bound_low']:,.1f}, {t['bound_high']:,.1f}]): {t['verdict']} (p "
+                f"{t['p_value']:.4f}, Holm {t.get('p_holm', t['p_value']):.4f})")
     return out
 
 
@@ -428,12 +524,39 @@ def _numbers(claims) -> list:
             lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
         if "transfer_share" in c:
             lines.append(f"  - the share of the gain that is transfer: {_share(c['transfer_share'])}")
+        if "binding" in c:
+            lines.append(f"  - {_binding(c['binding'])}")
     return lines
+
+
+def _binding(b) -> str:
+    return (f"the control's {b['kind'].replace('_', ' ')} a step: {b['control']:.2f} against "
+            f"prediction's {b['prediction']:.2f} ({b['ratio']:.0%}: "
+            f"{'binds' if b['binds'] else 'does not bind'})")
+
+
+def _sensitivity_table(claims) -> list:
+    """The no-benefit readings' verdicts at every margin of the sensitivity table."""
+    cells = [c for c in claims if "no_benefit" in c]
+    if not cells:
+        return []
+    labels = list(cells[0]["no_benefit"])[1:]  # the default margin is one of them
+    return ["", "## No benefit, at each margin (paper variant)", "",
+            "G3, and R4 read as no benefit: shared features improves on no transfer by less "
+            "than the margin (one-sided, each metric; both must hold), the margin a share of "
+            "transfer by prediction's effect in the same cell (conf/verdicts.yaml: "
+            f"{EFFECT_SIZES['no_benefit_margin']:.0%} by default, fixed before the runs). "
+            "R4's own verdict is its claim that shared features does worse.", "",
+            *markdown_table(["claim", "figure", "map", "learner",
+                             *(f"margin {x}" for x in labels)],
+                            [[c["claim"], c["figure"], c["env"], c["learner"],
+                              *(c["no_benefit"][x] for x in labels)] for c in cells])]
 
 
 def _controls_table(claims) -> list:
     """Per cell with controls (paper variant): the four costs of learning, the share of the gain
-    that is transfer and the two control claims' verdicts."""
+    that is transfer, how much of prediction's work the compute-matched control spends, and
+    the two control claims' verdicts."""
     cells = {}
     for c in claims:
         for kind in (SCRATCH, MATCHED):
@@ -445,24 +568,34 @@ def _controls_table(claims) -> list:
     for (figure, env, learner), cs in cells.items():
         scratch, matched = cs.get(SCRATCH), cs.get(MATCHED)
         first = (scratch or matched)["comparisons"][0]
+        bound = matched.get("binding") if matched else None
         rows.append([figure, env, learner, f"{first['mean_a']:,.0f}",
                      f"{scratch['comparisons'][0]['mean_b']:,.0f}" if scratch else "–",
                      f"{matched['comparisons'][0]['mean_b']:,.0f}" if matched else "–",
                      _share(scratch["transfer_share"]) if scratch else "–",
-                     f"{scratch['verdict']} ({scratch['verdict_holm']})" if scratch else "–",
+                     (f"{bound['control']:.2f} / {bound['prediction']:.2f} "
+                      f"{bound['kind'].replace('_', ' ')} ({bound['ratio']:.0%})"
+                      if bound else "–"),
+                     scratch["verdict"] if scratch else "–",
                      f"{matched['verdict']} ({matched['verdict_holm']})" if matched else "–"])
     return ["", "## Prediction against its controls (paper variant)", "",
             "Cost of learning (mean over seeds; 0 is no cost) of transfer by prediction, of the "
             "same predictor learned in the test task alone (scratch) and of no transfer given "
-            "prediction's value updates a step (compute-matched: Dyna-Q with |A| planning "
-            "updates for Q-learning, (1 + |A|) x the sweep budget for the model-based learner); "
-            "the share of prediction's gain over no transfer that is transfer, (prediction - "
-            "scratch) / (prediction - no transfer), with its 95% bootstrap interval over seeds; "
-            "the verdicts of the claims that prediction beats each (G1-scratch and G1-matched; "
-            "the robot's R-scratch and R-matched), Holm's in brackets.", "",
+            "prediction's work a step (compute-matched: Dyna-Q with |A| planning updates for "
+            "Q-learning; for the model-based learner, at least prediction's mean backups a "
+            "step, measured on pilot runs of prediction on seeds of their own before the "
+            "scored runs); the share of prediction's gain over no transfer that is transfer, "
+            "(prediction - scratch) / (prediction - no transfer), with its 95% bootstrap "
+            "interval over seeds, judged against the minimum of "
+            f"{EFFECT_SIZES['transfer_share_minimum']:.0%} (conf/verdicts.yaml): *transfer* "
+            "above it, *negligible transfer* below, *undecided* across; the control's work a "
+            "step against prediction's (it binds from "
+            f"{EFFECT_SIZES['binding_minimum']:.0%}: below, its claim is no evidence); the "
+            "verdicts of the claims against each (G1-scratch and G1-matched; the robot's "
+            "R-scratch and R-matched), Holm's in brackets.", "",
             *markdown_table(["figure", "map", "learner", "prediction", "scratch",
-                             "compute-matched", "transfer share", "beats scratch",
-                             "beats compute-matched"],
+                             "compute-matched", "transfer share", "control's work / "
+                             "prediction's", "transfer (scratch)", "beats compute-matched"],
                             rows)]
 
 
@@ -526,16 +659,28 @@ def write(results_dir, min_seeds: int = MIN_SEEDS) -> list:
              f"seed, {N_BOOT:,}-resample {BOOTSTRAP_METHOD} bootstrap (scipy.stats.bootstrap's resamples) "
              "of the mean difference (first - second condition, ordered so that above 0 is the "
              "claim's direction), 95% interval; a better-than claim is reproduced when the "
-             "interval is above 0, not reproduced when below, inconclusive when it contains 0; a no-benefit claim "
-             "(G3) is not reproduced when an interval shows a benefit.", "",
+             "interval is above 0, not reproduced when below, inconclusive when it contains 0. "
+             "A no-benefit claim (G3) is judged one-sided against a margin fixed before the "
+             "runs (conf/verdicts.yaml: "
+             f"{EFFECT_SIZES['no_benefit_margin']:.0%} of transfer by prediction's effect in "
+             "the cell): reproduced when the one-sided 95% upper bound of shared features' "
+             "improvement on no transfer lies below the margin in both metrics, not reproduced "
+             "when a lower bound lies above it, else inconclusive (the sensitivity table "
+             "below gives other margins). A share claim (G1-scratch, R-scratch) is judged by "
+             "the share of prediction's gain that is transfer against its minimum "
+             f"({EFFECT_SIZES['transfer_share_minimum']:.0%}); a compute-matched claim whose "
+             "control spends less than "
+             f"{EFFECT_SIZES['binding_minimum']:.0%} of prediction's work a step is *{UNBOUND}*.",
+             "",
              "Beside each verdict (predtransfer/analysis/statistics.py): **Holm**, the verdict "
              "after the Holm-Bonferroni correction within the claim's family (all its "
              "comparisons over all its cells; a comparison whose adjusted two-sided sign-flip "
              "p-value is not below 5% becomes inconclusive); **halves**, the verdict on the "
              "first and on the second half of the seeds, and *unstable* where they disagree; "
-             f"**TOST** (G3, R4), statsmodels' paired equivalence test with a margin of "
-             f"{EQUIVALENCE_MARGIN:.0%} of no transfer's mean: equivalent, different (not "
-             "equivalent and the interval excludes 0) or undecided.", "",
+             "**no benefit** (R4), its reading as a no-benefit claim, judged as G3 is. For G3 "
+             "the correction can only make a verdict harder: a one-sided test that shows no "
+             "benefit keeps it when its Holm-adjusted one-sided sign-flip p-value is below 5%; "
+             "one that shows a benefit keeps that.", "",
              "Against the optimum (the runs' exact values of their greedy policies, summary.md): "
              "G2-opt and E2-opt compare the time to an epsilon-optimal policy as G2 and E2 "
              "compare the curves' convergence steps (a run that does not end epsilon-optimal "
@@ -558,12 +703,15 @@ def write(results_dir, min_seeds: int = MIN_SEEDS) -> list:
 
     lines += markdown_table(
         ["claim", "figure", "map", "learner", "seeds × steps", "verdict (paper)",
-         "Holm (paper)", "halves (paper)", "TOST (paper)", f"verdict and Holm ({OTHER_VARIANT})"],
+         "Holm (paper)", "halves (paper)", "no benefit (paper)",
+         f"verdict and Holm ({OTHER_VARIANT})"],
         [[f"{c['claim']}: {CLAIM_TEXT[c['claim']]}", c["figure"], c["env"], c["learner"],
-          _evidence(c), f"**{c['verdict']}**", c["verdict_holm"], halves(c), c.get("tost", ""),
+          _evidence(c), f"**{c['verdict']}**", c["verdict_holm"], halves(c),
+          c["no_benefit"][DEFAULT] if c["claim"] == "R4" and "no_benefit" in c else "",
           both(other_of.get((c["claim"], c["figure"], c["learner"])))]
          for c in claims])
     lines += _controls_table(claims)
+    lines += _sensitivity_table(claims)
     lines += ["", "## The numbers (paper variant)", "", *_numbers(claims)]
     if other:
         lines += ["", f"## The numbers ({OTHER_VARIANT} variant)", "", *_numbers(other)]

@@ -410,7 +410,7 @@ def draw_all(results_dir, table_only=False) -> None:
         for figure in store.figures_stored(results_dir):
             draw_curves(results_dir, figure)
     parts = [tables.summary_table(results_dir), tables.optimality_table(results_dir),
-             tables.gap_table(results_dir)]
+             tables.gap_table(results_dir), tables.work_table(results_dir)]
     (Path(results_dir) / "summary.md").write_text("\n".join(p for p in parts if p))
     print(f"table -> {Path(results_dir) / 'summary.md'}")
 

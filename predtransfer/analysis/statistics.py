@@ -30,7 +30,10 @@ SEED = 2018
 BOOTSTRAP_SEED = 12345  # the figures' bands and the tables' intervals
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
 TOO_FEW_SEEDS, NO_EVIDENCE = "too few seeds", "no evidence"
-EVIDENCELESS = (TOO_FEW_SEEDS, NO_EVIDENCE)
+UNBOUND = "no evidence (the control does not bind)"
+EVIDENCELESS = (TOO_FEW_SEEDS, NO_EVIDENCE, UNBOUND)
+# A share of prediction's gain that is transfer, against its stated minimum (transfer_verdict)
+TRANSFER, NEGLIGIBLE_TRANSFER = "transfer", "negligible transfer"
 # The fewest seeds a verdict rests on. One seed has no spread, and at 4 the bootstrap has 35
 # distinct resamples. Even at 5 the sign-flip p-value behind the Holm verdicts is at least
 # 2/2^5 = 6%, so a Holm verdict needs 6 seeds or more: the two columns say so side by side.
@@ -133,6 +136,46 @@ def equivalence(x: np.ndarray, y: np.ndarray, margin: float, lo: float, hi: floa
     return {"margin": float(margin), "p_value": p, "outcome": outcome}
 
 
+def no_benefit(x: np.ndarray, y: np.ndarray, margin: float, n_boot: int = N_BOOT,
+               seed: int = SEED) -> dict:
+    """The one-sided test of "x improves on y by less than ``margin``" (paired over seeds;
+    higher is better): *reproduced* when the one-sided 95% upper bound of the mean difference
+    x - y (the 95th percentile of its bootstrap means) lies below the margin, *not
+    reproduced* when the one-sided 95% lower bound (the 5th percentile) lies above it, else
+    *inconclusive*. Its p-value is the one-sided sign-flip permutation test of mean(x - y) <
+    margin, what a correction may make harder (never easier) to reject."""
+    d = np.asarray(x, dtype=float) - np.asarray(y, dtype=float)
+    if len(d) < 2:
+        lo = hi = float(d.mean()) if len(d) else 0.0
+    else:
+        lo, hi = np.quantile(bootstrap_means(d, n_boot, seed), [ALPHA, 1 - ALPHA])
+    shifted = d - margin
+    if len(d) < 2:
+        p = 1.0
+    elif np.all(shifted == shifted[0]):  # a constant difference: below the margin or not
+        p = 0.0 if shifted[0] < 0 else 1.0
+    else:
+        p = float(permutation_test((shifted,), np.mean, permutation_type="samples",
+                                   vectorized=True, n_resamples=N_PERMUTATIONS,
+                                   alternative="less", rng=np.random.default_rng(seed)).pvalue)
+    verdict = REPRODUCED if hi < margin else NOT_REPRODUCED if lo > margin else INCONCLUSIVE
+    return {"margin": float(margin), "bound_low": float(lo), "bound_high": float(hi),
+            "p_value": p, "verdict": verdict}
+
+
+def transfer_verdict(share: dict, minimum: float) -> str:
+    """A transfer share (``transfer_share``'s record) against its stated minimum: *transfer*
+    when its 95% interval lies above it, *negligible transfer* when below, else *undecided*
+    (also where prediction gains nothing, so there is no share)."""
+    if share["share"] is None:
+        return UNDECIDED
+    if share["ci_low"] > minimum:
+        return TRANSFER
+    if share["ci_high"] < minimum:
+        return NEGLIGIBLE_TRANSFER
+    return UNDECIDED
+
+
 def evidence_verdict(x: np.ndarray, y: np.ndarray, min_seeds: int):
     """TOO_FEW_SEEDS or NO_EVIDENCE when two conditions' values over their common seeds cannot
     support a verdict (see the module's docstring), else None."""
@@ -143,13 +186,16 @@ def evidence_verdict(x: np.ndarray, y: np.ndarray, min_seeds: int):
     return None
 
 
-def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SEEDS) -> dict:
+def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SEEDS,
+           no_benefit_margins=None) -> dict:
     """Mean of ``metric`` under conditions a and b, and the bootstrap interval of the mean paired
     difference a - b over seeds (the callers order a and b so that positive is the claim's
     direction: a lower cost or later convergence of b, say), its p-value, its verdict on each
     half of the seeds (from 4 seeds) and, given an equivalence margin, the equivalence test;
-    or, without the evidence for a verdict, ``evidence_verdict``'s, and none of the tests.
-    The record carries the seeds and the test steps it rests on."""
+    given ``no_benefit_margins`` ({label: margin}), ``no_benefit``'s test of "a improves on b
+    by less than the margin" at each (``no_benefit``: {label: record}); or, without the
+    evidence for a verdict, ``evidence_verdict``'s, and none of the tests. The record carries
+    the seeds and the test steps it rests on."""
     seeds, xs, ys = paired_values(summary, a, b, metric)
     d = xs - ys
     mean, lo, hi = bootstrap_mean_ci(d, N_BOOT, SEED)
@@ -166,6 +212,8 @@ def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SE
                if len(d) >= 4 else None)
     if margin is not None:
         out["tost"] = equivalence(xs, ys, margin, lo, hi)
+    if no_benefit_margins is not None:
+        out["no_benefit"] = {k: no_benefit(xs, ys, m) for k, m in no_benefit_margins.items()}
     return out
 
 

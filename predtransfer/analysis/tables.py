@@ -4,6 +4,7 @@ the grid runs' greedy policies against the optimum, and the network's gap to the
 policy."""
 import numpy as np
 
+from ..learners import WORK, work_per_step
 from ..run import store
 from .labels import best_variants, condition_label, predicates_compared
 from .statistics import BOOTSTRAP_SEED, bootstrap_mean_ci
@@ -101,3 +102,36 @@ def optimality_table(results_dir, n_boot: int = 2000) -> str:
                              "optimal reward per step", "final policy gap",
                              "epsilon-optimal from step",
                              "runs ending epsilon-optimal"], rows)]) + "\n"
+
+
+def work_table(results_dir) -> str:
+    """Markdown: per condition, the work a test step (means over seeds), as the learner that
+    ran it counts it (learners/: work): value updates (single Q-value updates: Q-learning's
+    updates, Dyna-Q's and its planning updates), state backups (prioritized sweeping's), model
+    updates (transitions entering a learned model) and predictions used; what a
+    compute-matched control must match."""
+    rows = []
+    for figure in store.figures_stored(results_dir):
+        summary = store.load_summary(store.runs_dir(results_dir, figure))
+        if summary.empty or "backups_per_step" not in summary:
+            continue
+        compared = predicates_compared(summary)
+        work = work_per_step(best_variants(summary))
+        for (learner, method, variant), g in work.groupby(["learner", "method", "variant"],
+                                                          sort=False):
+            rows.append([figure, g.env.iloc[0], learner,
+                         condition_label(method, variant, compared),
+                         *(f"{g[f'{k}_per_step'].astype(float).mean():.2f}" for k in WORK),
+                         f"{g.predictions_per_step.astype(float).mean():.2f}"])
+    if not rows:
+        return ""
+    return "\n".join([
+        "The work of each condition a test step, mean over seeds: value updates (single "
+        "Q-value updates: Q-learning's, and Dyna-Q's planning updates), state backups "
+        "(prioritized sweeping's, each backing up every tried action of a state), model "
+        "updates (transitions, real or predicted, entering a learned model) and predictions "
+        "used (predtransfer/learners/: work). A compute-matched control binds when it spends "
+        "at least 90% of prediction's (value updates for Q-learning, backups for the "
+        "model-based learner: CLAIMS.md).", "",
+        *markdown_table(["figure", "test map", "learner", "method", "value updates",
+                         "state backups", "model updates", "predictions"], rows)]) + "\n"

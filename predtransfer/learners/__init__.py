@@ -12,8 +12,13 @@ module declares its face, which the rest of the package reads from LEARNERS:
 - ``KNOWLEDGE``: its fields of the environment-centric knowledge beyond Q, T_e and visits, and
   ``knowledge(n_states, n_actions, capacities, used)``: their arrays (empty unless used);
 - ``COMPUTE_MATCHED``: (the learner, its Params overrides) that runs no transfer with the
-  value updates a step its transfer by prediction may spend (the method ``compute_matched``),
-  or None;
+  work a step its transfer by prediction spends (the method ``compute_matched``), or None; a
+  learner whose PARAMS has ``matched_backups`` gets that budget measured on pilot runs of
+  its transfer by prediction before the scored runs (run/conditions.py: pilot);
+- ``COMPUTE``: the kind of work (a key of ``work``'s) a compute-matched control must match,
+  and ``work(updates, predictions, returned)``: its work a step, {value_updates, backups,
+  model_updates}, from a run's counters (L_e's updates, the predictions among them, and what
+  its update returned), arrays or numbers;
 - the kernels ``update(env, ek, p, s, a, s2, r, real) -> backups`` (L_e updated with one
   transition, real or predicted), ``forget(ek, s, a)`` (what predicted transitions put
   into its knowledge of (s, a) dropped: the confident predicate's retraction) and
@@ -133,4 +138,26 @@ def knowledge(learner: int, n_states: int, n_actions: int, capacities: dict) -> 
 
 
 KNOWLEDGE = tuple(dict.fromkeys(f for m in LEARNERS.values() for f in m.KNOWLEDGE))
+WORK = ("value_updates", "backups", "model_updates")  # each learner's work(), a step
+
+
+def running(learner: str, method: str) -> str:
+    """The learner that runs a condition: its own, but the compute-matched control's."""
+    return LEARNERS[learner].COMPUTE_MATCHED[0] if method == "compute_matched" else learner
+
+
+def work_per_step(summary):
+    """A runs' summary (a DataFrame with learner, method, updates_per_step,
+    predictions_per_step and backups_per_step) with each run's work a step added, as the
+    learner that ran it counts it (WORK's columns, ``<kind>_per_step``)."""
+    out = summary.copy()
+    for kind in WORK:
+        out[f"{kind}_per_step"] = float("nan")
+    for (learner, method), rows in summary.groupby(["learner", "method"], sort=False):
+        work = LEARNERS[running(learner, method)].work(
+            rows.updates_per_step.astype(float), rows.predictions_per_step.astype(float),
+            rows.backups_per_step.astype(float))
+        for kind in WORK:
+            out.loc[rows.index, f"{kind}_per_step"] = work[kind]
+    return out
 PARAMS = tuple(dict.fromkeys(f for m in LEARNERS.values() for f in m.PARAMS))

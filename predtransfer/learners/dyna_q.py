@@ -12,8 +12,8 @@ Why it is the control: with Q-learning, transfer by prediction spends up to 1 + 
 updates a step (the real one and one per action whose consequence is predicted) where no
 transfer spends 1. Dyna-Q without transfer spends the same budget on its own model: if
 prediction still wins, the gain is the transferred knowledge, not the extra computation.
-``planning_steps: 0`` (the default) gives it |A| planning updates a step, that budget; its
-updates are counted as backups.
+``planning_steps: 0`` (the default) gives it |A| planning updates a step, that budget. Its
+update returns the planning updates it did, which ``work`` counts as value updates.
 """
 from dataclasses import dataclass
 
@@ -35,9 +35,18 @@ class Config:
 
 PARAMS = ("planning_steps",)
 COMPUTE_MATCHED = None  # it is Q-learning's control; prediction with it is not the paper's
+COMPUTE = "value_updates"
 # The model: each pair's latest successor and reward, whether it was tried, and the tried pairs
 # in the order first tried (drawn from by index).
 KNOWLEDGE = ("dyna_next", "dyna_reward", "dyna_tried", "dyna_pairs", "dyna_n")
+
+
+def work(updates, predictions, returned) -> dict:
+    """Its work a step (learners/: work): each update of L_e and each planning update is a
+    value update (the update returns the planning updates); each real transition, one update
+    of its model (the updates that are not predictions)."""
+    return {"value_updates": updates + returned, "backups": 0 * updates,
+            "model_updates": updates - predictions}
 
 
 def params(cfg) -> dict:

@@ -49,19 +49,35 @@ class Config:
     priority_weight: str = key("a predecessor's priority weight", choices=tuple(PRIORITY_WEIGHTS))
     max_successors: int = key("the model's capacity per (s, a)", lo=1)
     max_predecessors: int = key("the predecessor list's capacity per state", lo=1)
+    matched_pilot_seeds: int = key("the compute-matched control's budget: prediction's backups "
+                                   "a step, measured on this many runs of seeds of their own",
+                                   lo=1)
 
 
 # predicted_once / retract_predicted (method.prediction.predicted_counts / retract): how
 # predicted transitions stay in the model (the predicted counts below);
 # predicted_sweep: how a predicted transition updates it (method.prediction.predicted_update);
-# matched_budget: (1 + |A|) x max_backups a sweep, the budget transfer by prediction may spend a
-# step (a sweep for the real transition and one for each action's predicted one): the
-# compute-matched control of its transfer by prediction (COMPUTE_MATCHED)
+# matched_backups: the compute-matched control of its transfer by prediction (COMPUTE_MATCHED):
+# the state backups a real step it spends at least, prediction's measured spending (0: off;
+# set at run time from the pilot runs, spend_matched);
 # prior_kappa: a prior's total pseudo-count (method.prediction.kappa; 0 without the prior)
 PARAMS = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep",
-          "matched_budget", "predicted_once", "retract_predicted", "prior_kappa")
+          "matched_backups", "predicted_once", "retract_predicted", "prior_kappa")
 PREDICTED_COUNTS = ("every_visit", "once")  # method.prediction.predicted_counts
-COMPUTE_MATCHED = (NAME, {"matched_budget": True})
+# The control of transfer by prediction's computation: no transfer with prediction's backups a
+# step. Its budget is measured before the scored runs, on ``matched_pilot_seeds`` runs of
+# transfer by prediction on seeds of their own (run/conditions.py: pilot): the sweeps of
+# prediction stop at theta long before their cap, so no fixed cap can match them.
+COMPUTE_MATCHED = (NAME, {})
+# What the control matches (learners/: COMPUTE): prioritized sweeping's state backups.
+COMPUTE = "backups"
+
+
+def work(updates, predictions, returned) -> dict:
+    """Its work a step (learners/: work): each update of L_e, real or predicted, enters the
+    model; its values change by the sweeps' state backups (the update returns them), each
+    backing up every tried action of one state."""
+    return {"value_updates": 0 * updates, "backups": returned, "model_updates": updates}
 
 
 def params(cfg) -> dict:
@@ -70,7 +86,7 @@ def params(cfg) -> dict:
                 ps_weight=PRIORITY_WEIGHTS[mb.priority_weight],
                 model_latest=mb.model == "latest",
                 predicted_sweep=cfg.method.prediction.predicted_update == "sweep",
-                matched_budget=False,
+                matched_backups=0.0,
                 predicted_once=cfg.method.prediction.predicted_counts == "once",
                 retract_predicted=bool(cfg.method.prediction.retract),
                 prior_kappa=(float(cfg.method.prediction.kappa)
@@ -82,8 +98,12 @@ def params(cfg) -> dict:
 # the part of each count and reward sum that predicted transitions put there (pred_count,
 # pred_reward_sum: read only under predicted_once or retract_predicted, allocated with the
 # model whatever the run, so no Params can make a kernel read past an array).
+# The compute-matched control's account: the backups it may still spend (mb_credit), and the
+# states with a tried action in the order first tried (mb_states[:mb_n_states[0]]), from which
+# it draws the states it backs up once its queue is empty.
 KNOWLEDGE = ("succ", "count", "reward_sum", "n_succ", "total", "preds", "n_preds",
-             "heap", "pos", "prio", "size", "pred_count", "pred_reward_sum")
+             "heap", "pos", "prio", "size", "pred_count", "pred_reward_sum",
+             "mb_credit", "mb_states", "mb_n_states")
 
 
 def knowledge(n_states, n_actions, capacities, used) -> dict:
@@ -105,6 +125,9 @@ def knowledge(n_states, n_actions, capacities, used) -> dict:
         pos=np.full(ms, -1, np.int64),
         prio=np.zeros(ms),
         size=np.zeros(1, np.int64),
+        mb_credit=np.zeros(1),
+        mb_states=np.zeros(ms, np.int64),
+        mb_n_states=np.zeros(1, np.int64),
     )
 
 
@@ -277,9 +300,11 @@ def backup(env, ek, s, a, gamma):
 
 @kernel
 def prioritized_sweep(env, ek, s, gamma, max_backups, theta, weight):
-    """Sweep from s (see module docstring); returns the number of state backups done."""
+    """Sweep from s (see module docstring), or with s < 0 go on with the queue as it stands;
+    returns the number of state backups done."""
     n_actions = ek.Q.shape[1]
-    queue_raise(ek, s, np.inf)
+    if s >= 0:
+        queue_raise(ek, s, np.inf)
     n_backups = 0
     while n_backups < max_backups and ek.size[0] > 0:
         u = queue_pop(ek)
@@ -319,6 +344,8 @@ def update(env, ek, p, s, a, s2, r, real):
     retracts them). The latest model keeps no count of an earlier transition, predicted or
     not."""
     keep = p.predicted_once or p.retract_predicted
+    if p.matched_backups > 0.0 and real:
+        list_state(ek, s)
     if keep and p.model_latest:  # the latest model drops every count, the predicted ones too
         clear_predicted(ek, s, a)
     elif (p.predicted_once and not real) or (p.retract_predicted and real):
@@ -327,18 +354,50 @@ def update(env, ek, p, s, a, s2, r, real):
     if keep and not real:
         ek.pred_count[s, a, k] += 1.0
         ek.pred_reward_sum[s, a, k] += r
-    return refresh(env, ek, p, s, a, real or p.predicted_sweep)
+    n = refresh(env, ek, p, s, a, real or p.predicted_sweep)
+    if p.matched_backups > 0.0 and real:
+        n += spend_matched(env, ek, p, n)
+    return n
 
 
 @inline_kernel
 def refresh(env, ek, p, s, a, sweep):
-    """Q after the model of (s, a) changed: a prioritized sweep from s (on the compute-matched
-    budget where it is one), or Q[s, a] alone backed up; returns the state backups done."""
+    """Q after the model of (s, a) changed: a prioritized sweep from s, or Q[s, a] alone
+    backed up; returns the state backups done."""
     if sweep:
-        budget = p.max_backups * (1 + ek.Q.shape[1]) if p.matched_budget else p.max_backups
-        return prioritized_sweep(env, ek, s, p.gamma, budget, p.theta, p.ps_weight)
+        return prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta, p.ps_weight)
     backup(env, ek, s, a, p.gamma)
     return 0
+
+
+@inline_kernel
+def list_state(ek, s):
+    """The compute-matched control: s among the states with a tried action, if it is new."""
+    for b in range(ek.n_succ.shape[1]):
+        if ek.n_succ[s, b] > 0:
+            return
+    ek.mb_states[ek.mb_n_states[0]] = s
+    ek.mb_n_states[0] += 1
+
+
+@inline_kernel
+def spend_matched(env, ek, p, spent):
+    """The compute-matched control after a real step whose sweep did ``spent`` backups: its
+    account gains ``p.matched_backups`` less that, and it spends each whole backup left, one
+    at a time: the state on top of its queue while the queue holds one, else a state drawn
+    uniformly among those with a tried action (one ``np.random.random()`` a draw), backed up
+    as a sweep backs up (its predecessors queued when its value moved by more than theta).
+    So over a run it does at least matched_backups backups a step on average, at a constant
+    rate (an earlier sweep that spent more is paid back first). Returns the backups done."""
+    ek.mb_credit[0] += p.matched_backups - spent
+    extra = 0
+    while ek.mb_credit[0] >= 1.0:
+        if ek.size[0] == 0:
+            u = ek.mb_states[int(np.random.random() * ek.mb_n_states[0])]
+            queue_raise(ek, u, np.inf)
+        extra += prioritized_sweep(env, ek, -1, p.gamma, 1, p.theta, p.ps_weight)
+        ek.mb_credit[0] -= 1.0
+    return extra
 
 
 @inline_kernel

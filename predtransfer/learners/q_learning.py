@@ -15,9 +15,16 @@ TITLE, SHORT = "Q-learning", "Q"
 Config = None  # its rate, discount and exploration are the learner block's common keys
 PARAMS = ()    # Params' alpha, gamma, epsilon and random_ties are every learner's
 # The compute-matched control of its transfer by prediction (up to 1 + |A| updates a step):
-# Dyna-Q, |A| planning updates after each real one (learners/dyna_q.py)
+# Dyna-Q, |A| planning updates after each real one (learners/dyna_q.py); what it matches
 COMPUTE_MATCHED = ("dyna_q", {})
+COMPUTE = "value_updates"
 KNOWLEDGE = ()
+
+
+def work(updates, predictions, returned) -> dict:
+    """Its work a step (learners/: work) from the counters: every update of L_e is one value
+    update; it keeps no model and does no backups."""
+    return {"value_updates": updates, "backups": 0 * updates, "model_updates": 0 * updates}
 
 
 def params(cfg) -> dict:

@@ -91,6 +91,11 @@ def tau_label(tau) -> str:
 # (streams independent of every scored seed's); their variant is the tau's label after
 # TUNING. analysis/labels.best_variants picks by them and shows the scored runs.
 TUNING, TUNING_ROOT = "tuning ", 1
+# A compute-matched control whose budget is measured (learners/: COMPUTE_MATCHED): its pilot,
+# transfer by prediction on seeds of their own, spawned from the root seed + PILOT_ROOT,
+# run before the control (runner.matched_budget) and never scored or shown (it is in no
+# manifest).
+PILOT_ROOT = 2
 
 
 def tuning_seeds(share: float, seeds: int) -> int:
@@ -137,7 +142,7 @@ NEUTRAL = {bool: False, int: 0, float: 0.0}
 # Params added after results were stored: left out of a run's hash while neutral, so the runs
 # that never read them keep their ids.
 ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error", "planning_steps",
-               "quiet_from_agent", "count_arrivals", "round_position", "matched_budget",
+               "quiet_from_agent", "count_arrivals", "round_position", "matched_backups",
                "predicted_once", "retract_predicted", "prior", "prior_kappa", "knownness",
                "n_known")
 
@@ -189,9 +194,15 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         epsilon = me.prediction.epsilon  # the prediction agent's own (authors' code: greedy)
     prior = me.prediction.prior == "pseudo_counts"
     runs = learner  # the learner that runs the condition: its own, but for compute_matched
+    pilot = None
     if method == "compute_matched":
         runs, matched = compute_matched(learner)
         overrides = {**overrides, **matched}
+        if "matched_backups" in LEARNERS[runs].PARAMS:  # its budget measured: the pilot's
+            predicate = (cfg.figure.predicates or [me.prediction.predicate])[0]
+            pilot = _condition(cfg, "prediction", learner, predicate, {
+                "predicate": PREDICATES[predicate], "seeds": int(mb.matched_pilot_seeds),
+                "root_seed": int(cfg.run.root_seed) + PILOT_ROOT})
     params = dict(
         learner=LEARNERS[runs].ID,
         alpha=float(lr.alpha), gamma=float(lr.gamma),
@@ -254,9 +265,14 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         "policy_checkpoints": int(cfg.run.policy_checkpoints),
         "epsilon_optimal": float(cfg.run.epsilon_optimal),
     }
+    if pilot is not None:
+        cond["pilot"] = pilot
     # The hash covers everything that shapes a run's numbers, including the maps' contents,
-    # so a changed value or an edited map never reuses stale results.
-    hashed = {k: v for k, v in cond.items() if k not in ("n_seeds", "env_domain")}
+    # so a changed value or an edited map never reuses stale results (a control's budget:
+    # its pilot's condition and seeds).
+    hashed = {k: v for k, v in cond.items() if k not in ("n_seeds", "env_domain", "pilot")}
+    if pilot is not None:
+        hashed["pilot"] = [pilot["config_hash"], pilot["n_seeds"]]
     hashed["params"] = hashed_params(cond["params"])
     hashed["results_version"] = RESULTS_VERSION
     hashed["env_texts"] = domain.env_texts(cond)

@@ -25,7 +25,7 @@ from joblib import Parallel, delayed
 from omegaconf import OmegaConf
 from tqdm import tqdm
 
-from .. import envs
+from .. import envs, learners
 from ..core import algorithm as alg
 from ..core.methods import PREDICTION
 from ..core.metrics import curve_metrics, thin_curve
@@ -95,6 +95,43 @@ def _npz_bytes(arrays: dict) -> bytes:
     return buffer.getvalue()
 
 
+_BUDGETS = {}  # matched_budget's, by pilot, in this process
+
+
+def matched_budget(cond: dict, cache_dir=None) -> float:
+    """The work a step a compute-matched control spends (learners/: COMPUTE_MATCHED): its
+    pilot's, transfer by prediction's mean over the pilot's seeds (seeds of their own, run
+    before the control's scored runs: conditions.PILOT_ROOT), in the kind of work the
+    learner's control matches (COMPUTE). Stored once per pilot under ``cache_dir``, as trained
+    agents are (a control's seeds share it); the pilot is deterministic, so two workers that
+    measure it at once write the same number."""
+    pilot = cond["pilot"]
+    key = f"{pilot['config_hash']}-n{pilot['n_seeds']}"
+    if key in _BUDGETS:
+        return _BUDGETS[key]
+    path = Path(cache_dir) / "pilot" / f"{key}.json" if cache_dir is not None else None
+    budget = None
+    if path is not None and path.exists():
+        with contextlib.suppress(ValueError, KeyError, OSError):
+            budget = float(json.loads(path.read_text())["budget"])
+    if budget is None:
+        kind = learners.LEARNERS[cond["learner"]].COMPUTE
+        per_seed = []
+        for seed in range(pilot["n_seeds"]):
+            summary = run_one(pilot, seed, cache_dir)[1]
+            work = learners.LEARNERS[pilot["learner"]].work(
+                summary["updates_per_step"], summary["predictions_per_step"],
+                summary["backups_per_step"])
+            per_seed.append(float(work[kind]))
+        budget = float(np.mean(per_seed))
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            text = json.dumps({"budget": budget, "per_seed": per_seed, "kind": kind})
+            store.atomic_write(path, lambda tmp: tmp.write_text(text))
+    _BUDGETS[key] = budget
+    return budget
+
+
 def run_one(cond: dict, seed: int, cache_dir=None):
     """Train in the training environment, then learn the test one; returns (test rewards,
     summary).
@@ -104,6 +141,8 @@ def run_one(cond: dict, seed: int, cache_dir=None):
     """
     t0 = time.perf_counter()
     p = alg.Params(**cond["params"])
+    if "pilot" in cond:  # a compute-matched control: the budget its pilot measured
+        p = p._replace(matched_backups=matched_budget(cond, cache_dir))
     train_seed, test_seed = phase_seeds(cond["root_seed"], seed)
     # Fig. 6 "replaces the agent-centric system" by the noisy perfect predictor in the test
     # map; the agent is trained as the prediction method is (which gives the predicate its
@@ -215,6 +254,15 @@ def expected_seconds(cond: dict) -> float:
     return steps / speed + 0.005
 
 
+def _tiny(cond: dict) -> dict:
+    """A five-step run of the condition's kernels: a control's budget set, not measured (its
+    pilot's runs are full-length)."""
+    tiny = {k: v for k, v in cond.items() if k != "pilot"}
+    if "pilot" in cond:
+        tiny["params"] = {**cond["params"], "matched_backups": 1.0}
+    return {**tiny, "train_steps": 5, "steps": 5}
+
+
 def _warm_up(conds: list, label: str, jobs: int) -> None:
     """One tiny run per compiled kernel before the runs start, so no run compiles; says so
     when it will compile (the first run of this version of the code: a marker in numba's
@@ -231,7 +279,7 @@ def _warm_up(conds: list, label: str, jobs: int) -> None:
         print(f"[{label}] compiling {len(seen)} kernel{'s' * (len(seen) != 1)} (once per "
               "version of the code; "
               "up to a minute or two) ...", file=sys.stderr, flush=True)
-    tiny = [{**cond, "train_steps": 5, "steps": 5} for cond in seen.values()]
+    tiny = [_tiny(cond) for cond in seen.values()]
     if not marker.exists() and jobs != 1 and len(tiny) > 1:
         workers(jobs)(delayed(run_one)(cond, 0) for cond in tiny)
     else:

@@ -21,6 +21,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -313,11 +314,22 @@ def _rows_cache(directory: Path, kind: str, key: str) -> tuple:
     return directory / f"{stem}.parquet", directory / f"{stem}.json"
 
 
-def _mtime(path: Path) -> float:
+def _mtime(path: Path) -> int:
     try:
-        return path.stat().st_mtime
+        return path.stat().st_mtime_ns
     except OSError:  # (put out meanwhile)
-        return 0.0
+        return 0
+
+
+def _mark_used(directory: Path, kind: str, key_path: Path) -> None:
+    """The entry's key file's mtime after every other entry's of ``kind``: the clock's now, or
+    a nanosecond past the newest. (``os.utime``'s own now is the kernel's coarse clock, which
+    can lie before a file written a moment earlier: the entry used last would sort older.)"""
+    with contextlib.suppress(OSError):
+        newest = max((p.stat().st_mtime_ns for p in directory.glob(f".rows-{kind}-*.json")
+                      if p != key_path), default=0)
+        t = max(time.time_ns(), newest + 1)
+        os.utime(key_path, ns=(t, t))
 
 
 def _keep_last_rows_caches(directory: Path, kind: str) -> None:
@@ -348,8 +360,7 @@ def rows_of(directory: Path, run_ids: list, kind: str) -> pd.DataFrame:
         stored = json.loads(key_path.read_text())
         data = data_path.read_bytes()  # read once: checked, then parsed
         if stored["key"] == key and _digest_of(data) == stored["digest"]:
-            with contextlib.suppress(OSError):
-                os.utime(key_path)  # used last
+            _mark_used(directory, kind, key_path)
             return pd.read_parquet(io.BytesIO(data))
     table = pa.concat_tables(
         [pq.read_table(run_files(directory, rid)[CACHE_KINDS[kind]]) for rid in run_ids],
@@ -358,6 +369,7 @@ def rows_of(directory: Path, run_ids: list, kind: str) -> pd.DataFrame:
     with contextlib.suppress(OSError):  # a cache that cannot be written is only slower
         _atomic_write_parquet(df, data_path)
         _atomic_write_text(json.dumps({"key": key, "digest": _digest(data_path)}), key_path)
+        _mark_used(directory, kind, key_path)
         _keep_last_rows_caches(directory, kind)
     return df
 

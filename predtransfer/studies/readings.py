@@ -149,7 +149,8 @@ def _lookup(verdicts):
 
 def deciding(c: dict) -> dict:
     """The comparison a claim's verdict turns on: for a better-than claim its weakest (lowest
-    interval end); for G3, a no-benefit claim that any interval above 0 refutes, its strongest."""
+    interval end); for G3, a no-benefit claim that a benefit beyond its margin refutes, its
+    strongest."""
     pick = max if c["claim"] == "G3" else min
     return pick(c["comparisons"], key=lambda x: x["ci_low"])
 
@@ -172,7 +173,8 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base, idle=frozenset())
              "(predtransfer/analysis/claims.py): paired by seed, 95% bootstrap interval of the mean "
              "difference. Each cell: the verdict and the interval of the comparison it turns on "
              "(for a claim of several comparisons the one with the lowest interval; for G3, "
-             "which any benefit refutes, the highest), and, where it differs, the verdict after "
+             "judged one-sided against its margin as in CLAIMS.md, the highest), and, where it "
+             "differs, the verdict after "
              "the Holm-Bonferroni correction within the claim's family under that reading "
              "(CLAIMS.md's rule: claims.correct).", ""]
     lines += markdown_table(["reading", "overrides"],

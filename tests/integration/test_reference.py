@@ -197,17 +197,21 @@ def test_dyna_q_equals_the_reference_agent(maps, case, planning):
 
 
 def test_the_matched_sweep_budget_equals_the_reference_agent(maps):
-    """The model-based learner's compute-matched control (no transfer on (1 + |A|) x the sweep
-    budget), bit for bit, on a budget of 2 backups small enough to bind: more backups than
-    the same learner on its own budget, at most 2 x (1 + 4) a step."""
-    _, _, ref, out = _both(maps, "model_based", "no_transfer", matched_budget=True,
+    """The model-based learner's compute-matched control (no transfer that spends at least
+    matched_backups backups a step: its account, learners/model_based.py: spend_matched),
+    bit for bit, on a sweep budget of 2 backups and a matched budget of 3.5 a step: more
+    backups than the same learner without it, and over the test at least 3.5 a step (the
+    account ends below one backup)."""
+    _, _, ref, out = _both(maps, "model_based", "no_transfer", matched_backups=3.5,
                            max_backups=2)
     for name, (rewards, ek, counters, ref_rewards, _) in out.items():
         assert np.array_equal(rewards, ref_rewards), f"{name}: trajectories differ"
     rewards, ek, counters, _, _ = out["test"]
     assert np.array_equal(ek.Q, np.array(ref.Q)) and counters.tolist() == ref.counters
     plain = _both(maps, "model_based", "no_transfer", max_backups=2)[3]["test"][2]
-    assert plain[alg.BACKUPS] < counters[alg.BACKUPS] <= 2 * 5 * TEST_STEPS
+    assert plain[alg.BACKUPS] < counters[alg.BACKUPS]
+    assert counters[alg.BACKUPS] > 3.5 * TEST_STEPS - 1
+    assert ek.mb_n_states[0] == len(ref.tried_states) > 1
 
 
 def test_the_cases_exercise_what_they_name(maps):

@@ -41,9 +41,10 @@ def test_a_study_runs_each_reading_and_shares_the_runs_it_does_not_change(readin
     assert len(verdicts["paper"]) == 6  # 3 claims x 2 learners of fig3
     # 2 learners x (no transfer, shared features, 4 taus, prediction, its 2 controls) x 2 seeds
     # and the 4 taus' tuning runs x 1 seed, under paper; the literal reading changes only the
-    # 2 x 2 runs of prediction and the 2 x 2 of prediction from scratch
+    # 2 x 2 runs of prediction, the 2 x 2 of prediction from scratch and the 2 of the
+    # model-based compute-matched control (its budget is its prediction's, measured on a pilot)
     runs = list((root / "tiny" / "runs" / "fig3").glob("*.sha256"))
-    assert len(runs) == 2 * (9 * 2 + 4) + 2 * 2 * 2
+    assert len(runs) == 2 * (9 * 2 + 4) + 2 * 2 * 2 + 2
     # the report inside the study's folder, nothing beside the root (no EXPERIMENTS.md: the
     # index is its own command's)
     assert sorted(p.name for p in root.parent.iterdir()) == ["experiments"]

@@ -56,14 +56,16 @@ def verdicts(found):
 
 
 @pytest.mark.parametrize("cost, conv, final, expected", [
-    # prediction costs less, converges sooner than all three; shared features equal to none
-    ({"prediction": 10}, {"prediction": -10}, {}, {"G1": R, "G2": R, "G3": R}),
+    # prediction costs less (by 100: G3's margins 10), converges sooner than all three, ends
+    # higher; shared features equal to none (no benefit beyond the margins)
+    ({"prediction": 100}, {"prediction": -10}, {"prediction": 100},
+     {"G1": R, "G2": R, "G3": R}),
     # prediction costs more; converges later than none only; shared features lowers the cost
     ({"prediction": -10, "shared_features": 10}, {"prediction": 0, "shared_features": 5,
                                                    "abstract_policy": 5}, {},
      {"G1": NR, "G2": INC, "G3": NR}),
     # equal costs; prediction converges later than abstract policy; shared features' final
-    # reward higher (a benefit: G3 not reproduced)
+    # reward higher (a benefit: G3 not reproduced, prediction's effect 0 making its margin 0)
     ({}, {"prediction": -10, "abstract_policy": -20}, {"shared_features": 10},
      {"G1": INC, "G2": NR, "G3": NR}),
 ])
@@ -226,25 +228,68 @@ def test_the_tuning_runs_pick_the_tau_and_are_never_scored():
         "method == 'abstract_policy'").variant) == {"tau=100"}
 
 
+WORK = ("updates_per_step", "predictions_per_step", "backups_per_step")
+
+
 def test_the_controls_claims_and_the_transfer_share():
     """Costs (higher is better): prediction 0, scratch -30, compute-matched -100, no transfer
-    -100: G1-scratch and G1-matched reproduced, the share of the gain that is transfer 30 / 100
-    exactly (each condition's own noise sums to 0 over the seeds); a compute-matched control
-    as good as prediction: G1-matched inconclusive."""
+    -100: G1-matched reproduced, the share of the gain that is transfer 30 / 100 exactly
+    (each condition's own noise sums to 0 over the seeds), its interval above the 10% minimum:
+    transfer; with scratch at -5 the share is 5%, its interval below: negligible transfer; a
+    compute-matched control as good as prediction: G1-matched inconclusive. Without work
+    counters no binding is judged."""
     names = {("no_transfer", ""): -100.0, ("prediction", "novel"): 0.0,
              ("prediction_scratch", "novel"): -30.0, ("compute_matched", ""): -100.0,
              ("shared_features", ""): -100.0, ("abstract_policy", "tau=100"): -100.0}
     s = synthetic("fig4", "test2", "q_learning",
                   {k: {"cost_of_learning": v} for k, v in names.items()})
     found = {c["claim"]: c for c in claims.control_claims(s)}
-    assert found["G1-scratch"]["verdict"] == R and found["G1-matched"]["verdict"] == R
+    assert found["G1-scratch"]["verdict"] == claims.TRANSFER
+    assert found["G1-matched"]["verdict"] == R and "binding" not in found["G1-matched"]
     share = found["G1-scratch"]["transfer_share"]
     assert share["share"] == pytest.approx(0.3, rel=1e-9)
-    assert share["ci_low"] < 0.3 < share["ci_high"]
+    assert 0.1 < share["ci_low"] < 0.3 < share["ci_high"]
+    names[("prediction_scratch", "novel")] = -5.0
+    s = synthetic("fig4", "test2", "q_learning",
+                  {k: {"cost_of_learning": v} for k, v in names.items()})
+    assert verdicts(claims.control_claims(s))["G1-scratch"] == claims.NEGLIGIBLE_TRANSFER
     names[("compute_matched", "")] = 0.0
     s = synthetic("fig4", "test2", "q_learning",
                   {k: {"cost_of_learning": v} for k, v in names.items()})
     assert verdicts(claims.control_claims(s))["G1-matched"] == INC
+
+
+def _with_work(learner, prediction, control):
+    """Prediction far better than its control (cost 0 against -100), each with work counters
+    (updates, predictions, backups a step), no transfer and scratch without any work."""
+    names = {("no_transfer", ""): (-100.0, (1, 0, 0)), ("prediction", "novel"): (0.0, prediction),
+             ("prediction_scratch", "novel"): (-30.0, prediction),
+             ("compute_matched", ""): (-100.0, control)}
+    s = synthetic("fig3", "test1", learner, {k: {"cost_of_learning": v} for k, (v, _) in
+                                             names.items()})
+    for (method, _), (_, work) in names.items():
+        s.loc[s.method == method, list(WORK)] = work
+    return next(c for c in claims.correct(claims.control_claims(s))
+                if c["claim"] == "G1-matched")
+
+
+@pytest.mark.parametrize("learner, prediction, control, ratio, verdict", [
+    # Dyna-Q: 1 update and 4 planning updates a step against prediction's 1 + 3.8 updates
+    ("q_learning", (4.8, 3.8, 0), (1, 0, 4), 5 / 4.8, R),
+    # model-based: backups are what it matches; 1.1 against 3.2 does not bind
+    ("model_based", (2.8, 1.8, 3.2), (1, 0, 1.1), 1.1 / 3.2, claims.UNBOUND),
+    # 2.9 against 3.2 (91%) binds
+    ("model_based", (2.8, 1.8, 3.2), (1, 0, 2.9), 2.9 / 3.2, R),
+])
+def test_a_control_that_does_not_bind_is_no_evidence(learner, prediction, control, ratio,
+                                                     verdict):
+    """The control's work a step, counted as the learner that ran it counts it (Dyna-Q's
+    planning updates are value updates), against prediction's in the kind its learner's
+    control matches: below 90% its claim is no evidence, whatever its interval (and its Holm
+    verdict the same)."""
+    c = _with_work(learner, prediction, control)
+    assert c["binding"]["ratio"] == pytest.approx(ratio)
+    assert c["verdict"] == verdict and c["verdict_holm"] == verdict
 
 
 def _cell(name, verdicts_and_p, **extra):
@@ -254,19 +299,32 @@ def _cell(name, verdicts_and_p, **extra):
             "comparisons": comparisons, **extra}
 
 
+def _no_benefit_cell(tests):
+    """A G3 cell whose comparisons' one-sided tests at the default margin are hand-set."""
+    return _cell("G3", [(INC, 1.0)] * len(tests)) | {"comparisons": [
+        {"verdict": INC, "no_benefit": {claims.DEFAULT: {"verdict": v, "p_value": p}}}
+        for v, p in tests]}
+
+
 def test_holm_within_a_claim_family_by_hand():
     """G1 over three cells with p = 0.01, 0.03, 0.04: Holm's adjusted p-values are 0.03, 0.06,
     0.06, so only the first cell keeps its verdict (the third's "not reproduced" becomes
-    inconclusive too). G3 (no benefit) over two cells, p = 0.04, 0.5 and 0.001: adjusted 0.08,
-    0.5, 0.003, so the first cell's benefit is corrected away (G3 reproduced there) and the
-    second's stays (not reproduced). G2 is a family of its own: its one p 0.04 stays."""
+    inconclusive too). G3 (no benefit) over two cells, one-sided p = 0.04 (no benefit shown),
+    0.5 (a benefit shown) and 0.001 (no benefit shown): adjusted 0.08, 0.5, 0.003, so the
+    first cell's "no benefit" is corrected away while its benefit stands (not reproduced: the
+    correction never makes a no-benefit verdict easier), and the second's stays (reproduced).
+    G2 is a family of its own: its one p 0.04 stays."""
     found = claims.correct([
         _cell("G1", [(R, 0.01)]), _cell("G1", [(R, 0.03)]), _cell("G1", [(NR, 0.04)]),
-        _cell("G3", [(R, 0.04), (INC, 0.5)]), _cell("G3", [(R, 0.001)]),
+        _no_benefit_cell([(R, 0.04), (NR, 0.5)]), _no_benefit_cell([(R, 0.001)]),
         _cell("G2", [(R, 0.04)])])
-    assert [c["verdict_holm"] for c in found] == [R, INC, INC, R, NR, R]
-    p_holm = [x["p_holm"] for c in found for x in c["comparisons"]]
-    assert p_holm == pytest.approx([0.03, 0.06, 0.06, 0.08, 0.5, 0.003, 0.04])
+    assert [c["verdict_holm"] for c in found] == [R, INC, INC, NR, R, R]
+    assert [x["no_benefit"][claims.DEFAULT]["verdict_holm"] for x in found[3]["comparisons"]] \
+        == [INC, NR]
+    p_holm = [x["p_holm"] for c in (*found[:3], found[5]) for x in c["comparisons"]]
+    assert p_holm == pytest.approx([0.03, 0.06, 0.06, 0.04])
+    assert [x["no_benefit"][claims.DEFAULT]["p_holm"] for c in found[3:5]
+            for x in c["comparisons"]] == pytest.approx([0.08, 0.5, 0.003])
 
 
 def test_the_halves_are_the_first_and_second_half_of_the_seeds_in_seed_order():
@@ -287,20 +345,23 @@ def verdicts_of(found, name):
     return next(c for c in found if c["claim"] == name)
 
 
-def test_g3_equivalence_margin_is_a_tenth_of_no_transfers_mean():
-    """No transfer's mean cost -100 (margin 10) and final reward 200 (margin 20): shared
-    features equal to it is equivalent in both; 5 better in cost is still equivalent (within
-    10); 15 better in cost is not equivalent and its interval excludes 0: different."""
-    def g3(cost):
-        s = grid({"no_transfer": -100, "shared_features": cost}, {},
-                 {"no_transfer": 200, "shared_features": 200})
-        return verdicts_of(claims.grid_claims(s), "G3")
-    same = g3(-100)
-    assert [x["tost"]["margin"] for x in same["comparisons"]] == pytest.approx([10, 20], rel=0.2)
-    assert same["tost"] == claims.EQUIVALENT
-    assert g3(-95)["tost"] == claims.EQUIVALENT
-    assert g3(-85)["tost"] == claims.DIFFERENT
-    assert g3(-85)["comparisons"][0]["tost"]["outcome"] == claims.DIFFERENT
+@pytest.mark.parametrize("sf_cost, default, sensitivity", [
+    (-100, R, [R, R, R, R]),      # no benefit: below every margin
+    (-96, R, [NR, NR, R, R]),     # 4 better: above 2% (1) and 5% (2.5), below 10% (5)
+    (-90, NR, [NR, NR, NR, INC]), # 10 better: above 10% (5); at 20% (10) undecidable
+])
+def test_g3_is_one_sided_against_a_share_of_prediction_s_effect(sf_cost, default, sensitivity):
+    """No transfer's mean cost -100, prediction's -50 (effect 50: margins 1, 2.5, 5, 10 at 2,
+    5, 10 and 20%) and final reward 200 and 300 (effect 100: margins 2 to 20), shared features'
+    final reward no transfer's: shared features ``100 + sf_cost`` better in cost shows no
+    benefit where its one-sided bounds lie below the margin, a benefit where above."""
+    s = grid({"no_transfer": -100, "prediction": -50, "shared_features": sf_cost}, {},
+             {"no_transfer": 200, "prediction": 300, "shared_features": 200})
+    g3 = verdicts_of(claims.grid_claims(s), "G3")
+    margins = [x["no_benefit"][claims.DEFAULT]["margin"] for x in g3["comparisons"]]
+    assert margins == pytest.approx([5, 10])
+    assert g3["verdict"] == default
+    assert [g3["no_benefit"][k] for k in ("2%", "5%", "10%", "20%")] == sensitivity
 
 
 OPTIMALITY_METRICS = ("epsilon_optimal_step", "convergence_step", "final_cumulative_reward",

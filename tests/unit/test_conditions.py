@@ -6,11 +6,12 @@ import pytest
 from predtransfer import learners
 from predtransfer.core import algorithm as alg
 from predtransfer.core.methods import METHODS
-from predtransfer.run.conditions import PREDICTION_METHODS, conditions, hashed_params, run_id
+from predtransfer.run.conditions import (PILOT_ROOT, PREDICTION_METHODS, conditions, hashed_params,
+                                         run_id)
 from tests.helpers import make_cfg
 
 FACE = ("NAME", "ID", "TITLE", "SHORT", "Config", "PARAMS", "params", "KNOWLEDGE", "knowledge",
-        "COMPUTE_MATCHED", "update", "forget")
+        "COMPUTE_MATCHED", "COMPUTE", "work", "update", "forget")
 
 
 def ids(*overrides):
@@ -35,10 +36,16 @@ def test_a_learners_own_value_changes_only_its_runs(override):
     assert moved == {k for k in ids() if k[0] == "model_based"}
 
 
+# The runs a prediction value moves: prediction's, and the model-based compute-matched
+# control's, whose budget its pilot (transfer by prediction) measures
+PILOTED = ("model_based", "compute_matched", "")
+
+
 def test_a_shared_value_changes_every_run_and_a_methods_only_its_own():
     assert changed(["learner.gamma=0.8"]) == set(ids())
     moved = changed(["method.prediction.t_a=7"])
-    assert moved and all(method in PREDICTION_METHODS for _, method, _ in moved)
+    assert PILOTED in moved
+    assert all(method in PREDICTION_METHODS for _, method, _ in moved - {PILOTED})
 
 
 def test_the_authors_counts_move_only_the_runs_of_their_predicate():
@@ -51,9 +58,11 @@ def test_the_authors_counts_move_only_the_runs_of_their_predicate():
     before = ids(*predicate)
     after = ids(*predicate, *counts)
     assert {k for k in before if before[k] != after[k]} == {k for k in before
-                                                          if k[1] in PREDICTION_METHODS}
+                                                          if k[1] in PREDICTION_METHODS
+                                                          or k == PILOTED}
     assert changed(["method.prediction.rounding=position"]) == {k for k in ids()
-                                                                if k[1] in PREDICTION_METHODS}
+                                                                if k[1] in PREDICTION_METHODS
+                                                                or k == PILOTED}
 
 
 def test_every_learner_declares_its_face():
@@ -88,21 +97,32 @@ def _of(cfg_overrides, method, learner):
 
 def test_the_compute_matched_control_is_no_transfer_on_prediction_s_budget():
     """Beside Q-learning it is Dyna-Q without transfer, |A| planning updates a step; beside the
-    model-based learner, that learner without transfer on the matched sweep budget. Each is
-    no transfer otherwise: the same exploration and rates, and a run id of its own, while no
-    transfer's ids stay what they were before the control existed (the matched budget is
-    left out of a hash while off)."""
-    dyna = _of([], "compute_matched", "q_learning")["params"]
+    model-based learner, that learner without transfer whose budget is measured on a pilot:
+    transfer by prediction on seeds of their own (learner.model_based.matched_pilot_seeds,
+    spawned from root_seed + PILOT_ROOT), so its run id follows the pilot's condition and
+    seeds. Each is no transfer otherwise: the same exploration and rates, and a run id of its
+    own, while no transfer's ids stay what they were before the control existed (the matched
+    budget is left out of a hash while off)."""
+    dyna = _of([], "compute_matched", "q_learning")
     q = _of([], "no_transfer", "q_learning")["params"]
+    assert "pilot" not in dyna
+    dyna = dyna["params"]
     assert dyna["learner"] == learners.LEARNERS["dyna_q"].ID and dyna["method"] == METHODS["no_transfer"]
     assert dyna["planning_steps"] == 0  # 0: |A|
     assert {k: v for k, v in dyna.items() if k not in ("learner", "planning_steps")} == \
         {k: v for k, v in q.items() if k not in ("learner", "planning_steps")}
     matched = _of([], "compute_matched", "model_based")
     plain = _of([], "no_transfer", "model_based")
-    assert matched["params"] == {**plain["params"], "matched_budget": True}
+    assert matched["params"] == plain["params"]  # the budget is set at run time
     assert matched["config_hash"] != plain["config_hash"]
-    assert "matched_budget" not in hashed_params(plain["params"])
+    assert "matched_backups" not in hashed_params(plain["params"])
+    pilot, scored = matched["pilot"], _of([], "prediction", "model_based")
+    assert pilot["method"] == "prediction" and pilot["n_seeds"] == 5
+    assert pilot["root_seed"] == scored["root_seed"] + PILOT_ROOT
+    assert pilot["params"] == scored["params"] and pilot["train_steps"] == scored["train_steps"]
+    fewer = _of(["learner.model_based.matched_pilot_seeds=3"], "compute_matched", "model_based")
+    assert fewer["config_hash"] != matched["config_hash"]
+    assert fewer["params"] == matched["params"]
     # Dyna-Q, a control itself, has none: its figure runs the rest
     beside = conditions(make_cfg(["figure=fig3", "figure.learners=[q_learning,dyna_q]"]))
     assert {c["method"] for c in beside if c["learner"] == "dyna_q"} == {

@@ -47,7 +47,8 @@ def test_every_summary_row_is_the_stored_one(path):
 def described(c) -> str:
     notes = [f"Holm: {c['verdict_holm']}"] if c["verdict_holm"] != c["verdict"] else []
     notes += ["halves disagree"] if c.get("seed_unstable") else []
-    notes += [f"TOST: {c['tost']}"] if "tost" in c else []
+    notes += ([f"no benefit: {c['no_benefit']['default']}"]
+              if c["claim"] == "R4" and "no_benefit" in c else [])
     return "; ".join([c["verdict"], *notes])
 
 
@@ -155,23 +156,41 @@ def test_the_readmes_sentence_on_test_map_3_is_the_stored_comparison():
 
 def test_the_readmes_sentence_on_the_controls_is_the_stored_one():
     """The README's ranges of the share of prediction's gain that is transfer, per learner over
-    Figs. 3-5 (G1-scratch in claims.json), and the cells where the compute-matched control wins
-    (G1-matched not reproduced) and where scratch is not beaten (R-scratch)."""
+    Figs. 3-5 (G1-scratch in claims.json), with their verdicts; the range of the controls' work
+    against prediction's (every compute-matched claim's binding, the robot's too); the cells
+    where the compute-matched control wins (G1-matched not reproduced) and the robot's
+    R-scratch verdict; and the model-based controls' costs beside no transfer's."""
     records = [c for c in json.loads((ROOT / "results" / "claims.json").read_text())
                if c["config_variant"] == "paper"]
     text = " ".join(section((ROOT / "README.md").read_text(), "The paper's claims, checked").split())
-    for learner, words in (("q_learning", "With Q-learning almost none of the gain is transfer"),
-                           ("model_based", "With the model-based learner")):
-        shares = [c["transfer_share"]["share"] for c in records
-                  if c["claim"] == "G1-scratch" and c["learner"] == learner]
-        assert len(shares) == 3
-        span = f"{min(shares):.0%}-{max(shares):.0%}".replace("%-", "-")
-        assert f"{words} ({span})" in text or f"{words} {span}" in text, span
+
+    def span(values, f=".0%"):
+        return f"{min(values):{f}}-{max(values):{f}}".replace("%-", "-")
+
+    for learner, words, verdict in (
+            ("q_learning", "With Q-learning the share of the gain that is transfer is",
+             "negligible transfer"),
+            ("model_based", "With the model-based learner", "transfer")):
+        cells = [c for c in records if c["claim"] == "G1-scratch" and c["learner"] == learner]
+        assert len(cells) == 3 and {c["verdict"] for c in cells} == {verdict}
+        shares = span([c["transfer_share"]["share"] for c in cells])
+        assert f"{words} {shares}" in text and f"(*{verdict}*)" in text, shares
+    matched = [c for c in records if c["claim"] in ("G1-matched", "R-matched")]
+    assert len(matched) == 7 and all(c["binding"]["binds"] for c in matched)
+    assert f"Each control spends {span([c['binding']['ratio'] for c in matched])} of " \
+           "prediction's work, so it binds" in text
     lost = [(c["env"], c["learner"]) for c in records
             if c["claim"] == "G1-matched" and c["verdict"] == "not reproduced"]
     assert lost == [("test2", "q_learning")] and "Dyna-Q beats prediction in test map 2" in text
     (robot,) = [c for c in records if c["claim"] == "R-scratch"]
-    assert robot["verdict"] == "inconclusive" and "in the robot none is shown" in text
+    assert robot["verdict"] == "undecided" and "in the robot the share is undecided" in text
+    costs = {c["env"]: c["comparisons"][0]["mean_b"] for c in matched
+             if c["claim"] == "G1-matched" and c["learner"] == "model_based"}
+    none = {c["env"]: c["comparisons"][0]["mean_b"] for c in records
+            if c["claim"] == "G1" and c["learner"] == "model_based"}
+    both = " against ".join(", ".join(f"{d[m]:,.0f}" for m in ("test1", "test2", "test3"))
+                            for d in (costs, none))
+    assert f"({both})" in text, both
 
 
 INTERVAL = re.compile(r"-?[\d,.]+%? \[-?[\d,.]+%?, -?[\d,.]+%?\]")

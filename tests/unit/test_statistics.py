@@ -1,6 +1,7 @@
 """The bootstrap intervals behind every band and claim, against their known coverage; the
 multiplicity correction and the equivalence test against values computed by hand."""
 import gc
+import itertools
 
 import numpy as np
 import pandas as pd
@@ -8,8 +9,10 @@ import pytest
 from scipy import stats
 
 from predtransfer.analysis import statistics
-from predtransfer.analysis.statistics import (DIFFERENT, EQUIVALENT, UNDECIDED, bootstrap_mean_ci,
-                                              equivalence, holm, holm_verdicts, sign_flip_p)
+from predtransfer.analysis.statistics import (DIFFERENT, EQUIVALENT, INCONCLUSIVE,
+                                              NOT_REPRODUCED, REPRODUCED, UNDECIDED,
+                                              bootstrap_mean_ci, equivalence, holm,
+                                              holm_verdicts, no_benefit, sign_flip_p)
 
 
 def test_percentile_bootstrap_covers_the_mean_about_95_percent_of_the_time():
@@ -308,3 +311,24 @@ def test_the_performance_profile_is_the_share_of_runs_above_each_tau_by_hand():
                                                    n_boot=500)
     assert list(share) == [1.0, 0.5, 0.25, 0.0]
     assert (lo <= share).all() and (share <= hi).all()
+
+
+def test_no_benefit_is_one_sided_against_its_margin():
+    """A constant improvement of 0.5 is below a margin of 1 (no benefit shown: reproduced, p 0)
+    and 2 above it (not reproduced); 1 against 1 is neither. The one-sided p-value of
+    mean(d) < margin is the share of the 2^5 sign flips of d - margin whose mean is at most
+    the observed one, counted here by enumeration."""
+    y = np.array([3.0, -1.0, 7.0, 2.0, 0.0])
+    low = no_benefit(y + 0.5, y, 1.0)
+    assert low["verdict"] == REPRODUCED and low["p_value"] == 0.0
+    assert low["bound_low"] == low["bound_high"] == 0.5
+    assert no_benefit(y + 2.0, y, 1.0)["verdict"] == NOT_REPRODUCED
+    assert no_benefit(y + 1.0, y, 1.0)["verdict"] == INCONCLUSIVE
+    d = np.array([0.0, -1.0, 1.5, 0.5, -0.5])  # improvements; margin 1: d - 1 = -1, -2, .5, ...
+    shifted = d - 1.0
+    flips = [np.mean(shifted * np.array(signs))
+             for signs in itertools.product((1, -1), repeat=len(d))]
+    expected = np.mean(np.array(flips) <= shifted.mean() + 1e-12)
+    out = no_benefit(y + d, y, 1.0)
+    assert out["p_value"] == pytest.approx(expected)
+    assert out["bound_low"] < d.mean() < out["bound_high"]

@@ -97,21 +97,41 @@ def test_the_sweep_stops_at_its_budget_and_keeps_the_rest_queued():
     assert (ek.Q[80:300, 0] > 0).all() and (ek.Q[:80, 0] == 0).all()
 
 
-@pytest.mark.parametrize("matched, expected", [(False, 3), (True, 3 * (1 + 4))])
-def test_the_matched_budget_is_one_sweep_budget_per_action_and_the_real_move(matched, expected):
+@pytest.mark.parametrize("matched, expected", [(0.0, 3), (5.0, 5), (4.5, 4)])
+def test_the_matched_budget_spends_its_account_from_the_queue(matched, expected):
     """The model-based learner's update with the last move of the chain of 60 above (45
-    backups to settle) and a budget of 3 backups: 3 alone, 3 x (1 + |A|) = 15 with the
-    compute-matched budget (|A| = 4: the real transition's sweep and one per predicted
-    action's, transfer by prediction's most)."""
+    backups to settle) and a sweep budget of 3 backups: 3 alone; with the compute-matched
+    control's budget of 5 (or 4.5) backups a step, its account gains 5 - 3 = 2 (1.5), spent
+    whole on the states still queued behind the sweep: 2 (1) more, the chain's next states
+    back, and 0 (0.5) left in the account."""
     n = 60
     env = _bare_env(n + 1, n)
     ek = alg.new_env_knowledge(n + 1, 4, 0.0, alg.MODEL_BASED)
     for s in range(n - 1):
         mb.model_add(ek, s, 0, s + 1, 0.0, False)
-    p = params("model_based", max_backups=3, matched_budget=matched, gamma=GAMMA, theta=THETA,
-               ps_weight=mb.WEIGHT_PROBABILITY)
+    p = params("model_based", max_backups=3, matched_backups=matched, gamma=GAMMA,
+               theta=THETA, ps_weight=mb.WEIGHT_PROBABILITY)
     assert mb.update(env, ek, p, n - 1, 0, n, 1e-3, True) == expected
     assert (ek.Q[n - expected:n, 0] > 0).all() and (ek.Q[:n - expected, 0] == 0).all()
+    assert ek.mb_credit[0] == (matched - expected if matched else 0.0)
+
+
+def test_the_matched_budget_draws_tried_states_once_the_queue_is_empty():
+    """One tried state, 0 -> the goal (reward 1): its sweep backs up 0 alone (no
+    predecessors: the queue is then empty). A budget of 1.5 backups a step leaves 0.5 in the
+    account after the first step, nothing spent; after the second, 1.0: one backup, of a state
+    drawn among the tried ones, 0 (the only one), so its value stays 1 (its model is one
+    transition). Two steps, 3 backups: the budget's 1.5 a step, exactly."""
+    env = _bare_env(2, 1)
+    ek = alg.new_env_knowledge(2, 4, 0.0, alg.MODEL_BASED)
+    p = params("model_based", max_backups=200, matched_backups=1.5, gamma=GAMMA, theta=THETA,
+               ps_weight=mb.WEIGHT_PROBABILITY)
+    assert mb.update(env, ek, p, 0, 0, 1, 1.0, True) == 1
+    assert ek.mb_credit[0] == 0.5 and ek.size[0] == 0
+    assert mb.update(env, ek, p, 0, 0, 1, 1.0, True) == 2
+    assert ek.mb_credit[0] == 0.0
+    assert ek.mb_n_states[0] == 1 and ek.mb_states[0] == 0  # listed once, at its first try
+    assert ek.Q[0, 0] == 1.0
 
 
 @pytest.mark.parametrize("dv, weight, to_u, elsewhere, expected", [
