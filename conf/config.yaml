@@ -23,12 +23,16 @@ run:
   results_dir: work      # runs/, summary.parquet, figures/ go here; results/ (the committed showcase) is make figures' alone
   curve_points: 1000     # stored points per curve (plus exact minimum and zero crossing)
   # The optimum as yardstick (tabular tasks whose true tables are known): the greedy policy of
-  # the learner's Q, at this many evenly spaced steps (100: every 1% of the test), its exact
+  # the learner's Q, at this many steps of the test (policy_spacing), its exact
   # reward per step from the start (the curve's slope) against value iteration's policy's
   # (the run's gamma). Ties go to the first action: a deterministic policy's gain is exact.
   # epsilon-optimal: within epsilon_optimal x (optimal - random policy's reward per step): 1%
   # of what learning can gain.
   policy_checkpoints: 100
+  # ours: log-spaced checkpoints, the first at 1/4000 of the run (100 steps of 400,000), so an
+  # epsilon-optimal policy reached in the first few thousand steps is timed, not rounded up to
+  # the even spacing's first checkpoint at 4,000 (even: every 1% of the test)
+  policy_spacing: log
   epsilon_optimal: 0.01
   bootstrap: 2000        # bootstrap resamples for the 95% bands and intervals
   min_seeds: 5           # a study's verdict on fewer seeds is "too few seeds" (statistics.MIN_SEEDS says why 5)

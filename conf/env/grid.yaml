@@ -12,3 +12,7 @@ rewards:           # Section III-A: reward of moving into each element
 # the authors' code, World.cs EgoAlloGridWorld, the same: s' is the start) | absorbing (s' a
 # terminal goal cell of value 0; the predictor then records the step into the goal)
 goal: restart
+# The training task's actions: same (the paper) | mirrored (each action has the opposite
+# effect: up <-> down, left <-> right; the dose-response study's farthest training task, where
+# every learned consequence is another action's)
+train_actions: same

@@ -69,7 +69,8 @@ from .tables import markdown_table
 from .statistics import (ALPHA, BOOTSTRAP_METHOD, INCONCLUSIVE, MIN_SEEDS, N_BOOT,
                          NEGLIGIBLE_TRANSFER, NO_EVIDENCE, NOT_REPRODUCED, REPRODUCED, SEED,
                          TOO_FEW_SEEDS, TRANSFER, UNBOUND, UNDECIDED, bootstrap_mean_ci, holm,
-                         holm_verdicts, paired, run_steps, transfer_share, transfer_verdict)
+                         holm_verdicts, paired, run_steps, time_to_event, transfer_share,
+                         transfer_verdict)
 
 # The effect sizes the verdicts are judged by, fixed before the runs: conf/verdicts.yaml says
 # each one's reason.
@@ -401,16 +402,17 @@ def optimality_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list
     an epsilon-optimal policy at every error rate (E3 is the cost half); N3-opt, prediction
     ends nearest the optimum."""
     pair, out = partial(paired, min_seeds=min_seeds), []
+    timed = partial(time_to_event, min_seeds=min_seeds)  # censored at the run's end
     for figure in ("fig3", "fig4", "fig5"):
         for s, where, m in _by_learner(summary, figure):
             if _has(s, "epsilon_optimal_step"):
                 out.append(_claim("G2-opt", where,
-                                  _prediction_first(pair, s, m, "epsilon_optimal_step")))
+                                  _prediction_first(timed, s, m, "epsilon_optimal_step")))
     for s, where, m in _by_learner(summary, "fig6"):
         if not _has(s, "epsilon_optimal_step"):
             continue
         noisy, above = _error_rates(s)
-        out.append(_claim("E2-opt", where, [pair(s, n, m["no_transfer"], "epsilon_optimal_step")
+        out.append(_claim("E2-opt", where, [timed(s, n, m["no_transfer"], "epsilon_optimal_step")
                                             for n in above]))
         out.append(_claim("E3b", where, [_share_reached(s, n, min_seeds) for n in noisy]))
     for s, where, m in _by_learner(summary, "fig9"):
@@ -464,6 +466,15 @@ def _fmt(c):
     if c["metric"] == "ends_epsilon_optimal":
         return (f"{c['a']}, seeds ending epsilon-optimal: {c['mean_a']:.0%} [{c['ci_low']:.0%}, "
                 f"{c['ci_high']:.0%}] vs {c['b']}")
+    if "km_a" in c:  # a time to an event, censored at the run's end
+        def km(x):
+            lo, mid, hi = ("not reached" if x[k] is None else f"{x[k]:,.0f}"
+                           for k in ("ci_low", "median", "ci_high"))
+            return f"median {mid} [{lo}, {hi}]"
+        return (f"{c['a']} vs {c['b']}, {c['metric']} (Kaplan-Meier, censored at "
+                f"{c['censored_at']:,.0f}): {km(c['km_a'])} vs {km(c['km_b'])}; restricted "
+                f"means {c['mean_a']:,.0f} vs {c['mean_b']:,.0f}, difference "
+                f"{c['difference']:,.0f} [{c['ci_low']:,.0f}, {c['ci_high']:,.0f}]")
     f = ",.3f" if c["metric"] in ("asymptotic_slope", "gap_to_optimal") else ",.0f"
     return (f"{c['a']} vs {c['b']}, {c['metric']}: {c['mean_a']:{f}} vs {c['mean_b']:{f}}, "
             f"difference {c['difference']:{f}} [{c['ci_low']:{f}}, {c['ci_high']:{f}}]")
@@ -491,6 +502,9 @@ def _outcome(c) -> str:
     if c["metric"] == "ends_epsilon_optimal":
         return {REPRODUCED: "interval above one half", NOT_REPRODUCED: "interval below one half",
                 INCONCLUSIVE: "interval contains one half"}[c["verdict"]]
+    if "km_a" in c:
+        return {REPRODUCED: "log-rank: later", NOT_REPRODUCED: "log-rank: sooner",
+                INCONCLUSIVE: "log-rank: no difference shown"}[c["verdict"]]
     if c["ci_low"] > 0:
         return "interval above 0"
     if c["ci_high"] < 0:
@@ -682,9 +696,11 @@ def write(results_dir, min_seeds: int = MIN_SEEDS) -> list:
              "benefit keeps it when its Holm-adjusted one-sided sign-flip p-value is below 5%; "
              "one that shows a benefit keeps that.", "",
              "Against the optimum (the runs' exact values of their greedy policies, summary.md): "
-             "G2-opt and E2-opt compare the time to an epsilon-optimal policy as G2 and E2 "
-             "compare the curves' convergence steps (a run that does not end epsilon-optimal "
-             "counts as its length + 1); N3-opt compares the network's final gaps to the "
+             "G2-opt and E2-opt compare the time to an epsilon-optimal policy (at log-spaced "
+             "checkpoints, run.policy_spacing), a run that does not end epsilon-optimal "
+             "censored at its length: the verdict by the log-rank test at 5% (later or sooner, "
+             "Holm on its p-values), with the Kaplan-Meier medians and the restricted means "
+             "beside it; N3-opt compares the network's final gaps to the "
              "optimal policy; E3b asks, per error rate, for the 95% interval of the share of "
              f"seeds ending epsilon-optimal to lie above {EPSILON_OPTIMAL_MAJORITY:.0%} "
              "(below: not reproduced), and is not Holm-corrected (an interval of a share, as "

@@ -20,8 +20,11 @@ for every seed and equal to each other (all-zero curves of a one-step run, say) 
 evidence*; neither has a p-value, a verdict on halves or an equivalence test, and neither
 enters a Holm family.
 """
+import warnings
+
 import numpy as np
 from scipy.stats import permutation_test, trim_mean
+from statsmodels.duration.survfunc import SurvfuncRight, survdiff
 from statsmodels.stats.multitest import multipletests
 from statsmodels.stats.weightstats import ttost_paired
 
@@ -217,10 +220,95 @@ def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SE
     return out
 
 
-def seed_values(summary, conds, metric: str):
-    """The seeds common to every condition of ``conds``, and ``metric`` under each on them."""
-    by_seed = [summary[_rows_of(summary, c)].set_index("seed")[metric].astype(float)
-               for c in conds]
+# ----------------------------------------------------------------- time to an event, censored
+# A run that does not end epsilon-optimal is censored at its length: its time to an
+# epsilon-optimal policy is not known, only that it is later. Averaging it as the run's length
+# (a restricted mean) lets one late seed move a mean by tens of thousands of steps; the
+# Kaplan-Meier median and the log-rank test (statsmodels' SurvfuncRight and survdiff) treat it
+# as censored. The log-rank test takes the two conditions' seeds as independent samples (it
+# knows no pairing), which only costs it power.
+TIME_METRICS = {"epsilon_optimal_step": "ends_epsilon_optimal"}  # time -> its event flag
+
+
+def km_median(times, events) -> dict:
+    """The Kaplan-Meier median time and its 95% interval (statsmodels'; None: not reached,
+    later than the runs' end). Where the interval is undefined (every event at one time: the
+    log-log transform has no spread to work with) its ends are the median."""
+    with warnings.catch_warnings():  # statsmodels' log-log transform at S = 0 or 1
+        warnings.simplefilter("ignore", RuntimeWarning)
+        sf = SurvfuncRight(np.asarray(times, float), np.asarray(events, float))
+        median, (lo, hi) = sf.quantile(0.5), sf.quantile_ci(0.5)
+    median = None if median is None or not np.isfinite(median) else float(median)
+
+    def bound(x):
+        if x is None or np.isnan(x):
+            return median
+        return None if np.isinf(x) else float(x)
+    return {"median": median, "ci_low": bound(lo), "ci_high": bound(hi)}
+
+
+def logrank(ta, ea, tb, eb) -> tuple:
+    """The log-rank test of two censored samples: (its two-sided p-value, observed less
+    expected events of a: above 0, a's events come sooner)."""
+    ta, ea, tb, eb = (np.asarray(x, float) for x in (ta, ea, tb, eb))
+    times, events = np.r_[ta, tb], np.r_[ea, eb]
+    if events.sum() == 0:
+        return 1.0, 0.0
+    group = np.r_[np.zeros(len(ta)), np.ones(len(tb))]
+    try:
+        p = float(survdiff(times, events, group)[1])
+    except np.linalg.LinAlgError:  # no variance: every event at one time, both alike
+        p = 1.0
+    excess = 0.0
+    for t in np.unique(times[events > 0]):
+        events_at = ((times == t) & (events > 0)).sum()
+        expected_a = events_at * (ta >= t).sum() / (times >= t).sum()
+        excess += ((ta == t) & (ea > 0)).sum() - expected_a
+    return (p if np.isfinite(p) else 1.0), float(excess)
+
+
+def _time_verdict(ta, ea, tb, eb) -> str:
+    """"a later than b" (the claims' direction: above 0 is b's lower value) by the log-rank
+    test at 5%."""
+    p, excess = logrank(ta, ea, tb, eb)
+    return INCONCLUSIVE if p >= ALPHA else REPRODUCED if excess < 0 else NOT_REPRODUCED
+
+
+def time_to_event(summary, a: dict, b: dict, metric: str, min_seeds=MIN_SEEDS) -> dict:
+    """``paired``'s record for a time to an event (TIME_METRICS), censored at the run's end:
+    the verdict by the log-rank test at 5% (reproduced when a's events come later than b's,
+    the claims' direction), its p-value (for Holm) and verdicts on each half of the seeds,
+    the Kaplan-Meier medians with their intervals; beside them, as ``paired`` gives, the
+    restricted means (a censored run counted at the run's length) and the bootstrap interval
+    of their paired difference."""
+    seeds, (xa, xb, ea, eb) = seed_values(summary, (a, b, a, b),
+                                          [metric, metric, TIME_METRICS[metric],
+                                           TIME_METRICS[metric]])
+    steps = run_steps(summary, a, b)
+    horizon = steps if isinstance(steps, int) else max(steps or [np.inf])
+    ta, tb = np.minimum(xa, horizon), np.minimum(xb, horizon)
+    out = paired(summary, a, b, metric, min_seeds=min_seeds)
+    out.update(mean_a=float(ta.mean()), mean_b=float(tb.mean()),
+               km_a=km_median(ta, ea), km_b=km_median(tb, eb), censored_at=horizon)
+    if out["verdict"] in EVIDENCELESS:
+        return out
+    d = ta - tb
+    out["difference"], out["ci_low"], out["ci_high"] = (
+        float(v) for v in bootstrap_mean_ci(d, N_BOOT, SEED))
+    out["p_value"], _ = logrank(ta, ea, tb, eb)
+    out["verdict"] = _time_verdict(ta, ea, tb, eb)
+    order = np.argsort(seeds.to_numpy())
+    out["halves"] = ([_time_verdict(*(x[h] for x in (ta, ea, tb, eb)))
+                      for h in np.array_split(order, 2)] if len(d) >= 4 else None)
+    return out
+
+
+def seed_values(summary, conds, metric):
+    """The seeds common to every condition of ``conds``, and ``metric`` under each on them
+    (``metric``: one for all, or a list of one per condition)."""
+    metrics = [metric] * len(conds) if isinstance(metric, str) else list(metric)
+    by_seed = [summary[_rows_of(summary, c)].set_index("seed")[m].astype(float)
+               for c, m in zip(conds, metrics)]
     seeds = by_seed[0].index
     for x in by_seed[1:]:
         seeds = seeds.intersection(x.index)

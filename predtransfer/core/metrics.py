@@ -131,12 +131,23 @@ def thin_curve(rewards: np.ndarray, n_points: int, metrics: dict = None, extra_s
     return steps, C[steps]
 
 
-def checkpoint_steps(n_steps: int, n_checkpoints: int) -> np.ndarray:
-    """``n_checkpoints`` evenly spaced steps in (0, n_steps], the last at n_steps (repeats,
-    when there are more checkpoints than steps, dropped)."""
+CHECKPOINT_SPACINGS = ("even", "log")  # run.policy_spacing
+LOG_FIRST = 1 / 4000  # log spacing's first checkpoint, a share of the run (100 of 400,000 steps)
+
+
+def checkpoint_steps(n_steps: int, n_checkpoints: int, spacing: str = "even") -> np.ndarray:
+    """``n_checkpoints`` steps in (0, n_steps], the last at n_steps: evenly spaced, or
+    geometrically from LOG_FIRST of the run (``log``: dense early on, where policies change:
+    of 100 checkpoints over 400,000 steps, 45 fall in the first 4,000, where the even spacing
+    has its first). Repeats, when there are more checkpoints than steps, dropped."""
     if n_steps < 1 or n_checkpoints < 1:
         return np.zeros(0, np.int64)
-    at = np.linspace(0, n_steps, n_checkpoints + 1)[1:].round().astype(np.int64)
+    if spacing == "log":
+        at = np.geomspace(max(1.0, LOG_FIRST * n_steps), n_steps, n_checkpoints)
+    else:
+        at = np.linspace(0, n_steps, n_checkpoints + 1)[1:]
+    at = at.round().astype(np.int64)
+    at[-1] = n_steps
     return np.unique(np.maximum(at, 1))
 
 

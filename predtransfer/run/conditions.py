@@ -263,6 +263,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         "root_seed": root_seed, "n_seeds": n_seeds,
         "curve_points": int(cfg.run.curve_points),
         "policy_checkpoints": int(cfg.run.policy_checkpoints),
+        "policy_spacing": str(cfg.run.policy_spacing),
         "epsilon_optimal": float(cfg.run.epsilon_optimal),
     }
     if pilot is not None:

@@ -32,6 +32,7 @@ from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBase
 
 from .. import CONF_DIR, EXPERIMENTS_DIR, envs
 from ..core.methods import PREDICTED_UPDATES
+from ..core.metrics import CHECKPOINT_SPACINGS
 from ..core.predicates import KNOWNNESS, PREDICATES
 from ..errors import InputError
 from ..learners import LEARNERS, PREDICTORS, PRIORS
@@ -57,6 +58,9 @@ class RunConfig:
     curve_points: int = key("stored points per curve", lo=1)
     policy_checkpoints: int = key("exact evaluations of the greedy policy in a tabular test "
                                   "task (0: none)", lo=0)
+    policy_spacing: str = key("the checkpoints evenly spaced, or geometrically from 1/4000 of "
+                              "the run (dense where policies change)",
+                              choices=CHECKPOINT_SPACINGS)
     epsilon_optimal: float = key("an epsilon-optimal policy's tolerance, as a share of the "
                                  "optimal over the random policy's reward per step", lo=0,
                                  hi=1, lo_open=True)
@@ -225,6 +229,9 @@ class StudyConfig:
                                              default=None)
     claims: Optional[Dict[str, Any]] = key("pairs: the claims checked pair by pair",
                                            default=None)
+    dose: Optional[Dict[str, Any]] = key("pairs: a dose-response grid: a pair per line "
+                                         "(name -> overrides) and dose (key=value)",
+                                         default=None)
     curves: bool = key("pairs: draw each pair's curves", default=False)
     predicates: Optional[List[str]] = key("targets: the readings of the predicate compared",
                                           choices=tuple(PREDICATES), default=None)

@@ -39,6 +39,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
@@ -46,6 +47,7 @@ from scipy import stats  # noqa: E402
 
 from .. import envs  # noqa: E402
 from ..analysis import figures, statistics  # noqa: E402
+from ..analysis.claims import EFFECT_SIZES  # noqa: E402
 from ..analysis.labels import best_variants  # noqa: E402
 from ..analysis.statistics import bootstrap_mean_ci  # noqa: E402
 from ..analysis.tables import markdown_table  # noqa: E402
@@ -53,6 +55,7 @@ from ..core import algorithm as alg  # noqa: E402
 from ..core.seeding import phase_seeds  # noqa: E402
 from ..envs.grid.generate import MapSpec, write_pair  # noqa: E402
 from ..errors import InputError  # noqa: E402
+from ..learners import LEARNERS  # noqa: E402
 from ..run import runner, store  # noqa: E402
 from ..run.conditions import FIGURE_METHODS, conditions  # noqa: E402
 from ..run.config import composing  # noqa: E402
@@ -72,6 +75,11 @@ FOLLOWED = ["cost_of_learning", "final_cumulative_reward", "convergence_step",
 def _pairs(spec, out_dir) -> dict:
     """{pair: overrides}: the spec's own, then the generated maps (written to out_dir/maps)."""
     out = {k: list(v) for k, v in (spec.get("pairs") or {}).items()}
+    dose = spec.get("dose")
+    if dose is not None:  # a pair per line and dose: the line's overrides, the dose's value
+        for line, overrides in dose.lines.items():
+            for value in dose["values"]:
+                out[dose_pair(line, value)] = [*overrides, f"{dose.key}={value}"]
     if spec.get("generate") is not None:
         g = OmegaConf.to_container(spec.generate)
         n, first = int(g.pop("pairs")), int(g.pop("seed"))
@@ -85,6 +93,11 @@ def _pairs(spec, out_dir) -> dict:
     return out
 
 
+def dose_pair(line, value) -> str:
+    """The pair of a dose-response study's line at one dose: its name and folder."""
+    return f"{line}_{value}"
+
+
 def _pair_keys(pairs) -> set:
     """The keys the study's pairs set: overriding one of them makes a pair of the user's."""
     return {str(o).split("=", 1)[0] for overrides in pairs.values() for o in overrides}
@@ -93,8 +106,13 @@ def _pair_keys(pairs) -> set:
 def check_spec(spec) -> None:
     path = spec_file(spec.name)
     need_keys(spec, ("question", "figure", "claims"), path)
-    if spec.get("pairs") is None and spec.get("generate") is None:
-        raise InputError(path, "give 'pairs', 'generate' or both")
+    if spec.get("pairs") is None and spec.get("generate") is None and spec.get("dose") is None:
+        raise InputError(path, "give 'pairs', 'generate' or 'dose'")
+    if spec.get("dose") is not None:
+        for k in ("key", "lines", "values"):
+            if spec.dose.get(k) is None:
+                raise InputError(path, f"dose lacks {k!r} (key: the override each dose sets; "
+                                 "lines: name -> overrides; values: the doses)")
     for claim, c in spec.claims.items():
         for k in ("better", "than", "metric", "text"):
             if k not in c:
@@ -229,6 +247,8 @@ def report(record, out_dir) -> dict:
     (out_dir / "comparisons.json").write_text(json.dumps(judged, indent=1))
     draw_differences(judged["comparisons"], spec, out_dir / "differences")
     draw_profiles(judged["comparisons"], spec, out_dir / "profiles")
+    if spec.get("dose") is not None:
+        draw_dose(judged["comparisons"], spec, out_dir / "dose")
     write_tables(summary, judged["comparisons"], out_dir)
     if record["user"]:
         return judged
@@ -237,10 +257,13 @@ def report(record, out_dir) -> dict:
             figures.draw_figure(out_dir, pair)
     path = report_path(out_dir, name)
     path.write_text(markdown(name, spec, summary, judged, out_dir, path.parent))
+    dosed = spec.get("dose") is not None
     write_index_entry(out_dir, {"question": spec.question,
                                 "setup": setup_line(spec, record["pairs"], record["readings"]),
-                                "figure": "differences.png",
-                                "verdict": verdict_line(judged["comparisons"], spec)})
+                                "figure": "dose.png" if dosed else "differences.png",
+                                "verdict": (" ".join(dose_sentences(judged["comparisons"], spec))
+                                            if dosed else
+                                            verdict_line(judged["comparisons"], spec))})
     print(f"[{name}] -> {path}, {out_dir / 'differences.png'}")
     return judged
 
@@ -361,6 +384,112 @@ def draw_profiles(comparisons, spec, path_stem) -> None:
                  "control; bands: 95% stratified bootstrap)", fontsize=8)
     fig.tight_layout()
     save_figure(fig, path_stem)
+
+
+# ------------------------------------------------------------------------ dose-response
+def _dose_cells(comparisons, spec) -> dict:
+    """{(learner, line): [each dose's share comparison or None]} of a dose-response study's
+    claim with a transfer share (its first), under its first reading."""
+    dose = spec.dose
+    claim = next(k for k, c in spec.claims.items() if c.get("share_over") is not None)
+    first = next(iter(dict.fromkeys(c["reading"] for c in comparisons)))
+    by = {(c["learner"], c["pair"]): c for c in comparisons
+          if c["claim"] == claim and c["reading"] == first and "transfer_share" in c}
+    learners = list(dict.fromkeys(c["learner"] for c in comparisons))
+    return {(learner, line): [by.get((learner, dose_pair(line, v))) for v in dose["values"]]
+            for learner in learners for line in dose.lines}
+
+
+def _share_verdict(c) -> str:
+    return statistics.transfer_verdict(c["transfer_share"],
+                                       EFFECT_SIZES["transfer_share_minimum"])
+
+
+DOSE_SHOWN = (-1.0, 1.2)  # the dose figure's share axis: a share below -100% reads off it
+
+
+def draw_dose(comparisons, spec, path_stem) -> None:
+    """Transfer's dose-response: per learner, the share of prediction's gain that is transfer
+    (with its 95% bootstrap band) against the dose, a line per training task; the stated
+    minimum dotted."""
+    cells = _dose_cells(comparisons, spec)
+    learners = list(dict.fromkeys(k[0] for k in cells))
+    values = list(spec.dose["values"])
+    fig, axes = plt.subplots(1, len(learners), squeeze=False,
+                             figsize=(4.2 * len(learners), 3.4))
+    colours = plt.cm.tab10.colors
+    for j, learner in enumerate(learners):
+        ax = axes[0, j]
+        for k, line in enumerate(spec.dose.lines):
+            pts = [(i, c["transfer_share"]) for i, c in enumerate(cells[learner, line])
+                   if c is not None and c["transfer_share"]["share"] is not None]
+            if not pts:
+                continue
+            x = [i for i, _ in pts]
+            ax.plot(x, [t["share"] for _, t in pts], "o-", color=colours[k % 10], lw=1.3,
+                    ms=3, label=line)
+            ax.fill_between(x, [t["ci_low"] for _, t in pts], [t["ci_high"] for _, t in pts],
+                            color=colours[k % 10], alpha=0.18, lw=0)
+        ax.axhline(0, color="black", lw=0.7)
+        ax.axhline(EFFECT_SIZES["transfer_share_minimum"], color="black", lw=0.7, ls=":")
+        ax.set_ylim(*DOSE_SHOWN)
+        ax.yaxis.set_major_formatter(matplotlib.ticker.PercentFormatter(1.0))
+        ax.set_xticks(range(len(values)), [f"{v:,}" for v in values], fontsize=7, rotation=30)
+        ax.set_xlabel(spec.dose.get("label", spec.dose.key), fontsize=8)
+        ax.set_ylabel("share of prediction's gain that is transfer", fontsize=8)
+        ax.set_title(LEARNERS[learner].TITLE, fontsize=9)
+        ax.legend(fontsize=7, title="training task", title_fontsize=7)
+    fig.suptitle("Transfer's dose-response: (prediction - scratch) / (prediction - no "
+                 "transfer), cost of learning\nbands: 95% bootstrap over seeds; dotted: the "
+                 f"stated minimum; the axis shows {DOSE_SHOWN[0]:.0%} to {DOSE_SHOWN[1]:.0%}",
+                 fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path_stem)
+
+
+def dose_sentences(comparisons, spec) -> list:
+    """The dose-response study's answer, per learner, from its shares: at how many (training
+    task, dose) cells the share is shown above the minimum (transfer), below it (negligible)
+    or neither; and at the largest dose, each training task's share."""
+    cells = _dose_cells(comparisons, spec)
+    out = []
+    for learner in dict.fromkeys(k[0] for k in cells):
+        found = [c for (lr, _), cs in cells.items() if lr == learner for c in cs
+                 if c is not None]
+        counts = pd.Series([_share_verdict(c) for c in found]).value_counts()
+        last = [(line, cs[-1]) for (lr, line), cs in cells.items()
+                if lr == learner and cs[-1] is not None]
+        at_most = ", ".join(f"{line} {_share_text(c['transfer_share'])}" for line, c in last)
+        out.append(f"{LEARNERS[learner].TITLE}: transfer shown in "
+                   f"{counts.get(statistics.TRANSFER, 0)} of {len(found)} cells, negligible "
+                   f"transfer in {counts.get(statistics.NEGLIGIBLE_TRANSFER, 0)}, undecided in "
+                   f"{counts.get(statistics.UNDECIDED, 0)}; after {spec.dose['values'][-1]:,} "
+                   f"training steps: {at_most}.")
+    return out
+
+
+def _share_text(t) -> str:
+    if t["share"] is None:
+        return "no gain to share"
+    return f"{t['share']:.0%} [{t['ci_low']:.0%}, {t['ci_high']:.0%}]"
+
+
+def dose_lines(comparisons, spec, out_dir, base) -> list:
+    """The report's dose-response section: its answer, figure and table."""
+    cells = _dose_cells(comparisons, spec)
+    values = list(spec.dose["values"])
+    rows = [[SHORT[learner], line, *(("–" if c is None else
+                                      f"{_share_text(c['transfer_share'])} {_share_verdict(c)}")
+                                     for c in cs)]
+            for (learner, line), cs in cells.items()]
+    return ["", "## Dose-response", "", *dose_sentences(comparisons, spec), "",
+            f"![dose-response]({(Path(out_dir) / 'dose.png').relative_to(base)})", "",
+            "The share of prediction's gain over no transfer that is transfer, (prediction - "
+            "scratch) / (prediction - no transfer) in the cost of learning, with its 95% "
+            "bootstrap interval over seeds and its verdict against the stated minimum "
+            "(conf/verdicts.yaml), per learner, training task and dose "
+            f"({spec.dose.get('label', spec.dose.key)}):", "",
+            *markdown_table(["learner", "training task", *(f"{v:,}" for v in values)], rows)]
 
 
 def _group(c) -> tuple:
@@ -678,6 +807,8 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
               f"{_fmt(r['median'], '.0%')} [{_fmt(r['low'], '.0%')}, {_fmt(r['high'], '.0%')}]",
               f"{_fmt(r['q1'], '.0%')}, {_fmt(r['q3'], '.0%')}",
               f"{r['without_gain']} of {r['pairs']}"] for r in shares])
+    if spec.get("dose") is not None:
+        lines += dose_lines(comparisons, spec, out_dir, base)
     lines += optimum_lines(summary)
     lines += ["", f"![performance profiles]({(Path(out_dir) / 'profiles.png').relative_to(base)})",
               "", f"![per-pair differences]({(Path(out_dir) / 'differences.png').relative_to(base)})"]

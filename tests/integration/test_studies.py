@@ -222,3 +222,41 @@ def test_a_bad_targets_spec_stops_before_any_run(tmp_path, change, where, expect
         run_study("sw", f"run.results_dir={tmp_path / 'out'}")
     assert e.value.where == where
     assert not (tmp_path / "out").exists()
+
+
+DOSE = """\
+name: dose
+kind: pairs
+question: "How does transfer grow with training?"
+figure: transfer
+overrides: [run.seeds=3, run.steps=2000, env.test_map=test1, "figure.methods=[no_transfer,prediction]",
+            "figure.controls=[prediction_scratch]", "figure.learners=[q_learning]"]
+dose:
+  key: run.train_steps
+  values: [0, 3000]
+  lines:
+    same: [env.train_map=test1]
+    mirrored: [env.train_map=test1, env.train_actions=mirrored]
+claims:
+  beats_scratch: {better: prediction, than: prediction_scratch, metric: cost_of_learning,
+                  share_over: no_transfer, text: "the share that is transfer"}
+"""
+
+
+def test_a_dose_response_study_makes_a_pair_per_line_and_dose(tmp_path):
+    """Two training tasks x two doses: four pairs, named line_dose; with no training steps
+    prediction is the predictor learned in the test task alone, run for run, so the share of
+    its gain that is transfer is exactly 0 (its interval too); the report answers per learner
+    and draws the dose figure."""
+    root = study_folder(tmp_path, {"dose": DOSE}) / "out" / "experiments"
+    record = run_study("dose", f"run.results_dir={root}")
+    cs = {c["pair"]: c for c in record["comparisons"] if c["claim"] == "beats_scratch"}
+    assert set(cs) == {"same_0", "same_3000", "mirrored_0", "mirrored_3000"}
+    for pair in ("same_0", "mirrored_0"):
+        share = cs[pair]["transfer_share"]
+        assert cs[pair]["difference"] == 0 and share["ci_low"] == share["ci_high"] == 0
+    assert cs["same_3000"]["transfer_share"]["share"] != 0
+    report = common.report_path(root / "dose", "dose").read_text()
+    assert "## Dose-response" in report and "Q-learning: transfer shown in" in report
+    assert (root / "dose" / "dose.png").stat().st_size > 0
+    assert "dose.png" in common.write_index(root).read_text()

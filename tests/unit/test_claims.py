@@ -368,14 +368,19 @@ OPTIMALITY_METRICS = ("epsilon_optimal_step", "convergence_step", "final_cumulat
                       "gap_to_optimal")
 
 
-@pytest.mark.parametrize("pred, expected", [(-10, R), (10, NR), (0, INC)])
+@pytest.mark.parametrize("pred, expected", [(-1000, R), (1000, NR), (0, INC)])
 def test_g2_against_the_optimum_compares_the_time_to_an_epsilon_optimal_policy(pred, expected):
+    """Every run epsilon-optimal near step 3,000 (seeds spread by about 100), prediction's
+    1,000 steps sooner or later or not at all: the log-rank test (which knows no pairing, so
+    the shift is made larger than the seeds' spread) calls it, whatever the curves'
+    convergence says."""
     names = {"no_transfer": "", "shared_features": "", "abstract_policy": "tau=100",
              "prediction": "novel"}
-    means = {(m, v): {"epsilon_optimal_step": pred if m == "prediction" else 0.0,
+    means = {(m, v): {"epsilon_optimal_step": 3000.0 + (pred if m == "prediction" else 0.0),
                       "convergence_step": -50.0 if m == "prediction" else 0.0}
              for m, v in names.items()}
-    s = synthetic("fig3", "test1", "q_learning", means, metrics=OPTIMALITY_METRICS)
+    s = synthetic("fig3", "test1", "q_learning", means, metrics=OPTIMALITY_METRICS).assign(
+        ends_epsilon_optimal=1.0, steps=400_000)
     found = claims.optimality_claims(s)
     assert verdicts(found) == {"G2-opt": expected}
     assert [c["metric"] for c in found[0]["comparisons"]] == ["epsilon_optimal_step"] * 3

@@ -166,3 +166,17 @@ def test_a_map_beyond_the_limit_is_refused_before_it_is_parsed():
     with pytest.raises(InputError, match=r"20 x 20 = 400 cells is beyond the limit of 399; "
                                          r"run.allow_large=true"):
         grid.parse_map(text, "m", max_cells=side * side - 1)
+
+
+def test_mirrored_actions_swap_each_action_s_effect_and_keep_the_senses():
+    """env.train_actions=mirrored: up does what down does, left what right does, in next
+    states, rewards and events, while the agent-centric state of each cell (what the sensors
+    see) is the same: every consequence learned there is another action's."""
+    env = grid.compile_grid(grid.parse_map(TINY, "tiny"), REWARDS, "absorbing")
+    mirrored = grid.with_action_effects(env, grid.ACTION_EFFECTS["mirrored"])
+    for a, b in ((UP, DOWN), (DOWN, UP), (LEFT, RIGHT), (RIGHT, LEFT)):
+        assert np.array_equal(mirrored.next_state[:, a], env.next_state[:, b])
+        assert np.array_equal(mirrored.reward[:, a], env.reward[:, b])
+    assert np.array_equal(mirrored.agent_state, env.agent_state)
+    assert np.array_equal(mirrored.pair, env.pair)
+    assert grid.with_action_effects(env, grid.ACTION_EFFECTS["same"]) is env

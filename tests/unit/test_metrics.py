@@ -79,6 +79,16 @@ def test_checkpoints_are_evenly_spaced_and_end_at_the_last_step():
     assert len(metrics.checkpoint_steps(1000, 0)) == 0
 
 
+def test_log_spaced_checkpoints_start_at_a_4000th_of_the_run():
+    """1,000 steps, 4 checkpoints: from max(1, 1000 / 4000) = 1, a factor of 10 apart; 400,000
+    steps, 100: from 100, each about 8.7% past the last (4000^(1/99) = 1.0873), to the end."""
+    assert list(metrics.checkpoint_steps(1000, 4, "log")) == [1, 10, 100, 1000]
+    at = metrics.checkpoint_steps(400_000, 100, "log")
+    assert len(at) == 100 and at[0] == 100 and at[-1] == 400_000
+    assert np.allclose(at[1:] / at[:-1], 4000 ** (1 / 99), rtol=0.05)
+    assert list(metrics.checkpoint_steps(3, 10, "log")) == [1, 2, 3]  # repeats dropped
+
+
 @pytest.mark.parametrize("gaps, want", [
     ([5.0, 2.0, 0.5, 0.0], 300),       # within 1 from the third checkpoint on
     ([0.5, 2.0, 0.5, 0.0], 300),       # an early visit within it that does not last counts not

@@ -332,3 +332,47 @@ def test_no_benefit_is_one_sided_against_its_margin():
     out = no_benefit(y + d, y, 1.0)
     assert out["p_value"] == pytest.approx(expected)
     assert out["bound_low"] < d.mean() < out["bound_high"]
+
+
+def test_the_log_rank_test_by_hand():
+    """a's events at 1, 2, 3 and b's at 4, 5, 6: at each of a's times the expected events of a
+    are d n_a / n (1/2, 2/5, 1/4: 1.15 in all against 3 observed) and the variance
+    n_a n_b d (n - d) / (n^2 (n - 1)) (1/4, 6/25, 3/16: 0.6775), so the statistic is
+    1.85^2 / 0.6775 = 5.0517 on one degree of freedom."""
+    p, excess = statistics.logrank([1, 2, 3], [1, 1, 1], [4, 5, 6], [1, 1, 1])
+    assert excess == pytest.approx(1.85)
+    assert p == pytest.approx(stats.chi2.sf(1.85 ** 2 / 0.6775, 1))
+    assert statistics.logrank([4, 5, 6], [1, 1, 1], [1, 2, 3], [1, 1, 1])[1] == pytest.approx(-1.85)
+    assert statistics.logrank([9, 9], [0, 0], [9, 9], [0, 0]) == (1.0, 0.0)  # no event
+
+
+def test_the_kaplan_meier_median_by_hand():
+    """Times 2, 4 (censored), 6, 8: S falls to 3/4 at 2 and to 3/4 x 1/2 at 6, the first time
+    below one half: the median is 6. With every run censored it is never reached."""
+    assert statistics.km_median([2, 4, 6, 8], [1, 0, 1, 1])["median"] == 6
+    assert statistics.km_median([9, 9, 9], [0, 0, 0])["median"] is None
+
+
+def test_a_late_seed_moves_the_restricted_mean_not_the_log_rank_verdict():
+    """Prediction epsilon-optimal at 800-2,000 steps on 9 seeds and at 204,000 on the tenth,
+    no transfer at 3,200 on all ten: prediction's restricted mean is the later (21,640 against
+    3,200), yet its events come sooner: "no transfer later than prediction" is reproduced by
+    the log-rank test. A run that never gets there (censored at its length) counts as the
+    run's length in the restricted mean. (The median is the first time S falls below one half:
+    1,300, the sixth of ten.)"""
+    pred = [800, 900, 1000, 1100, 1200, 1300, 1500, 1800, 2000, 204000]
+    rows = [{"method": "prediction", "variant": "", "seed": i, "steps": 400_000,
+             "epsilon_optimal_step": t, "ends_epsilon_optimal": 1.0} for i, t in enumerate(pred)]
+    rows += [{"method": "no_transfer", "variant": "", "seed": i, "steps": 400_000,
+              "epsilon_optimal_step": 3200, "ends_epsilon_optimal": 1.0} for i in range(10)]
+    s = pd.DataFrame(rows)
+    a, b = {"method": "no_transfer", "variant": ""}, {"method": "prediction", "variant": ""}
+    out = statistics.time_to_event(s, a, b, "epsilon_optimal_step")
+    assert out["mean_b"] == pytest.approx(np.mean(pred)) and out["difference"] < 0
+    assert out["verdict"] == REPRODUCED and out["p_value"] < 0.05
+    assert out["km_b"]["median"] == 1300 and out["km_a"]["median"] == 3200
+    s.loc[(s.method == "prediction") & (s.seed == 9), ["epsilon_optimal_step",
+                                                        "ends_epsilon_optimal"]] = [400_001, 0.0]
+    censored = statistics.time_to_event(s, a, b, "epsilon_optimal_step")
+    assert censored["mean_b"] == pytest.approx((sum(pred[:9]) + 400_000) / 10)
+    assert censored["verdict"] == REPRODUCED

@@ -26,6 +26,9 @@ class GridEnvConfig(EnvFamilyConfig):
     test_map: str = key("the test map: a shipped name or a path")
     rewards: Rewards = field(default_factory=Rewards)
     goal: str = key("the goal move's transition", choices=grid.GOAL_TRANSITIONS)
+    train_actions: str = key("the training task's actions: as in the test, or each one's "
+                             "effect mirrored (up-down, left-right)",
+                             choices=tuple(grid.ACTION_EFFECTS))
 
 
 TASK_WORD = "map"  # how a figure's title names a task
@@ -49,23 +52,24 @@ def env_texts(cond) -> list:
     return [grid.resolve_map_path(cond[k]).read_text() for k in ("train_map", "test_map")]
 
 
-def _compile(cond, name):
+def _compile(cond, name, actions="same"):
     text = grid.read_text(grid.resolve_map_path(name), name)  # the key: an edited map compiles again
     return _compiled(name, text, tuple(sorted(cond["env"]["rewards"].items())),
-                     cond["env"]["goal"])
+                     cond["env"]["goal"], actions)
 
 
 @functools.lru_cache(maxsize=64)
-def _compiled(name, text, rewards, goal):
+def _compiled(name, text, rewards, goal, actions):
     """A worker parses and compiles each map once, not twice per run (that takes longer than a
     Q-learning run's kernel); the grid kernels never write an env's tables."""
-    return grid.compile_grid(grid.parse_map(text, str(name), max_cells=None),  # validated
-                             dict(rewards), goal)
+    env = grid.compile_grid(grid.parse_map(text, str(name), max_cells=None),  # validated
+                            dict(rewards), goal)
+    return grid.with_action_effects(env, grid.ACTION_EFFECTS[actions])
 
 
 def train(cond, p, seed):
     """The training task; returns (agent-centric knowledge, facts about the training)."""
-    env = _compile(cond, cond["train_map"])
+    env = _compile(cond, cond["train_map"], cond["env"].get("train_actions", "same"))
     ak = alg.new_agent_knowledge(env.pair.size, len(env.dims), cond["sf_q_init"])
     ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
     alg.run_task(env, ek, ak, p, cond["train_steps"], seed)

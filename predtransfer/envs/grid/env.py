@@ -20,6 +20,9 @@ ELEMENTS = {".": OPEN, "S": OPEN, "#": WALL, "~": LAVA, "G": GOAL}
 N_ELEMENTS = 4
 # Actions: up, down, left, right as (dx, dy); y grows downwards, as rows are read.
 ACTIONS = np.array([(0, -1), (0, 1), (-1, 0), (1, 0)], dtype=np.int64)
+# env.train_actions: each action as in the test task, or its effect mirrored (up <-> down,
+# left <-> right): action a does what ACTIONS[MIRRORED[a]] does
+ACTION_EFFECTS = {"same": None, "mirrored": (1, 0, 3, 2)}
 N_AGENT_STATES = N_ELEMENTS ** len(ACTIONS)
 
 MAPS_DIR = Path(__file__).resolve().parent / "maps"
@@ -167,3 +170,18 @@ def compile_grid(grid: GridMap, rewards, goal: str = "restart") -> TabularEnv:
                       terminal=terminal, start=np.int64(sy * w + sx), coords=coords,
                       dims=np.array([h, w], dtype=np.int64), wrap=np.zeros(2, dtype=np.bool_),
                       pair=pairs_of(N_AGENT_STATES, n_actions), features=NO_FEATURES)
+
+
+def with_action_effects(env: TabularEnv, effects) -> TabularEnv:
+    """The task whose action a has the effect (next state, reward, events) of action
+    ``effects[a]`` in ``env``; the agent-centric state and pairs are the same, so what an
+    agent-centric predictor learns of (d, a) there is another action's consequence."""
+    if effects is None:
+        return env
+    order = list(effects)
+    fields = {f: getattr(env, f) for f in TabularEnv.FIELDS}
+    for f in ("next_state", "reward"):
+        fields[f] = np.ascontiguousarray(fields[f][:, order])
+    if fields["events"].size:
+        fields["events"] = np.ascontiguousarray(fields["events"][:, order])
+    return TabularEnv(**fields)
