@@ -30,7 +30,7 @@ study:
     beats_scratch: {better: prediction, than: prediction_scratch, metric: cost_of_learning, share_over: no_transfer,
                     text: "the trained predictor lowers it below the same predictor learned in the test task alone (the gain is transfer)"}
     beats_matched: {better: prediction, than: compute_matched, metric: cost_of_learning,
-                    text: "prediction lowers it below no transfer given prediction's value updates a step (the gain is not the computation)"}
+                    text: "prediction lowers it below no transfer given prediction's work a step (the gain is not the computation)"}
     # against the optimum (envs.yardstick_facts), lower is better; where both methods end
     # optimal (a gap of 0 in every run) final_policy has no evidence either way (and is then
     # no worse: what the confident study's T6 reads from it)

@@ -716,3 +716,23 @@
   find: "dispatcher.compile(sig)  # loads from the cache if another process saved it"
   replace: "pass"
   tests: [tests/cli/test_cache.py, -k, two_processes]
+- id: log-rank-direction-flipped
+  file: predtransfer/analysis/statistics.py
+  find: "return INCONCLUSIVE if p >= ALPHA else REPRODUCED if excess < 0 else NOT_REPRODUCED"
+  replace: "return INCONCLUSIVE if p >= ALPHA else REPRODUCED if excess > 0 else NOT_REPRODUCED"
+  tests: [tests/unit/test_statistics.py]
+- id: censored-runs-as-events
+  file: predtransfer/analysis/statistics.py
+  find: "        sf = SurvfuncRight(np.asarray(times, float), np.asarray(events, float))"
+  replace: "        sf = SurvfuncRight(np.asarray(times, float), np.ones(len(times)))"
+  tests: [tests/unit/test_statistics.py]
+- id: log-spacing-from-the-first-step
+  file: predtransfer/core/metrics.py
+  find: "at = np.geomspace(max(1.0, LOG_FIRST * n_steps), n_steps, n_checkpoints)"
+  replace: "at = np.geomspace(1.0, n_steps, n_checkpoints)"
+  tests: [tests/unit/test_metrics.py]
+- id: mirrored-actions-not-applied
+  file: predtransfer/envs/grid/domain.py
+  find: "    env = _compile(cond, cond[\"train_map\"], cond[\"env\"].get(\"train_actions\", \"same\"))"
+  replace: "    env = _compile(cond, cond[\"train_map\"])"
+  tests: [tests/integration/test_studies.py, -k, dose]

@@ -1,7 +1,7 @@
 # @package _global_
 # Beyond the paper's figures: the three readings of the knowledge transfer predicate (eq. 3) in
-# grid world test environment 1: novel (the prose: T_a > t_a and T_e < t_e, our
-# default), literal (eq. 3 as printed: T_e > t_e) and the authors' code's.
+# grid world test environment 1: novel (Section II's example: T_a > t_a and T_e < t_e, our
+# default), literal (eq. 3 as printed, and the sentence after it: T_e > t_e) and the authors' code's.
 # python -m predtransfer figure=predicate
 figure:
   name: predicate

@@ -1,6 +1,6 @@
 # Knowledge transfer methods (Section III). A figure picks some of them by name.
 prediction:                 # Algorithm 1, transfer by prediction
-  predicate: novel          # novel (the paper's prose) | literal (eq. 3 as printed) | authors_code | confident
+  predicate: novel          # novel (Section II's example: <s,a> novel, <d,a> seen) | literal (eq. 3 as printed, and the sentence after it) | authors_code | confident
   delta: 0.05               # confident: the mode bound holds for all pairs at once with probability 1 - delta (predtransfer/core/predicates.py)
   validation_epsilon:       # confident: a pair whose checked predictions' error rate has a 95% Wilson lower bound above this is no longer trusted
     q_learning: 0.05        # our choice, before any run: from 5% wrong predictions on, Fig. 6's Q-learning costs more than no transfer
@@ -20,7 +20,7 @@ prediction:                 # Algorithm 1, transfer by prediction
     dyna_q: 1000            # as Q-learning's (a Dyna-Q agent with prediction is not the paper's)
   predictor: q_gamma0       # q_gamma0: gamma = 0 Q-learners (paper) | sample_mean (authors' code)
   predictor_alpha: 0.2      # paper
-  # How the authors_code predicate counts (the paper's prose predicate counts neither): ours
+  # How the authors_code predicate counts (the novel predicate counts neither): ours
   # (kept so that the readings study's authors_code reading stays what it was measured as) or
   # as their code counts (the authors_code variant): from the agent's creation, since their
   # step counter is never reset between tasks, and on arrival (LinearEgoAlloValue.cs:166, 202-207)

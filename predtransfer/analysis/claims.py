@@ -139,13 +139,12 @@ def _claim(name, where, comparisons, **extra) -> dict:
            "n_seeds": min((c["n_seeds"] for c in comparisons), default=0),
            "steps": next((c["steps"] for c in comparisons if c.get("steps")), None)}
     out["verdict"] = rule(out, [c["verdict"] for c in comparisons])
-    if name in NO_BENEFIT_READ and all("no_benefit" in c for c in comparisons):
-        out["no_benefit"] = {label: no_benefit_verdict(out, label)
-                             for label in comparisons[0]["no_benefit"]}
+    if name in NO_BENEFIT_READ:  # a comparison without the evidence for a test keeps its own
+        labels = next((list(c["no_benefit"]) for c in comparisons if "no_benefit" in c), [])
+        if labels:
+            out["no_benefit"] = {label: no_benefit_verdict(out, label) for label in labels}
         if name in NO_BENEFIT:
-            out["verdict"] = out["no_benefit"][DEFAULT]
-    elif name in NO_BENEFIT and out["verdict"] not in (TOO_FEW_SEEDS, NO_EVIDENCE):
-        out["verdict"] = INCONCLUSIVE  # no margin to judge it by
+            out["verdict"] = no_benefit_verdict(out)
     if name in SHARE_CLAIMS and out["verdict"] not in (TOO_FEW_SEEDS, NO_EVIDENCE):
         out["verdict"] = transfer_verdict(extra["transfer_share"],
                                           EFFECT_SIZES["transfer_share_minimum"])

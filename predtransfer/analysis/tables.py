@@ -7,7 +7,7 @@ import numpy as np
 from ..learners import WORK, work_per_step
 from ..run import store
 from .labels import best_variants, condition_label, predicates_compared
-from .statistics import BOOTSTRAP_SEED, bootstrap_mean_ci
+from .statistics import BOOTSTRAP_SEED, bootstrap_mean_ci, km_median
 
 
 def markdown_table(header, rows) -> list:
@@ -23,6 +23,14 @@ def _interval(values, n_boot):
         return "never"
     mean, lo, hi = bootstrap_mean_ci(values, n_boot, BOOTSTRAP_SEED)
     return f"{mean:,.0f} [{lo:,.0f}, {hi:,.0f}]"
+
+
+def _median(km) -> str:
+    """A Kaplan-Meier median [its 95% interval], 'not reached' where it is later than the runs'
+    end."""
+    lo, mid, hi = ("not reached" if km[k] is None else f"{km[k]:,.0f}"
+                   for k in ("ci_low", "median", "ci_high"))
+    return f"{mid} [{lo}, {hi}]"
 
 
 def summary_table(results_dir, n_boot: int = 2000) -> str:
@@ -75,9 +83,11 @@ def optimality_table(results_dir, n_boot: int = 2000) -> str:
     policy, mean [95% CI] over seeds, and how many runs end epsilon-optimal."""
     rows = []
     for figure in store.figures_stored(results_dir):
-        summary = store.load_summary(store.runs_dir(results_dir, figure))
+        runs = store.runs_dir(results_dir, figure)
+        summary = store.load_summary(runs)
         if "final_policy_gap" not in summary or summary.final_policy_gap.isna().all():
             continue
+        summary = store.with_lengths(summary, store.manifest_config(runs)["run"])
         compared = predicates_compared(summary)
         for (learner, method, variant), g in best_variants(summary).groupby(
                 ["learner", "method", "variant"], sort=False):
@@ -85,10 +95,11 @@ def optimality_table(results_dir, n_boot: int = 2000) -> str:
                                     BOOTSTRAP_SEED)
             optimal = float(g.optimal_reward_per_step.astype(float).mean())
             ends = g.ends_epsilon_optimal.astype(float)
+            times = np.minimum(g.epsilon_optimal_step.astype(float), g.steps.astype(float))
             rows.append([figure, g.env.iloc[0], learner,
                          condition_label(method, variant, compared),
                          f"{optimal:.4f}", f"{gap[0]:.4f} [{gap[1]:.4f}, {gap[2]:.4f}]",
-                         _interval(g.epsilon_optimal_step, n_boot),
+                         _median(km_median(times, ends)), _interval(times, n_boot),
                          f"{int(ends.sum())}/{len(g)}"])
     if not rows:
         return ""
@@ -96,11 +107,14 @@ def optimality_table(results_dir, n_boot: int = 2000) -> str:
         "The greedy policy of each run's Q against the optimal one (value iteration on the "
         "test map's true tables, gamma as the learner's), in reward per step from the start "
         "(the slope of the curve the policy would draw), mean [95% CI] over seeds: the final "
-        "gap (optimal less greedy), and the first checkpoint from which the policy stays "
-        "epsilon-optimal (a run that does not end epsilon-optimal counts as its length + 1).",
+        "gap (optimal less greedy); and the time to an epsilon-optimal policy, the first "
+        "checkpoint (log-spaced: run.policy_spacing) from which the policy stays so, a run "
+        "that does not end epsilon-optimal censored at its length: the Kaplan-Meier median "
+        "[95% CI] (not reached: later than the runs' end) and the restricted mean (a censored "
+        "run counted at its length) [95% CI].",
         "", *markdown_table(["figure", "test map", "learner", "method",
                              "optimal reward per step", "final policy gap",
-                             "epsilon-optimal from step",
+                             "epsilon-optimal from step (median)", "(restricted mean)",
                              "runs ending epsilon-optimal"], rows)]) + "\n"
 
 

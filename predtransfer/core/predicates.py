@@ -1,11 +1,13 @@
 """The knowledge transfer predicate Psi(s, d, a) (eq. 3) and its readings.
 
-Readings (``method.prediction.predicate``): eq. 3 as printed says T_e[s,a] > t_e, the prose
-says <s,a> must be novel (fewer than t_e tries), and the authors' code tests visits of s:
+Readings (``method.prediction.predicate``): eq. 3 as printed says T_e[s,a] > t_e, and so does
+the sentence after it ("experienced the environment-centric state s more than t_e times");
+Section II's example says <s,a> must be novel ("only when <s, a> is a novel state-action pair
+and when <d, a> has been experienced before"), and the authors' code tests visits of s:
 
-- NOVEL (default, the paper's prose): <d,a> seen more than t_a times and <s,a> novel, tried
+- NOVEL (default, Section II's example): <d,a> seen more than t_a times and <s,a> novel, tried
   fewer than t_e times;
-- LITERAL (eq. 3 as printed): T_a[d,a] > t_a and T_e[s,a] > t_e;
+- LITERAL (eq. 3 as printed, and its sentence): T_a[d,a] > t_a and T_e[s,a] > t_e;
 - AUTHORS_CODE: after the first 10 steps, <d,a> seen at least once and s visited fewer than
   t_e times before this visit. Their pair "seen at least once" is T.Values.Sum() > 1 on a
   count table whose unseen entries default to 1 (LinearEgoAlloValue.cs:224,

@@ -306,12 +306,17 @@ def counted(comparisons, claim, reading, learner) -> dict:
     """Over the pairs of a claim, reading and learner: how many reproduced and not, before and
     after Holm (what the index line and the per-pair figure's legend say)."""
     cs = [c for c in comparisons if _group(c) == (claim, reading, learner)]
-    return {"pairs": len(cs),
-            "reproduced": sum(c["verdict"] == statistics.REPRODUCED for c in cs),
-            "not_reproduced": sum(c["verdict"] == statistics.NOT_REPRODUCED for c in cs),
-            "reproduced_holm": sum(c["verdict_holm"] == statistics.REPRODUCED for c in cs),
-            "not_reproduced_holm": sum(c["verdict_holm"] == statistics.NOT_REPRODUCED
-                                       for c in cs)}
+    out = {"pairs": len(cs),
+           "reproduced": sum(c["verdict"] == statistics.REPRODUCED for c in cs),
+           "not_reproduced": sum(c["verdict"] == statistics.NOT_REPRODUCED for c in cs),
+           "reproduced_holm": sum(c["verdict_holm"] == statistics.REPRODUCED for c in cs),
+           "not_reproduced_holm": sum(c["verdict_holm"] == statistics.NOT_REPRODUCED
+                                      for c in cs)}
+    if cs and all("transfer_share" in c for c in cs):  # a share claim: its effect size counts
+        judged = [_share_verdict(c) for c in cs]
+        out.update(transfer=judged.count(statistics.TRANSFER),
+                   negligible=judged.count(statistics.NEGLIGIBLE_TRANSFER))
+    return out
 
 
 def _scores(cs) -> list:
@@ -501,9 +506,18 @@ def _groups(comparisons):
 
 
 def verdict_line(comparisons, spec) -> str:
+    """Per claim, reading and learner: the pairs reproduced and not; for a share claim, the
+    pairs whose share of the gain that is transfer is shown above the stated minimum
+    (transfer) and below it (negligible), beside the mean difference over pairs."""
     parts = []
     for claim, reading, learner in _groups(comparisons):
         p = counted(comparisons, claim, reading, learner)
+        if "transfer" in p:
+            q = pooled(comparisons, claim, reading, learner)
+            parts.append(f"{claim} ({reading}, {SHORT[learner]}): transfer on {p['transfer']} "
+                         f"of {p['pairs']} pairs, negligible on {p['negligible']} (mean "
+                         f"difference {_interval(q['mean'], q['ci_low'], q['ci_high'])})")
+            continue
         parts.append(f"{claim} ({reading}, {SHORT[learner]}): {p['reproduced']} of "
                      f"{p['pairs']} pairs reproduced, {p['not_reproduced']} not")
     return "; ".join(parts) + "."
@@ -773,7 +787,10 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
               + (f"; with {n_seeds} seeds the test is exact and its smallest p-value is "
                  f"2/2^{n_seeds} = {2 / 2 ** n_seeds:.4f}, against Holm's first threshold of "
                  "5% / the number of pairs" if 2 ** n_seeds <= statistics.N_PERMUTATIONS else "")
-              + "), and the mean over pairs of the per-pair mean difference in the metric's "
+              + "); for a claim with a transfer share, the pairs whose share's interval lies "
+              "above the stated minimum (transfer) and below it (negligible: "
+              "conf/verdicts.yaml), the effect size its verdict needs; and the mean over "
+              "pairs of the per-pair mean difference in the metric's "
               "units, with its 95% bootstrap interval over pairs (dominated by the costliest "
               "pairs).", "", "## Pooled", ""]
     rows = []
@@ -788,10 +805,12 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
                      f"{p['p_improvement_high']:.2f}]",
                      f"{p['reproduced']} of {p['pairs']}", p["not_reproduced"],
                      f"{p['reproduced_holm']} / {p['not_reproduced_holm']}",
+                     (f"{p['transfer']} / {p['negligible']}" if "transfer" in p else "–"),
                      _interval(p["mean"], p["ci_low"], p["ci_high"])])
     lines += markdown_table(["claim", "reading", "learner", "IQM of normalised improvement "
                              "[95% CI]", "P(better > control) [95% CI]", "pairs reproduced",
                              "not reproduced", "after Holm: reproduced / not",
+                             "share claims: transfer / negligible pairs",
                              "mean difference [95% CI over pairs]"], rows)
     shares = transfer_shares(comparisons)
     if shares:

@@ -246,8 +246,8 @@ claims:
 def test_a_dose_response_study_makes_a_pair_per_line_and_dose(tmp_path):
     """Two training tasks x two doses: four pairs, named line_dose; with no training steps
     prediction is the predictor learned in the test task alone, run for run, so the share of
-    its gain that is transfer is exactly 0 (its interval too); the report answers per learner
-    and draws the dose figure."""
+    its gain that is transfer is exactly 0 (its interval too), while training with mirrored
+    actions changes it; the report answers per learner and draws the dose figure."""
     root = study_folder(tmp_path, {"dose": DOSE}) / "out" / "experiments"
     record = run_study("dose", f"run.results_dir={root}")
     cs = {c["pair"]: c for c in record["comparisons"] if c["claim"] == "beats_scratch"}
@@ -256,6 +256,8 @@ def test_a_dose_response_study_makes_a_pair_per_line_and_dose(tmp_path):
         share = cs[pair]["transfer_share"]
         assert cs[pair]["difference"] == 0 and share["ci_low"] == share["ci_high"] == 0
     assert cs["same_3000"]["transfer_share"]["share"] != 0
+    # mirrored actions in training: another predictor, so another share (the same maps)
+    assert cs["mirrored_3000"]["transfer_share"] != cs["same_3000"]["transfer_share"]
     report = common.report_path(root / "dose", "dose").read_text()
     assert "## Dose-response" in report and "Q-learning: transfer shown in" in report
     assert (root / "dose" / "dose.png").stat().st_size > 0

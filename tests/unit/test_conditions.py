@@ -50,7 +50,7 @@ def test_a_shared_value_changes_every_run_and_a_methods_only_its_own():
 
 def test_the_authors_counts_move_only_the_runs_of_their_predicate():
     """How the authors_code predicate counts reruns its prediction runs and nothing else; under
-    the prose predicate, which counts neither, no id moves. The rounding is every learned
+    the novel predicate, which counts neither, no id moves. The rounding is every learned
     prediction's."""
     counts = ["method.prediction.steps_counted=agent", "method.prediction.visits_counted=arrivals"]
     assert changed(counts) == set()

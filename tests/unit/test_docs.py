@@ -299,3 +299,37 @@ def test_the_readmes_advice_on_prediction_is_the_stored_one():
     kept = re.search(r"at (\d+)% of the novel predicate's gain", text).group(1)
     shares = [c["kept"] for c in targets["T2", "prior"]["checks"] if c["learner"] == "q_learning"]
     assert all(round(100 * k) == int(kept) for k in shares)
+
+
+def test_the_readmes_dose_response_answer_is_the_stored_report():
+    """The README's answer of the dose-response study is its report's, sentence for sentence,
+    and shows its figure."""
+    report = " ".join((ROOT / "results" / "experiments" / "dose" / "DOSE.md").read_text().split())
+    text = " ".join(section((ROOT / "README.md").read_text(), "Beyond the paper").split())
+    answer = re.search(r"\*\*Where transfer comes from\.\*\* (.*?) \(\[DOSE\.md\]", text).group(1)
+    sentences = re.findall(r"[^.]*?: transfer shown in [^;]*; after [^:]*: [^.]*\.", answer)
+    assert len(sentences) == 2
+    assert all(s.strip() in report for s in sentences)
+    assert "(results/experiments/dose/dose.png)" in text
+
+
+def test_the_dose_response_reading_of_docs_studies_is_the_stored_table():
+    """docs/studies.md's reading of the dose-response table: every Q-learning cell negligible;
+    the model-based shares from 1,000 training steps on, over the maps with lava (same,
+    sparse_walls) and without it (no_lava), as the ranges the text gives; mirrored: no gain."""
+    table = section((ROOT / "results" / "experiments" / "dose" / "DOSE.md").read_text(),
+                    "Dose-response")
+    cells = {(r[0], r[1]): r[2:] for r in rows(table)[2:]}
+    assert all(c.endswith("negligible transfer") for k, cs in cells.items() if k[0] == "Q"
+               for c in cs)
+    doses = [int(v.replace(",", "")) for v in rows(table)[0][2:]]
+
+    def shares(line):
+        return [int(c.split("%")[0]) for d, c in zip(doses, cells["MB", line]) if d >= 1000]
+    lava = shares("same") + shares("sparse_walls")
+    text = " ".join((ROOT / "docs" / "studies.md").read_text().split())
+    assert f"{min(lava)}-{max(lava)}% from 1,000 training steps on" in text
+    assert f"without lava it is {min(shares('no_lava'))}-{max(shares('no_lava'))}%" in text
+    assert all("no gain" in c for c in cells["MB", "mirrored"][1:])
+    assert not any(c.endswith(" transfer") and not c.endswith("negligible transfer")
+                   for c in cells["MB", "no_lava"])  # never shown above the minimum
