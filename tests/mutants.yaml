@@ -718,8 +718,8 @@
   tests: [tests/cli/test_cache.py, -k, two_processes]
 - id: log-rank-direction-flipped
   file: predtransfer/analysis/statistics.py
-  find: "return INCONCLUSIVE if p >= ALPHA else REPRODUCED if excess < 0 else NOT_REPRODUCED"
-  replace: "return INCONCLUSIVE if p >= ALPHA else REPRODUCED if excess > 0 else NOT_REPRODUCED"
+  find: "return p, INCONCLUSIVE if p >= ALPHA else REPRODUCED if excess < 0 else NOT_REPRODUCED"
+  replace: "return p, INCONCLUSIVE if p >= ALPHA else REPRODUCED if excess > 0 else NOT_REPRODUCED"
   tests: [tests/unit/test_statistics.py]
 - id: censored-runs-as-events
   file: predtransfer/analysis/statistics.py

@@ -65,7 +65,7 @@ from ..run.conditions import TUNING, error_rate_of
 from ..run.store import check_results_dir, locked
 from ..schema import number
 from .labels import best_variants
-from .tables import markdown_table
+from .tables import km_text, markdown_table
 from .statistics import (ALPHA, BOOTSTRAP_METHOD, INCONCLUSIVE, MIN_SEEDS, N_BOOT,
                          NEGLIGIBLE_TRANSFER, NO_EVIDENCE, NOT_REPRODUCED, REPRODUCED, SEED,
                          TOO_FEW_SEEDS, TRANSFER, UNBOUND, UNDECIDED, bootstrap_mean_ci, holm,
@@ -466,12 +466,9 @@ def _fmt(c):
         return (f"{c['a']}, seeds ending epsilon-optimal: {c['mean_a']:.0%} [{c['ci_low']:.0%}, "
                 f"{c['ci_high']:.0%}] vs {c['b']}")
     if "km_a" in c:  # a time to an event, censored at the run's end
-        def km(x):
-            lo, mid, hi = ("not reached" if x[k] is None else f"{x[k]:,.0f}"
-                           for k in ("ci_low", "median", "ci_high"))
-            return f"median {mid} [{lo}, {hi}]"
         return (f"{c['a']} vs {c['b']}, {c['metric']} (Kaplan-Meier, censored at "
-                f"{c['censored_at']:,.0f}): {km(c['km_a'])} vs {km(c['km_b'])}; restricted "
+                f"{c['censored_at']:,.0f}): median {km_text(c['km_a'])} vs median "
+                f"{km_text(c['km_b'])}; restricted "
                 f"means {c['mean_a']:,.0f} vs {c['mean_b']:,.0f}, difference "
                 f"{c['difference']:,.0f} [{c['ci_low']:,.0f}, {c['ci_high']:,.0f}]")
     f = ",.3f" if c["metric"] in ("asymptotic_slope", "gap_to_optimal") else ",.0f"

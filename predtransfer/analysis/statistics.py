@@ -267,11 +267,11 @@ def logrank(ta, ea, tb, eb) -> tuple:
     return (p if np.isfinite(p) else 1.0), float(excess)
 
 
-def _time_verdict(ta, ea, tb, eb) -> str:
-    """"a later than b" (the claims' direction: above 0 is b's lower value) by the log-rank
-    test at 5%."""
+def _time_verdict(ta, ea, tb, eb) -> tuple:
+    """(the log-rank p-value, the verdict of "a later than b" at 5%: the claims' direction,
+    above 0 is b's lower value)."""
     p, excess = logrank(ta, ea, tb, eb)
-    return INCONCLUSIVE if p >= ALPHA else REPRODUCED if excess < 0 else NOT_REPRODUCED
+    return p, INCONCLUSIVE if p >= ALPHA else REPRODUCED if excess < 0 else NOT_REPRODUCED
 
 
 def time_to_event(summary, a: dict, b: dict, metric: str, min_seeds=MIN_SEEDS) -> dict:
@@ -295,10 +295,9 @@ def time_to_event(summary, a: dict, b: dict, metric: str, min_seeds=MIN_SEEDS) -
     d = ta - tb
     out["difference"], out["ci_low"], out["ci_high"] = (
         float(v) for v in bootstrap_mean_ci(d, N_BOOT, SEED))
-    out["p_value"], _ = logrank(ta, ea, tb, eb)
-    out["verdict"] = _time_verdict(ta, ea, tb, eb)
+    out["p_value"], out["verdict"] = _time_verdict(ta, ea, tb, eb)
     order = np.argsort(seeds.to_numpy())
-    out["halves"] = ([_time_verdict(*(x[h] for x in (ta, ea, tb, eb)))
+    out["halves"] = ([_time_verdict(*(x[h] for x in (ta, ea, tb, eb)))[1]
                       for h in np.array_split(order, 2)] if len(d) >= 4 else None)
     return out
 

@@ -25,7 +25,7 @@ def _interval(values, n_boot):
     return f"{mean:,.0f} [{lo:,.0f}, {hi:,.0f}]"
 
 
-def _median(km) -> str:
+def km_text(km) -> str:
     """A Kaplan-Meier median [its 95% interval], 'not reached' where it is later than the runs'
     end."""
     lo, mid, hi = ("not reached" if km[k] is None else f"{km[k]:,.0f}"
@@ -99,7 +99,7 @@ def optimality_table(results_dir, n_boot: int = 2000) -> str:
             rows.append([figure, g.env.iloc[0], learner,
                          condition_label(method, variant, compared),
                          f"{optimal:.4f}", f"{gap[0]:.4f} [{gap[1]:.4f}, {gap[2]:.4f}]",
-                         _median(km_median(times, ends)), _interval(times, n_boot),
+                         km_text(km_median(times, ends)), _interval(times, n_boot),
                          f"{int(ends.sum())}/{len(g)}"])
     if not rows:
         return ""
