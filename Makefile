@@ -6,6 +6,9 @@ STAMP := $(VENV)/.installed
 FIGURES := fig2,fig3,fig4,fig5,fig6,fig7,fig8,fig9,predicate
 # The grid figures again under the authors' code's readings, for the claims' second verdicts.
 VARIANT_FIGURES := fig3,fig4,fig5,fig6
+# Figs. 3-5 again with every method under its own tuned values (conf/variant/tuned.yaml,
+# written by experiments/tuning.yaml), for the claims' third verdicts.
+TUNED_FIGURES := fig3,fig4,fig5
 # The conditions of the authors' own C# runs, one figure per map (results/reference/authors_csharp_MAP.csv).
 AUTHORS_MAPS := $(patsubst results/reference/authors_csharp_%.csv,%,$(wildcard results/reference/authors_csharp_*.csv))
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
@@ -34,6 +37,8 @@ figures: $(STAMP)
 	$(PY) -m predtransfer -m figure=$(FIGURES) run.results_dir=results && \
 	$(PY) -m predtransfer -m figure=$(VARIANT_FIGURES) variant=authors_code \
 	    run.results_dir=results/variants/authors_code && \
+	$(PY) -m predtransfer -m figure=$(TUNED_FIGURES) variant=tuned \
+	    run.results_dir=results/variants/tuned && \
 	for m in $(AUTHORS_MAPS); do \
 	    $(PY) -m predtransfer figure=authors_csharp variant=authors_code env.test_map=$$m \
 	        figure.name=authors_csharp_$$m run.results_dir=results/variants/authors_code || exit 1; \
@@ -41,6 +46,7 @@ figures: $(STAMP)
 	$(PY) -m predtransfer.analysis.authors results/variants/authors_code > /dev/null && \
 	$(PY) -m predtransfer.analysis.figures results --table-only && \
 	$(PY) -m predtransfer.analysis.figures results/variants/authors_code --table-only && \
+	$(PY) -m predtransfer.analysis.figures results/variants/tuned --table-only && \
 	$(PY) -m predtransfer.analysis.claims results && \
 	echo "make figures: $$(( $$(date +%s) - start )) s"
 
@@ -53,12 +59,17 @@ experiments: $(STAMP)
 	    $(PY) -m predtransfer experiment=$$(basename $$f .yaml) run.results_dir=results/experiments || exit 1; \
 	done; \
 	$(PY) -m predtransfer.studies.report --index results/experiments && \
+	if ! cmp -s results/experiments/tuning/tuned.yaml conf/variant/tuned.yaml; then \
+	    cp results/experiments/tuning/tuned.yaml conf/variant/tuned.yaml; \
+	    echo "conf/variant/tuned.yaml changed (experiments/tuning.yaml's picks): run make figures"; \
+	fi && \
 	echo "make experiments: $$(( $$(date +%s) - start )) s"
 
 # Redraw every figure and the summary table from stored results, without running anything.
 plots: $(STAMP)
 	$(PY) -m predtransfer.analysis.figures results
 	$(PY) -m predtransfer.analysis.figures results/variants/authors_code
+	$(PY) -m predtransfer.analysis.figures results/variants/tuned
 	$(PY) -m predtransfer.analysis.authors results/variants/authors_code > /dev/null
 	$(PY) -m predtransfer -m figure=fig2,fig7 run.results_dir=results
 

@@ -143,6 +143,16 @@
   find: 'judged = g[tuning].assign(variant=g["variant"].str[len(TUNING):]) if tuning.any() else g'
   replace: 'judged = g'
   tests: [tests/unit/test_claims.py]
+- id: sweep-cap-in-values-never-spent
+  file: predtransfer/learners/model_based.py
+  find: "spent += cap_values"
+  replace: "spent += 0"
+  tests: [tests/unit/test_sweeping.py, -k, cap]
+- id: sweep-cap-in-values-finishes-the-state
+  file: predtransfer/learners/model_based.py
+  find: "if ek.total[u, b] > 0.0 and spent < max_backups:"
+  replace: "if ek.total[u, b] > 0.0:"
+  tests: [tests/unit/test_sweeping.py, -k, cap]
 - id: matched-budget-not-less-the-sweep
   file: predtransfer/learners/model_based.py
   find: "ek.mb_credit[0] += p.matched_backups - spent"
@@ -234,8 +244,8 @@
   tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
 - id: sweep-budget-off-by-one
   file: predtransfer/learners/model_based.py
-  find: "while n_backups < max_backups and"
-  replace: "while n_backups <= max_backups and"
+  find: "while spent < max_backups and"
+  replace: "while spent <= max_backups and"
   tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
 - id: sweep-weight-inverted
   file: predtransfer/learners/model_based.py
@@ -344,8 +354,8 @@
   tests: [tests/integration/test_algorithm.py, -k, per_step]
 - id: shared-features-one-visit-too-many
   file: predtransfer/core/algorithm.py
-  find: "if ek.visits[s] < p.sf_visits:"
-  replace: "if ek.visits[s] <= p.sf_visits:"
+  find: "if ek.visits[s] < p.sf_visits and"
+  replace: "if ek.visits[s] <= p.sf_visits and"
   tests: [tests/integration/test_reference.py, -k, shared_features-q]
 - id: shared-features-goal-not-terminal
   file: predtransfer/core/methods.py
@@ -736,3 +746,20 @@
   find: "    env = _compile(cond, cond[\"train_map\"], cond[\"env\"].get(\"train_actions\", \"same\"))"
   replace: "    env = _compile(cond, cond[\"train_map\"])"
   tests: [tests/integration/test_studies.py, -k, dose]
+
+# ---------------------------------------------------- each method's own values, and their tuning
+- id: per-method-pilot-under-the-controls-values
+  file: predtransfer/run/conditions.py
+  find: "pilot_cfg = _plain_config(cfg, base, learner, \"prediction\")"
+  replace: "pilot_cfg = own"
+  tests: [tests/unit/test_conditions.py, -k, own_values]
+- id: tuning-drops-the-papers-values
+  file: predtransfer/studies/tuning.py
+  find: "for p in [paper, *(rest[i] for i in drawn)]]"
+  replace: "for p in [*(rest[i] for i in drawn), paper][1:]]"
+  tests: [tests/unit/test_tuning.py]
+- id: shared-features-on-arrival-at-every-early-arrival
+  file: predtransfer/core/algorithm.py
+  find: "p.sf_on_arrival and ek.arrivals[s2] < p.sf_visits"
+  replace: "p.sf_on_arrival and ek.arrivals[s2] <= p.sf_visits"
+  tests: [tests/integration/test_reference.py, -k, on_arrival]

@@ -160,9 +160,11 @@ class ReferenceAgent:
                     self.counters[PREDICTIONS_RIGHT] += s_hat == self.next_state[s][a]
                     self.update(s, a, s_hat, r_hat, real=False)
         elif p.method == SHARED_FEATURES:
-            if self.visits[s] < p.sf_visits:  # a novel state starts from the agent's values
-                for a in range(self.n_actions):
-                    self.Q[s][a] = self.Q_agent[self.pair[d][a]]
+            # a novel state starts from the agent's values: as the agent leaves it, or (on
+            # arrival) as it arrives, where the start, never arrived in, gets them as it acts
+            novel = self.visits[s] < p.sf_visits
+            if novel and (not p.sf_on_arrival or self.visits[s] + self.arrivals[s] == 0):
+                self.share_features(s, d)
         elif p.method == ABSTRACT_POLICY:
             a = self.abstract_action(d, t)
             if a is not None:
@@ -359,6 +361,8 @@ class ReferenceAgent:
                 for outcome in self.model[s][a].values():
                     outcome[0] = outcome[1] = 0.0
                 self.predicted.pop((s, a), None)
+        if p.method == SHARED_FEATURES and p.sf_on_arrival and self.arrivals[s2] < p.sf_visits:
+            self.share_features(s2, self.agent_state[s2])
         self.update(s, a, s2, r, real=True)
         self.T_e[s][a] += 1
         self.visits[s] += 1
@@ -409,6 +413,10 @@ class ReferenceAgent:
             outcomes[key][1] += r
         elif len(outcomes) < OUTCOMES:
             outcomes[key] = [1, r]
+
+    def share_features(self, s, d):
+        for a in range(self.n_actions):
+            self.Q[s][a] = self.Q_agent[self.pair[d][a]]
 
     def train_shared_features(self, d, a, s2, r):
         p = self.p
@@ -518,13 +526,18 @@ class ReferenceAgent:
         if s is not None:
             queue_raise(queue, s, math.inf)
         n = 0
+        # the cap counts popped states, or (cap_values, the regular sweep's alone) Q values
+        values = p.cap_values and budget is None
         budget = p.max_backups if budget is None else budget
-        while n < budget and queue.size[0] > 0:
+        spent = 0
+        while spent < budget and queue.size[0] > 0:
             u = queue_pop(queue)
             before = self.value(u)
             for b in range(self.n_actions):
-                if self.model[u][b]:
+                if self.model[u][b] and spent < budget:
                     self.backup(u, b)
+                    spent += values
+            spent += not values
             n += 1
             change = abs(self.value(u) - before)
             if change <= p.theta:

@@ -8,6 +8,10 @@ model_based:
   epsilon: 0.0              # paper silent; authors' code acts greedily (Form1.cs: OptimalPolicy)
   model: counts             # counts: eq. 4's T[s,a,s'] (paper) | latest: each transition replaces the pair's model (authors' code's "amnesia")
   max_backups: 200          # Section III-B1: up to 200 Q backups per real transition (paper; authors' code 120)
+  # what max_backups counts: states, popped states each backing up every tried action (ours,
+  # as the authors' maxUpdates counts loop iterations, ModelBasedValue.cs) | values, Q values
+  # (the paper's "up to 200 Q values were updated according to (4)": eq. 4 sets one value)
+  cap: states
   theta: 1.0e-5             # sweep stops at priorities <= theta: ours, an exception to the rule (README): the authors' double.Epsilon (ModelBasedValue.cs:224) with eq. 4's counts keeps the queue from emptying (measured 315 vs 3 backups per step, 72 s vs 0.7 s per run); 1e-5 is 1e-6 of the goal reward
   priority_weight: count    # predecessor priority |dV| * T[p,b,u]: paper silent; authors' code (ModelBasedValue.cs:246) | probability: |dV| * P(u|p,b) (Moore & Atkeson)
   max_successors: 16        # capacity of the model per (s, a); a run stops with an error if exceeded

@@ -56,6 +56,11 @@ shared_features:            # Konidaris et al. 2012
   alpha: 0.1                # agent-centric Q-learner (paper; authors' code 0.9)
   gamma: 0.9                # paper
   visits: 1                 # Q_env[s,:] = Q_agent[d,:] on the first visits of s: "novel states" (paper); code: first t_e
+  # when: departure, as the agent acts in s, after the update into s read its initial Q (the
+  # authors' code: LinearEgoAlloValue.cs update() sets Qtable[newState] after
+  # alloLearner.update into it) | arrival, as the agent arrives in s, before that update (the
+  # paper's "Q-values for novel ... states are initialized": set before they are read)
+  initialise: departure
   q_init: ${learner.q_init} # agent-centric Q start: paper silent, same optimism as L_e
 abstract_policy:            # Freire & Costa 2015
   taus: [100, 1000, 10000, 100000]  # paper; figures show the best (highest mean final reward) on the tuning seeds

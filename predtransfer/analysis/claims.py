@@ -19,8 +19,8 @@ interval. The verdict rule, stated once:
 
 Beside each verdict (``rule`` gives all of them from the comparisons'): the verdict after the
 Holm-Bonferroni correction within the claim's family (``correct``), the verdict on each half of
-the seeds (a cell whose halves disagree is seed-unstable), and for G3 and R4 the equivalence
-test's outcome (analysis/statistics.py).
+the seeds (a cell whose halves disagree is seed-unstable), and for G3 and R4 the one-sided
+no-benefit test at each margin (analysis/statistics.py).
 
 Grid claims (Figs. 3-5, per test map and learner): G1 prediction has a lower cost of learning
 than no transfer; G2 prediction converges sooner than no transfer, shared features and abstract
@@ -477,7 +477,10 @@ def _fmt(c):
 
 
 VARIANTS_DIR = Path("variants")  # <results>/variants/<name>/: the grid figures under a variant
-OTHER_VARIANT = "authors_code"
+# The variants whose grid figures make figures also runs, each a verdict column of CLAIMS.md:
+# the authors' code's readings, and the paper's with every method under its tuned values
+# (experiments/tuning.yaml).
+OTHER_VARIANTS = ("authors_code", "tuned")
 
 
 def all_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
@@ -509,7 +512,7 @@ def _outcome(c) -> str:
 
 
 def _tests(x) -> str:
-    """A comparison's p-values, its halves' verdicts and its equivalence test, in words."""
+    """A comparison's p-values, its halves' verdicts and its no-benefit test, in words."""
     if "p_value" not in x:
         return ""
     out = f"; p {x['p_value']:.4f}" + (f", Holm {x['p_holm']:.4f}" if "p_holm" in x else "")
@@ -654,12 +657,16 @@ def write(results_dir, min_seeds: int = MIN_SEEDS) -> list:
     `make figures` stored them, the grid figures under the authors' code's variant."""
     summary = _read_summary(Path(results_dir) / "summary.parquet")
     claims = [{**c, "config_variant": "paper"} for c in all_claims(summary, min_seeds)]
-    other_path = Path(results_dir) / VARIANTS_DIR / OTHER_VARIANT / "summary.parquet"
-    other = ([{**c, "config_variant": OTHER_VARIANT}
-              for c in all_claims(_read_summary(other_path), min_seeds)]
-             if other_path.exists() else [])
-    Path(results_dir, "claims.json").write_text(json.dumps(claims + other, indent=1))
-    other_of = {(c["claim"], c["figure"], c["learner"]): c for c in other}
+    others = {}  # variant -> its claims, for the variants make figures stored
+    for name in OTHER_VARIANTS:
+        path = Path(results_dir) / VARIANTS_DIR / name / "summary.parquet"
+        if path.exists():
+            others[name] = [{**c, "config_variant": name}
+                            for c in all_claims(_read_summary(path), min_seeds)]
+    Path(results_dir, "claims.json").write_text(
+        json.dumps(claims + [c for cs in others.values() for c in cs], indent=1))
+    other_of = {name: {(c["claim"], c["figure"], c["learner"]): c for c in cs}
+                for name, cs in others.items()}
     lines = ["# The paper's claims, checked", "",
              f"Written by `make claims` from {Path(results_dir) / 'summary.parquet'} only. "
              f"The runs found (seeds per condition, training + test steps): {found(summary)}. "
@@ -702,8 +709,11 @@ def write(results_dir, min_seeds: int = MIN_SEEDS) -> list:
              "(below: not reproduced), and is not Holm-corrected (an interval of a share, as "
              "R1's of a mean).", "",
              "Verdicts under the paper's text (variant `paper`, the default) and, for the grid "
-             f"claims, under the authors' code's readings (variant `{OTHER_VARIANT}`, "
-             f"results/{VARIANTS_DIR}/{OTHER_VARIANT}/).", ""]
+             "claims, under the authors' code's readings (variant `authors_code`, "
+             f"results/{VARIANTS_DIR}/authors_code/) and under the paper's with every method "
+             "at its own values, tuned with one budget per method on held-out generated maps "
+             "(variant `tuned`, conf/variant/tuned.yaml, written by experiments/tuning.yaml: "
+             f"results/experiments/tuning/TUNING.md; results/{VARIANTS_DIR}/tuned/).", ""]
 
     def halves(c):
         if "halves" not in c:
@@ -716,21 +726,55 @@ def write(results_dir, min_seeds: int = MIN_SEEDS) -> list:
     lines += markdown_table(
         ["claim", "figure", "map", "learner", "seeds × steps", "verdict (paper)",
          "Holm (paper)", "halves (paper)", "no benefit (paper)",
-         f"verdict and Holm ({OTHER_VARIANT})"],
+         *(f"verdict and Holm ({name})" for name in others)],
         [[f"{c['claim']}: {CLAIM_TEXT[c['claim']]}", c["figure"], c["env"], c["learner"],
           _evidence(c), f"**{c['verdict']}**", c["verdict_holm"], halves(c),
           c["no_benefit"][DEFAULT] if c["claim"] == "R4" and "no_benefit" in c else "",
-          both(other_of.get((c["claim"], c["figure"], c["learner"])))]
+          *(both(other_of[name].get((c["claim"], c["figure"], c["learner"])))
+            for name in others)]
          for c in claims])
+    if "tuned" in others:
+        lines += _moved_table(claims, others["tuned"])
     lines += _controls_table(claims)
     lines += _sensitivity_table(claims)
     lines += ["", "## The numbers (paper variant)", "", *_numbers(claims)]
-    if other:
-        lines += ["", f"## The numbers ({OTHER_VARIANT} variant)", "", *_numbers(other)]
+    for name, cs in others.items():
+        lines += ["", f"## The numbers ({name} variant)", "", *_numbers(cs)]
     lines.append("")
     Path(results_dir, "CLAIMS.md").write_text("\n".join(lines))
     print(f"claims -> {Path(results_dir) / 'CLAIMS.md'}, claims.json")
-    return claims + other
+    return claims + [c for cs in others.values() for c in cs]
+
+
+def deciding(c: dict) -> dict:
+    """The comparison a claim's verdict turns on: for a better-than claim its weakest (lowest
+    interval end); for G3, a no-benefit claim that a benefit beyond its margin refutes, its
+    strongest."""
+    pick = max if c["claim"] == "G3" else min
+    return pick(c["comparisons"], key=lambda x: x["ci_low"])
+
+
+def moved(claims, tuned) -> list:
+    """(paper claim, tuned claim) of every cell whose verdict differs between the paper's
+    values and the tuned ones."""
+    tuned_of = {(c["claim"], c["figure"], c["learner"]): c for c in tuned}
+    return [(c, tuned_of[k]) for c in claims
+            if (k := (c["claim"], c["figure"], c["learner"])) in tuned_of
+            and tuned_of[k]["verdict"] != c["verdict"]]
+
+
+def _moved_table(claims, tuned) -> list:
+    rows = moved(claims, tuned)
+    cells = sum((c["claim"], c["figure"], c["learner"]) in
+                {(t["claim"], t["figure"], t["learner"]) for t in tuned} for c in claims)
+    return ["", "## The verdicts tuning moves", "",
+            f"{len(rows)} of the {cells} grid cells judged under both get another verdict when "
+            "every method runs under its tuned values (variant `tuned`) than under the paper's:",
+            "", *markdown_table(["claim", "figure", "map", "learner", "paper", "tuned",
+                                 "the deciding numbers (tuned)"],
+                                [[c["claim"], c["figure"], c["env"], c["learner"],
+                                  c["verdict"], t["verdict"], _fmt(deciding(t))]
+                                 for c, t in rows])]
 
 
 def main(argv=None) -> int:

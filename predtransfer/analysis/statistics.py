@@ -12,12 +12,13 @@ Beside it, for a skeptical reader:
   claim's family of comparisons (``holm``);
 - its verdict on each of two disjoint halves of the seeds (the first and the second half in
   seed order), so that a verdict the halves disagree on is marked seed-unstable;
-- for a claim of no benefit, an equivalence test: statsmodels' paired TOST (``equivalence``).
+- for a claim of no benefit, a one-sided test against a margin fixed before the runs
+  (``no_benefit``).
 
 No verdict without evidence: a comparison over fewer than ``MIN_SEEDS`` common seeds (settable:
 ``run.min_seeds``, ``--min-seeds``) is *too few seeds*, and one whose two sides are each the same
 for every seed and equal to each other (all-zero curves of a one-step run, say) is *no
-evidence*; neither has a p-value, a verdict on halves or an equivalence test, and neither
+evidence*; neither has a p-value, a verdict on halves or a no-benefit test, and neither
 enters a Holm family.
 """
 import warnings
@@ -26,7 +27,6 @@ import numpy as np
 from scipy.stats import permutation_test, trim_mean
 from statsmodels.duration.survfunc import SurvfuncRight, survdiff
 from statsmodels.stats.multitest import multipletests
-from statsmodels.stats.weightstats import ttost_paired
 
 N_BOOT = 10_000  # the claims' resamples
 SEED = 2018
@@ -37,6 +37,7 @@ UNBOUND = "no evidence (the control does not bind)"
 EVIDENCELESS = (TOO_FEW_SEEDS, NO_EVIDENCE, UNBOUND)
 # A share of prediction's gain that is transfer, against its stated minimum (transfer_verdict)
 TRANSFER, NEGLIGIBLE_TRANSFER = "transfer", "negligible transfer"
+UNDECIDED = "undecided"  # a transfer share whose interval straddles its minimum
 # The fewest seeds a verdict rests on. One seed has no spread, and at 4 the bootstrap has 35
 # distinct resamples. Even at 5 the sign-flip p-value behind the Holm verdicts is at least
 # 2/2^5 = 6%, so a Holm verdict needs 6 seeds or more: the two columns say so side by side.
@@ -118,27 +119,6 @@ def holm_verdicts(family: list) -> None:
         x["verdict_holm"] = x["verdict"] if p < ALPHA else INCONCLUSIVE
 
 
-EQUIVALENT, DIFFERENT, UNDECIDED = "equivalent", "different", "undecided"
-EQUIVALENCE_MARGIN = 0.10  # of the reference condition's mean |value|: a tenth is "no benefit"
-
-
-def equivalence(x: np.ndarray, y: np.ndarray, margin: float, lo: float, hi: float) -> dict:
-    """Paired TOST of |mean(x - y)| < margin (statsmodels' ttost_paired, level 5%):
-    *equivalent* when it rejects both one-sided nulls; otherwise *different* when the 95%
-    bootstrap interval [lo, hi] of the difference excludes 0; otherwise *undecided*. A
-    difference that is the same for every seed is equivalent exactly when it is within the
-    margin (the t statistics are infinite)."""
-    d = np.asarray(x, dtype=float) - np.asarray(y, dtype=float)
-    if len(d) < 2 or margin <= 0:
-        p = 1.0
-    elif np.all(d == d[0]):
-        p = 0.0 if abs(d[0]) < margin else 1.0
-    else:
-        p = float(ttost_paired(np.asarray(x, float), np.asarray(y, float), -margin, margin)[0])
-    outcome = (EQUIVALENT if p < ALPHA else DIFFERENT if lo > 0 or hi < 0 else UNDECIDED)
-    return {"margin": float(margin), "p_value": p, "outcome": outcome}
-
-
 def no_benefit(x: np.ndarray, y: np.ndarray, margin: float, n_boot: int = N_BOOT,
                seed: int = SEED) -> dict:
     """The one-sided test of "x improves on y by less than ``margin``" (paired over seeds;
@@ -189,14 +169,13 @@ def evidence_verdict(x: np.ndarray, y: np.ndarray, min_seeds: int):
     return None
 
 
-def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SEEDS,
+def paired(summary, a: dict, b: dict, metric: str, min_seeds=MIN_SEEDS,
            no_benefit_margins=None) -> dict:
     """Mean of ``metric`` under conditions a and b, and the bootstrap interval of the mean paired
     difference a - b over seeds (the callers order a and b so that positive is the claim's
     direction: a lower cost or later convergence of b, say), its p-value, its verdict on each
-    half of the seeds (from 4 seeds) and, given an equivalence margin, the equivalence test;
-    given ``no_benefit_margins`` ({label: margin}), ``no_benefit``'s test of "a improves on b
-    by less than the margin" at each (``no_benefit``: {label: record}); or, without the
+    half of the seeds (from 4 seeds); given ``no_benefit_margins`` ({label: margin}),
+    ``no_benefit``'s test of "a improves on b by less than the margin" at each (``no_benefit``: {label: record}); or, without the
     evidence for a verdict, ``evidence_verdict``'s, and none of the tests. The record carries
     the seeds and the test steps it rests on."""
     seeds, xs, ys = paired_values(summary, a, b, metric)
@@ -213,8 +192,6 @@ def paired(summary, a: dict, b: dict, metric: str, margin=None, min_seeds=MIN_SE
                halves=[verdict_of(*bootstrap_mean_ci(h, N_BOOT, SEED)[1:])
                        for h in np.array_split(d[np.argsort(seeds.to_numpy())], 2)]
                if len(d) >= 4 else None)
-    if margin is not None:
-        out["tost"] = equivalence(xs, ys, margin, lo, hi)
     if no_benefit_margins is not None:
         out["no_benefit"] = {k: no_benefit(xs, ys, m) for k, m in no_benefit_margins.items()}
     return out

@@ -134,7 +134,7 @@ Params = namedtuple("Params", [
     "predictor_kind", "mlp_retrain_every", "mlp_epochs", "mlp_rate",
     "oracle", "error_rate", "error_low", "error_high", "error_r_low", "error_r_high",
     "quiet_from_agent", "count_arrivals", "round_position",
-    "sf_alpha", "sf_gamma", "sf_visits", "tau",
+    "sf_alpha", "sf_gamma", "sf_visits", "sf_on_arrival", "tau",
     "conf_delta", "val_epsilon", "knownness", "n_known", "sensing_error", "prior",
 ])
 
@@ -231,7 +231,10 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, prior, s, d, t
                     ek.pred_s[s, a] = s_hat  # what its validation checks
                 update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)
     elif method == SHARED_FEATURES:
-        if ek.visits[s] < p.sf_visits:
+        # a novel state gets the agent-centric values: at its first departures, or on arrival
+        # (learn), where the state the agent is placed in, never arrived in, gets them here
+        placed = ek.visits[s] + ek.arrivals[s] == 0
+        if ek.visits[s] < p.sf_visits and (placed or not p.sf_on_arrival):
             shared_features_initialise(ek.Q, ak.Q_agent, env.pair, s, d)
     elif method == ABSTRACT_POLICY:
         a = abstract_policy_action(ak.abstract_greedy, env.pair, d, t, p.tau)
@@ -268,6 +271,8 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior,
                 ak.distrusted[i] = 1
         ek.pred_s[s, a] = -1
         learners.forget(ek, learner, s, a)
+    if method == SHARED_FEATURES and p.sf_on_arrival and ek.arrivals[s2] < p.sf_visits:
+        shared_features_initialise(ek.Q, ak.Q_agent, env.pair, s2, d2)  # before it is read
     update_learner(env, ek, p, learner, s, a, s2, r, True, counters)
     ek.T_e[s, a] += 1
     ek.visits[s] += 1

@@ -15,8 +15,9 @@ each iteration pops the state u of highest priority, backs up all of its actions
 "backup"), and raises each predecessor (p, b) of u to priority |dV(u)| * w, where w is
 P(u|p,b) (Moore & Atkeson) or the count T[p,b,u] (the authors' code), when both |dV(u)| and
 that priority exceed ``theta`` (so only priorities above theta are ever queued). It stops after
-``max_backups`` backups or when the queue is empty; the rest of the queue is kept for the next
-sweep. Pairs (s, a) never tried keep their initial value (optimism).
+``max_backups`` backups (``learner.model_based.cap``: popped states, or Q values backed up,
+the paper's "up to 200 Q values") or when the queue is empty; the rest of the queue is kept
+for the next sweep. Pairs (s, a) never tried keep their initial value (optimism).
 
 The kernels take the environment (``env``: its ``terminal`` flags) and the learner's
 EnvKnowledge (``ek``) StructRefs and read their arrays where they use them: unpacking arrays
@@ -39,10 +40,16 @@ NAME, ID = "model_based", 1
 TITLE, SHORT = "model-based (prioritized sweeping)", "MB"
 
 
+CAPS = ("states", "values")  # learner.model_based.cap: what max_backups counts
+
+
 @dataclass
 class Config:
     epsilon: float = key("the model-based learner's exploration", lo=0, hi=1)
     max_backups: int = key("prioritized sweeping's backups per transition", lo=1)
+    cap: str = key("what max_backups counts: states (popped states, each backing up every "
+                   "tried action) | values (Q values backed up: the paper's 'up to 200 Q "
+                   "values')", choices=CAPS)
     model: str = key("counts: eq. 4's T[s,a,s'] | latest: the last transition alone",
                      choices=MODELS)
     theta: float = key("the sweep stops at priorities <= theta", lo=0)
@@ -61,8 +68,9 @@ class Config:
 # the state backups a real step it spends at least, prediction's measured spending (0: off;
 # set at run time from the pilot runs, spend_matched);
 # prior_kappa: a prior's total pseudo-count (method.prediction.kappa; 0 without the prior)
+# cap_values: max_backups counts Q values backed up, not popped states (learner.model_based.cap)
 PARAMS = ("max_backups", "theta", "ps_weight", "model_latest", "predicted_sweep",
-          "matched_backups", "predicted_once", "retract_predicted", "prior_kappa")
+          "matched_backups", "predicted_once", "retract_predicted", "prior_kappa", "cap_values")
 PREDICTED_COUNTS = ("every_visit", "once")  # method.prediction.predicted_counts
 # The control of transfer by prediction's computation: no transfer with prediction's backups a
 # step. Its budget is measured before the scored runs, on ``matched_pilot_seeds`` runs of
@@ -83,6 +91,7 @@ def work(updates, predictions, returned) -> dict:
 def params(cfg) -> dict:
     mb = cfg.learner.model_based
     return dict(max_backups=int(mb.max_backups), theta=float(mb.theta),
+                cap_values=mb.cap == "values",
                 ps_weight=PRIORITY_WEIGHTS[mb.priority_weight],
                 model_latest=mb.model == "latest",
                 predicted_sweep=cfg.method.prediction.predicted_update == "sweep",
@@ -299,19 +308,23 @@ def backup(env, ek, s, a, gamma):
 
 
 @kernel
-def prioritized_sweep(env, ek, s, gamma, max_backups, theta, weight):
+def prioritized_sweep(env, ek, s, gamma, max_backups, theta, weight, cap_values=False):
     """Sweep from s (see module docstring), or with s < 0 go on with the queue as it stands;
-    returns the number of state backups done."""
+    returns the number of state backups done. ``cap_values``: max_backups counts the Q values
+    backed up, so the sweep stops within a state once it has backed up that many."""
     n_actions = ek.Q.shape[1]
     if s >= 0:
         queue_raise(ek, s, np.inf)
     n_backups = 0
-    while n_backups < max_backups and ek.size[0] > 0:
+    spent = 0  # in the cap's unit: popped states, or Q values
+    while spent < max_backups and ek.size[0] > 0:
         u = queue_pop(ek)
         v_old = state_value(ek.Q, env.terminal, u)
         for b in range(n_actions):
-            if ek.total[u, b] > 0.0:
+            if ek.total[u, b] > 0.0 and spent < max_backups:
                 backup(env, ek, u, b, gamma)
+                spent += cap_values
+        spent += not cap_values
         n_backups += 1
         dv = abs(state_value(ek.Q, env.terminal, u) - v_old)
         if dv <= theta:
@@ -365,7 +378,8 @@ def refresh(env, ek, p, s, a, sweep):
     """Q after the model of (s, a) changed: a prioritized sweep from s, or Q[s, a] alone
     backed up; returns the state backups done."""
     if sweep:
-        return prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta, p.ps_weight)
+        return prioritized_sweep(env, ek, s, p.gamma, p.max_backups, p.theta, p.ps_weight,
+                                 p.cap_values)
     backup(env, ek, s, a, p.gamma)
     return 0
 

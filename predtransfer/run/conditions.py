@@ -60,16 +60,42 @@ class _Plain(dict):
 
 
 def conditions(cfg) -> list:
-    """Every condition of the figure: learner x method x that method's variants."""
-    cfg = _Plain(OmegaConf.to_container(cfg, resolve=True))
+    """Every condition of the figure: learner x method x that method's variants, each under
+    its own values (per_method) where it has them."""
+    base = _Plain(OmegaConf.to_container(cfg, resolve=True))
     out = []
-    for learner in cfg.figure.learners:
-        for method in figure_methods(cfg):
+    for learner in base.figure.learners:
+        for method in figure_methods(base):
             if method == "compute_matched" and LEARNERS[learner].COMPUTE_MATCHED is None:
                 continue  # the learner is a control itself
-            for variant, params in _method_variants(cfg, method, learner):
-                out.append(_condition(cfg, method, learner, variant, params))
+            own = _plain_config(cfg, base, learner, method)
+            # the control's budget is what transfer by prediction spends as it is scored
+            pilot_cfg = _plain_config(cfg, base, learner, "prediction")
+            for variant, params in _method_variants(own, method, learner):
+                out.append(_condition(own, method, learner, variant, params, pilot_cfg))
     return out
+
+
+# per_method: learner -> method -> overrides of learner.* and method.* keys that hold for that
+# learner's condition of that method alone (the tuned variant: each method's own alpha,
+# epsilon, initial Q). Other keys (env, run, figure) shape every condition of a figure alike:
+# a comparison is paired by seed over one task and one run length.
+PER_METHOD_KEYS = ("learner.", "method.")
+
+
+def _plain_config(cfg, base, learner, method):
+    """method_config as plain data (``base``, the figure's, where it has no values of its own)."""
+    own = method_config(cfg, learner, method)
+    return base if own is cfg else _Plain(OmegaConf.to_container(own, resolve=True))
+
+
+def method_config(cfg, learner: str, method: str):
+    """The config a (learner, method) condition runs under: ``cfg`` with its per_method
+    overrides applied (``cfg`` itself where it has none)."""
+    overrides = (cfg.get("per_method") or {}).get(learner, {}).get(method)
+    if not overrides:
+        return cfg
+    return OmegaConf.merge(cfg, OmegaConf.from_dotlist(list(overrides)))
 
 
 def error_rate_label(p: float) -> str:
@@ -137,14 +163,14 @@ PREDICTION_ONLY = ("predicate", "t_a", "t_e", "predictor_alpha", "sample_mean",
                    "quiet_from_agent", "count_arrivals", "round_position",
                    "predicted_once", "retract_predicted", "prior", "prior_kappa")
 ORACLE_ONLY = ("error_rate", "error_low", "error_high", "error_r_low", "error_r_high")
-SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits")
+SHARED_FEATURES_ONLY = ("sf_alpha", "sf_gamma", "sf_visits", "sf_on_arrival")
 NEUTRAL = {bool: False, int: 0, float: 0.0}
 # Params added after results were stored: left out of a run's hash while neutral, so the runs
 # that never read them keep their ids.
 ADDED_LATER = ("conf_delta", "val_epsilon", "sensing_error", "planning_steps",
                "quiet_from_agent", "count_arrivals", "round_position", "matched_backups",
                "predicted_once", "retract_predicted", "prior", "prior_kappa", "knownness",
-               "n_known")
+               "n_known", "sf_on_arrival", "cap_values")
 
 
 def hashed_params(params: dict) -> dict:
@@ -187,7 +213,7 @@ def compute_matched(learner: str) -> tuple:
     return runs, dict(overrides)
 
 
-def _condition(cfg, method, learner, variant, overrides) -> dict:
+def _condition(cfg, method, learner, variant, overrides, pilot_cfg=None) -> dict:
     lr, mb, me = cfg.learner, cfg.learner.model_based, cfg.method
     epsilon = lr.get(learner, {}).get("epsilon", lr.epsilon)  # the learner's own, if it has one
     if method in PREDICTION_METHODS and me.prediction.epsilon is not None:
@@ -200,7 +226,7 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         overrides = {**overrides, **matched}
         if "matched_backups" in LEARNERS[runs].PARAMS:  # its budget measured: the pilot's
             predicate = (cfg.figure.predicates or [me.prediction.predicate])[0]
-            pilot = _condition(cfg, "prediction", learner, predicate, {
+            pilot = _condition(pilot_cfg or cfg, "prediction", learner, predicate, {
                 "predicate": PREDICATES[predicate], "seeds": int(mb.matched_pilot_seeds),
                 "root_seed": int(cfg.run.root_seed) + PILOT_ROOT})
     params = dict(
@@ -230,7 +256,8 @@ def _condition(cfg, method, learner, variant, overrides) -> dict:
         error_r_low=float(me.noisy_prediction.reward_low),
         error_r_high=float(me.noisy_prediction.reward_high),
         sf_alpha=float(me.shared_features.alpha), sf_gamma=float(me.shared_features.gamma),
-        sf_visits=int(me.shared_features.visits), tau=1.0,
+        sf_visits=int(me.shared_features.visits),
+        sf_on_arrival=me.shared_features.initialise == "arrival", tau=1.0,
         conf_delta=float(me.prediction.delta),
         val_epsilon=float(me.prediction.validation_epsilon[learner]),
         knownness=KNOWNNESS[me.prediction.knownness], n_known=int(me.prediction.n_known),

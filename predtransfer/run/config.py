@@ -39,10 +39,11 @@ from ..learners import LEARNERS, PREDICTORS, PRIORS
 from ..learners.model_based import PREDICTED_COUNTS
 from ..schema import check, help_lines, key, need, unknown_key
 from . import store
-from .conditions import CONTROLS, FIGURE_METHODS, figure_methods
+from .conditions import CONTROLS, FIGURE_METHODS, PER_METHOD_KEYS, figure_methods, method_config
 
 SCHEMA = "predtransfer_schema"
-STUDY_KINDS = ("readings", "pairs", "targets")  # one module each in predtransfer/studies/
+STUDY_KINDS = ("readings", "pairs", "targets", "tuning")  # one module each in predtransfer/studies/
+SF_INITIALISE = ("departure", "arrival")     # method.shared_features.initialise
 UNIT = {"lo": 0, "hi": 1}                        # a probability or a share
 RATE = {"lo": 0, "hi": 1, "lo_open": True}       # a learning rate: (0, 1]
 
@@ -145,6 +146,9 @@ class SharedFeaturesConfig:
     alpha: float = key("the agent-centric Q-learner's rate", **RATE)
     gamma: float = key("its discount", **UNIT)
     visits: int = key("Q_env[s, :] = Q_agent[d, :] on the first visits of s", lo=0)
+    initialise: str = key("when a novel s gets the agent's values: departure (as the agent "
+                          "acts in s, after the update into s read its initial Q) | arrival "
+                          "(as it arrives, before that update)", choices=SF_INITIALISE)
     q_init: float = key("the agent-centric Q start")
 
 
@@ -204,7 +208,8 @@ class FigureConfig:
 
 @dataclass
 class VariantConfig:
-    name: str = key("paper | authors_code: whose reading of the open choices")
+    name: str = key("paper | authors_code | tuned: whose reading of the open choices (tuned: "
+                    "the paper's, each method under its own tuned values)")
 
 
 @dataclass
@@ -244,6 +249,18 @@ class StudyConfig:
     pairs_readings: Optional[Dict[str, Dict[str, str]]] = key(
         "targets: study -> {reading: the pairs study's name for it}", default=None)
     targets: Optional[Dict[str, Any]] = key("targets: the stated targets", default=None)
+    methods: Optional[List[str]] = key("tuning: the methods tuned", choices=FIGURE_METHODS,
+                                       default=None)
+    space: Optional[Dict[str, Any]] = key("tuning: learner -> {key: [values]}, the grid of "
+                                          "every method", default=None)
+    method_space: Optional[Dict[str, Any]] = key("tuning: method -> {key: [values] | null}, "
+                                                 "a method's own keys", default=None)
+    budget: Optional[Dict[str, int]] = key("tuning: learner -> trials per method",
+                                           default=None)
+    sampler_seed: Optional[int] = key("tuning: the seed of the trials' draw", lo=0,
+                                      default=None)
+    objective: Optional[str] = key("tuning: the summary metric maximised (mean over pairs "
+                                   "and seeds)", default=None)
 
 
 @dataclass
@@ -254,6 +271,9 @@ class Config:
     figure: FigureConfig = field(default_factory=FigureConfig)
     variant: VariantConfig = field(default_factory=VariantConfig)
     env: Any = key("the environment family's keys (its domain's schema)")
+    per_method: Dict[str, Dict[str, List[str]]] = key(
+        "learner -> method -> learner.* / method.* overrides (key=value) for that condition "
+        "alone (variant=tuned: each method's own values)", default_factory=dict)
     study: Optional[StudyConfig] = key("a study of experiments/ (experiment=NAME)",
                                        default=None)
 
@@ -381,11 +401,37 @@ def validate(cfg) -> None:
     check(cfg, Config)
     for where, holds, problem in RULES:
         need(holds(cfg), where, problem)
+    _check_per_method(cfg)
     beyond = _budget(cfg)
     if beyond:
         raise InputError(*beyond[0])
     store.check_results_dir(cfg.run.results_dir)
     envs.load(cfg.env).validate(cfg)
+
+
+def _check_per_method(cfg) -> None:
+    """Each per_method entry names a learner, a method and learner.* / method.* keys that
+    exist, and the config it makes passes every check a config passes."""
+    for learner, methods in cfg.per_method.items():
+        need(learner in LEARNERS, f"per_method.{learner}",
+             f"unknown learner (known: {', '.join(LEARNERS)})")
+        for method, overrides in methods.items():
+            where = f"per_method.{learner}.{method}"
+            need(method in FIGURE_METHODS, where,
+                 f"unknown method (known: {', '.join(FIGURE_METHODS)})")
+            for o in overrides:
+                need("=" in o and o.startswith(PER_METHOD_KEYS), where,
+                     f"{o!r}: each override is key=value of a learner.* or method.* key")
+            try:
+                own = method_config(cfg, learner, method)
+                check(own, Config)
+                for rule_key, holds, problem in RULES:
+                    need(holds(own), f"{where}: {rule_key}", problem)
+            except OmegaConfBaseException as e:
+                raise InputError(where, _first_line(e)) from None
+            except InputError as e:
+                raise InputError(e.where if e.where.startswith(where) else f"{where}: {e.where}",
+                                 e.problem) from None
 
 
 def help_text() -> str:

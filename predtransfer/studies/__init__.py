@@ -5,7 +5,9 @@ module here:
 - readings.py: the paper's grid claims under each reading of its open choices;
 - pairs.py: one figure's methods on many train/test pairs (generated maps, MiniGrid), claims
   checked pair by pair;
-- targets.py: readings of the predicate compared part by part, with stated targets.
+- targets.py: readings of the predicate compared part by part, with stated targets;
+- tuning.py: every method's own values, one budget per method on held-out maps (the tuned
+  variant).
 
 Running and judging are apart: a kind's ``run`` composes and checks every config of the study
 before any run, stores what is not stored yet and writes the study's record (study.json:
@@ -19,9 +21,9 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from ..errors import InputError
-from . import common, pairs, readings, targets
+from . import common, pairs, readings, targets, tuning
 
-KIND_MODULES = {"readings": readings, "pairs": pairs, "targets": targets}
+KIND_MODULES = {"readings": readings, "pairs": pairs, "targets": targets, "tuning": tuning}
 # Command-line overrides a study does not pass on to the configs it composes: its choice, its
 # root (each config gets its own folder), its own keys.
 NOT_PASSED_ON = ("experiment=", "run.results_dir=", "study.", "+study.", "++study.")

@@ -72,7 +72,7 @@ FOLLOWED = ["cost_of_learning", "final_cumulative_reward", "convergence_step",
 
 
 # ---------------------------------------------------------------------------- the spec
-def _pairs(spec, out_dir) -> dict:
+def study_pairs(spec, out_dir) -> dict:
     """{pair: overrides}: the spec's own, then the generated maps (written to out_dir/maps)."""
     out = {k: list(v) for k, v in (spec.get("pairs") or {}).items()}
     dose = spec.get("dose")
@@ -117,6 +117,9 @@ def check_spec(spec) -> None:
         for k in ("better", "than", "metric", "text"):
             if k not in c:
                 raise InputError(path, f"claim {claim} lacks {k!r}")
+        if c.metric in statistics.TIME_METRICS and not c.get("lower"):
+            raise InputError(path, f"claim {claim}: {c.metric} is a time to an event, better "
+                             "sooner: give lower: true")
         if c.get("share_over") is not None and c.share_over not in FIGURE_METHODS:
             raise InputError(path, f"claim {claim}: share_over {c.share_over!r} is not a "
                              f"method ({', '.join(FIGURE_METHODS)})")
@@ -142,7 +145,7 @@ def run(spec, root, extra) -> Path:
         out_dir, pairs = Path(root) / user_pair_folder(user), {"command_line": user}
         extra = [o for o in extra if o not in user]
     else:
-        pairs = _pairs(spec, out_dir)
+        pairs = study_pairs(spec, out_dir)
     cfgs = {}
     with composing() as compose:
         for pair, pair_overrides in pairs.items():
@@ -276,6 +279,11 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
         for claim, c in spec_claims.items():
             if not {c.better, c.than} <= set(s.method) or reading in c.get("skip_readings", []):
                 continue
+            if c.metric in statistics.TIME_METRICS:  # censored: the log-rank test
+                out.append({"claim": claim, "pair": pair, "reading": reading,
+                            "learner": learner, "env": s.env.iloc[0],
+                            **_time_comparison(s, c, min_seeds)})
+                continue
             if c.get("lower"):  # the claim's direction made positive (see _oriented)
                 s = _oriented(s, c.metric)
             better = {"method": c.better, "variant": s[s.method == c.better].variant.iloc[0]}
@@ -292,6 +300,20 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
                         "env": s.env.iloc[0], **r,
                         "values": np.column_stack([xs, ys]).tolist()})  # seed by seed
     return out
+
+
+def _time_comparison(s, c, min_seeds) -> dict:
+    """A claim on a time to an event (statistics.TIME_METRICS: sooner is better), a run
+    without the event censored at its end: statistics.time_to_event with the other method's
+    events later as the claim's direction, given with the claim's method as ``a``."""
+    better = {"method": c.better, "variant": s[s.method == c.better].variant.iloc[0]}
+    than = {"method": c.than, "variant": s[s.method == c.than].variant.iloc[0]}
+    r = statistics.time_to_event(s, than, better, c.metric, min_seeds=min_seeds)
+    _, ys, xs = statistics.paired_values(s, than, better, c.metric)
+    r.update(a=r["b"], b=r["a"], mean_a=r["mean_b"], mean_b=r["mean_a"], km_a=r["km_b"],
+             km_b=r["km_a"])
+    # seed by seed in the claim's direction (sooner above), as _oriented gives the others
+    return {**r, "values": np.column_stack([-xs, -ys]).tolist()}
 
 
 def _oriented(summary, metric) -> pd.DataFrame:

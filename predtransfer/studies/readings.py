@@ -147,17 +147,9 @@ def _lookup(verdicts):
             for reading, cs in verdicts.items()}
 
 
-def deciding(c: dict) -> dict:
-    """The comparison a claim's verdict turns on: for a better-than claim its weakest (lowest
-    interval end); for G3, a no-benefit claim that a benefit beyond its margin refutes, its
-    strongest."""
-    pick = max if c["claim"] == "G3" else min
-    return pick(c["comparisons"], key=lambda x: x["ci_low"])
-
-
 def _cell(c: dict) -> str:
     """A cell's verdict, the interval it turns on, and its Holm verdict where that differs."""
-    d = deciding(c)
+    d = claims.deciding(c)
     holm = c.get("verdict_holm", c["verdict"])
     return (f"{c['verdict']} [{d['ci_low']:,.0f}, {d['ci_high']:,.0f}]"
             + (f" (Holm: {holm})" if holm != c["verdict"] else ""))

@@ -40,6 +40,10 @@ CASES = {
     "no_transfer_first_ties": ("no_transfer", {"random_ties": False}),
     "shared_features": ("shared_features", {}),
     "shared_features_visits_3": ("shared_features", {"sf_visits": 3}),
+    # its values set as the agent arrives in a novel state, before the update into it
+    "shared_features_on_arrival": ("shared_features", {"sf_on_arrival": True}),
+    "shared_features_on_arrival_visits_3": ("shared_features", {"sf_on_arrival": True,
+                                                                "sf_visits": 3}),
     "abstract_policy": ("abstract_policy", {"tau": 3000.0}),
     "prediction_novel": ("prediction", {"predicate": NOVEL}),
     "prediction_literal": ("prediction", {"predicate": LITERAL}),
@@ -81,6 +85,8 @@ CASES = {
                                                       "model_latest": True,
                                                       "predicted_sweep": False}),
     "prediction_probability_weight": ("prediction", {"ps_weight": 0}),
+    # the sweep's cap counted in Q values, small enough to bind
+    "prediction_cap_values": ("prediction", {"cap_values": True, "max_backups": 6}),
     # how predicted transitions stay in the counts model (method.prediction.predicted_counts,
     # retract), alone, together, with wrong predictions and under the latest model
     "prediction_counted_once": ("prediction", {"predicted_once": True}),
@@ -230,3 +236,17 @@ def test_the_predicted_count_options_change_the_model_based_run(maps):
     paper = _both(maps, "model_based", "prediction_novel")[3]["test"][1].Q
     for case in ("prediction_counted_once", "prediction_retracted"):
         assert not np.array_equal(_both(maps, "model_based", case)[3]["test"][1].Q, paper), case
+
+
+def test_the_two_open_choices_change_the_runs(maps):
+    """Shared features set on arrival is not the same run as set on departure (for both
+    learners), and a sweep cap of 6 counted in Q values is not the run of 6 popped states (the
+    cap binds: a popped state has up to 4 tried actions; test_sweeping.py counts one sweep)."""
+    for learner in ("q_learning", "model_based"):
+        departure = _both(maps, learner, "shared_features")[3]["test"]
+        arrival = _both(maps, learner, "shared_features_on_arrival")[3]["test"]
+        assert not np.array_equal(departure[1].Q, arrival[1].Q), learner
+    values = _both(maps, "model_based", "prediction_cap_values")[3]["test"]
+    states = _both(maps, "model_based", "prediction_novel", max_backups=6)[3]["test"]
+    assert not np.array_equal(values[1].Q, states[1].Q)
+    assert values[2][alg.BACKUPS] != states[2][alg.BACKUPS]

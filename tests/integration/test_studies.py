@@ -1,4 +1,4 @@
-"""Studies end to end at a tiny size (readings, pairs, targets), their inputs checked, and
+"""Studies end to end at a tiny size (readings, pairs, targets, tuning), their inputs checked, and
 the pairs study's diagnosis."""
 import json
 
@@ -9,12 +9,14 @@ from omegaconf import OmegaConf
 from predtransfer.envs.grid import env as grid
 from predtransfer.envs.grid.generate import MapSpec, generate_pair
 from predtransfer.errors import InputError
-from predtransfer.run.config import compose
+from predtransfer.run import store
+from predtransfer.run.conditions import conditions
+from predtransfer.run.config import compose, validate
 from predtransfer.studies import common, pairs
 # The command's module loaded too, as `python -m predtransfer.studies.report` in this process
 # loads it: importing a submodule binds its name in the package, which must shadow nothing.
 from predtransfer.studies import report as _report_command  # noqa: F401
-from tests.helpers import run_study, study_folder
+from tests.helpers import make_cfg, run_study, study_folder
 
 STUDY = """\
 kind: readings
@@ -262,3 +264,67 @@ def test_a_dose_response_study_makes_a_pair_per_line_and_dose(tmp_path):
     assert "## Dose-response" in report and "Q-learning: transfer shown in" in report
     assert (root / "dose" / "dose.png").stat().st_size > 0
     assert "dose.png" in common.write_index(root).read_text()
+
+
+TUNING = """\
+kind: tuning
+question: "Which values does each method take?"
+figure: transfer
+overrides: [run.seeds=2, run.steps=1500, run.train_steps=1500, run.curve_points=20,
+            run.bootstrap=50, run.jobs=1, method.abstract_policy.tuning_share=0]
+generate: {pairs: 2, seed: 3000, width: 12, height: 8, wall_density: 0.1, lava_pools: 1,
+           pool_size: 2, lava_free: false}
+methods: [no_transfer, abstract_policy, prediction, compute_matched]
+objective: cost_of_learning
+budget: {q_learning: 3}
+sampler_seed: 7
+space:
+  q_learning: {learner.alpha: [0.1, 0.2, 0.5], learner.q_init: [0.0, 10.0]}
+method_space:
+  abstract_policy: {learner.q_init: null, method.abstract_policy.taus: [[100], [1000]]}
+"""
+
+
+def test_a_tuning_study_picks_each_methods_best_trial_and_writes_the_variant(tmp_path):
+    """Three trials per method, the paper's values first; each method's pick is its trial of
+    the highest mean cost of learning over the pairs' runs (read back from the stored runs
+    here, independently of the study's own scoring); the compute-matched control is tuned
+    against prediction's pick (its pilot runs prediction at those values); the variant file
+    it writes composes, and under it each method runs at its pick."""
+    root = study_folder(tmp_path, {"tune": TUNING}) / "out" / "experiments"
+    run_study("tune", f"run.results_dir={root}")
+    folder = root / "tune"
+    record = common.load_record(folder)
+    for cell, trials in record["trials"].items():
+        assert len(trials) == 3 and len({json.dumps(t, sort_keys=True) for t in trials}) == 3
+    assert record["trials"]["q_learning no_transfer"][0] == {"learner.alpha": 0.2,
+                                                             "learner.q_init": 10.0}
+    assert record["trials"]["q_learning abstract_policy"][0]["method.abstract_policy.taus"] == [100]
+    rows = []
+    for part in record["parts"]:
+        s = pd.DataFrame(store.summary_records(store.runs_dir(folder, part["pair"]),
+                                               part["run_ids"]))
+        s = s[s.method.isin(part["methods"])]
+        rows += [{"method": m, "trial": part["trial"], "cost": c}
+                 for m, c in zip(s.method, s.cost_of_learning)]
+    means = pd.DataFrame(rows).groupby(["method", "trial"]).cost.mean()
+    assert means.groupby("method").size().to_dict() == {m: 3 for m in
+                                                        ("abstract_policy", "compute_matched",
+                                                         "no_transfer", "prediction")}
+    text = (folder / "tuned.yaml").read_text()
+    variant = OmegaConf.create(text.split("\n", 1)[1])
+    for method in ("no_transfer", "abstract_policy", "prediction", "compute_matched"):
+        best = int(means[method].idxmax())
+        want = [f"{k}={json.dumps(v)}" for k, v in
+                record["trials"][f"q_learning {method}"][best].items()]
+        assert list(variant.per_method.q_learning[method]) == want, method
+    # under the variant, each condition runs at its pick (a figure of the study's learner)
+    cfg = make_cfg(["figure=fig3", "figure.learners=[q_learning]"])
+    cfg.per_method = OmegaConf.to_container(variant.per_method)
+    validate(cfg)
+    conds = {c["method"]: c for c in conditions(cfg)}
+    picked = dict(o.split("=") for o in variant.per_method.q_learning.no_transfer)
+    assert conds["no_transfer"]["q_init"] == float(picked["learner.q_init"])
+    assert conds["no_transfer"]["params"]["alpha"] == float(picked["learner.alpha"])
+    assert (folder / "tuning.png").stat().st_size > 0
+    assert "## The tuned values" in common.report_path(folder, "tune").read_text()

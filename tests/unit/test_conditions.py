@@ -148,3 +148,44 @@ def test_each_tau_runs_again_on_tuning_seeds_of_its_own():
     none = ids("method.abstract_policy.tuning_share=0")
     assert {k: v for k, v in ids().items() if k in none} == none
     assert len(ids()) == len(none) + 2 * 4
+
+
+def _per_method(cfg, values):
+    cfg.per_method = values
+    return cfg
+
+
+def test_a_methods_own_values_move_its_runs_alone():
+    """per_method: a (learner, method)'s own values change that condition's runs alone (and
+    the model-based compute-matched control's when they are prediction's: its pilot measures
+    prediction as it is scored), and reach the Params it runs with; the control's own values
+    leave its pilot alone."""
+    base = {(c["learner"], c["method"], c["variant"]): c
+            for c in conditions(make_cfg(["figure=fig3"]))}
+
+    def moved(values):
+        after = {(c["learner"], c["method"], c["variant"]): c
+                 for c in conditions(_per_method(make_cfg(["figure=fig3"]), values))}
+        assert after.keys() == base.keys()
+        return {k for k in base if run_id(base[k], 0) != run_id(after[k], 0)}, after
+
+    got, after = moved({"q_learning": {"no_transfer": ["learner.alpha=0.5",
+                                                       "learner.q_init=0.0"]}})
+    assert got == {("q_learning", "no_transfer", "")}
+    cond = after["q_learning", "no_transfer", ""]
+    assert cond["params"]["alpha"] == 0.5 and cond["q_init"] == 0.0
+    got, after = moved({"model_based": {"prediction": ["learner.model_based.epsilon=0.1"]}})
+    assert got == {("model_based", "prediction", "novel"), ("model_based", "compute_matched", "")}
+    assert after["model_based", "compute_matched", ""]["pilot"]["params"]["epsilon"] == 0.1
+    assert after["model_based", "compute_matched", ""]["params"]["epsilon"] == 0.0
+    got, after = moved({"model_based": {"compute_matched": ["learner.q_init=0.0"]}})
+    assert got == {("model_based", "compute_matched", "")}
+    assert after["model_based", "compute_matched", ""]["pilot"]["q_init"] == 10.0
+    # abstract policy's tau as one of its values: one tau, no tuning seeds
+    one_tau = conditions(_per_method(make_cfg(["figure=fig3"]), {"q_learning": {
+        "abstract_policy": ["method.abstract_policy.taus=[1000]",
+                            "method.abstract_policy.tuning_share=0"]}}))
+    assert [(c["learner"], c["variant"]) for c in one_tau if c["method"] == "abstract_policy"] \
+        == [("q_learning", "tau=1000"), *((("model_based", v) for v in
+                                          [k[2] for k in base if k[:2] == ("model_based",
+                                                                           "abstract_policy")]))]

@@ -55,7 +55,7 @@ def described(c) -> str:
 def test_the_readme_verdicts_are_the_stored_ones():
     """Each cell of the README's claim tables against claims.json: the paper variant's verdict,
     its Holm-corrected verdict where that differs, "halves disagree" where the cell is
-    seed-unstable, the equivalence test's outcome where there is one, and the authors_code
+    seed-unstable, R4's no-benefit reading where there is one, and the authors_code
     variant's verdict in brackets exactly where it differs."""
     records = {(c["claim"], c["env"], c["learner"], c["config_variant"]): c
                for c in json.loads((ROOT / "results" / "claims.json").read_text())}
@@ -260,45 +260,75 @@ def test_the_targets_table_of_docs_studies_is_the_stored_one():
             assert cell.startswith(expected), (target, reading, cell)
 
 
-def test_the_readmes_advice_on_prediction_is_the_stored_one():
-    """The README's advice. Model-based: kwik alone of the five readings passes every T1
-    check of that learner and keeps at least 80% of the novel predicate's gain (T2), and under
-    it no generated or MiniGrid pair ends with a worse final policy (T6 met), where the paper's
-    way had the model-based learner worse on the counts it names. Q-learning: the prior fails
-    T1 only for the model-based learner under query-time errors; for Q-learning it alone of the
-    five readings passes every T1 check, and keeps the share of the novel predicate's gain it
-    names."""
-    text = " ".join(section((ROOT / "README.md").read_text(), "Beyond the paper").split())
-    targets = {(t["target"], t["reading"]): t for t in _confident_targets()}
-    readings = ("novel", "authors_code", "confident", "prior", "kwik")
-    assert {r for _, r in targets} == set(readings) and "five readings" in text
+PAIR_CLAIMS = ("G1", "final", "optimal_sooner")  # cost, final reward, convergence
+SWEEP_METRICS = ("cost_of_learning", "final_cumulative_reward", "convergence_step")
 
-    def learner_ok(target, reading, learner):  # (T2 has no row for novel, its yardstick)
-        t = targets.get((target, reading))
-        checks = [c for c in t["checks"] if c["learner"] == learner] if t else []
-        return bool(checks) and all(c["ok"] for c in checks)
-    for reading in readings:
-        mb_ok = learner_ok("T1", reading, "model_based") and learner_ok("T2", reading,
-                                                                      "model_based")
-        assert mb_ok == (reading == "kwik"), reading
-    assert "method.prediction.knownness=kwik" in text
-    assert targets["T6", "kwik"]["met"] and targets["T6", "kwik"]["met_holm"]
-    novel = targets["T6", "novel"]["per_learner"]
-    worse = re.search(r"the paper's way: (\d+) of (\d+) and (\d+) of (\d+)", text).groups()
-    assert [int(x) for x in worse] == [novel["generated model_based"]["worse"],
-                                       novel["generated model_based"]["pairs"],
-                                       novel["minigrid model_based"]["worse"],
-                                       novel["minigrid model_based"]["pairs"]]
-    failing = [c for c in targets["T1", "prior"]["checks"] if not c["ok"]]
-    assert failing and all((c["learner"], c["part"]) == ("model_based", "query_errors")
-                           for c in failing)
-    for reading in readings:
-        q_ok = all(c["ok"] for c in targets["T1", reading]["checks"]
-                   if c["learner"] == "q_learning")
-        assert q_ok == (reading == "prior"), reading
-    kept = re.search(r"at (\d+)% of the novel predicate's gain", text).group(1)
-    shares = [c["kept"] for c in targets["T2", "prior"]["checks"] if c["learner"] == "q_learning"]
-    assert all(round(100 * k) == int(kept) for k in shares)
+
+def _pairs_on_all_three(study, reading, learner):
+    """(pairs, pairs better than no transfer on all three claims, pairs worse on any) of a
+    pairs study's stored comparisons."""
+    by = {}
+    for c in json.loads((ROOT / "results" / "experiments" / study / "comparisons.json")
+                        .read_text())["comparisons"]:
+        if c["claim"] in PAIR_CLAIMS and (c["reading"], c["learner"]) == (reading, learner):
+            by.setdefault(c["pair"], []).append(c["verdict"])
+    assert all(len(v) == 3 for v in by.values()) and by
+    return (len(by), sum(all(v == "reproduced" for v in vs) for vs in by.values()),
+            sum(any(v == "not reproduced" for v in vs) for vs in by.values()))
+
+
+def test_the_readmes_advice_on_prediction_is_the_stored_one():
+    """The README's advice, from the stored studies. Under errors (the confident study's error
+    cells, 0% left out): the error cells in which each reading is worse than no transfer on
+    one of the three metrics or more, per learner. The choice (the generated study): per
+    learner, the reading with the most pairs better on all three and worse on none, and its
+    counts. The check (the advice study, held-out pairs): each choice worse on no pair, the
+    counts better on all three, and the novel predicate's worse pairs for the model-based
+    learner."""
+    text = " ".join(section((ROOT / "README.md").read_text(), "Beyond the paper").split())
+    para = re.search(r"\*\*Which prediction to use\*\*(.*?)## Where to read on",
+                     text + " ## Where to read on").group(1)
+    stored = json.loads((ROOT / "results" / "experiments" / "confident" /
+                         "comparisons.json").read_text())["comparisons"]
+    worse, cells = {}, {}
+    for c in stored:
+        if c["part"] == "robot" or c["x"] == 0:
+            continue
+        k = (c["predicate"], c["learner"])
+        cells[k] = cells.get(k, 0) + 1
+        worse[k] = worse.get(k, 0) + any(c[m]["ci_high"] < 0 for m in SWEEP_METRICS)
+    readings = {r for r, _ in cells}
+    assert len(readings) == 5 and "five readings" in para
+    mb = {worse[r, "model_based"] for r in readings}
+    q = sorted(worse[r, "q_learning"] for r in readings)
+    n = {cells[k] for k in cells}
+    assert len(n) == 1 and mb == {n.pop()} == {9}
+    assert f"in 9 of 9 error cells with the model-based learner, in {q[0]} to {q[-1]} of 9 " \
+           "with Q-learning" in para
+    # the generated study: the model-based choice is the one reading with the most pairs
+    # better on all three and worse on none; with Q-learning every reading is worse on none
+    readings = ("q_gamma0", "authors_code", "confident", "prior", "kwik")  # q_gamma0: novel
+    mb = {r: _pairs_on_all_three("generated", r, "model_based") for r in readings}
+    safe = {r: s for r, s in mb.items() if s[2] == 0}
+    best = max(s[1] for s in safe.values())
+    assert [r for r, s in safe.items() if s[1] == best] == ["kwik"]
+    assert "method.prediction.knownness=kwik" in para
+    assert f"(better on all three in {best} of {mb['kwik'][0]}, worse on none; the paper's " \
+           f"novel predicate worse on {mb['q_gamma0'][2]})" in para
+    q = {r: _pairs_on_all_three("generated", r, "q_learning") for r in readings}
+    assert all(s[2] == 0 for s in q.values())
+    lo, hi = min(s[1] for s in q.values()), max(s[1] for s in q.values())
+    assert f"Q-learning, any reading (worse on none, better in {lo} to {hi})" in para
+    # the held-out check (the advice study)
+    held = {(r, lr): _pairs_on_all_three("advice", r, lr)
+            for r in ("novel", "prior", "kwik") for lr in ("model_based", "q_learning")}
+    assert f"On {held['kwik', 'model_based'][0]} held-out pairs" in para
+    assert held["kwik", "model_based"][2] == 0
+    assert f"kwik is worse on none (better in {held['kwik', 'model_based'][1]}) and the novel " \
+           f"predicate worse on {held['novel', 'model_based'][2]} with the model-based" in para
+    assert held["novel", "q_learning"][2] == held["prior", "q_learning"][2] == 0
+    assert "method.prediction.prior=pseudo_counts` are worse on none (better in " \
+           f"{held['novel', 'q_learning'][1]} and {held['prior', 'q_learning'][1]})" in para
 
 
 def test_the_readmes_dose_response_answer_is_the_stored_report():
@@ -333,3 +363,57 @@ def test_the_dose_response_reading_of_docs_studies_is_the_stored_table():
     assert all("no gain" in c for c in cells["MB", "mirrored"][1:])
     assert not any(c.endswith(" transfer") and not c.endswith("negligible transfer")
                    for c in cells["MB", "no_lava"])  # never shown above the minimum
+
+
+def test_the_readmes_tuned_verdicts_are_the_stored_ones():
+    """The README's paragraph on the tuned variant: how many grid cells move (claims.moved over
+    claims.json), that G1 holds in every tuned cell, how many G2 cells are not reproduced, and
+    that G3 moves in every cell, each counted from the stored claims."""
+    from predtransfer.analysis.claims import moved
+    stored = json.loads((ROOT / "results" / "claims.json").read_text())
+    paper = [c for c in stored if c["config_variant"] == "paper"]
+    tuned = [c for c in stored if c["config_variant"] == "tuned"]
+    text = " ".join(section((ROOT / "README.md").read_text(), "The paper's claims, checked")
+                    .split())
+    para = re.search(r"\*\*Under tuned values\*\*(.*?)\*\*Against the optimum", text).group(1)
+    cells = [c for c in paper if (c["claim"], c["figure"], c["learner"]) in
+             {(t["claim"], t["figure"], t["learner"]) for t in tuned}]
+    assert f"{len(moved(paper, tuned))} of the {len(cells)} grid cells change verdict" in para
+
+    def of(claim, verdict=None):
+        cs = [t for t in tuned if t["claim"] == claim]
+        return sum(verdict is None or t["verdict"] == verdict for t in cs), len(cs)
+    assert of("G1", "reproduced") == (6, 6) and "G1 holds in all 6 cells" in para
+    n, total = of("G2", "not reproduced")
+    assert f"G2 is not reproduced in {n} of {total}" in para
+    g3 = [c for c, _ in moved(paper, tuned) if c["claim"] == "G3"]
+    assert len(g3) == of("G3")[1] == 6 and "G3 turns over in all 6" in para
+    assert all(t["verdict"] == ("reproduced" if t["learner"] == "q_learning" else
+                                "not reproduced") for t in tuned if t["claim"] == "G3")
+
+
+def test_the_tuned_variant_is_the_tuning_study_s_picks():
+    """conf/variant/tuned.yaml is the file the tuning study wrote from its stored trials."""
+    assert (ROOT / "conf" / "variant" / "tuned.yaml").read_text() == \
+        (ROOT / "results" / "experiments" / "tuning" / "tuned.yaml").read_text()
+
+
+def test_the_readings_counts_of_docs_studies_are_the_stored_table():
+    """docs/studies.md's count of the verdicts each reading moves is READINGS.md's table."""
+    table = section((ROOT / "results" / "experiments" / "readings" / "READINGS.md").read_text(),
+                    "How many verdicts each reading moves")
+    stored = {r[0]: int(r[1]) for r in rows(table)[2:]}
+    named = {"the literal predicate": "predicate_literal", "Q init 0": "q_init_0",
+             "the authors' predicate": "predicate_authors_code", "t_a = 0": "t_a_0",
+             "t_a = 5": "t_a_5", "the latest model": "model_latest",
+             "the sample-mean predictor": "predictor_sample_mean",
+             "a predicted backup": "predicted_backup", "probability weights": "weight_probability",
+             "shared features set on arrival": "shared_features_on_arrival",
+             "the goal as an absorbing cell": "goal_absorbing",
+             "the cap counted in Q values": "cap_q_values"}
+    assert set(named.values()) == set(stored)
+    text = " ".join((ROOT / "docs" / "studies.md").read_text().split())
+    bullet = re.search(r"How many of the 24 verdicts each reading moves \(READINGS.md names "
+                       r"them\): (.*?): the goal's", text).group(1)
+    for words, reading in named.items():
+        assert re.search(rf"{re.escape(words)} {stored[reading]}\b", bullet), (words, bullet)

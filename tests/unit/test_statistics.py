@@ -1,5 +1,5 @@
 """The bootstrap intervals behind every band and claim, against their known coverage; the
-multiplicity correction and the equivalence test against values computed by hand."""
+multiplicity correction and the no-benefit test against values computed by hand."""
 import gc
 import itertools
 
@@ -9,9 +9,10 @@ import pytest
 from scipy import stats
 
 from predtransfer.analysis import statistics
-from predtransfer.analysis.statistics import (DIFFERENT, EQUIVALENT, INCONCLUSIVE,
+from predtransfer.errors import InputError
+from predtransfer.analysis.statistics import (INCONCLUSIVE,
                                               NOT_REPRODUCED, REPRODUCED, UNDECIDED,
-                                              bootstrap_mean_ci, equivalence, holm,
+                                              bootstrap_mean_ci, holm,
                                               holm_verdicts, no_benefit, sign_flip_p)
 
 
@@ -102,31 +103,6 @@ def test_sign_flip_p_by_hand():
     assert sign_flip_p(np.array([3.0]), 999, 0) == 1.0
 
 
-def test_tost_against_the_t_distribution_by_hand():
-    """d = x - y = (0.1, 0, -0.1, 0.05, 0.2): mean 0.05, sd 0.1118 (by hand: deviations 0.05,
-    -0.05, -0.15, 0, 0.15, squares sum 0.05, / 4, root), se 0.05; against margin 0.3 the two
-    one-sided t's are (0.05 + 0.3)/0.05 = 7 and (0.05 - 0.3)/0.05 = -5 on 4 degrees of freedom;
-    p = max(P(T > 7), P(T < -5)) = P(T_4 < -5) = 0.003745."""
-    y = np.array([10.0, 11.0, 12.0, 13.0, 14.0])
-    x = y + np.array([0.1, 0.0, -0.1, 0.05, 0.2])
-    t = equivalence(x, y, 0.3, -1.0, 1.0)
-    assert t["p_value"] == pytest.approx(stats.t.cdf(-5.0, 4), rel=1e-6)
-    assert t["p_value"] == pytest.approx(0.003745, abs=1e-6)
-    assert t["outcome"] == EQUIVALENT
-    # a margin of 0.1: t's (0.15/0.05 = 3, -0.05/0.05 = -1): p = P(T_4 < -1) = 0.1870
-    narrow = equivalence(x, y, 0.1, 0.01, 0.1)
-    assert narrow["p_value"] == pytest.approx(stats.t.cdf(-1.0, 4), rel=1e-6)
-    assert narrow["outcome"] == DIFFERENT  # not equivalent, and the interval excludes 0
-    assert equivalence(x, y, 0.1, -0.01, 0.1)["outcome"] == UNDECIDED
-
-
-def test_tost_of_a_constant_difference():
-    y = np.arange(6.0)
-    assert equivalence(y + 0.5, y, 1.0, 0.5, 0.5)["outcome"] == EQUIVALENT
-    assert equivalence(y + 2.0, y, 1.0, 2.0, 2.0)["outcome"] == DIFFERENT
-    assert equivalence(y, y, 0.0, 0.0, 0.0)["outcome"] == UNDECIDED  # no margin: no test
-
-
 def test_holm_controls_the_familywise_error_on_planted_nulls():
     """200 families of 6 comparisons of 20 seeds, every true difference 0: uncorrected, about
     1 - 0.95^6 = 26% of the families reject somewhere; after Holm at most 5% (8% is 2
@@ -209,22 +185,27 @@ def test_a_lower_is_better_claim_reads_in_its_direction_by_hand():
     300 + 2 seed. Claimed lower: the mean paired difference is no transfer's less
     prediction's, the mean of 200 + seed = 202.5, reproduced; the means keep the
     metric's sign; each seed's normalised improvement (300 + 2k - 100 - k) / 305 is positive;
-    the same claim without ``lower`` is not reproduced."""
+    a time to an event claimed without ``lower`` is refused before any run."""
     from omegaconf import OmegaConf
 
     from predtransfer.studies import pairs
     rows = [{"pair": "p", "reading": "r", "learner": "q_learning", "env": "e", "method": m,
-             "variant": "", "seed": k, "steps": 1000, "epsilon_optimal_step": float(v)}
+             "variant": "", "seed": k, "steps": 1000, "epsilon_optimal_step": float(v),
+             "ends_epsilon_optimal": 1.0}
             for k in range(6) for m, v in (("prediction", 100 + k), ("no_transfer", 300 + 2 * k))]
     claim = {"better": "prediction", "than": "no_transfer", "metric": "epsilon_optimal_step",
              "text": "x"}
     (c,) = pairs.compare(pd.DataFrame(rows), OmegaConf.create({"S": {**claim, "lower": True}}))
+    # a time to an event: the log-rank test (every prediction seed before every no-transfer
+    # seed: reproduced), the restricted means' difference beside it
     assert c["difference"] == pytest.approx(202.5) and c["verdict"] == "reproduced"
     assert (c["mean_a"], c["mean_b"]) == pytest.approx((102.5, 305.0))
+    assert c["a"] == "prediction" and c["b"] == "no_transfer" and "km_a" in c
     scores = pairs._scores([c])[0]
     assert scores == pytest.approx([(200 + k) / 305 for k in range(6)])
-    (c,) = pairs.compare(pd.DataFrame(rows), OmegaConf.create({"S": claim}))
-    assert c["verdict"] == "not reproduced"
+    with pytest.raises(InputError, match="lower: true"):  # sooner is better, said so
+        pairs.check_spec(OmegaConf.create({"name": "s", "question": "q", "figure": "transfer",
+                                           "pairs": {"p": []}, "claims": {"S": claim}}))
 
 
 def test_the_optimum_table_counts_each_pairs_chosen_tau_alone_by_hand():
@@ -260,13 +241,14 @@ def _two(x, y):
 
 def test_paired_needs_the_minimum_of_seeds_and_some_variation():
     """Below min_seeds, or with both sides one and the same constant, a comparison has no
-    verdict: no p-value (so it enters no Holm family), no halves, no equivalence test."""
+    verdict: no p-value (so it enters no Holm family), no halves, no no-benefit test."""
     a, b = {"method": "a"}, {"method": "b"}
-    few = statistics.paired(_two([5, 6, 7], [1, 2, 3]), a, b, "v", margin=1.0, min_seeds=4)
+    few = statistics.paired(_two([5, 6, 7], [1, 2, 3]), a, b, "v", min_seeds=4,
+                            no_benefit_margins={"m": 1.0})
     assert few["verdict"] == statistics.TOO_FEW_SEEDS and few["n_seeds"] == 3
-    assert "p_value" not in few and "tost" not in few and few["halves"] is None
-    same = statistics.paired(_two([0] * 6, [0] * 6), a, b, "v", margin=1.0)
-    assert same["verdict"] == statistics.NO_EVIDENCE and "tost" not in same
+    assert "p_value" not in few and "no_benefit" not in few and few["halves"] is None
+    same = statistics.paired(_two([0] * 6, [0] * 6), a, b, "v", no_benefit_margins={"m": 1.0})
+    assert same["verdict"] == statistics.NO_EVIDENCE and "no_benefit" not in same
     apart = statistics.paired(_two([2] * 6, [0] * 6), a, b, "v")  # constant, not equal
     assert apart["verdict"] == statistics.REPRODUCED and apart["p_value"] < 0.05
     assert statistics.paired(_two([5, 6, 7, 8, 9], [1, 2, 3, 4, 5]), a, b, "v",

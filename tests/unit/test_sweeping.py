@@ -97,6 +97,30 @@ def test_the_sweep_stops_at_its_budget_and_keeps_the_rest_queued():
     assert (ek.Q[80:300, 0] > 0).all() and (ek.Q[:80, 0] == 0).all()
 
 
+@pytest.mark.parametrize("cap_values, popped", [(False, 7), (True, 4)])
+def test_the_cap_counts_popped_states_or_q_values(cap_values, popped):
+    """A chain of 10 whose every state also has a tried action 1 into the goal with reward -1
+    (so a backed-up Q[s, 1] is -1, one never backed up keeps its initial 0); the last state's
+    action 0 reaches the goal with reward 1. A cap of 7: counted in states, 7 states are
+    backed up; counted in Q values, the first three popped states take 2 values each and the
+    fourth only its action 0 (7 values): Q[6, 0] = 0.9^3 while Q[6, 1] stays 0."""
+    n, goal = 10, 10
+    env = _bare_env(n + 1, goal)
+    ek = alg.new_env_knowledge(n + 1, 4, 0.0, alg.MODEL_BASED)
+    for s in range(n):
+        mb.model_add(ek, s, 0, s + 1 if s < n - 1 else goal, 0.0 if s < n - 1 else 1.0, False)
+        mb.model_add(ek, s, 1, goal, -1.0, False)
+    backups = mb.prioritized_sweep(env, ek, n - 1, GAMMA, 7, THETA, mb.WEIGHT_PROBABILITY,
+                                   cap_values)
+    assert backups == popped
+    backed = np.arange(n - popped, n)
+    assert np.allclose(ek.Q[backed, 0], GAMMA ** (n - 1 - backed), rtol=1e-12)
+    assert (ek.Q[: n - popped, 0] == 0).all()
+    expected_q1 = np.where(np.arange(n) >= n - (3 if cap_values else popped), -1.0, 0.0)
+    assert ek.Q[:n, 1].tolist() == expected_q1.tolist()
+    assert ek.size[0] == 1 and ek.heap[0] == n - popped - 1  # the next state back, queued
+
+
 @pytest.mark.parametrize("matched, expected", [(0.0, 3), (5.0, 5), (4.5, 4)])
 def test_the_matched_budget_spends_its_account_from_the_queue(matched, expected):
     """The model-based learner's update with the last move of the chain of 60 above (45
