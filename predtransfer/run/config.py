@@ -271,9 +271,12 @@ class Config:
     figure: FigureConfig = field(default_factory=FigureConfig)
     variant: VariantConfig = field(default_factory=VariantConfig)
     env: Any = key("the environment family's keys (its domain's schema)")
+    # on the command line ++per_method={...}: a plain override merges into the empty mapping,
+    # which the struct config refuses new keys
     per_method: Dict[str, Dict[str, List[str]]] = key(
         "learner -> method -> learner.* / method.* overrides (key=value) for that condition "
-        "alone (variant=tuned: each method's own values)", default_factory=dict)
+        "alone (variant=tuned: each method's own values; on the command line ++per_method=...)",
+        default_factory=dict)
     study: Optional[StudyConfig] = key("a study of experiments/ (experiment=NAME)",
                                        default=None)
 
@@ -478,6 +481,8 @@ def describe(error: Exception, keys=None) -> InputError:
     if missing and isinstance(cause, (ConfigKeyError, ConfigAttributeError)):  # no such key
         name = missing.group(1)
         known = keys if keys is not None else [k for k, _ in help_lines(Config)]
+        if name in known:  # a mapping the override merges into, which refuses new keys
+            return InputError(name, f"a mapping: set it whole with ++{name}={{...}}")
         return unknown_key(name, name, known)
     full_key = getattr(cause, "full_key", None)
     if full_key:  # a value of the wrong type, in a file or on the command line

@@ -153,3 +153,51 @@ def test_every_paper_figure_is_within_the_limits():
 def test_the_studies_and_the_claims_share_one_fewest_seeds():
     """run.min_seeds (the studies') and --min-seeds's default (the claims') are one value."""
     assert make_cfg([]).run.min_seeds == MIN_SEEDS
+
+
+@pytest.mark.parametrize("per_method, where, says", [
+    ({"q_learnin": {"no_transfer": ["learner.alpha=0.5"]}}, "per_method.q_learnin",
+     "unknown learner"),
+    ({"q_learning": {"no_transfr": ["learner.alpha=0.5"]}}, "per_method.q_learning.no_transfr",
+     "unknown method"),
+    ({"q_learning": {"no_transfer": ["run.seeds=3"]}}, "per_method.q_learning.no_transfer",
+     "learner.* or method.* key"),
+    ({"q_learning": {"no_transfer": ["learner.alhpa=0.5"]}}, "per_method.q_learning.no_transfer",
+     "alhpa"),
+    ({"q_learning": {"no_transfer": ["learner.alpha=2"]}},
+     "per_method.q_learning.no_transfer: learner.alpha", "must be <= 1"),
+    ({"model_based": {"prediction": ["method.prediction.predicate=confident",
+                                     "method.prediction.predictor=mlp"]}},
+     "per_method.model_based.prediction: method.prediction.predicate", "feed-forward"),
+])
+def test_a_methods_own_values_are_checked_as_the_config_is(per_method, where, says):
+    """per_method: each entry names a learner, a method and learner.* / method.* keys, and the
+    config it makes passes the checks and rules every config passes, before any run."""
+    cfg = make_cfg(["figure=fig3"])
+    cfg.per_method = per_method
+    with pytest.raises(InputError) as e:
+        validate(cfg)
+    assert e.value.where == where and says in e.value.problem
+
+
+def test_a_plain_override_of_a_mapping_says_how_to_set_it():
+    with pytest.raises(InputError, match=r"\+\+per_method="):
+        make_cfg(["figure=fig3", "per_method={q_learning: {no_transfer: ['learner.alpha=0.5']}}"])
+    cfg = make_cfg(["figure=fig3", "++per_method={q_learning: {no_transfer: ['learner.alpha=0.5']}}"])
+    validate(cfg)
+    assert list(cfg.per_method.q_learning.no_transfer) == ["learner.alpha=0.5"]
+
+
+def test_every_variant_composes_and_passes_the_checks():
+    """Each variant of conf/variant/ (the tuned one's per_method entries included) composes
+    with a grid figure and passes validate; under tuned, a condition runs at its own values."""
+    from predtransfer.run.conditions import conditions
+    for name in sorted(p.stem for p in Path(CONF, "variant").glob("*.yaml")):
+        cfg = make_cfg(["figure=fig3", f"variant={name}"])
+        validate(cfg)
+        assert cfg.variant.name == name
+    tuned = make_cfg(["figure=fig3", "variant=tuned"])
+    own = dict(o.split("=") for o in tuned.per_method.q_learning.no_transfer)
+    (nt,) = [c for c in conditions(tuned)
+             if (c["learner"], c["method"]) == ("q_learning", "no_transfer")]
+    assert nt["params"]["alpha"] == float(own["learner.alpha"])
