@@ -654,7 +654,7 @@ def found(summary: pd.DataFrame) -> str:
 
 def write(results_dir, min_seeds: int = MIN_SEEDS) -> list:
     """CLAIMS.md and claims.json from <results>/summary.parquet (the paper variant) and, where
-    `make figures` stored them, the grid figures under the authors' code's variant."""
+    `make figures` stored them, the grid figures under the other variants (OTHER_VARIANTS)."""
     summary = _read_summary(Path(results_dir) / "summary.parquet")
     claims = [{**c, "config_variant": "paper"} for c in all_claims(summary, min_seeds)]
     others = {}  # variant -> its claims, for the variants make figures stored
