@@ -279,15 +279,15 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
         for claim, c in spec_claims.items():
             if not {c.better, c.than} <= set(s.method) or reading in c.get("skip_readings", []):
                 continue
+            better = {"method": c.better, "variant": s[s.method == c.better].variant.iloc[0]}
+            than = {"method": c.than, "variant": s[s.method == c.than].variant.iloc[0]}
             if c.metric in statistics.TIME_METRICS:  # censored: the log-rank test
                 out.append({"claim": claim, "pair": pair, "reading": reading,
                             "learner": learner, "env": s.env.iloc[0],
-                            **_time_comparison(s, c, min_seeds)})
+                            **_time_comparison(s, better, than, c.metric, min_seeds)})
                 continue
             if c.get("lower"):  # the claim's direction made positive (see _oriented)
                 s = _oriented(s, c.metric)
-            better = {"method": c.better, "variant": s[s.method == c.better].variant.iloc[0]}
-            than = {"method": c.than, "variant": s[s.method == c.than].variant.iloc[0]}
             r = statistics.paired(s, better, than, c.metric, min_seeds=min_seeds)
             _, xs, ys = statistics.paired_values(s, better, than, c.metric)
             if c.get("share_over") in set(s.method):  # than is better's control: the share
@@ -302,14 +302,12 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
     return out
 
 
-def _time_comparison(s, c, min_seeds) -> dict:
+def _time_comparison(s, better, than, metric, min_seeds) -> dict:
     """A claim on a time to an event (statistics.TIME_METRICS: sooner is better), a run
     without the event censored at its end: statistics.time_to_event with the other method's
     events later as the claim's direction, given with the claim's method as ``a``."""
-    better = {"method": c.better, "variant": s[s.method == c.better].variant.iloc[0]}
-    than = {"method": c.than, "variant": s[s.method == c.than].variant.iloc[0]}
-    r = statistics.time_to_event(s, than, better, c.metric, min_seeds=min_seeds)
-    _, ys, xs = statistics.paired_values(s, than, better, c.metric)
+    r = statistics.time_to_event(s, than, better, metric, min_seeds=min_seeds)
+    _, ys, xs = statistics.paired_values(s, than, better, metric)
     r.update(a=r["b"], b=r["a"], mean_a=r["mean_b"], mean_b=r["mean_a"], km_a=r["km_b"],
              km_b=r["km_a"])
     # seed by seed in the claim's direction (sooner above), as _oriented gives the others
