@@ -61,16 +61,17 @@ from omegaconf import OmegaConf
 
 from .. import CONF_DIR, learners
 from ..errors import InputError, exit_status
-from ..run.conditions import TUNING, error_rate_of
+from ..run.conditions import TUNING, error_rate_label, error_rate_of
 from ..run.store import check_results_dir, locked
 from ..schema import number
 from .labels import best_variants
 from .tables import km_text, markdown_table
-from .statistics import (ALPHA, BOOTSTRAP_METHOD, INCONCLUSIVE, MIN_SEEDS, N_BOOT,
-                         NEGLIGIBLE_TRANSFER, NO_EVIDENCE, NOT_REPRODUCED, REPRODUCED, SEED,
-                         TOO_FEW_SEEDS, TRANSFER, UNBOUND, UNDECIDED, bootstrap_mean_ci, holm,
-                         holm_verdicts, paired, run_steps, time_to_event, transfer_share,
-                         transfer_verdict)
+from .statistics import (ALPHA, BOOTSTRAP_METHOD, EVIDENCELESS, INCONCLUSIVE, MIN_SEEDS,
+                         N_BOOT, NEGLIGIBLE_TRANSFER, NO_EVIDENCE, NOT_REPRODUCED, NOT_RUN,
+                         REPRODUCED, SEED, TOO_FEW_SEEDS, TRANSFER, UNBOUND, UNDECIDED,
+                         bootstrap_mean_ci, holm, holm_verdicts, not_run, not_run_record, paired,
+                         run_steps,
+                         time_to_event, transfer_share, transfer_verdict)
 
 # The effect sizes the verdicts are judged by, fixed before the runs: conf/verdicts.yaml says
 # each one's reason.
@@ -79,8 +80,9 @@ EFFECT_SIZES = OmegaConf.to_container(OmegaConf.load(Path(CONF_DIR) / "verdicts.
 
 def combine(verdicts) -> str:
     verdicts = list(verdicts)
-    if TOO_FEW_SEEDS in verdicts:
-        return TOO_FEW_SEEDS
+    for missing in (NOT_RUN, TOO_FEW_SEEDS):
+        if missing in verdicts:
+            return missing
     if all(v == REPRODUCED for v in verdicts):
         return REPRODUCED
     if any(v == NOT_REPRODUCED for v in verdicts):
@@ -96,16 +98,26 @@ def _best(summary, method):
     return {"method": method, "variant": rows.variant.iloc[0]}
 
 
+class Conditions(dict):
+    """A figure's conditions by method, for one learner: a method that was not run is the
+    condition of that method alone, which has no rows, so every comparison of it is *not run*
+    (statistics.paired) and no claim reads a verdict from it."""
+
+    def __missing__(self, method):
+        return {"method": method}
+
+
 def _by_learner(summary, figure):
-    """(rows, where, the shown variant of each method) for each learner of a figure's runs."""
+    """(rows, where, the shown variant of each method: Conditions) for each learner of a
+    figure's runs."""
     fig = summary[summary.figure == figure]
     if fig.empty:
         return
     fig = best_variants(fig)
     for learner in fig.learner.unique():
         s = fig[fig.learner == learner]
-        yield s, {"figure": figure, "env": s.env.iloc[0], "learner": learner}, {
-            m: _best(s, m) for m in s.method.unique()}
+        yield s, {"figure": figure, "env": s.env.iloc[0], "learner": learner}, Conditions(
+            {m: _best(s, m) for m in s.method.unique()})
 
 
 # The claims of no benefit (G3) and R4's reading of it: judged one-sided against a margin
@@ -139,13 +151,16 @@ def _claim(name, where, comparisons, **extra) -> dict:
            "n_seeds": min((c["n_seeds"] for c in comparisons), default=0),
            "steps": next((c["steps"] for c in comparisons if c.get("steps")), None)}
     out["verdict"] = rule(out, [c["verdict"] for c in comparisons])
+    absent = list(dict.fromkeys(x for c in comparisons for x in c.get("not_run", ())))
+    if absent:  # no verdict on conditions that were not run, nor on its halves
+        return {**out, "verdict": NOT_RUN, "not_run": absent}
     if name in NO_BENEFIT_READ:  # a comparison without the evidence for a test keeps its own
         labels = next((list(c["no_benefit"]) for c in comparisons if "no_benefit" in c), [])
         if labels:
             out["no_benefit"] = {label: no_benefit_verdict(out, label) for label in labels}
         if name in NO_BENEFIT:
             out["verdict"] = no_benefit_verdict(out)
-    if name in SHARE_CLAIMS and out["verdict"] not in (TOO_FEW_SEEDS, NO_EVIDENCE):
+    if name in SHARE_CLAIMS and out["verdict"] not in EVIDENCELESS:
         out["verdict"] = transfer_verdict(extra["transfer_share"],
                                           EFFECT_SIZES["transfer_share_minimum"])
     elif name not in NO_BENEFIT and all(c.get("halves") for c in comparisons):
@@ -162,9 +177,11 @@ def correct(claims: list) -> list:
     the share claims (an interval of a share against its minimum). A no-benefit claim's
     correction can only make it harder: over its one-sided tests at the default margin, a
     test that shows no benefit keeps that when its adjusted p-value is below 5% and is
-    inconclusive otherwise; one that shows a benefit keeps it."""
+    inconclusive otherwise; one that shows a benefit keeps it. A claim not run is in no family."""
     families, no_benefit = {}, {}
     for c in claims:
+        if c.get("verdict") == NOT_RUN:  # its comparisons that were run are no evidence either
+            continue
         if c["claim"] in NO_BENEFIT:
             no_benefit.setdefault(c["claim"], []).extend(
                 x["no_benefit"][DEFAULT] for x in c["comparisons"] if "no_benefit" in x)
@@ -179,7 +196,7 @@ def correct(claims: list) -> list:
             t["verdict_holm"] = (INCONCLUSIVE if t["verdict"] == REPRODUCED and p >= ALPHA
                                  else t["verdict"])
     for c in claims:
-        if c.get("verdict") in (UNBOUND, TOO_FEW_SEEDS, NO_EVIDENCE):
+        if c.get("verdict") in EVIDENCELESS:
             c["verdict_holm"] = c["verdict"]
         elif c["claim"] in NO_BENEFIT and all("no_benefit" in x for x in c["comparisons"]):
             c["verdict_holm"] = combine(x["no_benefit"][DEFAULT]["verdict_holm"]
@@ -236,9 +253,17 @@ def grid_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
     return out
 
 
+# The error rates of the paper's Fig. 6 (Section III-A3: 0%, and 1%, 5%, 10%, 20% and 30%
+# random predictions), which E1-E3 are stated over: a rate of them that was not run makes its
+# claims *not run*; rates run beside them join the comparisons.
+PAPER_ERROR_RATES = (0.0, 0.01, 0.05, 0.1, 0.2, 0.3)
+
+
 def _error_rates(s) -> tuple:
-    """Fig. 6's noisy conditions in order of error rate, and those above 10% (E2's)."""
-    rates = sorted(s[s.method == "noisy_prediction"].variant.unique(), key=error_rate_of)
+    """Fig. 6's noisy conditions, the paper's rates and any others run, in order of error rate,
+    and those above 10% (E2's)."""
+    rates = sorted({*s[s.method == "noisy_prediction"].variant.unique(),
+                    *map(error_rate_label, PAPER_ERROR_RATES)}, key=error_rate_of)
     noisy = [{"method": "noisy_prediction", "variant": v} for v in rates]
     return noisy, [n for n in noisy if error_rate_of(n["variant"]) > 10]
 
@@ -250,8 +275,8 @@ def error_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
         noisy, above = _error_rates(s)
         # E1: each step up in the error rate lowers the final reward; the 0 -> 1% drop is largest
         falls = [pair(s, lo, hi, "final_cumulative_reward") for lo, hi in zip(noisy, noisy[1:])]
-        drops = [c["difference"] for c in falls]
-        largest = bool(drops) and int(np.argmax(drops)) == 0
+        drops = [c.get("difference", np.nan) for c in falls]
+        largest = bool(drops) and not np.isnan(drops).any() and int(np.argmax(drops)) == 0
         out.append(_claim("E1", where, falls, first_drop_is_largest=largest))
         out.append(_claim("E2", where, [pair(s, n, none, "convergence_step") for n in above]))
         out.append(_claim("E3", where, [pair(s, n, none, "cost_of_learning") for n in noisy]))
@@ -279,6 +304,10 @@ def robot_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
         sf, ap = m["shared_features"], m["abstract_policy"]
         for name, column in ACCURACY_CLAIMS.items():
             if column not in s:
+                continue
+            if not_run(s, pred):
+                out.append(_claim(name, where, [not_run_record(
+                    "prediction_accuracy", "prediction", "the paper's 74%", not_run(s, pred))]))
                 continue
             acc = s[s.method == "prediction"][column].astype(float).dropna().to_numpy()
             mean, lo, hi = bootstrap_mean_ci(acc, N_BOOT, SEED)
@@ -349,22 +378,22 @@ def control_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
     for figure, name in CONTROL_CLAIMS.items():
         for s, where, m in _by_learner(summary, figure):
             pred, metric = m["prediction"], "cost_of_learning"
-            if "prediction_scratch" in m and "no_transfer" in m:
-                share = transfer_share(s, pred, m["prediction_scratch"], m["no_transfer"], metric)
-                out.append(_claim(name + SCRATCH, where,
-                                  [pair(s, pred, m["prediction_scratch"], metric)],
-                                  transfer_share=share))
-            if "compute_matched" in m:
-                extra = ({"binding": binding(s, pred, m["compute_matched"], where["learner"])}
-                         if _has_work(s) else {})
-                claim = _claim(name + MATCHED, where,
-                               [pair(s, pred, m["compute_matched"], metric)], **extra)
-                if extra and not extra["binding"]["binds"] and claim["verdict"] not in (
-                        TOO_FEW_SEEDS, NO_EVIDENCE):
-                    claim["verdict"] = UNBOUND
-                    claim.pop("halves", None)
-                    claim.pop("seed_unstable", None)
-                out.append(claim)
+            scratch, none = m["prediction_scratch"], m["no_transfer"]
+            absent = not_run(s, pred, scratch, none)  # the share needs all three
+            out.append(_claim(name + SCRATCH, where, [
+                not_run_record(metric, "prediction", "prediction_scratch", absent) if absent
+                else pair(s, pred, scratch, metric)],
+                **({} if absent else {"transfer_share": transfer_share(s, pred, scratch, none,
+                                                                        metric)})))
+            matched = m["compute_matched"]
+            extra = ({"binding": binding(s, pred, matched, where["learner"])}
+                     if _has_work(s) and not not_run(s, pred, matched) else {})
+            claim = _claim(name + MATCHED, where, [pair(s, pred, matched, metric)], **extra)
+            if extra and not extra["binding"]["binds"] and claim["verdict"] not in EVIDENCELESS:
+                claim["verdict"] = UNBOUND
+                claim.pop("halves", None)
+                claim.pop("seed_unstable", None)
+            out.append(claim)
     return out
 
 
@@ -376,6 +405,9 @@ def _share_reached(s, cond, min_seeds: int) -> dict:
     95% bootstrap interval, against a majority: reproduced when the interval lies above
     one half, not reproduced when below, else inconclusive (an interval of a share, not a test
     against 0: not Holm-corrected, as R1)."""
+    if not_run(s, cond):
+        return not_run_record("ends_epsilon_optimal", f"{cond['method']} {cond['variant']}",
+                              "a majority of seeds", not_run(s, cond))
     rows = s[(s.method == cond["method"]) & (s.variant == cond["variant"])]
     ends = rows.ends_epsilon_optimal.astype(float).dropna().to_numpy()
     mean, lo, hi = bootstrap_mean_ci(ends, N_BOOT, SEED)
@@ -459,6 +491,8 @@ CLAIM_TEXT = {
 
 
 def _fmt(c):
+    if c["verdict"] == NOT_RUN:
+        return f"{c['a']} vs {c['b']}, {c['metric']}"
     if c["metric"] == "prediction_accuracy":  # an interval of the mean itself
         return (f"{c['a']}, mean {c['definition']}: {c['mean_a']:.1%} [{c['ci_low']:.1%}, "
                 f"{c['ci_high']:.1%}] vs {c['b']}")
@@ -492,6 +526,8 @@ def all_claims(summary: pd.DataFrame, min_seeds: int = MIN_SEEDS) -> list:
 def _outcome(c) -> str:
     """What one comparison's interval shows (its claim's verdict is on the claim's line: for a
     no-benefit claim such as G3, an interval above 0 is evidence against it)."""
+    if c["verdict"] == NOT_RUN:
+        return f"not run ({', '.join(c['not_run'])})"
     if c["verdict"] == TOO_FEW_SEEDS:
         return f"too few seeds ({c['n_seeds']})"
     if c["verdict"] == NO_EVIDENCE:
@@ -529,9 +565,10 @@ def _tests(x) -> str:
 def _numbers(claims) -> list:
     lines = []
     for c in claims:
-        lines.append(f"- {c['claim']} {c['figure']} {c['learner']}: **{c['verdict']}**, "
-                     f"Holm **{c['verdict_holm']}**" + (
-                         f", halves {' / '.join(c['halves'])}" if "halves" in c else ""))
+        lines.append(f"- {c['claim']} {c['figure']} {c['learner']}: **{c['verdict']}**"
+                     + (f" ({', '.join(c['not_run'])} not run)" if "not_run" in c else
+                        f", Holm **{c['verdict_holm']}**")
+                     + (f", halves {' / '.join(c['halves'])}" if "halves" in c else ""))
         lines += [f"  - {_fmt(x)}: {_outcome(x)}{_tests(x)}" for x in c["comparisons"]]
         if "first_drop_is_largest" in c:
             lines.append(f"  - the 0% -> 1% drop is the largest: {c['first_drop_is_largest']}")
@@ -573,7 +610,7 @@ def _controls_table(claims) -> list:
     cells = {}
     for c in claims:
         for kind in (SCRATCH, MATCHED):
-            if c["claim"].endswith(kind):
+            if c["claim"].endswith(kind) and c["verdict"] != NOT_RUN:
                 cells.setdefault((c["figure"], c["env"], c["learner"]), {})[kind] = c
     if not cells:
         return []
@@ -628,6 +665,8 @@ def _read_summary(path: Path) -> pd.DataFrame:
 
 def _evidence(c) -> str:
     """The seeds (the fewest of a cell's comparisons) and test steps a verdict rests on."""
+    if c["verdict"] == NOT_RUN:
+        return f"– ({', '.join(c['not_run'])} not run)"
     steps = c.get("steps")
     shown = (f"{steps:,}" if isinstance(steps, int) else
              "/".join(f"{x:,}" for x in steps) if steps else "?")
@@ -749,7 +788,9 @@ def write(results_dir, min_seeds: int = MIN_SEEDS) -> list:
 def deciding(c: dict) -> dict:
     """The comparison a claim's verdict turns on: for a better-than claim its weakest (lowest
     interval end); for G3, a no-benefit claim that a benefit beyond its margin refutes, its
-    strongest."""
+    strongest; for a claim not run, its first comparison not run."""
+    if c["verdict"] == NOT_RUN:
+        return next(x for x in c["comparisons"] if x["verdict"] == NOT_RUN)
     pick = max if c["claim"] == "G3" else min
     return pick(c["comparisons"], key=lambda x: x["ci_low"])
 
@@ -773,7 +814,9 @@ def _moved_table(claims, tuned) -> list:
             "", *markdown_table(["claim", "figure", "map", "learner", "paper", "tuned",
                                  "the deciding numbers (tuned)"],
                                 [[c["claim"], c["figure"], c["env"], c["learner"],
-                                  c["verdict"], t["verdict"], _fmt(deciding(t))]
+                                  c["verdict"], t["verdict"],
+                                  f"{_fmt(deciding(t))}: {_outcome(deciding(t))}"
+                                  if t["verdict"] == NOT_RUN else _fmt(deciding(t))]
                                  for c, t in rows])]
 
 

@@ -19,7 +19,8 @@ No verdict without evidence: a comparison over fewer than ``MIN_SEEDS`` common s
 ``run.min_seeds``, ``--min-seeds``) is *too few seeds*, and one whose two sides are each the same
 for every seed and equal to each other (all-zero curves of a one-step run, say) is *no
 evidence*; neither has a p-value, a verdict on halves or a no-benefit test, and neither
-enters a Holm family.
+enters a Holm family. A comparison one of whose conditions was not run at all is *not run*
+(``paired`` and ``time_to_event`` name the missing conditions), never a verdict either way.
 """
 import warnings
 
@@ -34,7 +35,8 @@ BOOTSTRAP_SEED = 12345  # the figures' bands and the tables' intervals
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
 TOO_FEW_SEEDS, NO_EVIDENCE = "too few seeds", "no evidence"
 UNBOUND = "no evidence (the control does not bind)"
-EVIDENCELESS = (TOO_FEW_SEEDS, NO_EVIDENCE, UNBOUND)
+NOT_RUN = "not run"  # a comparison one of whose conditions has no runs at all
+EVIDENCELESS = (NOT_RUN, TOO_FEW_SEEDS, NO_EVIDENCE, UNBOUND)
 # A share of prediction's gain that is transfer, against its stated minimum (transfer_verdict)
 TRANSFER, NEGLIGIBLE_TRANSFER = "transfer", "negligible transfer"
 UNDECIDED = "undecided"  # a transfer share whose interval straddles its minimum
@@ -177,7 +179,11 @@ def paired(summary, a: dict, b: dict, metric: str, min_seeds=MIN_SEEDS,
     half of the seeds (from 4 seeds); given ``no_benefit_margins`` ({label: margin}),
     ``no_benefit``'s test of "a improves on b by less than the margin" at each (``no_benefit``: {label: record}); or, without the
     evidence for a verdict, ``evidence_verdict``'s, and none of the tests. The record carries
-    the seeds and the test steps it rests on."""
+    the seeds and the test steps it rests on. A condition without any runs makes the
+    comparison NOT_RUN (``not_run``: its label)."""
+    absent = not_run(summary, a, b)
+    if absent:
+        return not_run_record(metric, _label(a), _label(b), absent)
     seeds, xs, ys = paired_values(summary, a, b, metric)
     d = xs - ys
     mean, lo, hi = bootstrap_mean_ci(d, N_BOOT, SEED)
@@ -258,13 +264,15 @@ def time_to_event(summary, a: dict, b: dict, metric: str, min_seeds=MIN_SEEDS) -
     the Kaplan-Meier medians with their intervals; beside them, as ``paired`` gives, the
     restricted means (a censored run counted at the run's length) and the bootstrap interval
     of their paired difference."""
+    out = paired(summary, a, b, metric, min_seeds=min_seeds)
+    if out["verdict"] == NOT_RUN:
+        return out
     seeds, (xa, xb, ea, eb) = seed_values(summary, (a, b, a, b),
                                           [metric, metric, TIME_METRICS[metric],
                                            TIME_METRICS[metric]])
     steps = run_steps(summary, a, b)
     horizon = steps if isinstance(steps, int) else max(steps or [np.inf])
     ta, tb = np.minimum(xa, horizon), np.minimum(xb, horizon)
-    out = paired(summary, a, b, metric, min_seeds=min_seeds)
     out.update(mean_a=float(ta.mean()), mean_b=float(tb.mean()),
                km_a=km_median(ta, ea), km_b=km_median(tb, eb), censored_at=horizon)
     if out["verdict"] in EVIDENCELESS:
@@ -405,6 +413,18 @@ def run_steps(summary, *conds):
     rows = summary[np.logical_or.reduce([_rows_of(summary, c) for c in conds])]
     steps = sorted({int(v) for v in rows.steps.dropna()})
     return steps[0] if len(steps) == 1 else steps or None
+
+
+def not_run(summary, *conds) -> list:
+    """The labels of the conditions of ``conds`` that have no rows in ``summary``, once each."""
+    return list(dict.fromkeys(_label(c) for c in conds if not _rows_of(summary, c).any()))
+
+
+def not_run_record(metric: str, a: str, b: str, absent: list) -> dict:
+    """A comparison of a against b that has no verdict: the conditions ``absent`` were not
+    run."""
+    return {"metric": metric, "a": a, "b": b, "n_seeds": 0, "steps": None, "verdict": NOT_RUN,
+            "not_run": list(absent), "halves": None}
 
 
 def _rows_of(summary, cond):

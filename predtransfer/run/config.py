@@ -400,6 +400,9 @@ def validate(cfg) -> None:
     if cfg.get("study") is not None:
         check(cfg.study, StudyConfig, "study")
         store.check_results_dir(cfg.run.results_dir)
+        _check_names(cfg.run.results_dir, cfg.study.name, "study.name", {
+            f"study.{group}.{name}": name for group in ("readings", "pairs")
+            for name in (cfg.study.get(group) or {})})
         return
     check(cfg, Config)
     for where, holds, problem in RULES:
@@ -409,7 +412,19 @@ def validate(cfg) -> None:
     if beyond:
         raise InputError(*beyond[0])
     store.check_results_dir(cfg.run.results_dir)
+    _check_names(cfg.run.results_dir, cfg.figure.name, "figure.name")
     envs.load(cfg.env).validate(cfg)
+
+
+def _check_names(results_dir, name, key, others=None) -> None:
+    """The names that become folders and file stems (a figure's or a study's, ``key``; and
+    ``others``, key -> name) are plain path components, and what is written under
+    results_dir stays inside it, links followed (store.check_name, store.check_inside)."""
+    for k, n in {key: name, **(others or {})}.items():
+        store.check_name(n, k)
+    root = Path(results_dir)
+    store.check_inside(results_dir, root / name, store.runs_dir(root, name),
+                       root / "figures", store.training_cache_dir(root))
 
 
 def _check_per_method(cfg) -> None:

@@ -68,6 +68,11 @@ def git_commit(root=CHECKOUT) -> str:
         return "unknown"
 
 
+# The make targets whose job is to write the committed showcase (Makefile: they export
+# SHOWCASE_ENV); every other command refuses it.
+SHOWCASE_TARGETS = ("figures", "experiments", "plots", "claims", "reference", "bench")
+
+
 def is_showcase(results_dir) -> bool:
     """Whether results_dir is (or lies inside) the committed showcase of a git checkout."""
     if not (CHECKOUT / ".git").exists():
@@ -82,8 +87,8 @@ def check_results_dir(results_dir, key="run.results_dir") -> None:
     or the repository's root, not a file, writable."""
     if is_showcase(results_dir) and os.environ.get(SHOWCASE_ENV) != "1":
         raise InputError(f"{key}={results_dir}", "holds the committed showcase of the full "
-                         "runs, which only make figures (and make plots, claims, reference) "
-                         "write; use another folder (the default is work/)")
+                         f"runs, which only make {', '.join(SHOWCASE_TARGETS)} write; use "
+                         "another folder (the default is work/)")
     path = Path(results_dir).expanduser()
     resolved = path.resolve()
     for shared, what in ((Path(resolved.anchor), "the file system's root"),
@@ -98,6 +103,39 @@ def check_results_dir(results_dir, key="run.results_dir") -> None:
         raise InputError(f"{key}={results_dir}", f"{existing} is a file, not a folder")
     if existing is not None and not os.access(existing, os.W_OK | os.X_OK):
         raise InputError(f"{key}={results_dir}", f"{existing} is not writable")
+
+
+def name_problem(name) -> str | None:
+    """Why ``name`` (a figure's, study's, reading's or pair's name, which becomes a folder or
+    a file stem) is not one plain path component, or None: it could otherwise climb out of
+    its folder (..), replace it (an absolute path) or reach into another (a separator)."""
+    name = str(name)
+    if name.strip() in ("", ".", ".."):
+        return f"must be a plain name (one folder or file name), got {name!r}"
+    bad = next((c for c in ("/", "\\", "\0") if c in name), None)
+    if bad is not None:
+        return (f"must be a plain name (one folder or file name) without {bad!r}, got "
+                f"{name!r}")
+    return None
+
+
+def check_name(name, key) -> None:
+    """InputError naming ``key`` unless ``name`` is one plain path component (name_problem)."""
+    problem = name_problem(name)
+    if problem is not None:
+        raise InputError(key, problem)
+
+
+def check_inside(results_dir, *paths, key="run.results_dir") -> None:
+    """InputError unless every path of ``paths`` (under results_dir) stays inside results_dir
+    once links are followed: a link in the folder pointing elsewhere would have runs written
+    outside it."""
+    root = Path(results_dir).expanduser().resolve()
+    for path in paths:
+        target = Path(path).expanduser().resolve()
+        if target != root and root not in target.parents:
+            raise InputError(f"{key}={results_dir}", f"{path} leads outside the folder (to "
+                             f"{target}, through a link): nothing is written outside it")
 
 
 def runs_dir(results_dir, figure) -> Path:

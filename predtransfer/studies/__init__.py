@@ -61,7 +61,25 @@ def narrowed(spec):
 
 
 def write_report(folder) -> dict:
-    """A stored study's verdicts, figures and report, from its record and runs only. (Not
-    named ``report``: importing the submodule report.py would rebind that name to it.)"""
+    """A stored study's verdicts, figures and report, from its record and runs only, written
+    as one set with the record: if anything fails, the previous set comes back whole
+    (common.keep_previous) and one line says why. (Not named ``report``: importing the
+    submodule report.py would rebind that name to it.)"""
     record = common.load_record(folder)
-    return KIND_MODULES[record["kind"]].report(record, Path(folder))
+    common.keep_previous(folder)
+    try:
+        out = KIND_MODULES[record["kind"]].report(record, Path(folder))
+    except InputError as e:
+        common.restore_previous(folder)
+        raise InputError(e.where, f"{e.problem} (the report is not written: the previous one "
+                         "is kept whole)") from None
+    except Exception as e:
+        common.restore_previous(folder)
+        first = (str(e).strip().splitlines() or [""])[0]
+        raise InputError(str(folder), f"the report could not be written ({type(e).__name__}: "
+                         f"{first}); the previous one is kept whole") from e
+    except BaseException:  # interrupted: the previous set, whole, and the interruption
+        common.restore_previous(folder)
+        raise
+    common.drop_previous(folder)
+    return out

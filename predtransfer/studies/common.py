@@ -2,6 +2,7 @@
 of what it ran (study.json, which its report reads), where its outputs go, the index of
 studies, its figures' files."""
 import json
+import shutil
 from pathlib import Path
 
 import matplotlib
@@ -68,9 +69,54 @@ def with_lengths(records: list, part: dict) -> list:
 
 
 def write_record(folder, record: dict) -> None:
-    """The study's record: its name, kind, spec, root, and what it ran (kind-specific)."""
+    """The study's record: its name, kind, spec, root, and what it ran (kind-specific); the
+    first file of a new report set (keep_previous)."""
+    keep_previous(folder)
     store.atomic_write(Path(folder) / RECORD,
                        lambda tmp: tmp.write_text(json.dumps(record, indent=1)))
+
+
+# A study's report set: every file of its folder but its stored runs and inputs (KEPT): its
+# record, verdicts, figures, tables, report and index entry. While a new set is written the
+# last whole one waits in PREVIOUS, so that a record or report that fails halfway leaves the
+# previous set whole (keep_previous, restore_previous) and never a mix of the two.
+PREVIOUS = ".previous"
+KEPT = {"runs", "cache", "maps", ".lock", PREVIOUS, PREVIOUS + ".tmp"}
+
+
+def _report_set(folder) -> list:
+    return sorted(p for p in Path(folder).iterdir() if p.name not in KEPT)
+
+
+def keep_previous(folder) -> None:
+    """The folder's report set copied aside, before its record or report is rewritten; once:
+    a copy left by an interrupted rewrite is the last whole set, and is kept."""
+    folder = Path(folder)
+    if (folder / PREVIOUS).exists() or not folder.is_dir():
+        return
+    tmp = folder / (PREVIOUS + ".tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir()
+    for p in _report_set(folder):
+        (shutil.copytree if p.is_dir() else shutil.copy2)(p, tmp / p.name)
+    tmp.rename(folder / PREVIOUS)
+
+
+def restore_previous(folder) -> None:
+    """The set keep_previous kept, back in place of whatever the failed rewrite wrote."""
+    folder, previous = Path(folder), Path(folder) / PREVIOUS
+    if not previous.is_dir():
+        return
+    for p in _report_set(folder):
+        shutil.rmtree(p) if p.is_dir() else p.unlink()
+    for p in previous.iterdir():
+        p.rename(folder / p.name)
+    previous.rmdir()
+
+
+def drop_previous(folder) -> None:
+    """The new set is whole: the previous one is no longer needed."""
+    shutil.rmtree(Path(folder) / PREVIOUS, ignore_errors=True)
 
 
 def load_record(folder) -> dict:
@@ -112,7 +158,7 @@ def write_index(root) -> Path:
                   f"**Table.** [{name.upper()}.md]({name}/{name.upper()}.md)", "",
                   f"![{name}]({name}/{index['figure']})", "",
                   f"**Verdict.** {index['verdict']}", ""]
-    (root / INDEX).write_text("\n".join(lines))
+    store.atomic_write(root / INDEX, lambda tmp: tmp.write_text("\n".join(lines)))
     return root / INDEX
 
 

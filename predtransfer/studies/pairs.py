@@ -235,7 +235,8 @@ def judge(record, out_dir) -> dict:
     passing = {(c["pair"], c["reading"], c["learner"]) for c in comparisons} - set(shown)
     for key in sorted(passing)[:: max(1, len(passing) // 6)]:  # a few, for contrast
         shown[key] = stored[key]
-    return {"summary": summary, "comparisons": comparisons, "diagnoses": list(shown.values())}
+    return {"summary": summary, "comparisons": comparisons, "diagnoses": list(shown.values()),
+            "not_run": not_run_claims(summary, spec.claims)}
 
 
 def report(record, out_dir) -> dict:
@@ -266,7 +267,8 @@ def report(record, out_dir) -> dict:
                                 "figure": "dose.png" if dosed else "differences.png",
                                 "verdict": (" ".join(dose_sentences(judged["comparisons"], spec))
                                             if dosed else
-                                            verdict_line(judged["comparisons"], spec))})
+                                            verdict_line(judged["comparisons"], spec,
+                                                         judged["not_run"]))})
     print(f"[{name}] -> {path}, {out_dir / 'differences.png'}")
     return judged
 
@@ -276,7 +278,7 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
     out = []
     for (pair, reading, learner), s in summary.groupby(["pair", "reading", "learner"],
                                                       sort=False):
-        for claim, c in spec_claims.items():
+        for claim, c in spec_claims.items():  # a claim not run: not_run_claims says so
             if not {c.better, c.than} <= set(s.method) or reading in c.get("skip_readings", []):
                 continue
             better = {"method": c.better, "variant": s[s.method == c.better].variant.iloc[0]}
@@ -300,6 +302,23 @@ def compare(summary: pd.DataFrame, spec_claims, min_seeds: int = statistics.MIN_
                         "env": s.env.iloc[0], **r,
                         "values": np.column_stack([xs, ys]).tolist()})  # seed by seed
     return out
+
+
+def not_run_claims(summary: pd.DataFrame, spec_claims) -> list:
+    """Each claim, reading and learner whose conditions some pairs did not run (a claim's
+    method left out of figure.methods, say): {claim, reading, learner, methods, pairs}, so the
+    report says *not run* where ``compare`` has no verdict to give."""
+    out = {}
+    for (pair, reading, learner), s in summary.groupby(["pair", "reading", "learner"],
+                                                      sort=False):
+        for claim, c in spec_claims.items():
+            missing = [m for m in (c.better, c.than) if m not in set(s.method)]
+            if missing and reading not in c.get("skip_readings", []):
+                r = out.setdefault((claim, reading, learner), {
+                    "claim": claim, "reading": reading, "learner": learner,
+                    "verdict": statistics.NOT_RUN, "methods": missing, "pairs": 0})
+                r["pairs"] += 1
+    return list(out.values())
 
 
 def _time_comparison(s, better, than, metric, min_seeds) -> dict:
@@ -525,11 +544,13 @@ def _groups(comparisons):
     return list(dict.fromkeys(map(_group, comparisons)))
 
 
-def verdict_line(comparisons, spec) -> str:
+def verdict_line(comparisons, spec, unrun=()) -> str:
     """Per claim, reading and learner: the pairs reproduced and not; for a share claim, the
     pairs whose share of the gain that is transfer is shown above the stated minimum
-    (transfer) and below it (negligible), beside the mean difference over pairs."""
-    parts = []
+    (transfer) and below it (negligible), beside the mean difference over pairs; and each
+    claim whose conditions were not run (``unrun``: not_run_claims)."""
+    parts = [f"{r['claim']} ({r['reading']}, {SHORT[r['learner']]}): not run on {r['pairs']} "
+             f"pairs ({', '.join(r['methods'])} not run)" for r in unrun]
     for claim, reading, learner in _groups(comparisons):
         p = counted(comparisons, claim, reading, learner)
         if "transfer" in p:
@@ -832,6 +853,10 @@ def markdown(name, spec, summary, record, out_dir, base) -> str:
                              "not reproduced", "after Holm: reproduced / not",
                              "share claims: transfer / negligible pairs",
                              "mean difference [95% CI over pairs]"], rows)
+    unrun = record.get("not_run", [])
+    lines += [""] * bool(unrun) + [
+        f"- {r['claim']} ({r['reading']}, {SHORT[r['learner']]}): **not run** on {r['pairs']} "
+        f"pairs, no verdict ({', '.join(r['methods'])} not run)" for r in unrun]
     shares = transfer_shares(comparisons)
     if shares:
         lines += ["", "The share of prediction's gain over no transfer that is transfer, per pair "

@@ -125,8 +125,11 @@ def _counted(verdicts, idle, k) -> list:
 def robustness(verdicts: dict, idle: set) -> dict:
     """How many cells keep one verdict under every reading, under every reading that uses
     prediction there, and how many of the rest are seed-unstable under the first reading
-    (its halves of the seeds disagree: a change there is not the reading's effect)."""
-    table, keys, first = _lookup(verdicts), cells(verdicts), next(iter(verdicts))
+    (its halves of the seeds disagree: a change there is not the reading's effect). A cell
+    not run under any reading is not counted: one verdict there is no robustness."""
+    table, first = _lookup(verdicts), next(iter(verdicts))
+    keys = [k for k in cells(verdicts)
+            if any(table[r][k]["verdict"] != statistics.NOT_RUN for r in verdicts)]
     one = [k for k in keys if len({table[r][k]["verdict"] for r in verdicts}) == 1]
     used = [k for k in keys
             if len({table[r][k]["verdict"] for r in _counted(verdicts, idle, k)}) <= 1]
@@ -149,6 +152,8 @@ def _lookup(verdicts):
 
 def _cell(c: dict) -> str:
     """A cell's verdict, the interval it turns on, and its Holm verdict where that differs."""
+    if c["verdict"] == statistics.NOT_RUN:
+        return f"not run ({', '.join(c['not_run'])})"
     d = claims.deciding(c)
     holm = c.get("verdict_holm", c["verdict"])
     return (f"{c['verdict']} [{d['ci_low']:,.0f}, {d['ci_high']:,.0f}]"
@@ -230,10 +235,10 @@ def draw_matrix(verdicts, spec, path_stem, n_seeds) -> None:
     readings, keys = list(verdicts), cells(verdicts)
     # grey for a cell without a verdict either way (inconclusive, or lacking the evidence)
     code = {statistics.REPRODUCED: 2, statistics.INCONCLUSIVE: 1, statistics.NOT_REPRODUCED: 0,
-            statistics.TOO_FEW_SEEDS: 1, statistics.NO_EVIDENCE: 1}
+            statistics.TOO_FEW_SEEDS: 1, statistics.NO_EVIDENCE: 1, statistics.NOT_RUN: 1}
     text = {statistics.REPRODUCED: "yes", statistics.INCONCLUSIVE: "?",
             statistics.NOT_REPRODUCED: "no", statistics.TOO_FEW_SEEDS: "n<min",
-            statistics.NO_EVIDENCE: "–"}
+            statistics.NO_EVIDENCE: "–", statistics.NOT_RUN: "not run"}
     shown = [[table[r][k]["verdict"] for r in readings] for k in keys]
     m = np.array([[code[v] for v in row] for row in shown])
     fig, ax = plt.subplots(figsize=(1.0 + 0.75 * len(readings), 0.9 + 0.3 * len(keys)))

@@ -28,6 +28,7 @@ def main(argv=None) -> int:
         if args.folder is None:
             raise InputError("folder", "give a study's folder (or --index ROOT)")
         store.check_results_dir(args.folder, "study folder")
+        common.load_record(args.folder)  # not a study: refused before the lock is made
         with store.locked(args.folder, "report"):
             write_report(args.folder)
 

@@ -54,7 +54,7 @@ METRIC_TEXT = {"cost_of_learning": "cost of learning", "convergence_step": "conv
                "final_cumulative_reward": "final cumulative reward"}
 TARGET_KINDS = ("not_worse", "keeps", "at_least", "pairs_share", "pairs_not_worse")
 PAIRS_KINDS = ("pairs_share", "pairs_not_worse")
-NOT_RUN = "not run"  # a target's reading without runs in a pairs study it reads
+NOT_RUN = statistics.NOT_RUN  # a target's reading without runs in a pairs study it reads
 BASELINE = "no_transfer"
 
 
@@ -269,7 +269,7 @@ def check_target(name, t, comparisons, summary, pairs_records,
             out["per_learner"][learner] = {"reproduced": n, "pairs": len(mine),
                                            "share": n / len(mine), "reproduced_holm": n_holm,
                                            "share_holm": n_holm / len(mine)}
-        out = _met(out, [c["verdict"] for c in cs], bool(out["per_learner"]) and all(
+        out = _met(out, [c["verdict"] for c in cs] or [NOT_RUN], bool(out["per_learner"]) and all(
             v["share"] >= t.share for v in out["per_learner"].values()))
         out["met_holm"] = (out["evidence"] is None and bool(out["per_learner"]) and all(
             v["share_holm"] >= t.share for v in out["per_learner"].values())
@@ -291,7 +291,7 @@ def check_target(name, t, comparisons, summary, pairs_records,
             # identical runs (no evidence) are not worse; too few seeds decide nothing
             verdicts += [c["verdict"] for c in cs if c["verdict"] != statistics.NO_EVIDENCE]
         counts = out["per_learner"].values()
-        out = _met(out, verdicts, bool(out["per_learner"]) and all(
+        out = _met(out, verdicts if out["per_learner"] else [NOT_RUN], all(
             v["worse"] == 0 for v in counts))
         out["met_holm"] = (out["evidence"] is None and bool(out["per_learner"])
                            and all(v["worse_holm"] == 0 for v in counts))

@@ -432,6 +432,10 @@ def test_a_verdict_on_fewer_seeds_than_the_minimum_is_too_few_seeds():
     full = grid({"prediction": 10}, {"prediction": -10})
     for n, expected in ((1, claims.TOO_FEW_SEEDS), (4, claims.TOO_FEW_SEEDS), (5, None)):
         found = claims.all_claims(full[full.seed < n], min_seeds=5)
+        # the grid's synthetic runs have no controls: those claims are not run, whatever n
+        assert {c["claim"] for c in found if c["verdict"] == claims.NOT_RUN} == {
+            "G1-scratch", "G1-matched"}
+        found = [c for c in found if c["verdict"] != claims.NOT_RUN]
         if expected is None:
             assert claims.TOO_FEW_SEEDS not in {c["verdict"] for c in found}
         else:
@@ -476,4 +480,52 @@ def test_claims_md_states_the_seeds_and_steps_found(tmp_path):
     assert "| 7 × 567 |" in text
     assert "20 seeds" not in text
     cells = json.loads((tmp_path / "claims.json").read_text())
-    assert {(c["n_seeds"], c["steps"]) for c in cells} == {(7, 567)}
+    assert {(c["n_seeds"], c["steps"]) for c in cells if c["verdict"] != claims.NOT_RUN} == {
+        (7, 567)}
+
+
+def test_a_claim_whose_conditions_were_not_run_is_not_run():
+    """Fig. 6 run at 5% errors only: E1-E3 (stated over the paper's rates 0-30%) and their
+    readings against the optimum say *not run*, naming the rates; none is reproduced or not
+    (the two verdicts empty comparisons would give: every one of none reproduced, no first
+    drop). Rates beyond the paper's join the comparisons."""
+    s = fig6({}, {}, {})
+    only_5 = s[s.variant.isin(["", "p=5%"])].assign(epsilon_optimal_step=1.0,
+                                                    ends_epsilon_optimal=1.0)
+    found = claims.correct(claims.error_claims(only_5) + claims.optimality_claims(only_5))
+    assert {c["claim"]: c["verdict"] for c in found} == {
+        k: claims.NOT_RUN for k in ("E1", "E2", "E3", "E2-opt", "E3b")}
+    assert all(c["verdict_holm"] == claims.NOT_RUN for c in found)
+    assert found[1]["not_run"] == ["noisy_prediction p=20%", "noisy_prediction p=30%"]
+    assert "noisy_prediction p=5%" not in found[2]["not_run"]
+    extra = synthetic("fig6", "test1", "q_learning", {("noisy_prediction", "p=50%"): {}})
+    e3 = claims.error_claims(pd.concat([s, extra]))[2]
+    assert e3["verdict"] != claims.NOT_RUN and len(e3["comparisons"]) == 7
+
+
+def test_claims_on_a_subset_of_methods():
+    """Figs. 3-5 run with no transfer and prediction alone: G1 is judged; G2, G3, G2-opt and
+    the controls' claims are not run, each naming what is missing; a not-run claim's
+    comparisons that were run enter no Holm family (G1's p-value alone is corrected, so
+    Holm changes nothing)."""
+    s = grid({"prediction": 10}, {"prediction": -10})
+    s = s[s.method.isin(["no_transfer", "prediction"])].assign(
+        epsilon_optimal_step=1.0, ends_epsilon_optimal=1.0)
+    found = {c["claim"]: c for c in claims.all_claims(s)}
+    assert found["G1"]["verdict"] == R
+    assert {k for k, c in found.items() if c["verdict"] == claims.NOT_RUN} == {
+        "G2", "G3", "G2-opt", "G1-scratch", "G1-matched"}
+    assert found["G2"]["not_run"] == ["shared_features", "abstract_policy"]
+    assert found["G1-matched"]["not_run"] == ["compute_matched"]
+    g2_run = found["G2"]["comparisons"][0]
+    assert "p_value" in g2_run and "p_holm" not in g2_run
+    assert found["G1"]["comparisons"][0]["p_holm"] == found["G1"]["comparisons"][0]["p_value"]
+
+
+def test_claims_md_says_what_was_not_run(tmp_path):
+    s = grid({"prediction": 10})
+    s[s.method.isin(["no_transfer", "prediction"])].to_parquet(tmp_path / "summary.parquet")
+    claims.write(tmp_path)
+    text = (tmp_path / "CLAIMS.md").read_text()
+    assert "| – (shared_features, abstract_policy not run) | **not run** |" in text
+    assert "- G3 fig3 q_learning: **not run** (shared_features not run)" in text

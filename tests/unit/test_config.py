@@ -201,3 +201,45 @@ def test_every_variant_composes_and_passes_the_checks():
     (nt,) = [c for c in conditions(tuned)
              if (c["learner"], c["method"]) == ("q_learning", "no_transfer")]
     assert nt["params"]["alpha"] == float(own["learner.alpha"])
+
+
+@pytest.mark.parametrize("name, says", [
+    ("../../results/figures/fig3", "without '/'"), ("../escaped", "without '/'"),
+    ("fig3/alpha", "without '/'"), ("/tmp/abs", "without '/'"), ("a\\b", "without '\\\\'"),
+    ("..", "plain name"), (".", "plain name"), ("''", "plain name"),
+])
+def test_a_figure_name_is_one_plain_path_component(tmp_path, name, says):
+    """figure.name becomes runs/<name>/ and figures/<name>.png: a name that climbs out (..),
+    replaces the folder (absolute) or reaches into another (a separator) is refused before
+    any run, and nothing is created."""
+    with pytest.raises(InputError, match="figure.name") as e:
+        validate(make_cfg([f"figure.name={name}", f"run.results_dir={tmp_path / 'out'}"]))
+    assert says in str(e.value)
+    assert not (tmp_path / "out").exists()
+    validate(make_cfg(["figure.name=fig3_alpha-2.5", f"run.results_dir={tmp_path / 'out'}"]))
+
+
+def test_a_link_out_of_the_results_folder_is_refused(tmp_path):
+    """A link inside run.results_dir (its runs/<figure>, figures/ or cache/) pointing
+    elsewhere would have the runs written there; a results folder that is itself a link is
+    fine (what is written stays inside the folder it leads to)."""
+    out, elsewhere = tmp_path / "out", tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    for link in ("runs/fig3", "figures", "cache/training"):
+        (out / link).parent.mkdir(parents=True, exist_ok=True)
+        (out / link).symlink_to(elsewhere)
+        with pytest.raises(InputError, match="leads outside the folder"):
+            validate(make_cfg([f"run.results_dir={out}"]))
+        (out / link).unlink()
+    validate(make_cfg([f"run.results_dir={out}"]))
+    (tmp_path / "linked").symlink_to(out)
+    validate(make_cfg([f"run.results_dir={tmp_path / 'linked'}"]))
+
+
+def test_a_study_s_names_are_plain_path_components(tmp_path):
+    with pytest.raises(InputError, match="study.name"):
+        validate(make_cfg(["experiment=readings", "study.name=../x",
+                           f"run.results_dir={tmp_path}"]))
+    with pytest.raises(InputError, match=r"study.readings.a/b"):
+        validate(make_cfg(["experiment=readings", "++study.readings={a/b: []}",
+                           f"run.results_dir={tmp_path}"]))

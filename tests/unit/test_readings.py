@@ -73,3 +73,60 @@ def test_only_readings_narrows_a_pairs_study_without_a_readings_block_to_its_def
     listed = OmegaConf.create({"name": "p", "kind": "pairs", "only_readings": ["b"],
                                "readings": {"a": [], "b": ["x=1"], "c": []}})
     assert OmegaConf.to_container(narrowed(listed).readings) == {"b": ["x=1"]}
+
+
+def test_a_cell_not_run_under_every_reading_is_shown_but_not_counted_robust():
+    """A claim not run under any reading has one verdict everywhere, which is no robustness:
+    it is left out of the counts, and its table cell says not run."""
+    nr = {**_cell("E2", "test1", "q_learning", "not run"), "not_run": ["p=20%"]}
+    verdicts = {"paper": [_cell("G1", "test1", "q_learning", R), nr],
+                "other": [_cell("G1", "test1", "q_learning", NR), nr]}
+    counts = readings.robustness(verdicts, set())
+    assert (counts["cells"], counts["robust"]) == (1, 0)
+    assert readings._cell(nr) == "not run (p=20%)"
+
+
+def test_a_report_that_fails_leaves_the_previous_set_whole(tmp_path, monkeypatch, capsys):
+    """The record is written, then the report fails halfway (verdicts.json rewritten, a new
+    figure): the previous record and report come back whole, the stored runs untouched, and
+    one line says why; a report that succeeds leaves no copy behind. A folder that is no
+    study is refused with nothing created there."""
+    import json
+
+    from predtransfer import studies
+    from predtransfer.studies import common, report
+    folder = tmp_path / "s"
+    (folder / "runs").mkdir(parents=True)
+    (folder / "runs" / "r.parquet").write_text("a run")
+    common.write_record(folder, {"kind": "readings", "v": 1})
+    (folder / "READINGS.md").write_text("old report")
+    (folder / "verdicts.json").write_text("old verdicts")
+    common.drop_previous(folder)
+
+    def failing(record, out_dir):
+        (out_dir / "verdicts.json").write_text("new verdicts")
+        (out_dir / "new.png").write_text("half a figure")
+        raise ValueError("min() arg is an empty sequence")
+    monkeypatch.setattr(studies.readings, "report", failing)
+    common.write_record(folder, {"kind": "readings", "v": 2})
+    with pytest.raises(InputError, match="previous one is kept whole") as e:
+        studies.write_report(folder)
+    assert "ValueError: min() arg is an empty sequence" in str(e.value)
+    assert json.loads((folder / "study.json").read_text())["v"] == 1
+    assert (folder / "verdicts.json").read_text() == "old verdicts"
+    assert (folder / "READINGS.md").read_text() == "old report"
+    assert sorted(p.name for p in folder.iterdir()) == ["READINGS.md", "runs", "study.json",
+                                                        "verdicts.json"]
+    assert (folder / "runs" / "r.parquet").read_text() == "a run"
+
+    monkeypatch.setattr(studies.readings, "report", lambda record, out_dir: (
+        out_dir / "verdicts.json").write_text(f"verdicts {record['v']}"))
+    studies.write_report(folder)
+    assert (folder / "verdicts.json").read_text() == "verdicts 1"
+    assert not (folder / common.PREVIOUS).exists()
+
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert report.main([str(empty)]) == 2
+    assert "no stored study here" in capsys.readouterr().err
+    assert list(empty.iterdir()) == []

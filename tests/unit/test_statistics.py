@@ -358,3 +358,31 @@ def test_a_late_seed_moves_the_restricted_mean_not_the_log_rank_verdict():
     censored = statistics.time_to_event(s, a, b, "epsilon_optimal_step")
     assert censored["mean_b"] == pytest.approx((sum(pred[:9]) + 400_000) / 10)
     assert censored["verdict"] == REPRODUCED
+
+
+def test_a_pairs_claim_whose_method_was_not_run_says_not_run():
+    """Two pairs; shared features run in pair a only: claim T (prediction vs no transfer) is
+    judged on both, claim F (shared features vs no transfer) on pair a, and on pair b it is
+    *not run*, counted apart and named in the index line, never a verdict."""
+    from omegaconf import OmegaConf
+
+    from predtransfer.studies import pairs
+    rows = [{"pair": p, "reading": "r", "learner": "q_learning", "env": "e", "method": m,
+             "variant": "", "seed": k, "steps": 1000, "cost_of_learning": float(v + k % 2)}
+            for p in ("a", "b") for k in range(6)
+            for m, v in (("prediction", -10), ("no_transfer", -50), ("shared_features", -40))
+            if not (p == "b" and m == "shared_features")]
+    spec = OmegaConf.create({
+        "T": {"better": "prediction", "than": "no_transfer", "metric": "cost_of_learning",
+              "text": "t"},
+        "F": {"better": "shared_features", "than": "no_transfer",
+              "metric": "cost_of_learning", "text": "f"}})
+    s = pd.DataFrame(rows)
+    judged = {(c["claim"], c["pair"]) for c in pairs.compare(s, spec)}
+    assert judged == {("T", "a"), ("T", "b"), ("F", "a")}
+    (unrun,) = pairs.not_run_claims(s, spec)
+    assert (unrun["claim"], unrun["pairs"], unrun["methods"]) == ("F", 1, ["shared_features"])
+    cs = pairs.compare(s, spec)
+    statistics.holm_verdicts(cs)
+    line = pairs.verdict_line(cs, spec, [unrun])
+    assert "F (r, Q): not run on 1 pairs (shared_features not run)" in line

@@ -146,3 +146,15 @@ def test_the_root_the_home_folder_and_the_checkout_are_no_results_folders(tmp_pa
             store.check_results_dir(bad)
     store.check_results_dir(str(tmp_path / "mine"))
     store.check_results_dir(str(store.CHECKOUT / "work"))
+
+
+def test_the_showcase_refusal_names_every_make_target_that_writes_there():
+    """The targets that export the showcase's permission (the Makefile's own line) are the
+    ones the refusal names."""
+    line = next(x for x in (store.CHECKOUT / "Makefile").read_text().splitlines()
+                if store.SHOWCASE_ENV in x and x.split(":")[0].strip())
+    targets = line.split(":")[0].split()
+    assert sorted(store.SHOWCASE_TARGETS) == sorted(targets)
+    with pytest.raises(InputError) as e:
+        store.check_results_dir(store.SHOWCASE / "x")
+    assert all(f" {t}" in str(e.value) for t in targets)
