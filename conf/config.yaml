@@ -19,7 +19,7 @@ run:
   root_seed: 2018        # every run's seed is spawned from this with numpy's SeedSequence
   train_steps: 400000    # Section III-A: 400,000 steps in the training map
   steps: 400000          # steps in the test map (Fig. 6 text: "over 400000 steps")
-  jobs: 2                # joblib workers (-1: all cores)
+  jobs: -1               # joblib workers (-1: all cores; more than the cores only with allow_large)
   results_dir: work      # runs/, summary.parquet, figures/ go here; results/ (the committed showcase) is make figures' alone
   curve_points: 1000     # stored points per curve (plus exact minimum and zero crossing)
   # The optimum as yardstick (tabular tasks whose true tables are known): the greedy policy of

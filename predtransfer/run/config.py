@@ -319,16 +319,31 @@ def _confident(c):
 # Each is far above what the paper's figures use (20 seeds, 800,000 steps, 48 x 16 cells, a
 # 64-node network) and below what fails or runs for days on a 2-core, 24 GB machine.
 GIB = 2 ** 30
+
+
+def _physical_memory() -> int:
+    """The machine's memory in bytes (8 GiB where the system does not say)."""
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):
+        return 8 * GIB
+
+
 LIMITS = {
-    # a run keeps its reward per step (8 bytes a step) while it runs, on each of run.jobs cores
-    "memory": 8 * GIB,
+    # run.jobs workers at once, each WORKER_BYTES and STEP_BYTES a step of its run: within
+    # this share of the machine's memory (the rest for the main process and the system)
+    "memory": int(0.8 * _physical_memory()),
     # seeds x conditions x steps: at about a million agent-steps a second, some 30 hours
     "agent_steps": 10 ** 11,
     "seeds": 10_000,
     # the network's states are (source, destination) pairs: nodes^2 of them
     "network_nodes": 1_000,
 }
-STEP_BYTES = 8
+# What a worker holds: measured, one grid run's peak 358 MB with 278 MB before any run (the
+# interpreter, numpy, numba and the compiled kernels), and 25-34 bytes a step while it runs
+# (rewards, curves, checkpoints): the higher ends, rounded up.
+WORKER_BYTES = 400 * 2 ** 20
+STEP_BYTES = 34
 
 
 def _budget(c) -> list:
@@ -340,12 +355,18 @@ def _budget(c) -> list:
     if c.run.seeds > LIMITS["seeds"]:
         out.append(("run.seeds", f"{c.run.seeds:,} seeds per condition is beyond the limit of "
                     f"{LIMITS['seeds']:,}{lift}"))
-    jobs = (os.cpu_count() or 1) if c.run.jobs == -1 else c.run.jobs
-    memory = STEP_BYTES * max(c.run.steps, c.run.train_steps) * max(1, jobs)
+    cores = os.cpu_count() or 1
+    jobs = cores if c.run.jobs == -1 else c.run.jobs
+    if jobs > cores:  # more workers than cores: each waits its turn and holds its memory
+        out.append(("run.jobs", f"{jobs:,} workers on {cores} cores: at most {cores} (-1: all "
+                    f"cores){lift}"))
+    steps = max(c.run.steps, c.run.train_steps)
+    memory = jobs * (WORKER_BYTES + STEP_BYTES * steps)
     if memory > LIMITS["memory"]:
-        out.append(("run.steps", f"{max(c.run.steps, c.run.train_steps):,} steps would hold "
-                    f"about {memory / GIB:,.0f} GiB of rewards per step at once ({jobs} jobs), "
-                    f"beyond the limit of {LIMITS['memory'] / GIB:.0f} GiB{lift}"))
+        out.append(("run.jobs" if WORKER_BYTES * jobs > LIMITS["memory"] else "run.steps",
+                    f"{jobs} worker{'s' * (jobs != 1)} of runs of {steps:,} steps would hold "
+                    f"about {memory / GIB:,.1f} GiB at once, beyond the limit of "
+                    f"{LIMITS['memory'] / GIB:.1f} GiB (80% of this machine's){lift}"))
     runs = c.run.seeds * max(1, len(figure_methods(c))) * max(1, len(c.figure.learners))
     total = runs * (c.run.steps + c.run.train_steps)
     if total > LIMITS["agent_steps"]:

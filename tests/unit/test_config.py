@@ -127,16 +127,23 @@ def test_every_key_is_checked_by_its_one_declaration(overrides, where, problem):
 
 @pytest.mark.parametrize("overrides, where, says", [
     (["run.seeds=100000000"], "run.seeds", "beyond the limit of 10,000"),
-    # 10^12 steps: 8 bytes of reward a step on each of two cores, some 14,901 GiB
-    (["run.steps=1000000000000"], "run.steps", "about 14,901 GiB"),
-    # Fig. 3's 6 methods x 2 learners x 20 seeds of 7 x 10^8 (+ 400,000) steps: 1.7 x 10^11
-    # agent-steps (and 5.2 GiB of rewards on one core: within the memory limit)
-    (["run.steps=700000000", "run.jobs=1"], "run.steps", "1.7e+11 agent-steps in all"),
+    # 10^12 steps on one worker: 400 MiB + 34 bytes a step, (400 * 2^20 + 34 * 10^12) / 2^30
+    # = 0.4 + 31,665.0 = 31,665.4 GiB, against 80% of the 16 GiB the test gives the machine
+    (["run.steps=1000000000000", "run.jobs=1"], "run.steps",
+     "1 worker of runs of 1,000,000,000,000 steps would hold about 31,665.4 GiB at once, "
+     "beyond the limit of 12.8 GiB"),
+    # Fig. 3's 6 methods x 2 learners x 40 seeds of 3 x 10^8 (+ 400,000) steps: 1.4 x 10^11
+    # agent-steps (and 0.4 + 34 * 3 * 10^8 / 2^30 = 9.9 GiB on one worker: within the limit)
+    (["run.steps=300000000", "run.seeds=40", "run.jobs=1"], "run.steps",
+     "1.4e+11 agent-steps in all"),
     (["figure=fig9", "env=network", "env.network.nodes=100000"], "env.network.nodes",
      "10,000,000,000 source-destination states"),
 ])
-def test_work_beyond_a_limit_stops_before_anything_is_allocated(overrides, where, says):
+def test_work_beyond_a_limit_stops_before_anything_is_allocated(overrides, where, says,
+                                                                monkeypatch):
     """Each limit, named in one line with how to go past it, and lifted by run.allow_large."""
+    from predtransfer.run import config
+    monkeypatch.setitem(config.LIMITS, "memory", int(0.8 * 16 * 2 ** 30))
     with pytest.raises(InputError) as e:
         validate(make_cfg(["figure=fig3", *overrides]))
     assert e.value.where == where and says in e.value.problem
@@ -243,3 +250,23 @@ def test_a_study_s_names_are_plain_path_components(tmp_path):
     with pytest.raises(InputError, match=r"study.readings.a/b"):
         validate(make_cfg(["experiment=readings", "++study.readings={a/b: []}",
                            f"run.results_dir={tmp_path}"]))
+
+
+def test_run_jobs_is_bounded_by_the_cores_and_by_the_workers_memory(monkeypatch):
+    """More workers than cores only wait their turn while each holds a worker's memory:
+    refused unless run.allow_large; -1 is every core. 20 workers on a machine of 4 GiB
+    (80%: 3.2 GiB) hold at least 20 x 400 MiB = 7.8 GiB before any step: refused by
+    memory, named as run.jobs's."""
+    from predtransfer.run import config
+    monkeypatch.setattr(os, "cpu_count", lambda: 4)
+    validate(make_cfg(["run.jobs=4"]))
+    validate(make_cfg(["run.jobs=-1"]))
+    with pytest.raises(InputError, match="5 workers on 4 cores") as e:
+        validate(make_cfg(["run.jobs=5"]))
+    assert e.value.where == "run.jobs" and "run.allow_large=true" in e.value.problem
+    validate(make_cfg(["run.jobs=5", "run.allow_large=true"]))
+    monkeypatch.setattr(os, "cpu_count", lambda: 64)
+    monkeypatch.setitem(config.LIMITS, "memory", int(0.8 * 4 * 2 ** 30))
+    with pytest.raises(InputError, match="20 workers") as e:
+        validate(make_cfg(["run.jobs=20", "run.steps=1000", "run.train_steps=1000"]))
+    assert e.value.where == "run.jobs"
