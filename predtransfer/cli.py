@@ -10,6 +10,7 @@ checked before the first one starts (CheckSweep, a Hydra callback).
 import itertools
 import math
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -24,7 +25,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from . import CONF_DIR, studies
 from .analysis import figures
-from .errors import InputError
+from .errors import InputError, check_environment, write_failure
 from .run import runner, store
 from .run.config import composing, describe, validate
 
@@ -132,6 +133,11 @@ def cli(cfg: DictConfig) -> None:
         main(cfg, task_overrides(HydraConfig.get()))
     except InputError as e:
         raise Refused(e) from None
+    except OSError as e:  # past Hydra too, to be said in one line (errors.write_failure)
+        failure = write_failure(e)
+        if failure is None:
+            raise
+        raise Refused(failure) from None
 
 
 def _error(message: str, code: int = 2) -> None:
@@ -147,15 +153,26 @@ def _raised_by_hydra(error: BaseException) -> bool:
     return Path(hydra.__file__).parent in Path(tb.tb_frame.f_code.co_filename).parents
 
 
+def _terminated(signum, frame):
+    raise KeyboardInterrupt
+
+
 def entry() -> None:
     """``python -m predtransfer``: Hydra's application, every error in one line (unless the
     user asked Hydra for full tracebacks with HYDRA_FULL_ERROR=1)."""
     full = os.environ.get("HYDRA_FULL_ERROR") == "1"
     os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra raises its errors here instead of printing them
+    signal.signal(signal.SIGTERM, _terminated)  # a kill: the same line and resume as Ctrl-C
     try:
+        check_environment()
         cli()
     except (InputError, Refused) as e:
         _error(f"error: {e}")
+    except OSError as e:  # a file that cannot be written: one line (errors.write_failure)
+        failure = write_failure(e)
+        if failure is None or full:
+            raise
+        _error(f"error: {failure}")
     except (HydraException, OmegaConfBaseException) as e:
         if full:
             raise

@@ -24,6 +24,7 @@ import hashlib
 import itertools
 import os
 import threading
+import sys
 
 import numba
 import numpy as np
@@ -41,7 +42,9 @@ def _save_under_lock(self, key, data):
     one would later load the other's machine code. Here the whole save holds an exclusive lock
     on the index, and the data is written before the index that names it, so a process reading
     meanwhile finds either no entry or a whole one. The joblib workers compile a figure's
-    kernels side by side (runner._warm_up) under it.
+    kernels side by side (runner._warm_up) under it. A cache that cannot take the kernel (a
+    full disk, a capped file size) is left as it was: the kernel, compiled in memory, runs,
+    and compiles again next time (said once a process).
     """
     try:
         handle = open(self._index_path + ".lock", "a")
@@ -56,10 +59,20 @@ def _save_under_lock(self, key, data):
             existing = set(overloads.values())
             data_name = next(name for name in map(self._data_name, itertools.count(1))
                              if name not in existing)
-        self._save_data(data_name, data)
-        if new:
-            overloads[key] = data_name
-            self._save_index(overloads)
+        try:  # numba writes each file to a temporary and renames it: no half file is left
+            self._save_data(data_name, data)
+            if new:
+                overloads[key] = data_name
+                self._save_index(overloads)
+        except OSError as e:
+            if not _UNCACHED:
+                print(f"predtransfer: numba's cache ({os.path.dirname(self._index_path)}) "
+                      f"cannot take compiled kernels ({e.strerror}): they compile again next "
+                      "time", file=sys.stderr)
+            _UNCACHED.append(self._index_path)
+
+
+_UNCACHED = []  # the kernels this process could not cache
 
 
 if not hasattr(caching.IndexDataCacheFile, "unlocked_save"):  # once, even if reloaded

@@ -45,6 +45,9 @@ def _shown(value) -> str:
     return f"{value:g}" if _is_number(value) else repr(value)
 
 
+INT64_MAX = 2 ** 63 - 1
+
+
 def _is_number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
@@ -53,9 +56,12 @@ def number(value, where, lo=None, hi=None, integer=False, lo_open=False):
     """``value`` checked as a number (a whole one with ``integer``) within its bounds."""
     need(_is_number(value), where, f"must be a number, got {value!r}")
     shown = _shown(value)
+    need(not math.isnan(value), where, "must be a number, got nan")
     if integer:
         need(float(value).is_integer(), where, f"must be a whole number, got {shown}")
-    need(not math.isnan(value), where, "must be a number, got nan")
+        # the kernels hold whole numbers as 64-bit integers
+        need(abs(value) <= INT64_MAX, where, f"must be at most {INT64_MAX:,} in size (a 64-bit "
+             f"integer), got {shown}")
     if lo is not None:
         need(value > lo if lo_open else value >= lo, where,
              f"must be {'>' if lo_open else '>='} {lo}, got {shown}")

@@ -383,6 +383,11 @@ def _budget(c) -> list:
 # Rules that tie keys together: (key, holds(cfg), problem).
 RULES = (
     _rule("run.jobs", lambda c: c.run.jobs != 0, "must be >= 1 or -1 (all cores), got 0"),
+    # the optimum every run is scored against (the greedy policy's exact value, the
+    # epsilon-optimal time) is a discounted one: value iteration needs a discount below 1
+    _rule("learner.gamma", lambda c: c.learner.gamma < 1,
+          "must be below 1: the optimum the runs are measured against is discounted (value "
+          "iteration needs gamma < 1)"),
     _rule("run.results_dir", lambda c: c.run.results_dir.strip() != "",
           "must be a folder name, got ''"),
     _rule("method.prediction.predicate",
@@ -440,12 +445,17 @@ def validate(cfg) -> None:
 def _check_names(results_dir, name, key, others=None) -> None:
     """The names that become folders and file stems (a figure's or a study's, ``key``; and
     ``others``, key -> name) are plain path components, and what is written under
-    results_dir stays inside it, links followed (store.check_name, store.check_inside)."""
+    results_dir stays inside it, links followed (store.check_name, store.check_inside), in
+    folders that can be written."""
     for k, n in {key: name, **(others or {})}.items():
         store.check_name(n, k)
     root = Path(results_dir)
-    store.check_inside(results_dir, root / name, store.runs_dir(root, name),
-                       root / "figures", store.training_cache_dir(root))
+    written = (root / name, store.runs_dir(root, name), root / "figures",
+               store.training_cache_dir(root))
+    store.check_inside(results_dir, *written)
+    for folder in written:  # one that exists must take new files (the results folder: above)
+        if folder.is_dir() and not os.access(folder, os.W_OK | os.X_OK):
+            raise InputError(f"run.results_dir={results_dir}", f"{folder} is not writable")
 
 
 def _check_per_method(cfg) -> None:

@@ -402,7 +402,8 @@ def run_figure(cfg) -> list:
     cache_dir = store.training_cache_dir(cfg.run.results_dir)
     tasks = [(c, s) for c in conds for s in range(c["n_seeds"])]
     ids = [conditions.run_id(c, s) for c, s in tasks]
-    store.remove_partial_files(directory)  # left by a run killed while writing
+    for folder in (directory, *cache_dir.glob("**/")):  # left by a run killed while writing
+        store.remove_partial_files(folder)
     if cfg.run.recompute:
         store.remove_runs(directory, ids)
     stored = set()

@@ -149,9 +149,16 @@ def training_cache_dir(results_dir) -> Path:
 
 def atomic_write(path: Path, write) -> None:
     """``write(tmp_path)`` to a hidden temporary name beside ``path``, then rename it into place,
-    so a killed writer leaves no half file (remove_partial_files cleans the temporary)."""
+    so a killed writer leaves no half file (remove_partial_files cleans the temporary); a
+    write that fails (a full disk, a capped file size) removes its temporary itself."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    write(tmp)
+    try:
+        write(tmp)
+    except BaseException as e:
+        tmp.unlink(missing_ok=True)
+        if isinstance(e, OSError) and e.filename is None:
+            e.filename = str(path)  # the file the user will look for, not its temporary
+        raise
     os.replace(tmp, path)
 
 

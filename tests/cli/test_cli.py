@@ -122,3 +122,47 @@ def test_cli_bad_input_is_one_line_and_touches_nothing(tmp_path):
     after = {p: p.read_bytes() for p in results.rglob("*") if p.is_file()}
     assert after == before
 
+
+
+def test_a_file_that_cannot_be_written_is_one_line_and_the_rerun_completes(tmp_path):
+    """A capped file size (what a full disk also gives: a write that fails): one line
+    naming the file, exit 2, no temporary left behind (in the runs or the training cache),
+    and the same command without the cap completes."""
+    import resource
+    results = tmp_path / "r"
+    args = [sys.executable, "-m", "predtransfer", "figure=fig3", *tiny(results),
+            "figure.learners=[q_learning]", "figure.methods=[no_transfer,prediction]",
+            "figure.controls=[]", f"hydra.run.dir={tmp_path / 'hydra'}"]
+    capped = subprocess.run(args, capture_output=True, text=True, preexec_fn=lambda: (
+        resource.setrlimit(resource.RLIMIT_FSIZE, (2000, 2000))))
+    assert capped.returncode == 2 and "Traceback" not in capped.stderr, capped.stderr
+    last = capped.stderr.strip().splitlines()[-1]
+    assert last.startswith("predtransfer: error: ") and "cannot be written (File too large)" in last
+    assert str(results) in last
+    assert not list(results.rglob("*.tmp"))
+    done = subprocess.run(args, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "4 run)" in done.stdout
+
+
+def test_sigterm_says_interrupted_as_ctrl_c_does(tmp_path):
+    """A kill (SIGTERM, what a scheduler sends) mid-run: the interrupted line and exit code
+    of Ctrl-C, no traceback."""
+    import signal
+    args = [sys.executable, "-m", "predtransfer", "figure=fig3", "run.seeds=1000",
+            "run.steps=20000", "run.train_steps=20000", "run.jobs=1",
+            f"run.results_dir={tmp_path / 'r'}", "figure.learners=[q_learning]",
+            "figure.methods=[no_transfer]", "figure.controls=[]",
+            f"hydra.run.dir={tmp_path / 'hydra'}"]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    said = []
+    for line in proc.stderr:  # the progress line: runs are under way
+        said.append(line)
+        if "runs, " in line:
+            break
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    err = "".join(said) + err
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err
+    assert "predtransfer: interrupted; " in err and "run the same command again" in err

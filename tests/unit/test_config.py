@@ -34,6 +34,11 @@ def test_every_config_file_fits_the_schema():
     ("learner.epsilon=1.5", "learner.epsilon"),
     ("learner.alpha=fast", "learner.alpha"),
     ("method.prediction.predicate=sometimes", "method.prediction.predicate"),
+    # the optimum the runs are scored against is discounted: value iteration needs gamma < 1
+    ("learner.gamma=1.0", "learner.gamma"),
+    # a whole number the kernels cannot hold in 64 bits
+    ("method.prediction.t_e.q_learning=99999999999999999999", "method.prediction.t_e"),
+    ("run.seed=9223372036854775808", "run.seed"),
 ])
 def test_bad_config_values_are_named(override, key):
     with pytest.raises(InputError, match=key.replace(".", r"\.")):
@@ -270,3 +275,39 @@ def test_run_jobs_is_bounded_by_the_cores_and_by_the_workers_memory(monkeypatch)
     with pytest.raises(InputError, match="20 workers") as e:
         validate(make_cfg(["run.jobs=20", "run.steps=1000", "run.train_steps=1000"]))
     assert e.value.where == "run.jobs"
+
+
+@pytest.mark.parametrize("nodes, degree, where, says", [
+    (2, 1, "env.network.randomise", "Graph has fewer than four nodes"),  # networkx's reason
+    (3, 4, "env.network.degree", "not graphical"),
+])
+def test_a_network_too_small_for_its_degree_is_one_line(nodes, degree, where, says):
+    with pytest.raises(InputError) as e:
+        validate(make_cfg(["figure=fig9", "env=network", f"env.network.nodes={nodes}",
+                           f"env.network.degree={degree}"]))
+    assert e.value.where == where and says in e.value.problem
+    if where.endswith("randomise"):  # the Havel-Hakimi graph itself is fine
+        validate(make_cfg(["figure=fig9", "env=network", f"env.network.nodes={nodes}",
+                           f"env.network.degree={degree}", "env.network.randomise=false"]))
+
+
+def test_a_read_only_runs_folder_inside_a_writable_results_folder_is_refused(tmp_path,
+                                                                            monkeypatch):
+    """(As root every folder is writable: the permission check is stubbed, as above.)"""
+    runs = store.runs_dir(tmp_path, "fig3")
+    runs.mkdir(parents=True)
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode: False if Path(p) == runs
+                        else real(p, mode))
+    with pytest.raises(InputError, match="runs/fig3 is not writable"):
+        validate(make_cfg([f"run.results_dir={tmp_path}"]))
+
+
+def test_numba_s_disable_jit_is_refused_in_one_line(monkeypatch):
+    from predtransfer.errors import check_environment, exit_status
+    monkeypatch.setenv("NUMBA_DISABLE_JIT", "1")
+    with pytest.raises(InputError, match="NUMBA_DISABLE_JIT"):
+        check_environment()
+    assert exit_status("x", lambda: None) == 2
+    monkeypatch.setenv("NUMBA_DISABLE_JIT", "0")
+    check_environment()

@@ -158,3 +158,24 @@ def test_the_showcase_refusal_names_every_make_target_that_writes_there():
     with pytest.raises(InputError) as e:
         store.check_results_dir(store.SHOWCASE / "x")
     assert all(f" {t}" in str(e.value) for t in targets)
+
+
+def test_a_write_that_fails_leaves_no_temporary_and_names_its_file(tmp_path):
+    """A full disk or a capped file size fails the write: the temporary is removed at once
+    (the rerun has nothing to clean) and the error names the file meant, not the temporary;
+    the file already there is untouched."""
+    import errno
+    path = tmp_path / "a.npz"
+    path.write_bytes(b"kept")
+
+    def full(tmp):
+        tmp.write_bytes(b"half")
+        raise OSError(errno.ENOSPC, "No space left on device")
+    with pytest.raises(OSError) as e:
+        store.atomic_write(path, full)
+    assert e.value.filename == str(path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.npz"]
+    assert path.read_bytes() == b"kept"
+    from predtransfer.errors import write_failure
+    assert "a.npz: cannot be written (No space left on device)" in str(write_failure(e.value))
+    assert write_failure(OSError(errno.ENOENT, "gone")) is None  # not a write failure

@@ -37,7 +37,12 @@ def build_graph(nodes: int, degree: int, randomise: bool, seed: int, where="env.
                                 "some messages could never arrive")
     if randomise:
         edges = graph.number_of_edges()
-        nx.connected_double_edge_swap(graph, nswap=10 * edges, seed=seed)
+        try:
+            nx.connected_double_edge_swap(graph, nswap=10 * edges, seed=seed)
+        except nx.NetworkXError as e:  # too few nodes or edges to swap (networkx's reason)
+            raise InputError(f"{where}.randomise", f"{nodes} nodes of degree {degree} cannot "
+                             f"be randomised ({str(e).rstrip('.')}); randomise=false keeps "
+                             "the Havel-Hakimi graph") from None
     return graph
 
 
