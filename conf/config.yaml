@@ -78,5 +78,6 @@ hydra:
   run:
     dir: .
   sweep:
-    dir: ${run.results_dir}/multirun/${now:%Y-%m-%d_%H-%M-%S}
+    # in the folder holding every sweep point's results folder (cli.CheckSweep finds it)
+    dir: ${oc.env:PREDTRANSFER_SWEEP_ROOT,${run.results_dir}}/multirun/${now:%Y-%m-%d_%H-%M-%S}
     subdir: .

@@ -31,6 +31,10 @@ from .run.config import composing, describe, validate
 
 MAX_PRECHECKED = 10_000  # sweep points composed up front; a larger sweep checks this many
 SWEEP_POINTS_ENV = "PREDTRANSFER_SWEEP_POINTS"
+# The sweep's own folder, whose multirun/ keeps its record (multirun.yaml): the deepest folder
+# holding every point's results folder (conf/config.yaml's hydra.sweep.dir reads it), so
+# neither a value no point has nor each point's folder gets one.
+SWEEP_ROOT_ENV = "PREDTRANSFER_SWEEP_ROOT"
 
 
 class Refused(BaseException):
@@ -97,6 +101,7 @@ class CheckSweep(Callback):
     def _check(overrides, config_name) -> None:
         choices = sweep_choices(overrides)
         writers = {}  # (results folder, figure) -> the sweep point writing it
+        folders = set()  # every point's results folder
         with composing(config_name=config_name) as compose:
             for point in itertools.islice(itertools.product(*choices), MAX_PRECHECKED):
                 try:
@@ -111,7 +116,11 @@ class CheckSweep(Callback):
                 if where in writers:
                     raise InputError("run.results_dir", _shared_folder(writers[where], point, cfg))
                 writers[where] = point
+                folders.add(cfg.run.results_dir)
         os.environ[SWEEP_POINTS_ENV] = str(math.prod(len(c) for c in choices))
+        if folders:
+            os.environ[SWEEP_ROOT_ENV] = os.path.commonpath(
+                [os.path.abspath(f) for f in folders])
 
     def on_job_start(self, config: DictConfig, **kwargs) -> None:
         hc = HydraConfig.get()

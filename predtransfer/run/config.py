@@ -532,7 +532,12 @@ def describe(error: Exception, keys=None) -> InputError:
         return unknown_key(name, name, known)
     full_key = getattr(cause, "full_key", None)
     if full_key:  # a value of the wrong type, in a file or on the command line
-        return InputError(str(full_key), _first_line(cause))
+        problem = _first_line(cause)
+        if "is not a ListConfig" in problem:  # one value where a list is wanted
+            value = getattr(cause, "value", None)
+            shown = "..." if value is None or isinstance(value, (list, dict)) else value
+            problem = f"a list: write {full_key}=[{shown}] (got one value)"
+        return InputError(str(full_key), problem)
     if "LexerNoViableAlt" in message or "mismatched input" in message \
             or "no viable alternative" in message:
         return InputError("command line", f"{message} (a value with spaces or other special "

@@ -456,8 +456,21 @@ def write_summary(results_dir) -> pd.DataFrame:
     df = (pd.concat(frames, ignore_index=True) if frames
           else pd.DataFrame(columns=summary_columns()))
     Path(results_dir).mkdir(parents=True, exist_ok=True)
-    _atomic_write_parquet(df, Path(results_dir) / "summary.parquet")
+    write_summary_files(df, results_dir)
     return df
+
+
+TIMINGS = ["wall_seconds"]  # what a rerun of the same commit measures anew
+
+
+def write_summary_files(df: pd.DataFrame, folder) -> None:
+    """``folder``/summary.parquet, all that a rerun of the same config and commit gives again
+    bit for bit, and timings.parquet beside it, each run's wall time (run_id, wall_seconds),
+    which it does not."""
+    _atomic_write_parquet(df.drop(columns=TIMINGS, errors="ignore"),
+                          Path(folder) / "summary.parquet")
+    if set(TIMINGS) <= set(df.columns):
+        _atomic_write_parquet(df[["run_id", *TIMINGS]], Path(folder) / "timings.parquet")
 
 
 def manifest_config(directory: Path) -> dict:

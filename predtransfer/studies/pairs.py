@@ -246,8 +246,7 @@ def report(record, out_dir) -> dict:
     spec, name = OmegaConf.create(record["spec"]), record["name"]
     judged = judge(record, out_dir)
     summary = judged.pop("summary")
-    store.atomic_write(out_dir / "summary.parquet",
-                       lambda tmp: summary.to_parquet(tmp, index=False))
+    store.write_summary_files(summary, out_dir)
     (out_dir / "comparisons.json").write_text(json.dumps(judged, indent=1))
     draw_differences(judged["comparisons"], spec, out_dir / "differences")
     draw_profiles(judged["comparisons"], spec, out_dir / "profiles")

@@ -151,8 +151,7 @@ def report(record, out_dir) -> dict:
                      store.runs_dir(out_dir, part["figure"]), part["run_ids"]), part)]
     summary = pd.DataFrame(rows)
     least = record.get("min_seeds", statistics.MIN_SEEDS)
-    store.atomic_write(out_dir / "summary.parquet",
-                       lambda tmp: summary.to_parquet(tmp, index=False))
+    store.write_summary_files(summary, out_dir)
     comparisons = compare(summary, least)
     targets = check_targets(spec, comparisons, summary, pairs_records, least)
     judged = {"comparisons": comparisons, "targets": targets}

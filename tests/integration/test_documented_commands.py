@@ -41,8 +41,16 @@ def test_a_figure_and_a_multirun_write_what_the_table_says(tmp_path):
     row = _row("python -m predtransfer figure=...")
     assert {p.name for p in tmp_path.iterdir()} == {"work"}  # nothing else in the current folder
     assert _written(tmp_path / "work") == {"runs/", "cache/", "summary.parquet", "figures/",
-                                           ".lock", "multirun/"}
+                                           "timings.parquet", ".lock", "multirun/"}
     assert _written(tmp_path / "work") <= _named(row)
+    # a sweep of the results folder itself: its record in the folder holding every point's,
+    # none in a point's folder (nor in one of a value no point has)
+    _run(tmp_path, "predtransfer", "-m", "figure=fig3", *TINY, "learner.alpha=0.1,0.3",
+         "run.results_dir=work/sweeps/a${learner.alpha}")
+    assert _written(tmp_path / "work" / "sweeps") == {"a0.1/", "a0.3/", "multirun/"}
+    assert all("multirun/" not in _written(tmp_path / "work" / "sweeps" / p)
+               for p in ("a0.1", "a0.3"))
+    assert list((tmp_path / "work" / "sweeps" / "multirun").glob("*/multirun.yaml"))
 
 
 def test_redrawing_checking_indexing_and_generating_write_what_the_table_says(tmp_path):

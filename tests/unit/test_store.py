@@ -179,3 +179,18 @@ def test_a_write_that_fails_leaves_no_temporary_and_names_its_file(tmp_path):
     from predtransfer.errors import write_failure
     assert "a.npz: cannot be written (No space left on device)" in str(write_failure(e.value))
     assert write_failure(OSError(errno.ENOENT, "gone")) is None  # not a write failure
+
+
+def test_a_rerun_s_summary_is_the_same_file_and_its_wall_times_are_apart(tmp_path):
+    """Two folders of the same runs, measured at different wall times: summary.parquet byte
+    for byte the same, the times in timings.parquet."""
+    import pandas as pd
+    rows = pd.DataFrame({"run_id": ["a", "b"], "cost_of_learning": [-1.0, -2.0]})
+    for name, seconds in (("one", [1.5, 2.5]), ("two", [3.0, 0.5])):
+        (tmp_path / name).mkdir()
+        store.write_summary_files(rows.assign(wall_seconds=seconds), tmp_path / name)
+    same = [(tmp_path / n / "summary.parquet").read_bytes() for n in ("one", "two")]
+    assert same[0] == same[1]
+    assert "wall_seconds" not in pd.read_parquet(tmp_path / "one" / "summary.parquet")
+    times = pd.read_parquet(tmp_path / "two" / "timings.parquet")
+    assert times.to_dict("list") == {"run_id": ["a", "b"], "wall_seconds": [3.0, 0.5]}

@@ -74,6 +74,9 @@ def parse_map(text: str, where: str, max_cells=MAX_MAP_CELLS) -> GridMap:
         if len(row) != width:
             raise InputError(where, f"ragged rows: line {i} has {len(row)} cells, line 1 has {width}")
         for j, ch in enumerate(row, start=1):
+            if ch == "\ufeff":  # an editor's byte-order mark, invisible in most of them
+                raise InputError(where, f"a byte-order mark (BOM, U+FEFF) at line {i}, column "
+                                 f"{j}: save the map as UTF-8 without a BOM")
             if ch not in ELEMENTS:
                 raise InputError(where, f"unknown character {ch!r} at line {i}, column {j} "
                                         f"(allowed: . # ~ G S)")

@@ -137,7 +137,10 @@ def load_enclosure(name_or_path: str, radius: float) -> Enclosure:
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as e:
-        raise InputError(str(path), f"not valid YAML ({str(e).splitlines()[0]})") from None
+        mark = getattr(e, "problem_mark", None)  # where the parser stopped, if it says
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        why = getattr(e, "problem", None) or str(e).splitlines()[0]
+        raise InputError(str(path), f"not valid YAML{at} ({why})") from None
     except RecursionError:
         raise InputError(str(path), "not valid YAML (nested too deeply)") from None
     enclosure = parse_enclosure(data, str(path), radius)
