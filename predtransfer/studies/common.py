@@ -155,15 +155,19 @@ def write_index(root) -> Path:
         index = json.loads(path.read_text())
         lines += [f"## {name}", "", f"**Question.** {index['question']}", "",
                   f"**Setup.** {index['setup']}.", "",
-                  f"**Table.** [{name.upper()}.md]({name}/{name.upper()}.md)", "",
-                  f"![{name}]({name}/{index['figure']})", "",
-                  f"**Verdict.** {index['verdict']}", ""]
+                  f"**Report.** [{name.upper()}.md]({name}/{name.upper()}.md)", "",
+                  f"**Verdict.** {index['verdict']}", "",
+                  # the answer's one table where the study has one, else its figure
+                  *(index["table"] if index.get("table") else
+                    [f"![{name}]({name}/{index['figure']})"]), ""]
     store.atomic_write(root / INDEX, lambda tmp: tmp.write_text("\n".join(lines)))
     return root / INDEX
 
 
 def write_index_entry(folder, index: dict) -> None:
-    """A study's index.json, in its folder: its entry in <root>/EXPERIMENTS.md."""
+    """A study's index.json, in its folder: its entry in <root>/EXPERIMENTS.md (question,
+    setup, verdict: at most three sentences from its data; then its table, Markdown lines,
+    where it gives one, else its figure)."""
     (Path(folder) / "index.json").write_text(json.dumps(index, indent=1))
 
 

@@ -248,6 +248,7 @@ def report(record, out_dir) -> dict:
     summary = judged.pop("summary")
     store.write_summary_files(summary, out_dir)
     (out_dir / "comparisons.json").write_text(json.dumps(judged, indent=1))
+    draw_verdicts(judged["comparisons"], out_dir / "verdicts")
     draw_differences(judged["comparisons"], spec, out_dir / "differences")
     draw_profiles(judged["comparisons"], spec, out_dir / "profiles")
     if spec.get("dose") is not None:
@@ -263,11 +264,8 @@ def report(record, out_dir) -> dict:
     dosed = spec.get("dose") is not None
     write_index_entry(out_dir, {"question": spec.question,
                                 "setup": setup_line(spec, record["pairs"], record["readings"]),
-                                "figure": "dose.png" if dosed else "differences.png",
-                                "verdict": (" ".join(dose_sentences(judged["comparisons"], spec))
-                                            if dosed else
-                                            verdict_line(judged["comparisons"], spec,
-                                                         judged["not_run"]))})
+                                "figure": "dose.png" if dosed else "verdicts.png",
+                                "verdict": " ".join(answer(judged, spec))})
     print(f"[{name}] -> {path}, {out_dir / 'differences.png'}")
     return judged
 
@@ -543,24 +541,119 @@ def _groups(comparisons):
     return list(dict.fromkeys(map(_group, comparisons)))
 
 
-def verdict_line(comparisons, spec, unrun=()) -> str:
-    """Per claim, reading and learner: the pairs reproduced and not; for a share claim, the
-    pairs whose share of the gain that is transfer is shown above the stated minimum
-    (transfer) and below it (negligible), beside the mean difference over pairs; and each
-    claim whose conditions were not run (``unrun``: not_run_claims)."""
-    parts = [f"{r['claim']} ({r['reading']}, {SHORT[r['learner']]}): not run on {r['pairs']} "
-             f"pairs ({', '.join(r['methods'])} not run)" for r in unrun]
-    for claim, reading, learner in _groups(comparisons):
-        p = counted(comparisons, claim, reading, learner)
-        if "transfer" in p:
-            q = pooled(comparisons, claim, reading, learner)
-            parts.append(f"{claim} ({reading}, {SHORT[learner]}): transfer on {p['transfer']} "
-                         f"of {p['pairs']} pairs, negligible on {p['negligible']} (mean "
-                         f"difference {_interval(q['mean'], q['ci_low'], q['ci_high'])})")
-            continue
-        parts.append(f"{claim} ({reading}, {SHORT[learner]}): {p['reproduced']} of "
-                     f"{p['pairs']} pairs reproduced, {p['not_reproduced']} not")
-    return "; ".join(parts) + "."
+def answer(judged, spec) -> list:
+    """The study's verdict in a few sentences: a dose-response study's per learner
+    (dose_sentences), another's over its claim cells (verdict_sentences)."""
+    if spec.get("dose") is not None:
+        return dose_sentences(judged["comparisons"], spec)
+    return verdict_sentences(judged["comparisons"], judged.get("not_run", ()))
+
+
+def _cell_counts(comparisons) -> dict:
+    """{(claim, reading, learner): counted} over the pairs, in the comparisons' order."""
+    return {g: counted(comparisons, *g) for g in _groups(comparisons)}
+
+
+def _are(n: int) -> str:
+    return f"{n} is" if n == 1 else f"{n} are"
+
+
+def _named(g) -> str:
+    return f"{g[0]} ({g[1]}, {SHORT[g[2]]})"
+
+
+def verdict_sentences(comparisons, unrun=()) -> list:
+    """The study's answer in two or three sentences, from its pair verdicts alone: how many
+    claim cells (claim, reading, learner) are reproduced on every pair, on most pairs and
+    not reproduced on none, and not reproduced on at least one (the worst named); for the
+    claims judged by the share of the gain that is transfer, on how many pair verdicts it is
+    shown above and below its minimum; and the cells not run (``unrun``)."""
+    counts = _cell_counts(comparisons)
+    plain = {g: p for g, p in counts.items() if "transfer" not in p}
+    shares = {g: p for g, p in counts.items() if "transfer" in p}
+    every = [g for g, p in plain.items() if p["reproduced"] == p["pairs"]]
+    most = [g for g, p in plain.items() if p["not_reproduced"] == 0
+            and p["pairs"] / 2 < p["reproduced"] < p["pairs"]]
+    against = sorted((g for g, p in plain.items() if p["not_reproduced"]),
+                     key=lambda g: -plain[g]["not_reproduced"] / plain[g]["pairs"])
+    n_pairs = sorted({p["pairs"] for p in counts.values()})
+    over = (f"{n_pairs[0]}" if len(n_pairs) == 1 else f"{n_pairs[0]}-{n_pairs[-1]}")
+    silent = [g for g in plain if all(c["verdict"] in statistics.EVIDENCELESS
+                                      for c in comparisons if _group(c) == g)]
+    out = [f"Of {len(plain)} claim cells (claim, reading, learner; each judged pair by pair "
+           f"on {over} pairs), {_are(len(every))} reproduced on every pair and {len(most)} "
+           "more on most pairs and not reproduced on any"
+           + (f"; {len(silent)} have no verdict on any pair (too few seeds or no evidence)"
+              if silent else "") + "."]
+    if against:
+        worst = ", ".join(f"{_named(g)} on {plain[g]['not_reproduced']} of "
+                          f"{plain[g]['pairs']}" for g in against[:3])
+        out.append(f"{_are(len(against))} not reproduced on at least one pair, most often "
+                   f"{worst}.")
+    else:
+        out.append("None is not reproduced on any pair.")
+    if shares:
+        transfer = sum(p["transfer"] for p in shares.values())
+        negligible = sum(p["negligible"] for p in shares.values())
+        total = sum(p["pairs"] for p in shares.values())
+        out[-1] = out[-1][:-1] + (
+            f"; the share of prediction's gain that is transfer is shown above its minimum "
+            f"on {transfer} of {total} pair verdicts and below it on {negligible}.")
+    if unrun:
+        named = ", ".join(_named((r["claim"], r["reading"], r["learner"])) for r in unrun)
+        out[-1] = out[-1][:-1] + f"; not run (no verdict): {named}."
+    return out
+
+
+def _cell_text(p) -> str:
+    if "transfer" in p:
+        return f"transfer {p['transfer']}, negligible {p['negligible']} of {p['pairs']}"
+    return f"{p['reproduced']} / {p['not_reproduced']} of {p['pairs']}"
+
+
+def verdict_table(comparisons) -> list:
+    """Markdown rows (reading, learner) x columns (claim): the pairs where the claim is
+    reproduced / not reproduced (a share claim: transfer shown above / below its minimum)."""
+    counts = _cell_counts(comparisons)
+    claims_ = list(dict.fromkeys(g[0] for g in counts))
+    rows = list(dict.fromkeys((g[1], g[2]) for g in counts))
+    return markdown_table(["reading", "learner", *claims_],
+                          [[r, SHORT[lr], *(_cell_text(counts[c, r, lr])
+                                            if (c, r, lr) in counts else "–" for c in claims_)]
+                           for r, lr in rows])
+
+
+def draw_verdicts(comparisons, path_stem) -> None:
+    """The verdict table as a heatmap: per (reading, learner) and claim, the pairs reproduced
+    less those not, over the pairs (a share claim: transfer shown less negligible), green
+    for every pair one way, red for every pair the other."""
+    counts = _cell_counts(comparisons)
+    claims_ = list(dict.fromkeys(g[0] for g in counts))
+    rows = list(dict.fromkeys((g[1], g[2]) for g in counts))
+    score = np.full((len(rows), len(claims_)), np.nan)
+    text = [["" for _ in claims_] for _ in rows]
+    for i, (r, lr) in enumerate(rows):
+        for j, c in enumerate(claims_):
+            p = counts.get((c, r, lr))
+            if p is None:
+                continue
+            yes, no = ((p["transfer"], p["negligible"]) if "transfer" in p
+                       else (p["reproduced"], p["not_reproduced"]))
+            score[i, j] = (yes - no) / p["pairs"]
+            text[i][j] = f"{yes}/{no}"
+    fig, ax = plt.subplots(figsize=(1.6 + 0.9 * len(claims_), 1.0 + 0.32 * len(rows)))
+    ax.imshow(np.ma.masked_invalid(score), cmap="RdYlGn", vmin=-1, vmax=1, aspect="auto")
+    for i in range(len(rows)):
+        for j in range(len(claims_)):
+            ax.text(j, i, text[i][j], ha="center", va="center", fontsize=7)
+    ax.set_xticks(range(len(claims_)), claims_, rotation=30, ha="right", fontsize=8)
+    ax.set_yticks(range(len(rows)), [f"{r}, {SHORT[lr]}" for r, lr in rows], fontsize=8)
+    n = sorted({p["pairs"] for p in counts.values()})
+    ax.set_title("Pairs where each claim is reproduced / not (share claims: transfer above /\n"
+                 f"below its minimum), of {'/'.join(map(str, n))} pairs; green: all one way",
+                 fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path_stem)
 
 
 def setup_line(spec, pairs, readings) -> str:
@@ -806,9 +899,15 @@ def write_tables(summary, comparisons, out_dir) -> None:
 def markdown(name, spec, summary, record, out_dir, base) -> str:
     comparisons = record["comparisons"]
     lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
-             f"Written by `python -m predtransfer experiment={name}` (`make experiments`), "
-             f"from experiments/{name}.yaml. Claims, each paired by seed with the 95% bootstrap "
-             "interval of the mean difference (CLAIMS.md's rule):", ""]
+             f"**Verdict.** {' '.join(answer(record, spec))}", ""]
+    if spec.get("dose") is None:
+        lines += ["Pairs where each claim is reproduced / not reproduced (a share claim: "
+                  "transfer shown above / below its minimum), of the pairs judged:", "",
+                  *verdict_table(comparisons), "",
+                  f"![verdicts]({(Path(out_dir) / 'verdicts.png').relative_to(base)})", ""]
+    lines += [f"Written by `python -m predtransfer experiment={name}` (`make experiments`), "
+              f"from experiments/{name}.yaml. Claims, each paired by seed with the 95% "
+              "bootstrap interval of the mean difference (CLAIMS.md's rule):", ""]
     lines += [f"- **{k}**: {c.text} ({c.better} vs {c.than}, {c.metric}"
               f"{', lower is better' if c.get('lower') else ''})" for k, c in spec.claims.items()]
     n_seeds = int(summary.seed.nunique())

@@ -85,21 +85,64 @@ def report(record, out_dir) -> dict:
     path = report_path(out_dir, name)
     path.write_text(markdown(name, spec, verdicts, n_seeds, out_dir / "verdicts.png",
                              path.parent, idle))
-    counts = robustness(verdicts, idle)
     write_index_entry(out_dir, {
         "question": spec.question,
         "setup": f"figures {', '.join(spec.figures)}; {len(verdicts)} readings; "
                  f"overrides {' '.join(spec.overrides)}",
         "figure": "verdicts.png",
-        "verdict": f"{counts['robust']} of {counts['cells']} claim cells keep one verdict "
-                   f"under every reading; {counts['robust_used']} of {counts['cells']} under "
-                   "every reading that uses prediction (a degenerate reading, whose "
-                   "prediction runs made no prediction, left out where it is one); "
-                   f"{counts['unstable']} of the other cells are seed-unstable under "
-                   f"{next(iter(verdicts))}. The cells and the readings that move them are "
-                   f"in {name.upper()}.md."})
+        "verdict": " ".join(verdict_sentences(verdicts, idle))})
     print(f"[{name}] -> {path}, {out_dir / 'verdicts.png'}")
     return verdicts
+
+
+def verdict_sentences(verdicts: dict, idle: set) -> list:
+    """The study's answer in three sentences, from its verdicts: how many claim cells keep
+    one verdict under every reading (and under every reading that uses prediction there),
+    which reading moves most verdicts by its own effect, and how many of the rest are
+    seed-unstable."""
+    counts, first = robustness(verdicts, idle), next(iter(verdicts))
+    rows = _moved(verdicts, idle)
+    out = [f"{counts['robust']} of {counts['cells']} claim cells keep one verdict under every "
+           f"reading, {counts['robust_used']} under every reading that uses prediction there "
+           "(a reading whose prediction runs made no prediction left out where it did not)."]
+    if rows:
+        top = max(rows, key=lambda r: len(r["effect"]))
+        out.append(f"The reading that moves most verdicts by its own effect is {top['reading']} "
+                   f"({len(top['effect'])}: {_named(top['effect'])})." if top["effect"] else
+                   "No reading moves a verdict by its own effect.")
+    out.append(f"{counts['unstable']} of the cells that move are seed-unstable under {first} "
+               "(its two halves of the seeds disagree), so their change is not the reading's.")
+    return out
+
+
+def _moved(verdicts: dict, idle: set) -> list:
+    """Per reading after the first: the cells whose verdict differs from the first's, split
+    into those where the reading is degenerate, those seed-unstable under the first reading,
+    and the rest, the reading's effect."""
+    table, readings_ = _lookup(verdicts), list(verdicts)
+    unstable = set(robustness(verdicts, idle)["unstable_keys"])
+    out = []
+    for r in readings_[1:]:
+        moved = [k for k in cells(verdicts)
+                 if table[r][k]["verdict"] != table[readings_[0]][k]["verdict"]]
+        idle_r = [k for k in moved if (r, k[1], k[3]) in idle]
+        shaky = [k for k in moved if k not in idle_r and k in unstable]
+        out.append({"reading": r, "moved": moved, "idle": idle_r, "unstable": shaky,
+                    "effect": [k for k in moved if k not in idle_r and k not in shaky]})
+    return out
+
+
+def _named(keys) -> str:
+    return ", ".join(f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in keys) or "none"
+
+
+def moved_table(verdicts: dict, idle: set) -> list:
+    """Markdown: per reading, the verdicts it moves from the first reading's, and which."""
+    return markdown_table(["reading", "verdicts moved", "of which the reading's effect",
+                           "which", "degenerate there", "seed-unstable"],
+                          [[r["reading"], len(r["moved"]), len(r["effect"]),
+                            _named(r["effect"]), _named(r["idle"]), _named(r["unstable"])]
+                           for r in _moved(verdicts, idle)])
 
 
 def degenerate(rows: dict) -> set:
@@ -164,6 +207,7 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base, idle=frozenset())
     table = _lookup(verdicts)
     readings = list(verdicts)
     lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
+             f"**Verdict.** {' '.join(verdict_sentences(verdicts, idle))}", "",
              f"Written by `python -m predtransfer experiment={name}` (`make experiments`); "
              f"{n_seeds} seeds per condition; every run from the paper variant with one choice "
              "changed (the reading's overrides below). Verdict rule as in CLAIMS.md "
@@ -188,29 +232,16 @@ def markdown(name, spec, verdicts, n_seeds, figure_path, base, idle=frozenset())
     counts = robustness(verdicts, idle)
     robust = counts["robust_keys"]
     unstable = set(counts["unstable_keys"])
-
-    def named(ks):
-        return ", ".join(f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in ks) or "none"
-
     lines += ["## How many verdicts each reading moves", "",
               f"Of the {len(cells(verdicts))} claim cells, how many get a verdict other than "
               f"under {readings[0]}. A cell where the reading is degenerate (its prediction "
               "runs made no prediction: they are no transfer's runs) and a cell that is "
               f"seed-unstable under {readings[0]} (its two halves of the seeds disagree) are "
               "listed apart: neither change is the reading's effect.", ""]
-    rows = []
-    for r in readings[1:]:
-        moved = [k for k in cells(verdicts)
-                 if table[r][k]["verdict"] != table[readings[0]][k]["verdict"]]
-        idle_r = [k for k in moved if (r, k[1], k[3]) in idle]
-        shaky = [k for k in moved if k not in idle_r and k in unstable]
-        effect = [k for k in moved if k not in idle_r and k not in shaky]
-        rows.append([r, len(moved), len(effect), named(effect), named(idle_r), named(shaky)])
-    lines += markdown_table(["reading", "verdicts moved", "of which the reading's effect",
-                             "which", "degenerate there", "seed-unstable"], rows)
+    lines += moved_table(verdicts, idle)
     lines += ["", "## Robust and fragile", "",
               f"{counts['robust']} of {counts['cells']} claim cells have one verdict under "
-              "every reading" + (": " + named(robust) if robust else "") + "; "
+              "every reading" + (": " + _named(robust) if robust else "") + "; "
               f"{counts['robust_used']} of {counts['cells']} under every reading that uses "
               "prediction in the cell; of the other cells, "
               f"{counts['unstable']} are seed-unstable under {readings[0]}.", ""]
@@ -241,7 +272,8 @@ def draw_matrix(verdicts, spec, path_stem, n_seeds) -> None:
             statistics.NO_EVIDENCE: "–", statistics.NOT_RUN: "not run"}
     shown = [[table[r][k]["verdict"] for r in readings] for k in keys]
     m = np.array([[code[v] for v in row] for row in shown])
-    fig, ax = plt.subplots(figsize=(1.0 + 0.75 * len(readings), 0.9 + 0.3 * len(keys)))
+    fig, ax = plt.subplots(figsize=(max(4.8, 1.0 + 0.75 * len(readings)),
+                                    0.9 + 0.3 * len(keys)))
     ax.imshow(m, cmap=ListedColormap(["#d7301f", "#bdbdbd", "#31a354"]), vmin=0, vmax=2,
               aspect="auto")
     for i in range(len(keys)):
@@ -250,7 +282,7 @@ def draw_matrix(verdicts, spec, path_stem, n_seeds) -> None:
                     fontsize=7, color="white" if m[i, j] != 1 else "black")
     ax.set_xticks(range(len(readings)), readings, rotation=40, ha="right", fontsize=8)
     ax.set_yticks(range(len(keys)), [f"{k[0]} {k[2]} {SHORT[k[3]]}" for k in keys], fontsize=8)
-    ax.set_title(f"Claims under each reading (green: reproduced, grey: inconclusive, red: not; "
-                 f"{n_seeds} seeds)", fontsize=9)
+    ax.set_title(f"Claims under each reading, {n_seeds} seeds\n(green: reproduced, grey: "
+                 "inconclusive or no verdict, red: not)", fontsize=9)
     fig.tight_layout()
     save_figure(fig, path_stem)

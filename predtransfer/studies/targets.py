@@ -160,15 +160,13 @@ def report(record, out_dir) -> dict:
         draw_part(comparisons, part, spec.parts[part], list(readings(spec)), out_dir / part)
     path = report_path(out_dir, name)
     path.write_text(markdown(name, spec, summary, judged, out_dir, path.parent))
-    met = sum(t["met"] for t in targets)
     write_index_entry(out_dir, {
         "question": spec.question,
         "setup": f"parts {', '.join(spec.parts)}; readings {', '.join(readings(spec))}; "
                  f"overrides {' '.join(spec.overrides)}",
         "figure": f"{next(iter(spec.parts))}.png",
-        "verdict": f"{met} of {len(targets)} target checks met: " + "; ".join(
-            f"{t['target']} {t['reading']} {'met' if t['met'] else 'NOT met'}"
-            for t in targets) + f" (the numbers in {name.upper()}.md)."})
+        "verdict": " ".join(verdict_sentences(targets)),
+        "table": targets_table(targets)})
     print(f"[{name}] -> {path}")
     return judged
 
@@ -413,9 +411,50 @@ def _check_line(x) -> str:
     return f"{where}: {_ci(x, '.3f')}" if "mean" in x else f"{where}: no used predictions"
 
 
+def _met_text(t) -> str:
+    return t.get("evidence") or ("met" if t["met"] else "not met")
+
+
+def verdict_sentences(targets) -> list:
+    """The study's answer in two or three sentences, from its target checks: how many are
+    met, which targets no reading meets and which every reading does, and the reading that
+    meets most."""
+    names = list(dict.fromkeys(t["target"] for t in targets))
+    by_target = {n: [t for t in targets if t["target"] == n] for n in names}
+    readings_ = list(dict.fromkeys(t["reading"] for t in targets))
+    met = {r: sum(t["met"] for t in targets if t["reading"] == r) for r in readings_}
+    none = [n for n, ts in by_target.items() if not any(t["met"] for t in ts)]
+    every = [n for n, ts in by_target.items() if all(t["met"] for t in ts)]
+    best = max(readings_, key=lambda r: met[r]) if readings_ else None
+    out = [f"{sum(t['met'] for t in targets)} of {len(targets)} target checks (target x "
+           f"reading) are met."]
+    out.append((f"No reading meets {', '.join(none)}" if none else
+                "Every target is met by some reading") + "; " +
+               (f"every reading meets {', '.join(every)}." if every else
+                "none is met by every reading."))
+    if best is not None:
+        checked = sum(t["reading"] == best for t in targets)
+        out.append(f"The reading that meets most is {best}, {met[best]} of the {checked} "
+                   "targets it is checked on.")
+    return out
+
+
+def targets_table(targets) -> list:
+    """Markdown: a row per target, a column per reading, met or not (or what it lacks)."""
+    names = list(dict.fromkeys(t["target"] for t in targets))
+    readings_ = list(dict.fromkeys(t["reading"] for t in targets))
+    cell = {(t["target"], t["reading"]): _met_text(t) for t in targets}
+    text = {t["target"]: t["text"] for t in targets}
+    return markdown_table(["target", "what", *readings_],
+                          [[n, text[n], *(cell.get((n, r), "–") for r in readings_)]
+                           for n in names])
+
+
 def markdown(name, spec, summary, record, out_dir, base) -> str:
     n_seeds = int(summary.seed.nunique())
     lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
+             f"**Verdict.** {' '.join(verdict_sentences(record['targets']))}", "",
+             *targets_table(record["targets"]), "",
              f"Written by `python -m predtransfer experiment={name}` (`make experiments`), from "
              f"experiments/{name}.yaml; {n_seeds} seeds per condition. Each difference is the "
              "mean paired difference with no transfer (or the named reading) over seeds, with "

@@ -258,7 +258,6 @@ def report(record, out_dir) -> dict:
     draw(table, picked, out_dir / "tuning")
     path = report_path(out_dir, name)
     path.write_text(markdown(name, spec, record, table, picked))
-    moved = [f"{SHORT[lr]} {m}" for (lr, m), p in picked.items() if p["trial"] != 0]
     write_index_entry(out_dir, {
         "question": spec.question,
         "setup": f"{len(record['pairs'])} held-out generated pairs (seeds "
@@ -267,9 +266,8 @@ def report(record, out_dir) -> dict:
                              for lr in spec.space)
                  + f"; objective: mean {spec.objective}; overrides {' '.join(spec.overrides)}",
         "figure": "tuning.png",
-        "verdict": f"{len(moved)} of {len(picked)} (learner, method) pairs are tuned away from "
-                   f"the paper's values ({', '.join(moved) or 'none'}); the tuned variant's "
-                   "verdicts are in results/CLAIMS.md beside the paper's."})
+        "verdict": " ".join(verdict_sentences(table, picked)),
+        "table": picked_table(record, table, picked)})
     print(f"[{name}] -> {path}, {out_dir / TUNED_FILE}")
     return {"picks": {f"{lr} {m}": p for (lr, m), p in picked.items()}}
 
@@ -278,8 +276,35 @@ def _values_text(values: dict) -> str:
     return ", ".join(f"{k.split('.', 1)[1]}={v}" for k, v in values.items())
 
 
+def verdict_sentences(table, picked) -> list:
+    """The study's answer in two sentences, from its trials: how many (learner, method) are
+    tuned away from the paper's values, and the largest and smallest gain of the tuned
+    values' score over the paper's."""
+    moved = [(k, p) for k, p in picked.items() if p["trial"] != 0]
+    gain = {k: p["objective"] - _score(table, *k, 0) for k, p in moved}
+    out = [f"{len(moved)} of {len(picked)} (learner, method) are tuned away from the paper's "
+           "values on the held-out maps; the tuned variant's verdicts stand beside the paper's "
+           "in results/CLAIMS.md."]
+    if gain:
+        hi, lo = max(gain, key=gain.get), min(gain, key=gain.get)
+        out.append(f"The tuned values gain most for {SHORT[hi[0]]} {hi[1]} ({gain[hi]:+,.1f} "
+                   f"in mean cost of learning) and least for {SHORT[lo[0]]} {lo[1]} "
+                   f"({gain[lo]:+,.1f}).")
+    return out
+
+
+def picked_table(record, table, picked) -> list:
+    """Markdown: each (learner, method)'s tuned values and score beside the paper's."""
+    return markdown_table(
+        ["learner", "method", "tuned values", "score", "paper's values", "paper's score"],
+        [[lr, m, _values_text(p["values"]), f"{p['objective']:,.1f}",
+          _values_text(record["trials"][f"{lr} {m}"][0]),
+          f"{_score(table, lr, m, 0):,.1f}"] for (lr, m), p in picked.items()])
+
+
 def markdown(name, spec, record, table, picked) -> str:
     lines = [f"# Study `{name}`", "", f"**Question.** {spec.question}", "",
+             f"**Verdict.** {' '.join(verdict_sentences(table, picked))}", "",
              f"Written by `python -m predtransfer experiment={name}` (`make experiments`). "
              f"Each method of each learner gets the same number of trials "
              f"({', '.join(f'{lr}: {int(spec.budget[lr])}' for lr in spec.space)}): the "
@@ -293,11 +318,7 @@ def markdown(name, spec, record, table, picked) -> str:
              "tuned after prediction, its budget measured on prediction at its tuned values.",
              "", "![trials](tuning.png)", "",
              "## The tuned values", ""]
-    lines += markdown_table(
-        ["learner", "method", "tuned values", "score", "paper's values", "paper's score"],
-        [[lr, m, _values_text(p["values"]), f"{p['objective']:,.1f}",
-          _values_text(record["trials"][f"{lr} {m}"][0]),
-          f"{_score(table, lr, m, 0):,.1f}"] for (lr, m), p in picked.items()])
+    lines += picked_table(record, table, picked)
     lines += ["", "## Every trial", ""]
     for lr, m in picked:
         s = table[(table.learner == lr) & (table.method == m)]

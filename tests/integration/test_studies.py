@@ -1,6 +1,7 @@
 """Studies end to end at a tiny size (readings, pairs, targets, tuning), their inputs checked, and
 the pairs study's diagnosis."""
 import json
+import re
 
 import pandas as pd
 import pytest
@@ -116,7 +117,10 @@ def test_a_generated_pairs_study_runs_end_to_end(generated_study, monkeypatch):
     assert (root / "gen" / "differences.png").stat().st_size > 0
     assert b"/CreationDate" not in (root / "gen" / "differences.pdf").read_bytes()
     index = common.write_index(root).read_text()
-    assert "## gen" in index and "pairs reproduced" in index
+    assert "## gen" in index and "reproduced on every pair" in index
+    assert "![gen](gen/verdicts.png)" in index
+    if silent:  # 2 seeds: no verdict on any pair, and the sentence says so
+        assert "have no verdict on any pair (too few seeds or no evidence)" in index
     assert (root / "gen" / "maps" / "seed5" / "train.txt").read_text() == \
         generate_pair(5, MapSpec(width=12, height=8, lava_pools=2, pool_size=3))[0]
     # run again, every run stored: the record's diagnoses are those of the very runs stored,
@@ -197,7 +201,8 @@ def test_a_targets_study_runs_end_to_end(tmp_path):
     assert (root / "sw" / "query_errors.png").is_file()
     assert b"/CreationDate" not in (root / "sw" / "query_errors.pdf").read_bytes()
     index = json.loads((root / "sw" / "index.json").read_text())
-    assert "target checks met" in index["verdict"] and "T1 confident" in index["verdict"]
+    assert re.match(r"[01] of 1 target checks \(target x reading\) are met\.", index["verdict"])
+    assert "meets T1" in index["verdict"] and "| T1 |" in index["table"][2]
     report = common.report_path(root / "sw", "sw").read_text()
     assert "| T1 |" in report and "## query_errors" in report
     # no transfer reads no predicate: its runs are made once for both predicates

@@ -311,3 +311,10 @@ def test_numba_s_disable_jit_is_refused_in_one_line(monkeypatch):
     assert exit_status("x", lambda: None) == 2
     monkeypatch.setenv("NUMBA_DISABLE_JIT", "0")
     check_environment()
+
+
+def test_one_value_where_a_list_is_wanted_says_how_to_write_the_list():
+    with pytest.raises(InputError) as e:
+        make_cfg(["method.noisy_prediction.error_rates=0.05"])
+    assert e.value.where == "method.noisy_prediction.error_rates"
+    assert "write method.noisy_prediction.error_rates=[0.05]" in e.value.problem

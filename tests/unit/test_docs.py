@@ -417,3 +417,21 @@ def test_the_readings_counts_of_docs_studies_are_the_stored_table():
                        r"them\): (.*?): the goal's", text).group(1)
     for words, reading in named.items():
         assert re.search(rf"{re.escape(words)} {stored[reading]}\b", bullet), (words, bullet)
+
+
+def test_experiments_md_reads_as_answers():
+    """Each study's entry in the committed index: its verdict in at most three sentences,
+    then one table or one figure, and the same verdict at the head of its own report."""
+    text = (ROOT / "results" / "experiments" / "EXPERIMENTS.md").read_text()
+    entries = text.split("\n## ")[1:]
+    assert len(entries) == len(list((ROOT / "experiments").glob("*.yaml")))
+    for entry in entries:
+        name = entry.splitlines()[0]
+        verdict = re.search(r"\*\*Verdict\.\*\* (.*)", entry).group(1)
+        assert len(re.findall(r"[.?!](?:\s|$)", verdict)) <= 3, name
+        after = entry.split(verdict, 1)[1]
+        shown = ([line for line in after.splitlines() if line.startswith("![")],
+                 any(line.startswith("|") for line in after.splitlines()))
+        assert (len(shown[0]) == 1) != shown[1], name  # a figure or a table, not both
+        report = (ROOT / "results" / "experiments" / name / f"{name.upper()}.md").read_text()
+        assert f"**Verdict.** {verdict}" in report, name

@@ -87,6 +87,8 @@ def test_a_run_compiles_an_edited_map_anew_and_an_unchanged_one_once(tmp_path):
 BAD_MAPS = {
     "ragged": ("#####\n#S.G#\n###\n", "ragged rows"),
     "unknown": ("#####\n#S?G#\n#####\n", "unknown character '?'"),
+    # an editor's byte-order mark, invisible: named as one
+    "bom": ("\ufeff#####\n#S.G#\n#####\n", "byte-order mark .BOM, U.FEFF. at line 1, column 1"),
     "nostart": ("#####\n#..G#\n#####\n", "no start"),
     "nogoal": ("#####\n#S..#\n#####\n", "no goal"),
     "unreachable": ("#####\n#S#G#\n#####\n", "unreachable"),

@@ -130,3 +130,26 @@ def test_a_report_that_fails_leaves_the_previous_set_whole(tmp_path, monkeypatch
     assert report.main([str(empty)]) == 2
     assert "no stored study here" in capsys.readouterr().err
     assert list(empty.iterdir()) == []
+
+
+def test_the_readings_verdict_in_three_sentences_by_hand():
+    """The robustness example above: 1 of 3 cells keeps one verdict everywhere, 2 under every
+    reading that uses prediction; literal moves G1 test1 Q (degenerate there) and G2 test2 Q
+    (seed-unstable under paper), so no verdict by its own effect; one more reading, x, moves
+    G1 test2 Q alone: the reading that moves most by its own effect."""
+    verdicts = {
+        "paper": [_cell("G1", "test1", "q_learning", R), _cell("G1", "test2", "q_learning", R),
+                  _cell("G2", "test2", "q_learning", R, unstable=True)],
+        "literal": [_cell("G1", "test1", "q_learning", INC), _cell("G1", "test2", "q_learning", R),
+                    _cell("G2", "test2", "q_learning", NR)],
+        "x": [_cell("G1", "test1", "q_learning", R), _cell("G1", "test2", "q_learning", NR),
+              _cell("G2", "test2", "q_learning", R)],
+    }
+    said = readings.verdict_sentences(verdicts, {("literal", "fig3", "q_learning")})
+    assert said == [
+        "0 of 3 claim cells keep one verdict under every reading, 1 under every reading that "
+        "uses prediction there (a reading whose prediction runs made no prediction left out "
+        "where it did not).",
+        "The reading that moves most verdicts by its own effect is x (1: G1 test2 Q).",
+        "1 of the cells that move are seed-unstable under paper (its two halves of the seeds "
+        "disagree), so their change is not the reading's."]

@@ -168,6 +168,13 @@ def test_bad_enclosures_are_named_with_their_problem(tmp_path, name):
     assert "env.test_map" in str(err.value) and str(path) in str(err.value)
 
 
+def test_an_enclosure_that_is_not_yaml_says_where_the_parser_stopped(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("walls: [[0, 0], [1\nbeacon: {x: 1\n")  # the list runs into line 2
+    with pytest.raises(InputError, match=r"not valid YAML at line 2, column 7 \(expected ','"):
+        validate(make_cfg(["figure=fig8", f"env.test_map={path}"]))
+
+
 def test_within_one_cell_is_each_variable_within_one_bin_headings_round(cfg):
     """Index (x * 15 + y) * 8 + heading. (3, 4, 7) and (4, 5, 0): each within one (heading 7
     to 0 is one bin round); (3, 4, 7) and (5, 4, 7): x two apart; (3, 4, 2) and (3, 4, 6):

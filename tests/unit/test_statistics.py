@@ -384,5 +384,36 @@ def test_a_pairs_claim_whose_method_was_not_run_says_not_run():
     assert (unrun["claim"], unrun["pairs"], unrun["methods"]) == ("F", 1, ["shared_features"])
     cs = pairs.compare(s, spec)
     statistics.holm_verdicts(cs)
-    line = pairs.verdict_line(cs, spec, [unrun])
-    assert "F (r, Q): not run on 1 pairs (shared_features not run)" in line
+    said = " ".join(pairs.verdict_sentences(cs, [unrun]))
+    assert said.endswith("not run (no verdict): F (r, Q).")
+    assert "Of 2 claim cells" in said  # T on pairs a and b, F on a alone
+
+
+def test_a_pairs_study_s_verdict_is_counted_in_sentences_and_a_table_by_hand():
+    """Claim A on 4 pairs: reproduced on all 4 (Q), on 3 and not on 1 (MB); claim B (Q): on 3,
+    inconclusive on 1, not on none; a share claim S (Q): transfer on 1 pair, negligible on 2,
+    undecided on 1 (share 5% with its interval across the 10% minimum). So of the 3 plain
+    cells 1 is reproduced on every pair, 1 more on most pairs and not on any, and 1 is not
+    reproduced on at least one pair (A MB, 1 of 4); the share claim: 1 of 4 above, 2 below."""
+    from predtransfer.studies import pairs
+    R, NR, INC = statistics.REPRODUCED, statistics.NOT_REPRODUCED, statistics.INCONCLUSIVE
+
+    def cell(claim, learner, verdicts, share=None):
+        return [{"claim": claim, "reading": "r", "learner": learner, "pair": f"p{i}",
+                 "verdict": v, "verdict_holm": v,
+                 **({"transfer_share": share[i]} if share else {})}
+                for i, v in enumerate(verdicts)]
+    shares = [{"share": s, "ci_low": lo, "ci_high": hi} for s, lo, hi in
+              ((0.5, 0.3, 0.7), (0.01, 0.0, 0.02), (0.0, -0.01, 0.01), (0.05, -0.1, 0.2))]
+    cs = (cell("A", "q_learning", [R] * 4) + cell("A", "model_based", [R, R, R, NR])
+          + cell("B", "q_learning", [R, R, R, INC]) + cell("S", "q_learning", [R] * 4, shares))
+    said = pairs.verdict_sentences(cs)
+    assert len(said) == 2
+    assert said[0].startswith("Of 3 claim cells") and "on 4 pairs), 1 is reproduced on every " \
+        "pair and 1 more on most pairs" in said[0]
+    assert said[1].startswith("1 is not reproduced on at least one pair, most often A (r, MB) "
+                              "on 1 of 4")
+    assert "above its minimum on 1 of 4 pair verdicts and below it on 2" in said[1]
+    table = "\n".join(pairs.verdict_table(cs))
+    assert "| r | Q | 4 / 0 of 4 | 3 / 0 of 4 | transfer 1, negligible 2 of 4 |" in table
+    assert "| r | MB | 3 / 1 of 4 | – | – |" in table

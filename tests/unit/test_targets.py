@@ -201,3 +201,20 @@ def test_against_another_reading_pairs_prediction_runs_whatever_their_variant():
                                           metric="cost_of_learning", parts=["robot"]),
                             cs, summary, {})
     assert t["checks"][0]["difference"] == pytest.approx(-10.0) and not t["met"]
+
+
+def test_the_targets_verdict_in_sentences_and_a_table_by_hand():
+    """T1 met under a, not under b; T2 met under neither (b: not run); T3 met under both: 3 of
+    6 checks met, no reading meets T2, every reading meets T3, a meets most (2 of 3)."""
+    from predtransfer.studies import targets
+    ts = [{"target": n, "reading": r, "met": m, "evidence": e, "text": f"{n} holds"}
+          for n, r, m, e in (
+        ("T1", "a", True, None), ("T1", "b", False, None), ("T2", "a", False, None),
+        ("T2", "b", False, "not run"), ("T3", "a", True, None), ("T3", "b", True, None))]
+    assert targets.verdict_sentences(ts) == [
+        "3 of 6 target checks (target x reading) are met.",
+        "No reading meets T2; every reading meets T3.",
+        "The reading that meets most is a, 2 of the 3 targets it is checked on."]
+    table = "\n".join(targets.targets_table(ts))
+    assert "| T1 | T1 holds | met | not met |" in table
+    assert "| T2 | T2 holds | not met | not run |" in table

@@ -49,3 +49,24 @@ def test_a_trial_is_overrides_yaml_reads_back():
                                           "method.abstract_policy.taus=[1000]"]
     assert OmegaConf.to_container(OmegaConf.from_dotlist(tuning.overrides_of(trial))) == {
         "learner": {"alpha": 0.5}, "method": {"abstract_policy": {"taus": [1000]}}}
+
+
+def test_the_tuning_verdict_in_two_sentences_by_hand():
+    """Q prediction's pick (trial 2, -10) gains 30 on its paper values (-40); MB
+    no_transfer's (trial 1, -95) gains 5 on -100; Q no_transfer keeps the paper's (trial
+    0): 2 of 3 tuned away, the most gained by Q prediction, the least by MB no_transfer."""
+    import pandas as pd
+
+    from predtransfer.studies import tuning
+    table = pd.DataFrame([
+        ("q_learning", "prediction", 0, -40.0), ("q_learning", "prediction", 2, -10.0),
+        ("model_based", "no_transfer", 0, -100.0), ("model_based", "no_transfer", 1, -95.0),
+        ("q_learning", "no_transfer", 0, -50.0)],
+        columns=["learner", "method", "trial", "objective"])
+    picked = {("q_learning", "prediction"): {"trial": 2, "objective": -10.0},
+              ("model_based", "no_transfer"): {"trial": 1, "objective": -95.0},
+              ("q_learning", "no_transfer"): {"trial": 0, "objective": -50.0}}
+    said = tuning.verdict_sentences(table, picked)
+    assert said[0].startswith("2 of 3 (learner, method) are tuned away")
+    assert said[1] == ("The tuned values gain most for Q prediction (+30.0 in mean cost of "
+                       "learning) and least for MB no_transfer (+5.0).")
