@@ -177,15 +177,15 @@ def entry() -> None:
         cli()
     except (InputError, Refused) as e:
         _error(f"error: {e}")
+    except (HydraException, OmegaConfBaseException) as e:  # (Hydra's missing config is an
+        if full:                                            # OSError too: first, here)
+            raise
+        _error(f"error: {describe(e)}")
     except OSError as e:  # a file that cannot be written: one line (errors.write_failure)
         failure = write_failure(e)
         if failure is None or full:
             raise
         _error(f"error: {failure}")
-    except (HydraException, OmegaConfBaseException) as e:
-        if full:
-            raise
-        _error(f"error: {describe(e)}")
     except ValueError as e:  # Hydra's own usage errors (-m with --cfg, say): one line too
         if full or not _raised_by_hydra(e):
             raise

@@ -70,8 +70,7 @@ from .statistics import (ALPHA, BOOTSTRAP_METHOD, EVIDENCELESS, INCONCLUSIVE, MI
                          N_BOOT, NEGLIGIBLE_TRANSFER, NO_EVIDENCE, NOT_REPRODUCED, NOT_RUN,
                          REPRODUCED, SEED, TOO_FEW_SEEDS, TRANSFER, UNBOUND, UNDECIDED,
                          bootstrap_mean_ci, holm, holm_verdicts, not_run, not_run_record, paired,
-                         run_steps,
-                         time_to_event, transfer_share, transfer_verdict)
+                         run_steps, time_to_event, transfer_share, transfer_verdict)
 
 # The effect sizes the verdicts are judged by, fixed before the runs: conf/verdicts.yaml says
 # each one's reason.
@@ -177,7 +176,8 @@ def correct(claims: list) -> list:
     the share claims (an interval of a share against its minimum). A no-benefit claim's
     correction can only make it harder: over its one-sided tests at the default margin, a
     test that shows no benefit keeps that when its adjusted p-value is below 5% and is
-    inconclusive otherwise; one that shows a benefit keeps it. A claim not run is in no family."""
+    inconclusive otherwise; one that shows a benefit keeps it. A claim not run is in no
+    family."""
     families, no_benefit = {}, {}
     for c in claims:
         if c.get("verdict") == NOT_RUN:  # its comparisons that were run are no evidence either

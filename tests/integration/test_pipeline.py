@@ -27,7 +27,10 @@ def test_every_figure_config_runs_tiny(tmp_path, figure):
     if cfg.figure.kind == "curves":
         summary = pd.read_parquet(tmp_path / "summary.parquet")
         assert len(summary) == sum(c["n_seeds"] for c in conditions(cfg))
-        assert set(store.summary_columns(envs.load(cfg.env).METRICS)) <= set(summary.columns)
+        columns = set(store.summary_columns(envs.load(cfg.env).METRICS))
+        assert columns - set(store.TIMINGS) <= set(summary.columns)  # the wall times apart:
+        timings = pd.read_parquet(tmp_path / "timings.parquet")
+        assert list(timings.run_id) == list(summary.run_id) and timings.wall_seconds.gt(0).all()
         curve = store.load_curves(store.runs_dir(tmp_path, figure))
         runs = curve.groupby(["method", "learner", "variant", "seed"])
         assert len(runs) == len(summary) and runs.step.max().eq(cfg.run.steps).all()
