@@ -50,6 +50,10 @@ def load(path=MUTANTS) -> list:
 
 
 def copy_project(dest: Path) -> None:
+    """The checkout's files the tests read, and a .git marker: the copy is a checkout to the
+    code under test (store.is_showcase guards its results/ as the checkout's; git_commit
+    reads 'unknown' there), so a test of that guard passes unmutated as in the checkout."""
+    (dest / ".git").write_text("")
     for name in COPIED:
         if (ROOT / name).is_file():
             shutil.copy2(ROOT / name, dest / name)

@@ -57,3 +57,17 @@ def test_the_layers_keep_their_contracts():
     core nothing of running or judging, the analysis nothing of the studies, and no import
     circle anywhere in the package."""
     assert lint_imports(config_filename=str(ROOT / "pyproject.toml"), no_cache=True) == 0
+
+
+def test_the_mutation_harness_copy_is_a_checkout_to_the_code(tmp_path):
+    """The harness runs the tests in a copy of the project: the copy must look to the code as
+    the checkout does (its results/ the guarded showcase), or the unmutated baseline fails
+    on the guard's own test before the first mutant."""
+    import subprocess
+    import sys
+    mutation.copy_project(tmp_path)
+    probe = ("from predtransfer.run import store; "
+             "print(store.CHECKOUT, store.is_showcase(store.CHECKOUT / 'results'))")
+    out = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True,
+                         text=True, env={"PYTHONPATH": str(tmp_path), "PATH": "/usr/bin:/bin"})
+    assert out.stdout.split() == [str(tmp_path), "True"], out.stderr
