@@ -417,3 +417,22 @@ def test_a_pairs_study_s_verdict_is_counted_in_sentences_and_a_table_by_hand():
     table = "\n".join(pairs.verdict_table(cs))
     assert "| r | Q | 4 / 0 of 4 | 3 / 0 of 4 | transfer 1, negligible 2 of 4 |" in table
     assert "| r | MB | 3 / 1 of 4 | – | – |" in table
+
+
+def test_a_lower_is_better_gap_claim_reads_in_its_direction_by_hand():
+    """One pair, 6 seeds, a metric that is no time to an event: prediction's final gap to the
+    optimum 0.1 + 0.01 k, no transfer's 0.3 + 0.02 k. Claimed lower: the mean paired
+    difference is no transfer's less prediction's, the mean of 0.2 + 0.01 k = 0.225,
+    reproduced, by the bootstrap (not the log-rank test); the means keep the metric's sign."""
+    from omegaconf import OmegaConf
+
+    from predtransfer.studies import pairs
+    rows = [{"pair": "p", "reading": "r", "learner": "q_learning", "env": "e", "method": m,
+             "variant": "", "seed": k, "steps": 1000, "final_policy_gap": v}
+            for k in range(6) for m, v in (("prediction", 0.1 + 0.01 * k),
+                                           ("no_transfer", 0.3 + 0.02 * k))]
+    claim = {"better": "prediction", "than": "no_transfer", "metric": "final_policy_gap",
+             "text": "x", "lower": True}
+    (c,) = pairs.compare(pd.DataFrame(rows), OmegaConf.create({"G": claim}))
+    assert c["difference"] == pytest.approx(0.225) and c["verdict"] == "reproduced"
+    assert (c["mean_a"], c["mean_b"]) == pytest.approx((0.125, 0.35)) and "km_a" not in c
