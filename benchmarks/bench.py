@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from joblib import Parallel, delayed
+from joblib import delayed
 
 from predtransfer.analysis.tables import markdown_table
 from predtransfer.core import algorithm as alg
@@ -27,6 +27,7 @@ from predtransfer.envs.robot import domain as robot_domain
 from predtransfer.run import runner
 from predtransfer.run.conditions import conditions
 from predtransfer.run.config import compose
+from predtransfer.run import pool
 from predtransfer.run.runner import run_one
 from tests.reference_agent import ReferenceAgent
 
@@ -39,8 +40,8 @@ TARGETS = {
     "q_learning_confident_steps_per_s": 5.5e6,
     "model_based_backups_per_s": 3e6,
     "speedup_over_reference": 30,
-    "peak_rss_mb_one_run": 300,
-    "joblib_speedup_2_jobs": 1.8,
+    "peak_rss_mb_one_run": 250,
+    "joblib_speedup_2_jobs": 1.85,
     "robot_real_time_factor": 1000,
     "kernel_to_bare_loop_no_transfer": 0.6,
     "kernel_to_bare_loop_prediction": 0.6,
@@ -123,9 +124,10 @@ def one_run_memory(learner="model_based", method="prediction") -> dict:
 def joblib_scaling(seeds: int = 8) -> dict:
     """Wall time of one figure sweep (Fig. 3, ``seeds`` seeds, full length) with 1 and 2 jobs.
 
-    The joblib workers are started and warmed before timing, as they are in a long sweep."""
+    The runner's own worker pool (pool.local: the same initializer, so joblib reuses these
+    very workers) is started and warmed before timing, as it is in a long sweep."""
     out = {}
-    Parallel(n_jobs=2)(delayed(experiment_warm)() for _ in range(2))
+    pool.local(2)(delayed(experiment_warm)() for _ in range(2))
     for jobs in (1, 2):
         cfg, _ = _params(["figure=fig3", f"run.seeds={seeds}", f"run.jobs={jobs}",
                           "run.reuse_from=[]"])  # timed: every run computed, none copied

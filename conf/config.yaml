@@ -20,6 +20,11 @@ run:
   train_steps: 400000    # Section III-A: 400,000 steps in the training map
   steps: 400000          # steps in the test map (Fig. 6 text: "over 400000 steps")
   jobs: -1               # joblib workers (-1: all cores; more than the cores only with allow_large)
+  # Where the runs compute (predtransfer/run/pool.py): loky, this machine's processes; dask or
+  # ray, a cluster through joblib's own backend for it, at address (null: a local cluster of
+  # jobs workers). Results are the same on each; workers return runs, the driver stores them.
+  backend: loky
+  address: null
   results_dir: work      # runs/, summary.parquet, figures/ go here; results/ (the committed showcase) is make figures' alone
   curve_points: 1000     # stored points per curve (plus exact minimum and zero crossing)
   # The optimum as yardstick (tabular tasks whose true tables are known): the greedy policy of
@@ -37,6 +42,9 @@ run:
   bootstrap: 2000        # bootstrap resamples for the 95% bands and intervals
   min_seeds: 5           # a study's verdict on fewer seeds is "too few seeds" (statistics.MIN_SEEDS says why 5)
   recompute: false       # true: rerun this figure's runs even if stored (e.g. after a code change)
+  # What a figure's run returns to a Hydra sweeper (hydra/sweeper=optuna: docs/running.md): this
+  # summary metric's mean over the figure's runs; sweep one method (figure.methods=[ONE]).
+  objective: cost_of_learning
   allow_large: false     # true: past the limits on seeds, steps, map and network sizes (run/config.py LIMITS)
   # Other results folders (globs, from the current directory) whose stored runs this one may
   # copy instead of computing: the same run id (the hash of everything that shapes a run, its
@@ -57,7 +65,7 @@ hydra:
       python -m predtransfer -m KEY=A,B ...                  a sweep (Hydra multirun)
 
       == Config groups (group=option) ==
-      $APP_CONFIG_GROUPS
+      ${predtransfer_groups:}
 
       == Keys (key=value; the values are conf/config.yaml's and the groups') ==
       ${predtransfer_keys:}

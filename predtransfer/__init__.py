@@ -15,16 +15,20 @@ _PACKAGE = _Path(__file__).resolve().parent
 # checkout's top-level conf/ to predtransfer/conf), beside it in a checkout.
 CONF_DIR = str(_PACKAGE / "conf" if (_PACKAGE / "conf" / "config.yaml").is_file()
                else _PACKAGE.parent / "conf")
-# The studies (experiments/NAME.yaml, the config group ``experiment``): shipped alike.
-EXPERIMENTS_DIR = (_PACKAGE / "experiments" if (_PACKAGE / "experiments").is_dir()
-                   else _PACKAGE.parent / "experiments")
+# The studies (experiments/NAME.yaml): the config group ``experiment``, as files on Hydra's
+# search path (conf/experiment is a link to the top-level experiments/; installed, the files
+# themselves), so Hydra reads one only when it is chosen.
+EXPERIMENTS_DIR = _Path(CONF_DIR) / "experiment"
 # Compiled kernels older than this, of sources that no longer exist, are removed.
 _STALE_CACHE_SECONDS = 7 * 24 * 3600
 
 
 def source_key() -> str:
-    """A hash of every Python source of the package: the name of its numba cache folder."""
-    h = _hashlib.sha1()
+    """A hash of every Python source of the package and of the package's place: the name of
+    its numba cache folder. numba keys a cached kernel by its source file's absolute path too,
+    so a checkout elsewhere finds none of this one's kernels: with its own folder it also
+    finds none of runner._warm_up's markers, and says that it compiles."""
+    h = _hashlib.sha1(str(_PACKAGE).encode() + b"\0")
     for path in sorted(_PACKAGE.rglob("*.py")):
         h.update(str(path.relative_to(_PACKAGE)).encode() + b"\0" + path.read_bytes() + b"\0")
     return h.hexdigest()[:16]

@@ -7,6 +7,7 @@ with one line naming the key or file (``entry``): Hydra's own errors are raised 
 (HYDRA_FULL_ERROR) and said in one line, and a multirun's sweep points are each composed and
 checked before the first one starts (CheckSweep, a Hydra callback).
 """
+import contextlib
 import itertools
 import math
 import os
@@ -23,11 +24,13 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from . import CONF_DIR, studies
-from .analysis import figures
+from . import CONF_DIR
 from .errors import InputError, check_environment, write_failure
-from .run import runner, store
-from .run.config import composing, describe, validate
+from .run import store
+from .run.config import composing, describe, help_page, name_study, validate
+
+# The studies, the drawing and the runner (statsmodels, scipy.stats, matplotlib, joblib) are
+# imported where a command needs them, so --help and a one-line input error start fast.
 
 MAX_PRECHECKED = 10_000  # sweep points composed up front; a larger sweep checks this many
 SWEEP_POINTS_ENV = "PREDTRANSFER_SWEEP_POINTS"
@@ -47,23 +50,38 @@ class Refused(BaseException):
         self.error = error
 
 
-def main(cfg: DictConfig, overrides=()) -> None:
+def main(cfg: DictConfig, overrides=()):
     """Run what ``cfg`` describes: a study (``cfg.study``), or a figure's runs that are not
     stored yet, results/summary.parquet and the figure. ``overrides``: the command line's, which
-    a study applies to every config it composes."""
+    a study applies to every config it composes. Returns, for a figure's runs, the objective a
+    Hydra sweeper optimises (objective); else None."""
     validate(cfg)
     if cfg.study is not None:
+        from . import studies
         studies.run(cfg, overrides)
-        return
+        return None
+    from .analysis import figures
+    from .run import runner
     with store.locked(cfg.run.results_dir, cfg.figure.name):  # one writer at a time
         if cfg.figure.kind == "maps":
             figures.draw_maps(cfg)
         elif cfg.figure.kind == "enclosures":
             figures.draw_enclosures(cfg)
         else:
-            runner.run_figure(cfg)
+            ids = runner.run_figure(cfg)
             store.write_summary(cfg.run.results_dir)
             figures.draw_curves(cfg.run.results_dir, cfg.figure.name)
+            return objective(cfg, ids)
+    return None
+
+
+def objective(cfg, run_ids) -> float:
+    """run.objective's mean over the runs ``run_ids`` of the figure (NaN where a run has none:
+    a sweeper then sees a failed trial, not a number)."""
+    rows = store.summary_records(store.runs_dir(cfg.run.results_dir, cfg.figure.name), run_ids)
+    values = [row.get(cfg.run.objective) for row in rows]
+    values = [float("nan") if v is None else float(v) for v in values]
+    return float(sum(values) / len(values)) if values else float("nan")
 
 
 def _shared_folder(first, second, cfg) -> str:
@@ -81,8 +99,15 @@ def sweep_choices(overrides) -> list:
     """Each override of a multirun's command line as the list of its sweep's values (one value
     for an override that does not sweep), by Hydra's own override parser."""
     parsed = OverridesParser.create().parse_overrides(list(overrides))
-    choices = [[f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()]
-               if o.is_sweep_override() else [o.input_line] for o in parsed]
+    choices = []
+    for o in parsed:
+        if o.is_interval_sweep():  # a sweeper's (Optuna's) range: its two ends are checked
+            ends = o.value()
+            choices.append([f"{o.get_key_element()}={v}" for v in (ends.start, ends.end)])
+        elif o.is_sweep_override():
+            choices.append([f"{o.get_key_element()}={v}" for v in o.sweep_string_iterator()])
+        else:
+            choices.append([o.input_line])
     return choices
 
 
@@ -93,15 +118,23 @@ class CheckSweep(Callback):
 
     def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
         try:
-            self._check(task_overrides(config.hydra), config.hydra.job.config_name)
+            cfgs = self._check(task_overrides(config.hydra), config.hydra.job.config_name)
+            trials = config.hydra.sweeper.get("n_trials")  # a sweeper that picks its points
+            if trials is not None:
+                os.environ[SWEEP_POINTS_ENV] = str(trials)
+            elif config.hydra.launcher._target_ == BASIC_LAUNCHER:
+                run_together(cfgs)
         except InputError as e:
             raise Refused(e) from None
 
     @staticmethod
-    def _check(overrides, config_name) -> None:
+    def _check(overrides, config_name) -> list:
+        """Every sweep point composed and checked; the configs of the points that run
+        figures."""
         choices = sweep_choices(overrides)
         writers = {}  # (results folder, figure) -> the sweep point writing it
         folders = set()  # every point's results folder
+        runs = []
         with composing(config_name=config_name) as compose:
             for point in itertools.islice(itertools.product(*choices), MAX_PRECHECKED):
                 try:
@@ -117,10 +150,13 @@ class CheckSweep(Callback):
                     raise InputError("run.results_dir", _shared_folder(writers[where], point, cfg))
                 writers[where] = point
                 folders.add(cfg.run.results_dir)
+                if cfg.figure.kind not in ("maps", "enclosures"):
+                    runs.append(cfg)
         os.environ[SWEEP_POINTS_ENV] = str(math.prod(len(c) for c in choices))
         if folders:
             os.environ[SWEEP_ROOT_ENV] = os.path.commonpath(
                 [os.path.abspath(f) for f in folders])
+        return runs
 
     def on_job_start(self, config: DictConfig, **kwargs) -> None:
         hc = HydraConfig.get()
@@ -130,6 +166,23 @@ class CheckSweep(Callback):
                   flush=True)
 
 
+BASIC_LAUNCHER = "hydra._internal.core_plugins.basic_launcher.BasicLauncher"
+
+
+def run_together(cfgs) -> None:
+    """The runs of a sweep whose points run one after another in this process (Hydra's basic
+    launcher): one stream over one pool, longest first across the points, before the first
+    point starts; each point then finds its runs stored, and writes its summary and figure.
+    (A launcher that spreads the points over processes or machines gets them one by one.)"""
+    if len(cfgs) < 2:
+        return
+    from .run import runner
+    with contextlib.ExitStack() as stack:
+        for folder in dict.fromkeys(str(Path(c.run.results_dir).resolve()) for c in cfgs):
+            stack.enter_context(store.locked(folder, "a sweep's runs"))
+        runner.run_figures(cfgs, f"sweep of {len(cfgs)} figures")
+
+
 def task_overrides(hydra_cfg) -> list:
     """The command line's overrides as typed (an interpolation such as ${learner.alpha} in
     one of them left as it is, not resolved)."""
@@ -137,9 +190,10 @@ def task_overrides(hydra_cfg) -> list:
 
 
 @hydra.main(version_base="1.3", config_path=CONF_DIR, config_name="config")
-def cli(cfg: DictConfig) -> None:
+def cli(cfg: DictConfig):
     try:
-        main(cfg, task_overrides(HydraConfig.get()))
+        hc = HydraConfig.get()
+        return main(name_study(cfg, hc.runtime.choices.get("experiment")), task_overrides(hc))
     except InputError as e:
         raise Refused(e) from None
     except OSError as e:  # past Hydra too, to be said in one line (errors.write_failure)
@@ -174,6 +228,9 @@ def entry() -> None:
     signal.signal(signal.SIGTERM, _terminated)  # a kill: the same line and resume as Ctrl-C
     try:
         check_environment()
+        if any(arg in ("--help", "-h") for arg in sys.argv[1:]):
+            print(help_page())  # Hydra's template, filled in without Hydra (help_page)
+            return
         cli()
     except (InputError, Refused) as e:
         _error(f"error: {e}")
@@ -192,5 +249,5 @@ def entry() -> None:
         _error(f"error: command line: {e}")
     except KeyboardInterrupt as e:
         stored = (f"{e.stored} of {e.figure}'s {e.total} runs stored"
-                  if isinstance(e, runner.Interrupted) else "the runs stored so far are kept")
+                  if hasattr(e, "stored") else "the runs stored so far are kept")
         _error(f"interrupted; {stored}: run the same command again to resume", 130)

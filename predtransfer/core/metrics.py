@@ -51,6 +51,11 @@ def _cumulative(rewards):
     return C
 
 
+# What curve_metrics measures of every run (tests/unit/test_metrics.py keeps them equal).
+CURVE_METRICS = ("cost_of_learning", "step_of_minimum", "zero_crossing_step", "convergence_step",
+                 "asymptotic_slope", "final_cumulative_reward")
+
+
 def curve_metrics(rewards: np.ndarray) -> dict:
     rewards = np.asarray(rewards, dtype=float)
     T = len(rewards)

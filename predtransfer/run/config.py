@@ -32,13 +32,15 @@ from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBase
 
 from .. import CONF_DIR, EXPERIMENTS_DIR, envs
 from ..core.methods import PREDICTED_UPDATES
-from ..core.metrics import CHECKPOINT_SPACINGS
+from ..core.metrics import CHECKPOINT_SPACINGS, CURVE_METRICS
 from ..core.predicates import KNOWNNESS, PREDICATES
 from ..errors import InputError
 from ..learners import LEARNERS, PREDICTORS, PRIORS
 from ..learners.model_based import PREDICTED_COUNTS
 from ..schema import check, help_lines, key, need, unknown_key
 from . import store
+from .pool import BACKENDS, check as check_backend
+from .runner import RUN_COUNTERS
 from .conditions import CONTROLS, FIGURE_METHODS, PER_METHOD_KEYS, figure_methods, method_config
 
 SCHEMA = "predtransfer_schema"
@@ -54,7 +56,13 @@ class RunConfig:
     root_seed: int = key("every run's random streams are spawned from it (SeedSequence)", lo=0)
     train_steps: int = key("steps in the training task (the robot: a cap on them)", lo=0)
     steps: int = key("steps in the test task", lo=1)
-    jobs: int = key("joblib workers (-1: all cores)", lo=-1)
+    jobs: int = key("workers (-1: all cores; on a cluster, run.address's: -1 all of them)",
+                    lo=-1)
+    backend: str = key("where the runs compute: loky (this machine), dask or ray (run/pool.py)",
+                       choices=BACKENDS)
+    address: Optional[str] = key("a cluster to run on: a Dask scheduler (tcp://host:8786) or a "
+                                 "Ray address (auto, ray://host:10001); null: a local one",
+                                 default=None)
     results_dir: str = key("where runs, figures and tables go (results/ is make figures')")
     curve_points: int = key("stored points per curve", lo=1)
     policy_checkpoints: int = key("exact evaluations of the greedy policy in a tabular test "
@@ -70,6 +78,8 @@ class RunConfig:
     min_seeds: int = key("the fewest seeds a study's verdict rests on (fewer: 'too few seeds')",
                          lo=2)
     recompute: bool = key("rerun runs already stored")
+    objective: str = key("what a figure's run returns to a sweeper (Optuna): this summary "
+                         "metric's mean over its runs (figure.methods=[ONE]: one method's)")
     reuse_from: List[str] = key("other results folders whose runs of this commit are copied")
 
 
@@ -284,25 +294,34 @@ class Config:
 ConfigStore.instance().store(name=SCHEMA, node=Config)
 
 
-def register_studies(folder=EXPERIMENTS_DIR) -> list:
-    """Each study file of ``folder`` (experiments/NAME.yaml) as the config ``experiment=NAME``
-    (package _global_: a study may set other keys, such as run.results_dir, and override a
-    config group); returns the names."""
+def register_studies(folder) -> list:
+    """Each study file of another ``folder`` (NAME.yaml) as the config ``experiment=NAME``
+    beside experiments/ (which is on Hydra's search path: predtransfer/__init__.py); returns
+    the names. A file that is not YAML is named when its study is chosen."""
     names = []
     for path in sorted(Path(folder).glob("*.yaml")):
         try:
             node = OmegaConf.load(path)
         except Exception as e:  # YAML syntax: named when the study is chosen
-            node = OmegaConf.create({"study": {"name": path.stem, "kind": f"unreadable: {e}"}})
-        if isinstance(node.get("study"), DictConfig):
-            node.study.name = path.stem
+            node = OmegaConf.create({"study": {"kind": f"unreadable: {e}"}})
         ConfigStore.instance().store(group="experiment", name=path.stem, node=node,
                                      package="_global_")
         names.append(path.stem)
     return names
 
 
-register_studies()
+def name_study(cfg, choice) -> DictConfig:
+    """``cfg`` with its study named by its file (``choice``: the experiment chosen)."""
+    if cfg.get("study") is not None and choice:
+        cfg.study.name = choice
+    return cfg
+
+
+def chosen(overrides, group="experiment"):
+    """The option of ``group`` the overrides choose (the last one), or None."""
+    picks = [o.split("=", 1)[1] for o in overrides
+             if o.split("=", 1)[0].lstrip("+~") == group and "=" in o]
+    return picks[-1] if picks else None
 
 
 # ------------------------------------------------------------------------------ the rules
@@ -357,6 +376,8 @@ def _budget(c) -> list:
                     f"{LIMITS['seeds']:,}{lift}"))
     cores = os.cpu_count() or 1
     jobs = cores if c.run.jobs == -1 else c.run.jobs
+    if c.run.address:  # workers of a cluster: their cores and memory, not this machine's
+        jobs = 0
     if jobs > cores:  # more workers than cores: each waits its turn and holds its memory
         out.append(("run.jobs", f"{jobs:,} workers on {cores} cores: at most {cores} (-1: all "
                     f"cores){lift}"))
@@ -437,6 +458,10 @@ def validate(cfg) -> None:
     beyond = _budget(cfg)
     if beyond:
         raise InputError(*beyond[0])
+    check_backend(cfg.run.backend)
+    objectives = (*CURVE_METRICS, *RUN_COUNTERS, *envs.load(cfg.env).METRICS)
+    need(cfg.run.objective in objectives, "run.objective",
+         f"{cfg.run.objective!r} is not a metric of its runs: one of {', '.join(objectives)}")
     store.check_results_dir(cfg.run.results_dir)
     _check_names(cfg.run.results_dir, cfg.figure.name, "figure.name")
     envs.load(cfg.env).validate(cfg)
@@ -490,8 +515,29 @@ def help_text() -> str:
     return "\n".join(f"  {k:<{width}}  {h}" for k, h in lines)
 
 
-# ``--help`` (conf/config.yaml's hydra.help.template) lists the keys through this resolver.
+def group_options(config_dir=CONF_DIR) -> str:
+    """Each config group of conf/ and its options, one line a group, as Hydra's own
+    $APP_CONFIG_GROUPS lists them, read from the folders: Hydra's listing builds a config
+    repository per group and option (80 deep copies of the config store: half a second of
+    every --help)."""
+    groups = sorted(d for d in Path(config_dir).iterdir() if d.is_dir())
+    return "\n".join(f"{d.name}: {', '.join(sorted(f.stem for f in d.glob('*.yaml')))}"
+                     for d in groups if any(d.glob("*.yaml")))
+
+
+def help_page(config_dir=CONF_DIR) -> str:
+    """``--help``: conf/config.yaml's hydra.help.template, its groups and keys filled in. Said
+    without Hydra's help machinery, which builds a config repository per group and option
+    (80 deep copies of the config store, a second of every --help) only to list the groups
+    that group_options reads from the folders."""
+    node = OmegaConf.load(Path(config_dir) / "config.yaml")
+    return str(OmegaConf.to_container(node.hydra.help, resolve=True)["template"])
+
+
+# ``--help`` (conf/config.yaml's hydra.help.template) lists the groups and the keys through
+# these resolvers.
 OmegaConf.register_new_resolver("predtransfer_keys", help_text, replace=True)
+OmegaConf.register_new_resolver("predtransfer_groups", group_options, replace=True)
 
 
 # ------------------------------------------------------------------------------ composing
@@ -550,7 +596,8 @@ def describe(error: Exception, keys=None) -> InputError:
 
 def _compose(config_name, overrides):
     try:
-        return hydra_compose(config_name=config_name, overrides=list(overrides))
+        return name_study(hydra_compose(config_name=config_name, overrides=list(overrides)),
+                          chosen(overrides))
     except (HydraException, OmegaConfBaseException) as e:
         raise describe(e) from None
 

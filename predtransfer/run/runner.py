@@ -1,27 +1,32 @@
-"""One run (train, then test), and a figure's runs (condition x seed) fanned out over the cores
-with joblib and stored.
+"""One run (train, then test), and the runs of one or more figures (condition x seed) fanned out
+over a pool of workers (pool.py: loky here, or a Dask or Ray cluster) and stored.
+
+The driver stores, the workers compute: a worker is handed a run (and the trained agent and
+pilot budget it needs, when the driver has them stored) and returns it whole, its curve,
+summary and any agent it trained; the driver verifies and stores it (atomic, checksummed,
+under the results folder's lock). So a worker needs no shared filesystem and writes nothing.
+All the runs of one command (a figure, a study's parts, a sweep's figures) are one stream over
+one pool, longest first, with one progress line.
 
 Determinism: every run's random streams come from its seed index alone (core/seeding.py) and
 each kernel seeds numba's generator at the start of each task, so results are bit-identical
-with any number of jobs. Compilation: one small warm-up run per compiled kernel fills numba's
-on-disk cache before the runs start, so no run compiles; the first time, the joblib workers
-compile the kernels side by side (jit.py makes numba's cache safe for that).
+with any number of jobs and on any backend. Compilation: the first time a kernel is needed
+(a marker in numba's cache remembers, per version and place of the code), one tiny run per
+kernel compiles it on the workers, side by side (jit.py makes numba's cache safe for that),
+before the runs start, so no run compiles; later commands load them from the cache.
 """
 import contextlib
-import ctypes
 import glob
 import hashlib
 import io
 import json
 import os
-import signal
 import sys
-import threading
 import time
 from pathlib import Path
 
 import numpy as np
-from joblib import Parallel, delayed
+from joblib import delayed
 from omegaconf import OmegaConf
 from tqdm import tqdm
 
@@ -31,57 +36,80 @@ from ..core.methods import PREDICTION
 from ..core.metrics import curve_metrics, thin_curve
 from ..core.predicates import CONFIDENT, KWIK
 from ..core.seeding import phase_seeds
-from . import conditions, store
-
+from . import conditions, pool, store
 
 # ----------------------------------------------------------------------------------- a run
+def training_key(cond: dict, p_train, train_seed: int) -> str:
+    """The name a trained agent is stored under: a hash of everything that shapes it."""
+    keyed = {k: cond[k] for k in ("env_family", "env", "q_init", "sf_q_init", "max_successors",
+                                  "max_predecessors", "mlp", "train_steps")}
+    keyed.update(params=conditions.hashed_params(p_train._asdict()), train_seed=train_seed,
+                 version=conditions.RESULTS_VERSION,
+                 train_text=envs.of(cond).env_texts(cond)[:1])
+    return hashlib.sha1(json.dumps(keyed, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def run_params(cond: dict, seed: int, budget=None) -> tuple:
+    """(the test's Params, the training's Params, train seed, test seed) of a run; ``budget``:
+    a compute-matched control's work a step (matched_budget)."""
+    p = alg.Params(**cond["params"])
+    if "pilot" in cond:  # a compute-matched control: the budget its pilot measured
+        p = p._replace(matched_backups=budget)
+    train_seed, test_seed = phase_seeds(cond["root_seed"], seed)
+    # Fig. 6 "replaces the agent-centric system" by the noisy perfect predictor in the test
+    # map; the agent is trained as the prediction method is (which gives the predicate its
+    # T_a counts), so its training is the very one of the Figs. 3-5 prediction runs.
+    p_train = (alg.Params(**conditions.shaping_params(p._replace(oracle=False)._asdict()))
+               if p.oracle
+               else p)
+    return p, p_train, train_seed, test_seed
+
+
 def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
     """(agent-centric knowledge after the training task, facts about the training).
 
     The test environment plays no part. Figs. 3-6 train the same agents (same parameters,
     training map and seed) before different test maps, so with ``cache_dir`` the result is
-    stored once under a hash of everything that shapes it and loaded after: the paper's
-    protocol of one trained agent meeting each test map. Loading gives the very arrays training
-    would (tested).
+    stored once under training_key and loaded after: the paper's protocol of one trained agent
+    meeting each test map. Loading gives the very arrays training would (tested).
     """
-    domain = envs.of(cond)
-    keyed = {k: cond[k] for k in ("env_family", "env", "q_init", "sf_q_init", "max_successors",
-                                  "max_predecessors", "mlp", "train_steps")}
-    keyed.update(params=conditions.hashed_params(p_train._asdict()), train_seed=train_seed,
-                 version=conditions.RESULTS_VERSION,
-                 train_text=domain.env_texts(cond)[:1])
-    key = hashlib.sha1(json.dumps(keyed, sort_keys=True).encode()).hexdigest()[:16]
-    path = Path(cache_dir) / f"{key}.npz" if cache_dir is not None else None
-    if path is not None and path.exists():
-        loaded = _load_trained(path)
-        if loaded is not None:
-            return loaded
-    ak, info = domain.train(cond, p_train, train_seed)
+    path = (Path(cache_dir) / f"{training_key(cond, p_train, train_seed)}.npz"
+            if cache_dir is not None else None)
+    plain = load_trained(path)
+    if plain is not None:
+        return _agent(plain)
+    trained = envs.of(cond).train(cond, p_train, train_seed)
     if path is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        arrays = {name: getattr(ak, name) for name in alg.AgentKnowledge.FIELDS}
-        arrays.update({f"info_{k}": np.asarray(v) for k, v in info.items()})
-        store.atomic_write(path, lambda tmp: tmp.write_bytes(_npz_bytes(arrays)))
-    return ak, info
+        store_trained(path, _plain_agent(trained))
+    return trained
 
 
-def _load_trained(path: Path):
-    """(agent-centric knowledge, info) from a cache file, or None if it is damaged (reported in
-    one line and removed, so the agent is trained again). The zip's CRCs are checked as each
-    array is read: a truncated or altered file cannot half-load."""
+def store_trained(path: Path, plain) -> None:
+    """Store a trained agent, as plain arrays (_plain_agent), in trained_agent's cache."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    arrays, info = plain
+    arrays = {**arrays, **{f"info_{k}": np.asarray(v) for k, v in info.items()}}
+    store.atomic_write(path, lambda tmp: tmp.write_bytes(_npz_bytes(arrays)))
+
+
+def load_trained(path):
+    """A trained agent as plain arrays (_plain_agent) from a cache file; None if there is none or it is
+    damaged (reported in one line and removed, so the agent is trained again). The zip's CRCs
+    are checked as each array is read: a truncated or altered file cannot half-load."""
+    if path is None or not path.exists():
+        return None
     try:
         with np.load(path) as stored:
             # made before a field existed: trained again, without a word
             stale = bool(set(alg.AgentKnowledge.FIELDS) - set(stored.files))
             if not stale:
-                ak = alg.AgentKnowledge(**{f: np.array(stored[f])
-                                           for f in alg.AgentKnowledge.FIELDS})
+                arrays = {f: np.array(stored[f]) for f in alg.AgentKnowledge.FIELDS}
                 info = {k[len("info_"):]: stored[k].item() for k in stored.files
                         if k.startswith("info_")}
         if stale:
             path.unlink(missing_ok=True)
             return None
-        return ak, info
+        return arrays, info
     except Exception as e:  # any failure to read it back: zipfile, numpy, a missing field
         print(f"damaged training cache {path} ({type(e).__name__}: {str(e)[:80]}): "
               "training again", file=sys.stderr)
@@ -95,7 +123,42 @@ def _npz_bytes(arrays: dict) -> bytes:
     return buffer.getvalue()
 
 
-_BUDGETS = {}  # matched_budget's, by pilot, in this process
+def pilot_key(cond: dict) -> str:
+    """The name a compute-matched control's pilot budget is stored under."""
+    pilot = cond["pilot"]
+    return f"{pilot['config_hash']}-n{pilot['n_seeds']}"
+
+
+def pilot_work(cond: dict, summary: dict) -> float:
+    """The work a step of one pilot run (its summary), in the kind of work the control
+    ``cond``'s learner matches (learners/: COMPUTE)."""
+    kind = learners.LEARNERS[cond["learner"]].COMPUTE
+    work = learners.LEARNERS[cond["pilot"]["learner"]].work(
+        summary["updates_per_step"], summary["predictions_per_step"],
+        summary["backups_per_step"])
+    return float(work[kind])
+
+
+def _pilot_path(cond: dict, cache_dir) -> Path:
+    return Path(cache_dir) / "pilot" / f"{pilot_key(cond)}.json"
+
+
+def stored_budget(cond: dict, cache_dir):
+    """A pilot's stored budget, or None."""
+    with contextlib.suppress(ValueError, KeyError, OSError):
+        return float(json.loads(_pilot_path(cond, cache_dir).read_text())["budget"])
+    return None
+
+
+def store_budget(cond: dict, cache_dir, per_seed: list) -> float:
+    """Store a pilot's budget, the mean of its seeds' work a step; returns it."""
+    budget = float(np.mean(per_seed))
+    path = _pilot_path(cond, cache_dir)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = json.dumps({"budget": budget, "per_seed": per_seed,
+                       "kind": learners.LEARNERS[cond["learner"]].COMPUTE})
+    store.atomic_write(path, lambda tmp: tmp.write_text(text))
+    return budget
 
 
 def matched_budget(cond: dict, cache_dir=None) -> float:
@@ -103,56 +166,45 @@ def matched_budget(cond: dict, cache_dir=None) -> float:
     pilot's, transfer by prediction's mean over the pilot's seeds (seeds of their own, run
     before the control's scored runs: conditions.PILOT_ROOT), in the kind of work the
     learner's control matches (COMPUTE). Stored once per pilot under ``cache_dir``, as trained
-    agents are (a control's seeds share it); the pilot is deterministic, so two workers that
-    measure it at once write the same number."""
-    pilot = cond["pilot"]
-    key = f"{pilot['config_hash']}-n{pilot['n_seeds']}"
-    if key in _BUDGETS:
-        return _BUDGETS[key]
-    path = Path(cache_dir) / "pilot" / f"{key}.json" if cache_dir is not None else None
-    budget = None
-    if path is not None and path.exists():
-        with contextlib.suppress(ValueError, KeyError, OSError):
-            budget = float(json.loads(path.read_text())["budget"])
+    agents are (a control's seeds share it). This measures it in this process; the runner
+    measures pilots on its workers (_measure_pilots), the same numbers."""
+    budget = stored_budget(cond, cache_dir) if cache_dir is not None else None
     if budget is None:
-        kind = learners.LEARNERS[cond["learner"]].COMPUTE
-        per_seed = []
-        for seed in range(pilot["n_seeds"]):
-            summary = run_one(pilot, seed, cache_dir)[1]
-            work = learners.LEARNERS[pilot["learner"]].work(
-                summary["updates_per_step"], summary["predictions_per_step"],
-                summary["backups_per_step"])
-            per_seed.append(float(work[kind]))
-        budget = float(np.mean(per_seed))
-        if path is not None:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            text = json.dumps({"budget": budget, "per_seed": per_seed, "kind": kind})
-            store.atomic_write(path, lambda tmp: tmp.write_text(text))
-    _BUDGETS[key] = budget
+        per_seed = [pilot_work(cond, run_one(cond["pilot"], seed, cache_dir)[1])
+                    for seed in range(cond["pilot"]["n_seeds"])]
+        budget = (store_budget(cond, cache_dir, per_seed) if cache_dir is not None
+                  else float(np.mean(per_seed)))
     return budget
 
 
 def run_one(cond: dict, seed: int, cache_dir=None):
-    """Train in the training environment, then learn the test one; returns (test rewards,
-    summary).
+    """Train in the training environment, then learn the test one, in this process; returns
+    (test rewards, summary). ``cache_dir``: where trained agents (trained_agent) and pilot
+    budgets (matched_budget) are stored for reuse."""
+    budget = matched_budget(cond, cache_dir) if "pilot" in cond else None
+    _, p_train, train_seed, _ = run_params(cond, seed, budget)
+    trained = trained_agent(cond, p_train, train_seed, cache_dir)
+    return compute(cond, seed, trained, budget)[:2]
 
-    Environment-centric knowledge is cleared at the task change; agent-centric knowledge is
-    kept. ``cache_dir``: where trained agents are stored for reuse (see trained_agent).
-    """
+
+# The work a step every run's summary reports (beside core.metrics.CURVE_METRICS).
+RUN_COUNTERS = ("updates_per_step", "predictions_per_step", "backups_per_step")
+
+
+def compute(cond: dict, seed: int, trained=None, budget=None):
+    """A run, computed: (test rewards, summary, the agent it trained, as plain arrays, if it
+    trained one here, else None). Environment-centric knowledge is cleared at the task change; agent-centric
+    knowledge is kept. ``trained``: the run's trained agent (ak, info) if it is known already;
+    ``budget``: a compute-matched control's (matched_budget). Writes nothing."""
     t0 = time.perf_counter()
-    p = alg.Params(**cond["params"])
-    if "pilot" in cond:  # a compute-matched control: the budget its pilot measured
-        p = p._replace(matched_backups=matched_budget(cond, cache_dir))
-    train_seed, test_seed = phase_seeds(cond["root_seed"], seed)
-    # Fig. 6 "replaces the agent-centric system" by the noisy perfect predictor in the test
-    # map; the agent is trained as the prediction method is (which gives the predicate its
-    # T_a counts), so its training is the very one of the Figs. 3-5 prediction runs.
-    p_train = (alg.Params(**conditions.shaping_params(p._replace(oracle=False)._asdict()))
-               if p.oracle
-               else p)
-    ak, info = trained_agent(cond, p_train, train_seed, cache_dir)
-    # sensing errors (the sensing_prediction method's variants) are the training task's alone
+    p, p_train, train_seed, test_seed = run_params(cond, seed, budget)
     domain = envs.of(cond)
+    new = None
+    if trained is None:
+        trained = domain.train(cond, p_train, train_seed)
+        new = _plain_agent(trained, copy=True)  # as trained: the test goes on learning in ak
+    ak, info = trained
+    # sensing errors (the sensing_prediction method's variants) are the training task's alone
     rewards, counters, extra = domain.test(cond, ak, p._replace(sensing_error=0.0), test_seed)
     summary = {
         "env": cond["test_map"], "seed": seed,
@@ -171,57 +223,46 @@ def run_one(cond: dict, seed: int, cache_dir=None):
     if len(rewards):
         summary.update(curve_metrics(rewards))
     summary["wall_seconds"] = time.perf_counter() - t0
-    return rewards, summary
+    return rewards, summary, new
 
 
-# A worker never outlives the process that started it (a kill -9 of the main process would
-# otherwise leave its workers computing, some 300 MB each): on Linux the kernel kills it when
-# its parent dies (prctl's PR_SET_PDEATHSIG); elsewhere a thread polls the parent every
-# WATCH_EVERY_S (a numba kernel holds the GIL, so the thread is only as prompt as the kernel's
-# return). And a worker ignores Ctrl-C: the terminal sends it to the whole process group, and
-# a worker interrupted mid-task or mid-wait would print its own traceback; the main process
-# stops in one line and joblib then ends the workers.
-PR_SET_PDEATHSIG = 1
-WATCH_EVERY_S = 1.0
-
-
-def _start_worker(main_pid: int) -> None:
-    """joblib's initializer of each worker process of the main process ``main_pid``."""
-    if os.getpid() == main_pid:
-        return  # not a worker: joblib ran the tasks in the main process
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    with contextlib.suppress(OSError, AttributeError):
-        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
-
-    def watch():
-        while os.getppid() == main_pid:
-            time.sleep(WATCH_EVERY_S)
-        os._exit(1)
-    threading.Thread(target=watch, daemon=True, name="parent-watchdog").start()
-
-
-def workers(jobs: int, **kwargs) -> Parallel:
-    """joblib's Parallel over ``jobs`` worker processes, each started by _start_worker (the
-    same initializer every time, so joblib reuses its workers from one call to the next)."""
-    return Parallel(n_jobs=jobs, initializer=_start_worker, initargs=(os.getpid(),), **kwargs)
-
-
-def _run_and_store(cond: dict, seed: int, directory, cache_dir, commit: str) -> tuple:
-    """Run and store one run unless it is stored; (its run id, the seconds it took here)."""
+# ------------------------------------------------------------------ a task on a worker
+def _task(cond: dict, seed: int, trained=None, budget=None, commit=None, rid=None,
+          tag=None) -> dict:
+    """One run on a worker, returned whole for the driver to store: its thinned curve,
+    summary and series, and the agent it trained (as plain arrays), if it trained one.
+    ``trained``: the run's trained agent as plain arrays, if the driver has it; ``rid`` None:
+    a pilot's or a warm-up's run, whose summary alone is wanted; ``tag``: handed back."""
     t0 = time.perf_counter()
-    rid = conditions.run_id(cond, seed)
-    if store.is_stored(directory, rid):
-        return rid, time.perf_counter() - t0
-    rewards, summary = run_one(cond, seed, cache_dir)
-    series = summary.pop("_series", {})
-    extra_steps = [at for at, _ in series.values()]
-    steps, cumulative = thin_curve(rewards, cond["curve_points"], summary, extra_steps)
-    summary.update({k: cond[k] for k in ("figure", "method", "learner", "variant",
-                                         "config_variant", "config_hash")})
-    summary.update(git_commit=commit, run_id=rid)
-    store.write_run(directory, rid, steps, cumulative, summary, series,
-                    list(envs.of(cond).METRICS))
-    return rid, time.perf_counter() - t0
+    rewards, summary, new = compute(cond, seed, None if trained is None else _agent(trained),
+                                    budget)
+    out = {"tag": tag, "rid": rid, "summary": summary, "new_training": new}
+    if rid is not None:
+        series = summary.pop("_series", {})
+        extra_steps = [at for at, _ in series.values()]
+        out["steps"], out["cumulative"] = thin_curve(rewards, cond["curve_points"], summary,
+                                                     extra_steps)
+        summary.update({k: cond[k] for k in ("figure", "method", "learner", "variant",
+                                             "config_variant", "config_hash")})
+        summary.update(git_commit=commit, run_id=rid)
+        out["series"] = series
+    out["seconds"] = time.perf_counter() - t0
+    return out
+
+
+def _plain_agent(trained, copy=False):
+    """A trained agent as plain arrays: (its fields' arrays, info). A StructRef proxy does not
+    cross processes, and building one costs a compiled constructor the driver need not load."""
+    if trained is None:
+        return None
+    ak, info = trained
+    return {name: np.array(getattr(ak, name), copy=copy)
+            for name in alg.AgentKnowledge.FIELDS}, dict(info)
+
+
+def _agent(plain):
+    arrays, info = plain
+    return alg.AgentKnowledge(**arrays), info
 
 
 # Rough speeds (steps per second on one core of this project's 2-core machine, from make bench)
@@ -263,31 +304,29 @@ def _tiny(cond: dict) -> dict:
     return {**tiny, "train_steps": 5, "steps": 5}
 
 
-def _warm_up(conds: list, label: str, jobs: int) -> None:
-    """One tiny run per compiled kernel before the runs start, so no run compiles; says so
-    when it will compile (the first run of this version of the code: a marker in numba's
-    cache remembers). Compiling, the joblib workers share the kernels out (jit.py makes
-    numba's cache safe for that); else the kernels load here, from the cache."""
-    seen = {}
+def _warm_up(conds: list, label: str, stream) -> None:
+    """The first time a kernel is needed (a marker per kernel in numba's cache, whose folder
+    is one per version and place of the code: predtransfer/__init__.py), one tiny run of it,
+    the kernels compiled on the workers side by side, so no run compiles; said when it
+    happens. Otherwise nothing: the workers load the kernels from the cache as they start."""
+    missing = {}
     for cond in conds:
         key = (cond["env_family"], *alg.kernel_key(alg.Params(**cond["params"])))
-        seen.setdefault(key, cond)
-    marker = Path(os.environ.get("NUMBA_CACHE_DIR", ".")) / (
-        "warm-" + hashlib.sha1(repr(sorted(seen)).encode()).hexdigest()[:12])
+        marker = Path(os.environ.get("NUMBA_CACHE_DIR", ".")) / (
+            "warm-" + hashlib.sha1(repr(key).encode()).hexdigest()[:12])
+        if not marker.exists():
+            missing.setdefault(marker, cond)
+    if not missing:
+        return
     t0 = time.perf_counter()
-    if not marker.exists():
-        print(f"[{label}] compiling {len(seen)} kernel{'s' * (len(seen) != 1)} (once per "
-              "version of the code; "
-              "up to a minute or two) ...", file=sys.stderr, flush=True)
-    tiny = [_tiny(cond) for cond in seen.values()]
-    if not marker.exists() and jobs != 1 and len(tiny) > 1:
-        workers(jobs)(delayed(run_one)(cond, 0) for cond in tiny)
-    else:
-        for cond in tiny:
-            run_one(cond, 0)
-    if not marker.exists():
-        print(f"[{label}] kernels ready in {time.perf_counter() - t0:.0f} s", file=sys.stderr,
-              flush=True)
+    print(f"[{label}] compiling {len(missing)} kernel{'s' * (len(missing) != 1)} (once per "
+          "version and place of the code; up to a minute or two) ...", file=sys.stderr,
+          flush=True)
+    for _ in stream(delayed(_task)(_tiny(cond), 0) for cond in missing.values()):
+        pass
+    print(f"[{label}] kernels ready in {time.perf_counter() - t0:.0f} s", file=sys.stderr,
+          flush=True)
+    for marker in missing:
         with contextlib.suppress(OSError):
             marker.touch()
 
@@ -395,56 +434,151 @@ def _copied_from_elsewhere(cfg, directory: Path, missing: list, commit: str) -> 
     return copied
 
 
+
+class _Figure:
+    """One figure's share of a stream of runs: its runs folder, run ids, and the runs of it
+    that are stored (or copied) already."""
+
+    def __init__(self, cfg, commit: str):
+        self.cfg, self.label = cfg, cfg.figure.name
+        conds = conditions.conditions(cfg)
+        self.directory = store.runs_dir(cfg.run.results_dir, cfg.figure.name)
+        self.cache_dir = store.training_cache_dir(cfg.run.results_dir)
+        self.tasks = [(c, s) for c in conds for s in range(c["n_seeds"])]
+        self.ids = [conditions.run_id(c, s) for c, s in self.tasks]
+        for folder in (self.directory, *self.cache_dir.glob("**/")):  # left by a killed writer
+            store.remove_partial_files(folder)
+        if cfg.run.recompute:
+            store.remove_runs(self.directory, self.ids)
+        stored = set()
+        for rid in self.ids:
+            problem = store.run_problem(self.directory, rid)
+            if problem is None:
+                stored.add(rid)
+            elif problem != "not stored":
+                print(f"[{self.label}] damaged stored run, recomputing it: {problem}",
+                      file=sys.stderr)
+                store.remove_runs(self.directory, [rid])
+        if not cfg.run.recompute:
+            stored |= _copied_from_elsewhere(cfg, self.directory,
+                                             [r for r in self.ids if r not in stored], commit)
+        self.stored = stored
+        older = _older_commits(self.directory, [r for r in self.ids if r in stored], commit)
+        if older:
+            print(f"[{self.label}] note: some stored runs were made by other code versions "
+                  f"({', '.join(sorted(c[:12] for c in older))}); run.recompute=true reruns "
+                  "them")
+
+    def todo(self) -> list:
+        return [(c, s, rid) for (c, s), rid in zip(self.tasks, self.ids)
+                if rid not in self.stored]
+
+
+def _training_path(cond: dict, seed: int, cache_dir, budget) -> Path:
+    _, p_train, train_seed, _ = run_params(cond, seed, budget)
+    return Path(cache_dir) / f"{training_key(cond, p_train, train_seed)}.npz"
+
+
+def _calls(tasks, budgets: dict, commit: str, paths: dict):
+    """joblib's delayed call of each task (tag, cond, seed, cache_dir, rid), made as joblib
+    dispatches it, so a trained agent stored by an earlier run is handed over loaded (the
+    worker does not train it again); ``paths``: each tag's training cache file, filled here."""
+    for tag, cond, seed, cache_dir, rid in tasks:
+        budget = budgets.get((str(cache_dir), pilot_key(cond))) if "pilot" in cond else None
+        paths[tag] = path = _training_path(cond, seed, cache_dir, budget)
+        trained = load_trained(path)
+        yield delayed(_task)(cond, seed, trained, budget, commit, rid, tag)
+
+
+def _keep_training(out: dict, paths: dict) -> None:
+    """Store the agent a worker trained, unless it is stored already."""
+    if out["new_training"] is not None:
+        path = paths.pop(out["tag"])
+        if not path.exists():
+            store_trained(path, out["new_training"])
+
+
+def _measure_pilots(todo: list, stream, commit: str, label: str) -> dict:
+    """The budget of every compute-matched control among ``todo`` (matched_budget), its pilot
+    runs on the workers where it is not stored yet; {(cache folder, pilot key): budget}."""
+    budgets, missing = {}, {}
+    for cond, _, _, fig in todo:
+        if "pilot" in cond:
+            key = (str(fig.cache_dir), pilot_key(cond))
+            if key not in budgets:
+                budgets[key] = stored_budget(cond, fig.cache_dir)
+                if budgets[key] is None:
+                    missing[key] = (cond, fig.cache_dir)
+    if not missing:
+        return budgets
+    tasks = [((key, seed), cond["pilot"], seed, cache_dir, None)
+             for key, (cond, cache_dir) in missing.items()
+             for seed in range(cond["pilot"]["n_seeds"])]
+    print(f"[{label}] measuring {len(missing)} compute-matched budget"
+          f"{'s' * (len(missing) != 1)} ({len(tasks)} pilot runs) ...", flush=True)
+    work, paths = {key: [] for key in missing}, {}
+    for out in stream(_calls(tasks, {}, commit, paths)):
+        _keep_training(out, paths)
+        key, seed = out["tag"]
+        work[key].append((seed, pilot_work(missing[key][0], out["summary"])))
+    for key, (cond, cache_dir) in missing.items():
+        budgets[key] = store_budget(cond, cache_dir, [w for _, w in sorted(work[key])])
+    return budgets
+
+
 def run_figure(cfg) -> list:
     """Run every (condition, seed) of the figure not yet stored; returns the run ids."""
-    conds = conditions.conditions(cfg)
-    directory = store.runs_dir(cfg.run.results_dir, cfg.figure.name)
-    cache_dir = store.training_cache_dir(cfg.run.results_dir)
-    tasks = [(c, s) for c in conds for s in range(c["n_seeds"])]
-    ids = [conditions.run_id(c, s) for c, s in tasks]
-    for folder in (directory, *cache_dir.glob("**/")):  # left by a run killed while writing
-        store.remove_partial_files(folder)
-    if cfg.run.recompute:
-        store.remove_runs(directory, ids)
-    stored = set()
-    for rid in ids:
-        problem = store.run_problem(directory, rid)
-        if problem is None:
-            stored.add(rid)
-        elif problem != "not stored":
-            print(f"[{cfg.figure.name}] damaged stored run, recomputing it: {problem}",
-                  file=sys.stderr)
-            store.remove_runs(directory, [rid])
+    return run_figures([cfg])[0]
+
+
+def run_figures(cfgs: list, label: str = None) -> list:
+    """Run every (condition, seed) of these figures' configs not yet stored, as one stream of
+    runs over one pool of workers (the first config's run.jobs, run.backend, run.address),
+    longest first across the figures, with one progress line; a run two of them share is run
+    once. Writes each figure's manifest; returns each one's run ids."""
+    if not cfgs:
+        return []
     commit = store.git_commit()
-    label = cfg.figure.name
-    if not cfg.run.recompute:
-        stored |= _copied_from_elsewhere(cfg, directory, [r for r in ids if r not in stored],
-                                         commit)
-    todo = [(c, s) for (c, s), rid in zip(tasks, ids) if rid not in stored]
-    older = _older_commits(directory, [rid for rid in ids if rid in stored], commit)
-    if older:
-        print(f"[{label}] note: some stored runs were made by other code versions "
-              f"({', '.join(sorted(c[:12] for c in older))}); run.recompute=true reruns them")
+    figures = [_Figure(cfg, commit) for cfg in cfgs]
+    label = label or ", ".join(dict.fromkeys(f.label for f in figures))
+    todo, total, done = {}, {}, 0
+    for fig in figures:
+        for rid in fig.ids:
+            total[fig.directory, rid] = rid in fig.stored
+        for cond, seed, rid in fig.todo():
+            todo.setdefault((fig.directory, rid), (cond, seed, rid, fig))
+    done = sum(total.values())
     t0 = time.perf_counter()
     if todo:
-        _warm_up([c for c, _ in todo], label, cfg.run.jobs)
-        t0 = time.perf_counter()  # the ETA counts runs, not the one-off compilation
-        # Longest runs first, so the two workers finish together (the order changes no result).
-        todo.sort(key=lambda task: expected_seconds(task[0]), reverse=True)
-        cost = {conditions.run_id(c, s): (cost_kind(c), expected_seconds(c)) for c, s in todo}
-        progress = Progress(label, len(tasks), len(stored), list(cost.values()))
-        results = workers(cfg.run.jobs, return_as="generator_unordered")(
-            delayed(_run_and_store)(c, s, directory, cache_dir, commit)
-            for c, s in todo)
-        finished = 0
-        try:
-            for rid, seconds in results:
-                progress.update(*cost[rid], seconds)
-                finished += 1
-        except KeyboardInterrupt:
-            raise Interrupted(label, len(tasks) - len(todo) + finished, len(tasks)) from None
-        progress.close()
-    store.write_manifest(directory, ids, OmegaConf.to_container(cfg, resolve=True))
-    print(f"[{label}] {len(tasks)} runs ({len(tasks) - len(todo)} already stored, "
-          f"{len(todo)} run) in {time.perf_counter() - t0:.1f} s -> {directory}")
-    return ids
+        run = cfgs[0].run
+        with pool.pool(run.jobs, run.backend, run.address) as stream:
+            _warm_up([c for c, _, _, _ in todo.values()], label, stream)
+            # Longest runs first, so the workers finish together (the order changes no result).
+            ordered = sorted(todo.values(), key=lambda t: expected_seconds(t[0]), reverse=True)
+            budgets = _measure_pilots(ordered, stream, commit, label)
+            t0 = time.perf_counter()  # the ETA counts runs, not the one-off compilation
+            cost = {(str(fig.directory), rid): (cost_kind(c), expected_seconds(c))
+                    for c, _, rid, fig in ordered}
+            progress = Progress(label, len(total), done, list(cost.values()))
+            paths, directories = {}, {str(fig.directory): fig.directory for fig in figures}
+            tasks = [((str(fig.directory), rid), c, s, fig.cache_dir, rid)
+                     for c, s, rid, fig in ordered]
+            try:
+                for out in stream(_calls(tasks, budgets, commit, paths)):
+                    _keep_training(out, paths)
+                    directory = directories[out["tag"][0]]
+                    store.write_run(directory, out["rid"], out["steps"], out["cumulative"],
+                                    out["summary"], out["series"],
+                                    list(envs.of(todo[directory, out["rid"]][0]).METRICS))
+                    done += 1
+                    progress.update(*cost[out["tag"]], out["seconds"])
+            except KeyboardInterrupt:
+                raise Interrupted(label, done, len(total)) from None
+            progress.close()
+    for fig in figures:
+        store.write_manifest(fig.directory, fig.ids,
+                             OmegaConf.to_container(fig.cfg, resolve=True))
+    where = figures[0].directory if len(figures) == 1 else f"{len(figures)} figures"
+    print(f"[{label}] {len(total)} runs ({len(total) - len(todo)} already stored, "
+          f"{len(todo)} run) in {time.perf_counter() - t0:.1f} s -> {where}")
+    return [fig.ids for fig in figures]

@@ -13,6 +13,8 @@ its checksum file, written last, marks it whole, and a rerun skips runs stored w
 is the config hash and the seed). A run whose files do not match their checksums (truncated,
 overwritten, edited) is reported in one line and recomputed.
 """
+from __future__ import annotations  # pd.DataFrame in signatures, pandas imported on use
+
 import contextlib
 import fcntl
 import hashlib
@@ -24,9 +26,8 @@ import sys
 import time
 from pathlib import Path
 
-import pandas as pd
-import pyarrow as pa
-import pyarrow.parquet as pq
+# pandas and pyarrow are imported by the functions that read or write tables (_tables), so a
+# command that only checks its input, or prints --help, starts without them.
 
 from ..errors import InputError
 from .conditions import train_steps_of
@@ -41,6 +42,15 @@ COMMON_METRICS = [
     "backups_per_step", "contradictions"]
 PROVENANCE = ["wall_seconds", "config_hash", "git_commit", "run_id"]
 
+
+
+def _tables(*names):
+    """pandas (pd), pyarrow (pa) and pyarrow.parquet (pq), imported on first use."""
+    import pandas
+    import pyarrow
+    import pyarrow.parquet
+    modules = {"pd": pandas, "pa": pyarrow, "pq": pyarrow.parquet}
+    return modules[names[0]] if len(names) == 1 else tuple(modules[n] for n in names)
 
 def summary_columns(domain_metrics=()) -> list:
     """The columns of a run's summary row, with its domain's metrics."""
@@ -275,6 +285,7 @@ def write_run(directory: Path, rid: str, steps, cumulative, summary: dict,
     """``series``: {name: (steps, values)} measured at some of ``steps`` (e.g. the network's
     greedy-policy value), stored as a column of the curve, empty at the other steps;
     ``domain_metrics``: the names of the summary values the run's domain adds."""
+    pd = _tables('pd')
     directory.mkdir(parents=True, exist_ok=True)
     curve_path, summary_path = run_files(directory, rid)
     cond = {k: summary[k] for k in CONDITION_COLUMNS + ["seed"]}
@@ -296,6 +307,7 @@ def copy_run(source: Path, directory: Path, rid: str, commit: str) -> bool:
     Its files are read once, checked against its checksum file from those very bytes (a run
     being rewritten there meanwhile is never half copied), and written as write_run writes
     them: atomically, the checksum file last."""
+    pq = _tables('pq')
     try:
         marker = checksum_file(source, rid).read_text()
         expected = json.loads(marker)
@@ -397,6 +409,7 @@ def rows_of(directory: Path, run_ids: list, kind: str) -> pd.DataFrame:
     From the cache beside the runs when it was made from the very same files (its key: the
     run ids and their checksum files' texts; its own size and SHA-256 checked, so a damaged
     cache is rebuilt, never read); else read with pyarrow, concatenated and cached."""
+    pd, pa, pq = _tables('pd', 'pa', 'pq')
     key = hashlib.sha256("\n".join(
         f"{rid} {checksum_file(directory, rid).read_text()}" for rid in run_ids).encode()
     ).hexdigest()
@@ -420,6 +433,7 @@ def rows_of(directory: Path, run_ids: list, kind: str) -> pd.DataFrame:
 
 
 def load_summary(directory: Path) -> pd.DataFrame:
+    pd = _tables('pd')
     ids = _verified_ids(directory)
     if not ids:
         return pd.DataFrame(columns=summary_columns())
@@ -427,6 +441,7 @@ def load_summary(directory: Path) -> pd.DataFrame:
 
 
 def load_curves(directory: Path) -> pd.DataFrame:
+    pd = _tables('pd')
     ids = _verified_ids(directory)
     if not ids:
         raise InputError(str(directory), "no stored runs: run the figure first")
@@ -441,6 +456,7 @@ def figures_stored(results_dir) -> list:
 def with_lengths(rows: pd.DataFrame, run: dict) -> pd.DataFrame:
     """A figure's summary rows with the run lengths they rest on (``train_steps``, ``steps``,
     from the config ``run`` block they were made with), so that a verdict can say them."""
+    pd = _tables('pd')
     rows = rows.copy()
     rows["train_steps"] = [train_steps_of(m, int(run["train_steps"])) for m in rows.method]
     rows["steps"] = int(run["steps"])
@@ -450,6 +466,7 @@ def with_lengths(rows: pd.DataFrame, run: dict) -> pd.DataFrame:
 def write_summary(results_dir) -> pd.DataFrame:
     """results/summary.parquet: the summary rows of every figure's manifest, each with its
     run lengths (with_lengths)."""
+    pd = _tables('pd')
     frames = [with_lengths(load_summary(d), manifest_config(d)["run"]) for d in
               (runs_dir(results_dir, f) for f in figures_stored(results_dir))]
     frames = [f for f in frames if len(f)]
@@ -467,6 +484,7 @@ def write_summary_files(df: pd.DataFrame, folder) -> None:
     """``folder``/summary.parquet, all that a rerun of the same config and commit gives again
     bit for bit, and timings.parquet beside it, each run's wall time (run_id, wall_seconds),
     which it does not."""
+    pd = _tables('pd')
     _atomic_write_parquet(df.drop(columns=TIMINGS, errors="ignore"),
                           Path(folder) / "summary.parquet")
     if set(TIMINGS) <= set(df.columns):

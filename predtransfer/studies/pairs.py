@@ -156,12 +156,11 @@ def run(spec, root, extra) -> Path:
                              f"run.results_dir={out_dir}"]
                 cfgs[pair, reading] = compose_checked(
                     compose, overrides, f"study {name}, pair {pair}, reading {reading}")
-    parts, diagnoses = [], []
+    diagnoses = []
     with store.locked(out_dir, f"experiment={name}"):
-        for k, ((pair, reading), cfg) in enumerate(cfgs.items(), start=1):
-            print(f"[{name} {k}/{len(cfgs)}] pair {pair}, reading {reading}", flush=True)
-            parts.append({"pair": pair, "reading": reading, "run_ids": runner.run_figure(cfg),
-                          "run": lengths(cfg)})
+        ids = runner.run_figures(list(cfgs.values()), name)  # every part: one stream
+        parts = [{"pair": pair, "reading": reading, "run_ids": run_ids, "run": lengths(cfg)}
+                 for ((pair, reading), cfg), run_ids in zip(cfgs.items(), ids)]
         if spec.get("curves") and not user:  # each pair's curves, under the first reading
             first = next(iter(readings))
             for part in parts:

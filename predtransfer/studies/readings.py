@@ -53,12 +53,10 @@ def run(spec, root, extra) -> Path:
                              f"run.results_dir={out_dir}"]
                 cfgs[reading, figure] = compose_checked(compose, overrides,
                                                         f"study {spec.name}, reading {reading}")
-    parts = []
     with store.locked(out_dir, f"experiment={spec.name}"):
-        for k, ((reading, figure), cfg) in enumerate(cfgs.items(), start=1):
-            print(f"[{spec.name} {k}/{len(cfgs)}] reading {reading}, {figure}", flush=True)
-            parts.append({"reading": reading, "figure": figure,
-                          "run_ids": runner.run_figure(cfg), "run": lengths(cfg)})
+        ids = runner.run_figures(list(cfgs.values()), spec.name)  # every part: one stream
+        parts = [{"reading": reading, "figure": figure, "run_ids": run_ids, "run": lengths(cfg)}
+                 for ((reading, figure), cfg), run_ids in zip(cfgs.items(), ids)]
         write_record(out_dir, {"name": spec.name, "kind": "readings", "spec": plain(spec),
                                "root": str(root), "n_seeds": int(next(iter(cfgs.values())).run.seeds),
                                "min_seeds": int(next(iter(cfgs.values())).run.min_seeds),

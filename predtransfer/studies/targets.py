@@ -121,12 +121,11 @@ def run(spec, root, extra) -> Path:
                                              f"study {name}, its pairs study {study}").study
     for study, study_spec in studies.items():  # each a study of its own, with its own report
         pairs.run(study_spec, root, extra)
-    parts = []
     with store.locked(out_dir, f"experiment={name}"):
-        for k, ((part, reading), cfg) in enumerate(cfgs.items(), start=1):
-            print(f"[{name} {k}/{len(cfgs)}] part {part}, reading {reading}", flush=True)
-            parts.append({"part": part, "predicate": reading, "figure": cfg.figure.name,
-                          "run_ids": runner.run_figure(cfg), "run": lengths(cfg)})
+        ids = runner.run_figures(list(cfgs.values()), name)  # every part: one stream
+        parts = [{"part": part, "predicate": reading, "figure": cfg.figure.name,
+                  "run_ids": run_ids, "run": lengths(cfg)}
+                 for ((part, reading), cfg), run_ids in zip(cfgs.items(), ids)]
         write_record(out_dir, {"name": name, "kind": "targets", "spec": plain(spec),
                                "root": str(root), "parts": parts,
                                "min_seeds": int(next(iter(cfgs.values())).run.min_seeds),

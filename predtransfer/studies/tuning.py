@@ -157,20 +157,18 @@ def run(spec, root, extra) -> Path:
                         phase_one[pair, learner, k] = config(
                             pair, learner, list(own), own,
                             f"study {name}, pair {pair}, {learner} trial {k}")
-        parts = []
         with store.locked(out_dir, f"experiment={name}"):
-            for n, ((pair, learner, k), cfg) in enumerate(phase_one.items(), start=1):
-                print(f"[{name} {n}/{len(phase_one)}] pair {pair}, {learner}, trial {k}",
-                      flush=True)
-                parts.append({"pair": pair, "learner": learner, "trial": k,
-                              "methods": list(cfg.per_method[learner]),
-                              "run_ids": runner.run_figure(cfg)})
+            ids = runner.run_figures(list(phase_one.values()), name)  # phase one: one stream
+            parts = [{"pair": pair, "learner": learner, "trial": k,
+                      "methods": list(cfg.per_method[learner]), "run_ids": run_ids}
+                     for ((pair, learner, k), cfg), run_ids in zip(phase_one.items(), ids)]
             record = {"name": name, "kind": "tuning", "spec": plain(spec), "root": str(root),
                       "pairs": list(pairs), "trials": {f"{lr} {m}": t for (lr, m), t in
                                                        plan.items()},
                       "parts": parts}
             if LAST in spec.methods:
                 picked = picks(record, out_dir)
+                phase_two = {}  # its trials, prediction at its picked values: one stream
                 for learner in spec.space:
                     if LEARNERS[learner].COMPUTE_MATCHED is None:
                         continue  # the learner is a control itself
@@ -178,12 +176,13 @@ def run(spec, root, extra) -> Path:
                     for k, trial in enumerate(plan[learner, LAST]):
                         own = {"prediction": pred, LAST: overrides_of(trial)}
                         for pair in pairs:
-                            cfg = config(pair, learner, [LAST], own,
-                                         f"study {name}, pair {pair}, {learner} {LAST} {k}")
-                            print(f"[{name}] pair {pair}, {learner}, {LAST} trial {k}",
-                                  flush=True)
-                            parts.append({"pair": pair, "learner": learner, "trial": k,
-                                          "methods": [LAST], "run_ids": runner.run_figure(cfg)})
+                            phase_two[pair, learner, k] = config(
+                                pair, learner, [LAST], own,
+                                f"study {name}, pair {pair}, {learner} {LAST} {k}")
+                ids = runner.run_figures(list(phase_two.values()), f"{name}, {LAST}")
+                parts += [{"pair": pair, "learner": learner, "trial": k, "methods": [LAST],
+                           "run_ids": run_ids}
+                          for (pair, learner, k), run_ids in zip(phase_two, ids)]
             write_record(out_dir, record)
     return out_dir
 

@@ -43,3 +43,26 @@ def test_ray_multirun_matches_the_local_runner(tmp_path):
     install leaves Ray out (240 MB)."""
     pytest.importorskip("hydra_plugins.hydra_ray_launcher")
     _matches_local(tmp_path, "ray", "hydra/launcher=ray")
+
+
+def test_an_optuna_sweep_optimises_the_objective_a_run_returns(tmp_path):
+    """hydra/sweeper=optuna over learner.alpha: each trial's value is run.objective's mean
+    over its stored runs (cli.objective), and the best one Optuna reports is one of them."""
+    pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
+    proc = subprocess.run(
+        [sys.executable, "-m", "predtransfer", "-m", "hydra/sweeper=optuna",
+         "hydra.sweeper.n_trials=3", "hydra.sweeper.direction=maximize",
+         "hydra.sweeper.sampler.seed=1", *[a for a in SWEEP if not a.startswith(
+             ("learner.alpha", "figure.methods"))], "figure.methods=[no_transfer]",
+         "learner.alpha=interval(0.05,0.5)", f"run.results_dir={tmp_path}/a${{learner.alpha}}",
+         f"hydra.sweep.dir={tmp_path}/hydra"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    values = {}
+    for folder in tmp_path.glob("a*"):
+        summary = stored_results(folder)[0]
+        assert len(summary) == 2  # no transfer, 2 seeds
+        values[folder.name[1:]] = summary.cost_of_learning.mean()
+    assert len(values) == 3
+    best = max(values.values())
+    reported = [line for line in proc.stdout.splitlines() if "Best value:" in line]
+    assert reported and float(reported[-1].split("Best value:")[1]) == pytest.approx(best)

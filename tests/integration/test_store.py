@@ -148,14 +148,15 @@ CLEAN = "c0ffee" * 6 + "abcd"  # a commit of a clean checkout, as store.git_comm
 
 def _run_counting(monkeypatch, overrides):
     """Run a tiny fig3 with ``overrides``; the seeds of the runs actually computed."""
-    real, computed = runner.run_one, []
+    real, computed = runner._task, []
 
-    def run_one(cond, seed, cache_dir=None):
-        if cond["steps"] == 400:  # not runner._warm_up's tiny compile runs
+    def task(cond, seed, *args):
+        out = real(cond, seed, *args)
+        if out["rid"] is not None:  # a stored run's, not a warm-up's or a pilot's
             computed.append(seed)
-        return real(cond, seed, cache_dir)
+        return out
 
-    monkeypatch.setattr(runner, "run_one", run_one)
+    monkeypatch.setattr(runner, "_task", task)
     runner.run_figure(make_cfg(["figure=fig3", *overrides]))
     return computed
 

@@ -318,3 +318,32 @@ def test_one_value_where_a_list_is_wanted_says_how_to_write_the_list():
         make_cfg(["method.noisy_prediction.error_rates=0.05"])
     assert e.value.where == "method.noisy_prediction.error_rates"
     assert "write method.noisy_prediction.error_rates=[0.05]" in e.value.problem
+
+
+def test_help_lists_the_groups_and_options_hydra_finds():
+    """--help lists the config groups from conf/'s folders (config.group_options), as Hydra's
+    own listing (its config loader, on the search path) finds them."""
+    from hydra import initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from predtransfer import CONF_DIR
+    from predtransfer.run.config import group_options, help_page
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        loader = GlobalHydra.instance().config_loader()
+        groups = [g for g in loader.list_groups("") if g != "hydra"]
+        hydras = "\n".join(f"{g}: {', '.join(sorted(loader.get_group_options(g)))}"
+                           for g in sorted(groups))
+    assert group_options() == hydras and "experiment: " in hydras
+    assert hydras in help_page()
+
+
+@pytest.mark.parametrize("value, ok", [("cost_of_learning", True), ("backups_per_step", True),
+                                       ("final_policy_gap", True), ("cost_of_lerning", False)])
+def test_the_objective_is_a_metric_the_runs_report(value, ok):
+    cfg = make_cfg(["figure=fig3", f"run.objective={value}"])
+    if ok:
+        validate(cfg)
+    else:
+        with pytest.raises(InputError) as e:
+            validate(cfg)
+        assert e.value.where == "run.objective" and "cost_of_learning" in e.value.problem

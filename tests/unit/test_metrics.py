@@ -17,6 +17,7 @@ def test_metrics_of_a_hand_made_curve():
     assert m["final_cumulative_reward"] == pytest.approx(35)
     never = metrics.curve_metrics(-np.ones(50))
     assert never["zero_crossing_step"] is None
+    assert tuple(m) == metrics.CURVE_METRICS  # what run.objective may name
 
 
 def test_thinned_curve_keeps_exact_minimum_and_zero_crossing():

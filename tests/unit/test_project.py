@@ -1,6 +1,10 @@
 """The project's own promises about its files: comments point nowhere outside it, and every
 mutant of tests/mutants.yaml still applies."""
+import importlib.util
 import re
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 from importlinter.cli import lint_imports
@@ -71,3 +75,41 @@ def test_the_mutation_harness_copy_is_a_checkout_to_the_code(tmp_path):
     out = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True,
                          text=True, env={"PYTHONPATH": str(tmp_path), "PATH": "/usr/bin:/bin"})
     assert out.stdout.split() == [str(tmp_path), "True"], out.stderr
+
+
+def _pins(path) -> dict:
+    """A lock file's pins, {normalised name: version}."""
+    pins = {}
+    for line in Path(path).read_text().splitlines():
+        match = re.match(r"^([A-Za-z0-9._-]+)==(\S+)", line)
+        if match:
+            pins[re.sub(r"[-_.]+", "-", match.group(1)).lower()] = match.group(2)
+    return pins
+
+
+def test_the_locks_are_closed_and_agree():
+    """Each lock is cut from the widest (requirements-ray.lock): the same version of every
+    package in all three, and the narrower ones inside the wider."""
+    runtime, test, everything = (_pins(ROOT / f) for f in (
+        "requirements.lock", "requirements-test.lock", "requirements-ray.lock"))
+    assert {"pip", "setuptools", "numpy", "numba"} <= set(runtime)
+    assert {"pytest", "distributed", "hydra-optuna-sweeper"} <= set(test) - set(runtime)
+    assert set(runtime) <= set(test) <= set(everything)
+    for name, version in test.items():
+        assert everything[name] == version, name
+
+
+@pytest.mark.skipif(not (Path(sys.prefix) / ".installed-test").exists(),
+                    reason="only in the venv `make test` builds")
+def test_the_venv_holds_nothing_its_lock_does_not_pin():
+    installed = subprocess.run([sys.executable, "-m", "pip", "freeze", "--all",
+                                "--exclude-editable"], capture_output=True, text=True,
+                               check=True).stdout
+    pins = {**_pins(ROOT / "requirements-test.lock"), **(
+        _pins(ROOT / "requirements-ray.lock") if importlib.util.find_spec("ray") else {})}
+    got = {}
+    for line in installed.splitlines():
+        name, _, version = line.partition("==")
+        got[re.sub(r"[-_.]+", "-", name).lower()] = version
+    unpinned = {n: v for n, v in got.items() if pins.get(n) != v and n != "predtransfer"}
+    assert not unpinned

@@ -1,0 +1,101 @@
+"""Where runs compute (run/pool.py): a Dask cluster gives the local runner's results bit for bit,
+a worker writes nothing (the driver stores: run/runner.py), and the runs of several figures
+are one stream in which a run two of them share is run once."""
+import pickle
+
+import pytest
+
+from predtransfer.errors import InputError
+from predtransfer.run import conditions, pool, runner, store
+from predtransfer.run.config import validate
+from tests.helpers import make_cfg, stored_results, tiny
+
+
+def _fig3(root, *extra):
+    # compute_matched (a pilot), shared training (a cache), two learners: every kind of task
+    return make_cfg(["figure=fig3", *tiny(root), "run.jobs=2", *extra])
+
+
+def test_a_dask_cluster_gives_the_local_runners_results_bit_for_bit(tmp_path):
+    pytest.importorskip("distributed")
+    runner.run_figure(_fig3(tmp_path / "loky"))
+    runner.run_figure(_fig3(tmp_path / "dask", "run.backend=dask"))
+    for got, want in zip(stored_results(tmp_path / "dask"), stored_results(tmp_path / "loky")):
+        assert got.equals(want)
+    pilots = sorted(p.read_text() for p in (tmp_path / "dask").glob("cache/training/pilot/*"))
+    assert pilots and pilots == sorted(
+        p.read_text() for p in (tmp_path / "loky").glob("cache/training/pilot/*"))
+
+
+def test_a_local_ray_instance_gives_the_local_runners_results_bit_for_bit(tmp_path):
+    """Runs where `make ray` installed Ray (`make ray` runs it)."""
+    pytest.importorskip("ray")
+    runner.run_figure(_fig3(tmp_path / "loky"))
+    runner.run_figure(_fig3(tmp_path / "ray", "run.backend=ray"))
+    for got, want in zip(stored_results(tmp_path / "ray"), stored_results(tmp_path / "loky")):
+        assert got.equals(want)
+
+
+def test_a_worker_writes_nothing_and_returns_what_the_driver_stores(tmp_path, monkeypatch):
+    cfg = _fig3(tmp_path)
+    cond = next(c for c in conditions.conditions(cfg) if "pilot" in c)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a worker wrote a file")
+
+    for module, name in ((store, "atomic_write"), (store, "write_run"),
+                         (runner, "store_trained"), (runner, "store_budget")):
+        monkeypatch.setattr(module, name, refuse)
+    out = runner._task(cond, 1, None, 3.0, "c0ffee", conditions.run_id(cond, 1), "tag")
+    assert not list(tmp_path.rglob("*"))
+    assert out["tag"] == "tag" and out["rid"] == conditions.run_id(cond, 1)
+    assert out["summary"]["git_commit"] == "c0ffee" and len(out["steps"]) == len(
+        out["cumulative"])
+    arrays, _ = out["new_training"]  # the agent as trained, before its test went on learning
+    monkeypatch.undo()
+    _, p_train, train_seed, _ = runner.run_params(cond, 1, 3.0)
+    trained, _ = runner.trained_agent(cond, p_train, train_seed)
+    for name, array in arrays.items():
+        assert (array == getattr(trained, name)).all(), name
+    assert pickle.loads(pickle.dumps(out))["rid"] == out["rid"]  # it crosses processes
+
+
+def test_a_run_two_figures_share_is_run_once_in_their_one_stream(tmp_path, monkeypatch,
+                                                                  capsys):
+    real, computed = runner._task, []
+
+    def task(cond, seed, *args):
+        out = real(cond, seed, *args)
+        if out["rid"] is not None:
+            computed.append(out["rid"])
+        return out
+
+    monkeypatch.setattr(runner, "_task", task)
+    # one figure under two method lists: the same runs folder, no transfer's 2 runs in both
+    one = make_cfg(["figure=fig3", *tiny(tmp_path), "figure.methods=[no_transfer]",
+                    "figure.controls=[]", "figure.learners=[q_learning]"])
+    two = make_cfg(["figure=fig3", *tiny(tmp_path), "figure.methods=[no_transfer,prediction]",
+                    "figure.controls=[]", "figure.learners=[q_learning]"])
+    ids = runner.run_figures([one, two], "both")
+    assert set(ids[0]) < set(ids[1])
+    assert sorted(computed) == sorted(ids[1]) and len(computed) == 4  # each run once
+    assert "[both] 4 runs (0 already stored, 4 run)" in capsys.readouterr().out
+    for rids in ids:
+        assert all(store.is_stored(store.runs_dir(tmp_path, "fig3"), r) for r in rids)
+
+
+def test_a_backend_that_is_not_installed_is_refused_before_any_run(tmp_path, monkeypatch):
+    def missing(name, *args, **kwargs):
+        if name.split(".")[0] in ("ray", "distributed"):
+            raise ImportError(name)
+        return real_import(name, *args, **kwargs)
+
+    real_import = __builtins__["__import__"] if isinstance(__builtins__, dict) \
+        else __builtins__.__import__
+    monkeypatch.setattr("builtins.__import__", missing)
+    for backend, extra in (("ray", "ray"), ("dask", "cluster")):
+        with pytest.raises(InputError) as e:
+            validate(_fig3(tmp_path, f"run.backend={backend}"))
+        assert e.value.where == "run.backend" and f"[{extra}]" in e.value.problem
+    assert not tmp_path.exists() or not list(tmp_path.iterdir())
+    assert pool.BACKENDS == ("loky", "dask", "ray")
