@@ -13,6 +13,7 @@ import math
 import os
 import signal
 import sys
+import time
 from pathlib import Path
 
 import hydra
@@ -33,6 +34,11 @@ from .run.config import composing, describe, help_page, name_study, validate
 # imported where a command needs them, so --help and a one-line input error start fast.
 
 MAX_PRECHECKED = 10_000  # sweep points composed up front; a larger sweep checks this many
+SAY_CHECKING = 50  # more points than this: checking them is said, with the time it took
+COMPOSE_SECONDS = 0.3  # composing and checking one point, measured here (the estimate said)
+# A basic-launcher sweep of at most this many figure points runs them as one stream (their
+# composed configs held meanwhile: some 100 kB each); a larger one runs point by point.
+MAX_TOGETHER = 1_000
 SWEEP_POINTS_ENV = "PREDTRANSFER_SWEEP_POINTS"
 # The sweep's own folder, whose multirun/ keeps its record (multirun.yaml): the deepest folder
 # holding every point's results folder (conf/config.yaml's hydra.sweep.dir reads it), so
@@ -118,23 +124,32 @@ class CheckSweep(Callback):
 
     def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
         try:
-            cfgs = self._check(task_overrides(config.hydra), config.hydra.job.config_name)
             trials = config.hydra.sweeper.get("n_trials")  # a sweeper that picks its points
+            together = trials is None and config.hydra.launcher._target_ == BASIC_LAUNCHER
+            cfgs = self._check(task_overrides(config.hydra), config.hydra.job.config_name,
+                               keep=together)
             if trials is not None:
                 os.environ[SWEEP_POINTS_ENV] = str(trials)
-            elif config.hydra.launcher._target_ == BASIC_LAUNCHER:
+            elif together:
                 run_together(cfgs)
         except InputError as e:
             raise Refused(e) from None
 
     @staticmethod
-    def _check(overrides, config_name) -> list:
-        """Every sweep point composed and checked; the configs of the points that run
-        figures."""
+    def _check(overrides, config_name, keep=False) -> list:
+        """Every sweep point composed and checked (said, with the time it took, when there
+        are more than SAY_CHECKING); with ``keep``, the configs of the points that run
+        figures, up to MAX_TOGETHER of them (more: none, and each point runs alone)."""
         choices = sweep_choices(overrides)
         writers = {}  # (results folder, figure) -> the sweep point writing it
         folders = set()  # every point's results folder
         runs = []
+        points = min(math.prod(len(c) for c in choices), MAX_PRECHECKED)
+        keep = keep and points <= MAX_TOGETHER
+        t0 = time.perf_counter()
+        if points > SAY_CHECKING:
+            print(f"[sweep] checking {points:,} sweep points before the first one starts "
+                  f"(about {points * COMPOSE_SECONDS / 60:.0f} min) ...", file=sys.stderr, flush=True)
         with composing(config_name=config_name) as compose:
             for point in itertools.islice(itertools.product(*choices), MAX_PRECHECKED):
                 try:
@@ -150,8 +165,11 @@ class CheckSweep(Callback):
                     raise InputError("run.results_dir", _shared_folder(writers[where], point, cfg))
                 writers[where] = point
                 folders.add(cfg.run.results_dir)
-                if cfg.figure.kind not in ("maps", "enclosures"):
+                if keep and cfg.figure.kind not in ("maps", "enclosures"):
                     runs.append(cfg)
+        if points > SAY_CHECKING:
+            print(f"[sweep] {points:,} points checked in {time.perf_counter() - t0:.0f} s",
+                  file=sys.stderr, flush=True)
         os.environ[SWEEP_POINTS_ENV] = str(math.prod(len(c) for c in choices))
         if folders:
             os.environ[SWEEP_ROOT_ENV] = os.path.commonpath(

@@ -9,7 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from predtransfer import studies
+from predtransfer import EXPERIMENTS_DIR, studies
 from predtransfer.core import algorithm as alg
 from predtransfer.run import store
 from predtransfer.run.conditions import conditions
@@ -36,6 +36,9 @@ def study_folder(tmp_path, studies: dict):
     folder = tmp_path / "experiments"
     folder.mkdir()
     for name, text in studies.items():
+        # Hydra finds experiments/'s own files first: a test study of the same name would
+        # silently run that one instead
+        assert not (EXPERIMENTS_DIR / f"{name}.yaml").exists(), f"{name}: a name of experiments/"
         block = "".join(f"  {line}\n" if line.strip() else "\n" for line in text.splitlines())
         (folder / f"{name}.yaml").write_text(f"# @package _global_\nstudy:\n{block}")
     register_studies(folder)

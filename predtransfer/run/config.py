@@ -311,8 +311,10 @@ def register_studies(folder) -> list:
 
 
 def name_study(cfg, choice) -> DictConfig:
-    """``cfg`` with its study named by its file (``choice``: the experiment chosen)."""
-    if cfg.get("study") is not None and choice:
+    """``cfg`` with its study named by its file (``choice``: the experiment chosen), unless
+    the command line names it (study.name=...)."""
+    if (cfg.get("study") is not None and choice and
+            OmegaConf.select(cfg, "study.name", throw_on_missing=False) is None):
         cfg.study.name = choice
     return cfg
 

@@ -65,7 +65,7 @@ def test_progress_in_a_log_is_plain_lines_and_compiling_is_announced(tmp_path):
     assert "\r" not in first.stderr
     assert "compiling 1 kernel (" in first.stderr and "kernels ready" in first.stderr
     assert "[sweep point 1 of 2]" in first.stdout and "[sweep point 2 of 2]" in first.stdout
-    assert "[fig3] 2/2 runs" in first.stderr
+    assert "[sweep of 2 figures] 4/4 runs" in first.stderr  # the sweep's runs: one stream
     again = subprocess.run([a.replace("0.1,0.2", "0.3") for a in args], capture_output=True,
                            text=True, env=env)
     assert again.returncode == 0 and "compiling" not in again.stderr
@@ -80,11 +80,12 @@ def test_an_installed_package_runs_a_figure_from_any_directory(tmp_path):
     for name in ("predtransfer", "conf", "experiments"):  # a copy: a build leaves build/ in it
         shutil.copytree(ROOT / name, source / name,
                         ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
-    shutil.copy2(ROOT / "pyproject.toml", source)
+    for name in ("pyproject.toml", "README.md", "LICENSE"):  # the metadata's files
+        shutil.copy2(ROOT / name, source)
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target",
                     str(site), str(source)], check=True, capture_output=True)
     assert (site / "predtransfer" / "conf" / "figure" / "fig3.yaml").is_file()
-    assert (site / "predtransfer" / "experiments" / "readings.yaml").is_file()
+    assert (site / "predtransfer" / "conf" / "experiment" / "readings.yaml").is_file()
     env = {**os.environ, "PYTHONPATH": str(site),
            "PREDTRANSFER_NUMBA_CACHE_ROOT": str(tmp_path / "cache")}
     env.pop("NUMBA_CACHE_DIR", None)
@@ -99,6 +100,10 @@ def test_an_installed_package_runs_a_figure_from_any_directory(tmp_path):
     assert str(site) in subprocess.run(
         [sys.executable, "-c", "import predtransfer; print(predtransfer.CONF_DIR)"],
         cwd=elsewhere, env=env, capture_output=True, text=True).stdout
+    study = subprocess.run([sys.executable, "-m", "predtransfer", "experiment=readings",
+                            "--cfg", "job"], cwd=elsewhere, env=env, capture_output=True,
+                           text=True)  # the studies ship as the config group experiment
+    assert study.returncode == 0 and "kind: readings" in study.stdout, study.stderr
 
 
 def test_cli_bad_input_is_one_line_and_touches_nothing(tmp_path):

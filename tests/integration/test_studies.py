@@ -232,7 +232,6 @@ def test_a_bad_targets_spec_stops_before_any_run(tmp_path, change, where, expect
 
 
 DOSE = """\
-name: dose
 kind: pairs
 question: "How does transfer grow with training?"
 figure: transfer
@@ -255,8 +254,8 @@ def test_a_dose_response_study_makes_a_pair_per_line_and_dose(tmp_path):
     prediction is the predictor learned in the test task alone, run for run, so the share of
     its gain that is transfer is exactly 0 (its interval too), while training with mirrored
     actions changes it; the report answers per learner and draws the dose figure."""
-    root = study_folder(tmp_path, {"dose": DOSE}) / "out" / "experiments"
-    record = run_study("dose", f"run.results_dir={root}")
+    root = study_folder(tmp_path, {"doses": DOSE}) / "out" / "experiments"
+    record = run_study("doses", f"run.results_dir={root}")
     cs = {c["pair"]: c for c in record["comparisons"] if c["claim"] == "beats_scratch"}
     assert set(cs) == {"same_0", "same_3000", "mirrored_0", "mirrored_3000"}
     for pair in ("same_0", "mirrored_0"):
@@ -265,9 +264,9 @@ def test_a_dose_response_study_makes_a_pair_per_line_and_dose(tmp_path):
     assert cs["same_3000"]["transfer_share"]["share"] != 0
     # mirrored actions in training: another predictor, so another share (the same maps)
     assert cs["mirrored_3000"]["transfer_share"] != cs["same_3000"]["transfer_share"]
-    report = common.report_path(root / "dose", "dose").read_text()
+    report = common.report_path(root / "doses", "doses").read_text()
     assert "## Dose-response" in report and "Q-learning: transfer shown in" in report
-    assert (root / "dose" / "dose.png").stat().st_size > 0
+    assert (root / "doses" / "dose.png").stat().st_size > 0
     assert "dose.png" in common.write_index(root).read_text()
 
 
