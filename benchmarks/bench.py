@@ -137,8 +137,14 @@ def joblib_scaling(seeds: int = 8) -> dict:
             runner.run_figure(cfg)
             out[f"fig3_{seeds}_seeds_wall_s_{jobs}_job{'s' if jobs > 1 else ''}"] = \
                 time.perf_counter() - t
-    out["joblib_speedup_2_jobs"] = (out[f"fig3_{seeds}_seeds_wall_s_1_job"]
-                                    / out[f"fig3_{seeds}_seeds_wall_s_2_jobs"])
+    out["joblib_speedup_2_jobs"] = speedup = (out[f"fig3_{seeds}_seeds_wall_s_1_job"]
+                                              / out[f"fig3_{seeds}_seeds_wall_s_2_jobs"])
+    # Amdahl's law from the two times: the share f of the one-job time that does not spread
+    # (2 jobs take f + (1 - f) / 2 of it), and the speedup it allows n workers
+    serial = min(max(2 / speedup - 1, 0.0), 1.0)
+    out["serial_fraction"] = serial
+    for n in (16, 64):
+        out[f"amdahl_speedup_{n}_workers"] = 1 / (serial + (1 - serial) / n)
     return out
 
 

@@ -7,8 +7,9 @@ checks the rest (bounds, choices, keys added with ``+``), the rules that tie key
 (RULES), the results folder, and the environment family's own ``env`` block and files (its
 domain's validate): one InputError line naming the key.
 
-Studies (experiments/NAME.yaml) are the config group ``experiment``: ``experiment=NAME``
-composes a study's config (its ``study`` block, and what it sets of the rest).
+Studies (experiments/NAME.yaml) are the config group ``experiment``, files on Hydra's search
+path (conf/experiment links to experiments/): ``experiment=NAME`` composes a study's config
+(its ``study`` block, and what it sets of the rest), named by its file (name_study).
 
 ``compose`` and ``composing`` compose configs with Hydra's compose API and turn Hydra's and
 OmegaConf's errors into one InputError line naming the key (``describe``).

@@ -16,6 +16,7 @@ they end; the results are the same on each (a run's random streams come from its
 """
 import contextlib
 import ctypes
+import itertools
 import logging
 import os
 import signal
@@ -127,9 +128,23 @@ def pool(jobs: int, backend: str = "loky", address=None):
     engine.util.joblib.register_ray()
     try:
         with parallel_config(backend="ray"):
-            # Ray's backend takes an ordered generator only: each result is still streamed
-            # back as soon as those before it are in
-            yield Parallel(n_jobs=jobs, return_as="generator")
+            workers = (int(engine.cluster_resources().get("CPU", 1)) if jobs == -1
+                       else jobs)
+            # Ray's backend returns lists only (no generator): the runs go in batches of
+            # RAY_BATCH per worker, each batch's results stored as it ends
+            yield _batched(Parallel(n_jobs=workers), RAY_BATCH * workers)
     finally:
         if started:
             engine.shutdown()
+
+
+RAY_BATCH = 4  # runs per worker in each of Ray's batches: few idle ends, frequent storing
+
+
+def _batched(parallel: Parallel, size: int):
+    """A stream over ``parallel`` (which returns lists) in batches of ``size`` calls."""
+    def stream(calls):
+        calls = iter(calls)
+        while batch := list(itertools.islice(calls, size)):
+            yield from parallel(batch)
+    return stream
