@@ -28,8 +28,9 @@ from joblib import Parallel, parallel_config
 from ..errors import InputError
 
 BACKENDS = ("loky", "dask", "ray")
-# The extra that installs a backend's engine (pyproject.toml), for the one-line refusal.
-EXTRAS = {"dask": "cluster", "ray": "ray"}
+# The extra that installs a backend's engine (pyproject.toml), and the make target that does,
+# for the one-line refusal.
+EXTRAS = {"dask": ("cluster", "make test"), "ray": ("ray", "make ray")}
 
 # A loky worker never outlives the process that started it (a kill -9 of the main process
 # would otherwise leave its workers computing, some 300 MB each): on Linux the kernel kills it
@@ -76,8 +77,9 @@ def _engine(backend: str):
         import ray.util.joblib  # noqa: F401  (registers nothing until register_ray)
         return ray
     except ImportError:
+        extra, target = EXTRAS[backend]
         raise InputError("run.backend", f"{backend} is not installed: pip install -e "
-                         f"'.[{EXTRAS[backend]}]' (or make {EXTRAS[backend]})") from None
+                         f"'.[{extra}]' (or {target})") from None
 
 
 def check(backend: str) -> None:
@@ -123,7 +125,8 @@ def pool(jobs: int, backend: str = "loky", address=None):
         return
     started = not engine.is_initialized()
     if started:
-        engine.init(address=address or None, num_cpus=None if address else jobs,
+        engine.init(address=address or None,
+                    num_cpus=None if address or jobs == -1 else jobs,  # None: every core
                     include_dashboard=False, log_to_driver=False)
     engine.util.joblib.register_ray()
     try:
@@ -131,8 +134,11 @@ def pool(jobs: int, backend: str = "loky", address=None):
             workers = (int(engine.cluster_resources().get("CPU", 1)) if jobs == -1
                        else jobs)
             # Ray's backend returns lists only (no generator): the runs go in batches of
-            # RAY_BATCH per worker, each batch's results stored as it ends
-            yield _batched(Parallel(n_jobs=workers), RAY_BATCH * workers)
+            # RAY_BATCH per worker, each batch's results stored as it ends, all through one
+            # Parallel kept open (each call of a new one starts new Ray workers, which load
+            # the kernels again: seconds a batch)
+            with Parallel(n_jobs=workers) as parallel:
+                yield _batched(parallel, RAY_BATCH * workers)
     finally:
         if started:
             engine.shutdown()

@@ -541,7 +541,7 @@ def run_figures(cfgs: list, label: str = None) -> list:
     commit = store.git_commit()
     figures = [_Figure(cfg, commit) for cfg in cfgs]
     label = label or ", ".join(dict.fromkeys(f.label for f in figures))
-    todo, total, done = {}, {}, 0
+    todo, total = {}, {}  # (runs folder, run id) -> the task; -> whether it is stored
     for fig in figures:
         for rid in fig.ids:
             total[fig.directory, rid] = rid in fig.stored

@@ -93,9 +93,10 @@ def test_a_backend_that_is_not_installed_is_refused_before_any_run(tmp_path, mon
     real_import = __builtins__["__import__"] if isinstance(__builtins__, dict) \
         else __builtins__.__import__
     monkeypatch.setattr("builtins.__import__", missing)
-    for backend, extra in (("ray", "ray"), ("dask", "cluster")):
+    for backend, extra, target in (("ray", "ray", "make ray"), ("dask", "cluster", "make test")):
         with pytest.raises(InputError) as e:
             validate(_fig3(tmp_path, f"run.backend={backend}"))
         assert e.value.where == "run.backend" and f"[{extra}]" in e.value.problem
+        assert f"(or {target})" in e.value.problem
     assert not tmp_path.exists() or not list(tmp_path.iterdir())
     assert pool.BACKENDS == ("loky", "dask", "ray")
