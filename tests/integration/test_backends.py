@@ -16,24 +16,18 @@ def _fig3(root, *extra):
     return make_cfg(["figure=fig3", *tiny(root), "run.jobs=2", *extra])
 
 
-def test_a_dask_cluster_gives_the_local_runners_results_bit_for_bit(tmp_path):
-    pytest.importorskip("distributed")
+@pytest.mark.parametrize("backend, engine", [("dask", "distributed"), ("ray", "ray")])
+def test_a_cluster_gives_the_local_runners_results_bit_for_bit(tmp_path, backend, engine):
+    """A local Dask cluster (make test) and a local Ray instance (where `make ray` installed
+    Ray: `make ray` runs it) against loky: every stored run and pilot budget the same."""
+    pytest.importorskip(engine)
     runner.run_figure(_fig3(tmp_path / "loky"))
-    runner.run_figure(_fig3(tmp_path / "dask", "run.backend=dask"))
-    for got, want in zip(stored_results(tmp_path / "dask"), stored_results(tmp_path / "loky")):
+    runner.run_figure(_fig3(tmp_path / backend, f"run.backend={backend}"))
+    for got, want in zip(stored_results(tmp_path / backend), stored_results(tmp_path / "loky")):
         assert got.equals(want)
-    pilots = sorted(p.read_text() for p in (tmp_path / "dask").glob("cache/training/pilot/*"))
+    pilots = sorted(p.read_text() for p in (tmp_path / backend).glob("cache/training/pilot/*"))
     assert pilots and pilots == sorted(
         p.read_text() for p in (tmp_path / "loky").glob("cache/training/pilot/*"))
-
-
-def test_a_local_ray_instance_gives_the_local_runners_results_bit_for_bit(tmp_path):
-    """Runs where `make ray` installed Ray (`make ray` runs it)."""
-    pytest.importorskip("ray")
-    runner.run_figure(_fig3(tmp_path / "loky"))
-    runner.run_figure(_fig3(tmp_path / "ray", "run.backend=ray"))
-    for got, want in zip(stored_results(tmp_path / "ray"), stored_results(tmp_path / "loky")):
-        assert got.equals(want)
 
 
 def test_a_worker_writes_nothing_and_returns_what_the_driver_stores(tmp_path, monkeypatch):
