@@ -113,15 +113,16 @@ def pool(jobs: int, backend: str = "loky", address=None):
             # the engine's own log lines (workers started, nannies closed) are not ours to print
             stack.enter_context(_quiet("distributed"))
             if address:
-                client = stack.enter_context(engine.Client(address))
+                stack.enter_context(engine.Client(address))
             else:
                 cluster = stack.enter_context(engine.LocalCluster(
                     n_workers=jobs if jobs > 0 else None, threads_per_worker=1,
                     processes=True, dashboard_address=None, silence_logs=logging.ERROR))
-                client = stack.enter_context(engine.Client(cluster))
+                stack.enter_context(engine.Client(cluster))
             stack.enter_context(parallel_config(backend="dask"))
-            workers = len(client.scheduler_info()["workers"]) or 1
-            yield Parallel(n_jobs=workers, return_as="generator_unordered")
+            # -1: every worker the scheduler has, as they join (a count of 1 would make
+            # joblib run the tasks here, in this process)
+            yield Parallel(n_jobs=-1, return_as="generator_unordered")
         return
     started = not engine.is_initialized()
     if started:
