@@ -368,19 +368,12 @@ WORKER_BYTES = 400 * 2 ** 20
 STEP_BYTES = 34
 
 
-def _budget(c) -> list:
-    """(key, problem) for each limit the config goes past (none with run.allow_large)."""
-    if c.run.allow_large:
-        return []
+def _local_workers(c, lift) -> list:
+    """(key, problem) for this machine's workers: no more than its cores, and their memory at
+    once within LIMITS["memory"]."""
     out = []
-    lift = "; run.allow_large=true lifts the limit"
-    if c.run.seeds > LIMITS["seeds"]:
-        out.append(("run.seeds", f"{c.run.seeds:,} seeds per condition is beyond the limit of "
-                    f"{LIMITS['seeds']:,}{lift}"))
     cores = os.cpu_count() or 1
     jobs = cores if c.run.jobs == -1 else c.run.jobs
-    if c.run.address:  # workers of a cluster: their cores and memory, not this machine's
-        jobs = 0
     if jobs > cores:  # more workers than cores: each waits its turn and holds its memory
         out.append(("run.jobs", f"{jobs:,} workers on {cores} cores: at most {cores} (-1: all "
                     f"cores){lift}"))
@@ -391,6 +384,20 @@ def _budget(c) -> list:
                     f"{jobs} worker{'s' * (jobs != 1)} of runs of {steps:,} steps would hold "
                     f"about {memory / GIB:,.1f} GiB at once, beyond the limit of "
                     f"{LIMITS['memory'] / GIB:.1f} GiB (80% of this machine's){lift}"))
+    return out
+
+
+def _budget(c) -> list:
+    """(key, problem) for each limit the config goes past (none with run.allow_large)."""
+    if c.run.allow_large:
+        return []
+    out = []
+    lift = "; run.allow_large=true lifts the limit"
+    if c.run.seeds > LIMITS["seeds"]:
+        out.append(("run.seeds", f"{c.run.seeds:,} seeds per condition is beyond the limit of "
+                    f"{LIMITS['seeds']:,}{lift}"))
+    if not c.run.address:  # a cluster's workers hold its cores and memory, not this machine's
+        out += _local_workers(c, lift)
     runs = c.run.seeds * max(1, len(figure_methods(c))) * max(1, len(c.figure.learners))
     total = runs * (c.run.steps + c.run.train_steps)
     if total > LIMITS["agent_steps"]:

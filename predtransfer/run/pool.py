@@ -11,8 +11,9 @@ existing engine, with no scheduler of our own (``run.backend``, ``run.address``)
   Ray).
 
 A worker computes and returns; it writes nothing (runner.py: the driver stores every run), so
-no backend needs a shared filesystem for the results. Every backend streams results back as
-they end; the results are the same on each (a run's random streams come from its seed alone).
+no backend needs a shared filesystem for the results. loky and Dask stream results back as
+they end, Ray batch by batch (its backend returns lists); the results are the same on each (a
+run's random streams come from its seed alone).
 """
 import contextlib
 import ctypes
