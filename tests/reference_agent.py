@@ -327,10 +327,10 @@ class ReferenceAgent:
         """With probability (tau - t) / tau, an action whose pair was greedy before, uniformly
         (None: the learner chooses)."""
         tau = self.p.tau
-        if t >= tau or self.rand() >= (tau - t) / tau:
+        if t >= tau:
             return None
         known = [a for a in range(self.n_actions) if self.abstract_greedy[self.pair[d][a]]]
-        if not known:
+        if not known or self.rand() >= (tau - t) / tau:
             return None
         return known[int(self.rand() * len(known))]
 

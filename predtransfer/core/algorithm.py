@@ -304,6 +304,31 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior,
                               p.sf_gamma)
 
 
+# A greedy policy stored as each state's action (run_task's checkpoints): 4 bytes a state where
+# a copy of Q takes 8 an action.
+POLICY_DTYPE = np.int32
+
+
+@kernel
+def greedy_actions_into(Q, out):
+    """out[s]: each state's first greedy action (the first of tied maxima, as np.argmax does);
+    reads Q, draws nothing."""
+    for s in range(Q.shape[0]):
+        best = 0
+        for a in range(1, Q.shape[1]):
+            if Q[s, a] > Q[s, best]:
+                best = a
+        out[s] = best
+
+
+@kernel
+def greedy_actions(Q):
+    """The greedy policy of Q (greedy_actions_into), as an array of POLICY_DTYPE."""
+    out = np.zeros(Q.shape[0], POLICY_DTYPE)
+    greedy_actions_into(Q, out)
+    return out
+
+
 @kernel
 def seed_kernels(seed):
     """Seed numba's generator (the one the kernels draw from) at a task's start."""
@@ -336,7 +361,7 @@ def task_kernel(learner, method, predictor, confident, sensing, prior):
         np.random.seed(seed)
         s = env.start
         k = np.int64(0)  # steps into the episode (an episodic task ends one at env.time_limit)
-        c = np.int64(0)  # the next snapshot of Q to take (after step snap_at[c])
+        c = np.int64(0)  # the next greedy policy to take (after step snap_at[c])
         episodic = env.time_limit > 0
         union = predicates.union_log(ak.T_a.shape[0], p.conf_delta) if confident else 0.0
         for t in range(n_steps):
@@ -361,7 +386,7 @@ def task_kernel(learner, method, predictor, confident, sensing, prior):
             else:
                 s = s2
             while c < snap_at.shape[0] and snap_at[c] == t + 1:  # reads Q, draws nothing
-                snaps[c] = ek.Q
+                greedy_actions_into(ek.Q, snaps[c])
                 c += 1
         end_task(env, ek, ak, method)
 
@@ -490,10 +515,10 @@ def step_kernels_for(p):
 def run_task(env, ek, ak, p, n_steps, seed, with_events=False, snapshot_at=None):
     """Run one task; returns (rewards per step, counters), and with ``with_events`` the
     per-step flags of an episodic task (envs/tabular.py EVENT_*) after them. With
-    ``snapshot_at`` (increasing step counts in [1, n_steps]), a copy of Q after each of those
-    steps comes last, as an array [checkpoint, state, action] (for the greedy policy's exact
-    value during learning: optimality.py); taking it changes nothing in the run. Validates what
-    the kernel trusts."""
+    ``snapshot_at`` (increasing step counts in [1, n_steps]), the greedy policy of Q after each
+    of those steps comes last, as an array [checkpoint, state] of actions (greedy_actions: what
+    the greedy policy's exact value during learning needs, optimality.py); taking it changes
+    nothing in the run. Validates what the kernel trusts."""
     if n_steps < 0:
         raise ValueError(f"n_steps must be >= 0, got {n_steps}")
     if not 0 <= seed < 2 ** 32:
@@ -506,7 +531,7 @@ def run_task(env, ek, ak, p, n_steps, seed, with_events=False, snapshot_at=None)
     rewards = np.zeros(n_steps)
     counters = np.zeros(N_COUNTERS, np.int64)
     events = np.zeros(n_steps if with_events else 0, np.int8)
-    snaps = np.zeros((len(snap_at), *ek.Q.shape))
+    snaps = np.zeros((len(snap_at), ek.Q.shape[0]), POLICY_DTYPE)
     jit.call(task_kernel(*kernel_key(p)), env, ek, ak, p, np.int64(n_steps), np.int64(seed),
              rewards, counters, events, snap_at, snaps)
     out = (rewards, counters, events) if with_events else (rewards, counters)

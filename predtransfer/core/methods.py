@@ -55,15 +55,19 @@ def shared_features_train(Q_agent, pair, terminal, d, a, s2, d2, r, alpha, gamma
 @kernel
 def abstract_policy_action(greedy, pair, d, t, tau):
     """An action of the abstract policy for d, or -1 to leave the choice to the learner: one
-    of the actions whose agent-centric pair (d, a) was greedy before, uniformly."""
+    of the actions whose agent-centric pair (d, a) was greedy before, uniformly.
+
+    No set for d draws nothing: a task that starts with no sets (the training task) reads
+    neither tau nor the random stream here, so its run is the same for every tau and is
+    trained once for all of them (runner.run_params)."""
     if t >= tau:
-        return -1
-    if np.random.random() >= (tau - t) / tau:
         return -1
     n = 0
     for a in range(pair.shape[1]):
         n += greedy[pair[d, a]]
     if n == 0:
+        return -1
+    if np.random.random() >= (tau - t) / tau:
         return -1
     k = int(np.random.random() * n)
     for a in range(pair.shape[1]):

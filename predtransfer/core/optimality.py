@@ -18,7 +18,7 @@ worth 0, as the learners value them).
   a policy that reaches the goal from one that never does;
 - ``policy_gap(env, Q, gamma, random_ties)``: V*(start) - V^greedy(Q)(start), 0 for a learner
   whose greedy policy is optimal from the start state;
-- ``greedy_episode(env, Q, max_steps)`` / ``optimal_episode(env, gamma, max_steps)``: a greedy
+- ``greedy_episode(env, policy, max_steps)`` / ``optimal_episode(env, gamma, max_steps)``: a greedy
   policy's own episode from the start, and the optimal policy's (what it steps through:
   MiniGrid's lava).
 
@@ -28,7 +28,7 @@ tol gamma / (1 - gamma).
 import numpy as np
 
 from ..jit import kernel
-from .algorithm import EVENT_GOAL
+from .algorithm import EVENT_GOAL, POLICY_DTYPE, greedy_actions
 
 TOL = 1e-10
 
@@ -99,10 +99,11 @@ def policy_evaluation(next_state, reward, terminal, pi, gamma, tol):
 
 
 @kernel
-def greedy_gain(next_state, reward, terminal, start, Q):
-    """The reward per step, from the start state, of the deterministic greedy policy of Q (the
-    first of tied actions), the agent restarting after a terminal state as the runs do: the
-    path from the start enters a cycle, and the gain is the cycle's mean reward (exact)."""
+def greedy_gain(next_state, reward, terminal, start, policy):
+    """The reward per step, from the start state, of the deterministic policy ``policy`` (each
+    state's action: algorithm.greedy_actions), the agent restarting after a terminal state as
+    the runs do: the path from the start enters a cycle, and the gain is the cycle's mean
+    reward (exact)."""
     n_states = next_state.shape[0]
     first_visit = np.full(n_states, -1)
     reward_before = np.zeros(n_states + 1)  # the rewards summed before each step of the path
@@ -110,7 +111,7 @@ def greedy_gain(next_state, reward, terminal, start, Q):
     while first_visit[s] < 0:
         first_visit[s] = t
         reward_before[t] = total
-        a = np.argmax(Q[s])
+        a = policy[s]
         total += reward[s, a]
         s2 = next_state[s, a]
         s = start if terminal[s2] else s2
@@ -119,15 +120,15 @@ def greedy_gain(next_state, reward, terminal, start, Q):
 
 
 @kernel
-def episodic_greedy_gain(next_state, reward, terminal, events, start, Q, time_limit,
+def episodic_greedy_gain(next_state, reward, terminal, events, start, policy, time_limit,
                          success_decay):
-    """greedy_gain in an episodic task (time_limit > 0): the deterministic greedy policy walks
+    """greedy_gain in an episodic task (time_limit > 0): the deterministic policy walks
     the same episode from the start every time, until a terminal state or ``time_limit``
     steps, a success paying its reward less success_decay x (episode step / time_limit) as in
     the runs (algorithm.task_kernel); the gain is that episode's reward over its length."""
     s, total, k = start, 0.0, 0
     while True:
-        a = np.argmax(Q[s])
+        a = policy[s]
         k += 1
         r = reward[s, a]
         if events[s, a] & EVENT_GOAL:
@@ -140,17 +141,17 @@ def episodic_greedy_gain(next_state, reward, terminal, events, start, Q, time_li
 
 
 @kernel
-def greedy_gains(next_state, reward, terminal, events, start, snapshots, time_limit,
+def greedy_gains(next_state, reward, terminal, events, start, policies, time_limit,
                  success_decay):
-    """The greedy gain of each Q of ``snapshots`` [checkpoint, state, action]: greedy_gain,
-    or episodic_greedy_gain where the task has a time limit."""
-    out = np.zeros(snapshots.shape[0])
-    for c in range(snapshots.shape[0]):
+    """The gain of each policy of ``policies`` [checkpoint, state]: greedy_gain, or
+    episodic_greedy_gain where the task has a time limit."""
+    out = np.zeros(policies.shape[0])
+    for c in range(policies.shape[0]):
         if time_limit > 0:
             out[c] = episodic_greedy_gain(next_state, reward, terminal, events, start,
-                                          snapshots[c], time_limit, success_decay)
+                                          policies[c], time_limit, success_decay)
         else:
-            out[c] = greedy_gain(next_state, reward, terminal, start, snapshots[c])
+            out[c] = greedy_gain(next_state, reward, terminal, start, policies[c])
     return out
 
 
@@ -237,8 +238,8 @@ def policy_gap(env, Q, gamma, random_ties=True) -> float:
 
 
 def gain(env, Q) -> float:
-    """The greedy gain of Q in a TabularEnv (gains)."""
-    return float(gains(env, np.asarray(Q, dtype=np.float64)[None])[0])
+    """The gain of the greedy policy of Q in a TabularEnv (gains)."""
+    return float(gains(env, greedy_actions(np.ascontiguousarray(Q, dtype=np.float64))[None])[0])
 
 
 def _events(env):
@@ -247,10 +248,11 @@ def _events(env):
         np.zeros(env.next_state.shape, np.int8)
 
 
-def gains(env, snapshots) -> np.ndarray:
-    """The greedy gain of each Q of ``snapshots`` (algorithm.run_task's snapshot_at)."""
+def gains(env, policies) -> np.ndarray:
+    """The gain of each greedy policy of ``policies`` [checkpoint, state] (algorithm.run_task's
+    snapshot_at)."""
     return greedy_gains(env.next_state, env.reward, env.terminal, _events(env),
-                        int(env.start), np.ascontiguousarray(snapshots, dtype=np.float64),
+                        int(env.start), np.ascontiguousarray(policies, dtype=POLICY_DTYPE),
                         int(env.time_limit), float(env.success_decay))
 
 
@@ -267,13 +269,14 @@ def random_policy_gain(env) -> float:
                              RANDOM_GAIN_STEPS))
 
 
-def greedy_episode(env, Q, max_steps) -> tuple:
-    """The episode from the start state of the greedy policy of Q (the first of tied
-    actions), until a terminal state or ``max_steps``: its states and actions, as two arrays."""
+def greedy_episode(env, policy, max_steps) -> tuple:
+    """The episode from the start state of ``policy`` (each state's action: a greedy policy,
+    algorithm.greedy_actions), until a terminal state or ``max_steps``: its states and actions,
+    as two arrays."""
     states, actions = [], []
     s = int(env.start)
     while not env.terminal[s] and len(states) < max_steps:
-        a = int(np.argmax(Q[s]))  # the first maximum
+        a = int(policy[s])
         states.append(s)
         actions.append(a)
         s = int(env.next_state[s, a])
@@ -288,4 +291,4 @@ def optimal_q(env, gamma) -> np.ndarray:
 
 def optimal_episode(env, gamma, max_steps) -> tuple:
     """greedy_episode of the optimal policy."""
-    return greedy_episode(env, optimal_q(env, gamma), max_steps)
+    return greedy_episode(env, greedy_actions(optimal_q(env, gamma)), max_steps)

@@ -96,9 +96,9 @@ YARDSTICK_METRICS = {
 
 
 def run_test_task(cond, env, ak, p, seed, with_events=False):
-    """The test task from fresh environment-centric knowledge, with a snapshot of Q at each
-    of run.policy_checkpoints steps, spaced as run.policy_spacing says: (rewards,
-    counters[, events], (the checkpoints, the snapshots))."""
+    """The test task from fresh environment-centric knowledge, with the greedy policy of Q at
+    each of run.policy_checkpoints steps, spaced as run.policy_spacing says: (rewards,
+    counters[, events], (the checkpoints, the policies [checkpoint, state]))."""
     ek = new_env_knowledge(cond, env.next_state.shape[0], env.next_state.shape[1], p.learner)
     at = checkpoint_steps(cond["steps"], cond["policy_checkpoints"],
                           cond.get("policy_spacing", "even"))

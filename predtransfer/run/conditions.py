@@ -34,8 +34,10 @@ def figure_methods(cfg) -> list:
 def train_steps_of(method: str, train_steps: int) -> int:
     """A condition's steps in the training task: none for prediction from scratch (its
     predictor learns in the test task alone) and for the compute-matched control (no transfer
-    reads nothing its training left: its test has seeds of its own), else run.train_steps."""
-    return 0 if method in CONTROLS else train_steps
+    reads nothing its training left: its test has seeds of its own), nor for no transfer
+    (its test reads no agent-centric knowledge, so a training task would change nothing it
+    stores but its run time), else run.train_steps."""
+    return 0 if method in CONTROLS or method == "no_transfer" else train_steps
 
 
 PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch",
@@ -43,6 +45,9 @@ PREDICTION_METHODS = ("prediction", "noisy_prediction", "prediction_scratch",
 # Part of every run's hash: bump it when what a stored run holds changes meaning (a metric's
 # definition, the curve format), so older stored runs are recomputed, not reused.
 RESULTS_VERSION = 5
+# A method's own version, hashed into its runs and its trained agents when it is not 0: bumped
+# when a change moves that method's numbers alone (CHANGELOG.md says which and why).
+METHOD_RESULTS_VERSION = {"abstract_policy": 1}
 
 
 # ------------------------------------------------------------------------------ conditions
@@ -304,6 +309,8 @@ def _condition(cfg, method, learner, variant, overrides, pilot_cfg=None) -> dict
     hashed["params"] = hashed_params(cond["params"])
     hashed["results_version"] = RESULTS_VERSION
     hashed["env_texts"] = domain.env_texts(cond)
+    if METHOD_RESULTS_VERSION.get(method, 0):
+        hashed["method_results_version"] = METHOD_RESULTS_VERSION[method]
     if getattr(domain, "RESULTS_VERSION", 0):  # the family's own (envs/__init__.py)
         hashed["family_results_version"] = domain.RESULTS_VERSION
     cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]

@@ -32,7 +32,7 @@ from tqdm import tqdm
 
 from .. import envs, learners
 from ..core import algorithm as alg
-from ..core.methods import PREDICTION
+from ..core.methods import METHODS, PREDICTION
 from ..core.metrics import curve_metrics, thin_curve
 from ..core.predicates import CONFIDENT, KWIK
 from ..core.seeding import phase_seeds
@@ -45,6 +45,7 @@ def training_key(cond: dict, p_train, train_seed: int) -> str:
                                   "max_predecessors", "mlp", "train_steps")}
     keyed.update(params=conditions.hashed_params(p_train._asdict()), train_seed=train_seed,
                  version=conditions.RESULTS_VERSION,
+                 method_version=conditions.METHOD_RESULTS_VERSION.get(cond["method"], 0),
                  train_text=envs.of(cond).env_texts(cond)[:1])
     return hashlib.sha1(json.dumps(keyed, sort_keys=True).encode()).hexdigest()[:16]
 
@@ -62,6 +63,8 @@ def run_params(cond: dict, seed: int, budget=None) -> tuple:
     p_train = (alg.Params(**conditions.shaping_params(p._replace(oracle=False)._asdict()))
                if p.oracle
                else p)
+    if p.method == METHODS["abstract_policy"]:  # its training task has no sets: reads no tau
+        p_train = p_train._replace(tau=conditions.NEUTRAL[type(p.tau)])  # (core/methods.py)
     return p, p_train, train_seed, test_seed
 
 

@@ -144,7 +144,7 @@ def test_a_kernel_compiles_only_its_own_learner(tmp_path):
 
 
 @pytest.mark.parametrize("learner", ["q_learning", "model_based"])
-def test_snapshots_of_q_are_the_q_of_the_shorter_run_and_change_nothing(learner):
+def test_checkpoints_are_the_greedy_policy_of_the_shorter_run_and_change_nothing(learner):
     """A snapshot after step t is the Q that a run of t steps (same seed, same start) ends with;
     the run with snapshots has the very rewards of the run without."""
     env = grid.compile_grid(grid.parse_map(SMALL_MAP, "small"), REWARDS, grid.GOAL_TRANSITIONS[0])
@@ -159,10 +159,10 @@ def test_snapshots_of_q_are_the_q_of_the_shorter_run_and_change_nothing(learner)
     ek, (rewards, _, snaps) = run(900, snapshot_at=[1, 250, 600, 900])
     _, (plain, _) = run(900)
     assert np.array_equal(rewards, plain)
-    assert np.array_equal(snaps[-1], ek.Q)
+    assert np.array_equal(snaps[-1], np.argmax(ek.Q, axis=1))  # the first of tied maxima
     for i, t in enumerate([1, 250, 600]):
         shorter, _ = run(t)
-        assert np.array_equal(snaps[i], shorter.Q)
-    assert not np.array_equal(snaps[1], snaps[2])  # learning happened between them
+        assert np.array_equal(snaps[i], np.argmax(shorter.Q, axis=1))
+    assert not np.array_equal(snaps[0], snaps[-1])  # the policy learned in between
     with pytest.raises(ValueError, match="snapshot_at"):
         run(900, snapshot_at=[0, 900])

@@ -9,6 +9,7 @@ import pytest
 
 from predtransfer import envs
 from predtransfer.cli import main
+from predtransfer.core import algorithm as alg
 from predtransfer.errors import InputError
 from predtransfer.run import runner, store
 from predtransfer.run.conditions import conditions
@@ -82,6 +83,38 @@ def test_fig6_agents_are_trained_as_the_prediction_method_is(tmp_path):
     runner.run_one(prediction, 2, cache_dir=tmp_path)
     runner.run_one(noisy, 2, cache_dir=tmp_path)
     assert len(list(tmp_path.glob("*.npz"))) == 1
+
+
+@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
+def test_abstract_policy_trains_once_for_every_tau(tmp_path, learner):
+    """Its training task starts with no sets, so it never reads tau: training under two
+    different taus gives the very same agent, and Fig. 3's taus share one trained agent."""
+    cfg = make_cfg(["figure=fig3", f"figure.learners=[{learner}]",
+                    "figure.methods=[abstract_policy]", "figure.controls=[]",
+                    "run.train_steps=4000", "run.steps=500"])
+    conds = [c for c in conditions(cfg) if "tuning" not in c["variant"]]
+    assert len({c["params"]["tau"] for c in conds}) == len(conds) > 1
+    agents = [runner._plain_agent(envs.of(c).train(c, alg.Params(**c["params"]), 7))[0]
+              for c in conds[:2]]  # the kernels under their own taus, no runner in between
+    assert all(np.array_equal(agents[0][k], agents[1][k]) for k in agents[0])
+    assert agents[0]["abstract_greedy"].any()  # (a training that left sets to compare)
+    for c in conds:
+        runner.run_one(c, 1, cache_dir=tmp_path)
+    assert len(list(tmp_path.glob("*.npz"))) == 1
+
+
+def test_no_transfer_reads_nothing_a_training_task_leaves(tmp_path):
+    """No transfer's test is the same after a training task as after none, which is why it
+    runs none (conditions.train_steps_of)."""
+    cfg = make_cfg(["figure=fig3", "figure.methods=[no_transfer]", "figure.controls=[]",
+                    "run.train_steps=4000", "run.steps=3000"])
+    for cond in conditions(cfg):
+        assert cond["train_steps"] == 0
+        domain, p = envs.of(cond), alg.Params(**cond["params"])
+        trained, _ = domain.train({**cond, "train_steps": 4000}, p, 3)
+        fresh, _ = domain.train(cond, p, 3)
+        assert np.array_equal(domain.test(cond, trained, p, 5)[0],
+                              domain.test(cond, fresh, p, 5)[0])
 
 
 def test_authors_code_variant_runs_and_differs(tmp_path):

@@ -153,7 +153,8 @@ def test_the_gain_of_the_ring_by_hand():
     stay_in_1[1] = [0.0, 1.0]  # walks to 1 and stays: -2 a step for ever
     assert opt.gain(env, stay_in_1) == pytest.approx(-2.0)
     assert opt.gain(env, np.zeros((4, 2))) == pytest.approx(8 / 3)  # ties: the first, forward
-    assert list(opt.gains(env, np.stack([forward, stay_in_1]))) == pytest.approx([8 / 3, -2])
+    policies = np.array([[0, 0, 0, 0], [0, 1, 0, 0]])  # forward; stay_in_1, by hand
+    assert list(opt.gains(env, policies)) == pytest.approx([8 / 3, -2])
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -234,3 +235,10 @@ def test_the_random_policys_episodic_gain_is_a_long_random_walks_mean_reward():
     assert opt.random_policy_gain(env) == pytest.approx(walk, abs=0.01)
     # by hand, a time limit of 1: one step an episode, -1 whatever the action
     assert opt.random_policy_gain(_episodic(_corridor(), 1, [(2, 0)])) == pytest.approx(-1.0)
+
+
+def test_greedy_actions_are_the_first_of_tied_maxima():
+    """The policy a checkpoint stores: numpy's argmax (its first maximum), ties included."""
+    from predtransfer.core.algorithm import greedy_actions
+    Q = np.random.default_rng(3).integers(0, 3, size=(200, 5)).astype(float)  # many ties
+    assert np.array_equal(greedy_actions(Q), np.argmax(Q, axis=1))

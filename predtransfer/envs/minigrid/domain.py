@@ -121,9 +121,10 @@ def train(cond, p, seed):
     return ak, {"train_successes": int((events & EVENT_GOAL != 0).sum())}
 
 
-def lava_steps(env, Q) -> int:
-    """Steps into lava in one episode (to the time limit) of the greedy policy of Q."""
-    states, actions = optimality.greedy_episode(env, Q, int(env.time_limit))
+def lava_steps(env, policy) -> int:
+    """Steps into lava in one episode (to the time limit) of a greedy policy (each state's
+    action)."""
+    states, actions = optimality.greedy_episode(env, policy, int(env.time_limit))
     return int(np.count_nonzero(env.events[states, actions] & EVENT_LAVA))
 
 
@@ -137,7 +138,8 @@ def test(cond, ak, p, seed):
              **yardstick_facts(cond, env, p, checkpoints)}
     at, snaps = checkpoints
     if len(at):
-        extra.update(optimal_lava_steps=lava_steps(env, optimal_q(env, p.gamma)),
+        extra.update(optimal_lava_steps=lava_steps(env,
+                                                   alg.greedy_actions(optimal_q(env, p.gamma))),
                      final_policy_lava_steps=lava_steps(env, snaps[-1]))
     return rewards, counters, extra
 

@@ -27,6 +27,7 @@ import numpy as np
 from ... import jit
 from ...core import algorithm as alg
 from ...core import optimality
+from ...core.algorithm import greedy_actions
 from ...core.methods import ABSTRACT_POLICY, abstract_policy_learn
 from ...jit import kernel
 from ...learners import mlp
@@ -146,19 +147,6 @@ def new_message(n):
     if src >= dest:
         src += 1
     return src * n + dest
-
-
-@kernel
-def greedy_actions(Q):
-    """The first greedy action of every state (no random tie-break: draws no numbers)."""
-    out = np.zeros(Q.shape[0], np.int64)
-    for s in range(Q.shape[0]):
-        best = 0
-        for a in range(1, Q.shape[1]):
-            if Q[s, a] > Q[s, best]:
-                best = a
-        out[s] = best
-    return out
 
 
 @kernel
