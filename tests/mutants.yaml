@@ -367,6 +367,16 @@
   find: "if np.random.random() >= (tau - t) / tau:"
   replace: "if np.random.random() >= t / tau:"
   tests: [tests/integration/test_reference.py, -k, abstract_policy-q]
+- id: abstract-policy-draws-without-a-set
+  file: predtransfer/core/methods.py
+  find: "    if t >= tau:\n        return -1\n    n = 0"
+  replace: "    if t >= tau:\n        return -1\n    np.random.random()\n    n = 0"
+  tests: [tests/integration/test_pipeline.py, -k, abstract_policy_trains_once]
+- id: no-transfer-trains
+  file: predtransfer/run/conditions.py
+  find: "return 0 if method in CONTROLS or method == \"no_transfer\" else train_steps"
+  replace: "return 0 if method in CONTROLS else train_steps"
+  tests: [tests/integration/test_pipeline.py, -k, no_transfer_reads_nothing]
 - id: abstract-policy-learns-unvisited
   file: predtransfer/core/methods.py
   find: "if visits[s] == 0 or terminal[s]:"
@@ -592,7 +602,12 @@
   file: predtransfer/core/algorithm.py
   find: "while c < snap_at.shape[0] and snap_at[c] == t + 1:"
   replace: "while c < snap_at.shape[0] and snap_at[c] == t + 2:"
-  tests: [tests/integration/test_kernels.py, -k, snapshots]
+  tests: [tests/integration/test_kernels.py, -k, checkpoints]
+- id: greedy-actions-last-of-ties
+  file: predtransfer/core/algorithm.py
+  find: "            if Q[s, a] > Q[s, best]:\n                best = a\n        out[s] = best"
+  replace: "            if Q[s, a] >= Q[s, best]:\n                best = a\n        out[s] = best"
+  tests: [tests/unit/test_optimality.py, -k, greedy_actions]
 
 # ------------------------------------------------------- the authors' program as an oracle
 - id: authors-no-difference-test-ignored
