@@ -146,7 +146,7 @@ def figure_title(config) -> str:
         env_cfg = OmegaConf.create(env)
         domain = envs.load(env_cfg)
         train, test = domain.task_names(env_cfg)
-        what = getattr(domain, "TASK_WORD", "task")
+        what = envs.member(domain, "TASK_WORD")
         where = f"test {what} {Path(test).name} (trained in {Path(train).name})"
     return f"{config['figure']['title']}, {where}"
 

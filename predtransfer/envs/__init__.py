@@ -18,9 +18,18 @@ face, which the run layer calls:
 - ``METRICS``: {name: what it is} of the values its ``train`` and ``test`` report beyond the
   common ones; each is a column of the run's summary row (a value not declared here stops
   the run, so none is dropped unseen);
-- optionally ``RESULTS_VERSION``: an int hashed into the family's run ids when it is not 0;
+
+and optionally (OPTIONAL: each with what stands in where a module leaves it out):
+
+- ``RESULTS_VERSION``: an int hashed into the family's run ids when it is not 0 (default 0);
   bumped when what the family's stored runs hold changes meaning (a new metric), so that
-  they are recomputed while other families' stored runs stay valid.
+  they are recomputed while other families' stored runs stay valid;
+- ``TASK_WORD``: how a figure's title names a task (default "task"; the grid's "map");
+- ``test_env(cond)``: the test task's TabularEnv, which the pairs study's diagnosis reads (a
+  pairs study refuses a domain without it before any run).
+
+Every member is checked when the module is loaded: one missing or of the wrong kind is one
+line naming it, before anything runs.
 
 A tabular family's ``test`` reads the optimum as its yardstick with ``yardstick_facts``
 (its metrics: ``YARDSTICK_METRICS``).
@@ -44,6 +53,18 @@ class EnvFamilyConfig:
 
 
 FACE = ("validate", "task_names", "env_texts", "train", "test")  # functions, and METRICS
+# name -> (the test its value passes, what it must be, what stands in for it where a domain
+# module leaves it out)
+OPTIONAL = {
+    "RESULTS_VERSION": (lambda v: type(v) is int, "an int", 0),
+    "TASK_WORD": (lambda v: isinstance(v, str), "a str", "task"),
+    "test_env": (callable, "a function", None),
+}
+
+
+def member(domain, name: str):
+    """A domain module's optional member (OPTIONAL), or what stands in for it."""
+    return getattr(domain, name, OPTIONAL[name][2])
 
 
 def resolve_file(name_or_path: str, shipped_dir: Path, suffix: str, what: str) -> Path:
@@ -156,6 +177,10 @@ def _import(module: str, where: str):
     if missing:
         raise InputError(where, f"domain module {module!r} lacks {', '.join(missing)} "
                                 "(see predtransfer/envs/__init__.py)")
+    for name, (passes, what, _) in OPTIONAL.items():
+        if hasattr(domain, name) and not passes(getattr(domain, name)):
+            raise InputError(where, f"domain module {module!r}: {name} must be {what}, got "
+                                    f"{getattr(domain, name)!r} (see predtransfer/envs/__init__.py)")
     return domain
 
 

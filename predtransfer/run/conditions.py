@@ -311,7 +311,7 @@ def _condition(cfg, method, learner, variant, overrides, pilot_cfg=None) -> dict
     hashed["env_texts"] = domain.env_texts(cond)
     if METHOD_RESULTS_VERSION.get(method, 0):
         hashed["method_results_version"] = METHOD_RESULTS_VERSION[method]
-    if getattr(domain, "RESULTS_VERSION", 0):  # the family's own (envs/__init__.py)
+    if envs.member(domain, "RESULTS_VERSION"):  # the family's own (envs/__init__.py)
         hashed["family_results_version"] = domain.RESULTS_VERSION
     cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]
     return cond

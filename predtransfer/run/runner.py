@@ -520,10 +520,15 @@ def _measure_pilots(todo: list, stream, commit: str, label: str) -> dict:
     print(f"[{label}] measuring {len(missing)} compute-matched budget"
           f"{'s' * (len(missing) != 1)} ({len(tasks)} pilot runs) ...", flush=True)
     work, paths = {key: [] for key in missing}, {}
+    cost = {key: (cost_kind(cond["pilot"]), expected_seconds(cond["pilot"]))
+            for key, (cond, _) in missing.items()}
+    progress = Progress(f"{label}: pilots", len(tasks), 0, [cost[key] for (key, _), *_ in tasks])
     for out in stream(_calls(tasks, {}, commit, paths)):
         _keep_training(out, paths)
         key, seed = out["tag"]
         work[key].append((seed, pilot_work(missing[key][0], out["summary"])))
+        progress.update(*cost[key], out["seconds"])
+    progress.close()
     for key, (cond, cache_dir) in missing.items():
         budgets[key] = store_budget(cond, cache_dir, [w for _, w in sorted(work[key])])
     return budgets

@@ -156,6 +156,12 @@ def run(spec, root, extra) -> Path:
                              f"run.results_dir={out_dir}"]
                 cfgs[pair, reading] = compose_checked(
                     compose, overrides, f"study {name}, pair {pair}, reading {reading}")
+    for cfg in cfgs.values():  # the diagnosis reads each test task's tables
+        if envs.member(envs.load(cfg.env), "test_env") is None:
+            raise InputError(f"env.domain={envs.module_name(cfg.env)}",
+                             "a pairs study diagnoses each pair's predictions in the test "
+                             "task's tables, and this domain module has no test_env(cond) "
+                             "(see predtransfer/envs/__init__.py)")
     diagnoses = []
     with store.locked(out_dir, f"experiment={name}"):
         ids = runner.run_figures(list(cfgs.values()), name)  # every part: one stream

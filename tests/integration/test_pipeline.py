@@ -168,6 +168,11 @@ def test_a_new_domain_is_one_module_and_one_config(tmp_path, monkeypatch):
     bad = compose(["env.domain=half_domain", f"run.results_dir={tmp_path / 'r'}"])
     with pytest.raises(InputError, match="lacks task_names, env_texts, train, test"):
         validate(bad)
+    assert envs.member(toy_domain, "TASK_WORD") == "task"  # what stands in for the optional
+    assert envs.member(toy_domain, "test_env") is None
+    (tmp_path / "wordy_domain.py").write_text(TOY_DOMAIN + "TASK_WORD = 3\n")
+    with pytest.raises(InputError, match="wordy_domain.*TASK_WORD must be a str, got 3"):
+        validate(compose(["env.domain=wordy_domain", f"run.results_dir={tmp_path / 'r'}"]))
 
 
 def test_a_small_figure_says_so_and_names_coinciding_curves(tmp_path, monkeypatch):

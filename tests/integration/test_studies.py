@@ -131,6 +131,19 @@ def test_a_generated_pairs_study_runs_end_to_end(generated_study, monkeypatch):
     assert (root / "gen" / "comparisons.json").read_bytes() == before
 
 
+def test_a_pairs_study_refuses_a_domain_without_test_env_before_any_run(generated_study,
+                                                                         monkeypatch):
+    """Its diagnosis reads each test task's tables (envs/__init__.py: OPTIONAL)."""
+    (generated_study / "no_diagnosis.py").write_text(
+        "from predtransfer.envs.grid.domain import (METRICS, validate, task_names, env_texts,\n"
+        "                                           train, test)  # noqa: F401\n")
+    monkeypatch.syspath_prepend(str(generated_study))
+    root = generated_study / "out" / "experiments"
+    with pytest.raises(InputError, match="env.domain=no_diagnosis.*no test_env"):
+        run_study("gen", f"run.results_dir={root}", "env.domain=no_diagnosis")
+    assert not list(root.rglob("*.parquet"))  # no run
+
+
 def test_generated_maps_are_not_shipped_maps():
     shipped = {p.read_text() for p in grid.MAPS_DIR.glob("*.txt")}
     for seed in range(1000, 1020):  # experiments/generated.yaml's seeds
