@@ -47,9 +47,9 @@ per_method:
     - method.shared_features.alpha=0.1
     - method.shared_features.q_init=0.0
     abstract_policy:
-    - learner.model_based.epsilon=0.1
+    - learner.model_based.epsilon=0.0
     - method.abstract_policy.q_init=0.0
-    - method.abstract_policy.taus=[1000]
+    - method.abstract_policy.taus=[100]
     prediction:
     - learner.model_based.epsilon=0.05
     - learner.q_init=0.0
