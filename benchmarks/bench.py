@@ -128,8 +128,8 @@ def joblib_scaling(seeds: int = 8) -> dict:
     very workers) is started and warmed before timing, as it is in a long sweep."""
     out = {}
     pool.local(2)(delayed(experiment_warm)() for _ in range(2))
-    # the figure's kernels compiled untimed: from a cold cache the runner compiles them in the
-    # first timed sweep, the 1-job one, which made the speedup 2.70 where it is 1.98
+    # the figure's kernels compiled untimed: from a cold cache the runner would compile them
+    # in the first timed sweep, the 1-job one, and the speedup would count the compiling
     cfg, _ = _params(["figure=fig3", "run.seeds=1", "run.steps=500", "run.train_steps=500",
                       "run.jobs=2", "run.reuse_from=[]"])
     with tempfile.TemporaryDirectory() as tmp:
