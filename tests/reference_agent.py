@@ -10,7 +10,8 @@ not from the kernels: plain lists and dicts, one method per part.
 
 It draws its random numbers from ``numpy.random.RandomState(seed).random_sample()`` in the
 order the method's description gives (the predictions' errors, then the abstract policy's
-choice, then epsilon, then ties), which is the same Mersenne Twister stream numba's generator
+choice, then epsilon, then ties; in a stochastic task the action's outcome after them, and a
+restart's state), which is the same Mersenne Twister stream numba's generator
 gives the kernels, so for the same seed it must follow the very same trajectory, bit for bit.
 The one thing it borrows is the priority queue (learners/model_based.py: a binary max-heap,
 verified on its own against sorting), so both break ties between equal priorities alike.
@@ -79,20 +80,20 @@ class ReferenceAgent:
         success_decay x (steps into the episode / time_limit)."""
         self._start_task(env, seed)
         rewards = []
-        s = self.start
+        s = self.draw_start()
         limit, decay = int(env.time_limit), float(env.success_decay)
         k = 0  # steps into the episode
         for t in range(n_steps):
             d = self.agent_state[s]
             a = self.choose(s, d, t)
-            s2, r = self.next_state[s][a], self.reward[s][a]
+            s2, r, events = self.outcome(s, a)
             k += 1
-            if limit and self.events[s][a] & EVENT_GOAL:
+            if limit and events & EVENT_GOAL:
                 r = r - decay * (k / limit)
             self.learn(s, d, a, s2, r)
             rewards.append(r)
             if self.terminal[s2] or (limit and k >= limit):
-                s, k = self.start, 0
+                s, k = self.draw_start(), 0
             else:
                 s = s2
         if self.p.method == ABSTRACT_POLICY:
@@ -111,6 +112,18 @@ class ReferenceAgent:
         self.ego, self.headings = env.ego.tolist(), env.headings.tolist()
         self.start = int(env.start)
         n_states, self.n_actions = env.next_state.shape
+        # a stochastic task's outcomes: for each s and a, [(probability, s', r, events)]
+        self.task_outcomes = None
+        if env.succ_ptr.shape[0]:
+            ptr = env.succ_ptr.tolist()
+            rows = [[(float(env.succ_prob[j]), int(env.succ_state[j]),
+                      float(env.succ_reward[j]), int(env.succ_events[j]))
+                     for j in range(ptr[i], ptr[i + 1])] for i in range(len(ptr) - 1)]
+            self.task_outcomes = [rows[s * self.n_actions:(s + 1) * self.n_actions]
+                                  for s in range(n_states)]
+        self.starts = ([(float(q), int(s)) for q, s in zip(env.start_prob, env.start_states)]
+                       if self.task_outcomes is not None and env.start_states.shape[0]
+                       else [(1.0, self.start)])
         # environment-centric knowledge, cleared at each task change
         self.Q = [[self.q_init] * self.n_actions for _ in range(n_states)]
         self.T_e = [[0] * self.n_actions for _ in range(n_states)]
@@ -132,6 +145,34 @@ class ReferenceAgent:
 
     def rand(self):
         return self.rng.random_sample()
+
+    # ------------------------------------------------- the task's outcomes
+    @staticmethod
+    def _pick(u, choices):
+        """The first of (probability, ...) ``choices`` whose cumulative probability exceeds
+        u, or the last."""
+        total = 0.0
+        for choice in choices[:-1]:
+            total += choice[0]
+            if u < total:
+                return choice
+        return choices[-1]
+
+    def outcome(self, s, a):
+        """(s', r, events) of acting a in s: in a stochastic task one of its outcomes, drawn
+        where it has more than one."""
+        if self.task_outcomes is None:
+            return self.next_state[s][a], self.reward[s][a], (self.events[s][a] if self.events
+                                                              else 0)
+        row = self.task_outcomes[s][a]
+        _, s2, r, events = row[0] if len(row) == 1 else self._pick(self.rand(), row)
+        return s2, r, events
+
+    def draw_start(self):
+        """Where a (re)start places the agent: drawn where there are several starts."""
+        if len(self.starts) == 1:
+            return self.starts[0][1]
+        return self._pick(self.rand(), self.starts)[1]
 
     # ------------------------------------------------- Algorithm 1: before acting
     def choose(self, s, d, t):

@@ -40,6 +40,7 @@ from ..learners.q_learning import epsilon_greedy
 from . import predicates
 from .methods import (ABSTRACT_POLICY, PREDICTION, SHARED_FEATURES, abstract_policy_action,
                       abstract_policy_learn, shared_features_initialise, shared_features_train)
+from .outcomes import is_stochastic
 from .predicates import CONFIDENT, confident_outcome, knowledge_transfer_predicate
 
 # Flags of a TabularEnv's events table (envs/tabular.py) and of the per-step events a run
@@ -343,13 +344,77 @@ def end_task(env, ek, ak, method):
                               env.agent_state)
 
 
+# ------------------------------------------------------------------- the task's outcomes
+@inline_kernel
+def draw_outcome(env, s, a):
+    """The outcome of (s, a) in a stochastic task (envs/tabular.py), drawn from the run's
+    stream: the first j whose cumulative probability exceeds one uniform draw (made only
+    where (s, a) has more than one outcome)."""
+    i = s * env.next_state.shape[1] + a
+    lo, hi = env.succ_ptr[i], env.succ_ptr[i + 1]
+    if hi - lo > 1:
+        u = np.random.random()
+        acc = 0.0
+        for j in range(lo, hi - 1):
+            acc += env.succ_prob[j]
+            if u < acc:
+                return j
+    return hi - 1
+
+
+@inline_kernel
+def draw_start(env):
+    """A stochastic task's (re)start: drawn as draw_outcome draws, where it has more than one
+    start state; else its start."""
+    n = env.start_states.shape[0]
+    if n > 1:
+        u = np.random.random()
+        acc = 0.0
+        for j in range(n - 1):
+            acc += env.start_prob[j]
+            if u < acc:
+                return env.start_states[j]
+    return env.start_states[n - 1] if n > 0 else env.start
+
+
+@inline_kernel
+def outcome_state(env, stochastic, j, s, a):
+    """The next state of the step: outcome j's in a stochastic task, else the table's."""
+    if stochastic:
+        return env.succ_state[j]
+    return env.next_state[s, a]
+
+
+@inline_kernel
+def outcome_reward(env, stochastic, j, s, a):
+    """The step's reward (as outcome_state)."""
+    if stochastic:
+        return env.succ_reward[j]
+    return env.reward[s, a]
+
+
+@inline_kernel
+def outcome_events(env, stochastic, j, s, a):
+    """The step's EVENT_* flags (as outcome_state; read in an episodic task only)."""
+    if stochastic:
+        return env.succ_events[j]
+    return env.events[s, a]
+
+
+def task_kernel(learner, method, predictor, confident, sensing, prior, stochastic=False):
+    """Algorithm 1's loop over one task: _task_kernel, one per combination however the
+    arguments are passed."""
+    return _task_kernel(learner, method, predictor, confident, sensing, prior, bool(stochastic))
+
+
 @functools.lru_cache(maxsize=None)
-def task_kernel(learner, method, predictor, confident, sensing, prior):
+def _task_kernel(learner, method, predictor, confident, sensing, prior, stochastic):
     """Algorithm 1's loop over one task (a TabularEnv), compiled for one combination of parts.
 
     ``learner``, ``method``, ``predictor``, ``confident`` (the predicate is the confident
-    one), ``sensing`` (sensing errors are drawn) and ``prior`` (predictions are priors:
-    kernel_key) are closure constants, so
+    one), ``sensing`` (sensing errors are drawn), ``prior`` (predictions are priors:
+    kernel_key) and ``stochastic`` (the task's outcomes are drawn: envs/tabular.py) are
+    closure constants, so
     each combination gets machine code with the other parts' branches folded away: code left
     in a branch that is never taken slows the loop several times over. numba caches each
     closure on disk by its constants.
@@ -359,7 +424,7 @@ def task_kernel(learner, method, predictor, confident, sensing, prior):
     def run_task_kernel(env, ek, ak, p, n_steps, seed, rewards, counters, events, snap_at,
                         snaps):
         np.random.seed(seed)
-        s = env.start
+        s = draw_start(env) if stochastic else env.start
         k = np.int64(0)  # steps into the episode (an episodic task ends one at env.time_limit)
         c = np.int64(0)  # the next greedy policy to take (after step snap_at[c])
         episodic = env.time_limit > 0
@@ -368,20 +433,22 @@ def task_kernel(learner, method, predictor, confident, sensing, prior):
             d = env.agent_state[s]
             a = choose(env, ek, ak, p, learner, method, predictor, confident, prior, s, d, t,
                        counters)
-            s2 = env.next_state[s, a]
-            r = env.reward[s, a]
+            j = draw_outcome(env, s, a) if stochastic else np.int64(0)
+            s2 = outcome_state(env, stochastic, j, s, a)
+            r = outcome_reward(env, stochastic, j, s, a)
             k += 1
-            if episodic and env.events[s, a] & EVENT_GOAL:
+            if episodic and outcome_events(env, stochastic, j, s, a) & EVENT_GOAL:
                 r = r - env.success_decay * (k / env.time_limit)  # MiniGrid's own expression
             learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior, union, s,
                   d, a, s2, s2, env.agent_state[s2], r, counters)
             rewards[t] = r
             truncated = k == env.time_limit  # never when time_limit is 0
             if episodic and events.shape[0] > 0:
-                events[t] = env.events[s, a] | (EVENT_END if env.terminal[s2] or truncated
-                                                else 0) | (EVENT_TRUNCATED if truncated else 0)
+                events[t] = outcome_events(env, stochastic, j, s, a) | (
+                    EVENT_END if env.terminal[s2] or truncated else 0) | (
+                    EVENT_TRUNCATED if truncated else 0)
             if env.terminal[s2] or truncated:
-                s = env.start
+                s = draw_start(env) if stochastic else env.start
                 k = 0
             else:
                 s = s2
@@ -532,7 +599,7 @@ def run_task(env, ek, ak, p, n_steps, seed, with_events=False, snapshot_at=None)
     counters = np.zeros(N_COUNTERS, np.int64)
     events = np.zeros(n_steps if with_events else 0, np.int8)
     snaps = np.zeros((len(snap_at), ek.Q.shape[0]), POLICY_DTYPE)
-    jit.call(task_kernel(*kernel_key(p)), env, ek, ak, p, np.int64(n_steps), np.int64(seed),
-             rewards, counters, events, snap_at, snaps)
+    jit.call(task_kernel(*kernel_key(p), is_stochastic(env)), env, ek, ak, p, np.int64(n_steps),
+             np.int64(seed), rewards, counters, events, snap_at, snaps)
     out = (rewards, counters, events) if with_events else (rewards, counters)
     return (*out, snaps) if snapshot_at is not None else out

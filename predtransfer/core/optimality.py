@@ -24,11 +24,23 @@ worth 0, as the learners value them).
 
 Sweeps stop when no value moves by more than ``tol``; with gamma < 1 the error left is below
 tol gamma / (1 - gamma).
+
+A stochastic task (core/outcomes.py) is read through its outcomes, with expectations:
+``expected_value_iteration`` for Q*, and a policy's gain from its Markov chain (the agent
+restarting from the start distribution after a terminal state): ``chain_gain``, exact, from
+the chain's closed classes (each one's stationary distribution, weighted by the probability
+of ending in it), or in an episodic task ``episodic_chain_gain``, E[an episode's reward] /
+E[its length] summed over the distribution of the states still in the episode. The random
+policy's gain there is the same, for the uniform policy.
 """
 import numpy as np
+from scipy import sparse
+from scipy.sparse import csgraph
+from scipy.sparse.linalg import spsolve
 
 from ..jit import kernel
 from .algorithm import EVENT_GOAL, POLICY_DTYPE, greedy_actions
+from .outcomes import is_stochastic, outcomes_of, start_distribution
 
 TOL = 1e-10
 
@@ -211,11 +223,155 @@ def episodic_random_gain(next_state, reward, terminal, events, start, time_limit
     return total / length
 
 
+@kernel
+def expected_value_iteration(ptr, state, prob, reward, terminal, n_actions, gamma, tol):
+    """Q* of a task given by its outcomes (core/outcomes.py: outcomes_of) by Bellman
+    optimality sweeps with expectations, as value_iteration sweeps."""
+    n_states = terminal.shape[0]
+    V = np.zeros(n_states)
+    Q = np.zeros((n_states, n_actions))
+    while True:
+        delta = 0.0
+        for s in range(n_states):
+            if terminal[s]:
+                continue
+            best = -np.inf
+            for a in range(n_actions):
+                i = s * n_actions + a
+                q = 0.0
+                for j in range(ptr[i], ptr[i + 1]):
+                    s2 = state[j]
+                    q += prob[j] * (reward[j] + (0.0 if terminal[s2] else gamma * V[s2]))
+                Q[s, a] = q
+                best = max(best, q)
+            delta = max(delta, abs(best - V[s]))
+            V[s] = best
+        if delta < tol:
+            return Q
+
+
+@kernel
+def episodic_chain_gain(ptr, state, prob, reward, events, terminal, starts, start_prob, pi,
+                        time_limit, success_decay):
+    """The reward per step of the policy ``pi`` [s, a] (action probabilities) in an episodic
+    stochastic task: episodes renew at the start distribution, so the gain is E[an episode's
+    reward] / E[its length], both summed exactly over the distribution of the states still in
+    the episode at each of its ``time_limit`` steps (a success pays its reward less
+    success_decay x (episode step / time_limit), as in the runs)."""
+    n_states, n_actions = pi.shape
+    x = np.zeros(n_states)
+    for i in range(starts.shape[0]):
+        x[starts[i]] += start_prob[i]
+    total, length = 0.0, 0.0
+    for k in range(1, time_limit + 1):
+        y = np.zeros(n_states)
+        for s in range(n_states):
+            if x[s] == 0.0:
+                continue
+            length += x[s]
+            for a in range(n_actions):
+                w = x[s] * pi[s, a]
+                if w == 0.0:
+                    continue
+                i = s * n_actions + a
+                for j in range(ptr[i], ptr[i + 1]):
+                    q = w * prob[j]
+                    r = reward[j]
+                    if events[j] & EVENT_GOAL:
+                        r = r - success_decay * (k / time_limit)
+                    total += q * r
+                    if not terminal[state[j]]:
+                        y[state[j]] += q
+        x = y
+    return total / length
+
+
+def _policy_chain(env, pi):
+    """The Markov chain of the policy ``pi`` [s, a] in a task given by its outcomes: (P, the
+    expected reward of a step from each state, the start distribution), a terminal
+    successor replaced by the start distribution (the agent restarts, as in the runs)."""
+    ptr, state, prob, reward, _ = outcomes_of(env)
+    n_states, n_actions = pi.shape
+    starts, start_prob = start_distribution(env)
+    pair = np.repeat(np.arange(n_states * n_actions), np.diff(ptr))  # each outcome's (s, a)
+    rows = pair // n_actions
+    weight = np.where(env.terminal[rows], 0.0, pi.reshape(-1)[pair] * prob)  # never left
+    expected = np.bincount(rows, weight * reward, minlength=n_states)
+    ends = env.terminal[state]
+    # a terminal outcome's weight goes to each start, in proportion
+    r_rows = np.concatenate([rows[~ends], np.repeat(rows[ends], len(starts))])
+    r_cols = np.concatenate([state[~ends], np.tile(starts, int(ends.sum()))])
+    r_vals = np.concatenate([weight[~ends], np.outer(weight[ends], start_prob).reshape(-1)])
+    P = sparse.csr_matrix((r_vals, (r_rows, r_cols)), shape=(n_states, n_states))
+    x0 = np.zeros(n_states)
+    np.add.at(x0, starts, start_prob)
+    return P, expected, x0
+
+
+def chain_gain(env, pi) -> float:
+    """The long-run reward per step of the policy ``pi`` [s, a] from the start distribution
+    (_policy_chain), exact: the chain ends in one of its closed classes, with the probability
+    the transient states' absorption equations give, and earns there its stationary
+    distribution's mean reward."""
+    P, expected, x0 = _policy_chain(env, pi)
+    n = P.shape[0]
+    _, labels = csgraph.connected_components(P, directed=True, connection="strong")
+    coo = P.tocoo()
+    leaves = labels[coo.row] != labels[coo.col]
+    closed = np.ones(labels.max() + 1, bool)
+    closed[labels[coo.row[leaves]]] = False
+    in_closed = closed[labels]
+    # the mass that ends in each state of a closed class: its start mass, plus what flows in
+    # from the transient states, h P, where h (I - P_TT) = x0_T
+    mass = np.where(in_closed, x0, 0.0)
+    transient = np.flatnonzero(~in_closed)
+    if len(transient) and x0[transient].sum() > 0.0:
+        P_tt = P[transient][:, transient]
+        h = spsolve((sparse.identity(len(transient), format="csc") - P_tt).T.tocsc(),
+                    x0[transient])
+        flow = np.asarray(P[transient].T @ np.atleast_1d(h)).reshape(-1)
+        mass += np.where(in_closed, flow, 0.0)
+    gain = 0.0
+    for c in np.unique(labels[in_closed & (mass > 0.0)]):
+        members = np.flatnonzero(labels == c)
+        m = len(members)
+        # pi_C (P_CC - I) = 0 with sum(pi_C) = 1: the last equation replaced by the sum
+        A = (P[members][:, members].T - sparse.identity(m)).tolil()
+        A[m - 1, :] = np.ones(m)
+        b = np.zeros(m)
+        b[m - 1] = 1.0
+        stationary = np.atleast_1d(spsolve(A.tocsc(), b))
+        gain += mass[members].sum() * float(stationary @ expected[members])
+    return gain / mass.sum() if n else float("nan")
+
+
+def _stochastic_gain(env, pi) -> float:
+    """A policy's gain in a stochastic task: episodic_chain_gain or chain_gain."""
+    if env.time_limit > 0:
+        ptr, state, prob, reward, events = outcomes_of(env)
+        starts, start_prob = start_distribution(env)
+        return float(episodic_chain_gain(ptr, state, prob, reward, events, env.terminal,
+                                         starts, start_prob, pi, int(env.time_limit),
+                                         float(env.success_decay)))
+    return chain_gain(env, pi)
+
+
+def _one_hot(policy, n_actions) -> np.ndarray:
+    pi = np.zeros((len(policy), n_actions))
+    pi[np.arange(len(policy)), policy] = 1.0
+    return pi
+
+
 def _check(env, gamma):
     if not 0.0 <= gamma < 1.0:
         raise ValueError(f"gamma must be in [0, 1) for a discounted optimum, got {gamma}")
     if env.terminal[env.start]:
         raise ValueError("the start state is terminal: there is nothing to evaluate")
+
+
+def _deterministic(env, what):
+    if is_stochastic(env):
+        raise ValueError(f"{what} reads a deterministic task's tables; this task is stochastic")
 
 
 def optimal_values(env, gamma) -> np.ndarray:
@@ -224,7 +380,9 @@ def optimal_values(env, gamma) -> np.ndarray:
 
 
 def greedy_value(env, Q, gamma, random_ties=True) -> float:
-    """The exact discounted value at the start state of the greedy policy of Q."""
+    """The exact discounted value at the start state of the greedy policy of Q (a
+    deterministic task's)."""
+    _deterministic(env, "greedy_value")
     _check(env, gamma)
     pi = greedy_policy(np.ascontiguousarray(Q, dtype=np.float64), bool(random_ties))
     V = policy_evaluation(env.next_state, env.reward, env.terminal, pi, gamma, TOL)
@@ -250,7 +408,11 @@ def _events(env):
 
 def gains(env, policies) -> np.ndarray:
     """The gain of each greedy policy of ``policies`` [checkpoint, state] (algorithm.run_task's
-    snapshot_at)."""
+    snapshot_at); in a stochastic task, of its Markov chain (_stochastic_gain)."""
+    if is_stochastic(env):
+        n_actions = env.next_state.shape[1]
+        return np.array([_stochastic_gain(env, _one_hot(policy, n_actions))
+                         for policy in np.asarray(policies)])
     return greedy_gains(env.next_state, env.reward, env.terminal, _events(env),
                         int(env.start), np.ascontiguousarray(policies, dtype=POLICY_DTYPE),
                         int(env.time_limit), float(env.success_decay))
@@ -260,7 +422,10 @@ RANDOM_GAIN_STEPS = 20_000
 
 
 def random_policy_gain(env) -> float:
-    """random_gain over RANDOM_GAIN_STEPS steps; episodic_random_gain in an episodic task."""
+    """random_gain over RANDOM_GAIN_STEPS steps; episodic_random_gain in an episodic task;
+    in a stochastic task, the uniform policy's exact gain (_stochastic_gain)."""
+    if is_stochastic(env):
+        return _stochastic_gain(env, np.full(env.next_state.shape, 1.0 / env.next_state.shape[1]))
     if env.time_limit > 0:
         return float(episodic_random_gain(env.next_state, env.reward, env.terminal,
                                           _events(env), int(env.start), int(env.time_limit),
@@ -272,7 +437,8 @@ def random_policy_gain(env) -> float:
 def greedy_episode(env, policy, max_steps) -> tuple:
     """The episode from the start state of ``policy`` (each state's action: a greedy policy,
     algorithm.greedy_actions), until a terminal state or ``max_steps``: its states and actions,
-    as two arrays."""
+    as two arrays (a deterministic task's: a stochastic one has no single episode)."""
+    _deterministic(env, "greedy_episode")
     states, actions = [], []
     s = int(env.start)
     while not env.terminal[s] and len(states) < max_steps:
@@ -284,8 +450,13 @@ def greedy_episode(env, policy, max_steps) -> tuple:
 
 
 def optimal_q(env, gamma) -> np.ndarray:
-    """Q* of a TabularEnv under ``gamma`` (value_iteration to TOL)."""
+    """Q* of a TabularEnv under ``gamma`` (value_iteration to TOL; with expectations,
+    expected_value_iteration, in a stochastic task)."""
     _check(env, gamma)
+    if is_stochastic(env):
+        ptr, state, prob, reward, _ = outcomes_of(env)
+        return expected_value_iteration(ptr, state, prob, reward, env.terminal,
+                                        int(env.next_state.shape[1]), gamma, TOL)
     return value_iteration(env.next_state, env.reward, env.terminal, gamma, TOL)
 
 

@@ -26,7 +26,10 @@ and optionally (OPTIONAL: each with what stands in where a module leaves it out)
   they are recomputed while other families' stored runs stay valid;
 - ``TASK_WORD``: how a figure's title names a task (default "task"; the grid's "map");
 - ``test_env(cond)``: the test task's TabularEnv, which the pairs study's diagnosis reads (a
-  pairs study refuses a domain without it before any run).
+  pairs study refuses a domain without it before any run);
+- ``stochastic(cond)``: a tuple that differs where the condition's tasks need other kernels
+  (whether its training and test tasks are stochastic: their kernels draw outcomes), so the
+  warm-up compiles each before the runs (default: (), every task deterministic).
 
 Every member is checked when the module is loaded: one missing or of the wrong kind is one
 line naming it, before anything runs.
@@ -59,6 +62,7 @@ OPTIONAL = {
     "RESULTS_VERSION": (lambda v: type(v) is int, "an int", 0),
     "TASK_WORD": (lambda v: isinstance(v, str), "a str", "task"),
     "test_env": (callable, "a function", None),
+    "stochastic": (callable, "a function", lambda cond: ()),
 }
 
 

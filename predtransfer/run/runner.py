@@ -314,7 +314,8 @@ def _warm_up(conds: list, label: str, stream) -> None:
     happens. Otherwise nothing: the workers load the kernels from the cache as they start."""
     missing = {}
     for cond in conds:
-        key = (cond["env_family"], *alg.kernel_key(alg.Params(**cond["params"])))
+        key = (cond["env_family"], *alg.kernel_key(alg.Params(**cond["params"])),
+               *envs.member(envs.of(cond), "stochastic")(cond))
         marker = Path(os.environ.get("NUMBA_CACHE_DIR", ".")) / (
             "warm-" + hashlib.sha1(repr(key).encode()).hexdigest()[:12])
         if not marker.exists():

@@ -11,6 +11,7 @@ import pytest
 from predtransfer.core import algorithm as alg
 from predtransfer.core.predicates import AUTHORS_CODE, CONFIDENT, KWIK, LITERAL, NOVEL
 from predtransfer.envs.grid import env as grid
+from predtransfer.envs.tabular import TabularEnv, stochastic_tables
 from tests.helpers import REWARDS, params
 from tests.reference_agent import ReferenceAgent
 
@@ -131,7 +132,7 @@ def maps():
             for goal in grid.GOAL_TRANSITIONS}
 
 
-def _both(maps, learner, case, **extra):
+def _both(maps, learner, case, steps=(TRAIN_STEPS, TEST_STEPS), **extra):
     method, kw = CASES[case]
     kw = dict(kw)
     goal = kw.pop("goal", "restart")
@@ -142,12 +143,12 @@ def _both(maps, learner, case, **extra):
     ak = alg.new_agent_knowledge(n_pairs, 2, 10.0)
     ref = ReferenceAgent(p_train, n_pairs, 2)
     out = {}
-    for name, env, q, steps, seed in (("train", train_env, p_train, TRAIN_STEPS, 11),
-                                      ("test", test_env, p, TEST_STEPS, 12)):
+    for name, env, q, n, seed in (("train", train_env, p_train, steps[0], 11),
+                                  ("test", test_env, p, steps[1], 12)):
         ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, q.learner)
-        rewards, counters = alg.run_task(env, ek, ak, q, steps, seed)
+        rewards, counters = alg.run_task(env, ek, ak, q, n, seed)
         ref.p = q
-        ref_rewards = ref.run_task(env, steps, seed)
+        ref_rewards = ref.run_task(env, n, seed)
         out[name] = (rewards, ek, counters, np.array(ref_rewards), ref)
     return p, ak, ref, out
 
@@ -250,3 +251,63 @@ def test_the_two_open_choices_change_the_runs(maps):
     states = _both(maps, "model_based", "prediction_novel", max_backups=6)[3]["test"]
     assert not np.array_equal(values[1].Q, states[1].Q)
     assert values[2][alg.BACKUPS] != states[2][alg.BACKUPS]
+
+
+# ----------------------------------------------------------------------- stochastic tasks
+SLIP = 0.2  # the share of moves that slip, half to each side (FrozenLake's slippery ice: 2/3)
+SLIP_COST = 1e-3  # a slipped move's reward is its move's less this: the rewards show each slip
+
+
+def slippery(env, starts=None):
+    """The map made stochastic, as slippery ice is: each action moves as intended with
+    probability 1 - SLIP, else to one side or the other (the grid's actions are up, down,
+    left, right: a ^ 2 and a ^ 3 are the two across), each outcome with its own move's
+    reward; ``starts``: (probability, state) pairs a restart draws from."""
+    n_states, n_actions = env.next_state.shape
+    outcomes = [[(1 - SLIP, int(env.next_state[s, a]), float(env.reward[s, a]), 0),
+                 *((SLIP / 2, int(env.next_state[s, a ^ k]), float(env.reward[s, a ^ k]) - SLIP_COST,
+                    0) for k in (2, 3))]
+                for s in range(n_states) for a in range(n_actions)]
+    fields = {name: getattr(env, name) for name in TabularEnv.FIELDS}
+    return TabularEnv(**{**fields, **stochastic_tables(outcomes, n_actions, starts)})
+
+
+# Each learner, and the parts that read outcomes that vary (the model's successors, the
+# outcome counts of the confident predicate and of the prior); the draws are the loop's
+# alone, so the other methods' parts are the deterministic cases' (each combination is a
+# kernel of its own to compile: the cases are few).
+STOCHASTIC_CASES = (("q_learning", "no_transfer"), ("q_learning", "prediction_confident"),
+                    ("model_based", "no_transfer"), ("model_based", "prediction_novel"),
+                    ("model_based", "prediction_prior"), ("dyna_q", "prediction_novel"))
+
+
+STOCHASTIC_STEPS = (3000, 8000)  # training, test: thousands of slips and restarts each
+
+
+@pytest.mark.parametrize("learner, case", STOCHASTIC_CASES)
+def test_kernel_equals_the_reference_agent_on_a_stochastic_task(maps, learner, case):
+    """Slippery versions of both maps, the test task restarting at one of two states: the
+    kernel draws each outcome and start from the run's stream where there is a choice, as
+    the reference agent does, so both follow one trajectory, bit for bit."""
+    train_env, test_env = maps["restart"]
+    second = int(np.flatnonzero(~test_env.terminal)[5])  # another open cell
+    stochastic = {"restart": (slippery(train_env),
+                              slippery(test_env, [(0.5, int(test_env.start)), (0.5, second)]))}
+    p, ak, ref, out = _both(stochastic, learner, case, steps=STOCHASTIC_STEPS)
+    for name, (rewards, ek, counters, ref_rewards, _) in out.items():
+        assert np.array_equal(rewards, ref_rewards), f"{name}: trajectories differ"
+    rewards, ek, counters, _, _ = out["test"]
+    assert np.array_equal(ek.Q, np.array(ref.Q))
+    assert counters.tolist() == ref.counters
+    for field in AGENT_FIELDS:
+        assert np.array_equal(getattr(ak, field), np.array(getattr(ref, field))), field
+    # the outcomes were drawn: about SLIP of the moves slipped (their rewards say so)
+    intended = np.unique(test_env.reward)
+    slipped = np.mean(~np.isin(rewards, intended))
+    assert 0.5 * SLIP < slipped < 1.5 * SLIP
+    # and the restarts were drawn: with the start alone, the same seed goes another way
+    one_start = slippery(test_env)
+    ek1 = alg.new_env_knowledge(one_start.next_state.shape[0], 4, 10.0, p.learner)
+    alone, _ = alg.run_task(one_start, ek1, alg.new_agent_knowledge(ak.T_a.size, 2, 10.0), p,
+                            STOCHASTIC_STEPS[1], 12)
+    assert not np.array_equal(alone, rewards)

@@ -1,5 +1,6 @@
 """core/optimality.py against oracles that share none of its code: every deterministic policy
-enumerated and valued by a linear solve, Monte Carlo rollouts, and a corridor by hand."""
+enumerated and valued by a linear solve, Monte Carlo rollouts, and a corridor by hand; for
+stochastic tasks, a gamble by hand, linear solves over the outcomes and walks drawing them."""
 import itertools
 import random
 
@@ -8,7 +9,7 @@ import pytest
 
 from predtransfer.core import optimality as opt
 from predtransfer.core.algorithm import EVENT_GOAL
-from predtransfer.envs.tabular import NO_FEATURES, TabularEnv, pairs_of
+from predtransfer.envs.tabular import NO_FEATURES, TabularEnv, pairs_of, stochastic_tables
 
 
 def _env(next_state, reward, terminal, start=0):
@@ -242,3 +243,146 @@ def test_greedy_actions_are_the_first_of_tied_maxima():
     from predtransfer.core.algorithm import greedy_actions
     Q = np.random.default_rng(3).integers(0, 3, size=(200, 5)).astype(float)  # many ties
     assert np.array_equal(greedy_actions(Q), np.argmax(Q, axis=1))
+
+
+# --------------------------------------------------------------------------- stochastic tasks
+def _stochastic_env(outcomes, n_actions, terminal, start=0, starts=None, **extra):
+    """A TabularEnv from outcomes[s * n_actions + a] = [(p, s', r, events)] (stochastic_tables)."""
+    fields = stochastic_tables(outcomes, n_actions, starts)
+    n_states = fields["next_state"].shape[0]
+    flags = np.zeros(n_states, bool)
+    flags[terminal] = True
+    return TabularEnv(**fields, agent_state=np.zeros(n_states, np.int64), terminal=flags,
+                      start=np.int64(start), coords=np.zeros((n_states, 1), np.int64),
+                      dims=np.array([n_states]), wrap=np.zeros(1, bool),
+                      pair=pairs_of(1, n_actions), features=NO_FEATURES, **extra)
+
+
+def _gamble():
+    """State 0 and a terminal 1. Action 0 gambles: +1 and the end half the time, else 0 and
+    stay; action 1 stays for 0.1. Under gamma 0.9, by hand: staying is worth 0.1 / (1 - 0.9)
+    = 1; gambling once, then staying, 0.5 x 1 + 0.5 x 0.9 x 1 = 0.95; gambling for ever
+    0.5 / (1 - 0.45) = 10/11: Q* = (0.95, 1). Gains (a restart after the end): gambling 0.5
+    a step, staying 0.1, the uniform policy 0.3."""
+    return _stochastic_env([[(0.5, 1, 1.0, 0), (0.5, 0, 0.0, 0)], [(1.0, 0, 0.1, 0)],
+                            [(1.0, 1, 0.0, 0)], [(1.0, 1, 0.0, 0)]], 2, [1])
+
+
+def test_the_gamble_by_hand():
+    env = _gamble()
+    assert opt.optimal_q(env, 0.9)[0] == pytest.approx([0.95, 1.0], abs=1e-8)
+    assert list(opt.gains(env, np.array([[0, 0], [1, 0]]))) == pytest.approx([0.5, 0.1])
+    assert opt.random_policy_gain(env) == pytest.approx(0.3)
+    # the point tables: the likeliest outcome (the first of ties) and the expected reward
+    assert env.next_state[0].tolist() == [1, 0] and env.reward[0] == pytest.approx([0.5, 0.1])
+
+
+def _random_stochastic(rng, n_states, n_actions, width, terminal):
+    """Each (s, a) with ``width`` outcomes of random probabilities, states and rewards."""
+    outcomes = []
+    for _ in range(n_states * n_actions):
+        q = rng.dirichlet(np.ones(width))
+        outcomes.append([(q[k], int(rng.integers(0, n_states)), float(rng.normal()), 0)
+                         for k in range(width)])
+    return _stochastic_env(outcomes, n_actions, terminal)
+
+
+def _transition_matrix(env, policy):
+    """P[s, s'] and r[s] of a deterministic policy, from the outcome arrays by plain loops."""
+    n, n_actions = env.next_state.shape
+    P, r = np.zeros((n, n)), np.zeros(n)
+    for s in range(n):
+        i = s * n_actions + policy[s]
+        for j in range(env.succ_ptr[i], env.succ_ptr[i + 1]):
+            r[s] += env.succ_prob[j] * env.succ_reward[j]
+            P[s, env.succ_state[j]] += env.succ_prob[j]
+    return P, r
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_expected_value_iteration_is_the_best_of_every_deterministic_policy(seed):
+    """Each policy valued by (I - gamma P) V = r, terminal states worth 0."""
+    rng = np.random.default_rng(seed)
+    n_states, n_actions, gamma = 5, 3, 0.9
+    env = _random_stochastic(rng, n_states, n_actions, 3, [n_states - 1])
+    live = ~env.terminal
+    values = []
+    for policy in itertools.product(range(n_actions), repeat=n_states):
+        P, r = _transition_matrix(env, policy)
+        P[:, ~live] = 0.0
+        P[~live], r[~live] = 0.0, 0.0
+        values.append(np.linalg.solve(np.eye(n_states) - gamma * P, r))
+    assert np.allclose(opt.optimal_values(env, gamma), np.max(values, axis=0), atol=1e-8)
+
+
+def _stochastic_walk(env, policy, steps, rng):
+    """The mean reward of a plain-Python walk drawing each outcome, restarting after a
+    terminal state (policy[s]: the actions drawn from uniformly)."""
+    n_actions = env.next_state.shape[1]
+    s, total = int(env.start), 0.0
+    for _ in range(steps):
+        i = s * n_actions + rng.choice(policy[s])
+        lo, hi = env.succ_ptr[i], env.succ_ptr[i + 1]
+        j = rng.choices(range(lo, hi), weights=env.succ_prob[lo:hi])[0]
+        total += env.succ_reward[j]
+        s2 = int(env.succ_state[j])
+        s = int(env.start) if env.terminal[s2] else s2
+    return total / steps
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_stochastic_gain_is_a_long_walks_mean_reward(seed):
+    """chain_gain (a greedy policy's, the uniform policy's) against walks of 200,000 steps:
+    the walks' standard error is about 0.005 here (these seeds' chains have one closed class
+    each, so one walk's mean is the gain)."""
+    rng = np.random.default_rng(seed)
+    n_states, n_actions = 10, 3
+    env = _random_stochastic(rng, n_states, n_actions, 2, [n_states - 1])
+    Q = rng.normal(0.0, 1.0, (n_states, n_actions))
+    greedy = [[int(np.argmax(Q[s]))] for s in range(n_states)]
+    walker = random.Random(seed)
+    assert opt.gain(env, Q) == pytest.approx(_stochastic_walk(env, greedy, 200_000, walker),
+                                             abs=0.03)
+    uniform = [list(range(n_actions))] * n_states
+    assert opt.random_policy_gain(env) == pytest.approx(
+        _stochastic_walk(env, uniform, 200_000, walker), abs=0.03)
+
+
+def test_a_chain_that_ends_in_one_of_two_loops_earns_their_mix():
+    """From 0 the single action goes to 1 or 2 (0.3, 0.7), each a loop of its own paying 1
+    and 5: the walk ends in one for good, so the gain from the start is 0.3 x 1 + 0.7 x 5."""
+    env = _stochastic_env([[(0.3, 1, 0.0, 0), (0.7, 2, 0.0, 0)], [(1.0, 1, 1.0, 0)],
+                           [(1.0, 2, 5.0, 0)], [(1.0, 3, 0.0, 0)]], 1, [3])
+    assert opt.gains(env, np.zeros((1, 4), np.int32))[0] == pytest.approx(3.8)
+
+
+def test_a_start_distribution_weighs_the_gain():
+    """Two absorbing loops (1 a step, 5 a step) and no way between them: starting in each
+    half the time, the long-run mean reward is 3."""
+    env = _stochastic_env([[(1.0, 0, 1.0, 0)], [(1.0, 1, 5.0, 0)], [(1.0, 2, 0.0, 0)]], 1,
+                          [2], starts=[(0.5, 0), (0.5, 1)])
+    assert opt.gains(env, np.zeros((1, 3), np.int32))[0] == pytest.approx(3.0)
+
+
+def test_the_episodic_gamble_by_hand():
+    """The gamble with a time limit of 2 and its win a success: gambling, an episode is one
+    step (+1, ended) half the time, else two (0, then +1 or 0): E[reward] = 0.5 + 0.25 = 0.75
+    over E[length] = 1.5; staying, 0.1 a step."""
+    outcomes = [[(0.5, 1, 1.0, EVENT_GOAL), (0.5, 0, 0.0, 0)], [(1.0, 0, 0.1, 0)],
+                [(1.0, 1, 0.0, 0)], [(1.0, 1, 0.0, 0)]]
+    env = _stochastic_env(outcomes, 2, [1], time_limit=np.int64(2))
+    assert list(opt.gains(env, np.array([[0, 0], [1, 0]]))) == pytest.approx([0.5, 0.1])
+    # (0.75 / 1.5 = 0.5: the limit does not change the gamble's rate, by hand as by the renewal)
+    decayed = _stochastic_env(outcomes, 2, [1], time_limit=np.int64(2), success_decay=0.5)
+    # a success at step k pays 1 - 0.5 k / 2: step 1 w.p. 0.5 (0.75), step 2 w.p. 0.25 (0.5)
+    assert opt.gains(decayed, np.array([[0, 0]]))[0] == pytest.approx((0.375 + 0.125) / 1.5)
+
+
+def test_outcomes_that_do_not_sum_to_one_are_refused():
+    with pytest.raises(ValueError, match="state 0, action 1 .* summing to 0.9"):
+        stochastic_tables([[(1.0, 0, 0.0, 0)], [(0.5, 0, 0.0, 0), (0.4, 0, 0.0, 0)]], 2)
+
+
+def test_what_reads_one_episode_refuses_a_stochastic_task():
+    with pytest.raises(ValueError, match="stochastic"):
+        opt.greedy_episode(_gamble(), np.zeros(2, np.int32), 10)
