@@ -236,3 +236,22 @@ def test_a_bad_pair_stops_with_one_line_and_stores_nothing(tmp_path, bad, expect
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and expected in lines[0], r.stderr
     assert not out.exists()
+
+
+@pytest.mark.parametrize("override, expected", [
+    ("env.test.id=NoSuchTask-v0", "env.test.id=NoSuchTask-v0: Gymnasium cannot make it"),
+    ("+env.test.kwargs.fickle_passenger=true", "draws more than its model"),
+    ("env.reading=no_such_reading", "env.reading: no such reading"),
+    ("env.reading=no_such_module:reading", "env.reading: cannot import"),
+    ("env.test.map_p=0", "env.test.map_p"),
+])
+def test_a_gymnasium_task_the_tables_cannot_hold_is_one_line_before_any_run(tmp_path, override,
+                                                                             expected):
+    # Taxi: FrozenLake's is_slippery (the config's tasks) taken out of its arguments
+    extra = ["env.reading=taxi", *(f"{x}" for w in ("train", "test") for x in (
+        f"env.{w}.id=Taxi-v4", f"env.{w}.map_size=0", f"~env.{w}.kwargs.is_slippery"))] \
+        if "fickle" in override else []
+    proc = command("-m", "predtransfer", "env=gym_tabular", "figure=transfer", *extra, override,
+                   f"run.results_dir={tmp_path / 'r'}")
+    one_line_error(proc, expected)
+    assert not (tmp_path / "r").exists()

@@ -48,6 +48,32 @@ def test_results_are_identical_with_one_or_two_jobs(tmp_path):
     pd.testing.assert_frame_equal(out[0][1], out[1][1])
 
 
+@pytest.mark.parametrize("task", [
+    ["env.test.kwargs.is_slippery=true"],  # slippery FrozenLake, trained on firm ice
+    ["env.reading=taxi", "+env.test.kwargs.is_rainy=true",  # Taxi, rainy in the test
+     *(x for w in ("train", "test") for x in (f"env.{w}.id=Taxi-v4", f"env.{w}.map_size=0",
+                                              f"~env.{w}.kwargs.is_slippery"))],
+])
+def test_a_stochastic_gymnasium_task_runs_with_its_optimum_identically_on_two_jobs(tmp_path,
+                                                                                   task):
+    """The kernels draw a stochastic task's outcomes and starts from each run's own stream,
+    so the stored results are the same whatever the number of workers; the optimum as
+    yardstick is defined (expected values, the chain's exact gain)."""
+    out = []
+    for jobs in (1, 2):
+        cfg = make_cfg(["env=gym_tabular", "figure=transfer", *task,
+                        "figure.methods=[no_transfer,prediction]",
+                        *tiny(tmp_path / f"j{jobs}"), f"run.jobs={jobs}", "run.steps=3000",
+                        "run.train_steps=3000", "run.policy_checkpoints=5"])
+        runner.run_figure(cfg)
+        out.append(stored_results(tmp_path / f"j{jobs}", "transfer"))
+    pd.testing.assert_frame_equal(out[0][0], out[1][0])
+    pd.testing.assert_frame_equal(out[0][1], out[1][1])
+    summary = out[0][0]
+    assert summary.optimal_reward_per_step.gt(0).all()
+    assert summary.final_policy_gap.between(-1e-9, np.inf).all()
+
+
 def test_rerun_skips_stored_runs_and_a_changed_value_reruns(tmp_path, capsys):
     cfg = make_cfg(["figure=fig3", *tiny(tmp_path)])
     runner.run_figure(cfg)
