@@ -26,3 +26,31 @@ def start_distribution(env) -> tuple:
     if env.start_states.shape[0]:
         return env.start_states, env.start_prob
     return np.array([env.start], np.int64), np.ones(1)
+
+
+def successors(env, s, a) -> dict:
+    """{s': its probability} of acting a in s (a deterministic task's one next state: 1)."""
+    if not is_stochastic(env):
+        return {int(env.next_state[s, a]): 1.0}
+    i = s * env.next_state.shape[1] + a
+    out = {}
+    for j in range(env.succ_ptr[i], env.succ_ptr[i + 1]):
+        out[int(env.succ_state[j])] = out.get(int(env.succ_state[j]), 0.0) + float(env.succ_prob[j])
+    return out
+
+
+def reachable(env) -> list:
+    """The non-terminal states an episode can reach from a start, in order."""
+    starts, _ = start_distribution(env)
+    seen = {int(s) for s in starts}
+    todo = list(seen)
+    while todo:
+        s = todo.pop()
+        if env.terminal[s]:
+            continue
+        for a in range(env.next_state.shape[1]):
+            for s2 in successors(env, s, a):
+                if s2 not in seen:
+                    seen.add(s2)
+                    todo.append(s2)
+    return sorted(s for s in seen if not env.terminal[s])

@@ -52,6 +52,7 @@ from ..analysis.labels import best_variants  # noqa: E402
 from ..analysis.statistics import bootstrap_mean_ci  # noqa: E402
 from ..analysis.tables import markdown_table  # noqa: E402
 from ..core import algorithm as alg  # noqa: E402
+from ..core import outcomes  # noqa: E402
 from ..core.seeding import phase_seeds  # noqa: E402
 from ..envs.grid.generate import MapSpec, write_pair  # noqa: E402
 from ..errors import InputError  # noqa: E402
@@ -674,7 +675,9 @@ def diagnose(cfg, learner: str, seed: int = 0) -> dict:
     environment-centric knowledge (a first visit, where the predicate is meant to fire): does
     the knowledge transfer predicate fire, and is the prediction's s' the real one, and its
     reward within 0.05 of the real one (the smallest gap between two of the grid's rewards is
-    0.09)? Also how many of the test task's agent-centric states training never met."""
+    0.09)? In a stochastic task: the chance that the real next state is another one, and
+    the reward against the expected one. Also how many of the test task's agent-centric
+    states training never met."""
     cond = next(c for c in conditions(cfg) if c["method"] == "prediction"
                 and c["learner"] == learner)
     p = alg.Params(**cond["params"])
@@ -685,7 +688,7 @@ def diagnose(cfg, learner: str, seed: int = 0) -> dict:
     n_states, n_actions = env.next_state.shape
     ek = alg.new_env_knowledge(n_states, n_actions, 0.0, p.learner)
     _, _, prediction_for = alg.step_kernels_for(p)
-    reach = _reachable(env)
+    reach = outcomes.reachable(env)
     fired = wrong_s = wrong_r = wrong_rare = 0
     unseen = set()
     wrong_pairs = {}
@@ -698,11 +701,13 @@ def diagnose(cfg, learner: str, seed: int = 0) -> dict:
             if not ok:
                 continue
             fired += 1
-            bad_s = s_hat != env.next_state[s, a]
+            # in a stochastic task: the chance that the real outcome is another state (a
+            # share of a wrong prediction), and the expected reward
+            bad_s = 1.0 - outcomes.successors(env, s, a).get(int(s_hat), 0.0)
             bad_r = abs(r_hat - env.reward[s, a]) > 0.05
             wrong_s += bad_s
             wrong_r += bad_r
-            if bad_s or bad_r:
+            if bad_s > 0.5 or bad_r:  # (a stochastic task: more likely wrong than right)
                 wrong_pairs[(d, a)] = wrong_pairs.get((d, a), 0) + 1
                 wrong_rare += ak.T_a[env.pair[d, a]] <= RARE
     n_d = len({int(env.agent_state[s]) for s in reach})
@@ -713,19 +718,6 @@ def diagnose(cfg, learner: str, seed: int = 0) -> dict:
             "agent_states_in_test": n_d, "agent_states_unseen_in_training": len(unseen),
             "worst_pairs": [{"d": int(d), "a": int(a), "cells": int(n), "T_a":
                              int(ak.T_a[env.pair[d, a]])} for (d, a), n in worst]}
-
-
-def _reachable(env) -> list:
-    seen, todo = {int(env.start)}, [int(env.start)]
-    while todo:
-        s = todo.pop()
-        if env.terminal[s]:
-            continue
-        for s2 in env.next_state[s]:
-            if int(s2) not in seen:
-                seen.add(int(s2))
-                todo.append(int(s2))
-    return sorted(s for s in seen if not env.terminal[s])
 
 
 def explain(d: dict, typical: dict) -> str:
