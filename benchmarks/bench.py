@@ -1,4 +1,4 @@
-"""``make bench``: the speed and memory figures of the grid study, MiniGrid, the robot and the network, written to results/bench.json
+"""``make bench``: the speed and memory figures of the grid study, MiniGrid, Gymnasium's FrozenLake, the robot and the network, written to results/bench.json
 and results/BENCH.md. ``--skip-scaling`` leaves out the joblib scaling (one figure sweep run
 with 1 and then 2 jobs, about 35 s), as ``make figures`` does.
 
@@ -21,6 +21,7 @@ from joblib import delayed
 from predtransfer.analysis.tables import markdown_table
 from predtransfer.core import algorithm as alg
 from predtransfer.envs.grid import env as grid
+from predtransfer.envs.gym_tabular import env as gt
 from predtransfer.envs.minigrid import env as mg
 from predtransfer.envs.network import domain as network_domain
 from predtransfer.envs.robot import domain as robot_domain
@@ -47,6 +48,8 @@ TARGETS = {
     "kernel_to_bare_loop_prediction": 0.6,
     "minigrid_q_learning_no_transfer_steps_per_s": 10e6,
     "minigrid_speedup_over_gymnasium": 1000,
+    # a stochastic task on the compiled kernels (its outcomes drawn from the run's stream)
+    "frozen_lake_slippery_q_learning_no_transfer_steps_per_s": 5e6,
 }
 
 
@@ -312,6 +315,41 @@ def minigrid(steps: int = 4_000_000, gym_steps: int = 20_000, repeats: int = 3) 
     return out
 
 
+def gym_tabular(steps: int = 4_000_000, repeats: int = 3) -> dict:
+    """conf/env/gym_tabular.yaml's test task (an 8x8 FrozenLake map of Gymnasium's
+    generator, 100-step episodes) compiled from Gymnasium, firm and slippery, under Q-learning
+    without transfer and with prediction (trained on its training map, the same ice), and
+    slippery ice under the model-based learner without transfer."""
+    cfg, _ = _params(["env=gym_tabular"])
+    e = cfg.env
+    out = {}
+    for ice in ("firm", "slippery"):
+        tasks = {which: gt.compile_task({**e[which], "kwargs": {"is_slippery": ice == "slippery"}},
+                                        e.reading, e.time_limit, e.model, f"env.{which}")
+                 for which in ("train", "test")}
+        env = tasks["test"]
+        for learner, method in (("q_learning", "no_transfer"), ("q_learning", "prediction"),
+                                ("model_based", "no_transfer")):
+            if learner == "model_based" and ice == "firm":
+                continue
+            p = alg.Params(**_cond(learner, method, "env=gym_tabular")["params"])
+            ak = alg.new_agent_knowledge(env.pair.size, len(env.dims), 10.0)
+            if method == "prediction":
+                ek = alg.new_env_knowledge(tasks["train"].next_state.shape[0], 4, 10.0, p.learner)
+                alg.run_task(tasks["train"], ek, ak, p, 100_000, 1)
+            n = steps if learner == "q_learning" else steps // 10
+            best = np.inf
+            for _ in range(repeats + 1):  # the first round compiles
+                ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
+                run_ak = alg.AgentKnowledge(**{f: getattr(ak, f).copy()
+                                               for f in alg.AgentKnowledge.FIELDS})
+                t = time.perf_counter()
+                alg.run_task(env, ek, run_ak, p, n, 1)
+                best = min(best, time.perf_counter() - t)
+            out[f"frozen_lake_{ice}_{learner}_{method}_steps_per_s"] = n / best
+    return out
+
+
 def write_markdown(out: dict, path: Path) -> None:
     rows = []
     for k, v in out.items():
@@ -369,6 +407,7 @@ def main() -> None:
     out.update(against_bare_loops(train_env))
 
     out.update(minigrid())
+    out.update(gym_tabular())
     out.update(robot())
     out.update(network())
     out.update(one_run_memory())

@@ -778,3 +778,35 @@
   find: "p.sf_on_arrival and ek.arrivals[s2] < p.sf_visits"
   replace: "p.sf_on_arrival and ek.arrivals[s2] <= p.sf_visits"
   tests: [tests/integration/test_reference.py, -k, on_arrival]
+
+# ------------------------------------------------------------------------ stochastic tasks
+- id: draw-outcome-from-the-second
+  file: predtransfer/core/algorithm.py
+  find: "        for j in range(lo, hi - 1):\n            acc += env.succ_prob[j]"
+  replace: "        for j in range(lo + 1, hi - 1):\n            acc += env.succ_prob[j]"
+  tests: [tests/integration/test_reference.py, -k, "stochastic and q_learning-no_transfer"]
+- id: draw-start-never
+  file: predtransfer/core/algorithm.py
+  find: "    n = env.start_states.shape[0]\n    if n > 1:"
+  replace: "    n = env.start_states.shape[0]\n    if n > 99:"
+  tests: [tests/integration/test_reference.py, -k, "stochastic and q_learning-no_transfer"]
+- id: chain-gain-forgets-the-start-mass
+  file: predtransfer/core/optimality.py
+  find: "    mass = np.where(in_closed, x0, 0.0)"
+  replace: "    mass = np.where(in_closed, 0.0, 0.0)"
+  tests: [tests/unit/test_optimality.py, -k, "start_distribution or two_loops"]
+- id: expected-value-iteration-ignores-probabilities
+  file: predtransfer/core/optimality.py
+  find: "                    q += prob[j] * (reward[j] + (0.0 if terminal[s2] else gamma * V[s2]))"
+  replace: "                    q += (reward[j] + (0.0 if terminal[s2] else gamma * V[s2])) / (ptr[i + 1] - ptr[i])"
+  tests: [tests/unit/test_optimality.py, -k, "gamble or expected_value"]
+- id: gym-reading-neighbours-reversed
+  file: predtransfer/envs/gym_tabular/readings.py
+  find: "            d[s] += int(kind) * 4 ** i"
+  replace: "            d[s] += int(kind) * 4 ** (len(moves) - 1 - i)"
+  tests: [tests/unit/test_gym_tabular.py, -k, by_hand]
+- id: gym-terminal-ignored
+  file: predtransfer/envs/gym_tabular/env.py
+  find: "    terminal[[s2 for s2, t in ends.items() if t]] = True"
+  replace: "    terminal[[s2 for s2, t in ends.items() if t and False]] = True"
+  tests: [tests/unit/test_gym_tabular.py, -k, "gymnasiums_own and frozen_lake_firm"]

@@ -592,6 +592,10 @@ def run_task(env, ek, ak, p, n_steps, seed, with_events=False, snapshot_at=None)
         raise ValueError(f"seed must be in [0, 2**32), got {seed}")
     if ek.Q.shape != env.next_state.shape:
         raise ValueError("environment-centric knowledge does not match the environment")
+    if is_stochastic(env) and (env.succ_ptr.shape[0] != env.next_state.size + 1
+                               or env.succ_ptr[-1] != env.succ_state.shape[0]
+                               or np.any(np.diff(env.succ_ptr) < 1)):
+        raise ValueError("a stochastic task's outcome rows do not cover each (s, a) once")
     snap_at = np.asarray([] if snapshot_at is None else snapshot_at, np.int64)
     if len(snap_at) and (snap_at[0] < 1 or snap_at[-1] > n_steps or np.any(np.diff(snap_at) <= 0)):
         raise ValueError(f"snapshot_at must increase within [1, {n_steps}]")

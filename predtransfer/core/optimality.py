@@ -314,7 +314,6 @@ def chain_gain(env, pi) -> float:
     the transient states' absorption equations give, and earns there its stationary
     distribution's mean reward."""
     P, expected, x0 = _policy_chain(env, pi)
-    n = P.shape[0]
     _, labels = csgraph.connected_components(P, directed=True, connection="strong")
     coo = P.tocoo()
     leaves = labels[coo.row] != labels[coo.col]
@@ -342,7 +341,7 @@ def chain_gain(env, pi) -> float:
         b[m - 1] = 1.0
         stationary = np.atleast_1d(spsolve(A.tocsc(), b))
         gain += mass[members].sum() * float(stationary @ expected[members])
-    return gain / mass.sum() if n else float("nan")
+    return gain / mass.sum()  # (1 but for rounding)
 
 
 def _stochastic_gain(env, pi) -> float:

@@ -43,7 +43,43 @@ from numba.extending import overload
 
 from . import dyna_q, model_based, q_learning
 
+# A learner module's face (the module docstring), each member with the test it passes and
+# what it must be: checked when this package loads, so a learner missing one stops every
+# command at once with one line naming it.
+FACE = {
+    "NAME": (lambda v: isinstance(v, str), "a str"),
+    "ID": (lambda v: type(v) is int, "an int"),
+    "TITLE": (lambda v: isinstance(v, str), "a str"),
+    "SHORT": (lambda v: isinstance(v, str), "a str"),
+    "Config": (lambda v: v is None or isinstance(v, type), "a dataclass or None"),
+    "PARAMS": (lambda v: isinstance(v, tuple), "a tuple"),
+    "params": (callable, "a function"),
+    "KNOWLEDGE": (lambda v: isinstance(v, tuple), "a tuple"),
+    "knowledge": (callable, "a function"),
+    "COMPUTE_MATCHED": (lambda v: v is None or isinstance(v, tuple), "a tuple or None"),
+    "COMPUTE": (lambda v: isinstance(v, str), "a str"),
+    "work": (callable, "a function"),
+    "update": (callable, "a kernel"),
+    "forget": (callable, "a kernel"),
+    "prior": (callable, "a kernel"),
+}
+
+
+def check_face(module) -> None:
+    """TypeError, one line naming every member of FACE the learner module lacks or has of
+    the wrong kind."""
+    wrong = [f"{name} (must be {what})" for name, (passes, what) in FACE.items()
+             if not hasattr(module, name) or not passes(getattr(module, name))]
+    if wrong:
+        raise TypeError(f"learner module {module.__name__}: {'; '.join(wrong)} "
+                        "(see predtransfer/learners/__init__.py)")
+
+
+for _module in (q_learning, model_based, dyna_q):
+    check_face(_module)
 LEARNERS = {m.NAME: m for m in (q_learning, model_based, dyna_q)}
+if len({m.ID for m in LEARNERS.values()}) != len(LEARNERS):
+    raise TypeError("learner modules share an ID: each is its kernels' constant")
 _BY_ID = {m.ID: m for m in LEARNERS.values()}
 _Q_LEARNING, _DYNA_Q = q_learning.ID, dyna_q.ID
 

@@ -66,3 +66,23 @@ def test_planning_draws_the_tried_pairs_uniformly_and_remembers_the_latest_outco
     assert n12 == pytest.approx(round(n12), abs=1e-3) and n00 == pytest.approx(round(n00), abs=1e-3)
     assert round(n12) + round(n00) == 3000
     assert 1350 <= round(n00) <= 1650
+
+
+def test_a_learner_missing_a_member_of_its_face_is_one_line_naming_it():
+    """learners.FACE checked on a module like dyna_q's without its forget and with a str ID."""
+    import types
+
+    import pytest
+
+    from predtransfer import learners
+    from predtransfer.learners import dyna_q
+    broken = types.ModuleType("my_learner")
+    broken.__dict__.update({k: getattr(dyna_q, k) for k in learners.FACE if k != "forget"})
+    broken.ID = "7"
+    with pytest.raises(TypeError) as e:
+        learners.check_face(broken)
+    message = str(e.value)
+    assert "\n" not in message and "my_learner" in message
+    assert "forget (must be a kernel)" in message and "ID (must be an int)" in message
+    assert "update" not in message.split(":", 1)[1]
+    learners.check_face(dyna_q)  # the real one passes
