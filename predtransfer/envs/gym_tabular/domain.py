@@ -3,10 +3,9 @@ Algorithm 1's kernel (a stochastic task's kernels draw its outcomes), with Gymna
 episodes (termination, truncation at the time limit, a start drawn from its initial
 distribution) and the optimum as yardstick."""
 import functools
+import json
 import typing
 from dataclasses import dataclass, field
-
-import numpy as np
 
 from ...core import algorithm as alg
 from ...core import optimality
@@ -59,14 +58,15 @@ METRICS = {
 
 def _compile(cond, which):
     e = cond["env"]
-    return _compiled(repr(sorted(dict(e[which]).items())), e["reading"], e["time_limit"],
-                     e["model"], which)
+    return _compiled(json.dumps(_plain(e[which]), sort_keys=True), e["reading"],
+                     e["time_limit"], e["model"], which)
 
 
 @functools.lru_cache(maxsize=32)
-def _compiled(task_repr, reading, time_limit, hook, which):
-    """A worker compiles each task once (the kernels never write an env's tables)."""
-    return gt.compile_task(dict(eval(task_repr)), reading, time_limit, hook, f"env.{which}")
+def _compiled(task_json, reading, time_limit, hook, which):
+    """A worker compiles each task once (the kernels never write an env's tables); the task
+    as JSON text, so that its kwargs mapping can key the cache."""
+    return gt.compile_task(json.loads(task_json), reading, time_limit, hook, f"env.{which}")
 
 
 def validate(cfg) -> None:
@@ -80,6 +80,7 @@ def validate(cfg) -> None:
 
 
 def _plain(node) -> dict:
+    """A task's config node (or a condition's plain dict of it) as plain data."""
     return {k: (dict(v) if hasattr(v, "items") else v) for k, v in node.items()}
 
 
