@@ -131,4 +131,3 @@ def stochastic_tables(outcomes, n_actions, starts=None) -> dict:
         fields["start_states"] = np.asarray([s for _, s in starts], np.int64)
         fields["start_prob"] = np.asarray([q for q, _ in starts])
     return fields
-
