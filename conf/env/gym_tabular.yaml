@@ -3,6 +3,10 @@
 # every state and action through Gymnasium's own step). Shipped readings: FrozenLake,
 # CliffWalking, Taxi (predtransfer/envs/gym_tabular/readings.py). Run with figure=transfer:
 # python -m predtransfer env=gym_tabular figure=transfer env.test.kwargs.is_slippery=true
+# Taxi (its own arguments, so FrozenLake's is_slippery taken out):
+# python -m predtransfer env=gym_tabular figure=transfer env.reading=taxi env.train.id=Taxi-v4
+#   env.test.id=Taxi-v4 env.train.map_size=0 env.test.map_size=0 '~env.train.kwargs.is_slippery'
+#   '~env.test.kwargs.is_slippery'
 family: gym_tabular
 domain: predtransfer.envs.gym_tabular.domain   # the module that runs it (predtransfer/envs/__init__.py)
 # ours: two 8x8 maps of Gymnasium's own generator from different seeds (training 1, test 2),
