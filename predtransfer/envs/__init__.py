@@ -4,8 +4,10 @@ Each family holds its environment (``env.py``: a task compiled into a TabularEnv
 simulator stepped from Python), its data (maps, enclosures) and its domain module
 (``domain.py``), the glue to the experiment protocol. An env config names its domain module
 (``domain: predtransfer.envs.grid.domain``), imported by name (importlib, the plain form of
-Hydra's ``_target_``), so a new family needs no edit here. Every domain module has the same
-face, which the run layer calls:
+Hydra's ``_target_``), so a new family needs no edit here. A condition (run/conditions.py)
+hands the domain its env config whole, as ``cond["env"]`` (less ``family`` and ``domain``),
+and its tasks' names (``task_names``) as ``cond["train_map"]`` and ``cond["test_map"]``. Every
+domain module has the same face, which the run layer calls:
 
 - ``validate(cfg)``: check the ``env`` config and its files; raise InputError naming the key;
 - ``task_names(env_cfg) -> (train, test)``: the names of the training and test environments

@@ -281,9 +281,9 @@ def _condition(cfg, method, learner, variant, overrides, pilot_cfg=None) -> dict
         "env_domain": str(cfg.env.domain),  # the module that runs it (code: not hashed)
         # the training and test environments' names: their files, or what names them
         "train_map": train_name, "test_map": test_name,
-        # the rest of the env config (rewards, the robot's spec...), as plain data
-        "env": {k: v for k, v in cfg.env.items()
-                if k not in ("family", "domain", "train_map", "test_map")},
+        # the env config as the domain reads it, whole but for its family and module (plain
+        # data)
+        "env": {k: v for k, v in cfg.env.items() if k not in ("family", "domain")},
         "method": method, "learner": learner, "variant": variant,
         "config_variant": cfg.variant.name,
         "params": params, "q_init": q_init, "sf_q_init": float(me.shared_features.q_init),
@@ -306,6 +306,7 @@ def _condition(cfg, method, learner, variant, overrides, pilot_cfg=None) -> dict
     hashed = {k: v for k, v in cond.items() if k not in ("n_seeds", "env_domain", "pilot")}
     if pilot is not None:
         hashed["pilot"] = [pilot["config_hash"], pilot["n_seeds"]]
+    hashed["env"] = hashed_env(cond)
     hashed["params"] = hashed_params(cond["params"])
     hashed["results_version"] = RESULTS_VERSION
     hashed["env_texts"] = domain.env_texts(cond)
@@ -315,6 +316,17 @@ def _condition(cfg, method, learner, variant, overrides, pilot_cfg=None) -> dict
         hashed["family_results_version"] = domain.RESULTS_VERSION
     cond["config_hash"] = hashlib.sha1(json.dumps(hashed, sort_keys=True).encode()).hexdigest()[:12]
     return cond
+
+
+# Env keys the condition carries as its tasks' names (train_map, test_map: what the domain's
+# task_names gives), hashed there and not again in the env block: a trained agent's name
+# leaves the test task out, and every stored run keeps its id.
+TASK_NAME_KEYS = ("train_map", "test_map")
+
+
+def hashed_env(cond: dict) -> dict:
+    """The env block as run ids and trained agents' names hash it: without TASK_NAME_KEYS."""
+    return {k: v for k, v in cond["env"].items() if k not in TASK_NAME_KEYS}
 
 
 def run_id(cond: dict, seed: int) -> str:

@@ -41,8 +41,9 @@ from . import conditions, pool, store
 # ----------------------------------------------------------------------------------- a run
 def training_key(cond: dict, p_train, train_seed: int) -> str:
     """The name a trained agent is stored under: a hash of everything that shapes it."""
-    keyed = {k: cond[k] for k in ("env_family", "env", "q_init", "sf_q_init", "max_successors",
+    keyed = {k: cond[k] for k in ("env_family", "q_init", "sf_q_init", "max_successors",
                                   "max_predecessors", "mlp", "train_steps")}
+    keyed["env"] = conditions.hashed_env(cond)  # (the test task's name is not in it)
     keyed.update(params=conditions.hashed_params(p_train._asdict()), train_seed=train_seed,
                  version=conditions.RESULTS_VERSION,
                  method_version=conditions.METHOD_RESULTS_VERSION.get(cond["method"], 0),

@@ -10,8 +10,6 @@ from predtransfer.run.conditions import (PILOT_ROOT, PREDICTION_METHODS, conditi
                                          run_id)
 from tests.helpers import make_cfg
 
-FACE = ("NAME", "ID", "TITLE", "SHORT", "Config", "PARAMS", "params", "KNOWLEDGE", "knowledge",
-        "COMPUTE_MATCHED", "COMPUTE", "work", "update", "forget")
 
 
 def ids(*overrides):
@@ -68,7 +66,7 @@ def test_the_authors_counts_move_only_the_runs_of_their_predicate():
 def test_every_learner_declares_its_face():
     assert len({m.ID for m in learners.LEARNERS.values()}) == len(learners.LEARNERS)
     for name, m in learners.LEARNERS.items():
-        assert all(hasattr(m, attr) for attr in FACE), name
+        assert all(hasattr(m, attr) for attr in learners.FACE), name
         assert m.NAME == name and alg.LEARNERS[name] == m.ID
         assert set(m.PARAMS) <= set(alg.Params._fields)
         assert set(m.KNOWLEDGE) <= set(alg.EnvKnowledge.FIELDS)
@@ -189,3 +187,26 @@ def test_a_methods_own_values_move_its_runs_alone():
         == [("q_learning", "tau=1000"), *((("model_based", v) for v in
                                           [k[2] for k in base if k[:2] == ("model_based",
                                                                            "abstract_policy")]))]
+
+
+def test_the_env_block_reaches_the_domain_whole_and_ids_hash_each_task_name_once():
+    """Every env key but the family and its module is in the condition (a domain may read
+    env.train_map, say); run ids hash train_map and test_map as the task names the condition
+    carries, and a trained agent's name the training task's alone: a changed test map
+    changes the run ids and not the trained agent's name, a changed training map both."""
+    from predtransfer.run import runner
+    cfg = make_cfg(["figure=fig3", "figure.methods=[prediction]", "figure.learners=[q_learning]"])
+    cond = conditions(cfg)[0]
+    assert cond["env"]["train_map"] == "train" and cond["env"]["test_map"] == "test1"
+    assert "family" not in cond["env"] and "domain" not in cond["env"]
+
+    def keys(*overrides):
+        c = conditions(make_cfg(["figure=fig3", "figure.methods=[prediction]",
+                                 "figure.learners=[q_learning]", *overrides]))[0]
+        _, p_train, seed, _ = runner.run_params(c, 0)
+        return c["config_hash"], runner.training_key(c, p_train, seed)
+
+    base = keys()
+    test2, train2 = keys("env.test_map=test2"), keys("env.train_map=test3")
+    assert test2[0] != base[0] and test2[1] == base[1]
+    assert train2[0] != base[0] and train2[1] != base[1]
