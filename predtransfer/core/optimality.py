@@ -40,32 +40,17 @@ from scipy.sparse.linalg import spsolve
 
 from ..jit import kernel
 from .algorithm import EVENT_GOAL, POLICY_DTYPE, greedy_actions
-from .outcomes import is_stochastic, outcomes_of, start_distribution
+from .outcomes import is_stochastic, outcomes_of, start_distribution, table_outcomes
 
 TOL = 1e-10
 
 
-@kernel
 def value_iteration(next_state, reward, terminal, gamma, tol):
-    """Q* by Bellman optimality sweeps (in place, states in order), until no value moves by
-    ``tol`` or more."""
-    n_states, n_actions = next_state.shape
-    V = np.zeros(n_states)
-    Q = np.zeros((n_states, n_actions))
-    while True:
-        delta = 0.0
-        for s in range(n_states):
-            if terminal[s]:
-                continue
-            best = -np.inf
-            for a in range(n_actions):
-                s2 = next_state[s, a]
-                Q[s, a] = reward[s, a] + (0.0 if terminal[s2] else gamma * V[s2])
-                best = max(best, Q[s, a])
-            delta = max(delta, abs(best - V[s]))
-            V[s] = best
-        if delta < tol:
-            return Q
+    """Q* of deterministic tables [s, a]: expected_value_iteration over their one outcome of
+    probability 1 a pair (1.0 x a value is that value: the same Q*)."""
+    ptr, state, prob, rewards, _ = table_outcomes(next_state, reward)
+    return expected_value_iteration(ptr, state, prob, rewards, terminal, next_state.shape[1],
+                                    gamma, tol)
 
 
 @kernel
@@ -226,7 +211,8 @@ def episodic_random_gain(next_state, reward, terminal, events, start, time_limit
 @kernel
 def expected_value_iteration(ptr, state, prob, reward, terminal, n_actions, gamma, tol):
     """Q* of a task given by its outcomes (core/outcomes.py: outcomes_of) by Bellman
-    optimality sweeps with expectations, as value_iteration sweeps."""
+    optimality sweeps with expectations (in place, states in order), until no value moves by
+    ``tol`` or more."""
     n_states = terminal.shape[0]
     V = np.zeros(n_states)
     Q = np.zeros((n_states, n_actions))
@@ -449,14 +435,12 @@ def greedy_episode(env, policy, max_steps) -> tuple:
 
 
 def optimal_q(env, gamma) -> np.ndarray:
-    """Q* of a TabularEnv under ``gamma`` (value_iteration to TOL; with expectations,
-    expected_value_iteration, in a stochastic task)."""
+    """Q* of a TabularEnv under ``gamma``: expected_value_iteration to TOL over its outcomes
+    (a deterministic task's: one a pair)."""
     _check(env, gamma)
-    if is_stochastic(env):
-        ptr, state, prob, reward, _ = outcomes_of(env)
-        return expected_value_iteration(ptr, state, prob, reward, env.terminal,
-                                        int(env.next_state.shape[1]), gamma, TOL)
-    return value_iteration(env.next_state, env.reward, env.terminal, gamma, TOL)
+    ptr, state, prob, reward, _ = outcomes_of(env)
+    return expected_value_iteration(ptr, state, prob, reward, env.terminal,
+                                    int(env.next_state.shape[1]), gamma, TOL)
 
 
 def optimal_episode(env, gamma, max_steps) -> tuple:

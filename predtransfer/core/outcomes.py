@@ -14,11 +14,17 @@ def outcomes_of(env) -> tuple:
     events): a deterministic task's are its tables, one outcome of probability 1 per pair."""
     if is_stochastic(env):
         return env.succ_ptr, env.succ_state, env.succ_prob, env.succ_reward, env.succ_events
-    n = env.next_state.size
-    events = (env.events.reshape(-1) if env.events.shape == env.next_state.shape
-              else np.zeros(n, np.int8))
-    return (np.arange(n + 1, dtype=np.int64), env.next_state.reshape(-1).astype(np.int64),
-            np.ones(n), env.reward.reshape(-1).astype(np.float64), events)
+    events = env.events if env.events.shape == env.next_state.shape else None
+    return table_outcomes(env.next_state, env.reward, events)
+
+
+def table_outcomes(next_state, reward, events=None) -> tuple:
+    """Deterministic tables [s, a] as outcome rows (outcomes_of): one outcome of probability
+    1 a pair (``events``: its flags; None: none)."""
+    n = next_state.size
+    flags = np.zeros(n, np.int8) if events is None else events.reshape(-1)
+    return (np.arange(n + 1, dtype=np.int64), next_state.reshape(-1).astype(np.int64),
+            np.ones(n), reward.reshape(-1).astype(np.float64), flags)
 
 
 def start_distribution(env) -> tuple:

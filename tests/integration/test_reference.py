@@ -153,10 +153,9 @@ def _both(maps, learner, case, steps=(TRAIN_STEPS, TEST_STEPS), **extra):
     return p, ak, ref, out
 
 
-@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
-@pytest.mark.parametrize("case", CASES)
-def test_kernel_equals_the_reference_agent(maps, learner, case):
-    p, ak, ref, out = _both(maps, learner, case)
+def _assert_same(ak, ref, out):
+    """Both tasks' trajectories, the test's Q and work counters, and the agent-centric
+    knowledge kept across them, equal; returns the test's (rewards, ek, counters)."""
     for name, (rewards, ek, counters, ref_rewards, _) in out.items():
         assert np.array_equal(rewards, ref_rewards), f"{name}: trajectories differ"
     rewards, ek, counters, _, _ = out["test"]
@@ -164,6 +163,14 @@ def test_kernel_equals_the_reference_agent(maps, learner, case):
     assert counters.tolist() == ref.counters
     for field in AGENT_FIELDS:
         assert np.array_equal(getattr(ak, field), np.array(getattr(ref, field))), field
+    return rewards, ek, counters
+
+
+@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
+@pytest.mark.parametrize("case", CASES)
+def test_kernel_equals_the_reference_agent(maps, learner, case):
+    p, ak, ref, out = _both(maps, learner, case)
+    rewards, ek, counters = _assert_same(ak, ref, out)
     assert ak.steps[0] == ref.steps == TRAIN_STEPS + TEST_STEPS  # kept across the tasks
     if p.method == alg.PREDICTION:
         for i in range(len(ref.outcomes)):
@@ -294,13 +301,7 @@ def test_kernel_equals_the_reference_agent_on_a_stochastic_task(maps, learner, c
     stochastic = {"restart": (slippery(train_env),
                               slippery(test_env, [(0.5, int(test_env.start)), (0.5, second)]))}
     p, ak, ref, out = _both(stochastic, learner, case, steps=STOCHASTIC_STEPS)
-    for name, (rewards, ek, counters, ref_rewards, _) in out.items():
-        assert np.array_equal(rewards, ref_rewards), f"{name}: trajectories differ"
-    rewards, ek, counters, _, _ = out["test"]
-    assert np.array_equal(ek.Q, np.array(ref.Q))
-    assert counters.tolist() == ref.counters
-    for field in AGENT_FIELDS:
-        assert np.array_equal(getattr(ak, field), np.array(getattr(ref, field))), field
+    rewards, ek, counters = _assert_same(ak, ref, out)
     # the outcomes were drawn: about SLIP of the moves slipped (their rewards say so)
     intended = np.unique(test_env.reward)
     slipped = np.mean(~np.isin(rewards, intended))
