@@ -136,3 +136,16 @@ def truncate(path, keep=0.5):
     """Cut a file short, as a killed writer or a full disk would."""
     data = path.read_bytes()
     path.write_bytes(data[:int(len(data) * keep)])
+
+
+# The learners as the tests run them, from learners.LEARNERS (so a new learner is checked
+# with no list to edit): those a figure runs, and the compute-matched controls (a learner
+# that is another's COMPUTE_MATCHED: it runs no control of its own).
+def _learner_roles():
+    from predtransfer.learners import LEARNERS
+    controls = {m.COMPUTE_MATCHED[0] for m in LEARNERS.values()
+                if m.COMPUTE_MATCHED and m.COMPUTE_MATCHED[0] != m.NAME}
+    return ([n for n in LEARNERS if n not in controls], [n for n in LEARNERS if n in controls])
+
+
+FIGURE_LEARNERS, CONTROL_LEARNERS = _learner_roles()

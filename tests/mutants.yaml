@@ -445,8 +445,8 @@
 # ------------------------------------------------------------ the grid world, the protocol
 - id: predicted-update-of-the-predicted-state
   file: predtransfer/core/algorithm.py
-  find: "update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)"
-  replace: "update_learner(env, ek, p, learner, s_hat, a, s_hat, r_hat, False, counters)"
+  find: "update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, -1, counters)"
+  replace: "update_learner(env, ek, p, learner, s_hat, a, s_hat, r_hat, False, -1, counters)"
   tests: [tests/integration/test_reference.py, -k, "q_learning and novel"]
 - id: walls-walked-through
   file: predtransfer/envs/grid/env.py

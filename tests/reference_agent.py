@@ -1,8 +1,9 @@
 """Algorithm 1 in plain Python: slow and readable, the correctness reference of the kernels.
 
 One agent with every environment-centric learner (Q-learning, eq. 2; model-based RL with
-prioritized sweeping, eq. 4; Dyna-Q, Q-learning planning on its own model), the four transfer methods (none, shared features, abstract
-policy, prediction), every reading of the knowledge transfer predicate (novel, literal,
+prioritized sweeping, eq. 4; SARSA, whose update of a real transition waits for the next
+action; Expected SARSA; Dyna-Q, Dyna-SARSA and Dyna-Expected-SARSA, each planning on its own
+model), the four transfer methods (none, shared features, abstract policy, prediction), every reading of the knowledge transfer predicate (novel, literal,
 authors_code, confident under either known-ness), prediction as a prior (pseudo-counts), both tabular predictors (gamma = 0 Q-learners, per-pair sample means) and
 Fig. 6's perfect predictor with random errors. It takes the kernels' parameters (a Params) and
 counts the same work (algorithm.N_COUNTERS), written from the paper's and the config's words,
@@ -45,7 +46,8 @@ from predtransfer.core.predicates import (
     LITERAL,
     NOVEL,
 )
-from predtransfer.learners import dyna_q
+from predtransfer.learners import (dyna_expected_sarsa, dyna_q, dyna_sarsa, expected_sarsa,
+                                   q_learning, sarsa)
 from predtransfer.learners.model_based import WEIGHT_PROBABILITY, queue_pop, queue_raise
 from predtransfer.learners.predictor import OUTCOMES, REWARD_SAMPLES
 
@@ -92,6 +94,8 @@ class ReferenceAgent:
                 r = r - decay * (k / limit)
             self.learn(s, d, a, s2, r)
             rewards.append(r)
+            if limit and k >= limit:  # cut: SARSA's waiting update has no next action
+                self.release(None)
             if self.terminal[s2] or (limit and k >= limit):
                 s, k = self.draw_start(), 0
             else:
@@ -142,6 +146,7 @@ class ReferenceAgent:
         # the model-based compute-matched control: backups it may still spend, and the states
         # with a tried action in the order first tried
         self.credit, self.tried_states = 0.0, []
+        self.waiting = None  # SARSA: the real (s, a, s', r) whose update waits for a'
 
     def rand(self):
         return self.rng.random_sample()
@@ -176,6 +181,19 @@ class ReferenceAgent:
 
     # ------------------------------------------------- Algorithm 1: before acting
     def choose(self, s, d, t):
+        """Transfer, then select a'; SARSA's waiting update then takes a' as its next action."""
+        a = self.transfer_and_select(s, d, t)
+        self.release(a)
+        return a
+
+    def release(self, a2):
+        """SARSA's waiting real transition updates L_e with the next action a2 (None: none)."""
+        if self.waiting is not None:
+            s, a, s2, r = self.waiting
+            self.waiting = None
+            self.update(s, a, s2, r, real=True, a2=a2)
+
+    def transfer_and_select(self, s, d, t):
         p = self.p
         if p.method == PREDICTION:
             for a in range(self.n_actions):
@@ -404,7 +422,10 @@ class ReferenceAgent:
                 self.predicted.pop((s, a), None)
         if p.method == SHARED_FEATURES and p.sf_on_arrival and self.arrivals[s2] < p.sf_visits:
             self.share_features(s2, self.agent_state[s2])
-        self.update(s, a, s2, r, real=True)
+        if p.learner in (sarsa.ID, dyna_sarsa.ID) and not self.terminal[s2]:
+            self.waiting = (s, a, s2, r)  # its update needs the action taken next in s2
+        else:
+            self.update(s, a, s2, r, real=True)
         self.T_e[s][a] += 1
         self.visits[s] += 1
         self.arrivals[s2] += 1
@@ -481,13 +502,27 @@ class ReferenceAgent:
     def value(self, s):
         return 0.0 if self.terminal[s] else max(self.Q[s])
 
-    def update(self, s, a, s2, r, real):
-        """One update of L_e with a real or predicted transition."""
+    def expected_value(self, s):
+        """E[Q[s, A]] under the epsilon-greedy policy: (1 - eps) max + eps mean (0 terminal)."""
+        if self.terminal[s]:
+            return 0.0
+        eps = self.p.epsilon
+        return (1.0 - eps) * max(self.Q[s]) + eps * (sum(self.Q[s]) / self.n_actions)
+
+    def update(self, s, a, s2, r, real, a2=None):
+        """One update of L_e with a real or predicted transition (a2: SARSA's next action)."""
         p = self.p
         self.counters[ENV_UPDATES] += 1
         if p.learner != MODEL_BASED:
-            self.q_learning(s, a, s2, r)
-            if p.learner == dyna_q.ID and real:
+            if p.learner in (q_learning.ID, dyna_q.ID):           # eq. 2: max_a' Q[s', a']
+                target = self.value(s2)
+            elif p.learner in (sarsa.ID, dyna_sarsa.ID) and a2 is not None \
+                    and not self.terminal[s2]:                   # SARSA: Q[s', a']
+                target = self.Q[s2][a2]
+            else:                        # Expected SARSA, and SARSA without a next action
+                target = self.expected_value(s2)
+            self.Q[s][a] += p.alpha * (r + p.gamma * target - self.Q[s][a])
+            if p.learner in (dyna_q.ID, dyna_sarsa.ID, dyna_expected_sarsa.ID) and real:
                 self.plan(s, a, s2, r)
             return
         outcomes = self.model[s][a]
@@ -535,19 +570,19 @@ class ReferenceAgent:
             self.credit -= 1.0
         return extra
 
-    def q_learning(self, s, a, s2, r):
-        self.Q[s][a] += self.p.alpha * (r + self.p.gamma * self.value(s2) - self.Q[s][a])
-
     def plan(self, s, a, s2, r):
-        """Dyna-Q: the real transition remembered, then Q-learning on remembered transitions of
-        pairs drawn uniformly among those tried: as many as asked, or one per action."""
+        """Dyna: the real transition remembered, then updates with remembered transitions of
+        pairs drawn uniformly among those tried, as many as asked or one per action: Dyna-Q's
+        Q-learning updates, the others' Expected SARSA updates (no next action)."""
         if (s, a) not in self.last_outcome:
             self.tried.append((s, a))
         self.last_outcome[(s, a)] = (s2, r)
         n = self.p.planning_steps or self.n_actions
         for _ in range(n):
             u, b = self.tried[int(self.rand() * len(self.tried))]
-            self.q_learning(u, b, *self.last_outcome[(u, b)])
+            u2, ru = self.last_outcome[(u, b)]
+            target = self.value(u2) if self.p.learner == dyna_q.ID else self.expected_value(u2)
+            self.Q[u][b] += self.p.alpha * (ru + self.p.gamma * target - self.Q[u][b])
         self.counters[BACKUPS] += n
 
     def backup(self, s, a):

@@ -6,6 +6,10 @@ prediction:                 # Algorithm 1, transfer by prediction
     q_learning: 0.05        # our choice, before any run: from 5% wrong predictions on, Fig. 6's Q-learning costs more than no transfer
     model_based: 0.05       # our choice, the same
     dyna_q: 0.05            # as Q-learning's, whose updates it makes
+    sarsa: 0.05             # ours, as Q-learning's: a learner of one value update a transition
+    expected_sarsa: 0.05    # the same
+    dyna_sarsa: 0.05        # as SARSA's, whose updates it makes
+    dyna_expected_sarsa: 0.05  # as Expected SARSA's
   # confident: when a pair knows its mode. bound: the mode bound above (Hoeffding, union over
   # all pairs) | kwik: after n_known consistent outcomes; a contradiction (another outcome)
   # makes it unknown, and it then knows by an exact per-pair bound (Clopper-Pearson at
@@ -18,6 +22,10 @@ prediction:                 # Algorithm 1, transfer by prediction
     q_learning: 1000
     model_based: 1
     dyna_q: 1000            # as Q-learning's (a Dyna-Q agent with prediction is not the paper's)
+    sarsa: 1000             # ours, as Q-learning's: it, too, learns a pair's value over many real tries
+    expected_sarsa: 1000    # the same
+    dyna_sarsa: 1000        # as SARSA's
+    dyna_expected_sarsa: 1000  # as Expected SARSA's
   predictor: q_gamma0       # q_gamma0: gamma = 0 Q-learners (paper) | sample_mean (authors' code)
   predictor_alpha: 0.2      # paper
   # How the authors_code predicate counts (the novel predicate counts neither): ours

@@ -30,7 +30,9 @@ import functools
 from collections import namedtuple  # Params: scalars only, no reference counts
 
 import numpy as np
+from numba.core import types
 from numba.experimental import structref
+from numba.extending import overload
 
 from .. import jit, learners
 from ..jit import State, StateType, define_state, inline_kernel, kernel
@@ -82,6 +84,10 @@ class EnvKnowledge(State):
         # the confident predicate: the prediction last used for <s, a> (-1: none since the
         # last real try), checked against the next real try of <s, a>
         "pred_s",     # int64[nS, nA]
+        # an on-policy learner's real transition <s, a, s'> whose update waits for the next
+        # action (-1: none), and its reward (learn, release)
+        "pending",    # int64[3]
+        "pending_r",  # float64[1]
         # each learner's own (learners/: KNOWLEDGE), zero-size in a run of another learner
         *learners.KNOWLEDGE,
     )
@@ -142,11 +148,33 @@ Params = namedtuple("Params", [
 
 # ------------------------------------------------------------------------------ the parts
 @inline_kernel
-def update_learner(env, ek, p, learner, s, a, s2, r, real, counters):
+def update_learner(env, ek, p, learner, s, a, s2, r, real, a2, counters):
     """Update L_e with one transition, real or predicted (one 'update' of Section II): the
-    learner's own update (learners/), which counts the state backups it does."""
+    learner's own update (learners/), given the next action a2 (-1: none), which counts the
+    state backups it does."""
     counters[ENV_UPDATES] += 1
-    counters[BACKUPS] += learners.update(env, ek, p, learner, s, a, s2, r, real)
+    counters[BACKUPS] += learners.update(env, ek, p, learner, s, a, s2, r, real, a2)
+
+
+def release(env, ek, p, learner, a2, counters):
+    """An on-policy learner's waiting real transition (learn) updates L_e, given the next
+    action a2 (-1: there is none, the episode or task ended); nothing if none waits. Of a
+    learner that is not on-policy, a constant of the kernel, no code at all (so its update is
+    not inlined again where it could not run)."""
+
+
+@overload(release, inline="always", prefer_literal=True)
+def _release(env, ek, p, learner, a2, counters):
+    if isinstance(learner, types.IntegerLiteral) and not learners.LEARNERS_BY_ID[
+            learner.literal_value].ON_POLICY:
+        return lambda env, ek, p, learner, a2, counters: None
+
+    def impl(env, ek, p, learner, a2, counters):
+        if ek.pending[0] >= 0:
+            update_learner(env, ek, p, learner, ek.pending[0], ek.pending[1], ek.pending[2],
+                           ek.pending_r[0], True, a2, counters)
+            ek.pending[0] = -1
+    return impl
 
 
 @inline_kernel
@@ -188,7 +216,20 @@ def agent_centric_experience(env, ak, predictor, d, a):
 # ----------------------------------------------------------------------------- Algorithm 1
 @inline_kernel
 def choose(env, ek, ak, p, learner, method, predictor, confident, prior, s, d, t, counters):
-    """In the observed states s and d, transfer knowledge and select the action a' to execute.
+    """In the observed states s and d, transfer knowledge and select the action a' to execute
+    (transfer_and_select); an on-policy learner's last real transition then updates L_e with
+    a' (release)."""
+    a = transfer_and_select(env, ek, ak, p, learner, method, predictor, confident, prior, s,
+                            d, t, counters)
+    release(env, ek, p, learner, a, counters)
+    return a
+
+
+@inline_kernel
+def transfer_and_select(env, ek, ak, p, learner, method, predictor, confident, prior, s, d, t,
+                        counters):
+    """Algorithm 1 before acting: in the observed states s and d, transfer knowledge and
+    select the action a' to execute.
 
     With ``prior`` (method.prediction.prior=pseudo_counts) a prediction is the pair's outcome
     distribution (predictor.table_prior; any other predictor's prediction as one outcome),
@@ -230,7 +271,7 @@ def choose(env, ek, ak, p, learner, method, predictor, confident, prior, s, d, t
             else:
                 if confident:
                     ek.pred_s[s, a] = s_hat  # what its validation checks
-                update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, counters)
+                update_learner(env, ek, p, learner, s, a, s_hat, r_hat, False, -1, counters)
     elif method == SHARED_FEATURES:
         # a novel state gets the agent-centric values: at its first departures, or on arrival
         # (learn), where the state the agent is placed in, never arrived in, gets them here
@@ -262,6 +303,15 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior,
     drops what predictions put into its knowledge of the pair (learners.forget: the
     model-based learner, which predicts only before the first real try, validate() holding
     its t_e at 1, drops them from its model).
+
+    An on-policy learner's update of the transition (learners/: ON_POLICY) waits for the next
+    action: the next ``choose`` gives it, after the predictions made in s2; where an episode
+    is cut by the time limit, ``release`` gives -1 (no next action); into a terminal state it
+    runs here (a terminal state is worth 0 whatever follows). Everything else here runs at
+    once, in Algorithm 1's order. The task's last transition, whose next action is never
+    chosen, waits for good (our choice: so the Q a run stopped after step t ends with is
+    the Q its greedy policy at t is taken from, run_task's checkpoints; a learner that is not
+    on-policy has the update of every transition).
     """
     if confident and method == PREDICTION and ek.pred_s[s, a] >= 0:
         i = env.pair[d, a]
@@ -274,7 +324,11 @@ def learn(env, ek, ak, p, learner, method, predictor, confident, sensing, prior,
         learners.forget(ek, learner, s, a)
     if method == SHARED_FEATURES and p.sf_on_arrival and ek.arrivals[s2] < p.sf_visits:
         shared_features_initialise(ek.Q, ak.Q_agent, env.pair, s2, d2)  # before it is read
-    update_learner(env, ek, p, learner, s, a, s2, r, True, counters)
+    if learners.on_policy(learner) and not env.terminal[s2]:  # it waits for the next action
+        ek.pending[0], ek.pending[1], ek.pending[2] = s, a, s2
+        ek.pending_r[0] = r
+    else:
+        update_learner(env, ek, p, learner, s, a, s2, r, True, -1, counters)
     ek.T_e[s, a] += 1
     ek.visits[s] += 1
     ek.arrivals[s2] += 1
@@ -447,6 +501,8 @@ def _task_kernel(learner, method, predictor, confident, sensing, prior, stochast
                 events[t] = outcome_events(env, stochastic, j, s, a) | (
                     EVENT_END if env.terminal[s2] or truncated else 0) | (
                     EVENT_TRUNCATED if truncated else 0)
+            if truncated:  # an on-policy learner's last update of the episode: no a' in s2
+                release(env, ek, p, learner, np.int64(-1), counters)
             if env.terminal[s2] or truncated:
                 s = draw_start(env) if stochastic else env.start
                 k = 0
@@ -518,6 +574,8 @@ def new_env_knowledge(n_states, n_actions, q_init, learner, max_successors=16,
         visits=np.zeros(n_states, np.int64),
         arrivals=np.zeros(n_states, np.int64),
         pred_s=np.full((n_states, n_actions), -1, np.int64),
+        pending=np.full(3, -1, np.int64),
+        pending_r=np.zeros(1),
         **learners.knowledge(learner, n_states, n_actions, capacities),
     )
 

@@ -1,8 +1,10 @@
 """The environment-centric learners L_e, and the agent-centric predictors L_a.
 
-Learners: q_learning.py (eq. 2), model_based.py (eq. 4 with prioritized sweeping) and
-dyna_q.py (Q-learning planning on its own model: the compute-matched control). Each learner
-module declares its face, which the rest of the package reads from LEARNERS:
+Learners: q_learning.py (eq. 2), model_based.py (eq. 4 with prioritized sweeping), sarsa.py
+(on-policy: its update is given the next action), expected_sarsa.py, and the compute-matched
+controls dyna_q.py, dyna_sarsa.py and dyna_expected_sarsa.py (each planning on its own model
+with its learner's update). Each learner module declares its face (FACE below, checked when
+this package loads), which the rest of the package reads from LEARNERS:
 
 - ``NAME`` (its name in configs: ``figure.learners``), ``ID`` (the compile-time constant the
   kernels are built for), ``TITLE`` and ``SHORT`` (figure and table labels);
@@ -12,25 +14,33 @@ module declares its face, which the rest of the package reads from LEARNERS:
 - ``KNOWLEDGE``: its fields of the environment-centric knowledge beyond Q, T_e and visits, and
   ``knowledge(n_states, n_actions, capacities, used)``: their arrays (empty unless used);
 - ``COMPUTE_MATCHED``: (the learner, its Params overrides) that runs no transfer with the
-  work a step its transfer by prediction spends (the method ``compute_matched``), or None; a
-  learner whose PARAMS has ``matched_backups`` gets that budget measured on pilot runs of
-  its transfer by prediction before the scored runs (run/conditions.py: pilot);
+  work a step its transfer by prediction spends (the method ``compute_matched``), or None (it
+  is a control itself: a figure runs no compute_matched condition of it); a learner whose
+  PARAMS has ``matched_backups`` gets that budget measured on pilot runs of its transfer by
+  prediction before the scored runs (run/conditions.py: pilot);
 - ``COMPUTE``: the kind of work (a key of ``work``'s) a compute-matched control must match,
   and ``work(updates, predictions, returned)``: its work a step, {value_updates, backups,
   model_updates}, from a run's counters (L_e's updates, the predictions among them, and what
   its update returned), arrays or numbers;
-- the kernels ``update(env, ek, p, s, a, s2, r, real) -> backups`` (L_e updated with one
-  transition, real or predicted), ``forget(ek, s, a)`` (what predicted transitions put
-  into its knowledge of (s, a) dropped: the confident predicate's retraction) and
-  ``prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat) -> backups`` (the
-  prediction as a prior: the outcome distribution ``states[:n]``, ``rewards[:n]`` seen
-  ``counts[:n]`` times, and its point prediction; method.prediction.prior=pseudo_counts).
+- ``ON_POLICY``: True if its update of a real transition reads the next action a2, which
+  Algorithm 1 then gives it (core/algorithm.py: the update waits until a2 is chosen);
+- the kernels ``update(env, ek, p, s, a, s2, r, real, a2) -> backups`` (L_e updated with one
+  transition, real or predicted; a2 the action taken next in s2, or -1 where there is none to
+  give: a predicted transition, a real one of a learner that is not ON_POLICY, into a
+  terminal state, cut by the time limit or ending the task), ``forget(ek, s, a)`` (what
+  predicted transitions put into its knowledge of (s, a) dropped: the confident predicate's
+  retraction) and ``prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat) ->
+  backups`` (the prediction as a prior: the outcome distribution ``states[:n]``,
+  ``rewards[:n]`` seen ``counts[:n]`` times, and its point prediction;
+  method.prediction.prior=pseudo_counts).
 
-A new learner is a module here, its line in LEARNERS and its branch in the three dispatchers
-below, and its block in conf/learner/tabular.yaml. In a kernel the learner is a constant of
-the kernel (a literal type), and the dispatchers compile to its own update alone: no other
+A new learner is a module here and its line in _MODULES (and its block in
+conf/learner/tabular.yaml if it has a Config): the dispatchers below and the tests'
+per-learner cases are built from LEARNERS. In a kernel the learner is a constant of the
+kernel (a literal type), and the dispatchers compile to its own update alone: no other
 learner's code is typed or inlined into the kernel (tests/integration/test_kernels.py checks
-it). Inlined, every learner's code would be copied into every kernel and pruned only after,
+it); a part of Algorithm 1 called directly with a learner (as tests do) is compiled for that
+learner as a constant (numba.literally). Inlined, every learner's code would be copied into every kernel and pruned only after,
 which doubled a figure's compile time; a kernel handed the learner's function instead could
 not be cached on disk (numba keys a closure by a pickle of what it captures, and a compiled
 function pickles differently in each process).
@@ -38,10 +48,12 @@ function pickles differently in each process).
 Predictors: predictor.py (the tabular predictors) and mlp.py (the network domain's
 feed-forward network).
 """
+from numba import literally
 from numba.core import types
 from numba.extending import overload
 
-from . import dyna_q, model_based, q_learning
+from . import (dyna_expected_sarsa, dyna_q, dyna_sarsa, expected_sarsa, model_based,
+               q_learning, sarsa)
 
 # A learner module's face (the module docstring), each member with the test it passes and
 # what it must be: checked when this package loads, so a learner missing one stops every
@@ -59,6 +71,7 @@ FACE = {
     "COMPUTE_MATCHED": (lambda v: v is None or isinstance(v, tuple), "a tuple or None"),
     "COMPUTE": (lambda v: isinstance(v, str), "a str"),
     "work": (callable, "a function"),
+    "ON_POLICY": (lambda v: type(v) is bool, "a bool"),
     "update": (callable, "a kernel"),
     "forget": (callable, "a kernel"),
     "prior": (callable, "a kernel"),
@@ -75,13 +88,14 @@ def check_face(module) -> None:
                         "(see predtransfer/learners/__init__.py)")
 
 
-for _module in (q_learning, model_based, dyna_q):
+_MODULES = (q_learning, model_based, dyna_q, sarsa, expected_sarsa, dyna_sarsa,
+            dyna_expected_sarsa)
+for _module in _MODULES:
     check_face(_module)
-LEARNERS = {m.NAME: m for m in (q_learning, model_based, dyna_q)}
-if len({m.ID for m in LEARNERS.values()}) != len(LEARNERS):
-    raise TypeError("learner modules share an ID: each is its kernels' constant")
-_BY_ID = {m.ID: m for m in LEARNERS.values()}
-_Q_LEARNING, _DYNA_Q = q_learning.ID, dyna_q.ID
+LEARNERS = {m.NAME: m for m in _MODULES}
+if sorted(m.ID for m in _MODULES) != list(range(len(_MODULES))):
+    raise TypeError("learner modules' IDs must be 0, 1, ...: each is its kernels' constant")
+_BY_ID = LEARNERS_BY_ID = {m.ID: m for m in _MODULES}
 
 # method.prediction.predictor: gamma = 0 Q-learners (the paper) | per-pair sample means (the
 # authors' code) | the feed-forward network (the network domain)
@@ -91,9 +105,10 @@ PREDICTORS = ("q_gamma0", "sample_mean", "mlp")
 PRIORS = ("none", "pseudo_counts")
 
 
-def update(env, ek, p, learner, s, a, s2, r, real):
-    """The learner's update with <s, a, s2, r>; returns the state backups it did."""
-    return _BY_ID[learner].update(env, ek, p, s, a, s2, r, real)
+def update(env, ek, p, learner, s, a, s2, r, real, a2):
+    """The learner's update with <s, a, s2, r> (a2: the next action, or -1); returns the state
+    backups it did."""
+    return _BY_ID[learner].update(env, ek, p, s, a, s2, r, real, a2)
 
 
 def forget(ek, learner, s, a):
@@ -106,25 +121,20 @@ def prior(env, ek, p, learner, s, a, states, rewards, counts, n, s_hat, r_hat):
     return _BY_ID[learner].prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat)
 
 
-# The learner a constant: its own update. Known only at run time (a part of Algorithm 1
-# called directly, as tests do): a branch over every learner.
+def on_policy(learner):
+    """Whether the learner's real update reads the next action (its ON_POLICY)."""
+    return _BY_ID[learner].ON_POLICY
+
 
 @overload(update, inline="always", prefer_literal=True)
-def _update(env, ek, p, learner, s, a, s2, r, real):
+def _update(env, ek, p, learner, s, a, s2, r, real, a2):
     if isinstance(learner, types.IntegerLiteral):
         own = _BY_ID[learner.literal_value].update
 
-        def impl(env, ek, p, learner, s, a, s2, r, real):
-            return own(env, ek, p, s, a, s2, r, real)
+        def impl(env, ek, p, learner, s, a, s2, r, real, a2):
+            return own(env, ek, p, s, a, s2, r, real, a2)
         return impl
-
-    def branched(env, ek, p, learner, s, a, s2, r, real):
-        if learner == _Q_LEARNING:
-            return q_learning.update(env, ek, p, s, a, s2, r, real)
-        if learner == _DYNA_Q:
-            return dyna_q.update(env, ek, p, s, a, s2, r, real)
-        return model_based.update(env, ek, p, s, a, s2, r, real)
-    return branched
+    return lambda env, ek, p, learner, s, a, s2, r, real, a2: literally(learner)
 
 
 @overload(forget, inline="always", prefer_literal=True)
@@ -135,15 +145,7 @@ def _forget(ek, learner, s, a):
         def impl(ek, learner, s, a):
             own(ek, s, a)
         return impl
-
-    def branched(ek, learner, s, a):
-        if learner == _Q_LEARNING:
-            q_learning.forget(ek, s, a)
-        elif learner == _DYNA_Q:
-            dyna_q.forget(ek, s, a)
-        else:
-            model_based.forget(ek, s, a)
-    return branched
+    return lambda ek, learner, s, a: literally(learner)
 
 
 @overload(prior, inline="always", prefer_literal=True)
@@ -154,14 +156,16 @@ def _prior(env, ek, p, learner, s, a, states, rewards, counts, n, s_hat, r_hat):
         def impl(env, ek, p, learner, s, a, states, rewards, counts, n, s_hat, r_hat):
             return own(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat)
         return impl
+    return (lambda env, ek, p, learner, s, a, states, rewards, counts, n, s_hat, r_hat:
+            literally(learner))
 
-    def branched(env, ek, p, learner, s, a, states, rewards, counts, n, s_hat, r_hat):
-        if learner == _Q_LEARNING:
-            return q_learning.prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat)
-        if learner == _DYNA_Q:
-            return dyna_q.prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat)
-        return model_based.prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat)
-    return branched
+
+@overload(on_policy, inline="always", prefer_literal=True)
+def _on_policy(learner):
+    if isinstance(learner, types.IntegerLiteral):
+        own = _BY_ID[learner.literal_value].ON_POLICY
+        return lambda learner: own
+    return lambda learner: literally(learner)
 
 
 def knowledge(learner: int, n_states: int, n_actions: int, capacities: dict) -> dict:

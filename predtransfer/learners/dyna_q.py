@@ -14,6 +14,10 @@ transfer spends 1. Dyna-Q without transfer spends the same budget on its own mod
 prediction still wins, the gain is the transferred knowledge, not the extra computation.
 ``planning_steps: 0`` (the default) gives it |A| planning updates a step, that budget. Its
 update returns the planning updates it did, which ``work`` counts as value updates.
+
+SARSA's and Expected SARSA's controls (dyna_sarsa.py, dyna_expected_sarsa.py) are the same
+Dyna over their own update, with this model, this budget (``learner.dyna_q.planning_steps``)
+and Expected SARSA's target for the planning updates (``plan``).
 """
 from dataclasses import dataclass
 
@@ -21,6 +25,7 @@ import numpy as np
 
 from ..jit import inline_kernel
 from ..schema import key
+from .expected_sarsa import expected_update
 from .q_learning import q_update
 
 NAME, ID = "dyna_q", 2
@@ -39,6 +44,7 @@ COMPUTE = "value_updates"
 # The model: each pair's latest successor and reward, whether it was tried, and the tried pairs
 # in the order first tried (drawn from by index).
 KNOWLEDGE = ("dyna_next", "dyna_reward", "dyna_tried", "dyna_pairs", "dyna_n")
+ON_POLICY = False  # Q-learning's update
 
 
 def work(updates, predictions, returned) -> dict:
@@ -63,12 +69,21 @@ def knowledge(n_states, n_actions, capacities, used) -> dict:
 
 
 @inline_kernel
-def update(env, ek, p, s, a, s2, r, real):
-    """Eq. 2 with the transition; after a real one, the model's record and the planning
-    updates. Returns the planning updates done."""
+def update(env, ek, p, s, a, s2, r, real, a2):
+    """Eq. 2 with the transition (a2 unread); after a real one, the model's record and the
+    planning updates. Returns the planning updates done."""
     q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)
     if not real:
         return 0
+    return plan(env, ek, p, s, a, s2, r, False)
+
+
+@inline_kernel
+def plan(env, ek, p, s, a, s2, r, expected):
+    """A real transition recorded in the model, then the planning updates: Q-learning's, or
+    with ``expected`` (a constant of the caller) Expected SARSA's (learners/expected_sarsa.py:
+    the Dyna controls of SARSA and Expected SARSA, whose modelled transitions have no next
+    action). Returns the planning updates done."""
     n_actions = ek.Q.shape[1]
     if not ek.dyna_tried[s, a]:
         ek.dyna_tried[s, a] = True
@@ -80,8 +95,12 @@ def update(env, ek, p, s, a, s2, r, real):
     for _ in range(n):
         pair = ek.dyna_pairs[int(np.random.random() * ek.dyna_n[0])]
         u, b = pair // n_actions, pair % n_actions
-        q_update(ek.Q, env.terminal, u, b, ek.dyna_next[u, b], ek.dyna_reward[u, b],
-                 p.alpha, p.gamma)
+        if expected:
+            expected_update(ek.Q, env.terminal, u, b, ek.dyna_next[u, b], ek.dyna_reward[u, b],
+                            p.alpha, p.gamma, p.epsilon)
+        else:
+            q_update(ek.Q, env.terminal, u, b, ek.dyna_next[u, b], ek.dyna_reward[u, b],
+                     p.alpha, p.gamma)
     return n
 
 
@@ -96,4 +115,4 @@ def prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat):
     """Prediction as a prior: one predicted update with the point prediction (s_hat, r_hat)
     (Algorithm 1 stops it at the first real try of (s, a)); the distribution is the
     model-based learner's."""
-    return update(env, ek, p, s, a, s_hat, r_hat, False)
+    return update(env, ek, p, s, a, s_hat, r_hat, False, -1)

@@ -79,6 +79,7 @@ PREDICTED_COUNTS = ("every_visit", "once")  # method.prediction.predicted_counts
 COMPUTE_MATCHED = (NAME, {})
 # What the control matches (learners/: COMPUTE): prioritized sweeping's state backups.
 COMPUTE = "backups"
+ON_POLICY = False  # eq. 4 backs up max_a' Q[s', a'] over its model, not the next action
 
 
 def work(updates, predictions, returned) -> dict:
@@ -344,7 +345,7 @@ def prioritized_sweep(env, ek, s, gamma, max_backups, theta, weight, cap_values=
 
 
 @inline_kernel
-def update(env, ek, p, s, a, s2, r, real):
+def update(env, ek, p, s, a, s2, r, real, a2):
     """The transition enters the model (counts, or the latest transition alone) as if it had
     happened (Section II); a real one then starts a prioritized sweep, and so does a predicted
     one with ``p.predicted_sweep`` (the same update, as the authors' code does), else it backs

@@ -19,6 +19,7 @@ PARAMS = ()    # Params' alpha, gamma, epsilon and random_ties are every learner
 COMPUTE_MATCHED = ("dyna_q", {})
 COMPUTE = "value_updates"
 KNOWLEDGE = ()
+ON_POLICY = False  # its update bootstraps from max_a' Q[s', a'], not the next action
 
 
 def work(updates, predictions, returned) -> dict:
@@ -88,8 +89,9 @@ def epsilon_greedy(Q, s, epsilon, random_ties):
 
 
 @inline_kernel
-def update(env, ek, p, s, a, s2, r, real):
-    """Eq. 2 with one transition, real or predicted alike; no state backups."""
+def update(env, ek, p, s, a, s2, r, real, a2):
+    """Eq. 2 with one transition, real or predicted alike (a2, the next action, unread); no
+    state backups."""
     q_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma)
     return 0
 
@@ -104,4 +106,4 @@ def prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat):
     """Prediction as a prior: one predicted update with the point prediction (s_hat, r_hat)
     (Algorithm 1 stops it at the first real try of (s, a)); the distribution is the
     model-based learner's."""
-    return update(env, ek, p, s, a, s_hat, r_hat, False)
+    return update(env, ek, p, s, a, s_hat, r_hat, False, -1)

@@ -4,7 +4,8 @@ import pytest
 
 from predtransfer.core import algorithm as alg
 from predtransfer.envs.grid import env as grid
-from tests.helpers import params
+from predtransfer.learners import LEARNERS
+from tests.helpers import FIGURE_LEARNERS, params
 
 
 def _trained_agent(train_env, p, steps=20000):
@@ -14,15 +15,18 @@ def _trained_agent(train_env, p, steps=20000):
     return ak
 
 
-@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
+@pytest.mark.parametrize("learner", FIGURE_LEARNERS)
 def test_per_step_update_and_predicate_counts(train_env, test1, learner):
-    """At most 1 + |A| L_e updates, exactly |A| predicate evaluations, at most |A| predictions
-    and one L_a training per step (the Python loop drives choose and learn through the step
-    kernels, as the robot does: compiled for the learner, as the task kernel is)."""
+    """One real L_e update and at most |A| predicted ones a step, exactly |A| predicate
+    evaluations, at most |A| predictions and one L_a training per step (the Python loop
+    drives choose and learn through the step kernels, as the robot does: compiled for the
+    learner, as the task kernel is). An on-policy learner's real update waits for the next
+    action: it lands in the next step (into a terminal state, at once)."""
     p = params(learner, "prediction")
     ak = _trained_agent(train_env, p)
     ek = alg.new_env_knowledge(test1.next_state.shape[0], 4, 10.0, p.learner)
     act, observe, _ = alg.step_kernels_for(p)
+    on_policy, waiting = LEARNERS[learner].ON_POLICY, False
     counters = np.zeros(alg.N_COUNTERS, np.int64)
     np.random.seed(0)
     s, n_actions, transferred = int(test1.start), 4, 0
@@ -36,9 +40,11 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
         s2, r = int(test1.next_state[s, a]), test1.reward[s, a]
         observe(test1, ek, ak, p, s, d, a, s2, s2, test1.agent_state[s2], r, counters)
         step = counters - before
-        assert 1 <= step[alg.ENV_UPDATES] <= 1 + n_actions
+        real = step[alg.ENV_UPDATES] - step[alg.PREDICTIONS]
+        assert real == (waiting + test1.terminal[s2] if on_policy else 1)
+        waiting = on_policy and not test1.terminal[s2]
         assert step[alg.PREDICATE_EVALS] == n_actions
-        assert step[alg.PREDICTIONS] == fires.sum() == step[alg.ENV_UPDATES] - 1
+        assert step[alg.PREDICTIONS] == fires.sum()
         assert step[alg.AGENT_TRAINING] == 1
         taken = np.arange(n_actions) == a   # the real experience of <s, a'> and of <d, a'>
         assert (ek.T_e[s] - T_e_before == taken).all()
@@ -50,6 +56,8 @@ def test_per_step_update_and_predicate_counts(train_env, test1, learner):
         transferred += step[alg.PREDICTIONS]
         s = int(test1.start) if test1.terminal[s2] else int(s2)
     assert transferred > 0  # the predicate did fire: the test is not vacuous
+    # every real transition updated L_e, but an on-policy learner's last (its a' never came)
+    assert counters[alg.ENV_UPDATES] - counters[alg.PREDICTIONS] == 3000 - waiting
 
 
 def test_perfect_predictor_predicts_the_real_transitions(test1):

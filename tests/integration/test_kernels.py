@@ -12,7 +12,8 @@ import predtransfer.envs.gym  # noqa: F401 (registers the ids)
 from benchmarks import bare_loops
 from predtransfer.core import algorithm as alg
 from predtransfer.envs.grid import env as grid
-from tests.helpers import REWARDS, ROOT, params
+from predtransfer.learners import LEARNERS
+from tests.helpers import FIGURE_LEARNERS, REWARDS, ROOT, params
 
 
 def _value_iteration(env, gamma, sweeps=2000):
@@ -119,9 +120,10 @@ def test_rollout_equals_the_kernel(tmp_path, goal):
 
 _TASKS = """
 from predtransfer.core import algorithm as alg
+from predtransfer.learners import LEARNERS
 from tests.helpers import params
 from tests.unit.test_sweeping import _bare_env
-for name in ("q_learning", "model_based", "dyna_q"):
+for name in LEARNERS:
     p = params(name)
     env = _bare_env(3, [2])
     ek = alg.new_env_knowledge(3, 4, 10.0, p.learner)
@@ -140,10 +142,12 @@ def test_a_kernel_compiles_only_its_own_learner(tmp_path):
     env = {**os.environ, "PREDTRANSFER_NUMBA_CACHE_ROOT": str(tmp_path)}
     out = subprocess.run([sys.executable, "-c", _TASKS], env=env, capture_output=True,
                          text=True, check=True, cwd=ROOT).stdout
-    assert out.split("\n")[-4:-1] == ["q_learning False", "model_based True", "dyna_q False"]
+    sweeps = [f"{name} {'prioritized_sweep' in vars(m)}" for name, m in LEARNERS.items()]
+    assert out.split("\n")[-1 - len(LEARNERS):-1] == sweeps
+    assert sweeps.count("model_based True") == 1  # (the test can see a sweep)
 
 
-@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
+@pytest.mark.parametrize("learner", FIGURE_LEARNERS)
 def test_checkpoints_are_the_greedy_policy_of_the_shorter_run_and_change_nothing(learner):
     """A snapshot after step t is the Q that a run of t steps (same seed, same start) ends with;
     the run with snapshots has the very rewards of the run without."""

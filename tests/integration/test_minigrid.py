@@ -6,7 +6,7 @@ import pytest
 from predtransfer.core import algorithm as alg
 from predtransfer.core.algorithm import EVENT_END, EVENT_GOAL, EVENT_TRUNCATED
 from predtransfer.envs.minigrid import env as mg
-from tests.helpers import REWARDS, params
+from tests.helpers import FIGURE_LEARNERS, REWARDS, params
 from tests.reference_agent import ReferenceAgent
 
 STEPS = 10_000
@@ -52,7 +52,7 @@ MG_CASES = {
 @pytest.mark.parametrize("frame", mg.FRAMES)
 @pytest.mark.parametrize("kind,reading", [("nodeath", "front"), ("native", "front_compass"),
                                           ("nodeath", "front_left_right")])
-@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
+@pytest.mark.parametrize("learner", FIGURE_LEARNERS)
 @pytest.mark.parametrize("case", MG_CASES)
 def test_kernel_equals_the_reference_agent_on_minigrid(case, learner, kind, reading, frame):
     """Episodes, the decaying reward and the egocentric predictor, kernel against the plain

@@ -11,10 +11,11 @@ from predtransfer import envs
 from predtransfer.cli import main
 from predtransfer.core import algorithm as alg
 from predtransfer.errors import InputError
+from predtransfer.learners import LEARNERS
 from predtransfer.run import runner, store
 from predtransfer.run.conditions import conditions
 from predtransfer.run.config import compose, validate
-from tests.helpers import CONF, make_cfg, stored_results, tiny
+from tests.helpers import CONF, FIGURE_LEARNERS, make_cfg, stored_results, tiny
 
 FIGURES = sorted(p.stem for p in Path(CONF, "figure").glob("*.yaml"))
 
@@ -35,6 +36,27 @@ def test_every_figure_config_runs_tiny(tmp_path, figure):
         curve = store.load_curves(store.runs_dir(tmp_path, figure))
         runs = curve.groupby(["method", "learner", "variant", "seed"])
         assert len(runs) == len(summary) and runs.step.max().eq(cfg.run.steps).all()
+
+
+GRID_FIGURES = [f for f in FIGURES if make_cfg([f"figure={f}"]).env.family == "grid"
+                and make_cfg([f"figure={f}"]).figure.learners]
+
+
+@pytest.mark.parametrize("figure", GRID_FIGURES)
+def test_every_grid_figure_runs_with_every_learner(tmp_path, figure):
+    """A learner added to LEARNERS runs every figure of the grid: the figure's methods and
+    controls, each learner's compute-matched control run by the learner it names."""
+    others = [n for n in FIGURE_LEARNERS if n not in make_cfg([f"figure={figure}"]).figure.learners]
+    cfg = make_cfg([f"figure={figure}", f"figure.learners=[{','.join(others)}]", *tiny(tmp_path)])
+    main(cfg)
+    assert (tmp_path / "figures" / f"{figure}.png").exists()
+    summary = pd.read_parquet(tmp_path / "summary.parquet")
+    assert set(summary.learner) == set(others)
+    assert len(summary) == sum(c["n_seeds"] for c in conditions(cfg))
+    for c in conditions(cfg):
+        runs = LEARNERS[c["learner"]].COMPUTE_MATCHED[0] if c["method"] == "compute_matched" \
+            else c["learner"]
+        assert c["params"]["learner"] == LEARNERS[runs].ID
 
 
 def test_results_are_identical_with_one_or_two_jobs(tmp_path):
@@ -111,7 +133,7 @@ def test_fig6_agents_are_trained_as_the_prediction_method_is(tmp_path):
     assert len(list(tmp_path.glob("*.npz"))) == 1
 
 
-@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
+@pytest.mark.parametrize("learner", FIGURE_LEARNERS)
 def test_abstract_policy_trains_once_for_every_tau(tmp_path, learner):
     """Its training task starts with no sets, so it never reads tau: training under two
     different taus gives the very same agent, and Fig. 3's taus share one trained agent."""

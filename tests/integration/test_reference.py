@@ -12,7 +12,8 @@ from predtransfer.core import algorithm as alg
 from predtransfer.core.predicates import AUTHORS_CODE, CONFIDENT, KWIK, LITERAL, NOVEL
 from predtransfer.envs.grid import env as grid
 from predtransfer.envs.tabular import TabularEnv, stochastic_tables
-from tests.helpers import REWARDS, params
+from predtransfer.learners import LEARNERS
+from tests.helpers import CONTROL_LEARNERS, FIGURE_LEARNERS, REWARDS, params
 from tests.reference_agent import ReferenceAgent
 
 TRAIN = """\
@@ -166,7 +167,7 @@ def _assert_same(ak, ref, out):
     return rewards, ek, counters
 
 
-@pytest.mark.parametrize("learner", ["q_learning", "model_based"])
+@pytest.mark.parametrize("learner", FIGURE_LEARNERS)
 @pytest.mark.parametrize("case", CASES)
 def test_kernel_equals_the_reference_agent(maps, learner, case):
     p, ak, ref, out = _both(maps, learner, case)
@@ -182,31 +183,33 @@ def test_kernel_equals_the_reference_agent(maps, learner, case):
         assert sum(ref.contradictions) > 0
     if case == "noisy_prediction_kwik" and learner == "q_learning":  # (many checks a pair)
         assert 0 < sum(ref.distrusted) < sum(e > 0 for e in ref.val_err)  # some erring trusted
-    if learner == "q_learning":
-        assert ek.T_e.max() > 1000  # the threshold t_e = 1000 was crossed
+    assert ek.T_e.max() > p.t_e  # the threshold t_e (1000 for Q-learning) was crossed
     if p.method == alg.PREDICTION or case.startswith("shared"):
         assert counters[alg.AGENT_TRAINING] == TEST_STEPS
     if case.startswith(("prediction", "sensing")) or case == "noisy_prediction":
         assert counters[alg.PREDICTIONS] > 0  # the predicate fired: not vacuous
 
 
-# Dyna-Q (the compute-matched control) without transfer, with predicted transitions and with
-# the confident predicate's retraction, and with a planning budget of its own (each kernel
-# compiles afresh: the cases are few)
+# The Dyna controls (Dyna-Q, Dyna-SARSA, ...) without transfer, with predicted transitions and
+# with the confident predicate's retraction, and with a planning budget of its own (each
+# kernel compiles afresh: the cases are few)
 DYNA_CASES = ("no_transfer", "prediction_novel", "prediction_confident")
 
 
+@pytest.mark.parametrize("learner", CONTROL_LEARNERS)
 @pytest.mark.parametrize("case, planning", [*((c, 0) for c in DYNA_CASES), ("no_transfer", 3)])
-def test_dyna_q_equals_the_reference_agent(maps, case, planning):
+def test_dyna_equals_the_reference_agent(maps, learner, case, planning):
     """Bit for bit, and its planning budget spent: |A| = 4 updates (or the 3 asked) after each
-    real step, so 1 + 4 value updates a step without transfer, as prediction's at most."""
-    p, ak, ref, out = _both(maps, "dyna_q", case, planning_steps=planning)
+    real update, so 1 + 4 value updates a step without transfer, as prediction's at most."""
+    p, ak, ref, out = _both(maps, learner, case, planning_steps=planning)
     for name, (rewards, ek, counters, ref_rewards, _) in out.items():
         assert np.array_equal(rewards, ref_rewards), f"{name}: trajectories differ"
     rewards, ek, counters, _, _ = out["test"]
     assert np.array_equal(ek.Q, np.array(ref.Q))
     assert counters.tolist() == ref.counters
-    assert counters[alg.BACKUPS] == (planning or 4) * TEST_STEPS
+    # (an on-policy learner's last transition waits for good for its next action: no map here
+    # has a terminal state)
+    assert counters[alg.BACKUPS] == (planning or 4) * (TEST_STEPS - LEARNERS[learner].ON_POLICY)
     assert ek.dyna_n[0] == len(ref.tried) == ek.dyna_tried.sum()
 
 
@@ -283,9 +286,13 @@ def slippery(env, starts=None):
 # outcome counts of the confident predicate and of the prior); the draws are the loop's
 # alone, so the other methods' parts are the deterministic cases' (each combination is a
 # kernel of its own to compile: the cases are few).
-STOCHASTIC_CASES = (("q_learning", "no_transfer"), ("q_learning", "prediction_confident"),
+STOCHASTIC_PARTS = (("q_learning", "no_transfer"), ("q_learning", "prediction_confident"),
                     ("model_based", "no_transfer"), ("model_based", "prediction_novel"),
-                    ("model_based", "prediction_prior"), ("dyna_q", "prediction_novel"))
+                    ("model_based", "prediction_prior"))
+# ... and every other learner with predictions (its update of real and predicted outcomes)
+STOCHASTIC_CASES = (*STOCHASTIC_PARTS, *((learner, "prediction_novel")
+                                         for learner in FIGURE_LEARNERS + CONTROL_LEARNERS
+                                         if learner not in dict(STOCHASTIC_PARTS)))
 
 
 STOCHASTIC_STEPS = (3000, 8000)  # training, test: thousands of slips and restarts each

@@ -23,7 +23,7 @@ def test_one_real_step_then_four_planning_updates_by_hand():
     env, ek = _bare_env(3, [2]), _knowledge(3)
     p = params("dyna_q")
     assert p.alpha == ALPHA and p.gamma == GAMMA and p.planning_steps == 0
-    assert dyna_q.update(env, ek, p, 0, 0, 1, -1.0, True) == 4
+    assert dyna_q.update(env, ek, p, 0, 0, 1, -1.0, True, -1) == 4
     assert ek.Q[0, 0] == pytest.approx(8.65536, abs=1e-12)
     Q = np.full((3, 4), 10.0)
     Q[0, 0] = ek.Q[0, 0]
@@ -33,7 +33,7 @@ def test_one_real_step_then_four_planning_updates_by_hand():
 
 def test_a_predicted_transition_is_one_update_and_not_remembered():
     env, ek = _bare_env(3, [2]), _knowledge(3)
-    assert dyna_q.update(env, ek, params("dyna_q"), 0, 1, 2, 5.0, False) == 0
+    assert dyna_q.update(env, ek, params("dyna_q"), 0, 1, 2, 5.0, False, -1) == 0
     assert ek.Q[0, 1] == pytest.approx(10 + 0.2 * (5 - 10))  # the terminal state is worth 0
     assert ek.dyna_n[0] == 0 and not ek.dyna_tried.any()
 
@@ -54,13 +54,13 @@ def test_planning_draws_the_tried_pairs_uniformly_and_remembers_the_latest_outco
     rate = 1e-4
     p = params("dyna_q", planning_steps=1, alpha=rate)
     _seed(1)
-    dyna_q.update(env, ek, p, 0, 0, 1, 0.0, True)
-    dyna_q.update(env, ek, p, 1, 2, 2, 1.0, True)
-    dyna_q.update(env, ek, p, 0, 0, 2, 0.0, True)
+    dyna_q.update(env, ek, p, 0, 0, 1, 0.0, True, -1)
+    dyna_q.update(env, ek, p, 1, 2, 2, 1.0, True, -1)
+    dyna_q.update(env, ek, p, 0, 0, 2, 0.0, True, -1)
     assert ek.dyna_n[0] == 2 and list(ek.dyna_pairs[:2]) == [0, 1 * 4 + 2]
     assert (ek.dyna_next[0, 0], ek.dyna_reward[0, 0]) == (2, 0.0)
     q00, q12 = ek.Q[0, 0], ek.Q[1, 2]
-    dyna_q.update(env, ek, p._replace(planning_steps=3000), 1, 2, 2, 1.0, True)
+    dyna_q.update(env, ek, p._replace(planning_steps=3000), 1, 2, 2, 1.0, True, -1)
     n12 = np.log((ek.Q[1, 2] - 1) / (q12 - 1)) / np.log(1 - rate) - 1  # less the real one
     n00 = np.log(ek.Q[0, 0] / q00) / np.log(1 - rate)
     assert n12 == pytest.approx(round(n12), abs=1e-3) and n00 == pytest.approx(round(n00), abs=1e-3)

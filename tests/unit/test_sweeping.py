@@ -135,7 +135,7 @@ def test_the_matched_budget_spends_its_account_from_the_queue(matched, expected)
         mb.model_add(ek, s, 0, s + 1, 0.0, False)
     p = params("model_based", max_backups=3, matched_backups=matched, gamma=GAMMA,
                theta=THETA, ps_weight=mb.WEIGHT_PROBABILITY)
-    assert mb.update(env, ek, p, n - 1, 0, n, 1e-3, True) == expected
+    assert mb.update(env, ek, p, n - 1, 0, n, 1e-3, True, -1) == expected
     assert (ek.Q[n - expected:n, 0] > 0).all() and (ek.Q[:n - expected, 0] == 0).all()
     assert ek.mb_credit[0] == (matched - expected if matched else 0.0)
 
@@ -150,9 +150,9 @@ def test_the_matched_budget_draws_tried_states_once_the_queue_is_empty():
     ek = alg.new_env_knowledge(2, 4, 0.0, alg.MODEL_BASED)
     p = params("model_based", max_backups=200, matched_backups=1.5, gamma=GAMMA, theta=THETA,
                ps_weight=mb.WEIGHT_PROBABILITY)
-    assert mb.update(env, ek, p, 0, 0, 1, 1.0, True) == 1
+    assert mb.update(env, ek, p, 0, 0, 1, 1.0, True, -1) == 1
     assert ek.mb_credit[0] == 0.5 and ek.size[0] == 0
-    assert mb.update(env, ek, p, 0, 0, 1, 1.0, True) == 2
+    assert mb.update(env, ek, p, 0, 0, 1, 1.0, True, -1) == 2
     assert ek.mb_credit[0] == 0.0
     assert ek.mb_n_states[0] == 1 and ek.mb_states[0] == 0  # listed once, at its first try
     assert ek.Q[0, 0] == 1.0
@@ -241,7 +241,7 @@ def test_a_predicted_sweep_is_the_sweep_a_real_transition_starts():
             mb.model_add(ek, s, 0, s + 1, 0.0, False)
         counters = np.zeros(alg.N_COUNTERS, np.int64)
         alg.update_learner(env, ek, p._replace(predicted_sweep=sweep), alg.MODEL_BASED,
-                           n - 1, 0, n, 1e-3, real, counters)
+                           n - 1, 0, n, 1e-3, real, -1, counters)
         results.append((ek.Q.copy(), ek.count.copy(), ek.size[0], counters[alg.BACKUPS]))
     (q_real, c_real, size_real, b_real), (q_pred, c_pred, size_pred, b_pred), \
         (q_one, c_one, _, b_one) = results
