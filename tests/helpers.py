@@ -149,3 +149,6 @@ def _learner_roles():
 
 
 FIGURE_LEARNERS, CONTROL_LEARNERS = _learner_roles()
+# The paper's learners (Fig. 3's), whose tests cross every part of a domain; another learner's
+# cases are those that reach its face in a way of their own (each test file says which).
+PAPER_LEARNERS = tuple(make_cfg(["figure=fig3"]).figure.learners)

@@ -810,3 +810,35 @@
   find: "    terminal[[s2 for s2, t in ends.items() if t]] = True"
   replace: "    terminal[[s2 for s2, t in ends.items() if t and False]] = True"
   tests: [tests/unit/test_gym_tabular.py, -k, "gymnasiums_own and frozen_lake_firm"]
+
+# ------------------------------------------------------------- SARSA and Expected SARSA
+- id: sarsa-bootstraps-from-the-action-taken-before
+  file: predtransfer/learners/sarsa.py
+  find: "Q[s, a] += alpha * (r + gamma * Q[s2, a2] - Q[s, a])"
+  replace: "Q[s, a] += alpha * (r + gamma * Q[s2, a] - Q[s, a])"
+  tests: [tests/unit/test_sarsa.py]
+- id: expected-sarsa-greedy-expectation
+  file: predtransfer/learners/expected_sarsa.py
+  find: "return (1.0 - epsilon) * state_value(Q, terminal, s) + epsilon * (total / Q.shape[1])"
+  replace: "return state_value(Q, terminal, s)"
+  tests: [tests/unit/test_sarsa.py]
+- id: expected-sarsa-terminal-worth-its-values
+  file: predtransfer/learners/expected_sarsa.py
+  find: "    if terminal[s]:\n        return 0.0\n    total = 0.0"
+  replace: "    total = 0.0"
+  tests: [tests/unit/test_sarsa.py, -k, terminal]
+- id: on-policy-update-never-given-the-next-action
+  file: predtransfer/core/algorithm.py
+  find: "    release(env, ek, p, learner, a, counters)\n    return a"
+  replace: "    release(env, ek, p, learner, np.int64(-1), counters)\n    return a"
+  tests: [tests/integration/test_reference.py, -k, "no_transfer and sarsa and not expected and not dyna and not absorbing and not first"]
+- id: on-policy-update-not-released-at-truncation
+  file: predtransfer/core/algorithm.py
+  find: "            if truncated:  # an on-policy learner's last update of the episode: no a' in s2\n                release(env, ek, p, learner, np.int64(-1), counters)\n"
+  replace: ""
+  tests: [tests/integration/test_minigrid.py, -k, "no_transfer and sarsa and not expected"]
+- id: on-policy-update-at-once
+  file: predtransfer/core/algorithm.py
+  find: "    if learners.on_policy(learner) and not env.terminal[s2]:  # it waits for the next action"
+  replace: "    if False:"
+  tests: [tests/integration/test_algorithm.py, -k, per_step]

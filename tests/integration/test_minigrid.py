@@ -6,7 +6,7 @@ import pytest
 from predtransfer.core import algorithm as alg
 from predtransfer.core.algorithm import EVENT_END, EVENT_GOAL, EVENT_TRUNCATED
 from predtransfer.envs.minigrid import env as mg
-from tests.helpers import FIGURE_LEARNERS, REWARDS, params
+from tests.helpers import FIGURE_LEARNERS, PAPER_LEARNERS, REWARDS, params
 from tests.reference_agent import ReferenceAgent
 
 STEPS = 10_000
@@ -49,11 +49,16 @@ MG_CASES = {
 }
 
 
-@pytest.mark.parametrize("frame", mg.FRAMES)
-@pytest.mark.parametrize("kind,reading", [("nodeath", "front"), ("native", "front_compass"),
-                                          ("nodeath", "front_left_right")])
-@pytest.mark.parametrize("learner", FIGURE_LEARNERS)
-@pytest.mark.parametrize("case", MG_CASES)
+MG_PARTS = [(kind, reading, frame) for kind, reading in
+            (("nodeath", "front"), ("native", "front_compass"), ("nodeath", "front_left_right"))
+            for frame in mg.FRAMES]
+# Every part for the paper's learners; for another learner, each case under one of them (its
+# episodes end and are cut as any's: the layouts' parts are the domain's, not the learner's)
+MG_RUNS = [(case, learner, *part) for case in MG_CASES for learner in FIGURE_LEARNERS
+           for part in (MG_PARTS if learner in PAPER_LEARNERS else MG_PARTS[:1])]
+
+
+@pytest.mark.parametrize("case, learner, kind, reading, frame", MG_RUNS)
 def test_kernel_equals_the_reference_agent_on_minigrid(case, learner, kind, reading, frame):
     """Episodes, the decaying reward and the egocentric predictor, kernel against the plain
     Python reference agent, bit for bit, over a training and a test layout."""

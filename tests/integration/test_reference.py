@@ -13,7 +13,7 @@ from predtransfer.core.predicates import AUTHORS_CODE, CONFIDENT, KWIK, LITERAL,
 from predtransfer.envs.grid import env as grid
 from predtransfer.envs.tabular import TabularEnv, stochastic_tables
 from predtransfer.learners import LEARNERS
-from tests.helpers import CONTROL_LEARNERS, FIGURE_LEARNERS, REWARDS, params
+from tests.helpers import CONTROL_LEARNERS, FIGURE_LEARNERS, PAPER_LEARNERS, REWARDS, params
 from tests.reference_agent import ReferenceAgent
 
 TRAIN = """\
@@ -167,8 +167,24 @@ def _assert_same(ak, ref, out):
     return rewards, ek, counters
 
 
-@pytest.mark.parametrize("learner", FIGURE_LEARNERS)
-@pytest.mark.parametrize("case", CASES)
+def _reaches_the_learner(learner, case):
+    """Whether a case is one of ``learner``'s: every case is the paper's learners'; another
+    learner's are those that reach its face in a way of their own: not a case that only sets
+    options of other learners (the plain case again), nor one whose predictions are noisy
+    (the noise is the predictor's part: it reaches a learner as the prediction it hands on,
+    as a noise-free case's does)."""
+    if learner in PAPER_LEARNERS:
+        return True
+    kw = CASES[case][1]
+    others = {k for m in LEARNERS.values() for k in m.PARAMS} - set(LEARNERS[learner].PARAMS)
+    return not (kw and set(kw) <= others) and not (kw.get("oracle") or kw.get("sensing_error"))
+
+
+LEARNER_CASES = [(learner, case) for learner in FIGURE_LEARNERS for case in CASES
+                 if _reaches_the_learner(learner, case)]
+
+
+@pytest.mark.parametrize("learner, case", LEARNER_CASES)
 def test_kernel_equals_the_reference_agent(maps, learner, case):
     p, ak, ref, out = _both(maps, learner, case)
     rewards, ek, counters = _assert_same(ak, ref, out)

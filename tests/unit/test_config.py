@@ -1,5 +1,7 @@
 """Every config file fits the schema, and bad values are named, before any run."""
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -112,7 +114,8 @@ def test_a_read_only_results_folder_is_refused(tmp_path, monkeypatch):
     (["+env.bogus=1"], "env.bogus", "no such key"),                    # env: its domain's schema
     (["method.abstract_policy.taus=[100,-5]"], "method.abstract_policy.taus", "must be > 0"),
     (["method.abstract_policy.taus=[]"], "method.abstract_policy.taus", "must not be empty"),
-    (["figure.learners=[q_learning,sarsa]"], "figure.learners", "unknown value 'sarsa'"),
+    (["figure.learners=[q_learning,q_lerning]"], "figure.learners",
+     "unknown value 'q_lerning'"),
     (["env=robot", "figure=fig8", "env.states.range_bins=[1.0,0.3]"], "env.states.range_bins",
      "increasing"),
     (["env=network", "figure=fig9", "env.network.randomise=3"], "env.network.randomise",
@@ -320,19 +323,25 @@ def test_one_value_where_a_list_is_wanted_says_how_to_write_the_list():
     assert "write method.noisy_prediction.error_rates=[0.05]" in e.value.problem
 
 
+_HYDRA_GROUPS = """
+from hydra import initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+from predtransfer import CONF_DIR
+with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+    loader = GlobalHydra.instance().config_loader()
+    groups = [g for g in loader.list_groups("") if g != "hydra"]
+    print("\\n".join(f"{g}: {', '.join(sorted(loader.get_group_options(g)))}"
+                    for g in sorted(groups)))
+"""
+
+
 def test_help_lists_the_groups_and_options_hydra_finds():
     """--help lists the config groups from conf/'s folders (config.group_options), as Hydra's
-    own listing (its config loader, on the search path) finds them."""
-    from hydra import initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
-
-    from predtransfer import CONF_DIR
+    own listing (its config loader, on the search path) finds them: in a process of its own,
+    whose config store holds no study another test registered."""
     from predtransfer.run.config import group_options, help_page
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        loader = GlobalHydra.instance().config_loader()
-        groups = [g for g in loader.list_groups("") if g != "hydra"]
-        hydras = "\n".join(f"{g}: {', '.join(sorted(loader.get_group_options(g)))}"
-                           for g in sorted(groups))
+    hydras = subprocess.run([sys.executable, "-c", _HYDRA_GROUPS], capture_output=True,
+                            text=True, check=True, cwd=ROOT).stdout.rstrip("\n")
     assert group_options() == hydras and "experiment: " in hydras
     assert hydras in help_page()
 

@@ -435,3 +435,20 @@ def test_experiments_md_reads_as_answers():
         assert (len(shown[0]) == 1) != shown[1], name  # a figure or a table, not both
         report = (ROOT / "results" / "experiments" / name / f"{name.upper()}.md").read_text()
         assert f"**Verdict.** {verdict}" in report, name
+
+
+def test_the_design_document_tables_are_the_declared_faces():
+    """docs/design.md's face tables name every member a domain and a learner module must or
+    may have (envs.FACE, METRICS, OPTIONAL; learners.FACE), and no member that is not one,
+    and it names every learner of LEARNERS: a face changed in code is changed there too."""
+    from predtransfer import envs, learners
+    text = (ROOT / "docs" / "design.md").read_text()
+
+    def members(heading):
+        body = text.split(f"\n### {heading}\n", 1)[1].split("\n### ", 1)[0]
+        return {re.split(r"[(`]", name)[0] for row in rows(body)[2:]
+                for name in re.findall(r"`([^`]+)`", row[0])}
+    assert members("An environment family") == {*envs.FACE, "METRICS", *envs.OPTIONAL}
+    assert members("A learner") == set(learners.FACE)
+    for name in learners.LEARNERS:
+        assert f"`{name}`" in text, name
