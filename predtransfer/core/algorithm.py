@@ -158,9 +158,10 @@ def update_learner(env, ek, p, learner, s, a, s2, r, real, a2, counters):
 
 def release(env, ek, p, learner, a2, counters):
     """An on-policy learner's waiting real transition (learn) updates L_e, given the next
-    action a2 (-1: there is none, the episode or task ended); nothing if none waits. Of a
+    action a2 (-1: there is none, the episode was cut); nothing if none waits. Of a
     learner that is not on-policy, a constant of the kernel, no code at all (so its update is
-    not inlined again where it could not run)."""
+    not inlined again where it could not run). A loop that cuts an episode calls it with -1
+    (task_kernel's time limit, the network's dropped message)."""
 
 
 @overload(release, inline="always", prefer_literal=True)

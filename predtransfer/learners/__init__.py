@@ -27,7 +27,7 @@ this package loads), which the rest of the package reads from LEARNERS:
 - the kernels ``update(env, ek, p, s, a, s2, r, real, a2) -> backups`` (L_e updated with one
   transition, real or predicted; a2 the action taken next in s2, or -1 where there is none to
   give: a predicted transition, a real one of a learner that is not ON_POLICY, into a
-  terminal state, cut by the time limit or ending the task), ``forget(ek, s, a)`` (what
+  terminal state, or of an episode cut short), ``forget(ek, s, a)`` (what
   predicted transitions put into its knowledge of (s, a) dropped: the confident predicate's
   retraction) and ``prior(env, ek, p, s, a, states, rewards, counts, n, s_hat, r_hat) ->
   backups`` (the prediction as a prior: the outcome distribution ``states[:n]``,
@@ -40,9 +40,9 @@ per-learner cases are built from LEARNERS. In a kernel the learner is a constant
 kernel (a literal type), and the dispatchers compile to its own update alone: no other
 learner's code is typed or inlined into the kernel (tests/integration/test_kernels.py checks
 it); a part of Algorithm 1 called directly with a learner (as tests do) is compiled for that
-learner as a constant (numba.literally). Inlined, every learner's code would be copied into every kernel and pruned only after,
-which doubled a figure's compile time; a kernel handed the learner's function instead could
-not be cached on disk (numba keys a closure by a pickle of what it captures, and a compiled
+learner as a constant (numba.literally). Inlined, every learner's code would be copied into
+every kernel and pruned only after, which doubled a figure's compile time; a kernel handed
+the learner's function instead could not be cached on disk (numba keys a closure by a pickle of what it captures, and a compiled
 function pickles differently in each process).
 
 Predictors: predictor.py (the tabular predictors) and mlp.py (the network domain's

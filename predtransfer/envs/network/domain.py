@@ -213,6 +213,8 @@ def network_kernel(learner, method, predictor, prior=False):
                       a, s2, s2, s2, r, counters)
             rewards[t] = r
             hops += 1
+            if hops >= max_hops:  # the message dropped: an on-policy learner's update of
+                alg.release(env, ek, p, learner, np.int64(-1), counters)  # it has no a'
             if env.terminal[s2] or hops >= max_hops:
                 s = new_message(n)
                 hops = 0
