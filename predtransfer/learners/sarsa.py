@@ -11,6 +11,11 @@ no next action to give (a2 = -1: a predicted transition, a real one cut by the t
 ending the task) the target is Expected SARSA's, the expectation of Q[s', A'] under the
 epsilon-greedy policy (learners/expected_sarsa.py): the value of the policy it learns,
 without a draw that would shift the run's random stream. A terminal s' is worth 0.
+
+Being on-policy, it (as Expected SARSA) learns the best policy that keeps exploring, not
+Q*: where an exploring move costs (lava beside the short way), its greedy policy can stay
+away from the optimum's, and the yardstick's policy gap (core/optimality.py) measures that
+distance (tests/unit/test_sarsa.py: the fixed point, and the textbook's cliff).
 """
 from ..jit import inline_kernel
 from .expected_sarsa import expected_update

@@ -102,3 +102,34 @@ def test_on_the_cliff_sarsa_keeps_off_the_edge_and_q_learning_walks_it(seed):
         assert reward > q_reward and falls < q_falls / 2, learner
     path = out["expected_sarsa"][0]
     assert path is not None and len(path) - 1 > 13 and len(edge & set(path)) < len(edge) / 2
+
+
+def test_expected_sarsa_converges_to_the_value_of_the_best_exploring_policy():
+    """In a deterministic task Expected SARSA's update draws nothing, so it converges, at any
+    rate, to the fixed point of Q(s,a) = r + gamma E_pi[Q(s', A')] under its epsilon-greedy
+    policy pi: value iteration of that equation (written here), not of eq. 2's max. Where
+    exploring costs (a lava cell beside the short way), that fixed point is not Q*, which is why
+    an on-policy learner's greedy policy can stay short of the optimum (the figures' policy
+    gap). A small map, epsilon 0.5 and 2,000,000 steps, so every pair is tried thousands of
+    times (the convergence is asymptotic: a pair tried a dozen times is still far from it)."""
+    from predtransfer.envs.grid import env as grid
+    from tests.helpers import REWARDS
+    text = "#######\n#S..~.#\n#.#.#.#\n#..~.G#\n#######\n"
+    env = grid.compile_grid(grid.parse_map(text, "small"), REWARDS, "restart")
+    eps, gamma = 0.5, 0.9
+    ns, R, T = env.next_state, env.reward, env.terminal
+    Q = np.zeros(ns.shape)
+    for _ in range(2000):
+        V = np.where(T, 0.0, (1 - eps) * Q.max(axis=1) + eps * Q.mean(axis=1))
+        Q = R + gamma * V[ns]
+    Q_star = np.zeros(ns.shape)
+    for _ in range(2000):
+        Q_star = R + gamma * np.where(T, 0.0, Q_star.max(axis=1))[ns]
+    p = params("expected_sarsa")._replace(alpha=0.5, gamma=gamma, epsilon=eps)
+    ek = alg.new_env_knowledge(ns.shape[0], 4, 0.0, p.learner)
+    ak = alg.new_agent_knowledge(env.pair.size, len(env.dims), 0.0)
+    alg.run_task(env, ek, ak, p, 2_000_000, 3)
+    tried = ek.T_e > 0
+    assert tried[ek.visits > 0].all() and ek.T_e[tried].min() > 1000
+    assert np.abs(ek.Q - Q)[tried].max() < 1e-9
+    assert np.abs(Q - Q_star)[tried].max() > 0.1  # (not Q*: the test can tell them apart)
