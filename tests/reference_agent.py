@@ -3,8 +3,9 @@
 One agent with every environment-centric learner (Q-learning, eq. 2; model-based RL with
 prioritized sweeping, eq. 4; SARSA, whose update of a real transition waits for the next
 action; Expected SARSA; Dyna-Q, Dyna-SARSA and Dyna-Expected-SARSA, each planning on its own
-model), the four transfer methods (none, shared features, abstract policy, prediction), every reading of the knowledge transfer predicate (novel, literal,
-authors_code, confident under either known-ness), prediction as a prior (pseudo-counts), both tabular predictors (gamma = 0 Q-learners, per-pair sample means) and
+model), the four transfer methods (none, shared features, abstract policy, prediction),
+every reading of the knowledge transfer predicate (novel, literal, authors_code, confident
+under either known-ness), prediction as a prior (pseudo-counts), both tabular predictors (gamma = 0 Q-learners, per-pair sample means) and
 Fig. 6's perfect predictor with random errors. It takes the kernels' parameters (a Params) and
 counts the same work (algorithm.N_COUNTERS), written from the paper's and the config's words,
 not from the kernels: plain lists and dicts, one method per part.
@@ -520,6 +521,8 @@ class ReferenceAgent:
                     and not self.terminal[s2]:                   # SARSA: Q[s', a']
                 target = self.Q[s2][a2]
             else:                        # Expected SARSA, and SARSA without a next action
+                assert p.learner in (expected_sarsa.ID, dyna_expected_sarsa.ID, sarsa.ID,
+                                     dyna_sarsa.ID), f"no reference update of learner {p.learner}"
                 target = self.expected_value(s2)
             self.Q[s][a] += p.alpha * (r + p.gamma * target - self.Q[s][a])
             if p.learner in (dyna_q.ID, dyna_sarsa.ID, dyna_expected_sarsa.ID) and real:

@@ -585,6 +585,11 @@ def describe(error: Exception, keys=None) -> InputError:
         known = keys if keys is not None else [k for k, _ in help_lines(Config)]
         if name in known:  # a mapping the override merges into, which refuses new keys
             return InputError(name, f"a mapping: set it whole with ++{name}={{...}}")
+        free = [k for k in known if name.startswith(f"{k}.")]  # inside a block of free keys
+        if free:  # (the env block, whose keys its domain declares and checks)
+            return InputError(name, f"no such key in {free[0]} as composed: to add it, write "
+                                    f"+{name}=VALUE (python -m predtransfer --cfg job shows "
+                                    "the keys there)")
         return unknown_key(name, name, known)
     full_key = getattr(cause, "full_key", None)
     if full_key:  # a value of the wrong type, in a file or on the command line

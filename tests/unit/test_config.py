@@ -133,6 +133,16 @@ def test_every_key_is_checked_by_its_one_declaration(overrides, where, problem):
     assert e.value.where == where and problem in e.value.problem
 
 
+def test_a_key_added_inside_the_env_block_without_plus_says_how():
+    """The env block's keys are its domain's: a new one there (a Gymnasium task's kwargs) is
+    added with +, which the one line says, naming the key, not listing every schema key."""
+    with pytest.raises(InputError) as e:
+        make_cfg(["env=gym_tabular", "env.train.kwargs.foo=1"])
+    assert e.value.where == "env.train.kwargs.foo"
+    assert "+env.train.kwargs.foo=VALUE" in e.value.problem and "run.seeds" not in str(e.value)
+    make_cfg(["env=gym_tabular", "+env.train.kwargs.foo=1"])  # as it says: composed
+
+
 @pytest.mark.parametrize("overrides, where, says", [
     (["run.seeds=100000000"], "run.seeds", "beyond the limit of 10,000"),
     # 10^12 steps on one worker: 400 MiB + 34 bytes a step, (400 * 2^20 + 34 * 10^12) / 2^30
