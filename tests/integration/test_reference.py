@@ -305,9 +305,11 @@ def slippery(env, starts=None):
 STOCHASTIC_PARTS = (("q_learning", "no_transfer"), ("q_learning", "prediction_confident"),
                     ("model_based", "no_transfer"), ("model_based", "prediction_novel"),
                     ("model_based", "prediction_prior"))
-# ... and every other learner with predictions (its update of real and predicted outcomes)
+# ... and every other learner with predictions (its update of real and predicted outcomes);
+# of the Dyna controls one, whose model of drawn outcomes (the latest) is every one's
+# (dyna_q.plan: they differ only in the update their deterministic cases check)
 STOCHASTIC_CASES = (*STOCHASTIC_PARTS, *((learner, "prediction_novel")
-                                         for learner in FIGURE_LEARNERS + CONTROL_LEARNERS
+                                         for learner in FIGURE_LEARNERS + CONTROL_LEARNERS[:1]
                                          if learner not in dict(STOCHASTIC_PARTS)))
 
 
