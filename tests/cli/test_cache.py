@@ -12,12 +12,6 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from unittest import mock
-
-import numba
-
-from predtransfer import jit
-from predtransfer.core import predicates
 
 PACKAGE = Path(__file__).resolve().parents[2] / "predtransfer"
 
@@ -63,14 +57,34 @@ def test_editing_an_inlined_function_in_another_file_recompiles(tmp_path):
     assert len(list(cache.glob("src-*"))) == 2
 
 
-# Two processes that need one kernel at once: each says "waiting" and calls jit.call, then
-# prints how often the kernel was compiled (a cache miss) and loaded (a hit) in it.
+# Two processes that need one kernel at once: a task kernel (seconds to compile, so without
+# the lock the two compiles would overlap for certain). Each names the kernel's compile lock
+# as jit.call looks it up and waits for a line on stdin (the test takes the lock meanwhile),
+# then runs the task and prints how often the kernel was compiled (a cache miss) and loaded
+# (a hit) in it.
 LOCK_SCRIPT = """
+import sys
 from predtransfer import jit
-from predtransfer.core import predicates
-print("waiting", flush=True)
-jit.call(predicates.majority_shown, 8, 9, 0.05)
-stats = predicates.majority_shown.stats
+from predtransfer.core import algorithm as alg
+from predtransfer.envs.grid import env as grid
+from tests.helpers import params
+looked_up = jit.compile_lock_path
+
+
+def announced(dispatcher, sig):
+    path = looked_up(dispatcher, sig)
+    print(path, flush=True)
+    sys.stdin.readline()
+    return path
+
+
+jit.compile_lock_path = announced
+env = grid.compile_grid(grid.parse_map("#####\\n#S.G#\\n#####\\n", "tiny"),
+                        dict(open=-0.01, wall=-0.1, lava=-1.0, goal=10.0), "restart")
+p = params("q_learning", "no_transfer")
+ek = alg.new_env_knowledge(env.next_state.shape[0], 4, 10.0, p.learner)
+alg.run_task(env, ek, alg.new_agent_knowledge(env.pair.size, 2, 10.0), p, 100, 1)
+stats = alg.task_kernel(*alg.kernel_key(p)).stats
 print(sum(stats.cache_misses.values()), sum(stats.cache_hits.values()))
 """
 
@@ -81,22 +95,20 @@ def test_two_processes_needing_one_kernel_compile_it_once(tmp_path):
     lock both would compile."""
     env = {**os.environ, "PREDTRANSFER_NUMBA_CACHE_ROOT": str(tmp_path)}
     env.pop("NUMBA_CACHE_DIR", None)
-    folder = subprocess.run([sys.executable, "-c", "from numba.core import config as c; "
-                             "import predtransfer; print(c.CACHE_DIR)"], env=env, check=True,
-                            capture_output=True, text=True, cwd=PACKAGE.parent).stdout.strip()
-    env["NUMBA_CACHE_DIR"] = folder  # what predtransfer's import chose, for this process too
-    with mock.patch.object(numba.config, "CACHE_DIR", folder):
-        sig = (numba.typeof(8), numba.typeof(9), numba.typeof(0.05))
-        path = jit.compile_lock_path(predicates.majority_shown, sig)
-    assert path is not None and path.startswith(folder)
+    procs = [subprocess.Popen([sys.executable, "-c", LOCK_SCRIPT], env=env, text=True,
+                              stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                              cwd=PACKAGE.parent) for _ in range(2)]
+    paths = {proc.stdout.readline().strip() for proc in procs}
+    assert len(paths) == 1  # one kernel, one lock, inside the fresh cache
+    (path,) = paths
+    assert path.startswith(str(tmp_path))
     with open(path, "a") as handle:
         fcntl.flock(handle, fcntl.LOCK_EX)
-        procs = [subprocess.Popen([sys.executable, "-c", LOCK_SCRIPT], env=env, text=True,
-                                  stdout=subprocess.PIPE, cwd=PACKAGE.parent) for _ in range(2)]
         for proc in procs:
-            assert proc.stdout.readline().strip() == "waiting"
-        time.sleep(1.0)  # both are past "waiting": in jit.call, on the lock
+            proc.stdin.write("go\n")
+            proc.stdin.flush()
+        time.sleep(1.0)  # both are in jit.call, on the lock
         assert all(proc.poll() is None for proc in procs)
         fcntl.flock(handle, fcntl.LOCK_UN)
-    counts = sorted(tuple(map(int, proc.communicate(timeout=120)[0].split())) for proc in procs)
+    counts = sorted(tuple(map(int, proc.communicate(timeout=300)[0].split())) for proc in procs)
     assert counts == [(0, 1), (1, 0)]
