@@ -166,8 +166,8 @@ def release(env, ek, p, learner, a2, counters):
 
 @overload(release, inline="always", prefer_literal=True)
 def _release(env, ek, p, learner, a2, counters):
-    if isinstance(learner, types.IntegerLiteral) and not learners.LEARNERS_BY_ID[
-            learner.literal_value].ON_POLICY:
+    if isinstance(learner, types.IntegerLiteral) and not learners.on_policy(
+            learner.literal_value):
         return lambda env, ek, p, learner, a2, counters: None
 
     def impl(env, ek, p, learner, a2, counters):

@@ -95,7 +95,7 @@ for _module in _MODULES:
 LEARNERS = {m.NAME: m for m in _MODULES}
 if sorted(m.ID for m in _MODULES) != list(range(len(_MODULES))):
     raise TypeError("learner modules' IDs must be 0, 1, ...: each is its kernels' constant")
-_BY_ID = LEARNERS_BY_ID = {m.ID: m for m in _MODULES}
+_BY_ID = {m.ID: m for m in _MODULES}
 
 # method.prediction.predictor: gamma = 0 Q-learners (the paper) | per-pair sample means (the
 # authors' code) | the feed-forward network (the network domain)

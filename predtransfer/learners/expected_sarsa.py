@@ -13,6 +13,7 @@ its updates run where Q-learning's do; with epsilon 0 it is Q-learning. Its epsi
 run's (``learner.epsilon``, or a prediction method's own), the policy it evaluates.
 """
 from ..jit import inline_kernel
+from . import q_learning
 from .q_learning import state_value
 
 NAME, ID = "expected_sarsa", 4
@@ -25,19 +26,10 @@ COMPUTE_MATCHED = ("dyna_expected_sarsa", {})
 COMPUTE = "value_updates"
 KNOWLEDGE = ()
 ON_POLICY = False  # the expectation stands in for the next action
-
-
-def work(updates, predictions, returned) -> dict:
-    """Its work a step (learners/: work), as Q-learning's: one value update an update of L_e."""
-    return {"value_updates": updates, "backups": 0 * updates, "model_updates": 0 * updates}
-
-
-def params(cfg) -> dict:
-    return {}
-
-
-def knowledge(n_states, n_actions, capacities, used) -> dict:
-    return {}
+# Q-learning's: one value update an update of L_e, no keys or knowledge of its own, nothing
+# for a predicted transition to leave but its update of Q
+work, params, knowledge, forget = q_learning.work, q_learning.params, q_learning.knowledge, \
+    q_learning.forget
 
 
 @inline_kernel
@@ -63,11 +55,6 @@ def update(env, ek, p, s, a, s2, r, real, a2):
     backups."""
     expected_update(ek.Q, env.terminal, s, a, s2, r, p.alpha, p.gamma, p.epsilon)
     return 0
-
-
-@inline_kernel
-def forget(ek, s, a):
-    """Nothing to drop: a predicted transition left only its update of Q."""
 
 
 @inline_kernel

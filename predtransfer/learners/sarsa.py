@@ -18,6 +18,7 @@ away from the optimum's, and the yardstick's policy gap (core/optimality.py) mea
 distance (tests/unit/test_sarsa.py: the fixed point, and the textbook's cliff).
 """
 from ..jit import inline_kernel
+from . import q_learning
 from .expected_sarsa import expected_update
 
 NAME, ID = "sarsa", 3
@@ -30,19 +31,10 @@ COMPUTE_MATCHED = ("dyna_sarsa", {})
 COMPUTE = "value_updates"
 KNOWLEDGE = ()
 ON_POLICY = True
-
-
-def work(updates, predictions, returned) -> dict:
-    """Its work a step (learners/: work), as Q-learning's: one value update an update of L_e."""
-    return {"value_updates": updates, "backups": 0 * updates, "model_updates": 0 * updates}
-
-
-def params(cfg) -> dict:
-    return {}
-
-
-def knowledge(n_states, n_actions, capacities, used) -> dict:
-    return {}
+# Q-learning's: one value update an update of L_e, no keys or knowledge of its own, nothing
+# for a predicted transition to leave but its update of Q
+work, params, knowledge, forget = q_learning.work, q_learning.params, q_learning.knowledge, \
+    q_learning.forget
 
 
 @inline_kernel
@@ -60,11 +52,6 @@ def update(env, ek, p, s, a, s2, r, real, a2):
     """SARSA's update with one transition and the next action a2 (-1: none); no backups."""
     sarsa_update(ek.Q, env.terminal, s, a, s2, r, a2, p.alpha, p.gamma, p.epsilon)
     return 0
-
-
-@inline_kernel
-def forget(ek, s, a):
-    """Nothing to drop: a predicted transition left only its update of Q."""
 
 
 @inline_kernel

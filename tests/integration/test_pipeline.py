@@ -38,15 +38,15 @@ def test_every_figure_config_runs_tiny(tmp_path, figure):
         assert len(runs) == len(summary) and runs.step.max().eq(cfg.run.steps).all()
 
 
-GRID_FIGURES = [f for f in FIGURES if make_cfg([f"figure={f}"]).env.family == "grid"
-                and make_cfg([f"figure={f}"]).figure.learners]
+GRID_FIGURES = {f: tuple(c.figure.learners) for f in FIGURES
+                if (c := make_cfg([f"figure={f}"])).env.family == "grid" and c.figure.learners}
 
 
 @pytest.mark.parametrize("figure", GRID_FIGURES)
 def test_every_grid_figure_runs_with_every_learner(tmp_path, figure):
     """A learner added to LEARNERS runs every figure of the grid: the figure's methods and
     controls, each learner's compute-matched control run by the learner it names."""
-    others = [n for n in FIGURE_LEARNERS if n not in make_cfg([f"figure={figure}"]).figure.learners]
+    others = [n for n in FIGURE_LEARNERS if n not in GRID_FIGURES[figure]]
     cfg = make_cfg([f"figure={figure}", f"figure.learners=[{','.join(others)}]", *tiny(tmp_path)])
     main(cfg)
     assert (tmp_path / "figures" / f"{figure}.png").exists()

@@ -11,7 +11,6 @@ from predtransfer.run.conditions import (PILOT_ROOT, PREDICTION_METHODS, conditi
 from tests.helpers import make_cfg
 
 
-
 def ids(*overrides):
     """{(learner, method, variant): run id of seed 0} of Fig. 3 under the overrides."""
     return {(c["learner"], c["method"], c["variant"]): run_id(c, 0)

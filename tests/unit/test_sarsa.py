@@ -38,8 +38,8 @@ def test_sarsa_bootstraps_from_the_next_action(a2, target):
 def test_a_terminal_state_is_worth_nothing(learner):
     env, ek, p = _knowledge(learner)
     ek.Q[2] = 100.0  # never read
-    sarsa.update(env, ek, p, 0, 0, 2, 1.0, True, 1) if learner == "sarsa" else \
-        expected_sarsa.update(env, ek, p, 0, 0, 2, 1.0, True, 1)
+    {"sarsa": sarsa, "expected_sarsa": expected_sarsa}[learner].update(env, ek, p, 0, 0, 2,
+                                                                       1.0, True, 1)
     assert ek.Q[0, 0] == pytest.approx(ALPHA * 1.0)
 
 
