@@ -232,6 +232,11 @@
   find: "for i in range(ek.n_preds[u]):"
   replace: "for i in range(min(ek.n_preds[u], 1)):"
   tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
+- id: sweep-predecessor-weight-from-the-wrong-slot
+  file: predtransfer/learners/model_based.py
+  find: "pair, k = divmod(ek.preds[u, i], n_slots)"
+  replace: "pair, k = divmod(ek.preds[u, i], n_slots); k = 0"
+  tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
 - id: sweep-passes-on-changes-within-theta
   file: predtransfer/learners/model_based.py
   find: "        if dv <= theta:\n            continue"

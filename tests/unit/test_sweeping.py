@@ -164,19 +164,21 @@ def test_the_matched_budget_draws_tried_states_once_the_queue_is_empty():
     (3e-5, mb.WEIGHT_COUNT, 1, 3, 2),         # 3e-5 * 1 > theta
     (5e-6, mb.WEIGHT_COUNT, 3, 1, 1),         # 5e-6 * 3 = 1.5e-5 > theta, but dv < theta
 ])
+@pytest.mark.parametrize("u_first", [True, False])
 def test_predecessor_priority_weights_by_probability_or_count(dv, weight, to_u, elsewhere,
-                                                              expected):
+                                                              expected, u_first):
     """u has one predecessor p, which reached u ``to_u`` times and another state
     ``elsewhere`` times. u's value rises from 0 by dv; p is queued when dv > theta and
     dv * w > theta, w = P(u | p, a) or the count T[p, a, u]: a change within theta is never
-    passed on, whatever the weight. Backups: u alone (1), or u and then p (2)."""
+    passed on, whatever the weight. Backups: u alone (1), or u and then p (2). ``u_first``:
+    whether u or the other state is p's first successor (the weight is u's, wherever it is
+    kept)."""
     u, p, other, goal = 0, 1, 2, 3
     env = _bare_env(4, goal)
     ek = alg.new_env_knowledge(4, 4, 0.0, alg.MODEL_BASED)
-    for _ in range(to_u):
-        mb.model_add(ek, p, 0, u, 0.0, False)
-    for _ in range(elsewhere):
-        mb.model_add(ek, p, 0, other, 0.0, False)
+    for target, times in ((u, to_u), (other, elsewhere))[::1 if u_first else -1]:
+        for _ in range(times):
+            mb.model_add(ek, p, 0, target, 0.0, False)
     # u's value becomes dv: its one action reaches a state of value dv / gamma
     mb.model_add(ek, u, 0, other, 0.0, False)
     ek.Q[other, :] = dv / GAMMA
