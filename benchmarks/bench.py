@@ -124,29 +124,34 @@ def one_run_memory(learner="model_based", method="prediction") -> dict:
             "kernel_cache_misses": int(misses)}
 
 
-def joblib_scaling(seeds: int = 8) -> dict:
-    """Wall time of one figure sweep (Fig. 3, ``seeds`` seeds, full length) with 1 and 2 jobs.
+def joblib_scaling(seeds: int = 8, repeats: int = 2) -> dict:
+    """Wall time of one figure sweep (Fig. 3, ``seeds`` seeds, full length) with 1 and 2 jobs,
+    each the best of ``repeats`` alternating rounds (as every figure here: a round slowed by
+    the machine's other work, 15% of a round on this one, moves the ratio by as much).
 
     The runner's own worker pool (pool.local: the same initializer, so joblib reuses these
     very workers) is started and warmed before timing, as it is in a long sweep."""
     out = {}
     pool.local(2)(delayed(experiment_warm)() for _ in range(2))
-    # the figure's kernels compiled untimed: from a cold cache the runner would compile them
-    # in the first timed sweep, the 1-job one, and the speedup would count the compiling
-    cfg, _ = _params(["figure=fig3", "run.seeds=1", "run.steps=500", "run.train_steps=500",
-                      "run.jobs=2", "run.reuse_from=[]"])
-    with tempfile.TemporaryDirectory() as tmp:
-        cfg.run.results_dir = tmp
-        runner.run_figure(cfg)
-    for jobs in (1, 2):
-        cfg, _ = _params(["figure=fig3", f"run.seeds={seeds}", f"run.jobs={jobs}",
-                          "run.reuse_from=[]"])  # timed: every run computed, none copied
+    # the figure's kernels compiled and loaded untimed, on the workers (2 jobs) and in this
+    # process (1 job: joblib runs the tasks here): from a cold cache the runner would compile
+    # them in the first timed sweep, and the one-job time would count loading them
+    for jobs in (2, 1):
+        cfg, _ = _params(["figure=fig3", "run.seeds=1", "run.steps=500", "run.train_steps=500",
+                          f"run.jobs={jobs}", "run.reuse_from=[]"])
         with tempfile.TemporaryDirectory() as tmp:
             cfg.run.results_dir = tmp
-            t = time.perf_counter()
             runner.run_figure(cfg)
-            out[f"fig3_{seeds}_seeds_wall_s_{jobs}_job{'s' if jobs > 1 else ''}"] = \
-                time.perf_counter() - t
+    for _ in range(repeats):
+        for jobs in (1, 2):
+            cfg, _ = _params(["figure=fig3", f"run.seeds={seeds}", f"run.jobs={jobs}",
+                              "run.reuse_from=[]"])  # timed: every run computed, none copied
+            with tempfile.TemporaryDirectory() as tmp:
+                cfg.run.results_dir = tmp
+                t = time.perf_counter()
+                runner.run_figure(cfg)
+                name = f"fig3_{seeds}_seeds_wall_s_{jobs}_job{'s' if jobs > 1 else ''}"
+                out[name] = min(out.get(name, np.inf), time.perf_counter() - t)
     out["joblib_speedup_2_jobs"] = speedup = (out[f"fig3_{seeds}_seeds_wall_s_1_job"]
                                               / out[f"fig3_{seeds}_seeds_wall_s_2_jobs"])
     # Amdahl's law from the two times: the share f of the one-job time that does not spread
