@@ -232,10 +232,10 @@
   find: "for i in range(ek.n_preds[u]):"
   replace: "for i in range(min(ek.n_preds[u], 1)):"
   tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
-- id: sweep-predecessor-weight-from-the-wrong-slot
+- id: sweep-predecessor-weight-from-the-first-successor
   file: predtransfer/learners/model_based.py
-  find: "pair, k = divmod(ek.preds[u, i], n_slots)"
-  replace: "pair, k = divmod(ek.preds[u, i], n_slots); k = 0"
+  find: "while ek.succ[p, b, k] != u:"
+  replace: "while ek.succ[p, b, k] != u and False:"
   tests: [tests/integration/test_kernels.py, tests/unit/test_sweeping.py]
 - id: sweep-passes-on-changes-within-theta
   file: predtransfer/learners/model_based.py

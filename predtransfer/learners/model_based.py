@@ -2,9 +2,8 @@
 the package (its face: learners/__init__.py).
 
 The model keeps, for each (s, a), up to K observed successors with their counts T[s,a,s'] and
-reward sums (so R[s,a,s'] is a mean), and for each s' the list of (s, a) that led to it, each
-with the slot s' has among their successors (so a sweep finds its count without a search). Q
-is computed by eq. 4:  Q[s,a] = sum_s' P(s'|s,a) (R[s,a,s'] + gamma max_a' Q[s',a']).
+reward sums (so R[s,a,s'] is a mean), and for each s' the list of (s, a) that led to it. Q is
+computed by eq. 4:  Q[s,a] = sum_s' P(s'|s,a) (R[s,a,s'] + gamma max_a' Q[s',a']).
 
 Two models (``learner.model_based.model``): ``counts`` (eq. 4's T: every transition is counted)
 and ``latest``, the authors' "tracking" model (ModelBasedValue.cs with amnesia, lines 174-185):
@@ -239,7 +238,7 @@ def model_add_weight(ek, s, a, s2, weight, reward_part, latest):
         m = ek.n_preds[s2]
         if m == ek.preds.shape[1]:
             raise ValueError("model-based learner: more predecessors of one state than its capacity")
-        ek.preds[s2, m] = (s * n_actions + a) * ek.succ.shape[2] + k  # (s, a) and the slot
+        ek.preds[s2, m] = s * n_actions + a
         ek.n_preds[s2] = m + 1
     if latest:
         for j in range(ek.n_succ[s, a]):
@@ -314,7 +313,7 @@ def prioritized_sweep(env, ek, s, gamma, max_backups, theta, weight, cap_values=
     """Sweep from s (see module docstring), or with s < 0 go on with the queue as it stands;
     returns the number of state backups done. ``cap_values``: max_backups counts the Q values
     backed up, so the sweep stops within a state once it has backed up that many."""
-    n_actions, n_slots = ek.Q.shape[1], ek.succ.shape[2]
+    n_actions = ek.Q.shape[1]
     if s >= 0:
         queue_raise(ek, s, np.inf)
     n_backups = 0
@@ -332,8 +331,11 @@ def prioritized_sweep(env, ek, s, gamma, max_backups, theta, weight, cap_values=
         if dv <= theta:
             continue
         for i in range(ek.n_preds[u]):
-            pair, k = divmod(ek.preds[u, i], n_slots)  # u is the successor in slot k of (p, b)
-            p, b = divmod(pair, n_actions)
+            p = ek.preds[u, i] // n_actions
+            b = ek.preds[u, i] % n_actions
+            k = 0
+            while ek.succ[p, b, k] != u:
+                k += 1
             w = ek.count[p, b, k]
             if weight == WEIGHT_PROBABILITY:
                 w /= ek.total[p, b]
