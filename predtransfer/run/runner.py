@@ -90,10 +90,18 @@ def trained_agent(cond: dict, p_train, train_seed: int, cache_dir=None):
 
 def store_trained(path: Path, plain) -> None:
     """Store a trained agent, as plain arrays (_plain_agent), in trained_agent's cache."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+    store_trained_bytes(path, trained_bytes(plain))
+
+
+def trained_bytes(plain) -> bytes:
+    """A trained agent (_plain_agent) as the bytes of its cache file (load_trained reads it)."""
     arrays, info = plain
-    arrays = {**arrays, **{f"info_{k}": np.asarray(v) for k, v in info.items()}}
-    store.atomic_write(path, lambda tmp: tmp.write_bytes(_npz_bytes(arrays)))
+    return _npz_bytes({**arrays, **{f"info_{k}": np.asarray(v) for k, v in info.items()}})
+
+
+def store_trained_bytes(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    store.atomic_write(path, lambda tmp: tmp.write_bytes(data))
 
 
 def load_trained(path):
@@ -235,13 +243,15 @@ def _task(cond: dict, seed: int, trained=None, budget=None, commit=None, rid=Non
           tag=None) -> dict:
     """One run on a worker, returned whole for the driver to store: its summary, its files'
     bytes (store.run_files_bytes: the thinned curve with its series, the summary row), and the
-    agent it trained (as plain arrays), if it trained one.
+    agent it trained (its training cache file's bytes, trained_bytes), if it trained one.
     ``trained``: the run's trained agent as plain arrays, if the driver has it; ``rid`` None:
     a pilot's or a warm-up's run, whose summary alone is wanted; ``tag``: handed back."""
     t0 = time.perf_counter()
     rewards, summary, new = compute(cond, seed, None if trained is None else _agent(trained),
                                     budget)
-    out = {"tag": tag, "rid": rid, "summary": summary, "new_training": new}
+    # the agent it trained as its cache file's bytes, encoded here as the run's files are
+    out = {"tag": tag, "rid": rid, "summary": summary,
+           "new_training": None if new is None else trained_bytes(new)}
     if rid is not None:
         series = summary.pop("_series", {})
         extra_steps = [at for at, _ in series.values()]
@@ -502,7 +512,7 @@ def _keep_training(out: dict, paths: dict) -> None:
     if out["new_training"] is not None:
         path = paths.pop(out["tag"])
         if not path.exists():
-            store_trained(path, out["new_training"])
+            store_trained_bytes(path, out["new_training"])
 
 
 def _measure_pilots(todo: list, stream, commit: str, label: str) -> dict:

@@ -38,14 +38,17 @@ def test_a_worker_writes_nothing_and_returns_what_the_driver_stores(tmp_path, mo
         raise AssertionError("a worker wrote a file")
 
     for module, name in ((store, "atomic_write"), (store, "write_run"), (store, "write_run_files"),
-                         (runner, "store_trained"), (runner, "store_budget")):
+                         (runner, "store_trained"), (runner, "store_trained_bytes"),
+                         (runner, "store_budget")):
         monkeypatch.setattr(module, name, refuse)
     out = runner._task(cond, 1, None, 3.0, "c0ffee", conditions.run_id(cond, 1), "tag")
     assert not list(tmp_path.rglob("*"))
     assert out["tag"] == "tag" and out["rid"] == conditions.run_id(cond, 1)
     assert out["summary"]["git_commit"] == "c0ffee"
-    arrays, _ = out["new_training"]  # the agent as trained, before its test went on learning
     monkeypatch.undo()
+    cached = tmp_path / "agent.npz"  # the agent as trained, before its test went on learning
+    runner.store_trained_bytes(cached, out["new_training"])
+    arrays, _ = runner.load_trained(cached)
     store.write_run_files(tmp_path, out["rid"], out["files"])  # the driver's part
     assert store.is_stored(tmp_path, out["rid"])
     assert store.rows_of(tmp_path, [out["rid"]], "summary").run_id.tolist() == [out["rid"]]
