@@ -92,8 +92,9 @@ def peak_rss_kb() -> int:
 
 
 # A fresh process doing one run, as a joblib worker does: it imports the runner, reads the
-# condition (made here, in the benchmark's process) and runs it. Its kernel was compiled by
-# the warm-up here first, so what is measured is the run, not numba compiling it.
+# condition (made here, in the benchmark's process) and runs the worker's task (the run, its
+# thinned curve and the trained agent's bytes it returns to the driver). Its kernel was
+# compiled by the warm-up here first, so what is measured is the run, not numba compiling it.
 ONE_RUN = """
 import json, sys, time
 from predtransfer.core import algorithm as alg
@@ -103,7 +104,7 @@ def peak():
 c = json.loads(sys.stdin.read())
 base = peak()
 t = time.perf_counter()
-runner.run_one(c, 0)
+runner._task(c, 0, None, None, "bench", "bench-s000", "bench")
 dt = time.perf_counter() - t
 k = alg.task_kernel(*alg.kernel_key(alg.Params(**c["params"])))
 print(base, peak(), dt, sum(k.stats.cache_hits.values()), sum(k.stats.cache_misses.values()))

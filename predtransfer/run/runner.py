@@ -241,27 +241,27 @@ def compute(cond: dict, seed: int, trained=None, budget=None):
 # ------------------------------------------------------------------ a task on a worker
 def _task(cond: dict, seed: int, trained=None, budget=None, commit=None, rid=None,
           tag=None) -> dict:
-    """One run on a worker, returned whole for the driver to store: its summary, its files'
-    bytes (store.run_files_bytes: the thinned curve with its series, the summary row), and the
-    agent it trained (its training cache file's bytes, trained_bytes), if it trained one.
+    """One run on a worker, returned whole for the driver to store: its thinned curve,
+    summary and series, and the agent it trained (its training cache file's bytes,
+    trained_bytes), if it trained one.
     ``trained``: the run's trained agent as plain arrays, if the driver has it; ``rid`` None:
     a pilot's or a warm-up's run, whose summary alone is wanted; ``tag``: handed back."""
     t0 = time.perf_counter()
     rewards, summary, new = compute(cond, seed, None if trained is None else _agent(trained),
                                     budget)
-    # the agent it trained as its cache file's bytes, encoded here as the run's files are
+    # the agent it trained as its cache file's bytes (numpy's alone), so the driver only writes
     out = {"tag": tag, "rid": rid, "summary": summary,
            "new_training": None if new is None else trained_bytes(new)}
     if rid is not None:
         series = summary.pop("_series", {})
         extra_steps = [at for at, _ in series.values()]
-        steps, cumulative = thin_curve(rewards, cond["curve_points"], summary, extra_steps)
+        out["steps"], out["cumulative"] = thin_curve(rewards, cond["curve_points"], summary,
+                                                     extra_steps)
         summary.update({k: cond[k] for k in ("figure", "method", "learner", "variant",
                                              "config_variant", "config_hash")})
         summary.update(git_commit=commit, run_id=rid)
-        # encoded here, on the worker: the driver's part is to check and store the bytes
-        out["files"] = store.run_files_bytes(rid, steps, cumulative, summary, series,
-                                             list(envs.of(cond).METRICS))
+        # the driver encodes the run's files: pandas in a worker would cost each 80 MB
+        out["series"] = series
     out["seconds"] = time.perf_counter() - t0
     return out
 
@@ -589,7 +589,9 @@ def run_figures(cfgs: list, label: str = None) -> list:
                 for out in stream(_calls(tasks, budgets, commit, paths)):
                     _keep_training(out, paths)
                     directory = directories[out["tag"][0]]
-                    store.write_run_files(directory, out["rid"], out["files"])
+                    store.write_run(directory, out["rid"], out["steps"], out["cumulative"],
+                                    out["summary"], out["series"],
+                                    list(envs.of(todo[directory, out["rid"]][0]).METRICS))
                     done += 1
                     progress.update(*cost[out["tag"]], out["seconds"])
             except KeyboardInterrupt:

@@ -280,46 +280,24 @@ def locked(results_dir, label="predtransfer"):
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-def run_files_bytes(rid: str, steps, cumulative, summary: dict, series: dict = None,
-                    domain_metrics=()) -> dict:
-    """A run's two files as write_run stores them, {file name: bytes}, made without touching
-    the disk (a worker makes them: the parquet encoding is a third of the driver's time per run
-    when it stores them itself). ``series``: {name: (steps, values)} measured at some of
-    ``steps`` (e.g. the network's greedy-policy value), stored as a column of the curve, empty
-    at the other steps; ``domain_metrics``: the names of the summary values the run's domain
-    adds."""
+def write_run(directory: Path, rid: str, steps, cumulative, summary: dict,
+              series: dict = None, domain_metrics=()) -> None:
+    """``series``: {name: (steps, values)} measured at some of ``steps`` (e.g. the network's
+    greedy-policy value), stored as a column of the curve, empty at the other steps;
+    ``domain_metrics``: the names of the summary values the run's domain adds."""
     pd = _tables('pd')
+    directory.mkdir(parents=True, exist_ok=True)
+    curve_path, summary_path = run_files(directory, rid)
     cond = {k: summary[k] for k in CONDITION_COLUMNS + ["seed"]}
     curve = pd.DataFrame({**cond, "step": steps, "cumulative_reward": cumulative})
     for name, (at, values) in (series or {}).items():
         curve[name] = pd.Series(values, index=at).reindex(curve["step"]).to_numpy()
+    _atomic_write_parquet(curve, curve_path)
     row = pd.DataFrame([{k: summary.get(k) for k in summary_columns(domain_metrics)}])
     row["zero_crossing_step"] = row["zero_crossing_step"].astype("Int64")
-    curve_path, summary_path = run_files(Path(), rid)
-    return {curve_path.name: _parquet_bytes(curve), summary_path.name: _parquet_bytes(row)}
-
-
-def _parquet_bytes(df) -> bytes:
-    buffer = io.BytesIO()
-    df.to_parquet(buffer, index=False)
-    return buffer.getvalue()
-
-
-def write_run_files(directory: Path, rid: str, files: dict) -> None:
-    """Store a run's files ({file name: bytes}, run_files_bytes) under ``directory``, each
-    atomically, then its checksum file, last, which marks the run whole."""
-    directory.mkdir(parents=True, exist_ok=True)
-    for name, data in files.items():
-        atomic_write(directory / name, lambda tmp, data=data: tmp.write_bytes(data))
-    _atomic_write_text(json.dumps({name: _digest_of(data) for name, data in files.items()}),
-                       checksum_file(directory, rid))
-
-
-def write_run(directory: Path, rid: str, steps, cumulative, summary: dict,
-              series: dict = None, domain_metrics=()) -> None:
-    """Store a run (run_files_bytes says what the arguments are)."""
-    write_run_files(directory, rid, run_files_bytes(rid, steps, cumulative, summary, series,
-                                                    domain_metrics))
+    _atomic_write_parquet(row, summary_path)
+    sums = {p.name: _digest(p) for p in (curve_path, summary_path)}
+    _atomic_write_text(json.dumps(sums), checksum_file(directory, rid))  # last: a whole run
 
 
 def copy_run(source: Path, directory: Path, rid: str, commit: str) -> bool:

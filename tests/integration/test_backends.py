@@ -1,7 +1,10 @@
 """Where runs compute (run/pool.py): a Dask cluster gives the local runner's results bit for bit,
 a worker writes nothing (the driver stores: run/runner.py), and the runs of several figures
 are one stream in which a run two of them share is run once."""
+import json
 import pickle
+import subprocess
+import sys
 
 import pytest
 
@@ -37,26 +40,45 @@ def test_a_worker_writes_nothing_and_returns_what_the_driver_stores(tmp_path, mo
     def refuse(*args, **kwargs):
         raise AssertionError("a worker wrote a file")
 
-    for module, name in ((store, "atomic_write"), (store, "write_run"), (store, "write_run_files"),
+    for module, name in ((store, "atomic_write"), (store, "write_run"),
                          (runner, "store_trained"), (runner, "store_trained_bytes"),
                          (runner, "store_budget")):
         monkeypatch.setattr(module, name, refuse)
     out = runner._task(cond, 1, None, 3.0, "c0ffee", conditions.run_id(cond, 1), "tag")
     assert not list(tmp_path.rglob("*"))
     assert out["tag"] == "tag" and out["rid"] == conditions.run_id(cond, 1)
-    assert out["summary"]["git_commit"] == "c0ffee"
+    assert out["summary"]["git_commit"] == "c0ffee" and len(out["steps"]) == len(
+        out["cumulative"])
     monkeypatch.undo()
     cached = tmp_path / "agent.npz"  # the agent as trained, before its test went on learning
     runner.store_trained_bytes(cached, out["new_training"])
     arrays, _ = runner.load_trained(cached)
-    store.write_run_files(tmp_path, out["rid"], out["files"])  # the driver's part
-    assert store.is_stored(tmp_path, out["rid"])
-    assert store.rows_of(tmp_path, [out["rid"]], "summary").run_id.tolist() == [out["rid"]]
     _, p_train, train_seed, _ = runner.run_params(cond, 1, 3.0)
     trained, _ = runner.trained_agent(cond, p_train, train_seed)
     for name, array in arrays.items():
         assert (array == getattr(trained, name)).all(), name
     assert pickle.loads(pickle.dumps(out))["rid"] == out["rid"]  # it crosses processes
+
+
+# What a worker doing a run must not load: the driver's encoding, analysis and config (pandas
+# and pyarrow alone are 80 MB a worker, against one run's budget of 250 MB: make bench).
+# scipy it does load: the optimum as yardstick of a stochastic task (core/optimality.py).
+DRIVER_ONLY = ("pandas", "pyarrow", "matplotlib", "statsmodels", "hydra")
+WORKER = """
+import json, sys
+from predtransfer.run import runner
+cond = json.loads(sys.stdin.read())
+out = runner._task(cond, 1, None, None, "c0ffee", "rid", "tag")
+assert out["new_training"] is not None and len(out["steps"])
+print(json.dumps(sorted(m for m in sys.modules if m.split(".")[0] in %r)))
+""" % (DRIVER_ONLY,)
+
+
+def test_a_worker_doing_a_run_loads_none_of_the_drivers_libraries(tmp_path):
+    cond = next(c for c in conditions.conditions(_fig3(tmp_path)) if c["method"] == "prediction")
+    out = subprocess.run([sys.executable, "-c", WORKER], input=json.dumps(cond),
+                         capture_output=True, text=True, check=True)
+    assert json.loads(out.stdout) == []
 
 
 def test_a_run_two_figures_share_is_run_once_in_their_one_stream(tmp_path, monkeypatch,
