@@ -204,17 +204,18 @@ RUN_COUNTERS = ("updates_per_step", "predictions_per_step", "backups_per_step")
 
 
 def compute(cond: dict, seed: int, trained=None, budget=None):
-    """A run, computed: (test rewards, summary, the agent it trained, as plain arrays, if it
-    trained one here, else None). Environment-centric knowledge is cleared at the task change; agent-centric
-    knowledge is kept. ``trained``: the run's trained agent (ak, info) if it is known already;
-    ``budget``: a compute-matched control's (matched_budget). Writes nothing."""
+    """A run, computed: (test rewards, summary, the agent it trained, as its cache file's bytes
+    (trained_bytes), if it trained one here, else None). Environment-centric knowledge is
+    cleared at the task change; agent-centric knowledge is kept. ``trained``: the run's trained
+    agent (ak, info) if it is known already; ``budget``: a compute-matched control's
+    (matched_budget). Writes nothing."""
     t0 = time.perf_counter()
     p, p_train, train_seed, test_seed = run_params(cond, seed, budget)
     domain = envs.of(cond)
     new = None
     if trained is None:
         trained = domain.train(cond, p_train, train_seed)
-        new = _plain_agent(trained, copy=True)  # as trained: the test goes on learning in ak
+        new = trained_bytes(_plain_agent(trained))  # encoded before the test learns on in ak
     ak, info = trained
     # sensing errors (the sensing_prediction method's variants) are the training task's alone
     rewards, counters, extra = domain.test(cond, ak, p._replace(sensing_error=0.0), test_seed)
@@ -249,9 +250,7 @@ def _task(cond: dict, seed: int, trained=None, budget=None, commit=None, rid=Non
     t0 = time.perf_counter()
     rewards, summary, new = compute(cond, seed, None if trained is None else _agent(trained),
                                     budget)
-    # the agent it trained as its cache file's bytes (numpy's alone), so the driver only writes
-    out = {"tag": tag, "rid": rid, "summary": summary,
-           "new_training": None if new is None else trained_bytes(new)}
+    out = {"tag": tag, "rid": rid, "summary": summary, "new_training": new}
     if rid is not None:
         series = summary.pop("_series", {})
         extra_steps = [at for at, _ in series.values()]
@@ -260,19 +259,18 @@ def _task(cond: dict, seed: int, trained=None, budget=None, commit=None, rid=Non
         summary.update({k: cond[k] for k in ("figure", "method", "learner", "variant",
                                              "config_variant", "config_hash")})
         summary.update(git_commit=commit, run_id=rid)
-        # the driver encodes the run's files: pandas in a worker would cost each 80 MB
-        out["series"] = series
+        out["series"] = series  # the driver encodes the run's files: pandas costs 80 MB a worker
     out["seconds"] = time.perf_counter() - t0
     return out
 
 
-def _plain_agent(trained, copy=False):
+def _plain_agent(trained):
     """A trained agent as plain arrays: (its fields' arrays, info). A StructRef proxy does not
     cross processes, and building one costs a compiled constructor the driver need not load."""
     if trained is None:
         return None
     ak, info = trained
-    return {name: np.array(getattr(ak, name), copy=copy)
+    return {name: np.asarray(getattr(ak, name))
             for name in alg.AgentKnowledge.FIELDS}, dict(info)
 
 
