@@ -561,6 +561,16 @@
   find: "        if any(_digest_of(data) != expected.get(name) for name, data in blobs.items()):\n            return False\n"
   replace: ""
   tests: [tests/integration/test_store.py, -k, not_copied_unless]
+- id: pilots-are-a-barrier
+  file: predtransfer/run/runner.py
+  find: "        yield from stream(_calls(self.ordered(tasks, held), self.budgets, commit, paths))"
+  replace: "        yield from stream(_calls(tasks[:len(self.tasks)], self.budgets, commit, paths))\n        yield from stream(_calls(tasks[len(self.tasks):], self.budgets, commit, paths))"
+  tests: [tests/integration/test_backends.py, -k, controls_wait]
+- id: controls-go-before-their-budget
+  file: predtransfer/run/runner.py
+  find: "            if key is None or self.budgets[key] is not None:"
+  replace: "            if True:"
+  tests: [tests/integration/test_backends.py, -k, controls_wait]
 - id: copy-from-dirty-checkout
   file: predtransfer/run/runner.py
   find: "commit == \"unknown\" or commit.endswith(\"-dirty\")"

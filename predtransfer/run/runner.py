@@ -179,7 +179,7 @@ def matched_budget(cond: dict, cache_dir=None) -> float:
     before the control's scored runs: conditions.PILOT_ROOT), in the kind of work the
     learner's control matches (COMPUTE). Stored once per pilot under ``cache_dir``, as trained
     agents are (a control's seeds share it). This measures it in this process; the runner
-    measures pilots on its workers (_measure_pilots), the same numbers."""
+    measures pilots on its workers (_Pilots), the same numbers."""
     budget = stored_budget(cond, cache_dir) if cache_dir is not None else None
     if budget is None:
         per_seed = [pilot_work(cond, run_one(cond["pilot"], seed, cache_dir)[1])
@@ -513,37 +513,73 @@ def _keep_training(out: dict, paths: dict) -> None:
             store_trained_bytes(path, out["new_training"])
 
 
-def _measure_pilots(todo: list, stream, commit: str, label: str) -> dict:
-    """The budget of every compute-matched control among ``todo`` (matched_budget), its pilot
-    runs on the workers where it is not stored yet; {(cache folder, pilot key): budget}."""
-    budgets, missing = {}, {}
-    for cond, _, _, fig in todo:
-        if "pilot" in cond:
-            key = (str(fig.cache_dir), pilot_key(cond))
-            if key not in budgets:
-                budgets[key] = stored_budget(cond, fig.cache_dir)
-                if budgets[key] is None:
-                    missing[key] = (cond, fig.cache_dir)
-    if not missing:
-        return budgets
-    tasks = [((key, seed), cond["pilot"], seed, cache_dir, None)
-             for key, (cond, cache_dir) in missing.items()
-             for seed in range(cond["pilot"]["n_seeds"])]
-    print(f"[{label}] measuring {len(missing)} compute-matched budget"
-          f"{'s' * (len(missing) != 1)} ({len(tasks)} pilot runs) ...", flush=True)
-    work, paths = {key: [] for key in missing}, {}
-    cost = {key: (cost_kind(cond["pilot"]), expected_seconds(cond["pilot"]))
-            for key, (cond, _) in missing.items()}
-    progress = Progress(f"{label}: pilots", len(tasks), 0, [cost[key] for (key, _), *_ in tasks])
-    for out in stream(_calls(tasks, {}, commit, paths)):
-        _keep_training(out, paths)
+class _Pilots:
+    """The budgets of the compute-matched controls among a stream's runs (matched_budget):
+    those stored already, and the pilot runs of the others, which go first in the stream.
+    A control whose budget is not known yet is held back while the runs that need no budget
+    keep the workers busy (ordered), so the pilots are no barrier; the budget is stored as
+    its pilot's last run ends (add). {(cache folder, pilot key): budget or None} in
+    ``budgets``."""
+
+    def __init__(self, todo: list):
+        self.budgets, self.missing = {}, {}
+        for cond, _, _, fig in todo:
+            if "pilot" in cond:
+                key = (str(fig.cache_dir), pilot_key(cond))
+                if key not in self.budgets:
+                    self.budgets[key] = stored_budget(cond, fig.cache_dir)
+                    if self.budgets[key] is None:
+                        self.missing[key] = (cond, fig.cache_dir)
+        self.work = {key: [] for key in self.missing}
+        self.tasks = [((key, seed), cond["pilot"], seed, cache_dir, None)
+                      for key, (cond, cache_dir) in self.missing.items()
+                      for seed in range(cond["pilot"]["n_seeds"])]
+
+    @staticmethod
+    def _key(task):
+        """The budget a task needs (its key in ``budgets``), or None."""
+        _, cond, _, cache_dir, _ = task
+        return (str(cache_dir), pilot_key(cond)) if "pilot" in cond else None
+
+    def add(self, out: dict) -> None:
+        """One pilot run ended (its tag: (key, seed)); once all its seeds have, the budget."""
         key, seed = out["tag"]
-        work[key].append((seed, pilot_work(missing[key][0], out["summary"])))
-        progress.update(*cost[key], out["seconds"])
-    progress.close()
-    for key, (cond, cache_dir) in missing.items():
-        budgets[key] = store_budget(cond, cache_dir, [w for _, w in sorted(work[key])])
-    return budgets
+        cond, cache_dir = self.missing[key]
+        self.work[key].append((seed, pilot_work(cond, out["summary"])))
+        if len(self.work[key]) == cond["pilot"]["n_seeds"]:
+            self.budgets[key] = store_budget(cond, cache_dir,
+                                             [w for _, w in sorted(self.work[key])])
+
+    def results(self, stream, tasks: list, commit: str, paths: dict):
+        """The results of ``tasks`` (the pilots' first) through ``stream``, as they end: one
+        stream, and a second for the controls whose pilots ended after every other task had
+        gone to a worker."""
+        held = []
+        yield from stream(_calls(self.ordered(tasks, held), self.budgets, commit, paths))
+        if held:
+            yield from stream(_calls(held, self.budgets, commit, paths))
+
+    def ordered(self, tasks: list, held: list):
+        """``tasks`` in their order, but each control whose budget is not known yet held
+        back until it is; those still held when every other task has gone are left in
+        ``held``, for a stream of their own once the pilots have ended. (joblib draws the
+        tasks from this generator in its callback thread, as runs end, while the driver's
+        thread sets the budgets: it never waits for one, which would stop the stream.)"""
+        waiting = {}  # budget key -> its controls held back, in their order
+        for task in tasks:
+            yield from self._released(waiting)
+            key = self._key(task)
+            if key is None or self.budgets[key] is not None:
+                yield task
+            else:
+                waiting.setdefault(key, []).append(task)
+        yield from self._released(waiting)
+        held.extend(task for key in waiting for task in waiting[key])
+
+    def _released(self, waiting: dict) -> list:
+        """The held controls whose budget is known now, taken out of ``waiting``."""
+        return [task for key in [k for k in waiting if self.budgets[k] is not None]
+                for task in waiting.pop(key)]
 
 
 def run_figure(cfg) -> list:
@@ -573,24 +609,32 @@ def run_figures(cfgs: list, label: str = None) -> list:
         run = cfgs[0].run
         with pool.pool(run.jobs, run.backend, run.address) as stream:
             _warm_up([c for c, _, _, _ in todo.values()], label, stream)
-            # Longest runs first, so the workers finish together (the order changes no result).
+            # Longest runs first, so the workers finish together (the order changes no result);
+            # the pilots of the controls' budgets before them all.
             ordered = sorted(todo.values(), key=lambda t: expected_seconds(t[0]), reverse=True)
-            budgets = _measure_pilots(ordered, stream, commit, label)
+            pilots = _Pilots(ordered)
+            if pilots.tasks:
+                print(f"[{label}] measuring {len(pilots.missing)} compute-matched budget"
+                      f"{'s' * (len(pilots.missing) != 1)}: {len(pilots.tasks)} pilot runs, "
+                      "counted among the runs below", flush=True)
+            tasks = pilots.tasks + [((str(fig.directory), rid), c, s, fig.cache_dir, rid)
+                                    for c, s, rid, fig in ordered]
+            cost = {tag: (cost_kind(c), expected_seconds(c)) for tag, c, *_ in tasks}
             t0 = time.perf_counter()  # the ETA counts runs, not the one-off compilation
-            cost = {(str(fig.directory), rid): (cost_kind(c), expected_seconds(c))
-                    for c, _, rid, fig in ordered}
-            progress = Progress(label, len(total), done, list(cost.values()))
+            progress = Progress(label, len(total) + len(pilots.tasks), done,
+                                [cost[tag] for tag, *_ in tasks])
             paths, directories = {}, {str(fig.directory): fig.directory for fig in figures}
-            tasks = [((str(fig.directory), rid), c, s, fig.cache_dir, rid)
-                     for c, s, rid, fig in ordered]
             try:
-                for out in stream(_calls(tasks, budgets, commit, paths)):
+                for out in pilots.results(stream, tasks, commit, paths):
                     _keep_training(out, paths)
-                    directory = directories[out["tag"][0]]
-                    store.write_run(directory, out["rid"], out["steps"], out["cumulative"],
-                                    out["summary"], out["series"],
-                                    list(envs.of(todo[directory, out["rid"]][0]).METRICS))
-                    done += 1
+                    if out["rid"] is None:
+                        pilots.add(out)
+                    else:
+                        directory = directories[out["tag"][0]]
+                        store.write_run(directory, out["rid"], out["steps"], out["cumulative"],
+                                        out["summary"], out["series"],
+                                        list(envs.of(todo[directory, out["rid"]][0]).METRICS))
+                        done += 1
                     progress.update(*cost[out["tag"]], out["seconds"])
             except KeyboardInterrupt:
                 raise Interrupted(label, done, len(total)) from None

@@ -5,6 +5,7 @@ import json
 import pickle
 import subprocess
 import sys
+from types import SimpleNamespace
 
 import pytest
 
@@ -103,6 +104,57 @@ def test_a_run_two_figures_share_is_run_once_in_their_one_stream(tmp_path, monke
     assert "[both] 4 runs (0 already stored, 4 run)" in capsys.readouterr().out
     for rids in ids:
         assert all(store.is_stored(store.runs_dir(tmp_path, "fig3"), r) for r in rids)
+
+
+def _drawn_ahead(calls, log, ahead=2):
+    """A stream as joblib's draws calls: ``ahead`` of them out (two workers) before the
+    first result comes back, then one more as each result is handed back; each call drawn
+    logged as (tag, budget), none run: a result is its tag and a made-up pilot summary
+    (backups a step 2 + seed)."""
+    def result(call):
+        _, (cond, seed, _, budget, _, rid, tag), _ = call
+        return {"tag": tag, "rid": rid, "seconds": 0.0, "new_training": None,
+                "summary": {"updates_per_step": 1.0, "predictions_per_step": 0.0,
+                            "backups_per_step": 2.0 + seed}}
+    flight = []
+    for call in calls:
+        log.append((call[1][6], call[1][3]))
+        flight.append(call)
+        if len(flight) > ahead:
+            yield result(flight.pop(0))
+    while flight:
+        yield result(flight.pop(0))
+
+
+@pytest.mark.parametrize("fillers", [True, False])
+def test_the_controls_wait_for_their_pilots_budget_and_nothing_else_does(tmp_path, fillers):
+    """Fig. 3's model-based compute-matched control: its 5 pilot runs go first, the runs that
+    need no budget go on while they run (no barrier), and the control's runs go out only with
+    the budget, the mean of the pilots' backups a step (2, 3, 4, 5, 6: 4.0); with nothing else
+    to run, in a second stream after the pilots."""
+    cfg = make_cfg(["figure=fig3", *tiny(tmp_path)])
+    fig = SimpleNamespace(cache_dir=tmp_path / "cache")
+    todo = [(c, s, conditions.run_id(c, s), fig) for c in conditions.conditions(cfg)
+            for s in range(c["n_seeds"]) if fillers or "pilot" in c]
+    pilots = runner._Pilots(todo)
+    assert len(pilots.tasks) == 5
+    tasks = pilots.tasks + [(("runs", rid), c, s, fig.cache_dir, rid) for c, s, rid, _ in todo]
+    controls = {t[0] for t in tasks if "pilot" in t[1]}
+    log, ended, drawn_meanwhile = [], [], None
+    for out in pilots.results(lambda calls: _drawn_ahead(calls, log), tasks, "c0ffee", {}):
+        if out["rid"] is None:
+            pilots.add(out)
+            if out["tag"] == pilots.tasks[-1][0]:  # the last pilot: drawn while they ran
+                drawn_meanwhile = [tag for tag, _ in log[5:]]
+        ended.append(out["tag"])
+    assert sorted(ended, key=str) == sorted((t[0] for t in tasks), key=str)  # each once
+    assert [tag for tag, _ in log[:5]] == [t[0] for t in pilots.tasks]
+    assert all(budget == 4.0 for tag, budget in log if tag in controls)
+    assert all(budget is None for tag, budget in log if tag not in controls)
+    assert not controls & set(drawn_meanwhile)
+    assert bool(drawn_meanwhile) == fillers  # the workers kept busy while the pilots ran
+    stored = json.loads(next((tmp_path / "cache" / "pilot").glob("*.json")).read_text())
+    assert stored["budget"] == 4.0 and stored["per_seed"] == [2.0, 3.0, 4.0, 5.0, 6.0]
 
 
 def test_a_backend_that_is_not_installed_is_refused_before_any_run(tmp_path, monkeypatch):
