@@ -571,6 +571,11 @@
   find: "            if key is None or self.budgets[key] is not None:"
   replace: "            if True:"
   tests: [tests/integration/test_backends.py, -k, controls_wait]
+- id: eta-costs-a-new-kind-at-the-pooled-ratio
+  file: predtransfer/run/runner.py
+  find: "        typical = float(np.median(list(ratios.values())))"
+  replace: "        typical = measured / sum(self.expected.values())"
+  tests: [tests/unit/test_store.py, -k, median]
 - id: copy-from-dirty-checkout
   file: predtransfer/run/runner.py
   find: "commit == \"unknown\" or commit.endswith(\"-dirty\")"

@@ -286,7 +286,9 @@ SPEEDS = {("grid", "q_learning", "plain"): 25e6, ("grid", "q_learning", "predict
           ("grid", "model_based", "plain"): 5e6, ("grid", "model_based", "prediction"): 3e6,
           ("grid", "model_based", "noisy"): 0.2e6, ("network", "q_learning", "plain"): 5e6,
           ("network", "q_learning", "prediction"): 0.25e6}
-ROBOT_SPEED = 3500.0
+# The robot's actions per second, and the share of its training's cap (train_steps) that its 10
+# solves take: make bench's robot run, 9,784 actions in 1.15 s, 2,584 of them training of 72,000.
+ROBOT_SPEED, ROBOT_TRAINING_SHARE = 8500.0, 0.04
 DEFAULT_SPEED = 5e6
 
 
@@ -305,7 +307,9 @@ def expected_seconds(cond: dict) -> float:
         (family, cond["learner"], kind), SPEEDS.get((family, cond["learner"], "plain"),
                                                     DEFAULT_SPEED))
     # a noisy run's training is the one its sweep's runs share (trained_agent)
-    steps = cond["steps"] + (cond["train_steps"] if kind != "noisy" else 0)
+    train = (0 if kind == "noisy" else
+             ROBOT_TRAINING_SHARE if family == "robot" else 1) * cond["train_steps"]
+    steps = cond["steps"] + train
     return steps / speed + 0.005
 
 
@@ -362,8 +366,9 @@ class Progress:
 
     The ETA: each run left is costed at its expected seconds (expected_seconds) times what runs
     of its kind (family, learner, kind of method) have taken here against their expected
-    seconds (before any of its kind ends: all the runs' ratio), and the sum is scaled by the
-    elapsed time per second of measured run (so the workers' parallelism is measured too)."""
+    seconds (before any of its kind ends: the median of the kinds' ratios, so one kind whose
+    rough speed is far off does not set every other's), and the sum is scaled by the elapsed
+    time per second of measured run (so the workers' parallelism is measured too)."""
 
     PLAIN_EVERY_S = 15.0
     BAR = "{desc} {bar} {n_fmt}/{total_fmt} runs [{elapsed}{postfix}]"
@@ -390,9 +395,9 @@ class Progress:
             return "0 s"
         if measured <= 0 or elapsed < 1.0:
             return "estimating"
-        overall = measured / sum(self.expected.values())
-        left = sum(cost * (self.measured[k] / self.expected[k] if self.expected.get(k)
-                           else overall) for k, cost in self.left.items())
+        ratios = {k: self.measured[k] / e for k, e in self.expected.items() if e > 0}
+        typical = float(np.median(list(ratios.values())))
+        left = sum(cost * ratios.get(k, typical) for k, cost in self.left.items())
         return f"{elapsed / measured * left:,.0f} s"
 
     def _plain(self):

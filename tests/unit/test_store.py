@@ -81,6 +81,27 @@ def test_the_eta_is_measured_by_kind_of_run(monkeypatch):
     assert progress.eta() == "5 s"
 
 
+def test_a_kind_not_measured_yet_is_costed_at_the_median_kind_not_at_one_far_off(
+        monkeypatch):
+    """Four kinds: A takes 2/3 of its expected time, R (a rough speed 50 times too slow, as
+    the robot's was) 1/50, C 1, and B has not ended yet. B's two runs of 6 s are costed at the
+    median ratio, 2/3: 8 s; with A's, R's and C's runs left (9 x 2/3 + 100 / 50 + 3 x 1 = 11
+    s), 19 s of work at 5 s of wall per 11 s of work, 8.6 s. The ratio of all the runs
+    measured (11 s for 112 expected), which R sets, would cost B at 1.2 s: 5.5 s."""
+    now = [0.0]
+    monkeypatch.setattr(runner.time, "perf_counter", lambda: now[0])
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: False)
+    monkeypatch.setattr(runner.Progress, "_plain", lambda self: None)
+    progress = runner.Progress("x", 8, 0, [(k, e) for k, e in (("A", 9.0), ("R", 100.0),
+                                                               ("C", 3.0), ("B", 6.0))
+                                           for _ in range(2)])
+    for t, (kind, expected, took) in enumerate((("A", 9.0, 6.0), ("R", 100.0, 2.0),
+                                                ("C", 3.0, 3.0)), start=3):
+        now[0] = float(t)
+        progress.update(kind, expected, took)
+    assert progress.eta() == "9 s"
+
+
 def test_runs_are_ordered_longest_first_by_family_and_method():
     cfg3 = make_cfg(["figure=fig3"])
     by_cost = sorted(conditions(cfg3), key=runner_cost, reverse=True)
