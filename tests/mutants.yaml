@@ -576,6 +576,11 @@
   find: "        typical = float(np.median(list(ratios.values())))"
   replace: "        typical = measured / sum(self.expected.values())"
   tests: [tests/unit/test_store.py, -k, median]
+- id: parquet-nan-stored-as-a-value
+  file: predtransfer/run/store.py
+  find: "type=f.type, from_pandas=True)"
+  replace: "type=f.type, from_pandas=False)"
+  tests: [tests/unit/test_store.py, -k, bytes]
 - id: copy-from-dirty-checkout
   file: predtransfer/run/runner.py
   find: "commit == \"unknown\" or commit.endswith(\"-dirty\")"

@@ -26,6 +26,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 # pandas and pyarrow are imported by the functions that read or write tables (_tables), so a
 # command that only checks its input, or prints --help, starts without them.
 
@@ -288,16 +290,79 @@ def write_run(directory: Path, rid: str, steps, cumulative, summary: dict,
     pd = _tables('pd')
     directory.mkdir(parents=True, exist_ok=True)
     curve_path, summary_path = run_files(directory, rid)
-    cond = {k: summary[k] for k in CONDITION_COLUMNS + ["seed"]}
-    curve = pd.DataFrame({**cond, "step": steps, "cumulative_reward": cumulative})
+    steps = np.asarray(steps)
+    curve = {**{k: summary[k] for k in CONDITION_COLUMNS + ["seed"]}, "step": steps,
+             "cumulative_reward": np.asarray(cumulative)}
     for name, (at, values) in (series or {}).items():
-        curve[name] = pd.Series(values, index=at).reindex(curve["step"]).to_numpy()
-    _atomic_write_parquet(curve, curve_path)
-    row = pd.DataFrame([{k: summary.get(k) for k in summary_columns(domain_metrics)}])
-    row["zero_crossing_step"] = row["zero_crossing_step"].astype("Int64")
-    _atomic_write_parquet(row, summary_path)
-    sums = {p.name: _digest(p) for p in (curve_path, summary_path)}
+        curve[name] = pd.Series(values, index=at).reindex(steps).to_numpy()
+    row = {k: summary.get(k) for k in summary_columns(domain_metrics)}
+    files = {curve_path: parquet_bytes(curve, len(steps), lambda: pd.DataFrame(curve)),
+             summary_path: parquet_bytes(row, 1, lambda: _summary_frame(row))}
+    for path, data in files.items():
+        atomic_write(path, lambda tmp, data=data: tmp.write_bytes(data))
+    sums = {path.name: _digest_of(data) for path, data in files.items()}
     _atomic_write_text(json.dumps(sums), checksum_file(directory, rid))  # last: a whole run
+
+
+def _summary_frame(row: dict):
+    """A run's summary row as pandas holds it: the step where the curve first crosses zero an
+    integer that may be missing."""
+    df = _tables('pd').DataFrame([row])
+    df["zero_crossing_step"] = df["zero_crossing_step"].astype("Int64")
+    return df
+
+
+# A run's two tables are written as pandas' DataFrame.to_parquet(index=False) writes them, byte
+# for byte, but built by pyarrow from the columns directly: pandas' way (a DataFrame, then its
+# conversion to arrow, which starts a thread pool for each table) was most of the driver's time
+# per run (4 of its 5 ms a run here), and every run passes through the driver. The schema, with
+# pandas' metadata, is pandas' own for the first table of each layout (its columns' names and
+# the types of their values); that table's bytes are checked against pandas' once, and a layout
+# whose bytes differ stays with pandas (none does under the pinned pandas and pyarrow).
+_SCHEMAS = {}
+
+
+def _layout(columns: dict) -> tuple:
+    return tuple((name, v.dtype.str if isinstance(v, np.ndarray) else type(v).__name__)
+                 for name, v in columns.items())
+
+
+def _arrow_bytes(columns: dict, n: int, schema) -> bytes:
+    pa, pq = _tables('pa', 'pq')
+    arrays = [pa.array(columns[f.name] if isinstance(columns[f.name], np.ndarray)
+                       else [columns[f.name]] * n, type=f.type, from_pandas=True)
+              for f in schema]  # (from_pandas: NaN is stored as missing, as pandas stores it)
+    out = io.BytesIO()
+    pq.write_table(pa.Table.from_arrays(arrays, schema=schema), out)
+    return out.getvalue()
+
+
+def parquet_bytes(columns: dict, n: int, frame) -> bytes:
+    """The parquet file of a table of ``n`` rows, ``columns``: name -> a numpy array of n
+    values, or one value for every row; ``frame()``: the same table as a pandas DataFrame,
+    whose to_parquet gives the bytes wanted (see _SCHEMAS)."""
+    pa = _tables('pa')
+    layout = _layout(columns)
+    if layout not in _SCHEMAS:
+        df = frame()
+        want = _pandas_bytes(df)
+        schema = pa.Schema.from_pandas(df, preserve_index=False)
+        try:
+            same = _arrow_bytes(columns, n, schema) == want
+        except (pa.ArrowException, TypeError, ValueError):  # values pyarrow takes otherwise
+            same = False
+        _SCHEMAS[layout] = schema if same else None
+        return want
+    if _SCHEMAS[layout] is not None:
+        with contextlib.suppress(pa.ArrowException, TypeError, ValueError):
+            return _arrow_bytes(columns, n, _SCHEMAS[layout])
+    return _pandas_bytes(frame())
+
+
+def _pandas_bytes(df) -> bytes:
+    out = io.BytesIO()
+    df.to_parquet(out, index=False)
+    return out.getvalue()
 
 
 def copy_run(source: Path, directory: Path, rid: str, commit: str) -> bool:

@@ -1,5 +1,6 @@
 """The run store and the runner's own rules, without running anything: provenance, partial
 files, column types, the ETA, the order of runs, seeds, numba's cache save."""
+import io
 import os
 import re
 import subprocess
@@ -9,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from numba.core import caching
 
 from predtransfer.core.seeding import phase_seeds
@@ -47,6 +50,61 @@ def test_a_column_empty_in_some_runs_reads_as_floats(tmp_path):
                     domain_metrics=["prediction_accuracy"])
     got = store.rows_of(runs, ["a", "b"], "summary")["prediction_accuracy"]
     assert got.dtype == np.float64 and np.isnan(got[0]) and got[1] == 0.5
+
+
+def _pandas_bytes(df) -> bytes:
+    out = io.BytesIO()
+    df.to_parquet(out, index=False)  # the oracle: what the store wrote through pandas
+    return out.getvalue()
+
+
+# a value of a summary row, as runs give them: a float (NaN or not), an integer, a numpy
+# float, a missing value, a string, a flag
+VALUES = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
+                   st.integers(-2 ** 40, 2 ** 40), st.floats(width=32).map(np.float64),
+                   st.none(), st.text(max_size=8), st.booleans())
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(tables=st.lists(st.tuples(
+    st.integers(1, 40),                                     # the curve's points
+    st.lists(st.floats(allow_nan=True), min_size=40, max_size=40),  # rewards, NaN among them
+    st.lists(st.booleans(), min_size=40, max_size=40),      # a series measured where True
+    st.dictionaries(st.sampled_from(["a", "b", "c"]), VALUES, min_size=3, max_size=3)),
+    min_size=1, max_size=6))
+def test_a_runs_tables_are_the_bytes_pandas_writes(tables):
+    """Curves and summary rows of one layout after another, each encoded by the store
+    (pandas' schema kept from the first of its layout) and by pandas itself: the same bytes,
+    NaN and missing values where the first table of the layout had none included."""
+    pd = pytest.importorskip("pandas")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(store, "_SCHEMAS", {})  # every layout's first table met in this example
+        _encode_each(pd, tables)
+        assert None not in store._SCHEMAS.values()  # each by pyarrow, none left to pandas
+
+
+def _encode_each(pd, tables):
+    for n, rewards, measured, row in tables:
+        at = np.flatnonzero(measured[:n]) * 10
+        curve = {"figure": "fig3", "seed": 3, "step": np.arange(n, dtype=np.int64) * 10,
+                 "cumulative_reward": np.array(rewards[:n]),
+                 "value": pd.Series(np.ones(len(at)), index=at).reindex(
+                     np.arange(n) * 10).to_numpy()}
+        row = {**row, "zero_crossing_step": row["a"] if type(row["a"]) is int else None}
+        for columns, rows, frame in ((curve, n, lambda: pd.DataFrame(curve)),
+                                     (row, 1, lambda: store._summary_frame(row))):
+            assert store.parquet_bytes(columns, rows, frame) == _pandas_bytes(frame())
+
+
+def test_a_layout_whose_bytes_differ_from_pandas_stays_with_pandas(monkeypatch):
+    pd = pytest.importorskip("pandas")
+    monkeypatch.setattr(store, "_SCHEMAS", {})
+    monkeypatch.setattr(store, "_arrow_bytes", lambda *args: b"not pandas' file")
+    for reward in (0.5, 1.5):
+        columns = {"figure": "fig3", "cumulative_reward": np.array([reward])}
+        got = store.parquet_bytes(columns, 1, lambda: pd.DataFrame(columns))
+        assert got == _pandas_bytes(pd.DataFrame(columns))
+    assert list(store._SCHEMAS.values()) == [None]
 
 
 def test_temporary_files_of_live_writers_are_kept(tmp_path):
