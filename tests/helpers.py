@@ -152,3 +152,19 @@ FIGURE_LEARNERS, CONTROL_LEARNERS = _learner_roles()
 # The paper's learners (Fig. 3's), whose tests cross every part of a domain; another learner's
 # cases are those that reach its face in a way of their own (each test file says which).
 PAPER_LEARNERS = tuple(make_cfg(["figure=fig3"]).figure.learners)
+
+
+_FULL_COLLECTIONS = []  # in a worker process: the full garbage collections since it was asked
+
+
+def full_collections_while_sleeping(seconds: float) -> tuple:
+    """A worker's task: sleep ``seconds``; (this process's id, the full garbage collections
+    it has made since its first such task)."""
+    import gc
+    import time
+    if not _FULL_COLLECTIONS:
+        _FULL_COLLECTIONS.append(0)
+        gc.callbacks.append(lambda phase, info: phase == "start" and info["generation"] == 2
+                            and _FULL_COLLECTIONS.__setitem__(0, _FULL_COLLECTIONS[0] + 1))
+    time.sleep(seconds)
+    return os.getpid(), _FULL_COLLECTIONS[0]

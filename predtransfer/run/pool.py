@@ -64,7 +64,10 @@ def _start_worker(main_pid: int) -> None:
 def local(jobs: int, **kwargs) -> Parallel:
     """joblib's Parallel over ``jobs`` loky worker processes, each started by _start_worker
     (the same initializer every time, so joblib reuses its workers from one call to the next).
-    """
+
+    loky checks each worker's memory after its tasks with psutil (a dependency for this
+    alone), and collects its garbage only when it has grown; without psutil it would run a
+    full gc.collect() in every worker each second, 0.2 s with numba's objects loaded."""
     return Parallel(n_jobs=jobs, initializer=_start_worker, initargs=(os.getpid(),), **kwargs)
 
 

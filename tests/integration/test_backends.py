@@ -12,7 +12,7 @@ import pytest
 from predtransfer.errors import InputError
 from predtransfer.run import conditions, pool, runner, store
 from predtransfer.run.config import validate
-from tests.helpers import make_cfg, stored_results, tiny
+from tests.helpers import full_collections_while_sleeping, make_cfg, stored_results, tiny
 
 
 def _fig3(root, *extra):
@@ -155,6 +155,20 @@ def test_the_controls_wait_for_their_pilots_budget_and_nothing_else_does(tmp_pat
     assert bool(drawn_meanwhile) == fillers  # the workers kept busy while the pilots ran
     stored = json.loads(next((tmp_path / "cache" / "pilot").glob("*.json")).read_text())
     assert stored["budget"] == 4.0 and stored["per_seed"] == [2.0, 3.0, 4.0, 5.0, 6.0]
+
+
+def test_a_worker_does_not_collect_its_garbage_every_second():
+    """loky checks a worker's memory after its tasks with psutil (a dependency for it), and
+    collects the worker's garbage only if it has grown; without psutil it runs a full
+    gc.collect() every second, 0.2 s each with numba's objects loaded, 12% of a worker's time
+    in make bench's Fig. 3 sweep. Each worker sleeps through 2.4 s of tasks: one collection
+    at most (loky's reference measurement, after its first task), where there would be 2."""
+    from joblib import delayed
+    out = pool.local(2)(delayed(full_collections_while_sleeping)(0.3) for _ in range(16))
+    last = {}
+    for pid, count in out:
+        last[pid] = max(count, last.get(pid, 0))
+    assert last and max(last.values()) <= 1, last
 
 
 def test_a_backend_that_is_not_installed_is_refused_before_any_run(tmp_path, monkeypatch):
