@@ -105,9 +105,10 @@ def store_trained_bytes(path: Path, data: bytes) -> None:
 
 
 def load_trained(path):
-    """A trained agent as plain arrays (_plain_agent) from a cache file; None if there is none or it is
-    damaged (reported in one line and removed, so the agent is trained again). The zip's CRCs
-    are checked as each array is read: a truncated or altered file cannot half-load."""
+    """A trained agent as plain arrays (_plain_agent) from a cache file; None if there is none
+    or it is damaged (reported in one line and removed, so the agent is trained again). The
+    zip's CRCs are checked as each array is read: a truncated or altered file cannot
+    half-load."""
     if path is None or not path.exists():
         return None
     try:
