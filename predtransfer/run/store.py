@@ -315,8 +315,8 @@ def _summary_frame(row: dict):
 # A run's two tables are written as pandas' DataFrame.to_parquet(index=False) writes them, byte
 # for byte, but built by pyarrow from the columns directly: every run passes through the
 # driver, and pandas' way (a DataFrame, then its conversion to arrow, which starts a thread
-# pool for each table) took 4.3 ms a run against 1.7 ms, its threads slowing the kernels
-# beside them too (docs/performance.md). The schema, with pandas' metadata, is pandas' own for
+# pool for each table) costs it more than twice as much a run, and those threads slow the
+# kernels beside them (docs/performance.md). The schema, with pandas' metadata, is pandas' own for
 # the first table of each layout (its columns' names and the types of their values); that
 # table's bytes are checked against pandas' once, and a layout whose bytes differ stays with
 # pandas (none does under the pinned pandas and pyarrow).

@@ -112,7 +112,7 @@ def _drawn_ahead(calls, log, ahead=2):
     logged as (tag, budget), none run: a result is its tag and a made-up pilot summary
     (backups a step 2 + seed)."""
     def result(call):
-        _, (cond, seed, _, budget, _, rid, tag), _ = call
+        _, (_, seed, _, _, _, rid, tag), _ = call
         return {"tag": tag, "rid": rid, "seconds": 0.0, "new_training": None,
                 "summary": {"updates_per_step": 1.0, "predictions_per_step": 0.0,
                             "backups_per_step": 2.0 + seed}}
@@ -160,9 +160,9 @@ def test_the_controls_wait_for_their_pilots_budget_and_nothing_else_does(tmp_pat
 def test_a_worker_does_not_collect_its_garbage_every_second():
     """loky checks a worker's memory after its tasks with psutil (a dependency for it), and
     collects the worker's garbage only if it has grown; without psutil it runs a full
-    gc.collect() every second, 0.2 s each with numba's objects loaded, 12% of a worker's time
-    in make bench's Fig. 3 sweep. Each worker sleeps through 2.4 s of tasks: one collection
-    at most (loky's reference measurement, after its first task), where there would be 2."""
+    gc.collect() every second (slow with numba's objects loaded: docs/performance.md). Each
+    worker sleeps through 2.4 s of tasks: one collection at most (loky's reference
+    measurement, after its first task), where there would be 2."""
     from joblib import delayed
     out = pool.local(2)(delayed(full_collections_while_sleeping)(0.3) for _ in range(16))
     last = {}

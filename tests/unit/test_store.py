@@ -141,8 +141,8 @@ def test_the_eta_is_measured_by_kind_of_run(monkeypatch):
 
 def test_a_kind_not_measured_yet_is_costed_at_the_median_kind_not_at_one_far_off(
         monkeypatch):
-    """Four kinds: A takes 2/3 of its expected time, R (a rough speed 50 times too slow, as
-    the robot's was) 1/50, C 1, and B has not ended yet. B's two runs of 6 s are costed at the
+    """Four kinds: A takes 2/3 of its expected time, R (its rough speed 50 times too slow)
+    1/50, C 1, and B has not ended yet. B's two runs of 6 s are costed at the
     median ratio, 2/3: 8 s; with A's, R's and C's runs left (9 x 2/3 + 100 / 50 + 3 x 1 = 11
     s), 19 s of work at 5 s of wall per 11 s of work, 8.6 s. The ratio of all the runs
     measured (11 s for 112 expected), which R sets, would cost B at 1.2 s: 5.5 s."""
