@@ -12,6 +12,9 @@ VARIANT_FIGURES := fig3,fig4,fig5,fig6
 TUNED_FIGURES := fig3,fig4,fig5
 # The conditions of the authors' own C# runs, one figure per map (results/reference/authors_csharp_MAP.csv).
 AUTHORS_MAPS := $(patsubst results/reference/authors_csharp_%.csv,%,$(wildcard results/reference/authors_csharp_*.csv))
+comma := ,
+empty :=
+AUTHORS_MAP_LIST := $(subst $(empty) $(empty),$(comma),$(strip $(AUTHORS_MAPS)))
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 # The targets whose job is to write the committed showcase, results/ (figures, tables, claims,
 # reference curves); every other command refuses to write there (predtransfer/run/store.py).
@@ -48,19 +51,19 @@ lock: $(TEST_STAMP)
 # Every figure (grid world, robot, network): runs what is not stored yet, draws everything,
 # writes the summary tables and the claims (the kernels' speed is `make bench`'s).
 figures: $(STAMP)
-# One Hydra multirun per variant: one process, so kernels load and joblib workers start once.
-# Its figures' runs are one stream (cli.run_together), then each is drawn; the summary table
-# and the claims are written at the end.
+# One Hydra multirun per variant (and one for the authors' C# conditions, a point per map): one
+# process, so kernels load and joblib workers start once. Its figures' runs are one stream
+# (cli.run_together), then they are drawn side by side; the summary tables and the claims are
+# written at the end.
 	@start=$$(date +%s); \
 	$(PY) -m predtransfer -m figure=$(FIGURES) run.results_dir=results && \
 	$(PY) -m predtransfer -m figure=$(VARIANT_FIGURES) variant=authors_code \
 	    run.results_dir=results/variants/authors_code && \
 	$(PY) -m predtransfer -m figure=$(TUNED_FIGURES) variant=tuned \
 	    run.results_dir=results/variants/tuned && \
-	for m in $(AUTHORS_MAPS); do \
-	    $(PY) -m predtransfer figure=authors_csharp variant=authors_code env.test_map=$$m \
-	        figure.name=authors_csharp_$$m run.results_dir=results/variants/authors_code || exit 1; \
-	done && \
+	$(PY) -m predtransfer -m figure=authors_csharp variant=authors_code \
+	    env.test_map=$(AUTHORS_MAP_LIST) 'figure.name=authors_csharp_$${env.test_map}' \
+	    run.results_dir=results/variants/authors_code && \
 	$(PY) -m predtransfer.analysis.authors results/variants/authors_code > /dev/null && \
 	$(PY) -m predtransfer.analysis.figures results --table-only && \
 	$(PY) -m predtransfer.analysis.figures results/variants/authors_code --table-only && \

@@ -75,8 +75,11 @@ def main(cfg: DictConfig, overrides=()):
             figures.draw_enclosures(cfg)
         else:
             ids = runner.run_figure(cfg)
-            store.write_summary(cfg.run.results_dir)
-            figures.draw_curves(cfg.run.results_dir, cfg.figure.name)
+            if _where(cfg) in _DRAWN:
+                _DRAWN.discard(_where(cfg))  # drawn from these very runs by run_together
+            else:
+                store.write_summary(cfg.run.results_dir)
+                figures.draw_curves(cfg.run.results_dir, cfg.figure.name)
             return objective(cfg, ids)
     return None
 
@@ -187,18 +190,37 @@ class CheckSweep(Callback):
 BASIC_LAUNCHER = "hydra._internal.core_plugins.basic_launcher.BasicLauncher"
 
 
+# The (results folder, figure) of the sweep points whose summary and figures run_together
+# has written already: each such point then only finds its runs stored.
+_DRAWN = set()
+
+
+def _where(cfg) -> tuple:
+    return str(Path(cfg.run.results_dir).resolve()), cfg.figure.name
+
+
 def run_together(cfgs) -> None:
     """The runs of a sweep whose points run one after another in this process (Hydra's basic
     launcher): one stream over one pool, longest first across the points, before the first
-    point starts; each point then finds its runs stored, and writes its summary and figure.
-    (A launcher that spreads the points over processes or machines gets them one by one.)"""
+    point starts; then each folder's summary and every point's figures, the figures drawn on
+    the workers side by side (drawn here alone under a backend that computes elsewhere); each
+    point then finds its runs stored and drawn. (A launcher that spreads the points over
+    processes or machines gets them one by one.)"""
     if len(cfgs) < 2:
         return
+    from .analysis import figures
     from .run import runner
+    folders = dict.fromkeys(str(Path(c.run.results_dir).resolve()) for c in cfgs)
     with contextlib.ExitStack() as stack:
-        for folder in dict.fromkeys(str(Path(c.run.results_dir).resolve()) for c in cfgs):
+        for folder in folders:
             stack.enter_context(store.locked(folder, "a sweep's runs"))
         runner.run_figures(cfgs, f"sweep of {len(cfgs)} figures")
+        for folder in folders:
+            store.write_summary(folder)
+        run = cfgs[0].run
+        figures.draw_curves_of([(c.run.results_dir, c.figure.name) for c in cfgs],
+                               run.jobs if run.backend == "loky" else 1)
+    _DRAWN.update(_where(c) for c in cfgs)
 
 
 def task_overrides(hydra_cfg) -> list:

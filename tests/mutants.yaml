@@ -867,3 +867,28 @@
   find: "    if learners.on_policy(learner) and not env.terminal[s2]:  # it waits for the next action"
   replace: "    if False:"
   tests: [tests/integration/test_algorithm.py, -k, per_step]
+- id: sweep-points-draw-their-figures-again
+  file: predtransfer/cli.py
+  find: "            if _where(cfg) in _DRAWN:"
+  replace: "            if False:"
+  tests: [tests/integration/test_commands.py, -k, drawn_once]
+- id: figures-drawn-on-workers-say-nothing
+  file: predtransfer/analysis/figures.py
+  find: "        print(text, end=\"\", flush=True)"
+  replace: "        pass"
+  tests: [tests/integration/test_commands.py, -k, drawn_once]
+- id: holm-collects-all-the-garbage
+  file: predtransfer/analysis/statistics.py
+  find: "    gc.freeze()\n    try:"
+  replace: "    try:"
+  tests: [tests/unit/test_statistics.py, -k, garbage]
+- id: holm-leaves-the-objects-frozen
+  file: predtransfer/analysis/statistics.py
+  find: "            gc.unfreeze()"
+  replace: "            pass"
+  tests: [tests/unit/test_statistics.py, -k, garbage]
+- id: figures-drawn-in-the-workers-own-folder
+  file: predtransfer/analysis/figures.py
+  find: "    os.chdir(cwd)\n"
+  replace: ""
+  tests: [tests/integration/test_commands.py, -k, drawn_once]

@@ -5,6 +5,9 @@ cumulative reward over seeds with a 95% percentile-bootstrap band (seeded); the 
 panels zoom on the early phase where the cost of learning is read.
 """
 import argparse
+import contextlib
+import io
+import os
 import sys
 from pathlib import Path
 
@@ -402,13 +405,46 @@ def draw_curves(results_dir, figure: str) -> None:
         draw_authors_csharp(results_dir, figure)
 
 
-def draw_all(results_dir, table_only=False) -> None:
+def _drawn(results_dir, figure: str, cwd: str) -> str:
+    """draw_curves on a worker process, in the main process's current folder ``cwd`` (a
+    worker's is where it started; ``results_dir`` may be relative): what it printed, for the
+    main process to print."""
+    out, started_in = io.StringIO(), os.getcwd()
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stdout(out):
+            draw_curves(results_dir, figure)
+    finally:
+        os.chdir(started_in)
+    return out.getvalue()
+
+
+def draw_curves_of(parts, jobs: int) -> None:
+    """draw_curves of each (results folder, figure) of ``parts``, on ``jobs`` worker processes
+    of this machine (loky's, the ones the runs used where they ran here: run/pool.py), their
+    lines printed in the order of ``parts``. Each figure is its own files, drawn from stored
+    runs alone, so where it is drawn changes no byte of it; drawing is most of a sweep's time
+    after its runs (2-4 s a figure, PNG and PDF), and one process would leave the other cores
+    idle meanwhile."""
+    parts = [(str(d), f) for d, f in parts]
+    if jobs == 1 or len(parts) < 2:
+        for d, f in parts:
+            draw_curves(d, f)
+        return
+    from joblib import delayed
+
+    from ..run import pool
+    for text in pool.local(jobs)(delayed(_drawn)(d, f, os.getcwd()) for d, f in parts):
+        print(text, end="", flush=True)
+
+
+def draw_all(results_dir, table_only=False, jobs: int = -1) -> None:
     """summary.parquet again from the stored runs (store.write_summary: what the claims read),
-    every stored figure (unless ``table_only``) and results/summary.md."""
+    every stored figure (unless ``table_only``; on ``jobs`` processes, -1: every core) and
+    results/summary.md."""
     store.write_summary(results_dir)
     if not table_only:
-        for figure in store.figures_stored(results_dir):
-            draw_curves(results_dir, figure)
+        draw_curves_of([(results_dir, f) for f in store.figures_stored(results_dir)], jobs)
     parts = [tables.summary_table(results_dir), tables.optimality_table(results_dir),
              tables.gap_table(results_dir), tables.work_table(results_dir)]
     (Path(results_dir) / "summary.md").write_text("\n".join(p for p in parts if p))

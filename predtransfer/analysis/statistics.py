@@ -22,6 +22,7 @@ evidence*; neither has a p-value, a verdict on halves or a no-benefit test, and 
 enters a Holm family. A comparison one of whose conditions was not run at all is *not run*
 (``paired`` and ``time_to_event`` name the missing conditions), never a verdict either way.
 """
+import gc
 import warnings
 
 import numpy as np
@@ -104,7 +105,17 @@ def holm(p_values) -> np.ndarray:
     p = np.asarray(p_values, dtype=float)
     if len(p) == 0:
         return p
-    return multipletests(p, alpha=ALPHA, method="holm")[1]
+    # multipletests' Holm ends with a full gc.collect(): 0.2 s a family with numba's, scipy's
+    # and matplotlib's objects loaded, and a study corrects hundreds of families. gc.freeze()
+    # puts the objects that exist already out of that collection's reach for the call (they
+    # are collected as ever afterwards); the p-values are the same.
+    frozen_before = gc.get_freeze_count()
+    gc.freeze()
+    try:
+        return multipletests(p, alpha=ALPHA, method="holm")[1]
+    finally:
+        if not frozen_before:  # (what someone else froze stays frozen)
+            gc.unfreeze()
 
 
 def holm_verdicts(family: list) -> None:

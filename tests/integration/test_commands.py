@@ -4,15 +4,19 @@ Hydra's flags, the committed showcase written only by the commands whose job it 
 pair from the command line. The process itself (a second start, a pipe, an installed copy, a
 real traceback-free exit) is tests/cli/test_cli.py's."""
 import json
+import os
 import re
+import shutil
 
 import pandas as pd
 import pytest
 import yaml
+from joblib import delayed
 
+from predtransfer.analysis import figures
 from predtransfer.cli import main
 from predtransfer.envs.robot import env as rb
-from predtransfer.run import store
+from predtransfer.run import pool, store
 from predtransfer.run.config import Config
 from predtransfer.schema import help_lines
 from predtransfer.studies import pairs
@@ -141,6 +145,30 @@ def test_sweep_points_may_not_share_a_figures_folder(tmp_path):
                 f"run.results_dir={tmp_path / 'r'}")
     one_line_error(proc, "would both write fig3", "alpha${learner.alpha}")
     assert not (tmp_path / "r").exists()
+
+
+def test_a_sweeps_figures_are_drawn_once_side_by_side_as_one_process_draws_them(tmp_path):
+    """A sweep of two figures on two workers: each figure drawn once (by the sweep, not again
+    by its point), its lines printed by the main process, and every PNG and PDF the very bytes
+    that drawing the same stored runs in this process gives. The results folder is relative
+    and the workers started in another folder."""
+    results, again = tmp_path / "r", tmp_path / "again"
+    assert sorted(pool.local(2)(delayed(os.getpid)() for _ in range(4)))  # started here
+    args = [a for a in tiny("r") if not a.startswith("run.jobs=")]
+    proc = command("-m", "predtransfer", "-m", "figure=fig3,fig4", *args, "run.jobs=2",
+                   "figure.controls=[]", "figure.methods=[no_transfer,prediction]",
+                   "figure.learners=[q_learning]", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    for figure in ("fig3", "fig4"):
+        assert proc.stdout.count(f"[{figure}] figure -> ") == 1, proc.stdout
+        assert proc.stdout.count(f"[{figure}_policy_gap] figure -> ") == 1, proc.stdout
+    drawn = sorted(p.name for p in (results / "figures").iterdir())
+    assert len(drawn) == 8  # two figures and their policy gaps, PNG and PDF each
+    shutil.copytree(results / "runs", again / "runs")
+    for figure in ("fig3", "fig4"):
+        figures.draw_curves(again, figure)
+    for name in drawn:
+        assert (results / "figures" / name).read_bytes() == (again / "figures" / name).read_bytes(), name
 
 
 @pytest.mark.parametrize("args, expected", [

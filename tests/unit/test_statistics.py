@@ -103,6 +103,28 @@ def test_sign_flip_p_by_hand():
     assert sign_flip_p(np.array([3.0]), 999, 0) == 1.0
 
 
+def test_holm_leaves_the_garbage_that_existed_before_it_to_the_collector():
+    """statsmodels' Holm ends with a full gc.collect() (0.2 s a family in a process with the
+    analysis loaded): holm keeps what existed before the call out of it, and gives it back,
+    so a cycle made before is collected by the next collection, not by holm's."""
+    class Cycle:
+        collected = []
+
+        def __del__(self):
+            Cycle.collected.append(1)
+    a, b = Cycle(), Cycle()
+    a.other, b.other = b, a
+    del a, b
+    gc.disable()  # no automatic collection meanwhile
+    try:
+        assert np.allclose(holm([0.01, 0.04]), [0.02, 0.04])
+        assert Cycle.collected == []    # holm's own collection did not reach it
+        gc.collect()
+        assert Cycle.collected == [1, 1]  # and it was not left frozen
+    finally:
+        gc.enable()
+
+
 def test_holm_controls_the_familywise_error_on_planted_nulls():
     """200 families of 6 comparisons of 20 seeds, every true difference 0: uncorrected, about
     1 - 0.95^6 = 26% of the families reject somewhere; after Holm at most 5% (8% is 2
