@@ -75,8 +75,8 @@ def main(cfg: DictConfig, overrides=()):
             figures.draw_enclosures(cfg)
         else:
             ids = runner.run_figure(cfg)
-            if _where(cfg) in _DRAWN:
-                _DRAWN.discard(_where(cfg))  # drawn from these very runs by run_together
+            if _where(cfg) in _DRAWN:  # drawn from these very runs by run_together
+                _DRAWN.discard(_where(cfg))
             else:
                 store.write_summary(cfg.run.results_dir)
                 figures.draw_curves(cfg.run.results_dir, cfg.figure.name)
@@ -163,7 +163,7 @@ class CheckSweep(Callback):
                                               f"{' '.join(point)})") from None
                 if cfg.study is not None:
                     continue  # a study checks its own configs before it runs
-                where = (str(Path(cfg.run.results_dir).resolve()), cfg.figure.name)
+                where = _where(cfg)
                 if where in writers:
                     raise InputError("run.results_dir", _shared_folder(writers[where], point, cfg))
                 writers[where] = point
@@ -196,6 +196,7 @@ _DRAWN = set()
 
 
 def _where(cfg) -> tuple:
+    """The (results folder, figure) a config writes: one writer each in a sweep."""
     return str(Path(cfg.run.results_dir).resolve()), cfg.figure.name
 
 
@@ -210,7 +211,7 @@ def run_together(cfgs) -> None:
         return
     from .analysis import figures
     from .run import runner
-    folders = dict.fromkeys(str(Path(c.run.results_dir).resolve()) for c in cfgs)
+    folders = dict.fromkeys(_where(c)[0] for c in cfgs)
     with contextlib.ExitStack() as stack:
         for folder in folders:
             stack.enter_context(store.locked(folder, "a sweep's runs"))

@@ -424,8 +424,7 @@ def draw_curves_of(parts, jobs: int) -> None:
     of this machine (loky's, the ones the runs used where they ran here: run/pool.py), their
     lines printed in the order of ``parts``. Each figure is its own files, drawn from stored
     runs alone, so where it is drawn changes no byte of it; drawing is most of a sweep's time
-    after its runs (2-4 s a figure, PNG and PDF), and one process would leave the other cores
-    idle meanwhile."""
+    after its runs, and one process would leave the other cores idle meanwhile."""
     parts = [(str(d), f) for d, f in parts]
     if jobs == 1 or len(parts) < 2:
         for d, f in parts:

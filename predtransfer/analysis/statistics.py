@@ -105,8 +105,8 @@ def holm(p_values) -> np.ndarray:
     p = np.asarray(p_values, dtype=float)
     if len(p) == 0:
         return p
-    # multipletests' Holm ends with a full gc.collect(): 0.2 s a family with numba's, scipy's
-    # and matplotlib's objects loaded, and a study corrects hundreds of families. gc.freeze()
+    # multipletests' Holm ends with a full gc.collect(), slow with numba's, scipy's and
+    # matplotlib's objects loaded (docs/performance.md), in hundreds of families. gc.freeze()
     # puts the objects that exist already out of that collection's reach for the call (they
     # are collected as ever afterwards); the p-values are the same.
     frozen_before = gc.get_freeze_count()

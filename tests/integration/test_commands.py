@@ -153,7 +153,7 @@ def test_a_sweeps_figures_are_drawn_once_side_by_side_as_one_process_draws_them(
     that drawing the same stored runs in this process gives. The results folder is relative
     and the workers started in another folder."""
     results, again = tmp_path / "r", tmp_path / "again"
-    assert sorted(pool.local(2)(delayed(os.getpid)() for _ in range(4)))  # started here
+    list(pool.local(2)(delayed(os.getpid)() for _ in range(4)))  # the workers start here
     args = [a for a in tiny("r") if not a.startswith("run.jobs=")]
     proc = command("-m", "predtransfer", "-m", "figure=fig3,fig4", *args, "run.jobs=2",
                    "figure.controls=[]", "figure.methods=[no_transfer,prediction]",
